@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+file(GLOB FRAMESIM_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+add_executable(framesim_cli ${FRAMESIM_CLI_SOURCES})
+set_target_properties(framesim_cli PROPERTIES OUTPUT_NAME framesim RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+target_link_libraries(framesim_cli PRIVATE framesim::framesim framesim_options CLI11::CLI11 TBB::tbb)

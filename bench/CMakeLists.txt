@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB FRAMESIM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp")
+foreach(src ${FRAMESIM_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE framesim::framesim framesim_options benchmark::benchmark TBB::tbb)
+endforeach()

@@ -1,0 +1,85 @@
+#pragma once
+/// Multi-source distance propagation over the inside voxels (Dijkstra or fast marching), with Voronoi labels.
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "framesim/distance/metric.hpp"
+#include "framesim/image/voxel_grid.hpp"
+
+namespace framesim::distance {
+
+inline constexpr double INFINITE_DISTANCE = std::numeric_limits<double>::infinity();
+
+/// A source of a propagation: voxel `voxel` starts at `distance` (metres of the metric, >= 0) with `label`.
+struct Seed {
+  std::int64_t voxel = 0;
+  double distance = 0.0;
+  std::int32_t label = 0;
+};
+
+/// A reusable propagation workspace over one grid and slowness image.
+///
+/// run() computes, for every inside voxel reachable from the seeds within `max_distance`, the shortest
+/// distance to the seed set and the label of the seed it came from (Voronoi cells). Only the voxels touched
+/// by the previous run are reset, so many small local propagations on a large grid cost in proportion to
+/// their own size. Not thread-safe: use one Propagator per thread.
+class Propagator {
+public:
+  /// @param grid      the voxel grid
+  /// @param slowness  #voxels slowness values (Slowness::values); 0 marks an outside voxel; must outlive this
+  /// @param method    Dijkstra (26-neighbour) or fast marching (6-neighbour)
+  Propagator(const image::VoxelGrid& grid, std::span<const double> slowness, Method method);
+
+  /// Clears the previous result (touched voxels only), then propagates from `seeds`.
+  /// Voxels farther than `max_distance` are left unreached (distance = INFINITE_DISTANCE, label = -1).
+  /// Seeds on outside voxels are ignored. Where several seeds share a voxel the smallest distance wins.
+  void run(std::span<const Seed> seeds, double max_distance = INFINITE_DISTANCE);
+
+  /// Keeps the current result and propagates further from `seeds`: a voxel changes only if the new seeds
+  /// reach it with a shorter distance (incremental farthest-point insertion, in O(changed voxels)).
+  void extend(std::span<const Seed> seeds, double max_distance = INFINITE_DISTANCE);
+
+  /// Distance of voxel `v` (INFINITE_DISTANCE if unreached or outside).
+  [[nodiscard]] double distance(std::int64_t v) const { return m_distance[static_cast<std::size_t>(v)]; }
+  /// Label of the seed that reached voxel `v` first (-1 if unreached).
+  [[nodiscard]] std::int32_t label(std::int64_t v) const { return m_label[static_cast<std::size_t>(v)]; }
+  /// Voxels reached since the last run(), in no particular order, each listed once.
+  [[nodiscard]] const std::vector<std::int64_t>& reached() const { return m_reached; }
+  /// Full per-voxel arrays (#voxels).
+  [[nodiscard]] const std::vector<double>& distances() const { return m_distance; }
+  [[nodiscard]] const std::vector<std::int32_t>& labels() const { return m_label; }
+
+  [[nodiscard]] const image::VoxelGrid& grid() const { return m_grid; }
+  [[nodiscard]] Method method() const { return m_method; }
+
+private:
+  image::VoxelGrid m_grid;
+  std::span<const double> m_slowness;
+  Method m_method;
+  std::vector<double> m_distance;
+  std::vector<std::int32_t> m_label;
+  std::vector<std::uint8_t> m_state; // implementation-defined per-voxel flags (e.g. reached / frozen)
+  std::vector<std::int64_t> m_reached;
+};
+
+/// Distance and Voronoi label of every voxel from a seed set (a full, one-shot propagation).
+struct DistanceField {
+  std::vector<double> distance;     ///< #voxels, metres of the metric; INFINITE_DISTANCE outside or unreached
+  std::vector<std::int32_t> label;  ///< #voxels, label of the nearest seed; -1 outside or unreached
+};
+
+/// One-shot multi-source propagation (see Propagator::run).
+DistanceField propagate(const image::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
+                        Method method, double max_distance = INFINITE_DISTANCE);
+
+/// Compliance distance d_c(x) = min over seeds of ∫ E_ref / E |dx| (Faure et al. 2011, §4), with Voronoi labels.
+DistanceField compliance_distance(const material::MaterialImage& material, std::span<const Seed> seeds,
+                                  Method method = Method::DIJKSTRA);
+
+/// Euclidean-geodesic distance inside the object (paths never leave the inside voxels), with Voronoi labels.
+DistanceField geodesic_distance(const material::MaterialImage& material, std::span<const Seed> seeds,
+                                Method method = Method::DIJKSTRA);
+
+} // namespace framesim::distance

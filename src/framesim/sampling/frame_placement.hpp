@@ -1,0 +1,48 @@
+#pragma once
+/// Frame placement: user frames fixed, automatic frames by farthest-point insertion then Lloyd relaxation.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "framesim/distance/metric.hpp"
+#include "framesim/distance/propagator.hpp"
+#include "framesim/material/material_image.hpp"
+#include "framesim/sampling/frame.hpp"
+
+namespace framesim::sampling {
+
+/// How automatic frames are placed.
+enum class PlacementMethod {
+  FARTHEST_POINT_LLOYD, ///< farthest-point insertion, then Lloyd relaxation (default)
+  FARTHEST_POINT,       ///< farthest-point insertion only
+};
+
+struct PlacementOptions {
+  int count = 0;                                              ///< number of automatic frames (besides user frames)
+  PlacementMethod method = PlacementMethod::FARTHEST_POINT_LLOYD;
+  distance::Metric metric = distance::Metric::COMPLIANCE;     ///< metric of the Voronoi cells
+  distance::Method distance_method = distance::Method::DIJKSTRA;
+  int lloyd_iterations = 20;                                  ///< cap on Lloyd iterations
+  std::uint64_t seed = 0;                                     ///< random seed (first frame when there are no user frames)
+};
+
+struct FramePlacement {
+  std::vector<Frame> frames;       ///< user frames first (in input order), then automatic frames
+  int lloyd_iterations = 0;        ///< Lloyd iterations performed
+  bool converged = false;          ///< true when the last Lloyd iteration moved no frame
+  distance::DistanceField voronoi; ///< final Voronoi cells of `frames` in the placement metric (label = frame index)
+};
+
+/// Resolves user frame sources to voxels: a POINT takes the inside voxel containing it (or, if that voxel is
+/// outside the object, the nearest inside voxel within one voxel diagonal); a REGION takes every inside voxel
+/// whose centre lies in the box. Throws InputError (naming source.where) when a source finds no inside voxel.
+Frame resolve_frame_source(const material::MaterialImage& material, const FrameSource& source);
+
+/// Places `options.count` automatic frames around the fixed user frames (Faure et al. 2011, §5 "Lloyd
+/// relaxation"): farthest-point insertion in options.metric, then Lloyd iterations that move each automatic
+/// frame to the inside voxel of its cell closest to the cell's centroid, until nothing moves or the cap.
+/// Deterministic for a given options.seed. Throws InputError if the object has fewer inside voxels than frames.
+FramePlacement place_frames(const material::MaterialImage& material, std::span<const FrameSource> user_frames,
+                            const PlacementOptions& options);
+
+} // namespace framesim::sampling

@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Files named *_slow_test.cpp form a separate executable whose tests carry the CTest label "slow";
+# the default run (scripts/test) excludes them, CI runs them when time allows.
+file(GLOB_RECURSE FRAMESIM_ALL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+set(FRAMESIM_TEST_SOURCES "")
+set(FRAMESIM_SLOW_TEST_SOURCES "")
+set(FRAMESIM_SUPPORT_SOURCES "")
+foreach(f ${FRAMESIM_ALL_TEST_SOURCES})
+  if(f MATCHES "/support/")
+    list(APPEND FRAMESIM_SUPPORT_SOURCES ${f})
+  elseif(f MATCHES "_slow_test\\.cpp$")
+    list(APPEND FRAMESIM_SLOW_TEST_SOURCES ${f})
+  else()
+    list(APPEND FRAMESIM_TEST_SOURCES ${f})
+  endif()
+endforeach()
+
+add_library(framesim_test_support STATIC ${FRAMESIM_SUPPORT_SOURCES})
+target_include_directories(framesim_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(framesim_test_support PUBLIC framesim::framesim GTest::gtest PRIVATE framesim_options)
+target_compile_definitions(framesim_test_support PUBLIC
+  FRAMESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FRAMESIM_PYTHON="/usr/bin/python3"
+  $<$<TARGET_EXISTS:framesim_cli>:FRAMESIM_CLI="$<TARGET_FILE:framesim_cli>">)
+
+function(framesim_add_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE framesim_test_support framesim_options GTest::gtest_main TBB::tbb)
+  if(TARGET framesim_cli)
+    add_dependencies(${name} framesim_cli)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}")
+endfunction()
+
+framesim_add_test_executable(framesim_tests unit ${FRAMESIM_TEST_SOURCES})
+if(FRAMESIM_SLOW_TEST_SOURCES)
+  framesim_add_test_executable(framesim_slow_tests slow ${FRAMESIM_SLOW_TEST_SOURCES})
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+/// The one finite-difference harness (STYLE.md "Tests"): central differences of a vector function.
+#include <functional>
+
+#include <Eigen/Core>
+
+namespace framesim::testing {
+
+/// Central-difference Jacobian of f at x: column j = (f(x + h e_j) - f(x - h e_j)) / (2h).
+/// Truncation error is O(h² f'''), round-off O(eps |f| / h); h = 1e-6 balances both for O(1) inputs
+/// (error about 1e-10 relative), which is why callers compare at tolerances around 1e-6.
+Eigen::MatrixXd finite_difference_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
+                                           const Eigen::VectorXd& x, double h = 1e-6);
+
+/// Central-difference gradient of a scalar function.
+Eigen::VectorXd finite_difference_gradient(const std::function<double(const Eigen::VectorXd&)>& f,
+                                           const Eigen::VectorXd& x, double h = 1e-6);
+
+/// Relative difference |a - b| / max(|a|, |b|, floor), for comparing analytic and numeric derivatives.
+double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor = 1e-8);
+
+} // namespace framesim::testing
