@@ -1,2 +1,47 @@
+// framesim: frame-based meshless simulation of heterogeneous deformable solids (command-line tool).
 #include <cstdio>
-int main() { std::puts("framesim: under construction"); return 0; }
+#include <exception>
+#include <memory>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "weights_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"framesim: frame-based elastic models of heterogeneous solids (Gilles, Faure et al. 2011)"};
+  app.set_version_flag("--version", "framesim 0.1.0");
+  app.require_subcommand(1);
+  bool quiet = false;
+  bool verbose = false;
+  int threads = 0;
+  app.add_flag("-q,--quiet", quiet, "only print warnings and errors");
+  app.add_flag("-v,--verbose", verbose, "print debug messages");
+  app.add_option("-j,--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+
+  int exit_code = 1;
+  framesim::cli::WeightsArguments weights;
+  framesim::cli::add_weights_command(app, weights, exit_code);
+
+  std::unique_ptr<tbb::global_control> thread_limit;
+  app.parse_complete_callback([&] {
+    framesim::logger().set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
+    if (threads > 0)
+      thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                           static_cast<std::size_t>(threads));
+  });
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const framesim::InputError& e) {
+    std::fprintf(stderr, "framesim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "framesim: internal error: %s\n", e.what());
+    return 3;
+  }
+  return exit_code;
+}

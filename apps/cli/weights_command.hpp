@@ -1,0 +1,28 @@
+#pragma once
+/// `framesim weights scene.json -o DIR`: the Foundation precomputation and its outputs.
+#include <filesystem>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace framesim::cli {
+
+struct WeightsArguments {
+  std::filesystem::path scene;
+  std::filesystem::path output;
+  std::string slice_axis = "z"; ///< axis perpendicular to the PNG slices
+  int slice_index = -1;         ///< -1: middle slice
+  int frame = 0;                ///< frame whose weight is drawn
+  int max_frame_channels = 64;  ///< per-frame weight channels written when there are at most this many frames
+};
+
+/// Registers the `weights` subcommand on `app`; the callback runs it and stores its exit code in `exit_code`.
+void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_code);
+
+/// Runs the precomputation of `arguments.scene` and writes every output into `arguments.output`.
+/// Throws InputError on bad input.
+void run_weights(const WeightsArguments& arguments);
+
+} // namespace framesim::cli
