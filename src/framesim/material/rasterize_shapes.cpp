@@ -1,0 +1,109 @@
+#include "framesim/material/rasterize_shapes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+
+namespace framesim::material {
+
+namespace {
+
+std::string vec3(const Eigen::Vector3d& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); }
+
+/// Index range [lo, hi) of the voxels along axis k whose centres may lie in [box_min, box_max].
+void centre_range(const image::VoxelGrid& grid, const Eigen::AlignedBox3d& box, int k, int& lo, int& hi) {
+  // Centre c_i = origin + (i + ½)·h lies in [a, b] for i in [(a − origin)/h − ½, (b − origin)/h − ½].
+  const double h = grid.spacing[k];
+  const double a = std::floor((box.min()[k] - grid.origin[k]) / h - 0.5);
+  const double b = std::ceil((box.max()[k] - grid.origin[k]) / h - 0.5) + 1.0;
+  lo = static_cast<int>(std::clamp(a, 0.0, static_cast<double>(grid.dims[k])));
+  hi = static_cast<int>(std::clamp(b, 0.0, static_cast<double>(grid.dims[k])));
+}
+
+void check_value(double value, bool ok, const MaterialShape& shape, std::string_view key, std::string_view rule,
+                 const Eigen::Vector3i& ijk, const Eigen::Vector3d& centre) {
+  if (ok && std::isfinite(value))
+    return;
+  throw InputError(fmt::format("{}/{}: value {:g} at the centre {} m of voxel ({}, {}, {}): {}", shape.where, key,
+                               value, vec3(centre), ijk.x(), ijk.y(), ijk.z(), rule));
+}
+
+} // namespace
+
+MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
+                               std::span<const MaterialShape> shapes) {
+  for (const auto& s : shapes)
+    FRAMESIM_CHECK(s.material >= 0 && static_cast<std::size_t>(s.material) < materials.size(),
+                   "{}: material index {} out of range (materials: {})", s.where, s.material, materials.size());
+
+  // Pass 1: owner[v] = index of the last shape containing the centre of v. Each shape visits only the voxels
+  // of its bounding box, so the cost is the sum of the shapes' bounding-box volumes, not voxels × shapes.
+  const auto n = static_cast<std::size_t>(grid.voxel_count());
+  std::vector<std::int32_t> owner(n, -1);
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    const Shape& shape = shapes[s].shape;
+    const Eigen::AlignedBox3d box = shape.bounding_box();
+    Eigen::Vector3i lo;
+    Eigen::Vector3i hi;
+    for (int k = 0; k < 3; ++k)
+      centre_range(grid, box, k, lo[k], hi[k]);
+    for (int z = lo.z(); z < hi.z(); ++z)
+      for (int y = lo.y(); y < hi.y(); ++y)
+        for (int x = lo.x(); x < hi.x(); ++x) {
+          const Eigen::Vector3i ijk(x, y, z);
+          if (shape.contains(grid.centre(ijk)))
+            owner[static_cast<std::size_t>(grid.index(ijk))] = static_cast<std::int32_t>(s);
+        }
+  }
+
+  // Pass 2: material values at the owned voxels.
+  MaterialImage image = MaterialImage::empty(grid);
+  image.label_names.reserve(materials.size());
+  for (const auto& m : materials)
+    image.label_names.push_back(m.name);
+  std::int64_t inside = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (owner[v] < 0)
+      continue;
+    const MaterialShape& shape = shapes[static_cast<std::size_t>(owner[v])];
+    const Material& material = materials[static_cast<std::size_t>(shape.material)];
+    const Eigen::Vector3i ijk = grid.coords(static_cast<std::int64_t>(v));
+    const Eigen::Vector3d c = grid.centre(ijk);
+    const double e = shape.youngs_modulus ? shape.youngs_modulus->at(c) : material.youngs_modulus;
+    const double nu = shape.poisson_ratio ? shape.poisson_ratio->at(c) : material.poisson_ratio;
+    const double rho = shape.density ? shape.density->at(c) : material.density;
+    check_value(e, e > 0.0, shape, "E", "Young's modulus must be > 0 Pa", ijk, c);
+    check_value(nu, nu >= 0.0 && nu < 0.5, shape, "nu", "Poisson's ratio must be in [0, 0.5)", ijk, c);
+    check_value(rho, rho > 0.0, shape, "rho", "density must be > 0 kg/m^3", ijk, c);
+    image.youngs_modulus[v] = e;
+    image.poisson_ratio[v] = nu;
+    image.density[v] = rho;
+    image.inside[v] = 1;
+    image.label[v] = shape.material;
+    ++inside;
+  }
+
+  if (inside == 0) {
+    std::string list;
+    for (const auto& s : shapes) {
+      const Eigen::AlignedBox3d box = s.shape.bounding_box();
+      list += fmt::format("\n  {} ({}): bounding box {} .. {}", s.where, s.shape.type_name(), vec3(box.min()),
+                          vec3(box.max()));
+    }
+    if (shapes.empty())
+      list = " none";
+    throw InputError(fmt::format("empty image: no voxel centre lies inside any shape; grid {}x{}x{} voxels of {} m "
+                                 "from {} to {} m; shapes:{}",
+                                 grid.dims.x(), grid.dims.y(), grid.dims.z(), vec3(grid.spacing), vec3(grid.origin),
+                                 vec3(grid.upper()), list));
+  }
+  return image;
+}
+
+} // namespace framesim::material

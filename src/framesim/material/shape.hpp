@@ -1,0 +1,55 @@
+#pragma once
+/// Solid primitives that scene shapes are made of: box, sphere, cylinder.
+#include <string_view>
+#include <variant>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace framesim::material {
+
+/// Axis-aligned box [min, max] (metres); precondition min < max componentwise.
+struct Box {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Ones();
+};
+
+/// Ball of `radius` (metres, > 0) around `centre` (metres).
+struct Sphere {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 1.0;
+};
+
+/// Solid circular cylinder of `radius` (metres, > 0) whose axis runs from end-cap centre `a` to end-cap
+/// centre `b` (metres, a != b) in any direction.
+struct Cylinder {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::UnitZ();
+  double radius = 1.0;
+};
+
+/// A closed solid: one of Box, Sphere, Cylinder. Points on the surface count as inside.
+class Shape {
+public:
+  using Variant = std::variant<Box, Sphere, Cylinder>;
+
+  Shape() = default;
+  // Implicit on purpose: a box, a sphere or a cylinder is a shape.
+  Shape(Box box) : m_shape(box) {}
+  Shape(Sphere sphere) : m_shape(sphere) {}
+  Shape(Cylinder cylinder) : m_shape(cylinder) {}
+
+  /// True when point `p` (metres) lies inside or on the surface.
+  [[nodiscard]] bool contains(const Eigen::Vector3d& p) const;
+  /// Tight axis-aligned bounding box, metres.
+  [[nodiscard]] Eigen::AlignedBox3d bounding_box() const;
+  /// "box", "sphere" or "cylinder".
+  [[nodiscard]] std::string_view type_name() const;
+
+  [[nodiscard]] const Variant& variant() const { return m_shape; }
+
+private:
+  Variant m_shape;
+};
+
+} // namespace framesim::material

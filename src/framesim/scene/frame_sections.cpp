@@ -1,0 +1,117 @@
+// /frames and /shape_functions of a scene file.
+#include <string>
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/scene/scene_sections.hpp"
+
+namespace framesim::scene {
+
+namespace {
+
+distance::Metric read_metric(const JsonNode& node) {
+  distance::Metric metric = distance::Metric::COMPLIANCE;
+  distance::parse_metric(node.choice({"compliance", "euclidean"}), metric);
+  return metric;
+}
+
+distance::Method read_method(const JsonNode& node) {
+  distance::Method method = distance::Method::DIJKSTRA;
+  distance::parse_method(node.choice({"dijkstra", "fast_marching"}), method);
+  return method;
+}
+
+sampling::FrameSource read_user_frame(const JsonNode& node, std::size_t index) {
+  node.allow_keys({"name", "point", "region"});
+  sampling::FrameSource source;
+  source.where = node.where();
+  source.name = node.string_or("name", fmt::format("user_{}", index));
+  const auto point = node.find("point");
+  const auto region = node.find("region");
+  if (point && region)
+    node.fail("a user frame has either a \"point\" or a \"region\", not both");
+  if (point) {
+    source.kind = sampling::FrameSource::Kind::POINT;
+    source.point = point->vector3();
+  } else if (region) {
+    region->allow_keys({"min", "max"});
+    const Eigen::Vector3d min = region->at("min").vector3();
+    const JsonNode max_node = region->at("max");
+    const Eigen::Vector3d max = max_node.vector3();
+    max_node.require((max.array() >= min.array()).all(),
+                     fmt::format("region max must be >= min = [{:g}, {:g}, {:g}] on every axis", min.x(), min.y(),
+                                 min.z()));
+    source.kind = sampling::FrameSource::Kind::REGION;
+    source.box = Eigen::AlignedBox3d(min, max);
+  } else {
+    node.fail("a user frame needs a \"point\": [x, y, z] or a \"region\": {\"min\": [...], \"max\": [...]}");
+  }
+  return source;
+}
+
+} // namespace
+
+void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
+                 std::vector<sampling::FrameSource>& user_frames) {
+  placement = sampling::PlacementOptions{};
+  placement.count = 8;
+  user_frames.clear();
+  if (node == nullptr)
+    return;
+  node->allow_keys({"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed"});
+  if (const auto count = node->find("count"))
+    placement.count = static_cast<int>(count->integer_in(0, 100'000));
+  if (const auto user = node->find("user")) {
+    const auto items = user->elements();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      user_frames.push_back(read_user_frame(items[i], i));
+      for (std::size_t j = 0; j < i; ++j)
+        if (user_frames[j].name == user_frames[i].name)
+          items[i].at("name").fail_value(fmt::format("duplicate frame name (also {}/{}/name)", user->pointer(), j));
+    }
+  }
+  if (const auto method = node->find("placement"))
+    placement.method = method->choice({"farthest_point_lloyd", "farthest_point"}) == "farthest_point"
+                           ? sampling::PlacementMethod::FARTHEST_POINT
+                           : sampling::PlacementMethod::FARTHEST_POINT_LLOYD;
+  if (const auto metric = node->find("metric"))
+    placement.metric = read_metric(*metric);
+  if (const auto iterations = node->find("lloyd_iterations"))
+    placement.lloyd_iterations = static_cast<int>(iterations->integer_in(0, 100'000));
+  if (const auto method = node->find("distance"))
+    placement.distance_method = read_method(*method);
+  if (const auto seed = node->find("seed"))
+    placement.seed = seed->unsigned_integer();
+  if (placement.count == 0 && user_frames.empty())
+    node->fail("no frames: \"count\" is 0 and there are no \"user\" frames; a model needs at least one frame");
+}
+
+shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sampling::PlacementOptions& placement) {
+  shape::ShapeFunctionOptions options;
+  options.metric = placement.metric;
+  options.distance_method = placement.distance_method;
+  if (node == nullptr)
+    return options;
+  node->allow_keys({"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians"});
+  if (const auto type = node->find("type"))
+    shape::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat"}), options.kind);
+  if (const auto influences = node->find("influences"))
+    options.influences = static_cast<int>(influences->integer_in(1, 16));
+  if (const auto metric = node->find("metric"))
+    options.metric = read_metric(*metric);
+  if (const auto method = node->find("distance"))
+    options.distance_method = read_method(*method);
+  if (const auto power = node->find("shepard_power")) {
+    options.shepard_power = power->number();
+    power->require(options.shepard_power > 0.0, "shepard_power must be > 0");
+  }
+  if (const auto radius = node->find("hat_radius")) {
+    options.hat_radius = radius->number();
+    radius->require(options.hat_radius >= 0.0, "hat_radius must be >= 0 m (0 = automatic)");
+  }
+  options.hessians = node->boolean_or("hessians", false);
+  return options;
+}
+
+} // namespace framesim::scene

@@ -1,0 +1,80 @@
+// /grid of a scene file.
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/scene_sections.hpp"
+
+namespace framesim::scene {
+
+namespace {
+
+std::string vec3(const Eigen::Vector3d& v) { return fmt::format("[{:g}, {:g}, {:g}]", v.x(), v.y(), v.z()); }
+
+/// Voxel count along each axis covering [min, max] with voxels of `h`; a guard of 1e-9 voxel keeps an exact
+/// multiple (0.6 / 0.01 = 60.000000000000007) from gaining a spurious extra layer.
+Eigen::Vector3i dims_covering(const Eigen::Vector3d& min, const Eigen::Vector3d& max, const Eigen::Vector3d& h,
+                              const JsonNode& node) {
+  Eigen::Vector3i dims;
+  for (int k = 0; k < 3; ++k) {
+    const double n = std::max(1.0, std::ceil((max[k] - min[k]) / h[k] - 1e-9));
+    if (n > 1e9)
+      node.fail(fmt::format("bounds {} .. {} with voxel_size {} give more than 1e9 voxels along one axis", vec3(min),
+                            vec3(max), vec3(h)));
+    dims[k] = static_cast<int>(n);
+  }
+  return dims;
+}
+
+} // namespace
+
+image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::MaterialShape> shapes) {
+  node.allow_keys({"voxel_size", "bounds", "dims", "origin"});
+  image::VoxelGrid grid;
+  const JsonNode size = node.at("voxel_size");
+  grid.spacing = size.scalar_or_vector3();
+  size.require((grid.spacing.array() > 0.0).all(), "voxel_size must be > 0 m");
+
+  const auto bounds = node.find("bounds");
+  const auto dims = node.find("dims");
+  if (bounds && dims)
+    node.fail("give either \"bounds\" or \"dims\" (with \"origin\"), not both");
+  if (bounds) {
+    if (node.has("origin"))
+      node.fail("\"origin\" goes with \"dims\"; with \"bounds\" the origin is bounds.min");
+    bounds->allow_keys({"min", "max"});
+    const Eigen::Vector3d min = bounds->at("min").vector3();
+    const JsonNode max_node = bounds->at("max");
+    const Eigen::Vector3d max = max_node.vector3();
+    max_node.require((max.array() > min.array()).all(),
+                     fmt::format("bounds max must exceed min = {} on every axis", vec3(min)));
+    grid.origin = min;
+    grid.dims = dims_covering(min, max, grid.spacing, node);
+  } else if (dims) {
+    if (!dims->json().is_array() || dims->json().size() != 3)
+      dims->fail_value("expected an array of 3 integers [nx, ny, nz]");
+    const auto items = dims->elements();
+    for (int k = 0; k < 3; ++k)
+      grid.dims[k] = static_cast<int>(items[static_cast<std::size_t>(k)].integer_in(1, 1'000'000'000));
+    grid.origin = node.has("origin") ? node.at("origin").vector3() : Eigen::Vector3d::Zero();
+  } else {
+    // Neither: the grid covers the union of the shapes' bounding boxes.
+    if (node.has("origin"))
+      node.fail("\"origin\" goes with \"dims\"");
+    Eigen::AlignedBox3d box;
+    for (const auto& s : shapes)
+      box.extend(s.shape.bounding_box());
+    grid.origin = box.min();
+    grid.dims = dims_covering(box.min(), box.max(), grid.spacing, node);
+  }
+
+  if (grid.voxel_count() > MAX_SCENE_VOXELS)
+    node.fail(fmt::format("the grid has {}x{}x{} = {} voxels, more than the limit of {} (512^3); use a larger "
+                          "voxel_size or smaller bounds",
+                          grid.dims.x(), grid.dims.y(), grid.dims.z(), grid.voxel_count(), MAX_SCENE_VOXELS));
+  return grid;
+}
+
+} // namespace framesim::scene

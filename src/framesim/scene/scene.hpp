@@ -1,0 +1,54 @@
+#pragma once
+/// A scene file: grid, materials, shapes, frames and shape-function options (format: docs/scene-format.md).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framesim/image/voxel_grid.hpp"
+#include "framesim/material/material.hpp"
+#include "framesim/material/material_shape.hpp"
+#include "framesim/sampling/frame.hpp"
+#include "framesim/sampling/frame_placement.hpp"
+#include "framesim/shape/shape_function_options.hpp"
+
+namespace framesim::scene {
+
+/// Everything a scene file says, validated and in library types. It only describes: the stages
+/// (material::rasterize_shapes, sampling::place_frames, ...) are run by whoever composes them.
+struct Scene {
+  std::filesystem::path file;      ///< the scene file (as given to load_scene / parse_scene)
+  std::filesystem::path directory; ///< its directory; relative paths in the scene are relative to it
+  std::string name;                ///< optional top-level "name"; the file stem when absent
+
+  image::VoxelGrid grid;                         ///< metres
+  std::vector<material::Material> materials;     ///< in file order; shapes refer to them by index
+  std::vector<material::MaterialShape> shapes;   ///< in file order (later shapes override earlier ones)
+
+  sampling::PlacementOptions placement;          ///< automatic frames
+  std::vector<sampling::FrameSource> user_frames; ///< fixed user frames, in file order
+  shape::ShapeFunctionOptions shape_functions;
+
+  nlohmann::json raw; ///< the whole document, for sections other stages read themselves
+
+  /// `path` resolved against the scene's directory (absolute paths are returned unchanged).
+  [[nodiscard]] std::filesystem::path resolve(const std::string& path) const;
+};
+
+/// Largest grid a scene may declare: 512³ voxels.
+inline constexpr std::int64_t MAX_SCENE_VOXELS = std::int64_t{512} * 512 * 512;
+
+/// Reads and parses the scene file at `path`.
+/// @throws InputError when the file cannot be read ("cannot open scene file '...': No such file or directory")
+///         or is invalid (see parse_scene).
+Scene load_scene(const std::filesystem::path& path);
+
+/// Parses scene JSON `text`; `file_for_messages` names the file in every error message and sets Scene::file
+/// and Scene::directory. @throws InputError naming the file and, where it applies, the line and column
+/// (malformed JSON) or the JSON pointer, the bad value and what is allowed (unknown keys with a "did you mean"
+/// suggestion, wrong types, out-of-range values, missing keys, unknown or duplicate material names).
+Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages);
+
+} // namespace framesim::scene
