@@ -116,30 +116,34 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
     const auto last = static_cast<std::size_t>(cell_start[static_cast<std::size_t>(i) + 1]);
 
     // Cell radius: the largest D over the cell and the voxels just across its border.
-    // The bisector between x (in the cell) and its neighbour y lies at ½(D(y) + d_i(y)) <= dmax + ½·step from
-    // the frame, and the weight reaches zero as far beyond the border as the border is from the frame, so
-    // 2·(dmax + step) bounds the support, with step the largest metric length of one voxel diagonal there.
-    double dmax = 0.0;
-    double step = 0.0;
+    // Support bound. For a border pair (x in the cell, y across), the bisector lies at β = ½(D(y) + d_i(y)) from
+    // the frame, and d_i(y) <= D(x) + c(x,y) with c the edge cost; so β <= ½(D(x) + D(y) + c(x,y)) =: β_xy.
+    // A point outside the cell has w_i > 0 only if b < d − b, i.e. b < β and d < 2β for the border it sees, so
+    // d_i needs propagating to 2·max β_xy and b_i to max β_xy; one edge cost of margin absorbs the sub-voxel
+    // estimate of the border position.
+    double beta = 0.0;
+    double margin = 0.0;
+    bool border_found = false;
     for (std::size_t a = first; a < last; ++a) {
-      const std::int64_t v = cell_voxels[a];
-      dmax = std::max(dmax, D[static_cast<std::size_t>(v)]);
-      step = std::max(step, slowness[static_cast<std::size_t>(v)]);
-      for (const auto& o : FACE_OFFSETS) {
-        std::int64_t u = 0;
-        if (neighbour(v, o, u) && cell[static_cast<std::size_t>(u)] != i) {
-          dmax = std::max(dmax, D[static_cast<std::size_t>(u)]);
-          step = std::max(step, slowness[static_cast<std::size_t>(u)]);
-        }
+      const std::int64_t x = cell_voxels[a];
+      for (std::size_t o = 0; o < FACE_OFFSETS.size(); ++o) {
+        std::int64_t y = 0;
+        if (!neighbour(x, FACE_OFFSETS[o], y) || cell[static_cast<std::size_t>(y)] == i)
+          continue;
+        const double c = grid.spacing[static_cast<int>(o / 2)] * 0.5 *
+                         (slowness[static_cast<std::size_t>(x)] + slowness[static_cast<std::size_t>(y)]);
+        beta = std::max(beta, 0.5 * (D[static_cast<std::size_t>(x)] + D[static_cast<std::size_t>(y)] + c));
+        margin = std::max(margin, c);
+        border_found = true;
       }
     }
-    step *= grid.spacing.norm();
-    const double cutoff = 2.0 * (dmax + step);
+    const double frame_cutoff = border_found ? 2.0 * beta + 2.0 * margin : distance::INFINITE_DISTANCE;
+    const double border_cutoff = beta + 2.0 * margin;
 
     ws.seeds.clear();
     for (std::int64_t v : frames[static_cast<std::size_t>(i)].seed_voxels)
       ws.seeds.push_back({v, 0.0, i});
-    ws.from_frame.run(ws.seeds, cutoff);
+    ws.from_frame.run(ws.seeds, frame_cutoff);
     const distance::Propagator& dP = ws.from_frame;
 
     // Border seeds at sub-voxel precision.
@@ -161,7 +165,7 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
     }
     const bool has_border = !ws.seeds.empty();
     if (has_border)
-      ws.from_border.run(ws.seeds, cutoff);
+      ws.from_border.run(ws.seeds, border_cutoff);
 
     for (std::int64_t v : dP.reached()) {
       const double d = dP.distance(v);
@@ -184,6 +188,8 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
       insert_top_k(std::span(out.frames).subspan(s0, static_cast<std::size_t>(k)),
                    std::span(out.weights).subspan(s0, static_cast<std::size_t>(k)), i, w);
     }
+    logger().debug("voronoi weights: frame {} cell {} voxels, support {} voxels, border seeds {}", i, last - first,
+                   dP.reached().size(), ws.seeds.size());
     progress.advance();
   });
   progress.finish();
