@@ -1,0 +1,420 @@
+#include "framesim/io/nrrd.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
+#include <teem/air.h>
+#include <teem/biff.h>
+#include <teem/nrrd.h>
+
+#include "framesim/core/error.hpp"
+
+namespace framesim::io {
+namespace {
+
+constexpr const char* KEY_FORMAT = "framesim_format";
+constexpr const char* KEY_ORIGIN = "framesim_origin";
+constexpr const char* KEY_SPACING = "framesim_spacing";
+constexpr const char* KEY_LABEL_NAMES = "framesim_label_names";
+constexpr const char* MATERIAL_FORMAT = "material-image 1";
+constexpr unsigned MATERIAL_COMPONENTS = 5;
+
+/// Owns a Nrrd whose data teem allocated (nrrdNuke frees both).
+struct NrrdNuke {
+  void operator()(Nrrd* n) const { nrrdNuke(n); }
+};
+/// Owns a Nrrd wrapped around our own data (nrrdNix leaves the data alone).
+struct NrrdNix {
+  void operator()(Nrrd* n) const { nrrdNix(n); }
+};
+struct IoStateNix {
+  void operator()(NrrdIoState* n) const { nrrdIoStateNix(n); }
+};
+
+/// teem's accumulated error message for the nrrd library (and clears it), without trailing newlines.
+std::string biff_message() {
+  char* raw = biffGetDone(NRRD);
+  std::string message = raw != nullptr ? raw : "";
+  std::free(raw); // NOLINT(cppcoreguidelines-no-malloc): biff allocates with malloc
+  while (!message.empty() && (message.back() == '\n' || message.back() == ' '))
+    message.pop_back();
+  return message.empty() ? "(no message from teem)" : message;
+}
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
+  throw InputError(fmt::format("NRRD file '{}': {}", path.string(), what));
+}
+
+std::string exact(const Eigen::Vector3d& v) { return fmt::format("{:.17g} {:.17g} {:.17g}", v.x(), v.y(), v.z()); }
+
+std::optional<Eigen::Vector3d> parse_vector3(const std::string& text) {
+  Eigen::Vector3d v;
+  const char* p = text.c_str();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    v[i] = std::strtod(p, &end);
+    if (end == p)
+      return std::nullopt;
+    p = end;
+  }
+  while (*p == ' ')
+    ++p;
+  if (*p != '\0' || !v.allFinite())
+    return std::nullopt;
+  return v;
+}
+
+/// Value of key/value pair `key`, read from the Nrrd's own array (no ownership games with nrrdKeyValueGet).
+std::optional<std::string> key_value(const Nrrd& nrrd, const std::string& key) {
+  if (nrrd.kvpArr == nullptr)
+    return std::nullopt;
+  for (unsigned i = 0; i < nrrd.kvpArr->len; ++i)
+    if (nrrd.kvp[2 * i] != nullptr && key == nrrd.kvp[2 * i])
+      return std::string(nrrd.kvp[2 * i + 1] != nullptr ? nrrd.kvp[2 * i + 1] : "");
+  return std::nullopt;
+}
+
+void add_key(Nrrd& nrrd, const std::filesystem::path& path, const char* key, const std::string& value) {
+  if (nrrdKeyValueAdd(&nrrd, key, value.c_str()) != 0)
+    fail(path, "cannot store key " + std::string(key) + ": " + biff_message());
+}
+
+// ---------------------------------------------------------------------------------------------- writing
+
+/// Wraps `data` (axis sizes `sizes`, fastest first; the last three are x, y, z) and sets framesim's geometry.
+/// `list_axis_label`, when given, makes axis 0 a non-spatial "list" axis.
+std::unique_ptr<Nrrd, NrrdNix> wrap(void* data, int type, const std::vector<std::size_t>& sizes,
+                                    const image::VoxelGrid& grid, const char* list_axis_label,
+                                    const std::filesystem::path& path) {
+  std::unique_ptr<Nrrd, NrrdNix> nrrd(nrrdNew());
+  FRAMESIM_CHECK(nrrd != nullptr, "nrrdNew failed");
+  const auto dim = static_cast<unsigned>(sizes.size());
+  if (nrrdWrap_nva(nrrd.get(), data, type, dim, sizes.data()) != 0)
+    fail(path, "cannot wrap data: " + biff_message());
+  if (nrrdSpaceDimensionSet(nrrd.get(), 3) != 0)
+    fail(path, "cannot set the space dimension: " + biff_message());
+  const unsigned first_spatial = dim - 3;
+  std::array<const char*, NRRD_DIM_MAX> labels{};
+  static constexpr std::array<const char*, 3> XYZ = {"x", "y", "z"};
+  for (unsigned a = 0; a < dim; ++a) {
+    NrrdAxisInfo& axis = nrrd->axis[a];
+    if (a < first_spatial) {
+      nrrdSpaceVecSetNaN(axis.spaceDirection);
+      axis.kind = nrrdKindList;
+      axis.center = nrrdCenterUnknown;
+      labels[a] = list_axis_label;
+    } else {
+      const unsigned s = a - first_spatial;
+      nrrdSpaceVecSetZero(axis.spaceDirection);
+      axis.spaceDirection[s] = grid.spacing[s];
+      axis.kind = nrrdKindSpace;
+      axis.center = nrrdCenterCell;
+      labels[a] = XYZ[s];
+    }
+  }
+  nrrdAxisInfoSet_nva(nrrd.get(), nrrdAxisInfoLabel, labels.data());
+  const Eigen::Vector3d first_centre = grid.origin + 0.5 * grid.spacing;
+  if (nrrdSpaceOriginSet(nrrd.get(), first_centre.data()) != 0)
+    fail(path, "cannot set the space origin: " + biff_message());
+  for (unsigned s = 0; s < 3; ++s)
+    nrrd->spaceUnits[s] = airStrdup("m");
+  add_key(*nrrd, path, KEY_ORIGIN, exact(grid.origin));
+  add_key(*nrrd, path, KEY_SPACING, exact(grid.spacing));
+  return nrrd;
+}
+
+void save(const Nrrd& nrrd, const std::filesystem::path& path) {
+  std::unique_ptr<NrrdIoState, IoStateNix> nio(nrrdIoStateNew());
+  FRAMESIM_CHECK(nio != nullptr, "nrrdIoStateNew failed");
+  nrrdIoStateEncodingSet(nio.get(), nrrdEncodingRaw);
+  if (nrrdSave(path.c_str(), &nrrd, nio.get()) != 0)
+    fail(path, "cannot write: " + biff_message());
+}
+
+void check_grid(const image::VoxelGrid& grid, std::size_t count) {
+  FRAMESIM_CHECK((grid.dims.array() > 0).all(), "grid dims must be positive, got {} {} {}", grid.dims.x(),
+                 grid.dims.y(), grid.dims.z());
+  FRAMESIM_CHECK(static_cast<std::int64_t>(count) == grid.voxel_count(), "{} values for a grid of {} voxels", count,
+                 grid.voxel_count());
+}
+
+template <class T>
+void write_scalar(const image::VoxelGrid& grid, std::span<const T> values, int type,
+                  const std::filesystem::path& path) {
+  check_grid(grid, values.size());
+  std::vector<T> copy(values.begin(), values.end()); // teem wants a mutable pointer
+  const std::vector<std::size_t> sizes = {static_cast<std::size_t>(grid.dims.x()),
+                                          static_cast<std::size_t>(grid.dims.y()),
+                                          static_cast<std::size_t>(grid.dims.z())};
+  auto nrrd = wrap(copy.data(), type, sizes, grid, nullptr, path);
+  save(*nrrd, path);
+}
+
+// ---------------------------------------------------------------------------------------------- reading
+
+std::unique_ptr<Nrrd, NrrdNuke> load(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    fail(path, std::filesystem::exists(path, ec) ? "not a regular file" : "file does not exist");
+  std::unique_ptr<Nrrd, NrrdNuke> nrrd(nrrdNew());
+  FRAMESIM_CHECK(nrrd != nullptr, "nrrdNew failed");
+  if (nrrdLoad(nrrd.get(), path.c_str(), nullptr) != 0)
+    fail(path, "cannot read: " + biff_message());
+  if (nrrd->type == nrrdTypeBlock || nrrd->type <= nrrdTypeUnknown || nrrd->type > nrrdTypeDouble)
+    fail(path, "holds block data, not numbers");
+  if (nrrd->data == nullptr)
+    fail(path, "holds no data");
+  return nrrd;
+}
+
+/// Scale from a unit name to metres.
+double unit_scale(const char* units, const std::filesystem::path& path) {
+  if (units == nullptr)
+    return 1.0;
+  const std::string u = units;
+  if (u.empty() || u == "m" || u == "meter" || u == "metre" || u == "meters" || u == "metres")
+    return 1.0;
+  if (u == "cm")
+    return 1e-2;
+  if (u == "mm")
+    return 1e-3;
+  if (u == "um" || u == "micron" || u == "microns")
+    return 1e-6;
+  fail(path, fmt::format("unsupported space unit \"{}\" (allowed: m, cm, mm, um)", u));
+}
+
+/// The grid of the three spatial axes first..first+2 and, per axis, whether the file stores it reversed.
+struct GridGeometry {
+  image::VoxelGrid grid;
+  std::array<bool, 3> flipped{};
+};
+
+GridGeometry grid_from(const Nrrd& nrrd, unsigned first, const std::filesystem::path& path) {
+  GridGeometry g;
+  for (unsigned s = 0; s < 3; ++s) {
+    const std::size_t n = nrrd.axis[first + s].size;
+    if (n == 0 || n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      fail(path, fmt::format("axis {} has unsupported size {}", first + s, n));
+    g.grid.dims[s] = static_cast<int>(n);
+  }
+  Eigen::Vector3d lowest_centre = Eigen::Vector3d::Zero();
+  if (nrrd.spaceDim > 0) {
+    if (nrrd.spaceDim != 3)
+      fail(path, fmt::format("space dimension is {}, expected 3", nrrd.spaceDim));
+    Eigen::Vector3d first_centre = Eigen::Vector3d::Zero();
+    const bool have_origin = nrrdSpaceVecExists(3, nrrd.spaceOrigin) != 0;
+    for (unsigned s = 0; s < 3; ++s) {
+      const double scale = unit_scale(nrrd.spaceUnits[s], path);
+      if (have_origin)
+        first_centre[s] = nrrd.spaceOrigin[s] * scale;
+      const double* d = nrrd.axis[first + s].spaceDirection;
+      if (nrrdSpaceVecExists(3, d) == 0)
+        fail(path, fmt::format("spatial axis {} has no space direction", first + s));
+      for (unsigned c = 0; c < 3; ++c)
+        if (c != s && d[c] != 0.0)
+          fail(path, fmt::format("space direction of axis {} is ({}, {}, {}): only axis-aligned grids (diagonal "
+                                 "space directions, x y z order) are supported",
+                                 first + s, d[0], d[1], d[2]));
+      if (!(d[s] != 0.0))
+        fail(path, fmt::format("space direction of axis {} is zero", first + s));
+      g.flipped[s] = d[s] < 0.0;
+      g.grid.spacing[s] = std::abs(d[s]) * scale;
+    }
+    lowest_centre = first_centre;
+    for (unsigned s = 0; s < 3; ++s)
+      if (g.flipped[s])
+        lowest_centre[s] -= (g.grid.dims[s] - 1) * g.grid.spacing[s];
+    g.grid.origin = lowest_centre - 0.5 * g.grid.spacing;
+  } else {
+    for (unsigned s = 0; s < 3; ++s) {
+      const NrrdAxisInfo& axis = nrrd.axis[first + s];
+      const double scale = unit_scale(axis.units, path);
+      const double spacing = airExists(axis.spacing) != 0 ? axis.spacing : 1.0;
+      if (spacing == 0.0)
+        fail(path, fmt::format("axis {} has zero spacing", first + s));
+      g.flipped[s] = spacing < 0.0;
+      g.grid.spacing[s] = std::abs(spacing) * scale;
+      if (airExists(axis.min) != 0) {
+        // "axis mins" is the low end of the first sample's cell when cell-centred, the sample itself otherwise.
+        const double min = axis.min * scale;
+        const double corner = axis.center == nrrdCenterCell ? min : min - 0.5 * g.grid.spacing[s];
+        g.grid.origin[s] = g.flipped[s] ? corner - g.grid.dims[s] * g.grid.spacing[s] : corner;
+      }
+    }
+  }
+  if ((!g.grid.spacing.allFinite()) || (g.grid.spacing.array() <= 0.0).any() || !g.grid.origin.allFinite())
+    fail(path, "non-finite or non-positive spacing or origin");
+
+  // framesim's exact copies win when they describe the same grid (a tool that edits the geometry without
+  // knowing these keys would leave them stale: then the space fields are trusted).
+  const auto exact_vector = [&](const char* key) -> std::optional<Eigen::Vector3d> {
+    const auto text = key_value(nrrd, key);
+    return text ? parse_vector3(*text) : std::nullopt;
+  };
+  const auto exact_spacing = exact_vector(KEY_SPACING);
+  const auto exact_origin = exact_vector(KEY_ORIGIN);
+  if (exact_spacing && exact_origin) {
+    const double tolerance = 1e-9 * (g.grid.origin.cwiseAbs().maxCoeff() + g.grid.spacing.maxCoeff());
+    const bool same = (*exact_spacing - g.grid.spacing).cwiseAbs().maxCoeff() <= tolerance &&
+                      (*exact_origin - g.grid.origin).cwiseAbs().maxCoeff() <= tolerance;
+    if (same) {
+      g.grid.spacing = *exact_spacing;
+      g.grid.origin = *exact_origin;
+    }
+  }
+  return g;
+}
+
+/// Index into the file's voxel order of our voxel `ijk` (undoing flipped axes).
+std::size_t file_voxel(const GridGeometry& g, int i, int j, int k) {
+  const Eigen::Vector3i& n = g.grid.dims;
+  const std::size_t fi = static_cast<std::size_t>(g.flipped[0] ? n.x() - 1 - i : i);
+  const std::size_t fj = static_cast<std::size_t>(g.flipped[1] ? n.y() - 1 - j : j);
+  const std::size_t fk = static_cast<std::size_t>(g.flipped[2] ? n.z() - 1 - k : k);
+  return fi + static_cast<std::size_t>(n.x()) * (fj + static_cast<std::size_t>(n.y()) * fk);
+}
+
+/// All values of the file as doubles, `components` per voxel, reordered into our voxel order.
+std::vector<double> values_from(const Nrrd& nrrd, const GridGeometry& g, unsigned components) {
+  const auto lookup = nrrdDLookup[nrrd.type];
+  const auto n = static_cast<std::size_t>(g.grid.voxel_count());
+  std::vector<double> out(n * components);
+  std::size_t v = 0;
+  for (int k = 0; k < g.grid.dims.z(); ++k)
+    for (int j = 0; j < g.grid.dims.y(); ++j)
+      for (int i = 0; i < g.grid.dims.x(); ++i, ++v) {
+        const std::size_t f = file_voxel(g, i, j, k);
+        for (unsigned c = 0; c < components; ++c)
+          out[v * components + c] = lookup(nrrd.data, f * components + c);
+      }
+  return out;
+}
+
+std::vector<std::string> parse_label_names(const std::string& text, const std::filesystem::path& path) {
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_array())
+    fail(path, fmt::format("key {} must be a JSON array of strings, got: {}", KEY_LABEL_NAMES, text));
+  std::vector<std::string> names;
+  for (const auto& item : j) {
+    if (!item.is_string())
+      fail(path, fmt::format("key {} must be a JSON array of strings, got: {}", KEY_LABEL_NAMES, text));
+    names.push_back(item.get<std::string>());
+  }
+  return names;
+}
+
+} // namespace
+
+void write_material_nrrd(const material::MaterialImage& image, const std::filesystem::path& path) {
+  const auto n = static_cast<std::size_t>(image.grid.voxel_count());
+  check_grid(image.grid, image.youngs_modulus.size());
+  FRAMESIM_CHECK(image.poisson_ratio.size() == n && image.density.size() == n && image.inside.size() == n &&
+                     image.label.size() == n,
+                 "material arrays must have {} entries", n);
+  std::vector<double> data(n * MATERIAL_COMPONENTS);
+  for (std::size_t v = 0; v < n; ++v) {
+    double* d = &data[v * MATERIAL_COMPONENTS];
+    d[0] = image.youngs_modulus[v];
+    d[1] = image.poisson_ratio[v];
+    d[2] = image.density[v];
+    d[3] = image.inside[v] != 0 ? 1.0 : 0.0;
+    d[4] = image.label[v];
+  }
+  const std::vector<std::size_t> sizes = {MATERIAL_COMPONENTS, static_cast<std::size_t>(image.grid.dims.x()),
+                                          static_cast<std::size_t>(image.grid.dims.y()),
+                                          static_cast<std::size_t>(image.grid.dims.z())};
+  auto nrrd = wrap(data.data(), nrrdTypeDouble, sizes, image.grid, "E,nu,rho,inside,label", path);
+  add_key(*nrrd, path, KEY_FORMAT, MATERIAL_FORMAT);
+  add_key(*nrrd, path, KEY_LABEL_NAMES, nlohmann::json(image.label_names).dump(-1, ' ', true));
+  save(*nrrd, path);
+}
+
+material::MaterialImage read_material_nrrd(const std::filesystem::path& path) {
+  const auto nrrd = load(path);
+  if (nrrd->dim != 4 || nrrd->axis[0].size != MATERIAL_COMPONENTS)
+    fail(path, fmt::format("a material image has 4 axes, the first of size {} (E, nu, rho, inside, label); this file "
+                           "has {} axes{}",
+                           MATERIAL_COMPONENTS, nrrd->dim,
+                           nrrd->dim > 0 ? fmt::format(", the first of size {}", nrrd->axis[0].size) : ""));
+  if (const auto format = key_value(*nrrd, KEY_FORMAT); format && *format != MATERIAL_FORMAT)
+    fail(path, fmt::format("unsupported {} \"{}\" (expected \"{}\")", KEY_FORMAT, *format, MATERIAL_FORMAT));
+  const GridGeometry g = grid_from(*nrrd, 1, path);
+  const std::vector<double> values = values_from(*nrrd, g, MATERIAL_COMPONENTS);
+
+  material::MaterialImage m = material::MaterialImage::empty(g.grid);
+  const auto n = static_cast<std::size_t>(g.grid.voxel_count());
+  for (std::size_t v = 0; v < n; ++v) {
+    const double* d = &values[v * MATERIAL_COMPONENTS];
+    const auto where = [&] {
+      const Eigen::Vector3i ijk = g.grid.coords(static_cast<std::int64_t>(v));
+      return fmt::format("voxel ({}, {}, {})", ijk.x(), ijk.y(), ijk.z());
+    };
+    if (d[3] != 0.0 && d[3] != 1.0)
+      fail(path, fmt::format("{}: inside must be 0 or 1, got {}", where(), d[3]));
+    if (!(d[4] == std::floor(d[4]) && d[4] >= std::numeric_limits<std::int32_t>::min() &&
+          d[4] <= std::numeric_limits<std::int32_t>::max()))
+      fail(path, fmt::format("{}: label must be an int32, got {}", where(), d[4]));
+    if (d[3] == 1.0) {
+      if (!(std::isfinite(d[0]) && d[0] > 0.0))
+        fail(path, fmt::format("{}: Young's modulus must be finite and > 0 inside, got {} Pa", where(), d[0]));
+      if (!(d[1] >= 0.0 && d[1] < 0.5))
+        fail(path, fmt::format("{}: Poisson ratio must be in [0, 0.5) inside, got {}", where(), d[1]));
+      if (!(std::isfinite(d[2]) && d[2] > 0.0))
+        fail(path, fmt::format("{}: density must be finite and > 0 inside, got {} kg/m^3", where(), d[2]));
+    }
+    m.youngs_modulus[v] = d[0];
+    m.poisson_ratio[v] = d[1];
+    m.density[v] = d[2];
+    m.inside[v] = d[3] == 1.0 ? 1 : 0;
+    m.label[v] = static_cast<std::int32_t>(d[4]);
+  }
+  if (const auto names = key_value(*nrrd, KEY_LABEL_NAMES))
+    m.label_names = parse_label_names(*names, path);
+  return m;
+}
+
+void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const double> values,
+                       const std::filesystem::path& path) {
+  write_scalar(grid, values, nrrdTypeDouble, path);
+}
+
+void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::int32_t> values,
+                       const std::filesystem::path& path) {
+  write_scalar(grid, values, nrrdTypeInt, path);
+}
+
+void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::uint8_t> values,
+                       const std::filesystem::path& path) {
+  write_scalar(grid, values, nrrdTypeUChar, path);
+}
+
+ScalarImage read_scalar_nrrd(const std::filesystem::path& path) {
+  const auto nrrd = load(path);
+  unsigned first = 0;
+  if (nrrd->dim == 4 && nrrd->axis[0].size == 1)
+    first = 1;
+  else if (nrrd->dim != 3)
+  {
+    std::vector<std::size_t> sizes;
+    for (unsigned a = 0; a < nrrd->dim; ++a)
+      sizes.push_back(nrrd->axis[a].size);
+    fail(path, fmt::format("a scalar volume has 3 axes (x, y, z), this file has {} (sizes {})", nrrd->dim,
+                           fmt::join(sizes, " ")));
+  }
+  ScalarImage out;
+  const GridGeometry g = grid_from(*nrrd, first, path);
+  out.grid = g.grid;
+  out.values = values_from(*nrrd, g, 1);
+  return out;
+}
+
+} // namespace framesim::io

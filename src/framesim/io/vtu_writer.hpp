@@ -1,0 +1,26 @@
+#pragma once
+/// VTK XML UnstructuredGrid (.vtu) output of point sets (frames, samples, probes), for ParaView.
+#include <filesystem>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "framesim/io/data_array.hpp"
+
+namespace framesim::io {
+
+/// Writes `points` as a .vtu file with one VTK_VERTEX cell per point and per-point arrays.
+///
+/// Points are Float64 (metres). Arrays are PointData, one tuple per point (scalars: 1 component, vectors:
+/// 3, e.g. DataArray::vectors("displacement [m]", u)); the first scalar and first 3-vector array become the
+/// active scalars and vectors (ParaView's Glyph filter picks them up). Encoding: appended raw binary,
+/// header_type UInt64, native byte order. An empty point set gives a valid empty dataset.
+///
+/// @param points      #points positions, metres
+/// @param point_data  arrays with points.size() tuples each (double, float, int32 or uint8)
+/// @param path        output file, conventionally ending in .vtu
+/// @throws InputError naming `path` when it cannot be written. NaN/inf values are written but logged as a warning.
+void write_vtu(std::span<const Eigen::Vector3d> points, std::span<const DataArray> point_data,
+               const std::filesystem::path& path);
+
+} // namespace framesim::io

@@ -1,0 +1,113 @@
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/io/pvd_writer.hpp"
+#include "framesim/io/vtu_writer.hpp"
+#include "python_vtk.hpp"
+#include "support/paths.hpp"
+
+namespace framesim::io {
+namespace {
+
+using framesim::testing::fresh_temp_dir;
+
+std::vector<Eigen::Vector3d> some_points() {
+  return {{0.0, 0.0, 0.0}, {0.1, -0.2, 1.0 / 3.0}, {1e-9, 2.5, -7.0}};
+}
+
+TEST(VtuWriter, VtkReadsPointsVerticesAndArrays) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  const auto points = some_points();
+  const std::vector<double> mass = {1.5, 2.5, 1.0 / 7.0};
+  const std::vector<std::int32_t> id = {7, 8, 9};
+  const std::vector<Eigen::Vector3d> u = {{1, 2, 3}, {4, 5, 6}, {0.1, 0.2, 0.3}};
+  const std::vector<DataArray> arrays = {DataArray::vectors("displacement [m]", u),
+                                         DataArray::scalars<double>("mass", mass),
+                                         DataArray::scalars<std::int32_t>("id", id)};
+  const auto dir = fresh_temp_dir();
+  write_vtu(points, arrays, dir / "frames.vtu");
+  const auto dump = framesim::testing::vtk_dump(dir, dir / "frames.vtu");
+
+  std::vector<double> expected_points;
+  for (const auto& p : points)
+    expected_points.insert(expected_points.end(), p.data(), p.data() + 3);
+  EXPECT_EQ(dump.points, expected_points);
+  EXPECT_EQ(dump.cell_types, (std::vector<int>{1, 1, 1})); // VTK_VERTEX
+  EXPECT_EQ(dump.cell_points, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(dump.active_scalars, "mass");
+  EXPECT_EQ(dump.active_vectors, "displacement [m]");
+  ASSERT_EQ(dump.arrays.size(), 3u);
+  EXPECT_EQ(dump.arrays[0].name, "displacement [m]");
+  EXPECT_EQ(dump.arrays[0].components, 3);
+  std::vector<double> expected_u;
+  for (const auto& v : u)
+    expected_u.insert(expected_u.end(), v.data(), v.data() + 3);
+  EXPECT_EQ(dump.arrays[0].values, expected_u);
+  EXPECT_EQ(dump.arrays[1].values, mass);
+  EXPECT_EQ(dump.arrays[2].type, "int");
+  EXPECT_EQ(dump.arrays[2].values, (std::vector<double>{7, 8, 9}));
+}
+
+TEST(VtuWriter, EmptyPointSetIsValid) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  const auto dir = fresh_temp_dir();
+  write_vtu({}, {}, dir / "none.vtu");
+  const auto dump = framesim::testing::vtk_dump(dir, dir / "none.vtu");
+  EXPECT_TRUE(dump.points.empty());
+  EXPECT_TRUE(dump.cell_types.empty());
+}
+
+TEST(VtuWriter, WrongArraySizeIsAProgrammerError) {
+  const auto points = some_points();
+  const std::vector<double> two(2);
+  const std::vector<DataArray> arrays = {DataArray::scalars<double>("x", two)};
+  EXPECT_THROW(write_vtu(points, arrays, fresh_temp_dir() / "x.vtu"), InternalError);
+}
+
+TEST(VtuPvdWriter, CollectionListsRelativeFilesAndVtkReadsThem) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  const auto dir = fresh_temp_dir();
+  std::filesystem::create_directories(dir / "steps");
+  PvdWriter pvd(dir / "run.pvd");
+  auto points = some_points();
+  for (int step = 0; step < 3; ++step) {
+    const auto file = dir / "steps" / ("frames_" + std::to_string(step) + ".vtu");
+    write_vtu(points, {}, file);
+    pvd.add(0.01 * step, file);
+    for (auto& p : points)
+      p.x() += 1.0;
+  }
+  const std::string script = R"(import sys, os
+import xml.etree.ElementTree as ET
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+root = ET.parse(sys.argv[1]).getroot()
+assert root.get('type') == 'Collection'
+for ds in root.find('Collection'):
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(os.path.join(os.path.dirname(sys.argv[1]), ds.get('file')))
+    r.Update()
+    print(ds.get('timestep'), ds.get('file'), repr(r.GetOutput().GetPoint(0)[0]))
+)";
+  const auto lines = framesim::testing::run_python(dir, "pvd", script, {(dir / "run.pvd").string()});
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[0], "0 steps/frames_0.vtu 0.0");
+  EXPECT_EQ(lines[1], "0.01 steps/frames_1.vtu 1.0");
+  EXPECT_EQ(lines[2], "0.02 steps/frames_2.vtu 2.0");
+}
+
+TEST(VtuPvdWriter, UnwritableCollectionThrowsInputError) {
+  PvdWriter pvd(fresh_temp_dir() / "missing" / "run.pvd");
+  EXPECT_THROW(pvd.add(0.0, "a.vtu"), InputError);
+}
+
+} // namespace
+} // namespace framesim::io
