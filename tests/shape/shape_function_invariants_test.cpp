@@ -15,6 +15,7 @@ struct InvariantCase {
   distance::Metric metric;
   int influences;
   bool hessians;
+  distance::Method method = distance::Method::DIJKSTRA;
 };
 
 class ShapeFunctionInvariants : public ::testing::TestWithParam<std::tuple<InvariantCase, std::uint64_t>> {};
@@ -28,6 +29,7 @@ TEST_P(ShapeFunctionInvariants, PartitionOfUnityPositivityAndInterpolation) {
   options.metric = c.metric;
   options.influences = c.influences;
   options.hessians = c.hessians;
+  options.distance_method = c.method;
   distance::DistanceField cells;
   const shape::ShapeFunctions sf = shape::build_shape_functions(scene.material, scene.frames, options, &cells);
   const auto& m = scene.material;
@@ -89,6 +91,7 @@ const InvariantCase CASES[] = {
     {shape::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, false},
     {shape::ShapeFunctionKind::VORONOI, distance::Metric::EUCLIDEAN, 3, true},
     {shape::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 2, true},
+    {shape::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::FAST_MARCHING},
     {shape::ShapeFunctionKind::SHEPARD, distance::Metric::EUCLIDEAN, 4, true},
     {shape::ShapeFunctionKind::HAT, distance::Metric::EUCLIDEAN, 4, true},
 };
