@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framesim/distance/metric.hpp"
+#include "framesim/distance/radix_heap.hpp"
 #include "framesim/image/voxel_grid.hpp"
 
 namespace framesim::distance {
@@ -41,6 +42,13 @@ public:
   /// reach it with a shorter distance (incremental farthest-point insertion, in O(changed voxels)).
   void extend(std::span<const Seed> seeds, double max_distance = INFINITE_DISTANCE);
 
+  /// Replaces some seeds of the current result (Dijkstra only): forgets every voxel whose label is in
+  /// `dropped_labels`, then propagates into them from their still-valid neighbours and from `seeds`. After a
+  /// run() from a seed set S this equals a fresh run() from (S minus the seeds with a dropped label) plus
+  /// `seeds`, up to ties, at the cost of the forgotten cells only (Lloyd iterations where few frames move).
+  /// Labels are >= 0; the max_distance of the earlier run() still applies to voxels it left unreached.
+  void replace_seeds(std::span<const std::int32_t> dropped_labels, std::span<const Seed> seeds);
+
   /// Distance of voxel `v` (INFINITE_DISTANCE if unreached or outside).
   [[nodiscard]] double distance(std::int64_t v) const { return m_distance[static_cast<std::size_t>(v)]; }
   /// Label of the seed that reached voxel `v` first (-1 if unreached).
@@ -55,13 +63,20 @@ public:
   [[nodiscard]] Method method() const { return m_method; }
 
 private:
+  /// Lowers voxel `v` to distance `d` with label `l`, records it in m_reached and queues it.
+  void lower(std::int64_t v, double d, std::int32_t l);
+  void march_dijkstra(double max_distance);      // dijkstra.cpp
+  void march_fast_marching(double max_distance); // fast_marching.cpp
+
   image::VoxelGrid m_grid;
   std::span<const double> m_slowness;
   Method m_method;
   std::vector<double> m_distance;
   std::vector<std::int32_t> m_label;
-  std::vector<std::uint8_t> m_state; // implementation-defined per-voxel flags (e.g. reached / frozen)
+  std::vector<std::uint8_t> m_state; // per-voxel flags: REACHED (listed in m_reached), FROZEN (fast marching)
   std::vector<std::int64_t> m_reached;
+  std::vector<std::int64_t> m_frozen; // fast marching: voxels frozen by the current pass
+  RadixHeap m_queue;                  // lazy deletion: an entry is stale when its key > the voxel's distance
 };
 
 /// Distance and Voronoi label of every voxel from a seed set (a full, one-shot propagation).

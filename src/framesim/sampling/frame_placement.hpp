@@ -2,6 +2,7 @@
 /// Frame placement: user frames fixed, automatic frames by farthest-point insertion then Lloyd relaxation.
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "framesim/distance/metric.hpp"
@@ -24,6 +25,7 @@ struct PlacementOptions {
   distance::Method distance_method = distance::Method::DIJKSTRA;
   int lloyd_iterations = 20;                                  ///< cap on Lloyd iterations
   std::uint64_t seed = 0;                                     ///< random seed (first frame when there are no user frames)
+  std::string where;                                          ///< location for error messages, e.g. "scene.json: /frames"
 };
 
 struct FramePlacement {
@@ -41,7 +43,9 @@ Frame resolve_frame_source(const material::MaterialImage& material, const FrameS
 /// Places `options.count` automatic frames around the fixed user frames (Faure et al. 2011, §5 "Lloyd
 /// relaxation"): farthest-point insertion in options.metric, then Lloyd iterations that move each automatic
 /// frame to the inside voxel of its cell closest to the cell's centroid, until nothing moves or the cap.
-/// Deterministic for a given options.seed. Throws InputError if the object has fewer inside voxels than frames.
+/// Deterministic for a given options.seed. Throws InputError (naming options.where, or the user frame's
+/// `where`) if count < 0, if there are no frames at all, if a user source finds no inside voxel, or if the
+/// object has fewer free inside voxels than automatic frames (frames never share a voxel).
 FramePlacement place_frames(const material::MaterialImage& material, std::span<const FrameSource> user_frames,
                             const PlacementOptions& options);
 

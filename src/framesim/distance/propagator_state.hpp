@@ -1,0 +1,10 @@
+#pragma once
+/// Internal to the Propagator implementation: per-voxel state flags.
+#include <cstdint>
+
+namespace framesim::distance::detail {
+
+inline constexpr std::uint8_t REACHED = 1; ///< the voxel is listed in Propagator::reached()
+inline constexpr std::uint8_t FROZEN = 2;  ///< fast marching: final for the current pass
+
+} // namespace framesim::distance::detail
