@@ -1,6 +1,6 @@
 // The whole precomputation of the Foundation stages: distances, frame placement (farthest point + Lloyd with
 // its default cap) and Voronoi weights with fitted gradients, on cubes of n³ inside voxels with F frames.
-// The cube's two halves differ in E by 100 (the compliance metric then has real work to do).
+// Two cubes: homogeneous, and halves differing in E by 100 (the compliance metric then has real work to do).
 //
 //   build/bench/precompute_bench --benchmark_out=precompute.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
@@ -13,7 +13,7 @@
 
 namespace {
 
-framesim::material::MaterialImage two_stiffness_cube(int n) {
+framesim::material::MaterialImage cube(int n, double soft_E, double stiff_E) {
   framesim::image::VoxelGrid grid;
   grid.dims = {n, n, n};
   grid.spacing = Eigen::Vector3d::Constant(1.0 / n);
@@ -22,7 +22,7 @@ framesim::material::MaterialImage two_stiffness_cube(int n) {
     const auto u = static_cast<std::size_t>(v);
     const bool soft = grid.coords(v).x() < n / 2;
     m.inside[u] = 1;
-    m.youngs_modulus[u] = soft ? 1e4 : 1e6;
+    m.youngs_modulus[u] = soft ? soft_E : stiff_E;
     m.poisson_ratio[u] = 0.3;
     m.density[u] = 1000.0;
     m.label[u] = soft ? 0 : 1;
@@ -30,11 +30,11 @@ framesim::material::MaterialImage two_stiffness_cube(int n) {
   return m;
 }
 
-void BM_Precompute(benchmark::State& state) {
+void precompute(benchmark::State& state, double soft_E, double stiff_E) {
   framesim::logger().set_level(spdlog::level::warn);
   const int n = static_cast<int>(state.range(0));
   const int frames = static_cast<int>(state.range(1));
-  const auto material = two_stiffness_cube(n);
+  const auto material = cube(n, soft_E, stiff_E);
   framesim::sampling::PlacementOptions placement;
   placement.count = frames;
   double placement_s = 0.0, weights_s = 0.0;
@@ -57,7 +57,20 @@ void BM_Precompute(benchmark::State& state) {
   state.counters["lloyd_iterations"] = lloyd;
 }
 
-BENCHMARK(BM_Precompute)
+// Halves with E = 1e4 and 1e6 Pa: the compliance metric puts most frames in the soft half, and the frames
+// bordering the stiff half reach all of it (it is "short"), the costly case for the weights.
+void BM_PrecomputeTwoStiffness(benchmark::State& state) { precompute(state, 1e4, 1e6); }
+// Homogeneous cube: cells of equal size, supports of about twice a cell radius.
+void BM_PrecomputeHomogeneous(benchmark::State& state) { precompute(state, 1e4, 1e4); }
+
+BENCHMARK(BM_PrecomputeHomogeneous)
+    ->ArgsProduct({{32, 64, 128}, {10, 50, 200}})
+    ->ArgNames({"n", "frames"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+BENCHMARK(BM_PrecomputeTwoStiffness)
     ->ArgsProduct({{32, 64, 128}, {10, 50, 200}})
     ->ArgNames({"n", "frames"})
     ->Unit(benchmark::kSecond)
