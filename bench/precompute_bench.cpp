@@ -59,9 +59,13 @@ void precompute(benchmark::State& state, double soft_E, double stiff_E) {
 
 // Halves with E = 1e4 and 1e6 Pa: the compliance metric puts most frames in the soft half, and the frames
 // bordering the stiff half reach all of it (it is "short"), the costly case for the weights.
-void BM_PrecomputeTwoStiffness(benchmark::State& state) { precompute(state, 1e4, 1e6); }
+void BM_PrecomputeTwoStiffness(benchmark::State& state) {
+  precompute(state, 1e4, 1e6);
+}
 // Homogeneous cube: cells of equal size, supports of about twice a cell radius.
-void BM_PrecomputeHomogeneous(benchmark::State& state) { precompute(state, 1e4, 1e4); }
+void BM_PrecomputeHomogeneous(benchmark::State& state) {
+  precompute(state, 1e4, 1e4);
+}
 
 BENCHMARK(BM_PrecomputeHomogeneous)
     ->ArgsProduct({{32, 64, 128}, {10, 50, 200}})

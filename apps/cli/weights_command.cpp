@@ -79,8 +79,8 @@ void run_weights(const WeightsArguments& arguments) {
   const auto& sf = pre.shape_functions;
   const auto& frames = pre.placement.frames;
   if (arguments.frame >= static_cast<int>(frames.size()))
-    throw InputError(fmt::format("--frame {}: the scene has {} frames (0..{})", arguments.frame, frames.size(),
-                                 frames.size() - 1));
+    throw InputError(
+        fmt::format("--frame {}: the scene has {} frames (0..{})", arguments.frame, frames.size(), frames.size() - 1));
   if (arguments.slice_index >= grid.dims[axis])
     throw InputError(fmt::format("--slice-index {}: the grid has {} voxels along {}", arguments.slice_index,
                                  grid.dims[axis], arguments.slice_axis));
@@ -212,7 +212,8 @@ void run_weights(const WeightsArguments& arguments) {
     io::SliceOptions o = slice;
     o.min = 0.0;
     o.max = 1.0;
-    o.title = fmt::format("weight of frame {} {}", arguments.frame, frames[static_cast<std::size_t>(arguments.frame)].name);
+    o.title =
+        fmt::format("weight of frame {} {}", arguments.frame, frames[static_cast<std::size_t>(arguments.frame)].name);
     io::write_png(io::render_slice(grid, chosen_weight, material.inside, o).image,
                   out(fmt::format("slice_weight_frame{}.png", arguments.frame)));
     files.push_back(fmt::format("slice_weight_frame{}.png", arguments.frame));

@@ -14,4 +14,6 @@ TEST(Check, ThrowsInternalErrorNamingExpressionAndValues) {
   }
 }
 
-TEST(Check, PassesSilentlyWhenTrue) { EXPECT_NO_THROW(FRAMESIM_CHECK(1 + 1 == 2, "arithmetic")); }
+TEST(Check, PassesSilentlyWhenTrue) {
+  EXPECT_NO_THROW(FRAMESIM_CHECK(1 + 1 == 2, "arithmetic"));
+}

@@ -26,13 +26,13 @@ struct VtkArrayDump {
 
 /// A .vti or .vtu file as VTK's XML reader sees it.
 struct VtkDump {
-  std::vector<int> dimensions;    ///< .vti: point dimensions (voxel dims + 1)
-  std::vector<double> spacing;    ///< .vti
-  std::vector<double> origin;     ///< .vti
-  std::vector<double> points;     ///< .vtu: x y z per point
-  std::vector<int> cell_types;    ///< .vtu
-  std::vector<int> cell_points;   ///< .vtu: the point id of each (one-point) cell
-  std::string active_scalars;     ///< of the cell data (.vti) or point data (.vtu)
+  std::vector<int> dimensions;  ///< .vti: point dimensions (voxel dims + 1)
+  std::vector<double> spacing;  ///< .vti
+  std::vector<double> origin;   ///< .vti
+  std::vector<double> points;   ///< .vtu: x y z per point
+  std::vector<int> cell_types;  ///< .vtu
+  std::vector<int> cell_points; ///< .vtu: the point id of each (one-point) cell
+  std::string active_scalars;   ///< of the cell data (.vti) or point data (.vtu)
   std::string active_vectors;
   std::vector<VtkArrayDump> arrays; ///< cell data (.vti) or point data (.vtu)
 };

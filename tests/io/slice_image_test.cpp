@@ -91,11 +91,11 @@ TEST(SliceImage, MarkerAtVoxelCentreIsDrawnThere) {
   const Rgb white{255, 255, 255};
   const Rgb black{0, 0, 0};
   EXPECT_EQ(s.image.at(at.x(), at.y()), white);
-  EXPECT_EQ(s.image.at(at.x() + 5, at.y()), white);      // horizontal arm
-  EXPECT_EQ(s.image.at(at.x(), at.y() - 5), white);      // vertical arm
-  EXPECT_EQ(s.image.at(at.x() + 5, at.y() + 1), black);  // outline
-  EXPECT_EQ(s.image.at(at.x() + 5, at.y() + 3), viridis(normalise(f.values[static_cast<std::size_t>(
-                                                             f.grid.index({2, 1, 2}))], s.min, s.max)));
+  EXPECT_EQ(s.image.at(at.x() + 5, at.y()), white);     // horizontal arm
+  EXPECT_EQ(s.image.at(at.x(), at.y() - 5), white);     // vertical arm
+  EXPECT_EQ(s.image.at(at.x() + 5, at.y() + 1), black); // outline
+  EXPECT_EQ(s.image.at(at.x() + 5, at.y() + 3),
+            viridis(normalise(f.values[static_cast<std::size_t>(f.grid.index({2, 1, 2}))], s.min, s.max)));
 }
 
 TEST(SliceImage, CircleMarkerAndOffSliceMarkersAreSafe) {

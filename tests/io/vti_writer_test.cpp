@@ -36,10 +36,8 @@ TEST(VtiWriter, VtkReadsGridAndAllArrayTypes) {
       vec[3 * v + static_cast<std::size_t>(c)] = static_cast<double>(v) + 0.1 * c;
   }
   const std::vector<DataArray> arrays = {
-      DataArray::scalars<double>("E [Pa] <&\"'>", e),
-      DataArray::scalars<float>("float", f),
-      DataArray::scalars<std::int32_t>("label", label),
-      DataArray::scalars<std::uint8_t>("inside", inside),
+      DataArray::scalars<double>("E [Pa] <&\"'>", e),       DataArray::scalars<float>("float", f),
+      DataArray::scalars<std::int32_t>("label", label),     DataArray::scalars<std::uint8_t>("inside", inside),
       DataArray{"vector", std::span<const double>(vec), 3},
   };
   const auto dir = fresh_temp_dir();

@@ -32,7 +32,7 @@ TEST(MaterialShapeGeometry, ObliqueCylinder) {
   EXPECT_TRUE(s.contains({0.5, 0.5, 0}));
   EXPECT_TRUE(s.contains(Eigen::Vector3d(0.5, 0.5, 0) + 0.09 * across));
   EXPECT_FALSE(s.contains(Eigen::Vector3d(0.5, 0.5, 0) + 0.11 * across));
-  EXPECT_TRUE(s.contains({0, 0, 0.09}));   // on the end cap
+  EXPECT_TRUE(s.contains({0, 0, 0.09}));       // on the end cap
   EXPECT_FALSE(s.contains({-0.05, -0.05, 0})); // behind the end cap at a
   EXPECT_FALSE(s.contains({1.05, 1.05, 0}));   // beyond the end cap at b
   // Tight box: the end disks have normal (1,1,0)/√2, so they extend 0.1/√2 along x and y and 0.1 along z.

@@ -123,8 +123,8 @@ TEST(SceneErrors, BadFieldObjects) {
   EXPECT_HAS(scene_error(j), "/shapes/0/E/axis = \"w\": unknown value; allowed: \"x\", \"y\", \"z\"");
 
   j = minimal_scene();
-  j["shapes"][0]["E"] = {{"axis", "x"}, {"start", 0}, {"end", 1}, {"start_value", 0}, {"end_value", 2},
-                         {"interpolation", "log"}};
+  j["shapes"][0]["E"] = {{"axis", "x"},      {"start", 0},     {"end", 1},
+                         {"start_value", 0}, {"end_value", 2}, {"interpolation", "log"}};
   EXPECT_HAS(scene_error(j), "/shapes/0/E/start_value = 0: log interpolation needs start_value > 0");
 
   j = minimal_scene();
@@ -136,8 +136,8 @@ TEST(SceneErrors, BadFieldObjects) {
   EXPECT_HAS(scene_error(j), "/shapes/0/nu: missing required key 'end_value'");
 
   j = minimal_scene();
-  j["shapes"][0]["rho"] = {{"axis", "x"}, {"start", 0}, {"end", 1}, {"start_value", 1}, {"end_value", 2},
-                           {"interp", "log"}};
+  j["shapes"][0]["rho"] = {{"axis", "x"},      {"start", 0},     {"end", 1},
+                           {"start_value", 1}, {"end_value", 2}, {"interp", "log"}};
   EXPECT_HAS(scene_error(j), "unknown key /shapes/0/rho/interp");
 }
 
@@ -282,6 +282,7 @@ TEST(SceneErrors, DuplicateKeys) {
   })";
   EXPECT_HAS(scene_error(text), "scene.json: duplicate key /materials/1/E");
 
-  const std::string nested = R"({"frames": {"user": [{"point": [0, 0, 0]}, {"point": [1, 1, 1], "name": "a", "name": "b"}]}})";
+  const std::string nested =
+      R"({"frames": {"user": [{"point": [0, 0, 0]}, {"point": [1, 1, 1], "name": "a", "name": "b"}]}})";
   EXPECT_HAS(scene_error(nested), "scene.json: duplicate key /frames/user/1/name");
 }

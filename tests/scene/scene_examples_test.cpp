@@ -21,7 +21,9 @@ std::vector<std::filesystem::path> example_scenes() {
   return out;
 }
 
-std::size_t at(const framesim::image::VoxelGrid& g, int i, int j, int k) { return static_cast<std::size_t>(g.index({i, j, k})); }
+std::size_t at(const framesim::image::VoxelGrid& g, int i, int j, int k) {
+  return static_cast<std::size_t>(g.index({i, j, k}));
+}
 
 } // namespace
 

@@ -12,7 +12,9 @@ namespace fs = framesim::scene;
 using framesim::testing::minimal_scene;
 
 namespace {
-fs::Scene parse(const nlohmann::json& j) { return fs::parse_scene(j.dump(2), "dir/scene.json"); }
+fs::Scene parse(const nlohmann::json& j) {
+  return fs::parse_scene(j.dump(2), "dir/scene.json");
+}
 } // namespace
 
 TEST(SceneGrid, DimsFromBoundsSurviveRoundOff) {
@@ -161,14 +163,14 @@ TEST(SceneRoundTrip, FullSceneParsesAndRasterizes) {
   const auto image = framesim::material::rasterize_shapes(scene.grid, scene.materials, scene.shapes);
   EXPECT_EQ(image.inside_count(), scene.grid.voxel_count());
   const auto at = [&](int i, int jj, int k) { return static_cast<std::size_t>(scene.grid.index({i, jj, k})); };
-  EXPECT_EQ(image.label[at(2, 2, 2)], 1);           // sphere centre voxel
+  EXPECT_EQ(image.label[at(2, 2, 2)], 1); // sphere centre voxel
   EXPECT_EQ(image.youngs_modulus[at(2, 2, 2)], 1e7);
   EXPECT_EQ(image.label[at(0, 0, 0)], 0);
   EXPECT_EQ(image.youngs_modulus[at(0, 0, 0)], 1e4); // log field at its start centre
   EXPECT_NEAR(image.youngs_modulus[at(9, 0, 4)], 1e6, 1e-6);
   EXPECT_NEAR(image.poisson_ratio[at(0, 0, 4)], 0.1 + 0.2 * 0.45 / 0.5, 1e-12);
   EXPECT_EQ(image.density[at(0, 0, 0)], 1200.0);
-  EXPECT_EQ(image.label[at(7, 2, 2)], 1);            // on the cylinder axis
+  EXPECT_EQ(image.label[at(7, 2, 2)], 1); // on the cylinder axis
   EXPECT_EQ(image.youngs_modulus[at(7, 2, 2)], 2e7);
   EXPECT_EQ(image.label_names, (std::vector<std::string>{"soft", "stiff"}));
 }

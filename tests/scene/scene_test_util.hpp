@@ -31,7 +31,9 @@ inline std::string scene_error(const std::string& text) {
   return {};
 }
 
-inline std::string scene_error(const nlohmann::json& document) { return scene_error(document.dump(2)); }
+inline std::string scene_error(const nlohmann::json& document) {
+  return scene_error(document.dump(2));
+}
 
 } // namespace framesim::testing
 

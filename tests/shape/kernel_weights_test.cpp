@@ -99,8 +99,8 @@ TEST(KernelWeights, FrameRegionTakesWeightOneAndFarPointsTakeNearestFrame) {
 
 TEST(KernelWeights, RegionDistanceDerivatives) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d(-0.1, -0.2, 0.0), Eigen::Vector3d(0.1, 0.2, 0.0));
-  for (const Eigen::Vector3d& x : {Eigen::Vector3d(0.3, 0.05, 0.1), Eigen::Vector3d(0.3, 0.4, -0.2),
-                                  Eigen::Vector3d(0.0, 0.0, 0.3)}) {
+  for (const Eigen::Vector3d& x :
+       {Eigen::Vector3d(0.3, 0.05, 0.1), Eigen::Vector3d(0.3, 0.4, -0.2), Eigen::Vector3d(0.0, 0.0, 0.3)}) {
     const auto r = shape::region_distance(x, box);
     auto d = [&](const Eigen::VectorXd& y) { return shape::region_distance(y, box).d; };
     auto g = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return shape::region_distance(y, box).gradient; };

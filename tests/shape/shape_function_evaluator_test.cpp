@@ -52,7 +52,8 @@ TEST(ShapeFunctionEvaluator, MatchesVoxelValuesAtCentresAndSumsToOneEverywhere) 
 }
 
 TEST(ShapeFunctionEvaluator, ContinuousAlongAPathThroughVoxels) {
-  auto m = testing::bar(30, 6, 5, 0.01, [](int i) { return i < 15 ? 1e4 : 1e6; }, [](int i) { return i < 15 ? 0 : 1; });
+  auto m = testing::bar(
+      30, 6, 5, 0.01, [](int i) { return i < 15 ? 1e4 : 1e6; }, [](int i) { return i < 15 ? 0 : 1; });
   const std::vector<sampling::Frame> frames{testing::voxel_frame(m, m.grid.index({2, 3, 2})),
                                             testing::voxel_frame(m, m.grid.index({14, 1, 1})),
                                             testing::voxel_frame(m, m.grid.index({27, 4, 3}))};
@@ -71,7 +72,8 @@ TEST(ShapeFunctionEvaluator, ContinuousAlongAPathThroughVoxels) {
 }
 
 TEST(ShapeFunctionEvaluator, OutsideBehaviour) {
-  auto m = testing::bar(12, 4, 4, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
+  auto m = testing::bar(
+      12, 4, 4, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
   // Pad: make the outer shell of voxels outside, so there is room just outside the object inside the grid.
   for (std::int64_t v = 0; v < m.grid.voxel_count(); ++v) {
     const Eigen::Vector3i ijk = m.grid.coords(v);

@@ -101,7 +101,8 @@ INSTANTIATE_TEST_SUITE_P(RandomScenes, ShapeFunctionInvariants,
 
 TEST(VoronoiBorder, OwnWeightIsAboutHalfOnTheCellBorderAndOneAtTheFrame) {
   // Two frames in a homogeneous block: the raw weights sum to one, so the normalised weights are the raw ones.
-  auto m = testing::bar(30, 8, 6, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
+  auto m = testing::bar(
+      30, 8, 6, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
   const std::vector<sampling::Frame> frames{testing::voxel_frame(m, m.grid.index({5, 4, 3})),
                                             testing::voxel_frame(m, m.grid.index({24, 4, 3}))};
   distance::DistanceField cells;
@@ -132,7 +133,8 @@ TEST(VoronoiBorder, OwnWeightIsAboutHalfOnTheCellBorderAndOneAtTheFrame) {
 }
 
 TEST(ShapeFunctionErrors, RejectBadOptionsAndFramelessParts) {
-  auto m = testing::bar(10, 2, 2, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
+  auto m = testing::bar(
+      10, 2, 2, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
   const std::vector<sampling::Frame> frames{testing::column_frame(m, 0)};
   shape::ShapeFunctionOptions bad;
   bad.influences = 0;

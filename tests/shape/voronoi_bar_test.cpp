@@ -15,8 +15,12 @@ constexpr int NX = 60;
 constexpr double H = 0.01;
 
 // Three segments with E ratio 100 between the softest and the stiffest.
-double segment_E(int i) { return i < 20 ? 1e5 : (i < 40 ? 1e7 : 1e6); }
-int segment_label(int i) { return i < 20 ? 0 : (i < 40 ? 1 : 2); }
+double segment_E(int i) {
+  return i < 20 ? 1e5 : (i < 40 ? 1e7 : 1e6);
+}
+int segment_label(int i) {
+  return i < 20 ? 0 : (i < 40 ? 1 : 2);
+}
 
 struct BarCase {
   material::MaterialImage material;

@@ -6,7 +6,9 @@
 
 namespace framesim::testing {
 
-std::filesystem::path source_dir() { return FRAMESIM_SOURCE_DIR; }
+std::filesystem::path source_dir() {
+  return FRAMESIM_SOURCE_DIR;
+}
 
 std::filesystem::path fresh_temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

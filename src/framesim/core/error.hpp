@@ -32,16 +32,16 @@ namespace detail {
 
 /// Always-on check: throws framesim::InternalError naming the expression, the place and the message
 /// (a fmt format string with arguments, so the failing values can be printed).
-#define FRAMESIM_CHECK(condition, ...)                                                                      \
-  do {                                                                                                      \
-    if (!(condition)) [[unlikely]]                                                                          \
-      ::framesim::detail::check_failed(#condition, __FILE__, __LINE__, ::fmt::format(__VA_ARGS__));         \
+#define FRAMESIM_CHECK(condition, ...)                                                                                 \
+  do {                                                                                                                 \
+    if (!(condition)) [[unlikely]]                                                                                     \
+      ::framesim::detail::check_failed(#condition, __FILE__, __LINE__, ::fmt::format(__VA_ARGS__));                    \
   } while (false)
 
 /// Debug-only variant for hot loops; compiled out when NDEBUG is defined.
 #ifdef NDEBUG
-#define FRAMESIM_DCHECK(condition, ...)                                                                     \
-  do {                                                                                                      \
+#define FRAMESIM_DCHECK(condition, ...)                                                                                \
+  do {                                                                                                                 \
   } while (false)
 #else
 #define FRAMESIM_DCHECK(condition, ...) FRAMESIM_CHECK(condition, __VA_ARGS__)

@@ -67,8 +67,7 @@ void Progress::finish() {
   if (m_state->finished || m_state->total == 0)
     return;
   m_state->finished = true;
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - m_state->start).count();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_state->start).count();
   logger().info("{}: done in {:.2f} s", m_state->stage, seconds);
 }
 

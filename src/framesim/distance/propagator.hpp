@@ -81,8 +81,8 @@ private:
 
 /// Distance and Voronoi label of every voxel from a seed set (a full, one-shot propagation).
 struct DistanceField {
-  std::vector<double> distance;     ///< #voxels, metres of the metric; INFINITE_DISTANCE outside or unreached
-  std::vector<std::int32_t> label;  ///< #voxels, label of the nearest seed; -1 outside or unreached
+  std::vector<double> distance;    ///< #voxels, metres of the metric; INFINITE_DISTANCE outside or unreached
+  std::vector<std::int32_t> label; ///< #voxels, label of the nearest seed; -1 outside or unreached
 };
 
 /// One-shot multi-source propagation (see Propagator::run).

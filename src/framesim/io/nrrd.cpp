@@ -54,7 +54,9 @@ std::string biff_message() {
   throw InputError(fmt::format("NRRD file '{}': {}", path.string(), what));
 }
 
-std::string exact(const Eigen::Vector3d& v) { return fmt::format("{:.17g} {:.17g} {:.17g}", v.x(), v.y(), v.z()); }
+std::string exact(const Eigen::Vector3d& v) {
+  return fmt::format("{:.17g} {:.17g} {:.17g}", v.x(), v.y(), v.z());
+}
 
 std::optional<Eigen::Vector3d> parse_vector3(const std::string& text) {
   Eigen::Vector3d v;
@@ -402,8 +404,7 @@ ScalarImage read_scalar_nrrd(const std::filesystem::path& path) {
   unsigned first = 0;
   if (nrrd->dim == 4 && nrrd->axis[0].size == 1)
     first = 1;
-  else if (nrrd->dim != 3)
-  {
+  else if (nrrd->dim != 3) {
     std::vector<std::size_t> sizes;
     for (unsigned a = 0; a < nrrd->dim; ++a)
       sizes.push_back(nrrd->axis[a].size);

@@ -28,8 +28,8 @@ RasterImage read_png(const std::filesystem::path& path) {
     throw failed("header");
   if (static_cast<std::uint64_t>(png.width) * png.height > (std::uint64_t{1} << 28)) {
     png_image_free(&png);
-    throw InputError(fmt::format("cannot read PNG '{}': {} x {} pixels is too large", path.string(), png.width,
-                                 png.height));
+    throw InputError(
+        fmt::format("cannot read PNG '{}': {} x {} pixels is too large", path.string(), png.width, png.height));
   }
   const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;

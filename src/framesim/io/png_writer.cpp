@@ -12,11 +12,9 @@ namespace framesim::io {
 void write_png(const RasterImage& image, const std::filesystem::path& path) {
   FRAMESIM_CHECK(image.width > 0 && image.height > 0, "image is {} x {}", image.width, image.height);
   FRAMESIM_CHECK(image.channels == 3 || image.channels == 4, "image has {} channels", image.channels);
-  FRAMESIM_CHECK(image.pixels.size() == static_cast<std::size_t>(image.width) *
-                                            static_cast<std::size_t>(image.height) *
+  FRAMESIM_CHECK(image.pixels.size() == static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
                                             static_cast<std::size_t>(image.channels),
-                 "image of {} x {} x {} has {} bytes", image.width, image.height, image.channels,
-                 image.pixels.size());
+                 "image of {} x {} x {} has {} bytes", image.width, image.height, image.channels, image.pixels.size());
   // libpng's simplified API reports errors in png.message instead of longjmp-ing through our frames.
   png_image png;
   std::memset(&png, 0, sizeof png);

@@ -28,7 +28,9 @@ constexpr int MIN_WIDTH = 320;
 constexpr int SWATCH = 14;
 constexpr std::size_t MAX_LEGEND = 64;
 
-bool is_inside(std::span<const std::uint8_t> inside, std::size_t v) { return inside.empty() || inside[v] != 0; }
+bool is_inside(std::span<const std::uint8_t> inside, std::size_t v) {
+  return inside.empty() || inside[v] != 0;
+}
 
 /// The colour range: the user's, else the finite (positive, for LOG) values of the inside voxels.
 std::pair<double, double> colour_range(std::span<const double> values, std::span<const std::uint8_t> inside,
@@ -166,7 +168,7 @@ SliceImage render_slice(const image::VoxelGrid& grid, std::span<const double> va
   int panel = 0;
   if (options.colour_bar)
     panel = is_categorical ? PAD + title_height + legend_rows * (TEXT_HEIGHT + PAD)
-                        : PAD + title_height + BAR_HEIGHT + PAD / 2 + TEXT_HEIGHT + PAD;
+                           : PAD + title_height + BAR_HEIGHT + PAD / 2 + TEXT_HEIGHT + PAD;
   out.image = RasterImage::filled(width, out.slice_height + panel, PANEL);
   RasterImage& image = out.image;
 

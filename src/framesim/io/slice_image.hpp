@@ -25,33 +25,33 @@ enum class MarkerShape { CROSS, CIRCLE };
 
 /// Options of render_slice().
 struct SliceOptions {
-  int axis = 2; ///< the slice is perpendicular to x (0), y (1) or z (2)
+  int axis = 2;   ///< the slice is perpendicular to x (0), y (1) or z (2)
   int index = -1; ///< voxel index along `axis`; -1 picks the middle slice, dims[axis] / 2
   SliceColouring colouring = SliceColouring::LINEAR;
-  std::optional<double> min; ///< low end of the colour range; default: smallest finite value of the inside voxels
-  std::optional<double> max; ///< high end; default: largest finite value of the inside voxels (of the whole volume,
-                             ///< so slices of one field share a scale)
+  std::optional<double> min;  ///< low end of the colour range; default: smallest finite value of the inside voxels
+  std::optional<double> max;  ///< high end; default: largest finite value of the inside voxels (of the whole volume,
+                              ///< so slices of one field share a scale)
   Rgb outside = {40, 40, 40}; ///< colour of voxels outside the object
-  int target_size = 800; ///< aimed length in pixels of the slice's longer side (voxels become integer blocks)
+  int target_size = 800;      ///< aimed length in pixels of the slice's longer side (voxels become integer blocks)
   std::vector<Eigen::Vector3d> markers; ///< points (metres) drawn where they project onto the slice plane
   MarkerShape marker_shape = MarkerShape::CROSS;
-  std::string title; ///< e.g. "E [Pa]"; " (log)" is appended for the LOG colouring
+  std::string title;                    ///< e.g. "E [Pa]"; " (log)" is appended for the LOG colouring
   std::vector<std::string> label_names; ///< CATEGORICAL legend text per label (the label number when missing)
-  bool colour_bar = true; ///< draw the colour bar (or legend) panel below the slice
+  bool colour_bar = true;               ///< draw the colour bar (or legend) panel below the slice
 };
 
 /// A rendered slice and how it maps space to pixels.
 struct SliceImage {
-  RasterImage image; ///< RGB; the slice occupies the top-left slice_width × slice_height
-  int axis = 2; ///< as rendered
-  int index = 0; ///< as rendered
-  int u_axis = 0; ///< grid axis drawn left → right
-  int v_axis = 1; ///< grid axis drawn bottom → top
-  int block_u = 1; ///< pixels per voxel along u
-  int block_v = 1; ///< pixels per voxel along v
-  int slice_width = 0; ///< dims[u] · block_u
+  RasterImage image;    ///< RGB; the slice occupies the top-left slice_width × slice_height
+  int axis = 2;         ///< as rendered
+  int index = 0;        ///< as rendered
+  int u_axis = 0;       ///< grid axis drawn left → right
+  int v_axis = 1;       ///< grid axis drawn bottom → top
+  int block_u = 1;      ///< pixels per voxel along u
+  int block_v = 1;      ///< pixels per voxel along v
+  int slice_width = 0;  ///< dims[u] · block_u
   int slice_height = 0; ///< dims[v] · block_v
-  double min = 0.0; ///< colour range used (not set for CATEGORICAL)
+  double min = 0.0;     ///< colour range used (not set for CATEGORICAL)
   double max = 1.0;
   image::VoxelGrid grid; ///< the grid rendered
 

@@ -13,11 +13,11 @@ namespace framesim::material {
 /// material property with a field evaluated at the voxel centre; the voxel keeps the material's label.
 struct MaterialShape {
   Shape shape;
-  int material = 0;                            ///< index into the materials list
-  std::optional<ScalarField> youngs_modulus;   ///< E override, pascals
-  std::optional<ScalarField> poisson_ratio;    ///< ν override, dimensionless
-  std::optional<ScalarField> density;          ///< ρ override, kg/m³
-  std::string where;                           ///< location for error messages, e.g. "scene.json: /shapes/2"
+  int material = 0;                          ///< index into the materials list
+  std::optional<ScalarField> youngs_modulus; ///< E override, pascals
+  std::optional<ScalarField> poisson_ratio;  ///< ν override, dimensionless
+  std::optional<ScalarField> density;        ///< ρ override, kg/m³
+  std::string where;                         ///< location for error messages, e.g. "scene.json: /shapes/2"
 };
 
 } // namespace framesim::material

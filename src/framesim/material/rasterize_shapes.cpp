@@ -14,7 +14,9 @@ namespace framesim::material {
 
 namespace {
 
-std::string vec3(const Eigen::Vector3d& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); }
+std::string vec3(const Eigen::Vector3d& v) {
+  return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z());
+}
 
 /// Index range [lo, hi) of the voxels along axis k whose centres may lie in [box_min, box_max].
 void centre_range(const image::VoxelGrid& grid, const Eigen::AlignedBox3d& box, int k, int& lo, int& hi) {

@@ -7,27 +7,30 @@ namespace framesim::material {
 
 namespace {
 
-template <class... Ts> struct Overloaded : Ts... {
+template <class... Ts>
+struct Overloaded : Ts... {
   using Ts::operator()...;
 };
-template <class... Ts> Overloaded(Ts...) -> Overloaded<Ts...>;
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;
 
 } // namespace
 
 bool Shape::contains(const Eigen::Vector3d& p) const {
-  return std::visit(Overloaded{
-                        [&](const Box& s) { return (p.array() >= s.min.array()).all() && (p.array() <= s.max.array()).all(); },
-                        [&](const Sphere& s) { return (p - s.centre).squaredNorm() <= s.radius * s.radius; },
-                        [&](const Cylinder& s) {
-                          const Eigen::Vector3d axis = s.b - s.a;
-                          const double length2 = axis.squaredNorm();
-                          const double t = (p - s.a).dot(axis) / length2;
-                          if (t < 0.0 || t > 1.0)
-                            return false;
-                          return (p - (s.a + t * axis)).squaredNorm() <= s.radius * s.radius;
-                        },
-                    },
-                    m_shape);
+  return std::visit(
+      Overloaded{
+          [&](const Box& s) { return (p.array() >= s.min.array()).all() && (p.array() <= s.max.array()).all(); },
+          [&](const Sphere& s) { return (p - s.centre).squaredNorm() <= s.radius * s.radius; },
+          [&](const Cylinder& s) {
+            const Eigen::Vector3d axis = s.b - s.a;
+            const double length2 = axis.squaredNorm();
+            const double t = (p - s.a).dot(axis) / length2;
+            if (t < 0.0 || t > 1.0)
+              return false;
+            return (p - (s.a + t * axis)).squaredNorm() <= s.radius * s.radius;
+          },
+      },
+      m_shape);
 }
 
 Eigen::AlignedBox3d Shape::bounding_box() const {

@@ -22,10 +22,11 @@ struct FrameSource {
 
 /// One frame of the model at rest.
 struct Frame {
-  Eigen::Vector3d rest_position = Eigen::Vector3d::Zero(); ///< c_i, metres (a region's voxel centroid, or a voxel centre)
-  std::vector<std::int64_t> seed_voxels;                   ///< voxels where the frame's distance is 0 (>= 1 voxel)
-  bool user = false;                                       ///< user frames never move during placement
-  std::string name;                                        ///< user name, or "auto_<n>"
+  Eigen::Vector3d rest_position =
+      Eigen::Vector3d::Zero();           ///< c_i, metres (a region's voxel centroid, or a voxel centre)
+  std::vector<std::int64_t> seed_voxels; ///< voxels where the frame's distance is 0 (>= 1 voxel)
+  bool user = false;                     ///< user frames never move during placement
+  std::string name;                      ///< user name, or "auto_<n>"
 };
 
 } // namespace framesim::sampling

@@ -19,13 +19,13 @@ enum class PlacementMethod {
 };
 
 struct PlacementOptions {
-  int count = 0;                                              ///< number of automatic frames (besides user frames)
+  int count = 0; ///< number of automatic frames (besides user frames)
   PlacementMethod method = PlacementMethod::FARTHEST_POINT_LLOYD;
-  distance::Metric metric = distance::Metric::COMPLIANCE;     ///< metric of the Voronoi cells
+  distance::Metric metric = distance::Metric::COMPLIANCE; ///< metric of the Voronoi cells
   distance::Method distance_method = distance::Method::DIJKSTRA;
-  int lloyd_iterations = 20;                                  ///< cap on Lloyd iterations
-  std::uint64_t seed = 0;                                     ///< random seed (first frame when there are no user frames)
-  std::string where;                                          ///< location for error messages, e.g. "scene.json: /frames"
+  int lloyd_iterations = 20; ///< cap on Lloyd iterations
+  std::uint64_t seed = 0;    ///< random seed (first frame when there are no user frames)
+  std::string where;         ///< location for error messages, e.g. "scene.json: /frames"
 };
 
 struct FramePlacement {

@@ -39,9 +39,9 @@ sampling::FrameSource read_user_frame(const JsonNode& node, std::size_t index) {
     const Eigen::Vector3d min = region->at("min").vector3();
     const JsonNode max_node = region->at("max");
     const Eigen::Vector3d max = max_node.vector3();
-    max_node.require((max.array() >= min.array()).all(),
-                     fmt::format("region max must be >= min = [{:g}, {:g}, {:g}] on every axis", min.x(), min.y(),
-                                 min.z()));
+    max_node.require(
+        (max.array() >= min.array()).all(),
+        fmt::format("region max must be >= min = [{:g}, {:g}, {:g}] on every axis", min.x(), min.y(), min.z()));
     source.kind = sampling::FrameSource::Kind::REGION;
     source.box = Eigen::AlignedBox3d(min, max);
   } else {

@@ -11,7 +11,9 @@ namespace framesim::scene {
 
 namespace {
 
-std::string vec3(const Eigen::Vector3d& v) { return fmt::format("[{:g}, {:g}, {:g}]", v.x(), v.y(), v.z()); }
+std::string vec3(const Eigen::Vector3d& v) {
+  return fmt::format("[{:g}, {:g}, {:g}]", v.x(), v.y(), v.z());
+}
 
 /// Voxel count along each axis covering [min, max] with voxels of `h`; a guard of 1e-9 voxel keeps an exact
 /// multiple (0.6 / 0.01 = 60.000000000000007) from gaining a spurious extra layer.

@@ -113,7 +113,9 @@ JsonNode::JsonNode(const nlohmann::json& document, std::string file)
 JsonNode::JsonNode(const nlohmann::json* value, std::string pointer, std::shared_ptr<const std::string> file)
     : m_value(value), m_pointer(std::move(pointer)), m_file(std::move(file)) {}
 
-std::string JsonNode::where() const { return *m_file + ": " + (m_pointer.empty() ? std::string("/") : m_pointer); }
+std::string JsonNode::where() const {
+  return *m_file + ": " + (m_pointer.empty() ? std::string("/") : m_pointer);
+}
 
 std::string JsonNode::value_text() const {
   std::string text = m_value->dump();
@@ -123,7 +125,9 @@ std::string JsonNode::value_text() const {
   return text;
 }
 
-void JsonNode::fail(std::string_view message) const { throw InputError(fmt::format("{}: {}", where(), message)); }
+void JsonNode::fail(std::string_view message) const {
+  throw InputError(fmt::format("{}: {}", where(), message));
+}
 
 void JsonNode::fail_value(std::string_view message) const {
   throw InputError(fmt::format("{} = {}: {}", where(), value_text(), message));
@@ -148,7 +152,9 @@ void JsonNode::allow_keys(std::initializer_list<std::string_view> allowed) const
   }
 }
 
-bool JsonNode::has(std::string_view key) const { return find(key).has_value(); }
+bool JsonNode::has(std::string_view key) const {
+  return find(key).has_value();
+}
 
 JsonNode JsonNode::at(std::string_view key) const {
   auto member = find(key);

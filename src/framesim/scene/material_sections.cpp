@@ -19,7 +19,8 @@ struct Property {
   bool (*valid)(double);
 };
 constexpr Property YOUNGS_MODULUS{"E", "Young's modulus must be > 0 Pa", [](double v) { return v > 0.0; }};
-constexpr Property POISSON_RATIO{"nu", "Poisson's ratio must be in [0, 0.5)", [](double v) { return v >= 0.0 && v < 0.5; }};
+constexpr Property POISSON_RATIO{"nu", "Poisson's ratio must be in [0, 0.5)",
+                                 [](double v) { return v >= 0.0 && v < 0.5; }};
 constexpr Property DENSITY{"rho", "density must be > 0 kg/m^3", [](double v) { return v > 0.0; }};
 
 double read_property(const JsonNode& node, const Property& property) {

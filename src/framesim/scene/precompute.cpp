@@ -34,8 +34,8 @@ Precomputation precompute(const Scene& scene) {
   out.placement = sampling::place_frames(out.material, scene.user_frames, scene.placement);
   out.timings.push_back({"frame placement", clock.lap()});
   logger().info("frames: {} ({} user), {} Lloyd iterations{} ({:.3f} s)", out.placement.frames.size(),
-                scene.user_frames.size(), out.placement.lloyd_iterations,
-                out.placement.converged ? ", converged" : "", out.timings.back().seconds);
+                scene.user_frames.size(), out.placement.lloyd_iterations, out.placement.converged ? ", converged" : "",
+                out.timings.back().seconds);
 
   out.shape_functions =
       shape::build_shape_functions(out.material, out.placement.frames, scene.shape_functions, &out.voronoi);

@@ -13,7 +13,7 @@ namespace framesim::scene {
 
 /// Wall-clock time of one stage.
 struct StageTiming {
-  std::string stage;   ///< "material", "frame placement", "shape functions"
+  std::string stage; ///< "material", "frame placement", "shape functions"
   double seconds = 0.0;
 };
 

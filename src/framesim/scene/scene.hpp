@@ -23,11 +23,11 @@ struct Scene {
   std::filesystem::path directory; ///< its directory; relative paths in the scene are relative to it
   std::string name;                ///< optional top-level "name"; the file stem when absent
 
-  image::VoxelGrid grid;                         ///< metres
-  std::vector<material::Material> materials;     ///< in file order; shapes refer to them by index
-  std::vector<material::MaterialShape> shapes;   ///< in file order (later shapes override earlier ones)
+  image::VoxelGrid grid;                       ///< metres
+  std::vector<material::Material> materials;   ///< in file order; shapes refer to them by index
+  std::vector<material::MaterialShape> shapes; ///< in file order (later shapes override earlier ones)
 
-  sampling::PlacementOptions placement;          ///< automatic frames
+  sampling::PlacementOptions placement;           ///< automatic frames
   std::vector<sampling::FrameSource> user_frames; ///< fixed user frames, in file order
   shape::ShapeFunctionOptions shape_functions;
 

@@ -22,8 +22,8 @@ void validate(const ShapeFunctionOptions& options, std::size_t frame_count) {
   if (!(options.shepard_power > 0.0) || !std::isfinite(options.shepard_power))
     throw InputError(fmt::format("shape functions: shepard_power = {}: must be > 0", options.shepard_power));
   if (!(options.hat_radius >= 0.0) || !std::isfinite(options.hat_radius))
-    throw InputError(fmt::format("shape functions: hat_radius = {} m: must be >= 0 (0 = automatic)",
-                                 options.hat_radius));
+    throw InputError(
+        fmt::format("shape functions: hat_radius = {} m: must be >= 0 (0 = automatic)", options.hat_radius));
   if (frame_count == 0)
     throw InputError("shape functions: there are no frames");
 }

@@ -29,8 +29,8 @@ Influence shepard_kernel(const RegionDistance& r, double power) {
   const double w = std::pow(r.d, -power);
   f.weight = w;
   f.gradient = -power * w / r.d * r.gradient;
-  f.hessian = power * (power + 1.0) * w / (r.d * r.d) * r.gradient * r.gradient.transpose() -
-              power * w / r.d * r.hessian;
+  f.hessian =
+      power * (power + 1.0) * w / (r.d * r.d) * r.gradient * r.gradient.transpose() - power * w / r.d * r.hessian;
   return f;
 }
 
@@ -70,7 +70,8 @@ std::vector<Influence> kernel_influences(const ShapeFunctions& sf, const Eigen::
       containing.push_back(i);
       continue;
     }
-    Influence f = sf.kind == ShapeFunctionKind::HAT ? hat_kernel(r, sf.hat_radius) : shepard_kernel(r, sf.shepard_power);
+    Influence f =
+        sf.kind == ShapeFunctionKind::HAT ? hat_kernel(r, sf.hat_radius) : shepard_kernel(r, sf.shepard_power);
     f.frame = i;
     if (f.weight > 0.0)
       raw.push_back(f);

@@ -14,12 +14,12 @@ enum class ShapeFunctionKind {
 
 struct ShapeFunctionOptions {
   ShapeFunctionKind kind = ShapeFunctionKind::VORONOI;
-  int influences = 4;                                       ///< k, number of largest weights kept per point (>= 1)
-  distance::Metric metric = distance::Metric::COMPLIANCE;   ///< metric of the Voronoi weights
+  int influences = 4;                                     ///< k, number of largest weights kept per point (>= 1)
+  distance::Metric metric = distance::Metric::COMPLIANCE; ///< metric of the Voronoi weights
   distance::Method distance_method = distance::Method::DIJKSTRA;
-  double shepard_power = 2.0;                               ///< SHEPARD exponent (> 0)
-  double hat_radius = 0.0;                                  ///< HAT support radius R, metres; 0 = automatic
-  bool hessians = false;                                    ///< also fit ∇²w per voxel (needed by elastons)
+  double shepard_power = 2.0; ///< SHEPARD exponent (> 0)
+  double hat_radius = 0.0;    ///< HAT support radius R, metres; 0 = automatic
+  bool hessians = false;      ///< also fit ∇²w per voxel (needed by elastons)
 };
 
 std::string_view to_string(ShapeFunctionKind kind);

@@ -14,8 +14,8 @@ namespace framesim::shape {
 
 /// One frame's influence on a point: its weight and the weight's spatial derivatives.
 struct Influence {
-  std::int32_t frame = -1;                           ///< frame index
-  double weight = 0.0;                               ///< w_i(p), dimensionless, in [0, 1]
+  std::int32_t frame = -1;                            ///< frame index
+  double weight = 0.0;                                ///< w_i(p), dimensionless, in [0, 1]
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero(); ///< ∇w_i(p), 1/m
   Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();  ///< ∇²w_i(p), 1/m², symmetric (zero unless requested)
 };
@@ -28,16 +28,16 @@ struct Influence {
 struct ShapeFunctions {
   image::VoxelGrid grid;
   ShapeFunctionKind kind = ShapeFunctionKind::VORONOI;
-  int influences = 0;                          ///< k, slots per voxel
-  bool has_hessians = false;                   ///< whether `hessians` is filled
-  std::vector<Eigen::Vector3d> frame_positions; ///< #frames rest positions c_i, metres
+  int influences = 0;                             ///< k, slots per voxel
+  bool has_hessians = false;                      ///< whether `hessians` is filled
+  std::vector<Eigen::Vector3d> frame_positions;   ///< #frames rest positions c_i, metres
   std::vector<Eigen::AlignedBox3d> frame_regions; ///< #frames bounding boxes of each frame's seed voxel centres
-  double shepard_power = 2.0;                  ///< SHEPARD exponent
-  double hat_radius = 0.0;                     ///< HAT support radius actually used, metres
-  std::vector<std::int32_t> frames;            ///< #voxels·k frame index per slot, -1 when unused
-  std::vector<double> weights;                 ///< #voxels·k weight per slot
-  std::vector<Eigen::Vector3d> gradients;      ///< #voxels·k weight gradient per slot, 1/m
-  std::vector<Eigen::Matrix3d> hessians;       ///< #voxels·k weight Hessian per slot, 1/m² (has_hessians only)
+  double shepard_power = 2.0;                     ///< SHEPARD exponent
+  double hat_radius = 0.0;                        ///< HAT support radius actually used, metres
+  std::vector<std::int32_t> frames;               ///< #voxels·k frame index per slot, -1 when unused
+  std::vector<double> weights;                    ///< #voxels·k weight per slot
+  std::vector<Eigen::Vector3d> gradients;         ///< #voxels·k weight gradient per slot, 1/m
+  std::vector<Eigen::Matrix3d> hessians;          ///< #voxels·k weight Hessian per slot, 1/m² (has_hessians only)
 
   [[nodiscard]] std::size_t slot(std::int64_t voxel, int s) const {
     return static_cast<std::size_t>(voxel) * static_cast<std::size_t>(influences) + static_cast<std::size_t>(s);

@@ -98,8 +98,7 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
 
   const int k = out.influences;
   std::vector<std::mutex> locks(LOCK_STRIPES);
-  tbb::enumerable_thread_specific<Workspace> workspaces(
-      [&] { return Workspace(grid, slowness, method); });
+  tbb::enumerable_thread_specific<Workspace> workspaces([&] { return Workspace(grid, slowness, method); });
   Progress progress("voronoi weights", static_cast<std::size_t>(frame_count));
 
   auto neighbour = [&](std::int64_t v, const std::array<int, 3>& o, std::int64_t& u) {

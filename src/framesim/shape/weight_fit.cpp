@@ -43,8 +43,8 @@ Eigen::Matrix<double, N, 1> least_norm_solve(const Eigen::Matrix<double, N, N>& 
 
 Vector9d quadratic_basis(const Eigen::Vector3d& d) {
   Vector9d q;
-  q << d.x(), d.y(), d.z(), 0.5 * d.x() * d.x(), 0.5 * d.y() * d.y(), 0.5 * d.z() * d.z(), d.x() * d.y(),
-      d.y() * d.z(), d.x() * d.z();
+  q << d.x(), d.y(), d.z(), 0.5 * d.x() * d.x(), 0.5 * d.y() * d.y(), 0.5 * d.z() * d.z(), d.x() * d.y(), d.y() * d.z(),
+      d.x() * d.z();
   return q;
 }
 
