@@ -1,0 +1,31 @@
+#pragma once
+/// The constitutive laws framesim knows, and their names in scene files.
+#include <span>
+#include <string_view>
+
+namespace framesim::constitutive {
+
+/// Which hyperelastic energy density ψ(F) a material uses (DESIGN.md §3 "Constitutive laws").
+enum class LawKind {
+  LINEAR,              ///< small-strain Hooke, ε = sym(F) − I; "linear"
+  COROTATIONAL,        ///< Hooke in the rotated frame, R from the rotation-variant SVD; "corotational"
+  ST_VENANT_KIRCHHOFF, ///< Hooke on the Green strain ½(FᵀF − I); "st_venant_kirchhoff"
+  STABLE_NEO_HOOKEAN,  ///< Smith, de Goes & Kim 2018; "stable_neo_hookean"
+  MOONEY_RIVLIN,       ///< compressible two-term Mooney–Rivlin, defined for det F > 0 only; "mooney_rivlin"
+};
+
+/// Every LawKind, in declaration order (for "did you mean" lists and typed test sweeps).
+std::span<const LawKind> all_law_kinds();
+
+/// The scene-file name of `kind` ("linear", "corotational", ...).
+std::string_view to_string(LawKind kind);
+
+/// The LawKind named `name` (exact, lower case); false and `out` untouched for an unknown name, so the scene
+/// reader can report it with its JSON pointer and a suggestion.
+bool parse_law_kind(std::string_view name, LawKind& out);
+
+/// Whether `kind` is defined for inverted F (det F <= 0). Only MOONEY_RIVLIN is not: its isochoric invariants
+/// use J^(-2/3), so it returns ψ = +∞ there (see mooney_rivlin.hpp).
+bool defined_when_inverted(LawKind kind);
+
+} // namespace framesim::constitutive
