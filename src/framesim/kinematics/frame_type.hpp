@@ -1,0 +1,42 @@
+#pragma once
+/// The kind of control frame, a run-time parameter of the kinematics (DESIGN.md §3 "Locking").
+#include <string>
+#include <string_view>
+
+namespace framesim::kinematics {
+
+/// How a frame moves the points it influences. Every type maps a point through a 3×(1+M) frame matrix
+/// D_i = [t_i | Q_i] acting on the monomials m(p − c_i) of the offset from the frame's rest position c_i:
+///
+///     x(p) = Σ_i w_i(p) [t_i + Q_i m(p − c_i)]
+///
+/// AFFINE:    M = 3, m(u) = u, Q_i = A_i (3×3);                      q_i = [t (3), vec(A) (9)],  12 DOFs.
+/// QUADRATIC: M = 9, m(u) = [x, y, z, x², y², z², xy, yz, xz] of u;  q_i = [t (3), vec(Q) (27)], 30 DOFs.
+///
+/// vec() is row-major (core/tensor_layout.hpp), so q_i = [t, Q row 0, Q row 1, Q row 2]. The rest state is
+/// t_i = c_i, Q_i = [I | 0] (Faure et al. 2011 §4; prior-art-sofa-flexible.md §1.1). Both types are linear in
+/// q, so their Jacobians are constant. A future RIGID type (q_i = translation + rotation) keeps the same
+/// frame-matrix form, with D_i a non-linear function of q_i.
+enum class FrameType { AFFINE, QUADRATIC };
+
+/// Largest number of DOFs of one frame over all frame types (bounds the fixed-capacity Jacobian blocks).
+inline constexpr int MAX_FRAME_DOFS = 30;
+
+/// Number of DOFs of one frame: 12 (AFFINE) or 30 (QUADRATIC).
+constexpr int dof_count(FrameType type) {
+  return type == FrameType::AFFINE ? 12 : 30;
+}
+
+/// Number M of monomials a frame's matrix Q multiplies: 3 (AFFINE) or 9 (QUADRATIC).
+constexpr int monomial_count(FrameType type) {
+  return type == FrameType::AFFINE ? 3 : 9;
+}
+
+/// Lower-case name, as written in scene files: "affine", "quadratic".
+std::string_view frame_type_name(FrameType type);
+
+/// Parses a frame type name; throws framesim::InputError naming `where` (file and JSON pointer) and the
+/// allowed values when `name` is unknown.
+FrameType frame_type_from_name(std::string_view name, const std::string& where);
+
+} // namespace framesim::kinematics
