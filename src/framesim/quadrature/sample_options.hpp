@@ -1,0 +1,34 @@
+#pragma once
+/// Options of the integration-point stage.
+#include <string>
+
+#include "framesim/quadrature/sample_mode.hpp"
+
+namespace framesim::quadrature {
+
+struct SampleOptions {
+  SampleMode mode = SampleMode::VOXEL;
+  /// ELASTON: total number of samples wanted (>= 0). Regions are bisected until there are this many, or until
+  /// no region can be split (single voxel, or weights linear within linear_tolerance). A target at or below
+  /// the REGION count (0 included) gives the REGION partition unchanged: regions are never merged.
+  int target_count = 0;
+  int lloyd_iterations = 10; ///< ELASTON: cap on the Lloyd iterations of each bisection (>= 0)
+  /// REGION / ELASTON: order of the polynomial fitted to each frame's weights over a region (1 or 2). Order 2
+  /// also gives ∇²w; either order falls back to a lower one per direction where the region does not determine it.
+  int fit_order = 2;
+  /// REGION / ELASTON: split voxels of one influence set and label into 26-connected components, so a fit never
+  /// spans two disjoint pieces of the object (e.g. the two prongs of a fork between the same two frames).
+  bool split_disconnected = true;
+  /// ELASTON: bisect by geodesic distance inside the region (Dijkstra, 26-neighbour); false = Euclidean.
+  bool geodesic_split = true;
+  /// ELASTON: a region whose linear-fit error per unit volume (mean of Σ_frames residual², dimensionless) is at
+  /// most this counts as exactly linear and is not split (round-off of an exact fit is ~1e-30).
+  double linear_tolerance = 1e-20;
+  std::string where = "samples"; ///< location for error messages, e.g. "scene.json: /samples"
+};
+
+/// Throws InputError naming options.where when an option is out of range (negative target_count or
+/// lloyd_iterations, fit_order not 1 or 2, negative or non-finite linear_tolerance).
+void validate(const SampleOptions& options);
+
+} // namespace framesim::quadrature
