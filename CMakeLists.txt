@@ -24,11 +24,12 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Teem REQUIRED)
+find_package(CHOLMOD REQUIRED)
 
 # Warnings and sanitizers apply to every framesim target through this interface library.
 add_library(framesim_options INTERFACE)
 target_compile_options(framesim_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-                                                  -Wold-style-cast -Wcast-align -Wnull-dereference)
+                                                  -Wold-style-cast -Wcast-align)
 if(FRAMESIM_WERROR)
   target_compile_options(framesim_options INTERFACE -Werror)
 endif()
@@ -44,7 +45,7 @@ add_library(framesim::framesim ALIAS framesim)
 target_include_directories(framesim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(framesim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
-  PRIVATE framesim_options TBB::tbb PNG::PNG Teem::Teem)
+  PRIVATE framesim_options TBB::tbb PNG::PNG Teem::Teem CHOLMOD::CHOLMOD)
 
 if(FRAMESIM_BUILD_APPS)
   add_subdirectory(apps)

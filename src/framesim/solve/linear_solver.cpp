@@ -1,0 +1,127 @@
+#include "framesim/solve/linear_solver.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+
+#include "framesim/core/error.hpp"
+
+namespace framesim::solve {
+
+std::string_view to_string(LinearSolverKind kind) {
+  switch (kind) {
+  case LinearSolverKind::AUTO:
+    return "auto";
+  case LinearSolverKind::SIMPLICIAL_LDLT:
+    return "simplicial_ldlt";
+  case LinearSolverKind::SUPERNODAL_LLT:
+    return "cholmod";
+  case LinearSolverKind::DENSE_LDLT:
+    return "dense_ldlt";
+  }
+  return "?";
+}
+
+bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out) {
+  for (LinearSolverKind k : {LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT,
+                             LinearSolverKind::SUPERNODAL_LLT, LinearSolverKind::DENSE_LDLT})
+    if (to_string(k) == name) {
+      out = k;
+      return true;
+    }
+  return false;
+}
+
+namespace {
+constexpr Eigen::Index DENSE_LIMIT = 200;
+
+bool same_pattern(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros())
+    return false;
+  for (Eigen::Index j = 0; j <= a.outerSize(); ++j)
+    if (a.outerIndexPtr()[j] != b.outerIndexPtr()[j])
+      return false;
+  for (Eigen::Index k = 0; k < a.nonZeros(); ++k)
+    if (a.innerIndexPtr()[k] != b.innerIndexPtr()[k])
+      return false;
+  return true;
+}
+} // namespace
+
+struct LinearSolver::Impl {
+  LinearSolverKind requested;
+  LinearSolverKind used = LinearSolverKind::AUTO;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholmod;
+  Eigen::LDLT<Eigen::MatrixXd> dense;
+  Eigen::SparseMatrix<double> pattern;
+  bool analysed = false;
+  bool factorized = false;
+  int symbolic = 0;
+};
+
+LinearSolver::LinearSolver(LinearSolverKind kind) : m_impl(std::make_unique<Impl>()) {
+  m_impl->requested = kind;
+}
+LinearSolver::~LinearSolver() = default;
+LinearSolver::LinearSolver(LinearSolver&&) noexcept = default;
+LinearSolver& LinearSolver::operator=(LinearSolver&&) noexcept = default;
+
+bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
+  FRAMESIM_CHECK(A.rows() == A.cols(), "matrix is {}x{}", A.rows(), A.cols());
+  Impl& s = *m_impl;
+  if (s.used == LinearSolverKind::AUTO)
+    s.used = s.requested != LinearSolverKind::AUTO
+                 ? s.requested
+                 : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
+  s.factorized = false;
+  if (s.used == LinearSolverKind::DENSE_LDLT) {
+    s.dense.compute(Eigen::MatrixXd(A));
+    s.factorized = s.dense.info() == Eigen::Success && s.dense.isPositive();
+    return s.factorized;
+  }
+  if (!s.analysed || !same_pattern(s.pattern, A)) {
+    if (s.used == LinearSolverKind::SIMPLICIAL_LDLT)
+      s.ldlt.analyzePattern(A);
+    else
+      s.cholmod.analyzePattern(A);
+    s.pattern = A;
+    s.analysed = true;
+    ++s.symbolic;
+  }
+  if (s.used == LinearSolverKind::SIMPLICIAL_LDLT) {
+    s.ldlt.factorize(A);
+    s.factorized = s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0.0).all();
+  } else {
+    s.cholmod.factorize(A);
+    s.factorized = s.cholmod.info() == Eigen::Success;
+  }
+  return s.factorized;
+}
+
+bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  const Impl& s = *m_impl;
+  if (!s.factorized)
+    return false;
+  switch (s.used) {
+  case LinearSolverKind::DENSE_LDLT:
+    x = s.dense.solve(b);
+    break;
+  case LinearSolverKind::SIMPLICIAL_LDLT:
+    x = s.ldlt.solve(b);
+    break;
+  default:
+    x = s.cholmod.solve(b);
+    break;
+  }
+  return x.allFinite();
+}
+
+LinearSolverKind LinearSolver::kind() const {
+  return m_impl->used;
+}
+int LinearSolver::symbolic_factorizations() const {
+  return m_impl->symbolic;
+}
+
+} // namespace framesim::solve

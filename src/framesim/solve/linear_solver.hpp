@@ -1,0 +1,47 @@
+#pragma once
+/// Sparse symmetric linear solves with a cached symbolic factorisation.
+#include <memory>
+#include <string_view>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace framesim::solve {
+
+enum class LinearSolverKind {
+  AUTO,            ///< DENSE_LDLT below 200 unknowns, SUPERNODAL_LLT otherwise
+  SIMPLICIAL_LDLT, ///< Eigen::SimplicialLDLT (AMD ordering)
+  SUPERNODAL_LLT,  ///< SuiteSparse CHOLMOD supernodal Cholesky (through Eigen's CholmodSupport)
+  DENSE_LDLT,      ///< Eigen::LDLT on the dense matrix (tiny systems)
+};
+
+std::string_view to_string(LinearSolverKind kind);
+bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out);
+
+/// Solves A x = b for symmetric positive (semi-)definite A. The symbolic analysis is done on the first
+/// factorize() and reused while the sparsity pattern stays the same (checked: it is redone if it changes).
+class LinearSolver {
+public:
+  explicit LinearSolver(LinearSolverKind kind = LinearSolverKind::AUTO);
+  ~LinearSolver();
+  LinearSolver(LinearSolver&&) noexcept;
+  LinearSolver& operator=(LinearSolver&&) noexcept;
+  LinearSolver(const LinearSolver&) = delete;
+  LinearSolver& operator=(const LinearSolver&) = delete;
+
+  /// Numeric factorisation of A (square, symmetric, both triangles stored). Returns false when the matrix is
+  /// numerically not positive definite (CHOLMOD) or singular (LDLT); no exception.
+  bool factorize(const Eigen::SparseMatrix<double>& A);
+  /// x = A⁻¹ b with the last successful factorisation. Returns false when the result is not finite.
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+  /// The solver actually used (AUTO resolved at the first factorize()).
+  [[nodiscard]] LinearSolverKind kind() const;
+  /// Number of symbolic analyses done so far (1 for a fixed pattern).
+  [[nodiscard]] int symbolic_factorizations() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace framesim::solve

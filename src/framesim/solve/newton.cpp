@@ -1,0 +1,140 @@
+#include "framesim/solve/newton.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "framesim/core/log.hpp"
+
+namespace framesim::solve {
+
+std::string_view to_string(SolveStatus status) {
+  switch (status) {
+  case SolveStatus::CONVERGED_GRADIENT:
+    return "converged (gradient)";
+  case SolveStatus::CONVERGED_STEP:
+    return "converged (step)";
+  case SolveStatus::MAX_ITERATIONS:
+    return "iteration cap reached";
+  case SolveStatus::LINE_SEARCH_FAILED:
+    return "line search failed";
+  case SolveStatus::NOT_FINITE:
+    return "NaN or inf";
+  case SolveStatus::LINEAR_SOLVE_FAILED:
+    return "linear solve failed";
+  }
+  return "?";
+}
+
+std::string SolveReport::summary() const {
+  return fmt::format("{} after {} iterations, energy {:.6g} -> {:.6g}, |gradient| {:.3g} -> {:.3g}, last |step| {:.3g}",
+                     to_string(status), iterations, initial_energy, energy, initial_gradient_norm, gradient_norm,
+                     step_norm);
+}
+
+namespace {
+
+Eigen::SparseMatrix<double> shifted(const Eigen::SparseMatrix<double>& H, double shift) {
+  Eigen::SparseMatrix<double> I(H.rows(), H.cols());
+  I.setIdentity();
+  return H + shift * I;
+}
+
+} // namespace
+
+SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options, LinearSolver* solver) {
+  LinearSolver local(options.linear_solver);
+  LinearSolver& linear = solver ? *solver : local;
+  SolveReport report;
+  double energy = objective.value(q);
+  Eigen::VectorXd g = objective.gradient(q);
+  report.initial_energy = report.energy = energy;
+  report.initial_gradient_norm = report.gradient_norm = g.norm();
+  if (!std::isfinite(energy) || !g.allFinite()) {
+    report.status = SolveStatus::NOT_FINITE;
+    return report;
+  }
+  const double gradient_goal = options.gradient_tolerance * std::max(1.0, report.initial_gradient_norm);
+  if (report.gradient_norm <= gradient_goal) {
+    report.status = SolveStatus::CONVERGED_GRADIENT;
+    return report;
+  }
+
+  Eigen::VectorXd dq;
+  double last_shift = 0.0;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    report.iterations = it + 1;
+    const Eigen::SparseMatrix<double> H = objective.hessian(q);
+    // Newton direction; if H does not factorise or gives no descent direction, shift its diagonal, starting
+    // near the last shift that worked (indefinite regions tend to persist over a few iterations).
+    const double scale = std::max(1e-300, H.diagonal().cwiseAbs().maxCoeff());
+    double shift = 0.0;
+    bool ok = false;
+    for (int attempt = 0; attempt < 30; ++attempt) {
+      const bool factorized = linear.factorize(shift > 0.0 ? shifted(H, shift) : H);
+      if (factorized && linear.solve(-g, dq) && g.dot(dq) < 0.0) {
+        ok = true;
+        break;
+      }
+      shift = shift == 0.0 ? std::max(1e-8 * scale, 0.25 * last_shift) : shift * 4.0;
+    }
+    last_shift = shift;
+    if (!ok) {
+      report.status = SolveStatus::LINEAR_SOLVE_FAILED;
+      return report;
+    }
+    if (shift > 0.0)
+      ++report.regularisations;
+
+    // Backtracking line search (Armijo).
+    const double slope = g.dot(dq);
+    double alpha = 1.0;
+    Eigen::VectorXd trial;
+    double trial_energy = 0.0;
+    bool accepted = false;
+    for (int ls = 0; ls < options.max_line_search_steps; ++ls) {
+      trial = q + alpha * dq;
+      trial_energy = objective.value(trial);
+      if (std::isfinite(trial_energy) && trial_energy <= energy + options.armijo * alpha * slope) {
+        accepted = true;
+        break;
+      }
+      alpha *= options.backtrack;
+      ++report.line_search_backtracks;
+    }
+    report.step_norm = alpha * dq.norm();
+    if (!accepted) {
+      // At round-off level the energy cannot decrease any more: converged if the full step was tiny.
+      if (dq.norm() <= options.step_tolerance * std::max(1.0, q.norm())) {
+        report.status = SolveStatus::CONVERGED_STEP;
+        return report;
+      }
+      report.status = SolveStatus::LINE_SEARCH_FAILED;
+      return report;
+    }
+    q = trial;
+    energy = trial_energy;
+    g = objective.gradient(q);
+    report.energy = energy;
+    report.gradient_norm = g.norm();
+    logger().debug("newton {}: energy {:.10g}, |g| {:.3e}, |step| {:.3e}, alpha {}", it + 1, energy,
+                   report.gradient_norm, report.step_norm, alpha);
+    if (!g.allFinite()) {
+      report.status = SolveStatus::NOT_FINITE;
+      return report;
+    }
+    if (report.gradient_norm <= gradient_goal) {
+      report.status = SolveStatus::CONVERGED_GRADIENT;
+      return report;
+    }
+    if (alpha == 1.0 && report.step_norm <= options.step_tolerance * std::max(1.0, q.norm())) {
+      report.status = SolveStatus::CONVERGED_STEP;
+      return report;
+    }
+  }
+  report.status = SolveStatus::MAX_ITERATIONS;
+  return report;
+}
+
+} // namespace framesim::solve

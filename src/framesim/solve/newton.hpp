@@ -1,0 +1,59 @@
+#pragma once
+/// Newton's method with backtracking line search on an Objective (static equilibrium, implicit steps).
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "framesim/solve/linear_solver.hpp"
+#include "framesim/solve/objective.hpp"
+
+namespace framesim::solve {
+
+struct NewtonOptions {
+  int max_iterations = 50;
+  double gradient_tolerance = 1e-8; ///< converged when |∇E| <= tol · max(1, |∇E(q₀)|) ...
+  double step_tolerance = 1e-12;    ///< ... or when |Δq| <= tol · max(1, |q|) after a full step
+  double armijo = 1e-4;             ///< sufficient decrease: E(q + αΔq) <= E(q) + armijo·α·∇E·Δq
+  double backtrack = 0.5;           ///< α ← backtrack·α
+  int max_line_search_steps = 40;
+  LinearSolverKind linear_solver = LinearSolverKind::AUTO;
+};
+
+enum class SolveStatus {
+  CONVERGED_GRADIENT,  ///< gradient norm below tolerance
+  CONVERGED_STEP,      ///< Newton step below tolerance
+  MAX_ITERATIONS,      ///< iteration cap reached
+  LINE_SEARCH_FAILED,  ///< no step length decreased the energy
+  NOT_FINITE,          ///< NaN or inf in the energy, gradient or step at the start or after a step
+  LINEAR_SOLVE_FAILED, ///< the Hessian could not be factorised even with regularisation
+};
+
+std::string_view to_string(SolveStatus status);
+
+/// What happened in a solve: returned instead of thrown (STYLE.md "Errors", like Eigen's info()).
+struct SolveReport {
+  SolveStatus status = SolveStatus::MAX_ITERATIONS;
+  int iterations = 0;
+  double initial_energy = 0.0;
+  double energy = 0.0;
+  double initial_gradient_norm = 0.0;
+  double gradient_norm = 0.0;
+  double step_norm = 0.0;
+  int line_search_backtracks = 0; ///< total over all iterations
+  int regularisations = 0;        ///< iterations that needed a diagonal shift to factorise
+  [[nodiscard]] bool converged() const {
+    return status == SolveStatus::CONVERGED_GRADIENT || status == SolveStatus::CONVERGED_STEP;
+  }
+  /// One line for logs and error messages, e.g. "converged (gradient) in 4 iterations, |g| = 3.1e-11".
+  [[nodiscard]] std::string summary() const;
+};
+
+/// Minimises `objective` from `q` (updated in place; on failure it holds the last accepted iterate, which has an
+/// energy no larger than the start). Each iteration solves ∇²E Δq = −∇E (with a growing diagonal shift when the
+/// factorisation fails or Δq is not a descent direction), then backtracks until the Armijo condition holds, so
+/// the energy decreases monotonically. The linear solver keeps its symbolic factorisation across iterations.
+SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options,
+                   LinearSolver* solver = nullptr);
+
+} // namespace framesim::solve

@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "framesim/solve/linear_solver.hpp"
+
+namespace framesim {
+namespace {
+
+// A 3D 7-point Laplacian plus a diagonal shift: sparse, SPD, 12³ = 1728 unknowns.
+Eigen::SparseMatrix<double> laplacian(int n, double shift) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto id = [n](int i, int j, int k) { return i + n * (j + n * k); };
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        t.emplace_back(id(i, j, k), id(i, j, k), 6.0 + shift);
+        if (i + 1 < n) {
+          t.emplace_back(id(i, j, k), id(i + 1, j, k), -1.0);
+          t.emplace_back(id(i + 1, j, k), id(i, j, k), -1.0);
+        }
+        if (j + 1 < n) {
+          t.emplace_back(id(i, j, k), id(i, j + 1, k), -1.0);
+          t.emplace_back(id(i, j + 1, k), id(i, j, k), -1.0);
+        }
+        if (k + 1 < n) {
+          t.emplace_back(id(i, j, k), id(i, j, k + 1), -1.0);
+          t.emplace_back(id(i, j, k + 1), id(i, j, k), -1.0);
+        }
+      }
+  Eigen::SparseMatrix<double> A(n * n * n, n * n * n);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+class LinearSolverKinds : public ::testing::TestWithParam<solve::LinearSolverKind> {};
+
+TEST_P(LinearSolverKinds, SolvesSpdSystemsAndCachesTheSymbolicFactorisation) {
+  const auto A = laplacian(12, 0.1);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd b(A.rows());
+  for (auto& x : b)
+    x = normal(rng);
+  solve::LinearSolver solver(GetParam());
+  for (int round = 0; round < 3; ++round) {
+    const Eigen::SparseMatrix<double> M = A * (1.0 + round); // same pattern, new values
+    ASSERT_TRUE(solver.factorize(M));
+    Eigen::VectorXd x;
+    ASSERT_TRUE(solver.solve(b, x));
+    EXPECT_LT((M * x - b).norm() / b.norm(), 1e-10);
+  }
+  if (GetParam() != solve::LinearSolverKind::DENSE_LDLT) {
+    EXPECT_EQ(solver.symbolic_factorizations(), 1);
+  }
+}
+
+TEST_P(LinearSolverKinds, ReportsIndefiniteMatricesInsteadOfThrowing) {
+  Eigen::SparseMatrix<double> A = laplacian(5, 0.0);
+  A.coeffRef(7, 7) = -50.0;
+  solve::LinearSolver solver(GetParam());
+  EXPECT_FALSE(solver.factorize(A));
+  Eigen::VectorXd x;
+  EXPECT_FALSE(solver.solve(Eigen::VectorXd::Ones(A.rows()), x));
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, LinearSolverKinds,
+                         ::testing::Values(solve::LinearSolverKind::SIMPLICIAL_LDLT,
+                                           solve::LinearSolverKind::SUPERNODAL_LLT,
+                                           solve::LinearSolverKind::DENSE_LDLT));
+
+TEST(LinearSolver, NewPatternTriggersNewAnalysisAndAutoPicksBySize) {
+  solve::LinearSolver solver(solve::LinearSolverKind::SUPERNODAL_LLT);
+  ASSERT_TRUE(solver.factorize(laplacian(6, 0.1)));
+  ASSERT_TRUE(solver.factorize(laplacian(7, 0.1)));
+  EXPECT_EQ(solver.symbolic_factorizations(), 2);
+  solve::LinearSolver small;
+  ASSERT_TRUE(small.factorize(laplacian(3, 0.1)));
+  EXPECT_EQ(small.kind(), solve::LinearSolverKind::DENSE_LDLT);
+  solve::LinearSolver large;
+  ASSERT_TRUE(large.factorize(laplacian(8, 0.1)));
+  EXPECT_EQ(large.kind(), solve::LinearSolverKind::SUPERNODAL_LLT);
+  solve::LinearSolverKind k{};
+  EXPECT_TRUE(solve::parse_linear_solver_kind("cholmod", k));
+  EXPECT_EQ(k, solve::LinearSolverKind::SUPERNODAL_LLT);
+  EXPECT_FALSE(solve::parse_linear_solver_kind("lu", k));
+}
+
+} // namespace
+} // namespace framesim

@@ -1,0 +1,157 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <vector>
+
+#include "framesim/solve/newton.hpp"
+
+namespace framesim {
+namespace {
+
+// E(q) = Σ_i a (q_i² − 1)² + b/2 Σ_i (q_{i+1} − q_i)² − f·q : nonconvex, bounded below, sparse Hessian.
+class DoubleWellChain : public solve::Objective {
+public:
+  explicit DoubleWellChain(int n, double a = 1.0, double b = 3.0, double f = 0.3) : m_n(n), m_a(a), m_b(b), m_f(f) {}
+  Eigen::Index size() const override { return m_n; }
+  double value(const Eigen::VectorXd& q) const override {
+    double e = 0.0;
+    for (int i = 0; i < m_n; ++i) {
+      e += m_a * std::pow(q[i] * q[i] - 1.0, 2) - m_f * q[i];
+      if (i + 1 < m_n)
+        e += 0.5 * m_b * std::pow(q[i + 1] - q[i], 2);
+    }
+    values.push_back(e);
+    return e;
+  }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+    Eigen::VectorXd g(m_n);
+    for (int i = 0; i < m_n; ++i) {
+      g[i] = 4.0 * m_a * q[i] * (q[i] * q[i] - 1.0) - m_f;
+      if (i + 1 < m_n)
+        g[i] -= m_b * (q[i + 1] - q[i]);
+      if (i > 0)
+        g[i] += m_b * (q[i] - q[i - 1]);
+    }
+    return g;
+  }
+  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < m_n; ++i) {
+      double d = m_a * (12.0 * q[i] * q[i] - 4.0);
+      if (i + 1 < m_n) {
+        d += m_b;
+        t.emplace_back(i, i + 1, -m_b);
+        t.emplace_back(i + 1, i, -m_b);
+      }
+      if (i > 0)
+        d += m_b;
+      t.emplace_back(i, i, d);
+    }
+    Eigen::SparseMatrix<double> H(m_n, m_n);
+    H.setFromTriplets(t.begin(), t.end());
+    return H;
+  }
+  mutable std::vector<double> values;
+
+private:
+  int m_n;
+  double m_a, m_b, m_f;
+};
+
+TEST(Newton, ConvergesWithMonotoneEnergyOnANonconvexProblem) {
+  DoubleWellChain chain(300);
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(300, -0.2, 0.25); // starts where the Hessian is indefinite
+  solve::NewtonOptions options;
+  options.gradient_tolerance = 1e-10;
+  options.max_iterations = 500;
+  const solve::SolveReport r = solve::newton(chain, q, options);
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_LT(r.gradient_norm, 1e-9);
+  std::cout << r.summary() << "\n"; // domain walls make this a slow, many-iteration problem
+  EXPECT_GT(r.regularisations, 0) << "the start is in the concave region; a shift must have been needed";
+  EXPECT_LT(r.energy, r.initial_energy);
+  // Every accepted iterate lowers the energy: the accepted values, in order, are decreasing.
+  double accepted = r.initial_energy;
+  int decreases = 0;
+  for (double e : chain.values)
+    if (e <= accepted) {
+      accepted = e;
+      ++decreases;
+    }
+  EXPECT_GE(decreases, r.iterations);
+  EXPECT_NEAR(accepted, r.energy, 1e-12 * std::abs(r.energy));
+}
+
+TEST(Newton, QuadraticConvergesInOneStep) {
+  DoubleWellChain chain(50, 0.0, 2.0, 0.5); // a = 0: quadratic (singular only through the f term: add pinning)
+  class Pinned : public solve::Objective {
+  public:
+    explicit Pinned(const DoubleWellChain& c) : m_c(c) {}
+    Eigen::Index size() const override { return m_c.size(); }
+    double value(const Eigen::VectorXd& q) const override { return m_c.value(q) + 0.5 * q.squaredNorm(); }
+    Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override { return m_c.gradient(q) + q; }
+    Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override {
+      Eigen::SparseMatrix<double> I(q.size(), q.size());
+      I.setIdentity();
+      return m_c.hessian(q) + I;
+    }
+
+  private:
+    const DoubleWellChain& m_c;
+  } pinned(chain);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(50);
+  const solve::SolveReport r = solve::newton(pinned, q, {});
+  ASSERT_TRUE(r.converged()) << r.summary();
+  EXPECT_EQ(r.iterations, 1);
+}
+
+TEST(Newton, FailuresAreReportedNotThrown) {
+  // NaN at the start.
+  class NanObjective : public solve::Objective {
+  public:
+    Eigen::Index size() const override { return 2; }
+    double value(const Eigen::VectorXd&) const override { return std::numeric_limits<double>::quiet_NaN(); }
+    Eigen::VectorXd gradient(const Eigen::VectorXd&) const override { return Eigen::Vector2d(1, 1); }
+    Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd&) const override {
+      Eigen::SparseMatrix<double> I(2, 2);
+      I.setIdentity();
+      return I;
+    }
+  } nan_objective;
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(2);
+  EXPECT_EQ(solve::newton(nan_objective, q, {}).status, solve::SolveStatus::NOT_FINITE);
+
+  // A gradient inconsistent with the energy: no step decreases it.
+  class Liar : public solve::Objective {
+  public:
+    Eigen::Index size() const override { return 1; }
+    double value(const Eigen::VectorXd& q) const override { return q[0] * q[0]; }
+    Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+      return Eigen::VectorXd::Constant(1, -2.0 * q[0] - 1.0);
+    }
+    Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd&) const override {
+      Eigen::SparseMatrix<double> I(1, 1);
+      I.setIdentity();
+      return I;
+    }
+  } liar;
+  q = Eigen::VectorXd::Constant(1, 1.0);
+  const auto r = solve::newton(liar, q, {});
+  EXPECT_EQ(r.status, solve::SolveStatus::LINE_SEARCH_FAILED) << r.summary();
+  EXPECT_FALSE(r.converged());
+  EXPECT_EQ(q[0], 1.0) << "a failed search leaves the last accepted iterate";
+
+  // The iteration cap.
+  DoubleWellChain chain(20);
+  q = Eigen::VectorXd::Constant(20, 3.0);
+  solve::NewtonOptions one;
+  one.max_iterations = 1;
+  const auto capped = solve::newton(chain, q, one);
+  EXPECT_EQ(capped.status, solve::SolveStatus::MAX_ITERATIONS);
+  EXPECT_NE(capped.summary().find("iteration cap"), std::string::npos);
+}
+
+} // namespace
+} // namespace framesim
