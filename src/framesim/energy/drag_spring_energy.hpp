@@ -1,0 +1,43 @@
+#pragma once
+/// A zero-length spring pulling one material point towards a target (the viewer's mouse drag).
+#include <span>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/energy/energy_term.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/point_influences.hpp"
+
+namespace framesim::energy {
+
+/// E(q) = ½ k |x(p; q) − target|². Gradient k J_xᵀ (x − target), Hessian k J_xᵀ J_x (constant; one block per
+/// pair of frames influencing p). `frame_rest_positions`: #frames c_i, metres; `point`: the grabbed material point;
+/// `stiffness`: k >= 0, N/m. The target starts at the rest position of `point` (zero force at rest).
+class DragSpringEnergy final : public EnergyTerm {
+public:
+  DragSpringEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
+                   const kinematics::PointInfluences& point, double stiffness);
+
+  [[nodiscard]] Eigen::Index dof_count() const override { return m_map.dof_count(); }
+  [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override { return m_hessian; }
+
+  /// Current position x(p; q) of the grabbed point, metres.
+  [[nodiscard]] Eigen::Vector3d point(const Eigen::VectorXd& q) const { return m_map.points(q)[0]; }
+  void set_target(const Eigen::Vector3d& target) { m_target = target; }
+  [[nodiscard]] const Eigen::Vector3d& target() const { return m_target; }
+  void set_stiffness(double stiffness);
+  [[nodiscard]] double stiffness() const { return m_stiffness; }
+
+private:
+  kinematics::LinearMap m_map;
+  double m_stiffness = 0.0;
+  Eigen::Vector3d m_target;
+  Eigen::SparseMatrix<double> m_jacobian_gram; ///< J_xᵀ J_x
+  Eigen::SparseMatrix<double> m_hessian;       ///< k J_xᵀ J_x
+};
+
+} // namespace framesim::energy

@@ -1,0 +1,51 @@
+#pragma once
+/// The inertia term of an implicit Euler step.
+#include <utility>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/core/error.hpp"
+#include "framesim/energy/energy_term.hpp"
+
+namespace framesim::energy {
+
+/// E(q) = ½ h⁻² (q − q̃)ᵀ M (q − q̃) (DESIGN.md §3; implicit Euler as a minimisation, PolyFEM's
+/// ImplicitEuler): minimising it plus the potentials gives M (q − q̃)/h² = f(q), with q̃ = q_n + h v_n set by the
+/// integrator before each step. `mass`: mass_matrix(), symmetric PSD; `time_step`: h > 0, seconds.
+/// Gradient M (q − q̃)/h², Hessian M/h² (constant).
+class InertiaEnergy final : public EnergyTerm {
+public:
+  InertiaEnergy(Eigen::SparseMatrix<double> mass, double time_step)
+      : m_mass(std::move(mass)), m_time_step(time_step), m_x_tilde(Eigen::VectorXd::Zero(m_mass.rows())) {
+    FRAMESIM_CHECK(m_mass.rows() == m_mass.cols(), "mass matrix {}x{}", m_mass.rows(), m_mass.cols());
+    FRAMESIM_CHECK(time_step > 0.0, "time step {}", time_step);
+  }
+
+  [[nodiscard]] Eigen::Index dof_count() const override { return m_mass.rows(); }
+  [[nodiscard]] double value(const Eigen::VectorXd& q) const override {
+    const Eigen::VectorXd d = q - m_x_tilde;
+    return 0.5 * d.dot(m_mass * d) / (m_time_step * m_time_step);
+  }
+  [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+    return m_mass * (q - m_x_tilde) / (m_time_step * m_time_step);
+  }
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
+    return m_mass / (m_time_step * m_time_step);
+  }
+
+  /// q̃, dof_count() entries (the predicted DOFs q_n + h v_n).
+  void set_x_tilde(const Eigen::VectorXd& x_tilde) {
+    FRAMESIM_CHECK(x_tilde.size() == dof_count(), "x_tilde has {} entries, expected {}", x_tilde.size(), dof_count());
+    m_x_tilde = x_tilde;
+  }
+  [[nodiscard]] const Eigen::VectorXd& x_tilde() const { return m_x_tilde; }
+  [[nodiscard]] double time_step() const { return m_time_step; }
+
+private:
+  Eigen::SparseMatrix<double> m_mass;
+  double m_time_step;
+  Eigen::VectorXd m_x_tilde;
+};
+
+} // namespace framesim::energy
