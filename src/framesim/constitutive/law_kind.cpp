@@ -1,6 +1,8 @@
 // Names of the constitutive laws as they appear in scene files.
 #include "framesim/constitutive/law_kind.hpp"
 
+#include "framesim/core/parse_name.hpp"
+
 #include <array>
 
 namespace framesim::constitutive {
@@ -31,12 +33,7 @@ std::string_view to_string(LawKind kind) {
 }
 
 bool parse_law_kind(std::string_view name, LawKind& out) {
-  for (const LawKind kind : ALL_KINDS)
-    if (name == to_string(kind)) {
-      out = kind;
-      return true;
-    }
-  return false;
+  return parse_name<LawKind>(name, ALL_KINDS, out);
 }
 
 bool defined_when_inverted(LawKind kind) {

@@ -1,6 +1,8 @@
 // Names of the distance enums as they appear in scene files ("compliance", "fast_marching").
 #include "framesim/distance/metric.hpp"
 
+#include "framesim/core/parse_name.hpp"
+
 namespace framesim::distance {
 
 std::string_view to_string(Metric metric) {
@@ -24,21 +26,13 @@ std::string_view to_string(Method method) {
 }
 
 bool parse_metric(std::string_view name, Metric& out) {
-  for (Metric m : {Metric::EUCLIDEAN, Metric::COMPLIANCE})
-    if (name == to_string(m)) {
-      out = m;
-      return true;
-    }
-  return false;
+  static constexpr Metric ALL_METRIC[] = {Metric::EUCLIDEAN, Metric::COMPLIANCE};
+  return parse_name<Metric>(name, ALL_METRIC, out);
 }
 
 bool parse_method(std::string_view name, Method& out) {
-  for (Method m : {Method::DIJKSTRA, Method::FAST_MARCHING})
-    if (name == to_string(m)) {
-      out = m;
-      return true;
-    }
-  return false;
+  static constexpr Method ALL_METHOD[] = {Method::DIJKSTRA, Method::FAST_MARCHING};
+  return parse_name<Method>(name, ALL_METHOD, out);
 }
 
 } // namespace framesim::distance

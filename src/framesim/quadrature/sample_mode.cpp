@@ -1,5 +1,7 @@
 #include "framesim/quadrature/sample_mode.hpp"
 
+#include "framesim/core/parse_name.hpp"
+
 namespace framesim::quadrature {
 
 std::string_view to_string(SampleMode mode) {
@@ -15,12 +17,8 @@ std::string_view to_string(SampleMode mode) {
 }
 
 bool parse_sample_mode(std::string_view name, SampleMode& out) {
-  for (SampleMode m : {SampleMode::VOXEL, SampleMode::REGION, SampleMode::ELASTON})
-    if (name == to_string(m)) {
-      out = m;
-      return true;
-    }
-  return false;
+  static constexpr SampleMode ALL_SAMPLE_MODE[] = {SampleMode::VOXEL, SampleMode::REGION, SampleMode::ELASTON};
+  return parse_name<SampleMode>(name, ALL_SAMPLE_MODE, out);
 }
 
 } // namespace framesim::quadrature

@@ -1,5 +1,7 @@
 #include "framesim/shape/shape_function_options.hpp"
 
+#include "framesim/core/parse_name.hpp"
+
 namespace framesim::shape {
 
 std::string_view to_string(ShapeFunctionKind kind) {
@@ -15,12 +17,9 @@ std::string_view to_string(ShapeFunctionKind kind) {
 }
 
 bool parse_shape_function_kind(std::string_view name, ShapeFunctionKind& out) {
-  for (ShapeFunctionKind k : {ShapeFunctionKind::VORONOI, ShapeFunctionKind::SHEPARD, ShapeFunctionKind::HAT})
-    if (name == to_string(k)) {
-      out = k;
-      return true;
-    }
-  return false;
+  static constexpr ShapeFunctionKind ALL_SHAPE_FUNCTION_KIND[] = {ShapeFunctionKind::VORONOI,
+                                                                  ShapeFunctionKind::SHEPARD, ShapeFunctionKind::HAT};
+  return parse_name<ShapeFunctionKind>(name, ALL_SHAPE_FUNCTION_KIND, out);
 }
 
 } // namespace framesim::shape

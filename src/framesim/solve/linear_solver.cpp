@@ -1,5 +1,7 @@
 #include "framesim/solve/linear_solver.hpp"
 
+#include "framesim/core/parse_name.hpp"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -23,13 +25,10 @@ std::string_view to_string(LinearSolverKind kind) {
 }
 
 bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out) {
-  for (LinearSolverKind k : {LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT,
-                             LinearSolverKind::SUPERNODAL_LLT, LinearSolverKind::DENSE_LDLT})
-    if (to_string(k) == name) {
-      out = k;
-      return true;
-    }
-  return false;
+  static constexpr LinearSolverKind ALL_LINEAR_SOLVER_KIND[] = {
+      LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT, LinearSolverKind::SUPERNODAL_LLT,
+      LinearSolverKind::DENSE_LDLT};
+  return parse_name<LinearSolverKind>(name, ALL_LINEAR_SOLVER_KIND, out);
 }
 
 namespace {
