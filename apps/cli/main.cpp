@@ -8,6 +8,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "run_command.hpp"
 #include "weights_command.hpp"
 
 int main(int argc, char** argv) {
@@ -24,6 +25,8 @@ int main(int argc, char** argv) {
   int exit_code = 1;
   framesim::cli::WeightsArguments weights;
   framesim::cli::add_weights_command(app, weights, exit_code);
+  framesim::cli::RunArguments run;
+  framesim::cli::add_run_command(app, run, exit_code);
 
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {

@@ -2,41 +2,17 @@
 // message naming the problem.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <fstream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
+#include "apps/cli_runner.hpp"
 #include "support/paths.hpp"
 
 namespace framesim {
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output; // stdout and stderr
-};
-
-CliRun run_cli(const std::string& arguments) {
-  const std::string command = std::string(FRAMESIM_CLI) + " " + arguments + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe)
-    return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
-    r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-nlohmann::json read_json(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  return nlohmann::json::parse(in);
-}
+using testing::CliRun;
+using testing::read_json;
+using testing::run_cli;
 
 class CliExample : public ::testing::TestWithParam<std::string> {};
 

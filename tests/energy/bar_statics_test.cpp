@@ -1,9 +1,10 @@
-// THE integration test of the energy stage: a 1D bar with piecewise E, two frames on the end columns, compliance
-// Voronoi weights, voxel samples, linear law; frame 0 clamped, an axial point force on the right end; static
-// solve by Newton through ReducedObjective. The displacement of every voxel centre is compared with
+// THE integration test of the energy stage: a 1D bar with piecewise E, ν = 0, two frames sourced on the end
+// columns (REGION frames: rigid for the shape functions), compliance Voronoi weights, linear law; frame 0
+// clamped, an axial point force on the right end; static solve by Newton through ReducedObjective. The
+// displacement of every voxel centre is compared with
 //  (a) the exact Ritz solution of the same discrete model written as a 1D scalar problem (target 1e-6), and
-//  (b) the continuum answer u(x) = f/A ∫_{x0}^{x} dx/E (documented deviation: the voxel quadrature also strains
-//      the two end half-voxels that lie beyond the frames' centres).
+//  (b) the continuum answer u(x) = f/A ∫ dx/E measured from the clamped region's inner face (the end columns
+//      are rigid bodies; the right one moves with the right inner face).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,6 +29,7 @@ namespace {
 constexpr int NX = 40;
 constexpr double H = 0.01;
 constexpr double FORCE = 0.01; // newtons, along +x
+constexpr double AREA = H * H;
 
 double segment_E(int i) {
   return i < 13 ? 1e5 : (i < 27 ? 1e7 : 1e6);
@@ -37,10 +39,32 @@ int segment_label(int i) {
 }
 
 /// Compliance ∫ dx/E from the centre of column 0 to the centre of column i (the voxel-centre trapezoid rule,
-/// exact for E constant per voxel), s/Pa·m.
+/// exact for E constant per voxel), s/Pa·m: the metric of frames whose end columns are not rigid.
 double compliance_to(int i) {
   double c = 0.0;
   for (int j = 0; j < i; ++j)
+    c += H * 0.5 * (1.0 / segment_E(j) + 1.0 / segment_E(j + 1));
+  return c;
+}
+
+/// C'' = compliance between the two regions' inner faces (x = H and x = (NX − 1)·H) = Σ over the interior
+/// columns of H/E, s/Pa·m.
+double inner_compliance() {
+  double c = 0.0;
+  for (int j = 1; j < NX - 1; ++j)
+    c += H / segment_E(j);
+  return c;
+}
+
+/// Compliance ∫ dx/E from the inner face of column 0 (x = H) to the centre of column i; 0 for i = 0 and C'' for
+/// i = NX − 1 (the end columns are rigid: they move with their inner faces). The metric of rigid end regions.
+double compliance_from_face(int i) {
+  if (i == 0)
+    return 0.0;
+  if (i == NX - 1)
+    return inner_compliance();
+  double c = 0.5 * H / segment_E(1);
+  for (int j = 1; j < i; ++j)
     c += H * 0.5 * (1.0 / segment_E(j) + 1.0 / segment_E(j + 1));
   return c;
 }
@@ -51,16 +75,31 @@ struct BarSolution {
   solve::SolveReport report;
 };
 
-BarSolution solve_bar() {
+/// @param rigid_energy_factor  multiplies E of the samples in the two end columns (the frames' regions): 1 is the
+///                             model as built; a large factor makes the regions rigid in the energy as well
+BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double rigid_energy_factor = 1.0) {
   material::MaterialImage m = testing::bar(NX, 1, 1, H, segment_E, segment_label);
   for (double& nu : m.poisson_ratio)
     nu = 0.0;
   const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, NX - 1)};
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, {});
-  const quadrature::Samples samples = quadrature::build_samples(m, sf, {});
+  shape::ShapeFunctionOptions shape_options;
+  shape_options.rigid_regions = rigid_regions;
+  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, shape_options);
+  quadrature::SampleOptions sample_options;
+  sample_options.mode = mode;
+  quadrature::Samples samples = quadrature::build_samples(m, sf, sample_options);
+  for (quadrature::Sample& sample : samples.samples) {
+    const int column = m.grid.coords(sample.voxel).x();
+    if (column == 0 || column == NX - 1) {
+      sample.youngs_modulus *= rigid_energy_factor;
+      sample.youngs_modulus_moments.first *= rigid_energy_factor;
+      sample.youngs_modulus_moments.second *= rigid_energy_factor;
+    }
+  }
   const auto type = kinematics::FrameType::AFFINE;
-  auto elastic = std::make_shared<energy::ElasticEnergy>(
-      type, sf.frame_positions, samples.samples, energy::ElasticEnergyOptions{constitutive::LawKind::LINEAR, false});
+  energy::ElasticEnergyOptions elastic_options;
+  elastic_options.law = constitutive::LawKind::LINEAR;
+  auto elastic = std::make_shared<energy::ElasticEnergy>(type, sf.frame_positions, samples.samples, elastic_options);
   const std::int64_t last = m.grid.index(Eigen::Vector3i(NX - 1, 0, 0));
   const kinematics::PointInfluences tip{m.grid.centre(last), sf.at(last)};
   auto load = std::make_shared<energy::LinearEnergy>(
@@ -90,61 +129,172 @@ BarSolution solve_bar() {
   return out;
 }
 
-/// The same model as a scalar 1D Ritz problem. Axial displacement u(x) = w1(x)·(δ + a (x − c1)) with w1 = C(x)/C_N
-/// (the Voronoi weight, linear in compliance), δ = t1x − c1x, a = A1(0,0) − 1 (frame 0 clamped; with ν = 0 the
-/// other DOFs decouple). Voxel strain ε_v = δ g_v + a (w1_v + (x_v − c1) g_v), g_v = (1/E_v)/C_N the weight's
-/// slope inside voxel v (the fits are one-sided at interfaces), except in the two end columns, which are the
-/// frames' sources (w constant, g = 0). Energy ½ Σ_v A h E_v ε_v² − f δ, minimised over (δ, a).
-std::vector<double> ritz_solution() {
-  const double area = H * H;
-  const double CN = compliance_to(NX - 1);
+/// Options of the scalar Ritz model.
+struct RitzOptions {
+  double end_factor = 1.0; ///< multiplies E in the two end columns (rigid_energy_factor of solve_bar)
+  bool gauss = false;      ///< integrate each voxel exactly (3-point Gauss) instead of at its centre
+};
+
+/// The voxel-sample model as a scalar 1D Ritz problem. Axial displacement u(x) = w1(x)·(δ + a (x − c1)) with
+/// w1 = C(x)/C_N (the Voronoi weight, linear in the compliance C(x) of `metric` from frame 0's source, C_N its
+/// value at frame 1's), δ = t1x − c1x, a = A1(0,0) − 1 (frame 0 clamped; with ν = 0 the other DOFs decouple).
+/// Strain ε = δ g_v + a (w1 + (x − c1) g_v), g_v = (1/E_v)/C_N the weight's slope inside voxel v (the fits are
+/// one-sided at interfaces), except in the two end columns, which are the frames' sources (w constant, g = 0,
+/// so ε = a·w1 there). Energy ½ ∫ A E ε² − f δ, minimised over (δ, a); ∫ by the voxel centre (the voxel samples)
+/// or exactly (ε is linear in x inside a voxel).
+std::vector<double> ritz_solution(double (*metric)(int), const RitzOptions& options = {}) {
+  const double CN = metric(NX - 1);
   const double c1 = (NX - 0.5) * H;
+  const double GAUSS_X[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+  const double GAUSS_W[3] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0}; // on [−½, ½] voxels: Σ = 1
   Eigen::Matrix2d K = Eigen::Matrix2d::Zero();
   for (int v = 0; v < NX; ++v) {
-    const double x = (v + 0.5) * H;
-    const double w1 = compliance_to(v) / CN;
-    // The end columns are the frames' sources: the weights are constant there, so their slope is zero.
-    const double g = (v == 0 || v == NX - 1) ? 0.0 : 1.0 / (segment_E(v) * CN);
-    const Eigen::Vector2d b(g, w1 + (x - c1) * g);
-    K += area * H * segment_E(v) * b * b.transpose();
+    const double xv = (v + 0.5) * H;
+    const bool end = v == 0 || v == NX - 1;
+    const double E = segment_E(v) * (end ? options.end_factor : 1.0);
+    const double g = end ? 0.0 : 1.0 / (segment_E(v) * CN);
+    for (int p = 0; p < (options.gauss ? 3 : 1); ++p) {
+      const double x = options.gauss ? xv + 0.5 * H * GAUSS_X[p] : xv;
+      const double weight = options.gauss ? GAUSS_W[p] : 1.0;
+      const double w1 = metric(v) / CN + (x - xv) * g;
+      const Eigen::Vector2d b(g, w1 + (x - c1) * g);
+      K += weight * AREA * H * E * b * b.transpose();
+    }
   }
   const Eigen::Vector2d da = K.ldlt().solve(Eigen::Vector2d(FORCE, 0.0));
   std::vector<double> u(NX);
   for (int v = 0; v < NX; ++v) {
     const double x = (v + 0.5) * H;
-    u[static_cast<std::size_t>(v)] = compliance_to(v) / CN * (da[0] + da[1] * (x - c1));
+    u[static_cast<std::size_t>(v)] = metric(v) / CN * (da[0] + da[1] * (x - c1));
   }
   return u;
 }
 
-TEST(EnergyBar, PiecewiseStiffBarMatchesTheDiscreteRitzSolutionAndTheContinuum) {
-  const BarSolution bar = solve_bar();
-  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
-  const std::vector<double> ritz = ritz_solution();
-  const double area = H * H;
-  double max_ritz = 0.0, max_continuum = 0.0;
+struct Deviation {
+  double max_ritz = 0.0;      ///< max over columns of |u − u_ritz| / |u_ritz|
+  double max_continuum = 0.0; ///< max over columns of |u − u_exact| / u_exact
+  double tip = 0.0;           ///< (u_tip − u_exact(tip)) / u_exact(tip), signed
+};
+
+Deviation deviation(const BarSolution& bar, const std::vector<double>& ritz, double (*metric)(int)) {
+  Deviation d;
   for (int i = 1; i < NX; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double continuum = FORCE / area * compliance_to(i);
-    max_ritz = std::max(max_ritz, std::abs(bar.u[k] - ritz[k]) / std::abs(ritz[k]));
-    max_continuum = std::max(max_continuum, std::abs(bar.u[k] - continuum) / continuum);
+    const double continuum = FORCE / AREA * metric(i);
+    if (!ritz.empty())
+      d.max_ritz = std::max(d.max_ritz, std::abs(bar.u[k] - ritz[k]) / std::abs(ritz[k]));
+    d.max_continuum = std::max(d.max_continuum, std::abs(bar.u[k] - continuum) / continuum);
+  }
+  const double tip = FORCE / AREA * metric(NX - 1);
+  d.tip = (bar.u[NX - 1] - tip) / tip;
+  return d;
+}
+
+TEST(EnergyBar, CompliancesOfTheTwoMetricsAreConsistent) {
+  // From the centre of column NX − 2 to the inner face, and the two end half voxels between the metrics.
+  EXPECT_NEAR(compliance_from_face(NX - 2) + 0.5 * H / segment_E(NX - 2), inner_compliance(),
+              1e-14 * inner_compliance());
+  EXPECT_NEAR(compliance_to(NX - 1) - inner_compliance(), 0.5 * H * (1.0 / segment_E(0) + 1.0 / segment_E(NX - 1)),
+              1e-14 * inner_compliance());
+}
+
+TEST(EnergyBar, PiecewiseStiffBarWithRigidEndRegionsMatchesTheRitzSolutionAndTheContinuum) {
+  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, true);
+  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
+  const std::vector<double> ritz = ritz_solution(compliance_from_face);
+  for (int i = 1; i < NX; ++i) {
+    const auto k = static_cast<std::size_t>(i);
     EXPECT_NEAR(bar.u[k], ritz[k], 1e-6 * std::abs(ritz[k])) << "column " << i;
     EXPECT_LT(bar.transverse[k], 1e-12 * std::abs(ritz[NX - 1])) << "column " << i;
   }
-  const double tip = bar.u[NX - 1];
   EXPECT_NEAR(bar.u[0], 0.0, 1e-15); // the clamped frame's own column
-  std::cout << "[bar] " << bar.report.summary() << "\n[bar] tip u = " << tip
-            << " m, continuum f/A·C = " << FORCE / area * compliance_to(NX - 1)
-            << " m\n[bar] max relative deviation from the discrete Ritz solution " << max_ritz
-            << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E: " << max_continuum << "\n";
-  // Documented model error against the continuum: the source columns carry no strain (g = 0), so the voxel
-  // quadrature misses the compliance of the two half voxels between each frame centre and the first interior
-  // voxel, ½h(1/E_0 + 1/E_N) out of C_N (3.8% here), and the model is softer by about that much (the A-mode of
-  // frame 1 adds a little). It must stay below that bound plus a margin and must be softer, never stiffer.
+  const Deviation d = deviation(bar, ritz, compliance_from_face);
+  std::cout << "[bar] voxel samples, rigid regions: " << bar.report.summary() << "\n[bar] tip u = " << bar.u[NX - 1]
+            << " m, continuum f/A·C'' = " << FORCE / AREA * inner_compliance() << " m, tip deviation " << d.tip
+            << "\n[bar] max relative deviation from the discrete Ritz solution " << d.max_ritz
+            << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E from the inner face "
+            << d.max_continuum << "\n";
+  // Measured: tip 1.48e-5 too soft (4.1% before the end columns were rigid, RigidRegionsOffLeaveTheHalfVoxelDeficit),
+  // max 1.11e-3 over the voxel centres, at column 1 (6.8e-4 of the tip displacement in absolute terms). Not
+  // quadrature (ExactIntegrationLeavesTheSameDeviation): the
+  // loaded frame's A-mode stretches its own region, whose samples keep the material's E, and it couples to the
+  // translation, K_δa = ∫ A E g (w1 + (x − c1) g) = −A h / (2 C'') ≠ 0 (the load sits at c1, half a voxel beyond
+  // the inner face). The small spurious a (≈ 3.9e-7) softens the tip by K_δa² / (K_δδ K_aa) and adds
+  // a·(x − c1)·w1 everywhere, relatively largest near the clamp (RigidInTheEnergyTooIsExact).
+  EXPECT_GT(d.tip, 0.0); // the coupling can only soften the tip: δ = f / (K_δδ − K_δa² / K_aa)
+  EXPECT_LT(d.tip, 3e-5);
+  EXPECT_LT(d.max_continuum, 1.5e-3);
+}
+
+TEST(EnergyBar, ExactIntegrationLeavesTheSameDeviation) {
+  // The voxel-centre rule against exact integration of the same Ritz model (ε is linear inside a voxel, ε²
+  // quadratic: 3-point Gauss is exact): the tip deviations agree to 3e-10 (1.47695e-5 and 1.47692e-5), so a
+  // better cubature of the voxel samples cannot remove the 1.48e-5.
+  const std::vector<double> midpoint = ritz_solution(compliance_from_face);
+  RitzOptions exact_options;
+  exact_options.gauss = true;
+  const std::vector<double> exact = ritz_solution(compliance_from_face, exact_options);
+  const double tip = FORCE / AREA * inner_compliance();
+  const double midpoint_tip = midpoint[NX - 1] / tip - 1.0;
+  const double exact_tip = exact[NX - 1] / tip - 1.0;
+  std::cout << "[bar] Ritz tip deviation: voxel centres " << midpoint_tip << ", exact integration " << exact_tip
+            << "\n";
+  EXPECT_GT(exact_tip, 1e-5);
+  EXPECT_NEAR(exact_tip, midpoint_tip, 1e-9);
+}
+
+TEST(EnergyBar, RigidInTheEnergyTooIsExact) {
+  // The end columns' samples made 1e9 times stiffer (rigid in the energy, not only in the weights): a → 0, the
+  // coupling disappears and the bar matches u = f/A ∫dx/E from the inner face at every voxel centre. Measured
+  // tip −2.7e-10, max 4.1e-10 (Newton round-off at this stiffness ratio; the Ritz model predicts 1.9e-12 and
+  // 1.4e-10): this, not a quadrature, is what the model still lacks.
+  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, true, 1e9);
+  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
+  RitzOptions ritz_options;
+  ritz_options.end_factor = 1e9;
+  const std::vector<double> ritz = ritz_solution(compliance_from_face, ritz_options);
+  const Deviation d = deviation(bar, ritz, compliance_from_face);
+  std::cout << "[bar] voxel samples, rigid regions, end columns 1e9 stiffer: tip deviation " << d.tip
+            << ", max continuum deviation " << d.max_continuum << ", max Ritz deviation " << d.max_ritz << "\n";
+  EXPECT_LT(std::abs(d.tip), 1e-8);
+  EXPECT_LT(d.max_continuum, 1e-8);
+}
+
+TEST(EnergyBar, RegionSamplesOfTheRigidEndBarStayCloseToTheContinuum) {
+  // One sample per material segment (plus one per end column): the weights are affine over each segment, so the
+  // fits are exact; measured tip 1.48e-5, max 1.11e-3 at column 1, as with voxel samples (same cause).
+  const BarSolution bar = solve_bar(quadrature::SampleMode::REGION, true);
+  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
+  const Deviation d = deviation(bar, {}, compliance_from_face);
+  std::cout << "[bar] region samples, rigid regions: " << bar.report.summary() << "\n[bar] tip deviation " << d.tip
+            << ", max relative deviation from the continuum " << d.max_continuum << "\n";
+  EXPECT_NEAR(bar.u[0], 0.0, 1e-15);
+  for (int i = 1; i < NX; ++i)
+    EXPECT_LT(bar.transverse[static_cast<std::size_t>(i)], 1e-12 * std::abs(bar.u[NX - 1])) << "column " << i;
+  EXPECT_GT(d.tip, 0.0);
+  EXPECT_LT(d.tip, 3e-5);
+  EXPECT_LT(d.max_continuum, 1.5e-3);
+}
+
+TEST(EnergyBar, RigidRegionsOffLeaveTheHalfVoxelDeficit) {
+  // The earlier model (ShapeFunctionOptions::rigid_regions = false): the end columns keep their material's
+  // compliance in the metric, so the weights are linear in the compliance between the frames' centres; the
+  // source columns still carry no strain (one frame, g = 0), so the voxel quadrature misses the compliance
+  // ½h(1/E_0 + 1/E_N) of the two half voxels beyond the inner faces, out of C_N (3.8% here), and the model is
+  // softer than u = f/A ∫dx/E from the centre of column 0 by about that much (the A-mode adds a little).
+  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, false);
+  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
+  const std::vector<double> ritz = ritz_solution(compliance_to);
+  for (int i = 1; i < NX; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_NEAR(bar.u[k], ritz[k], 1e-6 * std::abs(ritz[k])) << "column " << i;
+  }
+  const Deviation d = deviation(bar, ritz, compliance_to);
   const double half_voxels = 0.5 * H * (1.0 / segment_E(0) + 1.0 / segment_E(NX - 1)) / compliance_to(NX - 1);
-  std::cout << "[bar] predicted half-voxel compliance deficit " << half_voxels << "\n";
-  EXPECT_LT(max_continuum, 1.2 * half_voxels / (1.0 - half_voxels));
-  EXPECT_GT(tip, FORCE / area * compliance_to(NX - 1));
+  std::cout << "[bar] voxel samples, rigid regions off: tip deviation " << d.tip << ", max continuum deviation "
+            << d.max_continuum << " (half-voxel deficit " << half_voxels << ")\n";
+  EXPECT_LT(d.max_continuum, 1.2 * half_voxels / (1.0 - half_voxels));
+  EXPECT_GT(d.tip, 0.9 * half_voxels); // far from the rigid-region model's 1.5e-5
 }
 
 } // namespace

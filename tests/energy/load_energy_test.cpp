@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "energy/energy_test_scenes.hpp"
+#include "framesim/energy/point_targets_energy.hpp"
+#include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/gravity_energy.hpp"
@@ -140,6 +142,50 @@ TEST(EnergyDragSpring, ValueGradientHessian) {
     spring.set_stiffness(0.0);
     EXPECT_EQ(spring.hessian(q).nonZeros(), nnz); // fixed pattern whatever k
   }
+}
+
+
+TEST(EnergyPointTargets, PenaltyValueGradientHessianAndRigidTargets) {
+  const PointScene s = point_scene(8);
+  for (FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC}) {
+    const kinematics::LinearMap map(type, s.frames, s.points, kinematics::MapOrder::POINT);
+    energy::PointTargetsEnergy penalty(map, s.masses, 1e3);
+    const Eigen::VectorXd rest = kinematics::rest_dofs(type, s.frames);
+    EXPECT_NEAR(penalty.value(rest), 0.0, 1e-20);
+    EXPECT_NEAR(penalty.max_violation(rest), 0.0, 1e-14);
+    // Targets from a rigid motion of the rest positions: the same motion of all frames has zero energy.
+    const Eigen::Matrix3d R = testing::random_rotation(8);
+    const Eigen::Vector3d b(0.3, -0.1, 0.2);
+    std::vector<Eigen::Vector3d> targets;
+    for (const auto& p : s.points)
+      targets.push_back(R * p.rest_position + b);
+    penalty.set_targets(targets);
+    const Eigen::VectorXd moved = testing::affine_motion(type, s.frames, R, b);
+    EXPECT_LT(penalty.value(moved), 1e-18);
+    EXPECT_LT(penalty.gradient(moved).norm(), 1e-9);
+    const Eigen::VectorXd q = testing::random_state(8, type, s.frames, 0.1);
+    double expected = 0.0;
+    const auto x = map.points(q);
+    for (std::size_t p = 0; p < x.size(); ++p)
+      expected += 0.5 * 1e3 * s.masses[p] * (x[p] - targets[p]).squaredNorm();
+    EXPECT_NEAR(penalty.value(q), expected, 1e-12 * expected);
+    expect_derivatives(penalty, q);
+  }
+}
+
+TEST(EnergyQuadratic, DampingTermValueGradientHessian) {
+  const PointScene s = point_scene(9);
+  const kinematics::LinearMap map(FrameType::AFFINE, s.frames, s.points, kinematics::MapOrder::POINT);
+  const Eigen::SparseMatrix<double> M = energy::mass_matrix(map, s.masses);
+  energy::QuadraticEnergy damping(0.5 * M);
+  const Eigen::VectorXd centre = testing::random_state(10, FrameType::AFFINE, s.frames, 0.05);
+  damping.set_centre(centre);
+  EXPECT_NEAR(damping.value(centre), 0.0, 1e-20);
+  const Eigen::VectorXd q = testing::random_state(11, FrameType::AFFINE, s.frames, 0.1);
+  const Eigen::VectorXd d = q - centre;
+  EXPECT_NEAR(damping.value(q), 0.25 * d.dot(M * d), 1e-12);
+  expect_derivatives(damping, q);
+  EXPECT_THROW(damping.set_centre(Eigen::VectorXd::Zero(3)), InternalError);
 }
 
 } // namespace

@@ -111,3 +111,50 @@ TEST(VtuPvdWriter, UnwritableCollectionThrowsInputError) {
 
 } // namespace
 } // namespace framesim::io
+
+namespace framesim::io {
+namespace {
+
+TEST(VtuWriter, VtkReadsQuadsWithPointAndCellData) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}, {2, 1, 0}};
+  const std::vector<std::array<std::int32_t, 4>> quads = {{0, 1, 2, 3}, {1, 4, 5, 2}};
+  const std::vector<Eigen::Vector3d> u(points.size(), Eigen::Vector3d(0.5, 0.25, 0.125));
+  const std::vector<double> stress = {3.5, -1.25};
+  const std::vector<DataArray> point_data = {DataArray::vectors("displacement [m]", u)};
+  const std::vector<DataArray> cell_data = {DataArray::scalars<double>("von_mises [Pa]", stress)};
+  const auto dir = fresh_temp_dir();
+  write_vtu_quads(points, quads, point_data, cell_data, dir / "surface.vtu");
+  const std::string script = R"(
+import sys, vtk
+r = vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+g = r.GetOutput()
+print(g.GetNumberOfPoints(), g.GetNumberOfCells())
+for c in range(g.GetNumberOfCells()):
+    cell = g.GetCell(c)
+    print(cell.GetCellType(), *[cell.GetPointId(i) for i in range(cell.GetNumberOfPoints())])
+cd = g.GetCellData().GetArray("von_mises [Pa]")
+print(repr(cd.GetValue(0)), repr(cd.GetValue(1)))
+pd = g.GetPointData().GetArray("displacement [m]")
+print(pd.GetNumberOfComponents(), repr(pd.GetComponent(5, 2)))
+)";
+  const auto lines = framesim::testing::run_python(dir, "quads", script, {(dir / "surface.vtu").string()});
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "6 2");
+  EXPECT_EQ(lines[1], "9 0 1 2 3"); // VTK_QUAD
+  EXPECT_EQ(lines[2], "9 1 4 5 2");
+  EXPECT_EQ(lines[3], "3.5 -1.25");
+  EXPECT_EQ(lines[4], "3 0.125");
+}
+
+TEST(VtuWriter, QuadWithAVertexOutOfRangeIsAnInternalError) {
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
+  const std::vector<std::array<std::int32_t, 4>> quads = {{0, 1, 2, 3}};
+  EXPECT_THROW(write_vtu_quads(points, quads, {}, {}, fresh_temp_dir() / "bad.vtu"), InternalError);
+}
+
+} // namespace
+} // namespace framesim::io

@@ -25,10 +25,18 @@ double segment_E(int i) {
 int segment_label(int i) {
   return i < 20 ? 0 : (i < 40 ? 1 : 2);
 }
-// Compliance distance (E_ref = 1e7) between the centres of columns 0 and i.
-double compliance_to(int i) {
+// The end columns are the sources of REGION frames, rigid for the shape functions: distances start on their
+// inner faces. C'' = compliance distance (E_ref = 1e7) between the two inner faces (x = H and x = (NX − 1)·H).
+double inner_compliance() {
   double c = 0.0;
-  for (int j = 0; j < i; ++j)
+  for (int j = 1; j < NX - 1; ++j)
+    c += H * 1e7 / segment_E(j);
+  return c;
+}
+// Compliance distance from the inner face of column 0 to the centre of interior column i (1 <= i <= NX − 2).
+double compliance_from_face(int i) {
+  double c = 0.5 * H * 1e7 / segment_E(1);
+  for (int j = 1; j < i; ++j)
     c += H * 0.5 * (1e7 / segment_E(j) + 1e7 / segment_E(j + 1));
   return c;
 }
@@ -69,7 +77,7 @@ TEST_P(RegionFitOrder, EuclideanBarWeightsAreFittedExactly) {
   const quadrature::Samples samples = quadrature::build_samples(b.material, b.sf, o);
   // The frames' own end columns carry one frame each; all other columns share the set {0, 1}.
   ASSERT_EQ(samples.size(), 3u);
-  const double x0 = 0.5 * H, length = (NX - 1) * H;
+  const double x0 = H, length = (NX - 2) * H; // between the rigid end columns' inner faces
   int two_frame = 0;
   for (const quadrature::Sample& s : samples.samples) {
     if (s.influences.size() == 1) {
@@ -102,7 +110,7 @@ TEST_P(RegionFitOrder, ThreeSegmentBarGivesOneSamplePerSegmentWithSlopeInverseTo
   const quadrature::Samples samples = quadrature::build_samples(b.material, b.sf, o);
   // 3 two-frame samples, one per material segment, plus the two single-frame end columns (the frames' voxels).
   ASSERT_EQ(samples.size(), 5u);
-  const double total = compliance_to(NX - 1);
+  const double total = inner_compliance();
   int seen[3] = {0, 0, 0};
   for (const quadrature::Sample& s : samples.samples) {
     if (s.influences.size() == 1) {
@@ -121,7 +129,7 @@ TEST_P(RegionFitOrder, ThreeSegmentBarGivesOneSamplePerSegmentWithSlopeInverseTo
     // Exact weights are affine in x over the segment, so the value at the centroid is their mean.
     double mean = 0.0;
     for (int i = first; i <= last; ++i)
-      mean += compliance_to(i) / total;
+      mean += compliance_from_face(i) / total;
     mean /= (last - first + 1);
     const double slope = (1e7 / E) / total; // ∝ 1/E
     const shape::Influence& right = influence_of(s, 1);
@@ -157,7 +165,7 @@ TEST(RegionFit, FitAcrossMaterialsGetsTheWrongAverageSlope) {
   }
   centroid /= static_cast<double>(voxels.size());
   const quadrature::RegionFit fit = quadrature::fit_region(b.sf, voxels, centroid, 1);
-  const double total = compliance_to(NX - 1);
+  const double total = inner_compliance();
   const double stiff = 1.0 / total;
   const auto right = std::find_if(fit.influences.begin(), fit.influences.end(), [](auto& f) { return f.frame == 1; });
   ASSERT_NE(right, fit.influences.end());

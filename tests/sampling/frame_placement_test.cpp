@@ -118,9 +118,11 @@ TEST(Placement, UserFramesComeFirstAndNeverMove) {
     EXPECT_EQ(p.frames[i].name, users[i].name);
     EXPECT_EQ(p.frames[i].seed_voxels, resolved[i].seed_voxels);
     EXPECT_EQ(p.frames[i].rest_position, resolved[i].rest_position);
+    EXPECT_EQ(p.frames[i].source, users[i].kind); // the region frame stays rigid for the shape functions
   }
   for (std::size_t i = 2; i < p.frames.size(); ++i) {
     EXPECT_FALSE(p.frames[i].user);
+    EXPECT_EQ(p.frames[i].source, FrameSource::Kind::POINT);
     EXPECT_EQ(p.frames[i].name, "auto_" + std::to_string(i - 2));
   }
   EXPECT_GT(p.lloyd_iterations, 0);

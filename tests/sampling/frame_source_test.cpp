@@ -32,6 +32,7 @@ TEST(FrameSource, PointTakesTheInsideVoxelContainingIt) {
   EXPECT_EQ(f.seed_voxels[0], m.grid.index({3, 4, 1}));
   EXPECT_TRUE(f.rest_position.isApprox(m.grid.centre(Eigen::Vector3i(3, 4, 1))));
   EXPECT_TRUE(f.user);
+  EXPECT_EQ(f.source, FrameSource::Kind::POINT); // not a rigid region
   EXPECT_EQ(f.name, "tip");
 }
 
@@ -73,6 +74,8 @@ TEST(FrameSource, RegionTakesEveryInsideVoxelCentreInTheBox) {
   }
   EXPECT_TRUE(f.rest_position.isApprox(centroid / 20.0));
   EXPECT_NEAR(f.rest_position.y(), 0.35, 1e-12);
+  EXPECT_TRUE(f.user);
+  EXPECT_EQ(f.source, FrameSource::Kind::REGION); // the shape functions make these voxels rigid
 }
 
 TEST(FrameSource, RegionWithoutInsideVoxelsThrowsNamingWhere) {

@@ -16,14 +16,43 @@ struct InvariantCase {
   int influences;
   bool hessians;
   distance::Method method = distance::Method::DIJKSTRA;
+  bool regions = false; ///< grow each frame into a small REGION source (rigid voxels)
 };
+
+/// Turns every frame of `scene` into a REGION source: its voxel plus the inside face neighbours that no frame
+/// has claimed yet (so no voxel seeds two frames).
+void grow_region_frames(testing::RandomScene& scene) {
+  const image::VoxelGrid& grid = scene.material.grid;
+  std::vector<std::uint8_t> claimed(static_cast<std::size_t>(grid.voxel_count()), 0);
+  for (const sampling::Frame& f : scene.frames)
+    for (const std::int64_t v : f.seed_voxels)
+      claimed[static_cast<std::size_t>(v)] = 1;
+  for (sampling::Frame& f : scene.frames) {
+    f.source = sampling::FrameSource::Kind::REGION;
+    const Eigen::Vector3i c = grid.coords(f.seed_voxels.front());
+    for (int a = 0; a < 3; ++a)
+      for (const int step : {-1, 1}) {
+        Eigen::Vector3i u = c;
+        u[a] += step;
+        if (!grid.contains(u))
+          continue;
+        const std::int64_t w = grid.index(u);
+        if (scene.material.inside[static_cast<std::size_t>(w)] && !claimed[static_cast<std::size_t>(w)]) {
+          claimed[static_cast<std::size_t>(w)] = 1;
+          f.seed_voxels.push_back(w);
+        }
+      }
+  }
+}
 
 class ShapeFunctionInvariants : public ::testing::TestWithParam<std::tuple<InvariantCase, std::uint64_t>> {};
 
 TEST_P(ShapeFunctionInvariants, PartitionOfUnityPositivityAndInterpolation) {
   const auto [c, seed] = GetParam();
   SCOPED_TRACE(::testing::Message() << "seed " << seed << " kind " << shape::to_string(c.kind));
-  const testing::RandomScene scene = testing::random_scene(seed);
+  testing::RandomScene scene = testing::random_scene(seed);
+  if (c.regions)
+    grow_region_frames(scene);
   shape::ShapeFunctionOptions options;
   options.kind = c.kind;
   options.metric = c.metric;
@@ -72,10 +101,14 @@ TEST_P(ShapeFunctionInvariants, PartitionOfUnityPositivityAndInterpolation) {
     }
   }
 
-  // Interpolation: w = 1 at each frame's own voxel.
+  // Interpolation: w = 1 at each frame's own voxel; a rigid region's voxels have a constant weight, ∇w = 0.
   for (std::size_t i = 0; i < scene.frames.size(); ++i) {
     for (std::int64_t v : scene.frames[i].seed_voxels) {
       EXPECT_NEAR(sf.weight_of(v, static_cast<std::int32_t>(i)), 1.0, 1e-12) << "frame " << i;
+      if (c.regions && c.kind == shape::ShapeFunctionKind::VORONOI) {
+        ASSERT_EQ(sf.count(v), 1) << "frame " << i;
+        EXPECT_EQ(sf.gradients[sf.slot(v, 0)], Eigen::Vector3d::Zero()) << "frame " << i;
+      }
     }
   }
 
@@ -94,6 +127,8 @@ const InvariantCase CASES[] = {
     {shape::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::FAST_MARCHING},
     {shape::ShapeFunctionKind::SHEPARD, distance::Metric::EUCLIDEAN, 4, true},
     {shape::ShapeFunctionKind::HAT, distance::Metric::EUCLIDEAN, 4, true},
+    {shape::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::DIJKSTRA, true},
+    {shape::ShapeFunctionKind::VORONOI, distance::Metric::EUCLIDEAN, 3, false, distance::Method::FAST_MARCHING, true},
 };
 
 INSTANTIATE_TEST_SUITE_P(RandomScenes, ShapeFunctionInvariants,

@@ -28,10 +28,12 @@ inline material::MaterialImage bar(int nx, int ny, int nz, double h, const std::
   return m;
 }
 
-/// A frame seeded on all voxels of column i = `column`.
+/// A frame sourced on the region of all voxels of column i = `column` (as a REGION user frame would be: those
+/// voxels are rigid for the shape functions).
 inline sampling::Frame column_frame(const material::MaterialImage& m, int column) {
   sampling::Frame f;
   f.user = true;
+  f.source = sampling::FrameSource::Kind::REGION;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::int64_t v = 0; v < m.grid.voxel_count(); ++v)
     if (m.grid.coords(v).x() == column) {

@@ -8,53 +8,110 @@
 #include <tbb/parallel_reduce.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/quadrature/cubature.hpp"
 
 namespace framesim::energy {
 namespace {
 
 constexpr std::size_t GRAIN = 256;
 
-std::vector<kinematics::PointInfluences> sample_points(std::span<const quadrature::Sample> samples) {
-  std::vector<kinematics::PointInfluences> points(samples.size());
-  for (std::size_t s = 0; s < samples.size(); ++s)
-    points[s] = {samples[s].position, samples[s].influences};
-  return points;
+/// S(X) = the symmetric off-diagonal (shear) part of X.
+Eigen::Matrix3d shear_part(const Eigen::Matrix3d& X) {
+  Eigen::Matrix3d S = 0.5 * (X + X.transpose());
+  S.diagonal().setZero();
+  return S;
+}
+
+/// S as a 9×9 operator on row-major vec(F) (core/tensor_layout.hpp): an orthogonal projection, S = Sᵀ.
+Matrix9d shear_projection() {
+  Matrix9d S = Matrix9d::Zero();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (r != c) {
+        S(3 * r + c, 3 * r + c) = 0.5;
+        S(3 * r + c, 3 * c + r) = 0.5;
+      }
+  return S;
 }
 
 } // namespace
 
 ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                              std::span<const quadrature::Sample> samples, const ElasticEnergyOptions& options)
-    : m_map(type, frame_rest_positions, sample_points(samples), kinematics::MapOrder::DEFORMATION_GRADIENT),
-      m_project_psd(options.project_psd) {
-  m_laws.reserve(samples.size());
-  m_volumes.reserve(samples.size());
-  for (const quadrature::Sample& s : samples) {
-    m_laws.push_back(
-        constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, s.youngs_modulus, s.poisson_ratio));
-    m_volumes.push_back(s.volume);
+    : m_reduced_shear(options.moment_integration && options.reduced_shear), m_project_psd(options.project_psd) {
+  std::vector<kinematics::PointInfluences> points;
+  points.reserve(samples.size() * (options.moment_integration ? 6 : 1));
+  m_laws.reserve(points.capacity());
+  m_volumes.reserve(points.capacity());
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    const quadrature::Sample& sample = samples[s];
+    const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape::Influence>& influences, double E, double nu,
+                         double V) {
+      points.push_back({p, influences});
+      m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, E, nu));
+      m_volumes.push_back(V);
+      m_point_sample.push_back(static_cast<std::int32_t>(s));
+    };
+    if (options.moment_integration && sample.volume > 0.0) {
+      // Same law checks as the one-point rule: the sample's own E, ν are validated first.
+      (void)constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, sample.youngs_modulus,
+                                                               sample.poisson_ratio);
+      for (const quadrature::CubaturePoint& c : quadrature::moment_cubature(sample))
+        add(c.position, c.influences, c.youngs_modulus, c.poisson_ratio, c.volume);
+    } else {
+      add(sample.position, sample.influences, sample.youngs_modulus, sample.poisson_ratio, sample.volume);
+    }
+    m_point_offsets.push_back(points.size());
   }
+  m_map = kinematics::LinearMap(type, frame_rest_positions, points, kinematics::MapOrder::DEFORMATION_GRADIENT);
+  if (m_reduced_shear) {
+    std::vector<kinematics::PointInfluences> centres(samples.size());
+    for (std::size_t s = 0; s < samples.size(); ++s)
+      centres[s] = {samples[s].position, samples[s].influences};
+    m_centre_map =
+        kinematics::LinearMap(type, frame_rest_positions, centres, kinematics::MapOrder::DEFORMATION_GRADIENT);
+  }
+
+  // Every point of a sample has the sample's frames in the sample's order: the pattern and the block indices are
+  // per sample, shared by its points.
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-  for (std::size_t s = 0; s < samples.size(); ++s)
-    for (int a = 0; a < m_map.influence_count(s); ++a)
-      for (int b = a + 1; b < m_map.influence_count(s); ++b)
-        pairs.emplace_back(m_map.frame(s, a), m_map.frame(s, b));
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    const std::size_t j = m_point_offsets[s];
+    for (int a = 0; a < m_map.influence_count(j); ++a)
+      for (int b = a + 1; b < m_map.influence_count(j); ++b)
+        pairs.emplace_back(m_map.frame(j, a), m_map.frame(j, b));
+  }
   m_pattern = BlockPattern(m_map.frame_count(), kinematics::dof_count(type), pairs);
   for (std::size_t s = 0; s < samples.size(); ++s) {
-    const int k = m_map.influence_count(s);
+    const std::size_t j = m_point_offsets[s];
+    const int k = m_map.influence_count(j);
     for (int b = 0; b < k; ++b)
       for (int a = 0; a < k; ++a)
-        m_pair_blocks.push_back(m_pattern.block(m_map.frame(s, a), m_map.frame(s, b)));
+        m_pair_blocks.push_back(m_pattern.block(m_map.frame(j, a), m_map.frame(j, b)));
     m_pair_offsets.push_back(m_pair_blocks.size());
   }
 }
 
+std::vector<Eigen::Matrix3d> ElasticEnergy::point_deformation_gradients(const Eigen::VectorXd& q) const {
+  std::vector<Eigen::Matrix3d> F = m_map.deformation_gradients(q);
+  if (m_reduced_shear) {
+    const std::vector<Eigen::Matrix3d> Fc = m_centre_map.deformation_gradients(q);
+    for (std::size_t j = 0; j < F.size(); ++j)
+      F[j] += shear_part(Fc[static_cast<std::size_t>(m_point_sample[j])] - F[j]);
+  }
+  return F;
+}
+
 std::vector<double> ElasticEnergy::sample_energies(const Eigen::VectorXd& q) const {
-  const std::vector<Eigen::Matrix3d> F = m_map.deformation_gradients(q);
-  std::vector<double> e(F.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-    for (std::size_t s = range.begin(); s != range.end(); ++s)
-      e[s] = m_volumes[s] * m_laws[s].energy_density(F[s]);
+  const std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
+  std::vector<double> e(sample_count());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, e.size(), GRAIN), [&](const auto& range) {
+    for (std::size_t s = range.begin(); s != range.end(); ++s) {
+      double sum = 0.0;
+      for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j)
+        sum += m_volumes[j] * m_laws[j].energy_density(F[j]);
+      e[s] = sum;
+    }
   });
   return e;
 }
@@ -73,29 +130,44 @@ double ElasticEnergy::value(const Eigen::VectorXd& q) const {
 }
 
 Eigen::VectorXd ElasticEnergy::gradient(const Eigen::VectorXd& q) const {
-  std::vector<Eigen::Matrix3d> F = m_map.deformation_gradients(q);
+  std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-    for (std::size_t s = range.begin(); s != range.end(); ++s)
-      F[s] = m_volumes[s] * m_laws[s].first_piola(F[s]);
+    for (std::size_t j = range.begin(); j != range.end(); ++j)
+      F[j] = m_volumes[j] * m_laws[j].first_piola(F[j]);
   });
-  return m_map.deformation_gradients_transpose_times(F);
+  if (!m_reduced_shear)
+    return m_map.deformation_gradients_transpose_times(F);
+  // ∂F_j'/∂q = (I − S) J_F,j + S J_F,s: the shear part of each point's stress goes to its sample's centre.
+  std::vector<Eigen::Matrix3d> Pc(sample_count(), Eigen::Matrix3d::Zero());
+  for (std::size_t j = 0; j < F.size(); ++j) {
+    const Eigen::Matrix3d S = shear_part(F[j]);
+    Pc[static_cast<std::size_t>(m_point_sample[j])] += S;
+    F[j] -= S;
+  }
+  return m_map.deformation_gradients_transpose_times(F) + m_centre_map.deformation_gradients_transpose_times(Pc);
 }
 
 Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) const {
-  const std::vector<Eigen::Matrix3d> F = m_map.deformation_gradients(q);
+  const std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
   const int n = kinematics::dof_count(m_map.frame_type());
+  const Matrix9d S = shear_projection();
   const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   tbb::enumerable_thread_specific<std::vector<double>> local(
       [&] { return std::vector<double>(m_pattern.value_count(), 0.0); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
     std::vector<double>& blocks = local.local();
     std::vector<kinematics::DeformationGradientBlock> B;
-    for (std::size_t s = range.begin(); s != range.end(); ++s) {
-      const Matrix9d C = m_volumes[s] * m_laws[s].first_piola_derivative(F[s], m_project_psd);
-      const int k = m_map.influence_count(s);
+    for (std::size_t j = range.begin(); j != range.end(); ++j) {
+      const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
+      const int k = m_map.influence_count(j);
       B.resize(static_cast<std::size_t>(k));
-      for (int a = 0; a < k; ++a)
-        B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(s, a);
+      const auto s = static_cast<std::size_t>(m_point_sample[j]);
+      for (int a = 0; a < k; ++a) {
+        B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(j, a);
+        if (m_reduced_shear)
+          B[static_cast<std::size_t>(a)] +=
+              S * (m_centre_map.deformation_gradient_block(s, a) - B[static_cast<std::size_t>(a)]);
+      }
       const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
       for (int b = 0; b < k; ++b) {
         const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];

@@ -20,19 +20,35 @@ struct ElasticEnergyOptions {
   /// Project each sample's 9×9 tangent ∂P/∂F to PSD before assembly (constitutive::project_psd), so the Hessian
   /// is PSD at every q (a Newton descent direction); off = the exact Hessian.
   bool project_psd = false;
+  /// Integrate each sample with its moment-matching cubature (quadrature::moment_cubature: up to 6 points that
+  /// reproduce the sample's volume, first and second moments, with Taylor-shifted weights), so that the strain
+  /// varying inside a sample (bending across a region or an elaston) is integrated; off = one point V_s ψ(F(p_s)).
+  /// Off by default until decided; with REGION samples it is the configuration docs/design/004-locking-study.md
+  /// proposes (the one-point region rule misses the bending strain across a region and is unstable).
+  bool moment_integration = false;
+  /// With moment_integration: selective reduced integration of the shear strains. Each cubature point's F keeps
+  /// its diagonal and skew parts, its symmetric off-diagonal (shear) part is the sample centre's one-point F:
+  /// F_j' = F_j + S(F_s − F_j), S(X) = offdiag(sym X). Normal strains (bending) are integrated by the cubature,
+  /// shear by one point per sample, against the spurious shear of blended affine frames (DESIGN.md §3
+  /// "Locking"; measured to over-soften at 20 frames, docs/design/004-locking-study.md). Exact split for the
+  /// linear law (ψ = ψ_normal + ψ_shear); for nonlinear laws a small-strain device (rigid motions still give zero
+  /// energy, since then F_j = F_s). No effect without moment_integration.
+  bool reduced_shear = false;
 };
 
-/// E(q) = Σ_s V_s ψ_s(F_s(q)) (DESIGN.md §3 "Energy terms"; Faure et al. 2011 eq. 6 with one point per sample).
+/// E(q) = Σ_s Σ_{j in s} V_j ψ_j(F_j(q)) (DESIGN.md §3 "Energy terms"; Faure et al. 2011 eq. 6).
 ///
-/// F_s = J_F,s q from a kinematics::LinearMap at the sample positions (MapOrder::DEFORMATION_GRADIENT, one slot per
-/// Sample::influences entry); ψ_s is the law options.law with the sample's E and ν (from_youngs_modulus).
-///   gradient = Σ_s V_s J_F,sᵀ vec(P_s)
-///   Hessian  = Σ_s V_s Σ_{a,b} B_saᵀ (∂P/∂F)_s B_sb, B_sa = deformation_gradient_block(s, a), 9 × dof_count(type),
-/// assembled into one dof_count(type)² block per pair of frames sharing a sample (pattern fixed at construction).
-/// All three are parallel over samples (TBB) with cost linear in #samples·influences². The elaston moments
-/// (∇F terms) are not integrated: each sample contributes V_s ψ(F(p_s)), exact for voxel samples. value() is
-/// bitwise deterministic (deterministic reduce); hessian() sums thread-local blocks, so it may differ in the last
-/// bits between runs.
+/// Integration points j: one per sample (p_s, V_s; the default), or with options.moment_integration the
+/// quadrature::moment_cubature points of each sample (≤ 6, Σ V_j = V_s, same frames as the sample).
+/// F_j = J_F,j q from a kinematics::LinearMap at the points (MapOrder::DEFORMATION_GRADIENT, one slot per
+/// influence); ψ_j is the law options.law with the point's E and ν (from_youngs_modulus).
+///   gradient = Σ_j V_j J_F,jᵀ vec(P_j)
+///   Hessian  = Σ_j V_j Σ_{a,b} B_jaᵀ (∂P/∂F)_j B_jb, B_ja = deformation_gradient_block(j, a), 9 × dof_count(type),
+/// assembled into one dof_count(type)² block per pair of frames sharing a sample (pattern fixed at construction,
+/// the same with or without moment integration). All three are parallel over points (TBB) with cost linear in
+/// #points·influences². The one-point rule is exact for voxel samples; the cubature is exact for integrands
+/// quadratic in p over any sample. value() is bitwise deterministic (deterministic reduce); hessian() sums
+/// thread-local blocks, so it may differ in the last bits between runs.
 class ElasticEnergy final : public EnergyTerm {
 public:
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
@@ -45,15 +61,29 @@ public:
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override;
 
-  /// The map at the samples (F_s = deformation_gradients(q)[s]).
+  /// The map at the integration points (F_j = deformation_gradients(q)[j]): the samples themselves unless
+  /// moment_integration, then the cubature points of sample s at indices [point_offset(s), point_offset(s + 1)).
   [[nodiscard]] const kinematics::LinearMap& map() const { return m_map; }
-  /// V_s ψ_s(F_s(q)) per sample, joules.
+  /// Number of samples (not points).
+  [[nodiscard]] std::size_t sample_count() const { return m_point_offsets.size() - 1; }
+  /// First integration point of sample `s` (s in [0, sample_count()]).
+  [[nodiscard]] std::size_t point_offset(std::size_t s) const { return m_point_offsets[s]; }
+  /// Volume V_j of integration point j, m³.
+  [[nodiscard]] double point_volume(std::size_t j) const { return m_volumes[j]; }
+  /// The energy of each sample, Σ_{j in s} V_j ψ_j(F_j(q)), joules, sample_count() values.
   [[nodiscard]] std::vector<double> sample_energies(const Eigen::VectorXd& q) const;
 
 private:
+  /// F_j' at every point (F_j, or with reduced_shear its shear part taken from the sample centre).
+  [[nodiscard]] std::vector<Eigen::Matrix3d> point_deformation_gradients(const Eigen::VectorXd& q) const;
+
   kinematics::LinearMap m_map;
-  std::vector<constitutive::ConstitutiveLaw> m_laws; ///< #samples
-  std::vector<double> m_volumes;                     ///< #samples V_s, m³
+  kinematics::LinearMap m_centre_map; ///< reduced_shear: the one-point map at the sample positions
+  bool m_reduced_shear = false;
+  std::vector<constitutive::ConstitutiveLaw> m_laws; ///< #points
+  std::vector<double> m_volumes;                     ///< #points V_j, m³
+  std::vector<std::size_t> m_point_offsets{0};       ///< #samples + 1, first point of each sample
+  std::vector<std::int32_t> m_point_sample;          ///< #points, the sample of each point
   bool m_project_psd = false;
   BlockPattern m_pattern;
   std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks

@@ -1,5 +1,7 @@
 #pragma once
 /// VTK XML UnstructuredGrid (.vtu) output of point sets (frames, samples, probes), for ParaView.
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 
@@ -22,5 +24,17 @@ namespace framesim::io {
 /// @throws InputError naming `path` when it cannot be written. NaN/inf values are written but logged as a warning.
 void write_vtu(std::span<const Eigen::Vector3d> points, std::span<const DataArray> point_data,
                const std::filesystem::path& path);
+
+/// Writes a quad surface mesh (e.g. image::BoundarySurface, deformed) as a .vtu file with VTK_QUAD cells.
+///
+/// @param points      #points vertex positions, metres
+/// @param quads       #quads vertex indices into `points`
+/// @param point_data  arrays with points.size() tuples each (e.g. "displacement [m]")
+/// @param cell_data   arrays with quads.size() tuples each (e.g. "von_mises [Pa]")
+/// @param path        output file, conventionally ending in .vtu
+/// @throws InputError naming `path` when it cannot be written.
+void write_vtu_quads(std::span<const Eigen::Vector3d> points, std::span<const std::array<std::int32_t, 4>> quads,
+                     std::span<const DataArray> point_data, std::span<const DataArray> cell_data,
+                     const std::filesystem::path& path);
 
 } // namespace framesim::io

@@ -27,6 +27,9 @@ struct Frame {
   std::vector<std::int64_t> seed_voxels; ///< voxels where the frame's distance is 0 (>= 1 voxel)
   bool user = false;                     ///< user frames never move during placement
   std::string name;                      ///< user name, or "auto_<n>"
+  /// How the frame is sourced. REGION frames move their seed voxels rigidly: the shape-function stage gives
+  /// those voxels zero compliance (shape::ShapeFunctionOptions::rigid_regions). Automatic frames are POINT.
+  FrameSource::Kind source = FrameSource::Kind::POINT;
 };
 
 } // namespace framesim::sampling

@@ -37,7 +37,8 @@ struct FramePlacement {
 
 /// Resolves user frame sources to voxels: a POINT takes the inside voxel containing it (or, if that voxel is
 /// outside the object, the nearest inside voxel within one voxel diagonal); a REGION takes every inside voxel
-/// whose centre lies in the box. Throws InputError (naming source.where) when a source finds no inside voxel.
+/// whose centre lies in the box and marks the frame Frame::source = REGION (a rigid region for the shape
+/// functions). Throws InputError (naming source.where) when a source finds no inside voxel.
 Frame resolve_frame_source(const material::MaterialImage& material, const FrameSource& source);
 
 /// Places `options.count` automatic frames around the fixed user frames (Faure et al. 2011, §5 "Lloyd

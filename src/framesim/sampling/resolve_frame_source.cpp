@@ -71,6 +71,7 @@ Frame resolve_region(const material::MaterialImage& material, const FrameSource&
   const image::VoxelGrid& grid = material.grid;
   Frame frame;
   frame.user = true;
+  frame.source = FrameSource::Kind::REGION;
   frame.name = source.name;
   const Eigen::AlignedBox3d& box = source.box;
   if (box.min().hasNaN() || box.max().hasNaN())

@@ -9,18 +9,14 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/scene/json_reader.hpp"
+#include "framesim/scene/scene_overrides.hpp"
 #include "framesim/scene/scene_sections.hpp"
 
 namespace framesim::scene {
 
-std::filesystem::path Scene::resolve(const std::string& path) const {
-  const std::filesystem::path p(path);
-  if (p.is_absolute())
-    return p;
-  return (directory / p).lexically_normal();
-}
+namespace {
 
-Scene load_scene(const std::filesystem::path& path) {
+std::string read_scene_text(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(fmt::format("cannot open scene file '{}': Is a directory", path.string()));
@@ -35,18 +31,39 @@ Scene load_scene(const std::filesystem::path& path) {
   text << in.rdbuf();
   if (in.bad())
     throw InputError(fmt::format("cannot read scene file '{}'", path.string()));
-  return parse_scene(text.str(), path);
+  return text.str();
 }
 
-Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages) {
+/// parse_json, with the errors nlohmann reports outside its parse_error too: a number literal too large for a
+/// double (1e999) would otherwise become inf or escape as nlohmann::json::out_of_range.
+nlohmann::json parse_scene_json(const std::string& text, const std::string& file) {
+  try {
+    return parse_json(text, file);
+  } catch (const nlohmann::json::exception& e) {
+    // e.what() reads "[json.exception.out_of_range.406] number overflow parsing '1e999'".
+    std::string reason = e.what();
+    if (const auto bracket = reason.find("] "); reason.starts_with("[json.exception") && bracket != std::string::npos)
+      reason = reason.substr(bracket + 2);
+    throw InputError(fmt::format("{}: malformed JSON: {} (numbers must be finite doubles)", file, reason));
+  }
+}
+
+/// A section's node, or nullptr when the section is absent (the readers then give the defaults).
+const JsonNode* optional_section(const std::optional<JsonNode>& node) {
+  return node ? &*node : nullptr;
+}
+
+/// parse_scene on an already parsed document.
+Scene parse_document(nlohmann::json document, const std::filesystem::path& file_for_messages) {
   const std::string file = file_for_messages.string();
   Scene scene;
   scene.file = file_for_messages;
   scene.directory = file_for_messages.parent_path();
-  scene.raw = parse_json(text, file);
+  scene.raw = std::move(document);
 
   const JsonNode root(scene.raw, file);
-  root.allow_keys({"name", "description", "grid", "materials", "shapes", "frames", "shape_functions"});
+  root.allow_keys({"name", "description", "grid", "materials", "shapes", "frames", "shape_functions", "model",
+                   "samples", "elasticity", "loads", "boundary_conditions", "analysis", "solver", "output"});
   scene.name = root.string_or("name", file_for_messages.stem().string());
   (void)root.string_or("description", "");
 
@@ -56,11 +73,64 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file_for
   scene.grid = read_grid(root.at("grid"), scene.shapes);
 
   const auto frames = root.find("frames");
-  read_frames(frames ? &*frames : nullptr, scene.placement, scene.user_frames);
+  read_frames(optional_section(frames), scene.placement, scene.user_frames);
   scene.placement.where = frames ? frames->where() : file + ": /frames";
   const auto shape_functions = root.find("shape_functions");
-  scene.shape_functions = read_shape_functions(shape_functions ? &*shape_functions : nullptr, scene.placement);
+  scene.shape_functions = read_shape_functions(optional_section(shape_functions), scene.placement);
+
+  // The mechanics sections. Boundary conditions come after the frames: a region held by a frame reuses a user
+  // frame on the same region or adds one.
+  SimulationSpec& simulation = scene.simulation;
+  simulation.model = read_model(optional_section(root.find("model")));
+  const auto samples = root.find("samples");
+  read_samples(optional_section(samples), samples ? samples->where() : file + ": /samples", simulation.samples,
+               simulation.samples_per_frame);
+  simulation.elasticity = read_elasticity(optional_section(root.find("elasticity")));
+  simulation.loads = read_loads(optional_section(root.find("loads")));
+  simulation.boundary_conditions =
+      read_boundary_conditions(optional_section(root.find("boundary_conditions")), scene.user_frames);
+  simulation.analysis = read_analysis(optional_section(root.find("analysis")));
+  simulation.solver = read_solver(optional_section(root.find("solver")));
+  simulation.output = read_output(optional_section(root.find("output")));
   return scene;
+}
+
+} // namespace
+
+std::filesystem::path Scene::resolve(const std::string& path) const {
+  const std::filesystem::path p(path);
+  if (p.is_absolute())
+    return p;
+  return (directory / p).lexically_normal();
+}
+
+Scene load_scene(const std::filesystem::path& path) {
+  return parse_scene(read_scene_text(path), path);
+}
+
+Scene load_scene(const std::filesystem::path& path, std::span<const std::string> overrides) {
+  if (overrides.empty())
+    return load_scene(path);
+  const std::string file = path.string();
+  nlohmann::json document = parse_scene_json(read_scene_text(path), file);
+  std::string applied;
+  for (const auto& assignment : overrides) {
+    try {
+      apply_override(document, assignment);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", file, e.what()));
+    }
+    applied += (applied.empty() ? "" : ", ") + assignment;
+  }
+  try {
+    return parse_document(std::move(document), path);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{} (with --set {})", e.what(), applied));
+  }
+}
+
+Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages) {
+  return parse_document(parse_scene_json(text, file_for_messages.string()), file_for_messages);
 }
 
 } // namespace framesim::scene

@@ -2,6 +2,7 @@
 /// A scene file: grid, materials, shapes, frames and shape-function options (format: docs/scene-format.md).
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "framesim/material/material_shape.hpp"
 #include "framesim/sampling/frame.hpp"
 #include "framesim/sampling/frame_placement.hpp"
+#include "framesim/scene/simulation_spec.hpp"
 #include "framesim/shape/shape_function_options.hpp"
 
 namespace framesim::scene {
@@ -30,6 +32,7 @@ struct Scene {
   sampling::PlacementOptions placement;           ///< automatic frames
   std::vector<sampling::FrameSource> user_frames; ///< fixed user frames, in file order
   shape::ShapeFunctionOptions shape_functions;
+  SimulationSpec simulation; ///< the mechanics sections (model, samples, elasticity, loads, ...); all optional
 
   nlohmann::json raw; ///< the whole document, for sections other stages read themselves
 
@@ -45,10 +48,19 @@ inline constexpr std::int64_t MAX_SCENE_VOXELS = std::int64_t{512} * 512 * 512;
 ///         or is invalid (see parse_scene).
 Scene load_scene(const std::filesystem::path& path);
 
+/// Reads the scene file at `path`, applies `overrides` ("key.path=value", see apply_override in
+/// scene_overrides.hpp) in order, then parses the result. Malformed JSON is reported by line and column of the
+/// file itself (it is parsed before the overrides are applied); any later error names the file and the JSON
+/// pointer, and ends with "(with --set a=1, ...)" so a value that came from an override is not looked for in
+/// the file. @throws InputError as load_scene(path) does, and for a malformed override (naming the file and it).
+Scene load_scene(const std::filesystem::path& path, std::span<const std::string> overrides);
+
 /// Parses scene JSON `text`; `file_for_messages` names the file in every error message and sets Scene::file
 /// and Scene::directory. @throws InputError naming the file and, where it applies, the line and column
 /// (malformed JSON) or the JSON pointer, the bad value and what is allowed (unknown keys with a "did you mean"
 /// suggestion, wrong types, out-of-range values, missing keys, unknown or duplicate material names).
+/// Region boundary conditions held by a frame add their frame to Scene::user_frames (see
+/// read_boundary_conditions in scene_sections.hpp).
 Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages);
 
 } // namespace framesim::scene

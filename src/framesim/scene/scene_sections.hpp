@@ -1,6 +1,7 @@
 #pragma once
 /// The section readers of parse_scene (internal to the scene layer; each validates one part of the document).
 #include <span>
+#include <string>
 #include <vector>
 
 #include "framesim/image/voxel_grid.hpp"
@@ -9,6 +10,7 @@
 #include "framesim/sampling/frame.hpp"
 #include "framesim/sampling/frame_placement.hpp"
 #include "framesim/scene/json_reader.hpp"
+#include "framesim/scene/simulation_spec.hpp"
 #include "framesim/shape/shape_function_options.hpp"
 
 namespace framesim::scene {
@@ -28,5 +30,40 @@ void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
 
 /// /shape_functions (may be absent): defaults for metric and distance come from `placement`.
 shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sampling::PlacementOptions& placement);
+
+// The mechanics sections (mechanics_sections*.cpp). Each may be absent (`node` is then nullptr) and gets the
+// defaults of simulation_spec.hpp.
+
+/// /model: {"frame_type"}.
+ModelSpec read_model(const JsonNode* node);
+
+/// /samples: {"mode", "target" | "target_per_frame", "fit_order", "lloyd_iterations"}. Sets `samples.where` to
+/// `where` (the section's location, also when it is absent) and validates it; `samples_per_frame` is the
+/// "target_per_frame" value or 0.
+void read_samples(const JsonNode* node, const std::string& where, quadrature::SampleOptions& samples,
+                  double& samples_per_frame);
+
+/// /elasticity: {"law", "project_psd", "moment_integration"}.
+ElasticitySpec read_elasticity(const JsonNode* node);
+
+/// /loads: an array of typed loads (gravity, force, traction, point_force, spring) with unique names.
+std::vector<LoadSpec> read_loads(const JsonNode* node);
+
+/// /boundary_conditions: an array of typed conditions (fixed_frames, clamp, motion) with unique names. A region
+/// condition held by the FRAME method reuses the user frame whose region equals its own (to 1e-12 m) or appends
+/// one named "<name>_frame" to `user_frames`. Names in fixed_frames must be user frames or "auto_<n>" (n is
+/// checked against the number of automatic frames once they are placed). A frame held by two conditions is an
+/// error.
+std::vector<BoundaryConditionSpec> read_boundary_conditions(const JsonNode* node,
+                                                            std::vector<sampling::FrameSource>& user_frames);
+
+/// /analysis: {"type", "steps", "time_step", "mass", "damping"}.
+AnalysisSpec read_analysis(const JsonNode* node);
+
+/// /solver: Newton options.
+solve::NewtonOptions read_solver(const JsonNode* node);
+
+/// /output: {"every", "probes", "surface", "frames", "samples"}.
+OutputSpec read_output(const JsonNode* node);
 
 } // namespace framesim::scene

@@ -9,6 +9,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/shape/kernel_weights.hpp"
+#include "framesim/shape/rigid_regions.hpp"
 #include "framesim/shape/voronoi_weights.hpp"
 #include "framesim/shape/weight_fit.hpp"
 
@@ -74,12 +75,21 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     sf.frame_regions.push_back(seed_box(material.grid, f));
   sf.shepard_power = options.shepard_power;
 
-  const distance::Slowness slowness = distance::slowness(material, options.metric);
+  distance::Slowness slowness = distance::slowness(material, options.metric);
+  std::vector<std::int32_t> rigid_owners;
+  if (options.rigid_regions) {
+    rigid_owners = rigid_region_owners(material.grid, frames);
+    make_regions_rigid(rigid_owners, slowness.values);
+  }
+  // Only the Voronoi weights treat regions as rigid bodies (interpolating, w = 1 there, ∇w = 0 by the fit).
+  if (options.kind == ShapeFunctionKind::VORONOI &&
+      std::any_of(rigid_owners.begin(), rigid_owners.end(), [](std::int32_t o) { return o >= 0; }))
+    sf.rigid_owner = rigid_owners;
   distance::DistanceField cells;
   if (options.kind == ShapeFunctionKind::VORONOI) {
     voronoi_weights(material, slowness.values, frames, options.distance_method, sf, cells);
     Progress fit("weight derivative fit", 1);
-    fit_weight_derivatives(material, sf);
+    fit_weight_derivatives(material, sf, rigid_owners);
     fit.advance();
     fit.finish();
   } else {

@@ -20,6 +20,11 @@ struct ShapeFunctionOptions {
   double shepard_power = 2.0; ///< SHEPARD exponent (> 0)
   double hat_radius = 0.0;    ///< HAT support radius R, metres; 0 = automatic
   bool hessians = false;      ///< also fit ∇²w per voxel (needed by elastons)
+  /// Region-sourced frames (sampling::Frame::source == REGION, e.g. a clamped face) move their seed voxels as a
+  /// rigid body: zero compliance inside the region before the VORONOI distances, so the weights are measured
+  /// from the region's boundary faces; fits skip region voxels and give them ∇w = 0 (rigid_regions.hpp). Off:
+  /// the region's voxels keep their material's compliance (half a voxel beyond each face counts).
+  bool rigid_regions = true;
 };
 
 std::string_view to_string(ShapeFunctionKind kind);

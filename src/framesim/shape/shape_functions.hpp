@@ -38,6 +38,10 @@ struct ShapeFunctions {
   std::vector<double> weights;                    ///< #voxels·k weight per slot
   std::vector<Eigen::Vector3d> gradients;         ///< #voxels·k weight gradient per slot, 1/m
   std::vector<Eigen::Matrix3d> hessians;          ///< #voxels·k weight Hessian per slot, 1/m² (has_hessians only)
+  /// #voxels rigid-region owner (rigid_regions.hpp): frame i where the voxel is a seed voxel of region-sourced
+  /// frame i and ShapeFunctionOptions::rigid_regions is on (weight 1 for i, ∇w = 0 there), -1 elsewhere; empty
+  /// when rigid regions are off or no frame is region-sourced.
+  std::vector<std::int32_t> rigid_owner;
 
   [[nodiscard]] std::size_t slot(std::int64_t voxel, int s) const {
     return static_cast<std::size_t>(voxel) * static_cast<std::size_t>(influences) + static_cast<std::size_t>(s);
@@ -65,6 +69,10 @@ struct ShapeFunctions {
   }
   /// The influences of `voxel` as a list (used slots only).
   [[nodiscard]] std::vector<Influence> at(std::int64_t voxel) const;
+  /// The rigid region frame owning `voxel`, or -1 (also when rigid_owner is empty).
+  [[nodiscard]] std::int32_t rigid_owner_of(std::int64_t voxel) const {
+    return rigid_owner.empty() ? -1 : rigid_owner[static_cast<std::size_t>(voxel)];
+  }
   [[nodiscard]] std::int32_t frame_count() const { return static_cast<std::int32_t>(frame_positions.size()); }
 };
 

@@ -28,7 +28,8 @@ double voronoi_weight(double d, double b, bool in_cell);
 ///    each border face, ½(D(y) + d_i(y)) − D(x) on the near side), both limited to twice the cell's radius.
 /// 3. w_i = voronoi_weight(d_i, b_i); the k largest per voxel are kept, then normalised.
 ///
-/// @param slowness  per-voxel slowness of the chosen metric (distance::slowness(...).values)
+/// @param slowness  per-voxel slowness of the chosen metric (distance::slowness(...).values), with rigid regions
+///                  already applied (make_regions_rigid()) when wanted
 /// @param out       storage from allocate_shape_functions(), filled in place (frames, weights)
 /// @param voronoi   receives D(x) and the cell labels
 /// Throws InputError when an inside voxel is reached by no frame (a part of the object without a frame).

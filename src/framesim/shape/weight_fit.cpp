@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <tbb/parallel_for.h>
 
+#include "framesim/core/error.hpp"
 #include "framesim/shape/normalization.hpp"
 
 namespace framesim::shape {
@@ -55,11 +56,16 @@ struct Neighbour {
 
 } // namespace
 
-void fit_weight_derivatives(const material::MaterialImage& material, ShapeFunctions& sf) {
+void fit_weight_derivatives(const material::MaterialImage& material, ShapeFunctions& sf,
+                            std::span<const std::int32_t> rigid_owners) {
   const image::VoxelGrid& grid = material.grid;
   const Eigen::Vector3d h = grid.spacing;
   const std::int64_t n = grid.voxel_count();
   const bool hessians = sf.has_hessians;
+  const bool has_rigid = !rigid_owners.empty();
+  FRAMESIM_CHECK(!has_rigid || rigid_owners.size() == static_cast<std::size_t>(n),
+                 "{} rigid owners for a grid of {} voxels", rigid_owners.size(), n);
+  auto rigid = [&](std::int64_t v) { return has_rigid && rigid_owners[static_cast<std::size_t>(v)] >= 0; };
 
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n, 1024), [&](const tbb::blocked_range<std::int64_t>& r) {
     std::vector<Neighbour> neighbours;
@@ -71,6 +77,15 @@ void fit_weight_derivatives(const material::MaterialImage& material, ShapeFuncti
       const int count = sf.count(v);
       if (count == 0)
         continue;
+      if (rigid(v)) {
+        // Part of a rigid body: its frame's weight is exactly 1 there (interpolation), so constant.
+        for (int s = 0; s < count; ++s) {
+          sf.gradients[sf.slot(v, s)].setZero();
+          if (hessians)
+            sf.hessians[sf.slot(v, s)].setZero();
+        }
+        continue;
+      }
       const std::int32_t label = material.label[static_cast<std::size_t>(v)];
       const Eigen::Vector3i ijk = grid.coords(v);
       neighbours.clear();
@@ -84,7 +99,8 @@ void fit_weight_derivatives(const material::MaterialImage& material, ShapeFuncti
             if (!grid.contains(u))
               continue;
             const std::int64_t ui = grid.index(u);
-            if (!material.inside[static_cast<std::size_t>(ui)] || material.label[static_cast<std::size_t>(ui)] != label)
+            if (!material.inside[static_cast<std::size_t>(ui)] ||
+                material.label[static_cast<std::size_t>(ui)] != label || rigid(ui))
               continue;
             neighbours.push_back({ui, o.cast<double>()});
           }

@@ -1,5 +1,8 @@
 #pragma once
 /// Weight gradients and Hessians by local least-squares polynomial fits that never straddle a material interface.
+#include <cstdint>
+#include <span>
+
 #include "framesim/material/material_image.hpp"
 #include "framesim/shape/shape_functions.hpp"
 
@@ -14,7 +17,12 @@ namespace framesim::shape {
 /// the neighbourhood does not span (a one-voxel-thick plate) get a zero derivative (least-norm solution). When a
 /// quadratic fit is not determined the Hessian is left at zero and the linear fit gives the gradient.
 /// Afterwards Σ∇w = 0 (and Σ∇²w = 0) is restored per voxel over its listed frames only.
+///
+/// Rigid regions (`rigid_owners`, #voxels from rigid_region_owners(), or empty for none): a voxel with an owner
+/// is part of a rigid body, so all its derivatives are zero; a voxel without one never uses such voxels in its
+/// fit, because the weights kink on the region's faces (constant inside, sloped outside), as at an interface.
 /// Precondition: weights normalised (Σw = 1 per inside voxel).
-void fit_weight_derivatives(const material::MaterialImage& material, ShapeFunctions& sf);
+void fit_weight_derivatives(const material::MaterialImage& material, ShapeFunctions& sf,
+                            std::span<const std::int32_t> rigid_owners = {});
 
 } // namespace framesim::shape

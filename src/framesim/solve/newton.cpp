@@ -35,6 +35,9 @@ std::string SolveReport::summary() const {
 
 namespace {
 
+/// Relative size of energy changes that are round-off (a few ulps of the sums of many terms).
+constexpr double ROUNDOFF = 1e-13;
+
 Eigen::SparseMatrix<double> shifted(const Eigen::SparseMatrix<double>& H, double shift) {
   Eigen::SparseMatrix<double> I(H.rows(), H.cols());
   I.setIdentity();
@@ -100,6 +103,14 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
         accepted = true;
         break;
       }
+      // Near the solution the energy change drops below round-off and Armijo becomes a coin toss; there a full
+      // step that does not raise the energy beyond round-off and reduces the gradient is taken instead.
+      if (alpha == 1.0 && std::isfinite(trial_energy) &&
+          trial_energy <= energy + ROUNDOFF * std::max(std::abs(energy), std::abs(report.initial_energy)) &&
+          objective.gradient(trial).norm() < report.gradient_norm) {
+        accepted = true;
+        break;
+      }
       alpha *= options.backtrack;
       ++report.line_search_backtracks;
     }
@@ -128,7 +139,9 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       report.status = SolveStatus::CONVERGED_GRADIENT;
       return report;
     }
-    if (alpha == 1.0 && report.step_norm <= options.step_tolerance * std::max(1.0, q.norm())) {
+    // The full Newton step estimates the distance to the solution: once it is below the tolerance the iterate is
+    // converged even when the line search shortened it (at round-off level the energy barely changes).
+    if (dq.norm() <= options.step_tolerance * std::max(1.0, q.norm())) {
       report.status = SolveStatus::CONVERGED_STEP;
       return report;
     }

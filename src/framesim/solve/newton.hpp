@@ -13,7 +13,7 @@ namespace framesim::solve {
 struct NewtonOptions {
   int max_iterations = 50;
   double gradient_tolerance = 1e-8; ///< converged when |∇E| <= tol · max(1, |∇E(q₀)|) ...
-  double step_tolerance = 1e-12;    ///< ... or when |Δq| <= tol · max(1, |q|) after a full step
+  double step_tolerance = 1e-12;    ///< ... or when the Newton step |Δq| <= tol · max(1, |q|)
   double armijo = 1e-4;             ///< sufficient decrease: E(q + αΔq) <= E(q) + armijo·α·∇E·Δq
   double backtrack = 0.5;           ///< α ← backtrack·α
   int max_line_search_steps = 40;

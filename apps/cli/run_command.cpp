@@ -1,0 +1,156 @@
+#include "run_command.hpp"
+
+#include <chrono>
+#include <fstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/result_writer.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/simulation.hpp"
+
+namespace framesim::cli {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// JSON number, or null for a non-finite value (JSON has no NaN).
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
+  return {{"step", r.step},
+          {"time", r.time},
+          {"accepted", r.accepted},
+          {"status", std::string(solve::to_string(r.solve.status))},
+          {"newton_iterations", r.solve.iterations},
+          {"initial_gradient_norm", number(r.solve.initial_gradient_norm)},
+          {"gradient_norm", number(r.solve.gradient_norm)},
+          {"step_norm", number(r.solve.step_norm)},
+          {"energy", number(r.solve.energy)},
+          {"elastic_energy", number(r.elastic_energy)},
+          {"kinetic_energy", number(r.kinetic_energy)},
+          {"line_search_backtracks", r.solve.line_search_backtracks},
+          {"regularisations", r.solve.regularisations},
+          {"solve_seconds", r.seconds},
+          {"output_seconds", output_seconds}};
+}
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out)
+    throw InputError(fmt::format("cannot write '{}'", path.string()));
+}
+
+} // namespace
+
+void add_run_command(CLI::App& app, RunArguments& arguments, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Simulate a scene (static load steps or implicit Euler) and write ParaView series, probes and stats");
+  cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+  cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
+  cmd->add_option("--steps", arguments.steps, "number of steps (overrides analysis.steps)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--set", arguments.overrides,
+                  "override a scene value before parsing, e.g. --set analysis.time_step=0.005 --set frames.count=20");
+  cmd->callback([&] { exit_code = run_simulation(arguments); });
+}
+
+int run_simulation(const RunArguments& arguments) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::string> overrides = arguments.overrides;
+  if (arguments.steps)
+    overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
+  const scene::Scene scene = scene::load_scene(arguments.scene, overrides);
+  const scene::Precomputation pre = scene::precompute(scene);
+  scene::Simulation simulation(scene, pre);
+  scene::ResultWriter writer(simulation, arguments.output);
+  const scene::SimulationSpec& spec = scene.simulation;
+
+  nlohmann::json stats;
+  stats["scene"] = scene.file.string();
+  stats["name"] = scene.name;
+  stats["analysis"] = spec.analysis.kind == scene::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
+  stats["time_step"] = spec.analysis.time_step;
+  stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.frame_type()));
+  stats["law"] = std::string(constitutive::to_string(spec.elasticity.law));
+  stats["frames"] = simulation.frame_rest_positions().size();
+  stats["samples"] = simulation.samples().size();
+  stats["sample_mode"] = std::string(quadrature::to_string(simulation.samples().mode));
+  stats["integration_points"] = simulation.elastic().map().point_count();
+  stats["voxels"] = simulation.mass_points().size();
+  stats["dofs"] = simulation.dof_count();
+  stats["free_dofs"] = simulation.free_dof_count();
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& t : pre.timings)
+    timings[t.stage] = t.seconds;
+  for (const auto& t : simulation.timings())
+    timings[t.stage] = t.seconds;
+  stats["precompute_seconds"] = timings;
+  stats["steps"] = nlohmann::json::array();
+
+  auto output_start = std::chrono::steady_clock::now();
+  writer.write(); // the rest state, step 0
+  double output_seconds = seconds_since(output_start);
+  const int steps = spec.analysis.steps;
+  int newton_iterations = 0;
+  double solve_seconds = 0.0;
+  int exit_code = 0;
+  {
+    Progress progress("simulation steps", static_cast<std::size_t>(steps));
+    for (int s = 0; s < steps; ++s) {
+      const scene::StepReport report = simulation.step();
+      newton_iterations += report.solve.iterations;
+      solve_seconds += report.seconds;
+      double step_output = 0.0;
+      if (!report.ok()) {
+        stats["steps"].push_back(step_json(report, 0.0));
+        stats["failure"] = fmt::format("step {} (t = {:g} s): {}{}", report.step, report.time, report.solve.summary(),
+                                       report.solve.converged() ? " but the state is not finite" : "");
+        logger().error("{}: {}; the run stops here (the series ends at step {})", scene.file.string(),
+                       stats["failure"].get<std::string>(), simulation.step_index());
+        exit_code = EXIT_SOLVER_FAILED;
+        break;
+      }
+      logger().debug("step {}: {}", report.step, report.solve.summary());
+      if (report.step % spec.output.every == 0 || s + 1 == steps) {
+        output_start = std::chrono::steady_clock::now();
+        writer.write();
+        step_output = seconds_since(output_start);
+        output_seconds += step_output;
+      }
+      stats["steps"].push_back(step_json(report, step_output));
+      progress.advance();
+    }
+    if (exit_code == 0)
+      progress.finish();
+  }
+  stats["result"] = exit_code == 0 ? "ok" : "solver failed";
+  stats["totals"] = {{"steps", simulation.step_index()},
+                     {"newton_iterations", newton_iterations},
+                     {"solve_seconds", solve_seconds},
+                     {"output_seconds", output_seconds},
+                     {"wall_seconds", seconds_since(start)},
+                     {"max_penalty_violation", simulation.max_penalty_violation()}};
+  nlohmann::json probes = nlohmann::json::object();
+  const auto u = writer.probe_displacements();
+  for (std::size_t p = 0; p < u.size(); ++p)
+    probes[spec.output.probes[p].name] = {u[p].x(), u[p].y(), u[p].z()};
+  stats["final_probe_displacements"] = probes;
+  write_json(arguments.output / "stats.json", stats);
+  if (exit_code == 0)
+    logger().info("{} steps, {} Newton iterations, {:.3g} s solving; results in {}", simulation.step_index(),
+                  newton_iterations, solve_seconds, arguments.output.string());
+  return exit_code;
+}
+
+} // namespace framesim::cli

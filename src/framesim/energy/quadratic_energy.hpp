@@ -1,0 +1,48 @@
+#pragma once
+/// A quadratic term ½ (q − c)ᵀ H (q − c) with a constant matrix: Rayleigh damping of an implicit Euler step.
+#include <utility>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/core/error.hpp"
+#include "framesim/energy/energy_term.hpp"
+
+namespace framesim::energy {
+
+/// E(q) = ½ (q − c)ᵀ H (q − c), gradient H (q − c), Hessian H. With H = D/h (D = αM + βK the Rayleigh damping
+/// matrix, h the time step) and c = q_n, its gradient D (q − q_n)/h = D v_{n+1} is the damping force of a
+/// backward Euler step (the dissipation potential of Rayleigh damping, linearised at q_n).
+/// `matrix`: symmetric PSD, dof_count()²; set_matrix() must keep the pattern for the solver's symbolic analysis.
+class QuadraticEnergy final : public EnergyTerm {
+public:
+  explicit QuadraticEnergy(Eigen::SparseMatrix<double> matrix)
+      : m_matrix(std::move(matrix)), m_centre(Eigen::VectorXd::Zero(m_matrix.rows())) {
+    FRAMESIM_CHECK(m_matrix.rows() == m_matrix.cols(), "matrix {}x{}", m_matrix.rows(), m_matrix.cols());
+  }
+  [[nodiscard]] Eigen::Index dof_count() const override { return m_matrix.rows(); }
+  [[nodiscard]] double value(const Eigen::VectorXd& q) const override {
+    const Eigen::VectorXd d = q - m_centre;
+    return 0.5 * d.dot(m_matrix * d);
+  }
+  [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override { return m_matrix * (q - m_centre); }
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override { return m_matrix; }
+
+  void set_matrix(Eigen::SparseMatrix<double> matrix) {
+    FRAMESIM_CHECK(matrix.rows() == dof_count() && matrix.cols() == dof_count(), "matrix {}x{}, expected {}",
+                   matrix.rows(), matrix.cols(), dof_count());
+    m_matrix = std::move(matrix);
+  }
+  void set_centre(const Eigen::VectorXd& centre) {
+    FRAMESIM_CHECK(centre.size() == dof_count(), "centre has {} entries, expected {}", centre.size(), dof_count());
+    m_centre = centre;
+  }
+  [[nodiscard]] const Eigen::SparseMatrix<double>& matrix() const { return m_matrix; }
+  [[nodiscard]] const Eigen::VectorXd& centre() const { return m_centre; }
+
+private:
+  Eigen::SparseMatrix<double> m_matrix;
+  Eigen::VectorXd m_centre;
+};
+
+} // namespace framesim::energy

@@ -1,0 +1,219 @@
+#include "framesim/scene/result_writer.hpp"
+
+#include <algorithm>
+#include <map>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "framesim/constitutive/stress_measures.hpp"
+#include "framesim/core/error.hpp"
+#include "framesim/io/vtu_writer.hpp"
+#include "framesim/shape/shape_function_evaluator.hpp"
+
+namespace framesim::scene {
+
+namespace {
+
+void make_directory(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec)
+    throw InputError(fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
+}
+
+std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x, const kinematics::LinearMap& map) {
+  std::vector<Eigen::Vector3d> u(x.size());
+  for (std::size_t p = 0; p < x.size(); ++p)
+    u[p] = x[p] - map.rest_position(p);
+  return u;
+}
+
+std::vector<double> von_mises(const std::vector<Eigen::Matrix3d>& F,
+                              const std::vector<constitutive::ConstitutiveLaw>& laws) {
+  std::vector<double> out(F.size());
+  for (std::size_t p = 0; p < F.size(); ++p)
+    out[p] = constitutive::von_mises_stress(constitutive::cauchy_stress(laws[p].first_piola(F[p]), F[p]));
+  return out;
+}
+
+} // namespace
+
+ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path directory)
+    : m_sim(&simulation), m_dir(std::move(directory)) {
+  make_directory(m_dir);
+  const Precomputation& pre = simulation.precomputation();
+  const SimulationSpec& spec = simulation.spec();
+  const auto type = simulation.frame_type();
+  const auto frames = simulation.frame_rest_positions();
+  const shape::ShapeFunctionEvaluator evaluator(pre.shape_functions, pre.material);
+  const auto law_of_voxel = [&](std::int64_t v) {
+    const auto i = static_cast<std::size_t>(v);
+    return constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, pre.material.youngs_modulus[i],
+                                                              pre.material.poisson_ratio[i]);
+  };
+  if (spec.output.surface) {
+    m_surface = image::boundary_surface(pre.material.grid, pre.material.inside);
+    std::vector<kinematics::PointInfluences> vertices;
+    vertices.reserve(m_surface.vertices.size());
+    for (const Eigen::Vector3d& v : m_surface.vertices)
+      vertices.push_back({v, evaluator.evaluate(v).influences});
+    m_vertex_map = kinematics::LinearMap(type, frames, vertices, kinematics::MapOrder::POINT);
+    std::map<std::int64_t, std::int32_t> slot;
+    std::vector<kinematics::PointInfluences> voxels;
+    for (std::int64_t v : m_surface.quad_voxel) {
+      const auto [it, added] = slot.try_emplace(v, static_cast<std::int32_t>(voxels.size()));
+      if (added) {
+        voxels.push_back({pre.material.grid.centre(v), pre.shape_functions.at(v)});
+        m_face_laws.push_back(law_of_voxel(v));
+      }
+      m_quad_slot.push_back(it->second);
+    }
+    m_face_voxel_map = kinematics::LinearMap(type, frames, voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
+    make_directory(m_dir / "surface");
+    m_surface_pvd = std::make_unique<io::PvdWriter>(m_dir / "surface.pvd");
+  }
+  if (spec.output.frames) {
+    make_directory(m_dir / "frames");
+    m_frames_pvd = std::make_unique<io::PvdWriter>(m_dir / "frames.pvd");
+  }
+  if (spec.output.samples) {
+    std::vector<kinematics::PointInfluences> points;
+    for (const quadrature::Sample& s : simulation.samples().samples) {
+      points.push_back({s.position, s.influences});
+      m_sample_laws.push_back(
+          constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, s.youngs_modulus, s.poisson_ratio));
+    }
+    m_sample_map = kinematics::LinearMap(type, frames, points, kinematics::MapOrder::DEFORMATION_GRADIENT);
+    make_directory(m_dir / "samples");
+    m_samples_pvd = std::make_unique<io::PvdWriter>(m_dir / "samples.pvd");
+  }
+  std::vector<kinematics::PointInfluences> probes;
+  for (const ProbeSpec& probe : spec.output.probes) {
+    const shape::PointShapeFunctions sf = evaluator.evaluate(probe.point);
+    if (sf.location == shape::PointLocation::FAR_OUTSIDE)
+      throw InputError(fmt::format("{}: probe '{}' at [{:g}, {:g}, {:g}] lies outside the object",
+                                   simulation.scene().file.string(), probe.name, probe.point.x(), probe.point.y(),
+                                   probe.point.z()));
+    probes.push_back({probe.point, sf.influences});
+  }
+  m_probe_map = kinematics::LinearMap(type, frames, probes, kinematics::MapOrder::POINT);
+  const std::filesystem::path csv = m_dir / "probes.csv";
+  m_probes.open(csv);
+  if (!m_probes)
+    throw InputError(fmt::format("cannot write '{}'", csv.string()));
+  m_probes << "step,time";
+  for (const ProbeSpec& probe : spec.output.probes)
+    m_probes << ',' << probe.name << "_ux," << probe.name << "_uy," << probe.name << "_uz";
+  m_probes << '\n';
+  m_probes.flush();
+}
+
+std::vector<Eigen::Vector3d> ResultWriter::probe_displacements() const {
+  return displacements(m_probe_map.points(m_sim->q()), m_probe_map);
+}
+
+void ResultWriter::write() {
+  const Eigen::VectorXd& q = m_sim->q();
+  FRAMESIM_CHECK(q.allFinite(), "refusing to write a non-finite state at step {}", m_sim->step_index());
+  const std::string stem = fmt::format("{:06d}", m_sim->step_index());
+  if (m_surface_pvd) {
+    const auto file = m_dir / "surface" / ("surface_" + stem + ".vtu");
+    write_surface(q, file);
+    m_surface_pvd->add(m_sim->time(), file);
+  }
+  if (m_frames_pvd) {
+    const auto file = m_dir / "frames" / ("frames_" + stem + ".vtu");
+    write_frames(q, file);
+    m_frames_pvd->add(m_sim->time(), file);
+  }
+  if (m_samples_pvd) {
+    const auto file = m_dir / "samples" / ("samples_" + stem + ".vtu");
+    write_samples(q, file);
+    m_samples_pvd->add(m_sim->time(), file);
+  }
+  write_probes(q);
+}
+
+void ResultWriter::write_surface(const Eigen::VectorXd& q, const std::filesystem::path& file) {
+  const std::vector<Eigen::Vector3d> x = m_vertex_map.points(q);
+  const std::vector<Eigen::Vector3d> u = displacements(x, m_vertex_map);
+  const std::vector<double> voxel_stress = von_mises(m_face_voxel_map.deformation_gradients(q), m_face_laws);
+  const material::MaterialImage& material = m_sim->precomputation().material;
+  std::vector<double> stress(m_surface.size());
+  std::vector<double> E(m_surface.size());
+  std::vector<std::int32_t> label(m_surface.size());
+  m_last_max_von_mises = 0.0;
+  for (std::size_t f = 0; f < m_surface.size(); ++f) {
+    stress[f] = voxel_stress[static_cast<std::size_t>(m_quad_slot[f])];
+    const auto v = static_cast<std::size_t>(m_surface.quad_voxel[f]);
+    E[f] = material.youngs_modulus[v];
+    label[f] = material.label[v];
+    m_last_max_von_mises = std::max(m_last_max_von_mises, stress[f]);
+  }
+  const std::vector<io::DataArray> point_data = {io::DataArray::vectors("displacement [m]", u)};
+  const std::vector<io::DataArray> cell_data = {io::DataArray::scalars<double>("von_mises [Pa]", stress),
+                                                io::DataArray::scalars<double>("youngs_modulus [Pa]", E),
+                                                io::DataArray::scalars<std::int32_t>("material", label)};
+  io::write_vtu_quads(x, m_surface.quads, point_data, cell_data, file);
+}
+
+void ResultWriter::write_frames(const Eigen::VectorXd& q, const std::filesystem::path& file) {
+  const auto rest = m_sim->frame_rest_positions();
+  const int n = kinematics::dof_count(m_sim->frame_type());
+  const int M = kinematics::monomial_count(m_sim->frame_type());
+  const std::size_t count = rest.size();
+  std::vector<Eigen::Vector3d> x(count), u(count);
+  std::array<std::vector<Eigen::Vector3d>, 3> axes;
+  for (auto& a : axes)
+    a.resize(count);
+  std::vector<std::int32_t> index(count);
+  const std::vector<std::uint8_t> fixed = m_sim->fixed_frames();
+  for (std::size_t i = 0; i < count; ++i) {
+    const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
+    x[i] = q.segment<3>(offset);
+    u[i] = x[i] - rest[i];
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+        axes[static_cast<std::size_t>(c)][i][r] = q[offset + 3 + r * M + c];
+    index[i] = static_cast<std::int32_t>(i);
+  }
+  const std::vector<io::DataArray> data = {
+      io::DataArray::scalars<std::int32_t>("frame", index), io::DataArray::vectors("displacement [m]", u),
+      io::DataArray::vectors("axis_x", axes[0]),           io::DataArray::vectors("axis_y", axes[1]),
+      io::DataArray::vectors("axis_z", axes[2]),           io::DataArray::scalars<std::uint8_t>("fixed", fixed)};
+  io::write_vtu(x, data, file);
+}
+
+void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem::path& file) {
+  const std::vector<Eigen::Vector3d> x = m_sample_map.points(q);
+  const std::vector<Eigen::Vector3d> u = displacements(x, m_sample_map);
+  const std::vector<double> stress = von_mises(m_sample_map.deformation_gradients(q), m_sample_laws);
+  const std::vector<double> energies = m_sim->elastic().sample_energies(q);
+  const auto& samples = m_sim->samples().samples;
+  std::vector<double> volume(samples.size()), E(samples.size()), psi(samples.size());
+  for (std::size_t s = 0; s < samples.size(); ++s) {
+    volume[s] = samples[s].volume;
+    E[s] = samples[s].youngs_modulus;
+    psi[s] = energies[s] / samples[s].volume;
+  }
+  const std::vector<io::DataArray> data = {io::DataArray::scalars<double>("von_mises [Pa]", stress),
+                                           io::DataArray::vectors("displacement [m]", u),
+                                           io::DataArray::scalars<double>("volume [m3]", volume),
+                                           io::DataArray::scalars<double>("youngs_modulus [Pa]", E),
+                                           io::DataArray::scalars<double>("energy_density [J/m3]", psi)};
+  io::write_vtu(x, data, file);
+}
+
+void ResultWriter::write_probes(const Eigen::VectorXd& q) {
+  const std::vector<Eigen::Vector3d> u = displacements(m_probe_map.points(q), m_probe_map);
+  m_probes << m_sim->step_index() << ',' << fmt::format("{:.17g}", m_sim->time());
+  for (const Eigen::Vector3d& d : u)
+    m_probes << fmt::format(",{:.17g},{:.17g},{:.17g}", d.x(), d.y(), d.z());
+  m_probes << '\n';
+  m_probes.flush();
+  if (!m_probes)
+    throw InputError(fmt::format("cannot write '{}'", (m_dir / "probes.csv").string()));
+}
+
+} // namespace framesim::scene

@@ -1,0 +1,65 @@
+#pragma once
+/// The files `framesim run` writes: ParaView series of the deformed surface, the frames and the samples, and the
+/// probe displacements as CSV.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framesim/constitutive/constitutive_law.hpp"
+#include "framesim/image/boundary_surface.hpp"
+#include "framesim/io/pvd_writer.hpp"
+#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/scene/simulation.hpp"
+
+namespace framesim::scene {
+
+/// Writes the state of a Simulation at output steps into `directory` (docs/cli.md "run" lists the files):
+///   surface.pvd + surface/surface_NNNNNN.vtu   the deformed boundary surface (quads on the voxel faces): point data
+///                                               displacement; cell data von Mises stress, E, material label
+///   frames.pvd + frames/frames_NNNNNN.vtu       frame origins with their axes (columns of A), displacement, fixed
+///   samples.pvd + samples/samples_NNNNNN.vtu   integration samples: displacement, volume, E, von Mises, ψ
+///   probes.csv                                 step, time, then x, y, z displacement of every output.probes entry
+/// The series files are rewritten at every output, so they open in ParaView while a run is going on.
+class ResultWriter {
+public:
+  /// Precomputes the surface and the maps of its vertices, its voxels, the samples and the probes. Creates
+  /// `directory`. `simulation` must outlive this object. Throws InputError when the directory cannot be created
+  /// or a probe lies outside the object.
+  ResultWriter(const Simulation& simulation, std::filesystem::path directory);
+
+  /// Writes every enabled output for the simulation's current state (step index and time). Throws InputError
+  /// when a file cannot be written, and InternalError (never writing it) when the state is not finite.
+  void write();
+
+  /// Displacement of each probe at the current state, metres.
+  [[nodiscard]] std::vector<Eigen::Vector3d> probe_displacements() const;
+  /// Largest von Mises stress of the surface at the last write, pascals.
+  [[nodiscard]] double last_max_von_mises() const { return m_last_max_von_mises; }
+
+private:
+  void write_surface(const Eigen::VectorXd& q, const std::filesystem::path& file);
+  void write_frames(const Eigen::VectorXd& q, const std::filesystem::path& file);
+  void write_samples(const Eigen::VectorXd& q, const std::filesystem::path& file);
+  void write_probes(const Eigen::VectorXd& q);
+
+  const Simulation* m_sim;
+  std::filesystem::path m_dir;
+  image::BoundarySurface m_surface;
+  kinematics::LinearMap m_vertex_map;                      ///< surface vertices (POINT)
+  kinematics::LinearMap m_face_voxel_map;                  ///< distinct voxels under the surface (F)
+  std::vector<std::int32_t> m_quad_slot;                   ///< #quads index into m_face_voxel_map points
+  std::vector<constitutive::ConstitutiveLaw> m_face_laws;  ///< per face voxel
+  kinematics::LinearMap m_sample_map;                      ///< sample centroids (F)
+  std::vector<constitutive::ConstitutiveLaw> m_sample_laws; ///< per sample
+  kinematics::LinearMap m_probe_map;                       ///< probes (POINT)
+  std::unique_ptr<io::PvdWriter> m_surface_pvd;
+  std::unique_ptr<io::PvdWriter> m_frames_pvd;
+  std::unique_ptr<io::PvdWriter> m_samples_pvd;
+  std::ofstream m_probes;
+  double m_last_max_von_mises = 0.0;
+};
+
+} // namespace framesim::scene

@@ -1,0 +1,264 @@
+// Simulation: building the samples, energy terms and constraints of a scene.
+#include "framesim/scene/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/energy/gravity_energy.hpp"
+#include "framesim/energy/mass_matrix.hpp"
+#include "framesim/energy/point_force_energy.hpp"
+#include "framesim/energy/region_force_energy.hpp"
+#include "framesim/image/boundary_surface.hpp"
+#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/quadrature/build_samples.hpp"
+#include "framesim/shape/shape_function_evaluator.hpp"
+
+namespace framesim::scene {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Penalty stiffness per unit mass (1/s²) when the scene gives none: the springs of a voxel are PENALTY_RATIO
+/// times as stiff as the voxel's own axial stiffness E·h (k ρ h³ = ratio · E h), so the held points drift by
+/// about 1/ratio of the strain the neighbouring material sees. docs/design/005-boundary-conditions.md measures it.
+constexpr double PENALTY_RATIO = 1e4;
+
+} // namespace
+
+Simulation::Simulation(const Scene& scene, const Precomputation& pre)
+    : m_scene(&scene), m_pre(&pre), m_type(scene.simulation.model.frame_type),
+      m_frame_positions(pre.shape_functions.frame_positions), m_solver(scene.simulation.solver.linear_solver) {
+  const SimulationSpec& spec = scene.simulation;
+  const auto start = std::chrono::steady_clock::now();
+  quadrature::SampleOptions sample_options = spec.samples;
+  if (spec.samples_per_frame > 0.0)
+    sample_options.target_count =
+        static_cast<int>(std::lround(spec.samples_per_frame * static_cast<double>(m_frame_positions.size())));
+  m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options);
+  m_timings.push_back({"samples", seconds_since(start)});
+  logger().info("{} samples ({} mode, {} regions, {} splits) for {} frames", m_samples.size(),
+                quadrature::to_string(m_samples.mode), m_samples.region_count, m_samples.splits,
+                m_frame_positions.size());
+
+  const auto assembly = std::chrono::steady_clock::now();
+  energy::ElasticEnergyOptions elastic;
+  elastic.law = spec.elasticity.law;
+  elastic.project_psd = spec.elasticity.project_psd;
+  elastic.moment_integration = spec.elasticity.moment_integration;
+  m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_samples.samples, elastic);
+  m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
+  m_total->add(m_elastic);
+  m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
+  m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
+  m_rest = kinematics::rest_dofs(m_type, m_frame_positions);
+  m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
+  build_loads();
+  build_boundary_conditions();
+  build_dynamics();
+  m_q = m_rest;
+  m_v = Eigen::VectorXd::Zero(m_rest.size());
+  apply_time(0.0, m_q);
+  m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, m_q);
+  m_timings.push_back({"assembly", seconds_since(assembly)});
+  logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());
+}
+
+kinematics::PointInfluences Simulation::point_influences(const Eigen::Vector3d& point, const std::string& where) const {
+  const shape::ShapeFunctionEvaluator evaluator(m_pre->shape_functions, m_pre->material);
+  const shape::PointShapeFunctions sf = evaluator.evaluate(point);
+  if (sf.location == shape::PointLocation::FAR_OUTSIDE)
+    throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
+                                 "any inside voxel centre)",
+                                 where, point.x(), point.y(), point.z()));
+  return {point, sf.influences};
+}
+
+void Simulation::build_loads() {
+  const SimulationSpec& spec = m_scene->simulation;
+  std::unique_ptr<image::BoundarySurface> surface;
+  for (const LoadSpec& load : spec.loads) {
+    std::shared_ptr<const energy::EnergyTerm> term;
+    switch (load.kind) {
+    case LoadSpec::Kind::GRAVITY:
+      term = std::make_shared<energy::LinearEnergy>(
+          energy::gravity_energy(m_mass_map, m_mass_points.masses, load.vector));
+      break;
+    case LoadSpec::Kind::REGION_FORCE:
+      term = std::make_shared<energy::LinearEnergy>(energy::region_force_energy(
+          m_mass_map,
+          load.distribution == LoadSpec::Distribution::MASS ? m_mass_points.masses : m_mass_points.volumes,
+          load.box, load.vector, load.where));
+      break;
+    case LoadSpec::Kind::TRACTION: {
+      if (!surface)
+        surface = std::make_unique<image::BoundarySurface>(
+            image::boundary_surface(m_pre->material.grid, m_pre->material.inside));
+      const shape::ShapeFunctionEvaluator evaluator(m_pre->shape_functions, m_pre->material);
+      const int normal = 2 * load.face_axis + (load.face_sign > 0 ? 1 : 0);
+      const image::VoxelGrid& grid = m_pre->material.grid;
+      const double face_area = grid.voxel_volume() / grid.spacing[load.face_axis];
+      std::vector<kinematics::PointInfluences> points;
+      std::vector<Eigen::Vector3d> forces;
+      for (std::size_t f = 0; f < surface->size(); ++f) {
+        if (surface->quad_normal[f] != normal || !load.box.contains(surface->centre(f)))
+          continue;
+        const Eigen::Vector3d c = surface->centre(f);
+        points.push_back({c, evaluator.evaluate(c).influences});
+        forces.push_back(face_area * load.vector);
+      }
+      if (points.empty())
+        throw InputError(fmt::format("{}: no boundary face with outward normal {}{} has its centre in the region",
+                                     load.where, load.face_sign > 0 ? '+' : '-', "xyz"[load.face_axis]));
+      const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
+      term = std::make_shared<energy::LinearEnergy>(map.points_transpose_times(forces));
+      logger().debug("{}: traction on {} faces, total force [{:g}, {:g}, {:g}] N", load.where, points.size(),
+                     (face_area * static_cast<double>(points.size()) * load.vector).x(),
+                     (face_area * static_cast<double>(points.size()) * load.vector).y(),
+                     (face_area * static_cast<double>(points.size()) * load.vector).z());
+      break;
+    }
+    case LoadSpec::Kind::POINT_FORCE:
+      term = std::make_shared<energy::LinearEnergy>(
+          energy::point_force_energy(m_type, m_frame_positions, point_influences(load.point, load.where), load.vector));
+      break;
+    case LoadSpec::Kind::SPRING: {
+      auto spring = std::make_shared<energy::DragSpringEnergy>(
+          m_type, m_frame_positions, point_influences(load.point, load.where), load.stiffness);
+      spring->set_target(load.target);
+      m_springs.push_back(spring);
+      term = spring;
+      break;
+    }
+    }
+    const std::size_t index = m_total->add(term, load.ramp.factor(0.0));
+    m_ramped.emplace_back(index, load.ramp);
+  }
+}
+
+void Simulation::build_boundary_conditions() {
+  const SimulationSpec& spec = m_scene->simulation;
+  const auto& frames = m_pre->placement.frames;
+  const int n = kinematics::dof_count(m_type);
+  const auto frame_index = [&](const std::string& name, const std::string& where) {
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      if (frames[i].name == name)
+        return static_cast<std::int32_t>(i);
+    std::string names;
+    for (const auto& f : frames)
+      names += (names.empty() ? "" : ", ") + f.name;
+    throw InputError(fmt::format("{}: no frame named '{}' (frames: {})", where, name, names));
+  };
+  const auto fix_frame = [&](std::int32_t frame) {
+    for (int d = 0; d < n; ++d)
+      m_fixed[static_cast<std::size_t>(frame * n + d)] = 1;
+  };
+  for (std::size_t b = 0; b < spec.boundary_conditions.size(); ++b) {
+    const BoundaryConditionSpec& bc = spec.boundary_conditions[b];
+    if (bc.kind == BoundaryConditionSpec::Kind::FIXED_FRAMES) {
+      for (const std::string& name : bc.frames)
+        fix_frame(frame_index(name, bc.where));
+      continue;
+    }
+    Prescribed prescribed;
+    prescribed.bc = b;
+    if (bc.method == ConstraintMethod::FRAME) {
+      prescribed.frame = frame_index(bc.frame, bc.where);
+      fix_frame(prescribed.frame);
+    } else {
+      std::vector<kinematics::PointInfluences> points;
+      std::vector<double> masses;
+      double max_ratio = 0.0; // E / (ρ h²) over the held voxels
+      const image::VoxelGrid& grid = m_pre->material.grid;
+      const double h = grid.spacing.minCoeff();
+      for (std::size_t p = 0; p < m_mass_points.size(); ++p) {
+        if (!bc.box.contains(m_mass_points.points[p].rest_position))
+          continue;
+        points.push_back(m_mass_points.points[p]);
+        masses.push_back(m_mass_points.masses[p]);
+        const auto v = static_cast<std::size_t>(m_mass_points.voxels[p]);
+        max_ratio =
+            std::max(max_ratio, m_pre->material.youngs_modulus[v] / (m_pre->material.density[v] * h * h));
+      }
+      if (points.empty())
+        throw InputError(fmt::format("{}: the region holds no voxel centre of the object", bc.where));
+      const double k = bc.penalty > 0.0 ? bc.penalty : PENALTY_RATIO * max_ratio;
+      kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
+      prescribed.penalty = std::make_shared<energy::PointTargetsEnergy>(std::move(map), masses, k);
+      m_total->add(prescribed.penalty);
+      logger().debug("{}: penalty on {} points, stiffness {:g} /s²", bc.where, points.size(), k);
+    }
+    m_prescribed.push_back(std::move(prescribed));
+  }
+}
+
+void Simulation::build_dynamics() {
+  const AnalysisSpec& analysis = m_scene->simulation.analysis;
+  if (analysis.kind != AnalysisSpec::Kind::DYNAMIC) {
+    if (analysis.damping_mass > 0.0 || analysis.damping_stiffness > 0.0)
+      logger().warn("{}: damping is ignored by a static analysis", m_scene->file.string());
+    return;
+  }
+  m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, analysis.mass);
+  m_inertia = std::make_shared<energy::InertiaEnergy>(m_mass, analysis.time_step);
+  m_total->add(m_inertia);
+  if (analysis.damping_mass > 0.0 || analysis.damping_stiffness > 0.0) {
+    // Pattern: M ∪ K, fixed for the run (explicit zeros are kept by the sparse sum).
+    const Eigen::SparseMatrix<double> K = m_elastic->hessian(m_rest);
+    const Eigen::SparseMatrix<double> D = analysis.damping_mass * m_mass + analysis.damping_stiffness * K;
+    m_damping = std::make_shared<energy::QuadraticEnergy>(D / analysis.time_step);
+    m_total->add(m_damping);
+  }
+}
+
+std::vector<std::uint8_t> Simulation::fixed_frames() const {
+  const int n = kinematics::dof_count(m_type);
+  std::vector<std::uint8_t> out(m_frame_positions.size(), 0);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    bool all = true;
+    for (int d = 0; d < n; ++d)
+      all = all && m_fixed[i * static_cast<std::size_t>(n) + static_cast<std::size_t>(d)] != 0;
+    out[i] = all ? 1 : 0;
+  }
+  return out;
+}
+
+double Simulation::kinetic_energy() const {
+  if (m_mass.rows() == 0)
+    return 0.0;
+  return 0.5 * m_v.dot(m_mass * m_v);
+}
+
+double Simulation::max_penalty_violation() const {
+  double worst = 0.0;
+  for (const Prescribed& p : m_prescribed)
+    if (p.penalty)
+      worst = std::max(worst, p.penalty->max_violation(m_q));
+  return worst;
+}
+
+std::size_t Simulation::add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target,
+                                        double stiffness) {
+  auto spring = std::make_shared<energy::DragSpringEnergy>(m_type, m_frame_positions,
+                                                           point_influences(point, "drag spring"), stiffness);
+  spring->set_target(target);
+  m_springs.push_back(spring);
+  m_total->add(spring);
+  return m_springs.size() - 1;
+}
+
+void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  FRAMESIM_CHECK(q.size() == m_q.size() && v.size() == m_v.size(), "state sizes {} {} for {} DOFs", q.size(),
+                 v.size(), m_q.size());
+  m_q = q;
+  m_v = v;
+}
+
+} // namespace framesim::scene

@@ -1,0 +1,139 @@
+#pragma once
+/// The Mechanics stages composed for one scene: samples → energy terms → constraints → static or implicit Euler steps.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framesim/energy/drag_spring_energy.hpp"
+#include "framesim/energy/elastic_energy.hpp"
+#include "framesim/energy/inertia_energy.hpp"
+#include "framesim/energy/mass_points.hpp"
+#include "framesim/energy/point_targets_energy.hpp"
+#include "framesim/energy/quadratic_energy.hpp"
+#include "framesim/energy/reduced_objective.hpp"
+#include "framesim/energy/total_energy.hpp"
+#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/quadrature/samples.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/solve/linear_solver.hpp"
+#include "framesim/solve/newton.hpp"
+
+namespace framesim::scene {
+
+/// What one step did.
+struct StepReport {
+  int step = 0;       ///< 1-based index of the step just taken
+  double time = 0.0;  ///< time reached, seconds (pseudo-time for static analyses)
+  solve::SolveReport solve;
+  double seconds = 0.0;        ///< wall-clock time of the step (assembly and solve)
+  double elastic_energy = 0.0; ///< J, at the new state
+  double kinetic_energy = 0.0; ///< J, ½ vᵀ M v (dynamic analyses; 0 for static)
+  /// True when the step converged and the new state is finite: only then is the state accepted.
+  [[nodiscard]] bool ok() const { return accepted; }
+  bool accepted = false;
+};
+
+/// The simulated model of a scene (DESIGN.md §2, "the scene layer composes the stages"): it owns the integration
+/// samples, the energy terms (elastic, loads, inertia, damping, penalties, springs), the fixed and prescribed
+/// DOFs, the state (q, v, time) and the linear solver with its cached symbolic factorisation.
+///
+/// Boundary regions with ConstraintMethod::FRAME prescribe the DOFs of the frame sourced on the region (exact:
+/// its seed voxels have weight 1): t = R(c − o) + o + s·T, A = R. PENALTY regions add a PointTargetsEnergy on the
+/// mass points in the box. A failed step (not converged, or a non-finite state) leaves the state at the
+/// previous step and reports it; it is never accepted silently.
+class Simulation {
+public:
+  /// Builds the samples and every term from `scene.simulation` and the precomputation `pre` (which must outlive
+  /// this object). Throws InputError naming the scene key for a load or boundary region that selects no material,
+  /// an unknown frame name, or a point outside the object.
+  Simulation(const Scene& scene, const Precomputation& pre);
+
+  /// Takes one step: the next load step (STATIC) or implicit Euler step (DYNAMIC). Returns its report; when
+  /// !report.ok() the state is unchanged.
+  StepReport step();
+
+  [[nodiscard]] int step_index() const { return m_step; }
+  [[nodiscard]] double time() const { return m_time; }
+  /// Stacked frame DOFs, #frames · dof_count(frame_type()).
+  [[nodiscard]] const Eigen::VectorXd& q() const { return m_q; }
+  /// q̇ (zero for static analyses).
+  [[nodiscard]] const Eigen::VectorXd& velocity() const { return m_v; }
+  /// Replaces the state (e.g. a restart); sizes are checked.
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+
+  [[nodiscard]] kinematics::FrameType frame_type() const { return m_type; }
+  [[nodiscard]] std::span<const Eigen::Vector3d> frame_rest_positions() const { return m_frame_positions; }
+  [[nodiscard]] Eigen::Index dof_count() const { return m_total->size(); }
+  /// Number of DOFs Newton solves for (free DOFs).
+  [[nodiscard]] Eigen::Index free_dof_count() const { return m_reduced->size(); }
+  /// DOF mask: 1 where the DOF is fixed or prescribed.
+  [[nodiscard]] const std::vector<std::uint8_t>& fixed_dofs() const { return m_fixed; }
+  /// Per frame: true when all its DOFs are fixed or prescribed.
+  [[nodiscard]] std::vector<std::uint8_t> fixed_frames() const;
+  [[nodiscard]] const quadrature::Samples& samples() const { return m_samples; }
+  [[nodiscard]] const energy::ElasticEnergy& elastic() const { return *m_elastic; }
+  [[nodiscard]] const energy::MassPoints& mass_points() const { return m_mass_points; }
+  [[nodiscard]] const Precomputation& precomputation() const { return *m_pre; }
+  [[nodiscard]] const Scene& scene() const { return *m_scene; }
+  [[nodiscard]] const SimulationSpec& spec() const { return m_scene->simulation; }
+  /// Wall-clock time of building the samples and the terms.
+  [[nodiscard]] const std::vector<StageTiming>& timings() const { return m_timings; }
+  /// The total energy Newton minimises (all terms, with their current weights).
+  [[nodiscard]] const energy::TotalEnergy& total_energy() const { return *m_total; }
+  /// ½ vᵀ M v, joules (needs a dynamic analysis; 0 otherwise).
+  [[nodiscard]] double kinetic_energy() const;
+  /// Largest distance of a penalty-held point from its target, metres (0 without penalty regions).
+  [[nodiscard]] double max_penalty_violation() const;
+
+  /// A drag spring (the viewer's mouse): pulls the material point `point` (rest position, metres) towards
+  /// `target` with `stiffness` (N/m). Returns its index; replaces nothing. Throws InputError when `point` lies
+  /// outside the object.
+  std::size_t add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
+  energy::DragSpringEnergy& drag_spring(std::size_t index) { return *m_springs.at(index); }
+
+private:
+  struct Prescribed {
+    std::int32_t frame = -1;                       ///< FRAME method
+    std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
+    std::size_t bc = 0;                            ///< index into spec().boundary_conditions
+  };
+  void build_loads();
+  void build_boundary_conditions();
+  void build_dynamics();
+  /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
+  /// and the fixed DOF values of `q_full` (free entries untouched).
+  void apply_time(double time, Eigen::VectorXd& q_full);
+  kinematics::PointInfluences point_influences(const Eigen::Vector3d& point, const std::string& where) const;
+
+  const Scene* m_scene;
+  const Precomputation* m_pre;
+  kinematics::FrameType m_type;
+  std::vector<Eigen::Vector3d> m_frame_positions;
+  quadrature::Samples m_samples;
+  energy::MassPoints m_mass_points;
+  kinematics::LinearMap m_mass_map;
+  std::shared_ptr<energy::ElasticEnergy> m_elastic;
+  std::shared_ptr<energy::TotalEnergy> m_total;
+  std::vector<std::pair<std::size_t, Ramp>> m_ramped; ///< (term index, ramp) of the loads
+  std::vector<Prescribed> m_prescribed;
+  std::vector<std::shared_ptr<energy::DragSpringEnergy>> m_springs;
+  std::vector<std::uint8_t> m_fixed;
+  Eigen::VectorXd m_rest;
+  std::unique_ptr<energy::ReducedObjective> m_reduced;
+  Eigen::SparseMatrix<double> m_mass;
+  std::shared_ptr<energy::InertiaEnergy> m_inertia;
+  std::shared_ptr<energy::QuadraticEnergy> m_damping;
+  solve::LinearSolver m_solver;
+  Eigen::VectorXd m_q;
+  Eigen::VectorXd m_v;
+  double m_time = 0.0;
+  int m_step = 0;
+  std::vector<StageTiming> m_timings;
+};
+
+} // namespace framesim::scene

@@ -1,0 +1,149 @@
+#pragma once
+/// The mechanics sections of a scene file: model, samples, elasticity, loads, boundary conditions, analysis,
+/// solver and output (format: docs/scene-format.md). Plain descriptions; scene/simulation.hpp builds the model.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "framesim/constitutive/law_kind.hpp"
+#include "framesim/energy/mass_matrix.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+#include "framesim/quadrature/sample_options.hpp"
+#include "framesim/solve/newton.hpp"
+
+namespace framesim::scene {
+
+/// A factor of time s(t) ∈ [0, 1] that ramps a load or a prescribed motion in: s = min(t / ramp, 1), or 1 when
+/// ramp = 0 (applied at once). Static analyses use the pseudo-time t = step · time_step.
+struct Ramp {
+  double duration = 0.0; ///< seconds, >= 0
+  [[nodiscard]] double factor(double time) const {
+    if (duration <= 0.0)
+      return 1.0;
+    const double s = time / duration;
+    return s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
+  }
+};
+
+/// /model: which discretisation and which frame type.
+struct ModelSpec {
+  kinematics::FrameType frame_type = kinematics::FrameType::AFFINE;
+};
+
+/// /elasticity: the constitutive law of every sample (E, ν per sample from the material image).
+struct ElasticitySpec {
+  constitutive::LawKind law = constitutive::LawKind::COROTATIONAL;
+  bool project_psd = true; ///< project each sample's tangent to PSD (robust Newton); false = exact Hessian
+  /// Integrate each sample with its volume moments (a 6-point cubature matching the second moments, so the strain
+  /// varying inside a sample is integrated) instead of one point at the centroid.
+  bool moment_integration = true;
+};
+
+/// One entry of /loads.
+struct LoadSpec {
+  enum class Kind {
+    GRAVITY,      ///< acceleration `vector` (m/s²) on every mass point
+    REGION_FORCE, ///< total force `vector` (N) spread over the material in `box` (by mass or by volume)
+    TRACTION,     ///< surface traction `vector` (Pa) on the boundary faces in `box` whose outward normal is `face`
+    POINT_FORCE,  ///< force `vector` (N) at the material point `point`
+    SPRING,       ///< zero-length spring of `stiffness` (N/m) from material point `point` to `target`
+  };
+  enum class Distribution { MASS, VOLUME };
+  Kind kind = Kind::GRAVITY;
+  std::string name;                                 ///< "load_<i>" unless given
+  Eigen::Vector3d vector = Eigen::Vector3d::Zero(); ///< acceleration, force or traction (see Kind)
+  Eigen::AlignedBox3d box;                          ///< REGION_FORCE, TRACTION: metres (closed)
+  Distribution distribution = Distribution::VOLUME; ///< REGION_FORCE
+  int face_axis = 0;                                ///< TRACTION: 0, 1, 2 = x, y, z
+  int face_sign = 1;                                ///< TRACTION: +1 or −1 (outward normal ±e_axis)
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< POINT_FORCE, SPRING: material point at rest, metres
+  Eigen::Vector3d target = Eigen::Vector3d::Zero(); ///< SPRING: metres
+  double stiffness = 0.0;                           ///< SPRING: N/m, >= 0
+  Ramp ramp;
+  std::string where; ///< "scene.json: /loads/0", for messages
+};
+
+/// How a boundary region is held.
+enum class ConstraintMethod {
+  FRAME,   ///< a user frame sourced on the region, its DOFs prescribed (exact for affine motions; the default)
+  PENALTY, ///< a stiff spring on every mass point in the region to its prescribed position
+};
+
+/// One entry of /boundary_conditions: fixed frames, or a region held fixed or moved rigidly over time.
+struct BoundaryConditionSpec {
+  enum class Kind {
+    FIXED_FRAMES, ///< the frames named in `frames` keep their rest DOFs
+    REGION,       ///< material in `box` follows x = R(t)(p − origin) + origin + s(t)·translation (clamp: identity)
+  };
+  Kind kind = Kind::REGION;
+  std::string name;                ///< "bc_<i>" unless given
+  std::vector<std::string> frames; ///< FIXED_FRAMES: frame names (user frames or "auto_<n>")
+  Eigen::AlignedBox3d box;         ///< REGION: metres (closed)
+  ConstraintMethod method = ConstraintMethod::FRAME;
+  /// REGION with FRAME: the name of the user frame sourced on `box` (parse_scene appends one named
+  /// "<name>_frame" to Scene::user_frames unless a user frame with exactly this region exists).
+  std::string frame;
+  /// REGION with PENALTY: spring stiffness per unit mass, 1/s²; 0 = automatic (scene/simulation.cpp).
+  double penalty = 0.0;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero(); ///< metres at full ramp
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();       ///< rotation axis (unit)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();      ///< a point on the axis, metres
+  double angle = 0.0;                                    ///< radians at full ramp (the file says degrees)
+  Ramp ramp;
+  std::string where;
+  /// Prescribed position at time `time` of the material point at rest position `p`.
+  [[nodiscard]] Eigen::Vector3d position(const Eigen::Vector3d& p, double time) const {
+    const double s = ramp.factor(time);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(s * angle, axis).toRotationMatrix();
+    return R * (p - origin) + origin + s * translation;
+  }
+  /// Rotation R(t) of the prescribed motion.
+  [[nodiscard]] Eigen::Matrix3d rotation(double time) const {
+    return Eigen::AngleAxisd(ramp.factor(time) * angle, axis).toRotationMatrix();
+  }
+};
+
+/// /analysis: what is solved and for how long.
+struct AnalysisSpec {
+  enum class Kind { STATIC, DYNAMIC };
+  Kind kind = Kind::STATIC;
+  int steps = 1;          ///< number of solves (load steps for STATIC, time steps for DYNAMIC), >= 1
+  double time_step = 1.0; ///< seconds per step (pseudo-time for STATIC), > 0
+  energy::MassLumping mass = energy::MassLumping::CONSISTENT;
+  double damping_mass = 0.0;      ///< Rayleigh α (1/s): D = α M + β K
+  double damping_stiffness = 0.0; ///< Rayleigh β (s)
+};
+
+/// /output: what `framesim run` writes.
+struct ProbeSpec {
+  std::string name;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(); ///< material point at rest, metres
+};
+struct OutputSpec {
+  int every = 1; ///< write the series every this many steps (the last step is always written), >= 1
+  std::vector<ProbeSpec> probes;
+  bool surface = true; ///< boundary surface series
+  bool frames = true;  ///< frame series
+  bool samples = true; ///< sample series
+};
+
+/// All mechanics sections of a scene (each has defaults, so a Foundation-only scene is valid).
+struct SimulationSpec {
+  ModelSpec model;
+  quadrature::SampleOptions samples; ///< /samples (mode, target, fit_order, lloyd_iterations)
+  /// /samples/target_per_frame: ELASTON target per frame (> 0), or 0 when not given. When > 0,
+  /// samples.target_count is 0 and the composer sets it to round(samples_per_frame · #frames) once the frames
+  /// are placed (the count of automatic frames may differ from /frames/count).
+  double samples_per_frame = 0.0;
+  ElasticitySpec elasticity;
+  std::vector<LoadSpec> loads;
+  std::vector<BoundaryConditionSpec> boundary_conditions;
+  AnalysisSpec analysis;
+  solve::NewtonOptions solver;
+  OutputSpec output;
+};
+
+} // namespace framesim::scene

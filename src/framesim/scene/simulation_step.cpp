@@ -1,0 +1,82 @@
+// Simulation: ramps, prescribed motions and one static or implicit Euler step.
+#include <chrono>
+
+#include "framesim/core/error.hpp"
+#include "framesim/scene/simulation.hpp"
+
+namespace framesim::scene {
+
+void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
+  for (const auto& [index, ramp] : m_ramped)
+    m_total->set_weight(index, ramp.factor(time));
+  const int n = kinematics::dof_count(m_type);
+  const int M = kinematics::monomial_count(m_type);
+  for (const Prescribed& p : m_prescribed) {
+    const BoundaryConditionSpec& bc = m_scene->simulation.boundary_conditions[p.bc];
+    if (p.frame >= 0) {
+      // The frame's matrix D = [t | Q] with t = x(c) of the rigid motion and Q = [R | 0]: every seed voxel of the
+      // region (weight 1) then moves exactly rigidly.
+      const Eigen::Index offset = static_cast<Eigen::Index>(p.frame) * n;
+      const Eigen::Vector3d& c = m_frame_positions[static_cast<std::size_t>(p.frame)];
+      q_full.segment<3>(offset) = bc.position(c, time);
+      const Eigen::Matrix3d R = bc.rotation(time);
+      for (int r = 0; r < 3; ++r)
+        for (int m = 0; m < M; ++m)
+          q_full[offset + 3 + r * M + m] = m < 3 ? R(r, m) : 0.0;
+    } else {
+      const kinematics::LinearMap& map = p.penalty->map();
+      std::vector<Eigen::Vector3d> targets(map.point_count());
+      for (std::size_t i = 0; i < targets.size(); ++i)
+        targets[i] = bc.position(map.rest_position(i), time);
+      p.penalty->set_targets(std::move(targets));
+    }
+  }
+}
+
+StepReport Simulation::step() {
+  const auto start = std::chrono::steady_clock::now();
+  const AnalysisSpec& analysis = m_scene->simulation.analysis;
+  const double h = analysis.time_step;
+  const bool dynamic = analysis.kind == AnalysisSpec::Kind::DYNAMIC;
+  StepReport report;
+  report.step = m_step + 1;
+  report.time = static_cast<double>(m_step + 1) * h;
+
+  Eigen::VectorXd q_full = m_q;
+  if (dynamic) {
+    const Eigen::VectorXd x_tilde = m_q + h * m_v;
+    m_inertia->set_x_tilde(x_tilde);
+    if (m_damping) {
+      m_damping->set_centre(m_q);
+      // Stiffness-proportional damping follows the tangent of nonlinear laws (pattern unchanged).
+      if (analysis.damping_stiffness > 0.0 && m_scene->simulation.elasticity.law != constitutive::LawKind::LINEAR)
+        m_damping->set_matrix((analysis.damping_mass * m_mass + analysis.damping_stiffness * m_elastic->hessian(m_q)) /
+                              h);
+    }
+    q_full = x_tilde;
+  }
+  apply_time(report.time, q_full);
+  m_reduced->set_full_values(q_full);
+  Eigen::VectorXd q_reduced = m_reduced->to_reduced(q_full);
+  report.solve = solve::newton(*m_reduced, q_reduced, m_scene->simulation.solver, &m_solver);
+  const Eigen::VectorXd q_new = m_reduced->to_full(q_reduced);
+  report.accepted = report.solve.converged() && q_new.allFinite();
+  if (report.accepted) {
+    if (dynamic)
+      m_v = (q_new - m_q) / h;
+    m_q = q_new;
+    m_time = report.time;
+    m_step = report.step;
+  } else {
+    // Back to the last accepted time: weights, targets and prescribed values as they were.
+    Eigen::VectorXd q_old = m_q;
+    apply_time(m_time, q_old);
+    m_reduced->set_full_values(q_old);
+  }
+  report.elastic_energy = m_elastic->value(m_q);
+  report.kinetic_energy = kinetic_energy();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+} // namespace framesim::scene

@@ -1,0 +1,163 @@
+// `framesim run` end to end: every mechanics example runs and writes its series, probes and stats; failures and
+// bad input exit non-zero with a message, and a failed step is never written as a result.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "apps/cli_runner.hpp"
+#include "support/paths.hpp"
+
+namespace framesim {
+namespace {
+
+using testing::CliRun;
+using testing::read_json;
+using testing::run_cli;
+
+/// Lines of probes.csv split at commas.
+std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> row;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ','))
+      row.push_back(cell);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+/// Number of <DataSet> entries of a .pvd file.
+int pvd_entries(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  int n = 0;
+  for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1))
+    ++n;
+  return n;
+}
+
+struct RunCase {
+  std::string example;
+  std::string extra; // command-line arguments that keep the test small
+};
+
+class CliRunExample : public ::testing::TestWithParam<RunCase> {};
+
+TEST_P(CliRunExample, RunsAndWritesSeriesProbesAndStats) {
+  const auto scene = testing::source_dir() / "examples" / (GetParam().example + ".json");
+  const auto out = testing::fresh_temp_dir();
+  const CliRun r = run_cli("run " + scene.string() + " -o " + out.string() + " " + GetParam().extra);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json stats = read_json(out / "stats.json");
+  EXPECT_EQ(stats["result"], "ok");
+  const int steps = stats["totals"]["steps"].get<int>();
+  ASSERT_GE(steps, 1);
+  ASSERT_EQ(stats["steps"].size(), static_cast<std::size_t>(steps));
+  for (const auto& step : stats["steps"]) {
+    EXPECT_TRUE(step["accepted"].get<bool>()) << step.dump();
+    EXPECT_TRUE(step["gradient_norm"].is_number()) << step.dump();
+    EXPECT_GE(step["newton_iterations"].get<int>(), 0);
+  }
+  for (const char* stage : {"material", "frame placement", "shape functions", "samples", "assembly"})
+    EXPECT_TRUE(stats["precompute_seconds"].contains(stage)) << stage;
+  EXPECT_GT(stats["samples"].get<int>(), 0);
+  EXPECT_LT(stats["free_dofs"].get<int>(), stats["dofs"].get<int>()); // every example is held somewhere
+  // Series: the rest state, the output steps and the last step.
+  for (const char* series : {"surface.pvd", "frames.pvd", "samples.pvd"}) {
+    ASSERT_TRUE(std::filesystem::exists(out / series)) << series;
+    EXPECT_GE(pvd_entries(out / series), 2) << series;
+  }
+  const auto rows = read_csv(out / "probes.csv");
+  ASSERT_GE(rows.size(), 3u); // header, rest, last step
+  EXPECT_EQ(rows[0][0], "step");
+  EXPECT_EQ(rows.back()[0], std::to_string(steps));
+  bool moved = false;
+  for (std::size_t c = 2; c < rows.back().size(); ++c) {
+    const double u = std::stod(rows.back()[c]);
+    EXPECT_TRUE(std::isfinite(u));
+    moved = moved || std::abs(u) > 1e-9;
+    EXPECT_NEAR(std::stod(rows[1][c]), 0.0, 1e-15) << "the rest state has zero displacement (up to round-off)";
+  }
+  EXPECT_TRUE(moved) << "no probe moved";
+  EXPECT_NE(r.output.find("simulation steps: done"), std::string::npos) << r.output; // progress on stderr
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
+                         ::testing::Values(RunCase{"bar_pulled", ""}, RunCase{"cantilever", ""},
+                                           RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
+                                           RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
+                                           RunCase{"sagging_block", "--steps 10"}),
+                         [](const auto& info) { return info.param.example; });
+
+TEST(CliRun, BarPulledMatchesTheAnalyticTipDisplacement) {
+  // u(tip) = F/A · ∫ dx/E between the clamped and the loaded end layers' inner faces (the layers are rigid):
+  // 0.19 m of E = 1e5, 0.2 m of 1e7 and 0.19 m of 1e6, F = 0.01 N, A = 4e-4 m².
+  const double expected = 0.01 / 4e-4 * (0.19 / 1e5 + 0.2 / 1e7 + 0.19 / 1e6);
+  const auto out = testing::fresh_temp_dir();
+  const CliRun r = run_cli("run " + (testing::source_dir() / "examples" / "bar_pulled.json").string() + " -o " +
+                           out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"];
+  EXPECT_NEAR(tip[0].get<double>(), expected, 1e-4 * expected);
+  EXPECT_NEAR(tip[1].get<double>(), 0.0, 1e-9 * expected);
+}
+
+TEST(CliRun, SetAndStepsOverrideTheScene) {
+  const auto out = testing::fresh_temp_dir();
+  const CliRun r = run_cli("run " + (testing::source_dir() / "examples" / "sagging_block.json").string() + " -o " +
+                           out.string() + " --steps 3 --set output.every=2 --set frames.count=4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json stats = read_json(out / "stats.json");
+  EXPECT_EQ(stats["totals"]["steps"], 3);
+  EXPECT_EQ(stats["frames"], 5); // 4 automatic + the clamp's region frame
+  EXPECT_EQ(pvd_entries(out / "surface.pvd"), 3); // rest, step 2, last step 3
+}
+
+TEST(CliRun, ASolverFailureStopsTheRunWithExitStatus4) {
+  // One Newton iteration cannot converge a 60° twist: the run stops at the first step, says why, and the series
+  // holds only the rest state.
+  const auto out = testing::fresh_temp_dir();
+  const CliRun r = run_cli("run " + (testing::source_dir() / "examples" / "twisted_bar.json").string() + " -o " +
+                           out.string() + " --set solver.max_iterations=1 --set boundary_conditions.1.ramp=3");
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("step 1"), std::string::npos) << r.output;
+  const nlohmann::json stats = read_json(out / "stats.json");
+  EXPECT_EQ(stats["result"], "solver failed");
+  EXPECT_FALSE(stats["steps"][0]["accepted"].get<bool>());
+  EXPECT_EQ(pvd_entries(out / "surface.pvd"), 1);
+  EXPECT_EQ(read_csv(out / "probes.csv").size(), 2u); // header + rest
+}
+
+TEST(CliRun, BadInputExitsWith2NamingTheProblem) {
+  const auto scene = (testing::source_dir() / "examples" / "cantilever.json").string();
+  const auto out = testing::fresh_temp_dir().string();
+  struct Case {
+    std::string arguments, expected;
+  };
+  const std::vector<Case> cases{
+      {"--set loads.0.region.min=[5,5,5] --set loads.0.region.max=[6,6,6]", "/loads/0"},
+      {"--set output.probes.0.point=[9,9,9]", "probe 'tip'"},
+      {"--set boundary_conditions.0.region.min=[5,5,5] --set boundary_conditions.0.region.max=[6,6,6]",
+       "/boundary_conditions/0"},
+      {"--set elasticity.law=hookean", "/elasticity/law"},
+      {"--set analysis.time_step=-1", "/analysis/time_step"},
+      {"--set nonsense", "nonsense"},
+  };
+  for (const Case& c : cases) {
+    const CliRun r = run_cli("run " + scene + " -o " + out + " " + c.arguments);
+    EXPECT_EQ(r.exit_code, 2) << c.arguments << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.arguments << ": " << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
+}
+
+} // namespace
+} // namespace framesim

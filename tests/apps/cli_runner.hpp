@@ -1,0 +1,40 @@
+#pragma once
+// Running the framesim command-line tool from tests.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+namespace framesim::testing {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output; // stdout and stderr
+};
+
+/// Runs `framesim <arguments>` (FRAMESIM_CLI) and returns its exit status and output.
+inline CliRun run_cli(const std::string& arguments) {
+  const std::string command = std::string(FRAMESIM_CLI) + " " + arguments + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe)
+    return r;
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe))
+    r.output += buffer.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+inline nlohmann::json read_json(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+} // namespace framesim::testing

@@ -1,0 +1,118 @@
+// The cantilever of the locking study (docs/design/004-locking-study.md; bench/cantilever_locking_bench.cpp), at the
+// study's coarse size: L = 2 m, 0.4 × 0.4 m, E = 1e6 Pa, ν = 0, clamped on an extra rigid voxel layer x ∈ [−h, 0]
+// (a REGION user frame, all its DOFs fixed), 1 N along −z spread over the tip voxel layer, linear law, static.
+// The recommended configuration (region samples + moment-matching cubature, k = 4, quadratic fits) must give the
+// Timoshenko tip deflection within 5% with 20 frames, and stay sane (stiffer with fewer frames, never softer than
+// 1.3× Timoshenko); the one-point region rule it replaces is measured too-soft.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "framesim/energy/elastic_energy.hpp"
+#include "framesim/energy/mass_points.hpp"
+#include "framesim/energy/reduced_objective.hpp"
+#include "framesim/energy/region_force_energy.hpp"
+#include "framesim/energy/total_energy.hpp"
+#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/quadrature/build_samples.hpp"
+#include "framesim/sampling/frame_placement.hpp"
+#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/solve/newton.hpp"
+
+namespace framesim {
+namespace {
+
+constexpr double LENGTH = 2.0, WIDTH = 0.4, YOUNG = 1e6, LOAD = 1.0, H = 0.05;
+
+/// Timoshenko: PL³/(3EI) + PL/(κGA) with ν = 0: κ = 5/6, G = E/2; 1.28e-3 m.
+double timoshenko() {
+  const double I = std::pow(WIDTH, 4) / 12.0, A = WIDTH * WIDTH;
+  return LOAD * std::pow(LENGTH, 3) / (3.0 * YOUNG * I) + LOAD * LENGTH / (5.0 / 6.0 * 0.5 * YOUNG * A);
+}
+
+struct Tip {
+  double deflection = 0.0; ///< mean −z displacement of the tip layer's voxel centres, metres
+  bool converged = false;
+};
+
+Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integration) {
+  const int nx = static_cast<int>(std::lround(LENGTH / H)) + 1, ny = static_cast<int>(std::lround(WIDTH / H));
+  image::VoxelGrid grid;
+  grid.dims = {nx, ny, ny};
+  grid.spacing = Eigen::Vector3d::Constant(H);
+  grid.origin = Eigen::Vector3d(-H, -0.5 * WIDTH, -0.5 * WIDTH);
+  material::MaterialImage m = material::MaterialImage::empty(grid);
+  for (std::size_t v = 0; v < static_cast<std::size_t>(grid.voxel_count()); ++v) {
+    m.inside[v] = 1;
+    m.youngs_modulus[v] = YOUNG;
+    m.poisson_ratio[v] = 0.0;
+    m.density[v] = 1000.0;
+    m.label[v] = 0;
+  }
+  sampling::FrameSource root;
+  root.kind = sampling::FrameSource::Kind::REGION;
+  root.box = Eigen::AlignedBox3d(Eigen::Vector3d(-H, -1.0, -1.0), Eigen::Vector3d(0.0, 1.0, 1.0));
+  sampling::PlacementOptions placement;
+  placement.count = frame_count - 1;
+  const sampling::FramePlacement frames = sampling::place_frames(m, std::span(&root, 1), placement);
+  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames.frames, {});
+  quadrature::SampleOptions so;
+  so.mode = mode;
+  const quadrature::Samples samples = quadrature::build_samples(m, sf, so);
+  const auto type = kinematics::FrameType::AFFINE;
+  energy::ElasticEnergyOptions eo;
+  eo.law = constitutive::LawKind::LINEAR;
+  eo.moment_integration = moment_integration;
+  auto elastic = std::make_shared<energy::ElasticEnergy>(type, sf.frame_positions, samples.samples, eo);
+  const energy::MassPoints points = energy::mass_points(m, sf);
+  const kinematics::LinearMap map(type, sf.frame_positions, points.points, kinematics::MapOrder::POINT);
+  const Eigen::AlignedBox3d tip_box(Eigen::Vector3d(LENGTH - H, -1.0, -1.0), Eigen::Vector3d(LENGTH + 1.0, 1.0, 1.0));
+  auto load = std::make_shared<energy::LinearEnergy>(
+      energy::region_force_energy(map, points.volumes, tip_box, Eigen::Vector3d(0.0, 0.0, -LOAD)));
+  energy::TotalEnergy total(elastic->dof_count());
+  total.add(elastic);
+  total.add(load);
+  const Eigen::VectorXd rest = kinematics::rest_dofs(type, sf.frame_positions);
+  const std::vector<std::int32_t> clamped = {0};
+  const energy::ReducedObjective reduced(total, energy::fixed_frame_mask(type, sf.frame_count(), clamped), rest);
+  Eigen::VectorXd q = reduced.to_reduced(rest);
+  solve::NewtonOptions newton;
+  newton.gradient_tolerance = 1e-10;
+  Tip tip;
+  tip.converged = solve::newton(reduced, q, newton).converged();
+  const std::vector<Eigen::Vector3d> x = map.points(reduced.to_full(q));
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t p = 0; p < x.size(); ++p)
+    if (points.points[p].rest_position.x() >= LENGTH - H) {
+      sum += x[p].z() - points.points[p].rest_position.z();
+      ++n;
+    }
+  tip.deflection = -sum / n;
+  return tip;
+}
+
+TEST(EnergyCantilever, RegionSamplesWithCubatureMatchTimoshenkoWithTwentyFrames) {
+  const double reference = timoshenko();
+  EXPECT_NEAR(reference, 1.28e-3, 1e-9);
+  const Tip t20 = cantilever(20, quadrature::SampleMode::REGION, true);
+  const Tip t10 = cantilever(10, quadrature::SampleMode::REGION, true);
+  const Tip centroid = cantilever(20, quadrature::SampleMode::REGION, false);
+  ASSERT_TRUE(t20.converged && t10.converged && centroid.converged);
+  std::cout << "[cantilever] Timoshenko " << reference << " m; region + cubature: 20 frames " << t20.deflection
+            << " m (" << 100.0 * (t20.deflection / reference - 1.0) << "%), 10 frames " << t10.deflection
+            << " m; region one-point, 20 frames " << centroid.deflection << " m\n";
+  // The requirement (measured −2.8% at this size; −1.8% at h = 0.025, +5.0% at h = 0.04).
+  EXPECT_NEAR(t20.deflection / reference, 1.0, 0.05);
+  // Sane: fewer frames are stiffer (locking, −31% with 10), and nothing is far too soft.
+  EXPECT_LT(t10.deflection, t20.deflection);
+  EXPECT_GT(t10.deflection, 0.5 * reference);
+  EXPECT_LT(t20.deflection, 1.3 * reference);
+  // The one-point region rule misses the bending strain across each region (+42% here): the cubature is stiffer.
+  EXPECT_GT(centroid.deflection, 1.3 * reference);
+}
+
+} // namespace
+} // namespace framesim
