@@ -134,6 +134,8 @@ int run_simulation(const RunArguments& arguments) {
     if (exit_code == 0)
       progress.finish();
   }
+  if (spec.output.surface)
+    writer.write_picture(arguments.output / "deformed.png");
   stats["result"] = exit_code == 0 ? "ok" : "solver failed";
   stats["totals"] = {{"steps", simulation.step_index()},
                      {"newton_iterations", newton_iterations},

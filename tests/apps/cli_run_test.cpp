@@ -75,6 +75,8 @@ TEST_P(CliRunExample, RunsAndWritesSeriesProbesAndStats) {
     ASSERT_TRUE(std::filesystem::exists(out / series)) << series;
     EXPECT_GE(pvd_entries(out / series), 2) << series;
   }
+  ASSERT_TRUE(std::filesystem::exists(out / "deformed.png"));
+  EXPECT_GT(std::filesystem::file_size(out / "deformed.png"), 1000u);
   const auto rows = read_csv(out / "probes.csv");
   ASSERT_GE(rows.size(), 3u); // header, rest, last step
   EXPECT_EQ(rows[0][0], "step");

@@ -153,5 +153,44 @@ TEST(Newton, FailuresAreReportedNotThrown) {
   EXPECT_NE(capped.summary().find("iteration cap"), std::string::npos);
 }
 
+
+// E(q) = C + noise + ½ (q − 1)ᵀ diag(d) (q − 1) with a huge constant C: the energy decrease of the last iterations is far
+// below the round-off of C, so Armijo alone cannot be decided; Newton must still converge (on the gradient).
+class OffsetQuadratic : public solve::Objective {
+public:
+  Eigen::Index size() const override { return 4; }
+  double value(const Eigen::VectorXd& q) const override {
+    // A round-off bump of ~8 ulps of C next to the minimiser, as sums of many terms produce: the exact Newton
+    // step then "raises" the energy and Armijo rejects it.
+    const double noise = (q.array() - 1.0).abs().maxCoeff() < 1e-9 ? 1e-3 : 0.0;
+    return 1e12 + noise + 0.5 * (q.array() - 1.0).square().matrix().dot(m_d);
+  }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+    return m_d.cwiseProduct((q.array() - 1.0).matrix());
+  }
+  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
+    Eigen::SparseMatrix<double> H(4, 4);
+    for (int i = 0; i < 4; ++i)
+      H.insert(i, i) = m_d[i];
+    return H;
+  }
+
+private:
+  Eigen::Vector4d m_d{1e6, 2e6, 1.0, 3.0};
+};
+
+TEST(Newton, ConvergesWhenTheEnergyChangeIsBelowRoundOff) {
+  OffsetQuadratic objective;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(4, 1.0 + 1e-7);
+  solve::NewtonOptions options;
+  options.gradient_tolerance = 1e-12;
+  const solve::SolveReport report = solve::newton(objective, q, options);
+  EXPECT_TRUE(report.converged()) << report.summary();
+  EXPECT_LT((q.array() - 1.0).abs().maxCoeff(), 1e-12);
+  // Full steps are taken (one to the minimiser, one to confirm): without the round-off rule the line search
+  // halves every step and needs ~25 iterations.
+  EXPECT_LE(report.iterations, 3) << report.summary();
+}
+
 } // namespace
 } // namespace framesim

@@ -4,10 +4,14 @@
 #include <map>
 #include <system_error>
 
+#include <Eigen/Geometry>
+
 #include <fmt/format.h>
 
 #include "framesim/constitutive/stress_measures.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/io/png_writer.hpp"
+#include "framesim/io/surface_picture.hpp"
 #include "framesim/io/vtu_writer.hpp"
 #include "framesim/shape/shape_function_evaluator.hpp"
 
@@ -214,6 +218,42 @@ void ResultWriter::write_probes(const Eigen::VectorXd& q) {
   m_probes.flush();
   if (!m_probes)
     throw InputError(fmt::format("cannot write '{}'", (m_dir / "probes.csv").string()));
+}
+
+
+void ResultWriter::write_picture(const std::filesystem::path& file) const {
+  if (!m_surface_pvd)
+    return;
+  const Eigen::VectorXd& q = m_sim->q();
+  const std::vector<Eigen::Vector3d> x = m_vertex_map.points(q);
+  std::vector<Eigen::Vector3d> rest(x.size());
+  Eigen::Vector3d spread = Eigen::Vector3d::Zero();
+  double max_u = 0.0;
+  Eigen::AlignedBox3d box;
+  for (std::size_t p = 0; p < x.size(); ++p) {
+    rest[p] = m_vertex_map.rest_position(p);
+    box.extend(rest[p]);
+    const Eigen::Vector3d u = x[p] - rest[p];
+    spread += u.cwiseAbs();
+    max_u = std::max(max_u, u.norm());
+  }
+  const double size = box.isEmpty() ? 1.0 : box.sizes().maxCoeff();
+  const double exaggeration = max_u > 0.0 && max_u < 0.02 * size ? 0.1 * size / max_u : 1.0;
+  std::vector<Eigen::Vector3d> shown(x.size());
+  for (std::size_t p = 0; p < x.size(); ++p)
+    shown[p] = rest[p] + exaggeration * (x[p] - rest[p]);
+  const std::vector<double> voxel_stress = von_mises(m_face_voxel_map.deformation_gradients(q), m_face_laws);
+  std::vector<double> stress(m_surface.size());
+  for (std::size_t f = 0; f < m_surface.size(); ++f)
+    stress[f] = voxel_stress[static_cast<std::size_t>(m_quad_slot[f])];
+  io::SurfacePictureOptions options;
+  Eigen::Index axis = 0;
+  spread.minCoeff(&axis);
+  options.view_axis = static_cast<int>(axis);
+  options.title = fmt::format("{}  step {}  t = {:g} s{}", m_sim->scene().name, m_sim->step_index(), m_sim->time(),
+                              exaggeration != 1.0 ? fmt::format("  displacement x {:.3g}", exaggeration) : "");
+  options.value_name = "von Mises [Pa]";
+  io::write_png(io::surface_picture(shown, rest, m_surface.quads, stress, options), file);
 }
 
 } // namespace framesim::scene

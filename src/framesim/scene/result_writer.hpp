@@ -22,6 +22,7 @@ namespace framesim::scene {
 ///   frames.pvd + frames/frames_NNNNNN.vtu       frame origins with their axes (columns of A), displacement, fixed
 ///   samples.pvd + samples/samples_NNNNNN.vtu   integration samples: displacement, volume, E, von Mises, ψ
 ///   probes.csv                                 step, time, then x, y, z displacement of every output.probes entry
+///   deformed.png (write_picture)               the last state's surface coloured by von Mises stress
 /// The series files are rewritten at every output, so they open in ParaView while a run is going on.
 class ResultWriter {
 public:
@@ -33,6 +34,11 @@ public:
   /// Writes every enabled output for the simulation's current state (step index and time). Throws InputError
   /// when a file cannot be written, and InternalError (never writing it) when the state is not finite.
   void write();
+
+  /// Writes `file` (PNG): the deformed surface of the current state seen along the axis the displacement varies
+  /// least along, coloured by von Mises stress, over the grey rest shape; displacements below 2% of the object's
+  /// size are exaggerated (the factor is in the title). Needs output.surface.
+  void write_picture(const std::filesystem::path& file) const;
 
   /// Displacement of each probe at the current state, metres.
   [[nodiscard]] std::vector<Eigen::Vector3d> probe_displacements() const;

@@ -258,6 +258,7 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   FRAMESIM_CHECK(q.size() == m_q.size() && v.size() == m_v.size(), "state sizes {} {} for {} DOFs", q.size(),
                  v.size(), m_q.size());
   m_q = q;
+  m_q_previous.resize(0);
   m_v = v;
 }
 

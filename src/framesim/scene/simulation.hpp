@@ -130,6 +130,7 @@ private:
   std::shared_ptr<energy::QuadraticEnergy> m_damping;
   solve::LinearSolver m_solver;
   Eigen::VectorXd m_q;
+  Eigen::VectorXd m_q_previous; ///< the state before the last accepted step (static extrapolation)
   Eigen::VectorXd m_v;
   double m_time = 0.0;
   int m_step = 0;

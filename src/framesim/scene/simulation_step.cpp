@@ -1,5 +1,6 @@
 // Simulation: ramps, prescribed motions and one static or implicit Euler step.
 #include <chrono>
+#include <cmath>
 
 #include "framesim/core/error.hpp"
 #include "framesim/scene/simulation.hpp"
@@ -54,16 +55,28 @@ StepReport Simulation::step() {
                               h);
     }
     q_full = x_tilde;
+  } else if (m_step >= 1 && m_q_previous.size() == m_q.size()) {
+    // Load steps follow a path: start Newton from the linear extrapolation of the last two equilibria (exact for
+    // a linear response to a ramp), which for the twisted bar halves the iterations per step.
+    q_full = 2.0 * m_q - m_q_previous;
   }
   apply_time(report.time, q_full);
   m_reduced->set_full_values(q_full);
   Eigen::VectorXd q_reduced = m_reduced->to_reduced(q_full);
+  if (!dynamic && m_step >= 1 && !std::isfinite(m_reduced->value(q_reduced))) {
+    // The extrapolated guess left the law's domain (an inverted sample of Mooney–Rivlin): start from q_n.
+    q_full = m_q;
+    apply_time(report.time, q_full);
+    m_reduced->set_full_values(q_full);
+    q_reduced = m_reduced->to_reduced(q_full);
+  }
   report.solve = solve::newton(*m_reduced, q_reduced, m_scene->simulation.solver, &m_solver);
   const Eigen::VectorXd q_new = m_reduced->to_full(q_reduced);
   report.accepted = report.solve.converged() && q_new.allFinite();
   if (report.accepted) {
     if (dynamic)
       m_v = (q_new - m_q) / h;
+    m_q_previous = m_q;
     m_q = q_new;
     m_time = report.time;
     m_step = report.step;
