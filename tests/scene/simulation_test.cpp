@@ -212,5 +212,32 @@ TEST(Simulation, UnknownFrameAndEmptyRegionsAreInputErrors) {
   EXPECT_THROW(Simulation(b->scene, b->pre), InputError);
 }
 
+
+TEST(Simulation, LoadsApplyTheirTotalForce) {
+  // Σ_i ∂x/∂t_i = I (partition of unity), so the translation parts of a load's generalised force add up to the
+  // total force it applies: traction × face area, the region force, m·g, the point force.
+  nlohmann::json doc = block(4, "linear");
+  doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", region(0.0, 0.025)}}};
+  doc["loads"] = {
+      {{"type", "traction"}, {"region", region(0.39, 0.41)}, {"face", "+x"}, {"traction", {100.0, 0.0, -50.0}}},
+      {{"type", "force"}, {"region", region(0.2, 0.3)}, {"force", {0.0, 2.0, 0.0}}, {"distribute", "mass"}},
+      {{"type", "gravity"}, {"acceleration", {0.0, 0.0, -9.81}}},
+      {{"type", "point_force"}, {"point", {0.3, 0.05, 0.05}}, {"force", {1.0, 1.0, 1.0}}}};
+  const auto b = build(doc);
+  Simulation sim(b->scene, b->pre);
+  const double mass = 1000.0 * 0.4 * 0.1 * 0.1;
+  const std::vector<Eigen::Vector3d> expected = {
+      Eigen::Vector3d(100.0, 0.0, -50.0) * 0.01, Eigen::Vector3d(0.0, 2.0, 0.0), Eigen::Vector3d(0.0, 0.0, -9.81 * mass),
+      Eigen::Vector3d(1.0, 1.0, 1.0)};
+  const int n = kinematics::dof_count(sim.frame_type());
+  for (std::size_t l = 0; l < expected.size(); ++l) {
+    const Eigen::VectorXd f = -sim.total_energy().term(l + 1).gradient(sim.q()); // term 0 is the elastic energy
+    Eigen::Vector3d total = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < sim.frame_rest_positions().size(); ++i)
+      total += f.segment<3>(static_cast<Eigen::Index>(i) * n);
+    EXPECT_LT((total - expected[l]).norm(), 1e-12 * (1.0 + expected[l].norm())) << "load " << l << ": " << total.transpose();
+  }
+}
+
 } // namespace
 } // namespace framesim::scene
