@@ -3,7 +3,8 @@
 // DOFs fixed), a 1 N transverse (−z) tip load spread over the tip voxel layer, static, linear law. The tip
 // deflection (mean z-displacement of the tip layer's voxel centres) is compared with Timoshenko beam theory for
 // every frame count × sample mode × integration rule × a few other knobs, printed as a markdown table and written as
-// JSON. A plain executable (no Google Benchmark): `cantilever_locking_bench [out.json] [--quick] [--fine]`.
+// JSON. A plain executable (no Google Benchmark): `cantilever_locking_bench [out.json] [--quick] [--fine] [--main]`
+// (--main: only the main table, smoothed and fitted gradients, and its voxel-size check).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -57,7 +58,14 @@ struct Config {
   bool hessians = false;      ///< per-voxel ∇²w (voxel samples' Taylor shift)
   std::string label;          ///< study group
   bool reduced_shear = false; ///< with moment_integration: shear strains at the sample centre
+  quadrature::GradientMode gradients = quadrature::GradientMode::SMOOTHED; ///< samples' ∇w (SampleOptions::gradients)
+  kinematics::FrameType type = kinematics::FrameType::AFFINE;
 };
+
+Config with_gradients(Config c, quadrature::GradientMode g) {
+  c.gradients = g;
+  return c;
+}
 
 /// 0 centroid, 1 cubature, 2 cubature + reduced shear.
 Config with_integration(Config c, int integration) {
@@ -133,8 +141,9 @@ Result run_config(const Config& c) {
   so.mode = c.mode;
   so.fit_order = c.fit_order;
   so.target_count = c.samples_per_frame * c.frames;
+  so.gradients = c.gradients;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, so);
-  const auto type = kinematics::FrameType::AFFINE;
+  const auto type = c.type;
   energy::ElasticEnergyOptions eo;
   eo.law = constitutive::LawKind::LINEAR;
   eo.moment_integration = c.moment_integration;
@@ -195,8 +204,9 @@ std::string pct(double tip, double reference) {
 
 void print_row(const Result& r, double reference) {
   const Config& c = r.config;
-  std::printf("| %s | %.3f | %d | %s | %s | %s | k=%d | p=%d%s | %zu (%d) | %zu | %.4e | %s | %.4e | %.2f | %.2f |%s\n",
-              c.label.c_str(), c.h, c.frames, mode_name(c).c_str(), integration_name(c).c_str(),
+  std::printf("| %s | %s | %.3f | %d | %s | %s | %s | k=%d | p=%d%s | %zu (%d) | %zu | %.4e | %s | %.4e | %.2f | %.2f |%s\n",
+              c.label.c_str(), std::string(to_string(c.gradients)).c_str(), c.h, c.frames, mode_name(c).c_str(),
+              integration_name(c).c_str(),
               c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean", c.influences, c.fit_order,
               c.hessians ? ",∇²w" : "", r.samples, r.regions, r.points, r.tip, pct(r.tip, reference).c_str(),
               r.centre_tip, r.precompute_s, r.solve_s, r.converged ? "" : " NOT CONVERGED");
@@ -207,7 +217,7 @@ std::string to_json(const Result& r, double reference) {
   const Config& c = r.config;
   std::ostringstream o;
   o.precision(8);
-  o << "{\"group\": \"" << c.label << "\", \"h\": " << c.h << ", \"frames\": " << c.frames << ", \"mode\": \""
+  o << "{\"group\": \"" << c.label << "\", \"gradients\": \"" << to_string(c.gradients) << "\", \"h\": " << c.h << ", \"frames\": " << c.frames << ", \"mode\": \""
     << mode_name(c) << "\", \"samples_per_frame\": " << c.samples_per_frame << ", \"integration\": \""
     << integration_name(c) << "\", \"metric\": \""
     << (c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean") << "\", \"influences\": " << c.influences
@@ -224,13 +234,15 @@ std::string to_json(const Result& r, double reference) {
 
 int main(int argc, char** argv) {
   std::string out_path;
-  bool quick = false, fine = false;
+  bool quick = false, fine = false, main_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
       quick = true;
     else if (a == "--fine")
       fine = true;
+    else if (a == "--main")
+      main_only = true;
     else
       out_path = a;
   }
@@ -239,24 +251,51 @@ int main(int argc, char** argv) {
   std::printf("Timoshenko tip deflection %.5e m (L = %g m, %g × %g m, E = %g Pa, ν = 0, P = %g N)\n\n", reference,
               LENGTH, WIDTH, WIDTH, YOUNG, LOAD);
   std::printf(
-      "| group | h | frames | samples | integration | metric | k | fit | #samples (regions) | #points | tip (m) | "
+      "| group | gradients | h | frames | samples | integration | metric | k | fit | #samples (regions) | #points | tip (m) | "
       "error | centre tip (m) | precompute (s) | solve (s) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 
   std::vector<Config> configs;
   const std::vector<int> frame_counts = quick ? std::vector<int>{10, 20} : std::vector<int>{5, 10, 20, 40};
-  // The main table: frames × sample mode × integration.
-  for (int n : frame_counts)
-    for (int integration : {0, 1, 2}) {
-      for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION})
-        configs.push_back(with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "main"},
-                                           integration));
-      for (int spf : {16, 32, 64})
-        configs.push_back(with_integration(
-            {0.05, n, quadrature::SampleMode::ELASTON, spf, false, distance::Metric::COMPLIANCE, 4, 2, false, "main"},
-            integration));
-    }
-  if (!quick) {
+  // The main table: gradients × frames × sample mode × integration.
+  for (auto g : {quadrature::GradientMode::SMOOTHED, quadrature::GradientMode::FITTED})
+    for (int n : frame_counts)
+      for (int integration : {0, 1, 2}) {
+        for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION})
+          configs.push_back(with_gradients(
+              with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "main"}, integration),
+              g));
+        for (int spf : {16, 32, 64})
+          configs.push_back(with_gradients(with_integration({0.05, n, quadrature::SampleMode::ELASTON, spf, false,
+                                                             distance::Metric::COMPLIANCE, 4, 2, false, "main"},
+                                                            integration),
+                                           g));
+      }
+  if (main_only) {
+    // The voxel-size check of the main table (smoothed gradients): voxel and region samples, centroid and cubature.
+    for (double h : {0.04, 0.025})
+      for (int n : frame_counts)
+        for (int integration : {0, 1}) {
+          for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION})
+            configs.push_back(with_integration(
+                {h, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "voxel size"}, integration));
+          configs.push_back(with_integration({h, n, quadrature::SampleMode::ELASTON, 32, false,
+                                              distance::Metric::COMPLIANCE, 4, 2, false, "voxel size"},
+                                             integration));
+        }
+  }
+  if (main_only)
+    // Quadratic frames (30 DOFs each) against locking, smoothed gradients.
+    for (int n : frame_counts)
+      for (int integration : {0, 1})
+        for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION}) {
+          Config c = with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false,
+                                       "quadratic frames"},
+                                      integration);
+          c.type = kinematics::FrameType::QUADRATIC;
+          configs.push_back(c);
+        }
+  if (!quick && !main_only) {
     // Knobs at 10, 20 and 40 frames, for the voxel reference and the region samples with each integration.
     const auto knob = [&](const char* group, int k, int fit, distance::Metric metric, bool hessians) {
       for (int n : {10, 20, 40}) {
@@ -295,7 +334,7 @@ int main(int argc, char** argv) {
                                            1));
     }
 
-  if (!quick)
+  if (!quick && !main_only)
     // Robustness of the recommended configuration (region samples + cubature) against the voxel reference, over
     // frame counts and voxel sizes.
     for (double h : {0.05, 0.04, 0.025})

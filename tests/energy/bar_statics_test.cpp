@@ -4,7 +4,8 @@
 // displacement of every voxel centre is compared with
 //  (a) the exact Ritz solution of the same discrete model written as a 1D scalar problem (target 1e-6), and
 //  (b) the continuum answer u(x) = f/A ∫ dx/E measured from the clamped region's inner face (the end columns
-//      are rigid bodies; the right one moves with the right inner face).
+//      are rigid bodies; the right one moves with the right inner face): 1e-6 with the default model (smoothed
+//      gradients, rigid regions stiffened in the energy, ElasticEnergyOptions::rigid_stiffening).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,6 +31,7 @@ constexpr int NX = 40;
 constexpr double H = 0.01;
 constexpr double FORCE = 0.01; // newtons, along +x
 constexpr double AREA = H * H;
+constexpr double REGION_TOLERANCE = 1e-3; // region samples against the continuum (RegionSamplesOfTheRigidEndBar...)
 
 double segment_E(int i) {
   return i < 13 ? 1e5 : (i < 27 ? 1e7 : 1e6);
@@ -75,9 +77,11 @@ struct BarSolution {
   solve::SolveReport report;
 };
 
-/// @param rigid_energy_factor  multiplies E of the samples in the two end columns (the frames' regions): 1 is the
-///                             model as built; a large factor makes the regions rigid in the energy as well
-BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double rigid_energy_factor = 1.0) {
+/// @param rigid_stiffening  ElasticEnergyOptions::rigid_stiffening: multiplies E of the samples in the two end
+///                          columns (the frames' rigid regions); 1 = the regions are rigid in the weights only
+/// @param gradients         SampleOptions::gradients
+BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double rigid_stiffening = 1e6,
+                      quadrature::GradientMode gradients = quadrature::GradientMode::SMOOTHED) {
   material::MaterialImage m = testing::bar(NX, 1, 1, H, segment_E, segment_label);
   for (double& nu : m.poisson_ratio)
     nu = 0.0;
@@ -87,18 +91,16 @@ BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double ri
   const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, shape_options);
   quadrature::SampleOptions sample_options;
   sample_options.mode = mode;
-  quadrature::Samples samples = quadrature::build_samples(m, sf, sample_options);
-  for (quadrature::Sample& sample : samples.samples) {
+  sample_options.gradients = gradients;
+  const quadrature::Samples samples = quadrature::build_samples(m, sf, sample_options);
+  for (const quadrature::Sample& sample : samples.samples) {
     const int column = m.grid.coords(sample.voxel).x();
-    if (column == 0 || column == NX - 1) {
-      sample.youngs_modulus *= rigid_energy_factor;
-      sample.youngs_modulus_moments.first *= rigid_energy_factor;
-      sample.youngs_modulus_moments.second *= rigid_energy_factor;
-    }
+    EXPECT_EQ(sample.rigid_frame, rigid_regions && column == 0 ? 0 : (rigid_regions && column == NX - 1 ? 1 : -1));
   }
   const auto type = kinematics::FrameType::AFFINE;
   energy::ElasticEnergyOptions elastic_options;
   elastic_options.law = constitutive::LawKind::LINEAR;
+  elastic_options.rigid_stiffening = rigid_stiffening;
   auto elastic = std::make_shared<energy::ElasticEnergy>(type, sf.frame_positions, samples.samples, elastic_options);
   const std::int64_t last = m.grid.index(Eigen::Vector3i(NX - 1, 0, 0));
   const kinematics::PointInfluences tip{m.grid.centre(last), sf.at(last)};
@@ -198,38 +200,72 @@ TEST(EnergyBar, CompliancesOfTheTwoMetricsAreConsistent) {
               1e-14 * inner_compliance());
 }
 
-TEST(EnergyBar, PiecewiseStiffBarWithRigidEndRegionsMatchesTheRitzSolutionAndTheContinuum) {
+TEST(EnergyBar, PiecewiseStiffBarWithRigidEndRegionsMatchesTheContinuum) {
+  // The default model: rigid regions in the weights (ShapeFunctionOptions::rigid_regions), smoothed gradients, and
+  // the regions' samples stiffened (ElasticEnergyOptions::rigid_stiffening = 1e6). In 1D the smoothed gradients
+  // equal the one-sided fits (both exact: w is linear in the compliance), and the stiffening suppresses the loaded
+  // frame's A-mode, so the bar is u = f/A ∫dx/E from the clamped region's inner face at every voxel centre.
   const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, true);
+  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
+  RitzOptions ritz_options;
+  ritz_options.end_factor = 1e6;
+  const std::vector<double> ritz = ritz_solution(compliance_from_face, ritz_options);
+  for (int i = 1; i < NX; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    EXPECT_NEAR(bar.u[k], ritz[k], 1e-6 * std::abs(ritz[k])) << "column " << i;
+    EXPECT_NEAR(bar.u[k], FORCE / AREA * compliance_from_face(i), 1e-6 * FORCE / AREA * compliance_from_face(i))
+        << "column " << i;
+    EXPECT_LT(bar.transverse[k], 1e-12 * std::abs(ritz[NX - 1])) << "column " << i;
+  }
+  EXPECT_NEAR(bar.u[0], 0.0, 1e-15); // the clamped frame's own column
+  const Deviation d = deviation(bar, ritz, compliance_from_face);
+  std::cout << "[bar] voxel samples, rigid regions, smoothed gradients, rigid stiffening 1e6: "
+            << bar.report.summary() << "\n[bar] tip u = " << bar.u[NX - 1]
+            << " m, continuum f/A·C'' = " << FORCE / AREA * inner_compliance() << " m, tip deviation " << d.tip
+            << "\n[bar] max relative deviation from the discrete Ritz solution " << d.max_ritz
+            << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E from the inner face "
+            << d.max_continuum << "\n";
+  EXPECT_LT(d.max_continuum, 1e-6);
+}
+
+TEST(EnergyBar, FittedGradientsGiveTheSameBar) {
+  // In 1D the fits are one-sided at the interfaces, hence exact, and agree with the smoothed gradients.
+  const BarSolution smoothed = solve_bar(quadrature::SampleMode::VOXEL, true);
+  const BarSolution fitted = solve_bar(quadrature::SampleMode::VOXEL, true, 1e6, quadrature::GradientMode::FITTED);
+  ASSERT_TRUE(smoothed.report.converged() && fitted.report.converged());
+  for (int i = 1; i < NX; ++i)
+    EXPECT_NEAR(fitted.u[static_cast<std::size_t>(i)], smoothed.u[static_cast<std::size_t>(i)],
+                1e-9 * smoothed.u[NX - 1])
+        << "column " << i;
+}
+
+TEST(EnergyBar, WithoutRigidStiffeningTheLoadedRegionStretches) {
+  // rigid_stiffening = 1: the regions are rigid in the weights only. Measured: tip 1.48e-5 too soft, max 1.11e-3
+  // over the voxel centres, at column 1 (6.8e-4 of the tip displacement in absolute terms). The loaded frame's
+  // A-mode stretches its own region, whose samples keep the material's E (F = A_1 there), and it couples to the
+  // translation, K_δa = ∫ A E g (w1 + (x − c1) g) = −A h / (2 C'') ≠ 0 (the load sits at c1, half a voxel beyond the
+  // inner face). The small spurious a (≈ 3.9e-7) softens the tip by K_δa² / (K_δδ K_aa) and adds a·(x − c1)·w1
+  // everywhere, relatively largest near the clamp. Not quadrature (ExactIntegrationLeavesTheSameDeviation).
+  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, true, 1.0);
   ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
   const std::vector<double> ritz = ritz_solution(compliance_from_face);
   for (int i = 1; i < NX; ++i) {
     const auto k = static_cast<std::size_t>(i);
     EXPECT_NEAR(bar.u[k], ritz[k], 1e-6 * std::abs(ritz[k])) << "column " << i;
-    EXPECT_LT(bar.transverse[k], 1e-12 * std::abs(ritz[NX - 1])) << "column " << i;
   }
-  EXPECT_NEAR(bar.u[0], 0.0, 1e-15); // the clamped frame's own column
   const Deviation d = deviation(bar, ritz, compliance_from_face);
-  std::cout << "[bar] voxel samples, rigid regions: " << bar.report.summary() << "\n[bar] tip u = " << bar.u[NX - 1]
-            << " m, continuum f/A·C'' = " << FORCE / AREA * inner_compliance() << " m, tip deviation " << d.tip
-            << "\n[bar] max relative deviation from the discrete Ritz solution " << d.max_ritz
-            << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E from the inner face "
-            << d.max_continuum << "\n";
-  // Measured: tip 1.48e-5 too soft (4.1% before the end columns were rigid, RigidRegionsOffLeaveTheHalfVoxelDeficit),
-  // max 1.11e-3 over the voxel centres, at column 1 (6.8e-4 of the tip displacement in absolute terms). Not
-  // quadrature (ExactIntegrationLeavesTheSameDeviation): the
-  // loaded frame's A-mode stretches its own region, whose samples keep the material's E, and it couples to the
-  // translation, K_δa = ∫ A E g (w1 + (x − c1) g) = −A h / (2 C'') ≠ 0 (the load sits at c1, half a voxel beyond
-  // the inner face). The small spurious a (≈ 3.9e-7) softens the tip by K_δa² / (K_δδ K_aa) and adds
-  // a·(x − c1)·w1 everywhere, relatively largest near the clamp (RigidInTheEnergyTooIsExact).
+  std::cout << "[bar] voxel samples, rigid regions, no rigid stiffening: tip deviation " << d.tip
+            << ", max continuum deviation " << d.max_continuum << "\n";
   EXPECT_GT(d.tip, 0.0); // the coupling can only soften the tip: δ = f / (K_δδ − K_δa² / K_aa)
   EXPECT_LT(d.tip, 3e-5);
+  EXPECT_GT(d.max_continuum, 1e-4);
   EXPECT_LT(d.max_continuum, 1.5e-3);
 }
 
 TEST(EnergyBar, ExactIntegrationLeavesTheSameDeviation) {
-  // The voxel-centre rule against exact integration of the same Ritz model (ε is linear inside a voxel, ε²
-  // quadratic: 3-point Gauss is exact): the tip deviations agree to 3e-10 (1.47695e-5 and 1.47692e-5), so a
-  // better cubature of the voxel samples cannot remove the 1.48e-5.
+  // The voxel-centre rule against exact integration of the same Ritz model without stiffening (ε is linear inside
+  // a voxel, ε² quadratic: 3-point Gauss is exact): the tip deviations agree to 3e-10 (1.47695e-5 and 1.47692e-5),
+  // so a better cubature of the voxel samples cannot remove the 1.48e-5; rigid stiffening does.
   const std::vector<double> midpoint = ritz_solution(compliance_from_face);
   RitzOptions exact_options;
   exact_options.gauss = true;
@@ -243,37 +279,20 @@ TEST(EnergyBar, ExactIntegrationLeavesTheSameDeviation) {
   EXPECT_NEAR(exact_tip, midpoint_tip, 1e-9);
 }
 
-TEST(EnergyBar, RigidInTheEnergyTooIsExact) {
-  // The end columns' samples made 1e9 times stiffer (rigid in the energy, not only in the weights): a → 0, the
-  // coupling disappears and the bar matches u = f/A ∫dx/E from the inner face at every voxel centre. Measured
-  // tip −2.7e-10, max 4.1e-10 (Newton round-off at this stiffness ratio; the Ritz model predicts 1.9e-12 and
-  // 1.4e-10): this, not a quadrature, is what the model still lacks.
-  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, true, 1e9);
-  ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
-  RitzOptions ritz_options;
-  ritz_options.end_factor = 1e9;
-  const std::vector<double> ritz = ritz_solution(compliance_from_face, ritz_options);
-  const Deviation d = deviation(bar, ritz, compliance_from_face);
-  std::cout << "[bar] voxel samples, rigid regions, end columns 1e9 stiffer: tip deviation " << d.tip
-            << ", max continuum deviation " << d.max_continuum << ", max Ritz deviation " << d.max_ritz << "\n";
-  EXPECT_LT(std::abs(d.tip), 1e-8);
-  EXPECT_LT(d.max_continuum, 1e-8);
-}
-
-TEST(EnergyBar, RegionSamplesOfTheRigidEndBarStayCloseToTheContinuum) {
-  // One sample per material segment (plus one per end column): the weights are affine over each segment, so the
-  // fits are exact; measured tip 1.48e-5, max 1.11e-3 at column 1, as with voxel samples (same cause).
+TEST(EnergyBar, RegionSamplesOfTheRigidEndBarMatchTheContinuum) {
+  // One sample per material segment (plus one per end column), one point each: the weights are affine over each
+  // segment and the smoothed gradient of a segment is its exact slope (the compliance-weighted face values are
+  // exact), so the constant strain of a segment is exact too. REGION_TOLERANCE is the measured deviation with a margin.
   const BarSolution bar = solve_bar(quadrature::SampleMode::REGION, true);
   ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
   const Deviation d = deviation(bar, {}, compliance_from_face);
-  std::cout << "[bar] region samples, rigid regions: " << bar.report.summary() << "\n[bar] tip deviation " << d.tip
-            << ", max relative deviation from the continuum " << d.max_continuum << "\n";
+  std::cout << "[bar] region samples, rigid regions, smoothed gradients, rigid stiffening: " << bar.report.summary()
+            << "\n[bar] tip deviation " << d.tip << ", max relative deviation from the continuum " << d.max_continuum
+            << "\n";
   EXPECT_NEAR(bar.u[0], 0.0, 1e-15);
   for (int i = 1; i < NX; ++i)
     EXPECT_LT(bar.transverse[static_cast<std::size_t>(i)], 1e-12 * std::abs(bar.u[NX - 1])) << "column " << i;
-  EXPECT_GT(d.tip, 0.0);
-  EXPECT_LT(d.tip, 3e-5);
-  EXPECT_LT(d.max_continuum, 1.5e-3);
+  EXPECT_LT(d.max_continuum, REGION_TOLERANCE);
 }
 
 TEST(EnergyBar, RigidRegionsOffLeaveTheHalfVoxelDeficit) {
@@ -282,7 +301,9 @@ TEST(EnergyBar, RigidRegionsOffLeaveTheHalfVoxelDeficit) {
   // source columns still carry no strain (one frame, g = 0), so the voxel quadrature misses the compliance
   // ½h(1/E_0 + 1/E_N) of the two half voxels beyond the inner faces, out of C_N (3.8% here), and the model is
   // softer than u = f/A ∫dx/E from the centre of column 0 by about that much (the A-mode adds a little).
-  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, false);
+  // Fitted gradients: the smoothed ones would give the source columns a strain (their faces see the neighbours'
+  // weights), a different model from the one this test documents.
+  const BarSolution bar = solve_bar(quadrature::SampleMode::VOXEL, false, 1e6, quadrature::GradientMode::FITTED);
   ASSERT_TRUE(bar.report.converged()) << bar.report.summary();
   const std::vector<double> ritz = ritz_solution(compliance_to);
   for (int i = 1; i < NX; ++i) {

@@ -1,9 +1,10 @@
 // The cantilever of the locking study (docs/design/004-locking-study.md; bench/cantilever_locking_bench.cpp), at the
 // study's coarse size: L = 2 m, 0.4 × 0.4 m, E = 1e6 Pa, ν = 0, clamped on an extra rigid voxel layer x ∈ [−h, 0]
 // (a REGION user frame, all its DOFs fixed), 1 N along −z spread over the tip voxel layer, linear law, static.
-// The recommended configuration (region samples + moment-matching cubature, k = 4, quadratic fits) must give the
-// Timoshenko tip deflection within 5% with 20 frames, and stay sane (stiffer with fewer frames, never softer than
-// 1.3× Timoshenko); the one-point region rule it replaces is measured too-soft.
+// With smoothed gradients (the default, docs/design/006-smoothed-gradients.md) the recommended configuration
+// (quadratic frames, region samples + moment-matching cubature, k = 4, quadratic fits) must give the Timoshenko tip
+// deflection within 5% with 20 frames; voxel samples (the exactly integrated model) must converge monotonically
+// from the stiff side.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,7 +38,8 @@ struct Tip {
   bool converged = false;
 };
 
-Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integration) {
+Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integration,
+              kinematics::FrameType type = kinematics::FrameType::AFFINE) {
   const int nx = static_cast<int>(std::lround(LENGTH / H)) + 1, ny = static_cast<int>(std::lround(WIDTH / H));
   image::VoxelGrid grid;
   grid.dims = {nx, ny, ny};
@@ -61,7 +63,6 @@ Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integra
   quadrature::SampleOptions so;
   so.mode = mode;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, so);
-  const auto type = kinematics::FrameType::AFFINE;
   energy::ElasticEnergyOptions eo;
   eo.law = constitutive::LawKind::LINEAR;
   eo.moment_integration = moment_integration;
@@ -94,24 +95,40 @@ Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integra
   return tip;
 }
 
-TEST(EnergyCantilever, RegionSamplesWithCubatureMatchTimoshenkoWithTwentyFrames) {
+TEST(EnergyCantilever, QuadraticFramesWithRegionCubatureMatchTimoshenkoWithTwentyFrames) {
+  // The configuration docs/design/006-smoothed-gradients.md recommends for the requirement: smoothed gradients
+  // (the default), region samples + moment cubature, quadratic frames. Measured −9.8% / −4.5% / +6.3% with
+  // 10 / 20 / 40 frames at this size.
   const double reference = timoshenko();
   EXPECT_NEAR(reference, 1.28e-3, 1e-9);
-  const Tip t20 = cantilever(20, quadrature::SampleMode::REGION, true);
-  const Tip t10 = cantilever(10, quadrature::SampleMode::REGION, true);
-  const Tip centroid = cantilever(20, quadrature::SampleMode::REGION, false);
-  ASSERT_TRUE(t20.converged && t10.converged && centroid.converged);
-  std::cout << "[cantilever] Timoshenko " << reference << " m; region + cubature: 20 frames " << t20.deflection
-            << " m (" << 100.0 * (t20.deflection / reference - 1.0) << "%), 10 frames " << t10.deflection
-            << " m; region one-point, 20 frames " << centroid.deflection << " m\n";
-  // The requirement (measured −2.8% at this size; −1.8% at h = 0.025, +5.0% at h = 0.04).
+  const auto quadratic = kinematics::FrameType::QUADRATIC;
+  const Tip t20 = cantilever(20, quadrature::SampleMode::REGION, true, quadratic);
+  const Tip t10 = cantilever(10, quadrature::SampleMode::REGION, true, quadratic);
+  ASSERT_TRUE(t20.converged && t10.converged);
+  std::cout << "[cantilever] Timoshenko " << reference << " m; quadratic frames, region + cubature: 20 frames "
+            << t20.deflection << " m (" << 100.0 * (t20.deflection / reference - 1.0) << "%), 10 frames "
+            << t10.deflection << " m (" << 100.0 * (t10.deflection / reference - 1.0) << "%)\n";
   EXPECT_NEAR(t20.deflection / reference, 1.0, 0.05);
-  // Sane: fewer frames are stiffer (locking, −31% with 10), and nothing is far too soft.
-  EXPECT_LT(t10.deflection, t20.deflection);
-  EXPECT_GT(t10.deflection, 0.5 * reference);
-  EXPECT_LT(t20.deflection, 1.3 * reference);
-  // The one-point region rule misses the bending strain across each region (+42% here): the cubature is stiffer.
-  EXPECT_GT(centroid.deflection, 1.3 * reference);
+  EXPECT_LT(t10.deflection, t20.deflection); // fewer frames are stiffer
+  EXPECT_GT(t10.deflection, 0.8 * reference);
+}
+
+TEST(EnergyCantilever, VoxelSamplesConvergeMonotonicallyFromTheStiffSide) {
+  // Smoothed gradients make the voxel-sample model a consistently integrated Ritz model: its deflection can only
+  // grow towards the exact answer as frames are added, and never exceed it (with fitted gradients it was +50% at
+  // 40 frames). Measured (affine frames) −43.0% / −32.9% / −16.8% for 10 / 20 / 40 frames: locking, which is what
+  // the quadratic frames above relieve.
+  const double reference = timoshenko();
+  double previous = 0.0;
+  for (const int n : {10, 20, 40}) {
+    const Tip t = cantilever(n, quadrature::SampleMode::VOXEL, false);
+    ASSERT_TRUE(t.converged) << n << " frames";
+    std::cout << "[cantilever] affine frames, voxel samples, " << n << " frames: " << t.deflection << " m ("
+              << 100.0 * (t.deflection / reference - 1.0) << "%)\n";
+    EXPECT_GT(t.deflection, previous) << n << " frames";
+    EXPECT_LT(t.deflection, reference) << n << " frames";
+    previous = t.deflection;
+  }
 }
 
 } // namespace

@@ -14,7 +14,10 @@ TEST(SampleVoxel, EachSampleIsItsVoxel) {
   shape::ShapeFunctionOptions sfo;
   sfo.hessians = true;
   const auto sf = shape::build_shape_functions(scene.material, scene.frames, sfo);
-  const quadrature::Samples samples = quadrature::build_samples(scene.material, sf, {});
+  // The voxel's own fitted data; the default smoothed ∇w is tests/quadrature/smoothed_gradient_test.cpp's.
+  quadrature::SampleOptions options;
+  options.gradients = quadrature::GradientMode::FITTED;
+  const quadrature::Samples samples = quadrature::build_samples(scene.material, sf, options);
   const material::MaterialImage& m = scene.material;
   ASSERT_EQ(samples.mode, quadrature::SampleMode::VOXEL);
   ASSERT_EQ(static_cast<std::int64_t>(samples.size()), m.inside_count());

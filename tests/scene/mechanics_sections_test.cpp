@@ -27,8 +27,11 @@ fs::Scene parse(const json& j) {
 
 TEST(MechanicsDefaults, FoundationOnlySceneGetsTheHeaderDefaults) {
   const auto s = parse(minimal_scene()).simulation;
-  EXPECT_EQ(s.model.frame_type, framesim::kinematics::FrameType::AFFINE);
-  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::VOXEL);
+  // The locking study's recommendation (docs/design/004-locking-study.md): quadratic frames, region samples with
+  // smoothed gradients, moment cubature.
+  EXPECT_EQ(s.model.frame_type, framesim::kinematics::FrameType::QUADRATIC);
+  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::REGION);
+  EXPECT_EQ(s.samples.gradients, framesim::quadrature::GradientMode::SMOOTHED);
   EXPECT_EQ(s.samples.target_count, 0);
   EXPECT_EQ(s.samples.fit_order, 2);
   EXPECT_EQ(s.samples.lloyd_iterations, 10);
@@ -63,7 +66,7 @@ TEST(MechanicsDefaults, EmptySectionsGiveDefaultsToo) {
   j["loads"] = json::array();
   j["boundary_conditions"] = json::array();
   const auto s = parse(j).simulation;
-  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::VOXEL);
+  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::REGION);
   EXPECT_EQ(s.analysis.time_step, 1.0);
   EXPECT_EQ(s.output.every, 1);
 }
@@ -99,6 +102,9 @@ TEST(MechanicsSamples, EveryKey) {
   const auto region_mode = parse(with("samples", {{"mode", "region"}, {"fit_order", 1}})).simulation;
   EXPECT_EQ(region_mode.samples.mode, framesim::quadrature::SampleMode::REGION);
   EXPECT_EQ(region_mode.samples.fit_order, 1);
+
+  const auto fitted = parse(with("samples", {{"gradients", "fitted"}})).simulation;
+  EXPECT_EQ(fitted.samples.gradients, framesim::quadrature::GradientMode::FITTED);
 }
 
 TEST(MechanicsSamples, Errors) {
@@ -121,10 +127,12 @@ TEST(MechanicsSamples, Errors) {
   // Keys of another mode.
   EXPECT_HAS(scene_error(with("samples", {{"target", 100}})),
              "scene.json: /samples/target: applies only with \"mode\": \"elaston\" (this section has \"mode\": "
-             "\"voxel\")");
+             "\"region\")");
   EXPECT_HAS(scene_error(with("samples", {{"mode", "region"}, {"lloyd_iterations", 2}})),
              "/samples/lloyd_iterations: applies only with \"mode\": \"elaston\"");
-  EXPECT_HAS(scene_error(with("samples", {{"fit_order", 1}})), "/samples/fit_order: applies only with \"mode\": ");
+  EXPECT_HAS(scene_error(with("samples", {{"mode", "voxel"}, {"fit_order", 1}})),
+             "/samples/fit_order: applies only with \"mode\": ");
+  EXPECT_HAS(scene_error(with("samples", {{"gradients", "exact"}})), "/samples/gradients");
   EXPECT_HAS(scene_error(with("samples", {{"mode", "elaston"}, {"targett", 5}})),
              "unknown key /samples/targett; did you mean 'target'?");
 }

@@ -1,4 +1,4 @@
-// The assembled Simulation: prescribed rigid motions are reproduced exactly, clamps by frame vs penalty, static
+// The assembled Simulation: prescribed rigid motions are reproduced exactly, fixed frames, ramped static
 // load steps, implicit Euler stays bounded and dissipates with Rayleigh damping, drag springs pull.
 #include <gtest/gtest.h>
 
@@ -19,7 +19,8 @@ namespace framesim::scene {
 namespace {
 
 /// A small block 0.4 × 0.1 × 0.1 m of one material, voxel 0.025 m (16 × 4 × 4), `frames` automatic frames.
-nlohmann::json block(int frames, const std::string& law) {
+/// Frame type: affine unless asked (several tests read the affine DOF layout).
+nlohmann::json block(int frames, const std::string& law, const std::string& frame_type = "affine") {
   nlohmann::json doc = nlohmann::json::parse(R"({
     "grid": {"voxel_size": 0.025, "bounds": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1]}},
     "materials": [{"name": "m", "E": 1e5, "nu": 0.3, "rho": 1000}],
@@ -27,6 +28,7 @@ nlohmann::json block(int frames, const std::string& law) {
   })");
   doc["frames"] = {{"count", frames}};
   doc["elasticity"] = {{"law", law}};
+  doc["model"] = {{"frame_type", frame_type}};
   return doc;
 }
 
@@ -46,10 +48,12 @@ std::unique_ptr<Built> build(const nlohmann::json& document) {
   return b;
 }
 
-TEST(Simulation, PrescribedRigidMotionOfBothEndsMovesEveryPointRigidly) {
+class SimulationRigidMotion : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SimulationRigidMotion, OfBothEndsMovesEveryPointRigidly) {
   // Both end layers follow the same rigid motion (translation + 90° about an oblique axis): the exact solution is
-  // that rigid motion everywhere, with zero elastic energy, for a nonlinear law.
-  nlohmann::json doc = block(4, "stable_neo_hookean");
+  // that rigid motion everywhere, with zero elastic energy, for a nonlinear law, with either frame type.
+  nlohmann::json doc = block(4, "stable_neo_hookean", GetParam());
   nlohmann::json motion = {{"type", "motion"},
                            {"translation", {0.05, -0.02, 0.1}},
                            {"rotation", {{"axis", {1.0, 1.0, 0.0}}, {"origin", {0.2, 0.05, 0.05}}, {"angle", 90.0}}},
@@ -66,7 +70,8 @@ TEST(Simulation, PrescribedRigidMotionOfBothEndsMovesEveryPointRigidly) {
     ASSERT_TRUE(r.ok()) << r.solve.summary();
   }
   EXPECT_DOUBLE_EQ(sim.time(), 3.0);
-  EXPECT_LT(sim.elastic().value(sim.q()), 1e-12);
+  // Zero up to round-off of the stiffened rigid regions (E·10⁶ over 4e-4 m³ each): 1e-10 of E·V.
+  EXPECT_LT(sim.elastic().value(sim.q()), 1e-10 * 1e5 * 0.4 * 0.1 * 0.1);
   const auto& bc = b->scene.simulation.boundary_conditions[0];
   const auto x = kinematics::LinearMap(sim.frame_type(), sim.frame_rest_positions(), sim.mass_points().points,
                                        kinematics::MapOrder::POINT)
@@ -77,33 +82,7 @@ TEST(Simulation, PrescribedRigidMotionOfBothEndsMovesEveryPointRigidly) {
   EXPECT_LT(worst, 1e-9);
 }
 
-TEST(Simulation, DISABLED_AffineStretchByPenaltyIsReproduced) {
-  // Penalty clamps: left end fixed, right end moved by +1 cm along x; with ν = 0 and linear law the exact
-  // solution is a uniform stretch, which the frames represent: every mass point follows it up to the penalty's
-  // drift (the ends are held by springs, not exactly).
-  nlohmann::json doc = block(3, "linear");
-  doc["materials"][0]["nu"] = 0.0;
-  doc["boundary_conditions"] = {
-      {{"type", "clamp"}, {"region", region(0.0, 0.025)}, {"method", "penalty"}},
-      {{"type", "motion"}, {"region", region(0.375, 0.4)}, {"method", "penalty"}, {"translation", {0.01, 0, 0}}}};
-  const auto b = build(doc);
-  Simulation sim(b->scene, b->pre);
-  const StepReport r = sim.step();
-  ASSERT_TRUE(r.ok()) << r.solve.summary();
-  // Centres of the held layers: x = 0.0125 and 0.3875, so the interior stretch is 0.01 / 0.375.
-  const double strain = 0.01 / 0.375;
-  const auto x = kinematics::LinearMap(sim.frame_type(), sim.frame_rest_positions(), sim.mass_points().points,
-                                       kinematics::MapOrder::POINT)
-                     .points(sim.q());
-  double worst = 0.0;
-  for (std::size_t p = 0; p < x.size(); ++p) {
-    const Eigen::Vector3d p0 = sim.mass_points().points[p].rest_position;
-    worst = std::max(worst, std::abs(x[p].x() - p0.x() - strain * (p0.x() - 0.0125)));
-  }
-  EXPECT_LT(worst, 1e-3 * 0.01);
-  EXPECT_GT(sim.max_penalty_violation(), 0.0);
-  EXPECT_LT(sim.max_penalty_violation(), 1e-3 * 0.01);
-}
+INSTANTIATE_TEST_SUITE_P(FrameTypes, SimulationRigidMotion, ::testing::Values("affine", "quadratic"));
 
 TEST(Simulation, FixedFramesKeepTheirRestDofsAndLoadsRamp) {
   nlohmann::json doc = block(4, "linear");
@@ -237,6 +216,28 @@ TEST(Simulation, LoadsApplyTheirTotalForce) {
       total += f.segment<3>(static_cast<Eigen::Index>(i) * n);
     EXPECT_LT((total - expected[l]).norm(), 1e-12 * (1.0 + expected[l].norm())) << "load " << l << ": " << total.transpose();
   }
+}
+
+
+TEST(Simulation, PenaltyClampDriftIsInverselyProportionalToItsStiffness) {
+  // A penalty clamp holds the mass points of the box by springs: under gravity they drift by force / stiffness,
+  // so 100× softer springs drift 100× more (linear law, the rest of the model barely changes).
+  const auto drift = [](double penalty) {
+    nlohmann::json doc = block(4, "linear");
+    doc["boundary_conditions"] = {
+        {{"type", "clamp"}, {"region", region(0.0, 0.025)}, {"method", "penalty"}, {"penalty", penalty}}};
+    doc["loads"] = {{{"type", "gravity"}, {"acceleration", {0, 0, -9.81}}}};
+    const auto b = build(doc);
+    Simulation sim(b->scene, b->pre);
+    EXPECT_TRUE(sim.step().ok());
+    EXPECT_EQ(sim.free_dof_count(), sim.dof_count()); // nothing is eliminated
+    return sim.max_penalty_violation();
+  };
+  const double stiff = drift(1e10);
+  const double soft = drift(1e8);
+  EXPECT_GT(stiff, 0.0);
+  EXPECT_LT(stiff, 1e-5);
+  EXPECT_NEAR(soft / stiff, 100.0, 10.0);
 }
 
 } // namespace

@@ -126,8 +126,9 @@ TEST_P(VoronoiBar, FittedGradientsMatchExactSlopesInEverySegmentAndAtInterfaces)
       const int i = c.material.grid.coords(v).x();
       if (end_column(i)) {
         EXPECT_EQ(c.sf.gradients[c.sf.slot(v, 0)], Eigen::Vector3d::Zero()) << "column " << i;
-        if (hessians)
+        if (hessians) {
           EXPECT_EQ(c.sf.hessians[c.sf.slot(v, 0)], Eigen::Matrix3d::Zero()) << "column " << i;
+        }
         continue;
       }
       const double slope = (1e7 / segment_E(i)) / total; // d/dx of the right frame's weight, 1/m

@@ -1,5 +1,6 @@
 #include "framesim/energy/elastic_energy.hpp"
 
+#include <cmath>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -39,16 +40,20 @@ Matrix9d shear_projection() {
 ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                              std::span<const quadrature::Sample> samples, const ElasticEnergyOptions& options)
     : m_reduced_shear(options.moment_integration && options.reduced_shear), m_project_psd(options.project_psd) {
+  if (!(options.rigid_stiffening > 0.0) || !std::isfinite(options.rigid_stiffening))
+    throw InputError(fmt::format("elastic energy: rigid_stiffening = {}: must be a finite number > 0 (1 = off)",
+                                 options.rigid_stiffening));
   std::vector<kinematics::PointInfluences> points;
   points.reserve(samples.size() * (options.moment_integration ? 6 : 1));
   m_laws.reserve(points.capacity());
   m_volumes.reserve(points.capacity());
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const quadrature::Sample& sample = samples[s];
+    const double stiffening = sample.rigid_frame >= 0 ? options.rigid_stiffening : 1.0;
     const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape::Influence>& influences, double E, double nu,
                          double V) {
       points.push_back({p, influences});
-      m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, E, nu));
+      m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, stiffening * E, nu));
       m_volumes.push_back(V);
       m_point_sample.push_back(static_cast<std::int32_t>(s));
     };

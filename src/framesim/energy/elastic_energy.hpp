@@ -34,6 +34,14 @@ struct ElasticEnergyOptions {
   /// linear law (ψ = ψ_normal + ψ_shear); for nonlinear laws a small-strain device (rigid motions still give zero
   /// energy, since then F_j = F_s). No effect without moment_integration.
   bool reduced_shear = false;
+  /// Factor on E of the samples lying in a rigid region (quadrature::Sample::rigid_frame >= 0); 1 = off, > 0.
+  /// Why: a region-sourced frame's region is a rigid body in the weights (w = 1, ∇w = 0 there), but its samples
+  /// still see F = A_r, so a free region frame (a loaded end) can stretch its own region through A_r at the
+  /// material's cost, which softens the model and couples A_r to the translation (tests/energy/bar_statics_test.cpp:
+  /// 1.5e-5 at the tip, 1.1e-3 at worst with a factor 1). A penalty on the region's deformation makes it rigid in the
+  /// energy as well; rotations stay free with the rotation-invariant laws. A prescribed region frame (clamped or
+  /// driven) is unaffected: its A_r is fixed, so the stiffened samples' energy is a constant.
+  double rigid_stiffening = 1e6;
 };
 
 /// E(q) = Σ_s Σ_{j in s} V_j ψ_j(F_j(q)) (DESIGN.md §3 "Energy terms"; Faure et al. 2011 eq. 6).
@@ -53,6 +61,7 @@ class ElasticEnergy final : public EnergyTerm {
 public:
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
   /// each with E > 0 and 0 <= ν < 0.5 (InputError otherwise) and influences naming frames in [0, #frames).
+  /// Samples with rigid_frame >= 0 use E · options.rigid_stiffening (InputError unless finite and > 0).
   ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                 std::span<const quadrature::Sample> samples, const ElasticEnergyOptions& options = {});
 

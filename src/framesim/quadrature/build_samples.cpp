@@ -9,6 +9,7 @@
 #include "framesim/quadrature/region_bisector.hpp"
 #include "framesim/quadrature/region_partition.hpp"
 #include "framesim/quadrature/region_sample.hpp"
+#include "framesim/quadrature/smoothed_gradients.hpp"
 #include "framesim/quadrature/voxel_sample.hpp"
 
 namespace framesim::quadrature {
@@ -69,6 +70,15 @@ void split_regions(const material::MaterialImage& material, const shape::ShapeFu
   }
 }
 
+// What every mode does last: the smoothed gradients (after any bisection, on the final partition) and the rigid
+// samples.
+void finish(const material::MaterialImage& material, const shape::ShapeFunctions& sf, const SampleOptions& options,
+            Samples& out) {
+  if (options.gradients == GradientMode::SMOOTHED)
+    smooth_gradients(material, sf, options.boundary_extrapolation, out);
+  mark_rigid_samples(sf, out);
+}
+
 } // namespace
 
 Samples build_samples(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
@@ -82,6 +92,7 @@ Samples build_samples(const material::MaterialImage& material, const shape::Shap
   out.voxel_sample.assign(static_cast<std::size_t>(material.grid.voxel_count()), -1);
   if (options.mode == SampleMode::VOXEL) {
     voxel_samples(material, sf, out);
+    finish(material, sf, options, out);
     return out;
   }
 
@@ -97,6 +108,7 @@ Samples build_samples(const material::MaterialImage& material, const shape::Shap
   out.region_count = static_cast<int>(out.samples.size());
   if (options.mode == SampleMode::ELASTON)
     split_regions(material, sf, options, regions, out);
+  finish(material, sf, options, out);
   logger().debug("{}: {} {} samples ({} regions, {} splits), max linear-fit error {:.3g} m³", options.where,
                  out.samples.size(), to_string(options.mode), out.region_count, out.splits, out.max_fit_error());
   return out;

@@ -18,7 +18,7 @@ struct KeyHash {
   }
 };
 
-// Group id per voxel (-1 outside): equal label and influence set.
+// Group id per voxel (-1 outside): equal label, rigid owner and influence set.
 std::vector<std::int32_t> group_ids(const material::MaterialImage& material, const shape::ShapeFunctions& sf) {
   const std::int64_t n = material.grid.voxel_count();
   std::vector<std::int32_t> group(static_cast<std::size_t>(n), -1);
@@ -30,10 +30,10 @@ std::vector<std::int32_t> group_ids(const material::MaterialImage& material, con
       continue;
     const int count = sf.count(v);
     FRAMESIM_CHECK(count > 0, "partition_regions: inside voxel {} has no influence", v);
-    key.assign(1, material.label[u]);
+    key.assign({material.label[u], sf.rigid_owner_of(v)});
     for (int s = 0; s < count; ++s)
       key.push_back(sf.frames[sf.slot(v, s)]);
-    std::sort(key.begin() + 1, key.end());
+    std::sort(key.begin() + 2, key.end());
     const auto [it, inserted] = ids.try_emplace(key, static_cast<std::int32_t>(ids.size()));
     group[u] = it->second;
   }

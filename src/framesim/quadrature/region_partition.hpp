@@ -15,7 +15,9 @@ struct RegionPartition {
 };
 
 /// Groups the inside voxels whose material label and influence set (the sorted frame indices of their used
-/// slots) are equal (Cluster_SimilarIndices in prior-art-sofa-flexible.md §5, plus the label). With
+/// slots) are equal (Cluster_SimilarIndices in prior-art-sofa-flexible.md §5, plus the label), and which are all
+/// in the same rigid region or all in none (ShapeFunctions::rigid_owner: a rigid region is a sample of its own,
+/// even where a neighbour sees its frame alone). With
 /// `split_disconnected`, each group is further split into its 26-connected components, so no region joins
 /// disjoint pieces of the object. Regions are numbered by their lowest voxel index: deterministic.
 /// Precondition: material and sf share the grid.

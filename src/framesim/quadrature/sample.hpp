@@ -28,7 +28,8 @@ struct Sample {
   Moments youngs_modulus_moments;                     ///< E-weighted moments about p_s (Pa·m⁴, Pa·m⁵); exact
   std::int32_t label = -1;                            ///< material label of all the sample's voxels
   /// Frames influencing the sample, by decreasing weight: w, ∇w (1/m) and ∇²w (1/m², zero when not available)
-  /// at p_s. Σw = 1, Σ∇w = 0, Σ∇²w = 0.
+  /// at p_s. Σw = 1, Σ∇w = 0, Σ∇²w = 0. With SampleOptions::gradients = SMOOTHED, ∇w is the smoothed gradient
+  /// (smoothed_gradients.hpp) and the list also holds the frames seen only on the sample's faces (w = 0 at p_s).
   std::vector<shape::Influence> influences;
   std::int64_t voxel = -1;      ///< the sample's voxel nearest to p_s (lowest index on ties)
   std::int64_t voxel_count = 0; ///< number of voxels integrated
@@ -38,6 +39,10 @@ struct Sample {
   /// Polynomial order that gave the influences: 2 (quadratic fit: w, ∇w, ∇²w), 1 (affine fit; ∇²w the voxel
   /// mean), 0 (a single voxel or a region spanning no direction: the voxel values).
   int fit_order = 0;
+  /// The rigid region frame owning every voxel of the sample (ShapeFunctions::rigid_owner), -1 when none does.
+  /// Such a sample has w = 1 for that frame and ∇w = 0 (smoothed or fitted), so F = A_r there: the energy stage
+  /// stiffens it (energy::ElasticEnergyOptions::rigid_stiffening) to make the region rigid in the energy too.
+  std::int32_t rigid_frame = -1;
 };
 
 } // namespace framesim::quadrature

@@ -10,6 +10,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/parse_name.hpp"
+#include "framesim/quadrature/gradient_mode.hpp"
 #include "framesim/scene/edit_distance.hpp"
 #include "framesim/scene/scene_sections.hpp"
 
@@ -73,14 +74,14 @@ ModelSpec read_model(const JsonNode* node) {
 
 void read_samples(const JsonNode* node, const std::string& where, quadrature::SampleOptions& samples,
                   double& samples_per_frame) {
-  samples = quadrature::SampleOptions{};
+  samples = default_sample_options();
   samples.where = where;
   samples_per_frame = 0.0;
   if (node == nullptr) {
     quadrature::validate(samples);
     return;
   }
-  node->allow_keys({"mode", "target", "target_per_frame", "fit_order", "lloyd_iterations"});
+  node->allow_keys({"mode", "target", "target_per_frame", "fit_order", "lloyd_iterations", "gradients"});
   if (const auto mode = node->find("mode"))
     samples.mode = read_named<quadrature::SampleMode>(*mode, SAMPLE_MODES);
   const std::string mode_name(quadrature::to_string(samples.mode));
@@ -103,6 +104,10 @@ void read_samples(const JsonNode* node, const std::string& where, quadrature::Sa
     samples.fit_order = static_cast<int>(order->integer_in(1, 2));
   if (const auto iterations = node->find("lloyd_iterations"))
     samples.lloyd_iterations = static_cast<int>(iterations->integer_in(0, 100'000));
+  if (const auto gradients = node->find("gradients")) {
+    const std::string name = gradients->choice({"smoothed", "fitted"});
+    quadrature::parse_gradient_mode(name, samples.gradients);
+  }
   quadrature::validate(samples);
 }
 

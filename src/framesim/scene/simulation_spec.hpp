@@ -30,8 +30,20 @@ struct Ramp {
 
 /// /model: which discretisation and which frame type.
 struct ModelSpec {
-  kinematics::FrameType frame_type = kinematics::FrameType::AFFINE;
+  /// Quadratic by default: affine frames lock in bending (docs/design/004-locking-study.md: a 20-frame cantilever
+  /// is 33% too stiff with affine frames and 4.5% with quadratic ones).
+  kinematics::FrameType frame_type = kinematics::FrameType::QUADRATIC;
 };
+
+/// The sample options a scene gets when /samples says nothing: REGION samples (one per connected set of voxels
+/// with the same influence set and material) with smoothed gradients; with the moment cubature of
+/// ElasticitySpec this is the configuration docs/design/004-locking-study.md recommends.
+inline quadrature::SampleOptions default_sample_options() {
+  quadrature::SampleOptions options;
+  options.mode = quadrature::SampleMode::REGION;
+  options.gradients = quadrature::GradientMode::SMOOTHED;
+  return options;
+}
 
 /// /elasticity: the constitutive law of every sample (E, ν per sample from the material image).
 struct ElasticitySpec {
@@ -133,7 +145,7 @@ struct OutputSpec {
 /// All mechanics sections of a scene (each has defaults, so a Foundation-only scene is valid).
 struct SimulationSpec {
   ModelSpec model;
-  quadrature::SampleOptions samples; ///< /samples (mode, target, fit_order, lloyd_iterations)
+  quadrature::SampleOptions samples = default_sample_options(); ///< /samples (mode, target, fit_order, ...)
   /// /samples/target_per_frame: ELASTON target per frame (> 0), or 0 when not given. When > 0,
   /// samples.target_count is 0 and the composer sets it to round(samples_per_frame · #frames) once the frames
   /// are placed (the count of automatic frames may differ from /frames/count).
