@@ -1,12 +1,14 @@
 // One implicit Euler Newton iteration (corotational law, consistent mass): assemble the gradient and the Hessian
 // of the total energy, factorise (symbolic analysis cached) and solve. Scenes of growing size show that the cost
-// is linear in the number of samples: 10 frames / 200 samples, 50 frames / 1,000 samples, 100 frames / 2,000.
+// is linear in the number of samples: 10 frames / 200 samples, 50 frames / 1,000 samples, 100 frames / 2,000,
+// affine frames and quadratic frames (the scene default).
 // The scene is a soft beam 1 × 0.2 × 0.2 m (voxel 1 cm, 20,000 voxels) clamped at one end, under gravity;
 // samples are elastons with the target count. The state is a deformed one (a few Newton steps into a swing).
 //
 //   build/bench/implicit_step_bench --benchmark_out=implicit_step.json --benchmark_out_format=json
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <map>
 #include <memory>
 
@@ -26,9 +28,10 @@ struct Model {
   std::unique_ptr<framesim::scene::Simulation> sim;
 };
 
-Model& model(int frames, int samples) {
-  static std::map<std::pair<int, int>, std::unique_ptr<Model>> cache;
-  auto& slot = cache[{frames, samples}];
+/// `quadratic`: 0 = affine frames (12 DOFs), 1 = quadratic frames (30 DOFs, the scene default).
+Model& model(int frames, int samples, int quadratic) {
+  static std::map<std::array<int, 3>, std::unique_ptr<Model>> cache;
+  auto& slot = cache[{frames, samples, quadratic}];
   if (!slot) {
     framesim::logger().set_level(spdlog::level::warn);
     nlohmann::json doc = nlohmann::json::parse(R"({
@@ -42,6 +45,7 @@ Model& model(int frames, int samples) {
     })");
     doc["frames"] = {{"count", frames - 1}};
     doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
+    doc["model"] = {{"frame_type", quadratic != 0 ? "quadratic" : "affine"}};
     slot = std::make_unique<Model>();
     slot->scene = framesim::scene::parse_scene(doc.dump(), "implicit_step_bench.json");
     slot->pre = framesim::scene::precompute(slot->scene);
@@ -53,7 +57,7 @@ Model& model(int frames, int samples) {
 }
 
 void BM_ImplicitNewtonIteration(benchmark::State& state) {
-  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   const framesim::energy::TotalEnergy& total = m.sim->total_energy();
   const Eigen::VectorXd q = m.sim->q();
   framesim::solve::LinearSolver solver;
@@ -78,11 +82,18 @@ void BM_ImplicitNewtonIteration(benchmark::State& state) {
                                                        benchmark::Counter::kIsIterationInvariantRate |
                                                            benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_ImplicitNewtonIteration)->Args({10, 200})->Args({50, 1000})->Args({100, 2000})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImplicitNewtonIteration)
+    ->ArgNames({"frames", "samples", "quadratic"})
+    ->Args({10, 200, 0})
+    ->Args({50, 1000, 0})
+    ->Args({100, 2000, 0})
+    ->Args({10, 200, 1})
+    ->Args({50, 1000, 1})
+    ->Unit(benchmark::kMillisecond);
 
 /// A whole implicit Euler step (Newton to convergence, typically 2–4 iterations) through Simulation::step().
 void BM_ImplicitStep(benchmark::State& state) {
-  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   int iterations = 0;
   for (auto _ : state) {
     const auto report = m.sim->step();
@@ -93,7 +104,13 @@ void BM_ImplicitStep(benchmark::State& state) {
   state.counters["newton_iterations"] =
       benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_ImplicitStep)->Args({10, 200})->Args({50, 1000})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ImplicitStep)
+    ->ArgNames({"frames", "samples", "quadratic"})
+    ->Args({10, 200, 0})
+    ->Args({50, 1000, 0})
+    ->Args({10, 200, 1})
+    ->Args({50, 1000, 1})
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace
 
