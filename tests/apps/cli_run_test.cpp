@@ -97,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
                                            RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
                                            RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
                                            RunCase{"sagging_block", "--steps 10"}),
-                         [](const auto& info) { return info.param.example; });
+                         [](const ::testing::TestParamInfo<RunCase>& test) { return test.param.example; });
 
 TEST(CliRun, BarPulledMatchesTheAnalyticTipDisplacement) {
   // u(tip) = F/A · ∫ dx/E between the clamped and the loaded end layers' inner faces (the layers are rigid):
@@ -158,6 +158,25 @@ TEST(CliRun, BadInputExitsWith2NamingTheProblem) {
     EXPECT_EQ(r.exit_code, 2) << c.arguments << ": " << r.output;
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.arguments << ": " << r.output;
     EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
+}
+
+
+TEST(CliRun, CantileverAndGradedBeamMatchBeamTheory) {
+  // The default configuration (quadratic frames, region samples, smoothed gradients, cubature) with 20 frames:
+  // within 5% of Timoshenko for the homogeneous cantilever (measured −3.5%), and of Euler–Bernoulli + Timoshenko
+  // shear integrated with E(x) for the graded beam (measured +0.1%: 1.9017e-2 vs 1.899e-2 m).
+  struct Case {
+    std::string example;
+    double expected;
+  };
+  for (const Case& c : {Case{"cantilever", -1.2797e-3}, Case{"graded_beam", -1.899e-2}}) {
+    const auto out = testing::fresh_temp_dir();
+    const CliRun r =
+        run_cli("run " + (testing::source_dir() / "examples" / (c.example + ".json")).string() + " -o " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const double tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
+    EXPECT_NEAR(tip / c.expected, 1.0, 0.05) << c.example << ": tip " << tip;
   }
 }
 
