@@ -96,8 +96,9 @@ TEST_P(SmoothedGradients, IntegrationConstraintAndPartitionOfUnity) {
       partition += f.gradient;
       gradient_size = std::max(gradient_size, f.gradient.norm());
       weight_sum += f.weight;
-      if (a > 0)
+      if (a > 0) {
         EXPECT_GE(s.influences[a - 1].weight, f.weight); // sorted by decreasing weight
+      }
       for (std::size_t b = 0; b < a; ++b)
         EXPECT_NE(s.influences[b].frame, f.frame); // no frame twice
     }
