@@ -82,7 +82,7 @@ TEST(MechanicsLoads, DefaultDistributionAndEveryFace) {
   const char* faces[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
   for (int f = 0; f < 6; ++f) {
     const json traction = {{"type", "traction"}, {"region", RIGHT_END}, {"face", faces[f]}, {"traction", {0, 0, 1}}};
-    const auto& load = parse(with("loads", {traction})).simulation.loads[0];
+    const fs::LoadSpec load = parse(with("loads", {traction})).simulation.loads[0]; // a copy: the scene is a temporary
     EXPECT_EQ(load.face_axis, f / 2) << faces[f];
     EXPECT_EQ(load.face_sign, f % 2 == 0 ? 1 : -1) << faces[f];
   }
@@ -213,7 +213,8 @@ TEST(MechanicsBoundaryConditions, MotionWithTranslationRotationAndRamp) {
   // The rotation origin defaults to the centre of the region.
   json no_origin = motion;
   no_origin["rotation"].erase("origin");
-  const auto& centred = parse(with("boundary_conditions", {no_origin})).simulation.boundary_conditions[0];
+  const fs::BoundaryConditionSpec centred = // a copy: the scene is a temporary
+      parse(with("boundary_conditions", {no_origin})).simulation.boundary_conditions[0];
   EXPECT_EQ(centred.origin, Eigen::Vector3d(0.95, 0.25, 0.25));
 }
 
