@@ -204,12 +204,12 @@ std::string pct(double tip, double reference) {
 
 void print_row(const Result& r, double reference) {
   const Config& c = r.config;
-  std::printf("| %s | %s | %.3f | %d | %s | %s | %s | k=%d | p=%d%s | %zu (%d) | %zu | %.4e | %s | %.4e | %.2f | %.2f |%s\n",
-              c.label.c_str(), std::string(to_string(c.gradients)).c_str(), c.h, c.frames, mode_name(c).c_str(),
-              integration_name(c).c_str(),
-              c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean", c.influences, c.fit_order,
-              c.hessians ? ",∇²w" : "", r.samples, r.regions, r.points, r.tip, pct(r.tip, reference).c_str(),
-              r.centre_tip, r.precompute_s, r.solve_s, r.converged ? "" : " NOT CONVERGED");
+  std::printf(
+      "| %s | %s | %.3f | %d | %s | %s | %s | k=%d | p=%d%s | %zu (%d) | %zu | %.4e | %s | %.4e | %.2f | %.2f |%s\n",
+      c.label.c_str(), std::string(to_string(c.gradients)).c_str(), c.h, c.frames, mode_name(c).c_str(),
+      integration_name(c).c_str(), c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean", c.influences,
+      c.fit_order, c.hessians ? ",∇²w" : "", r.samples, r.regions, r.points, r.tip, pct(r.tip, reference).c_str(),
+      r.centre_tip, r.precompute_s, r.solve_s, r.converged ? "" : " NOT CONVERGED");
   std::fflush(stdout);
 }
 
@@ -217,16 +217,16 @@ std::string to_json(const Result& r, double reference) {
   const Config& c = r.config;
   std::ostringstream o;
   o.precision(8);
-  o << "{\"group\": \"" << c.label << "\", \"gradients\": \"" << to_string(c.gradients) << "\", \"h\": " << c.h << ", \"frames\": " << c.frames << ", \"mode\": \""
-    << mode_name(c) << "\", \"samples_per_frame\": " << c.samples_per_frame << ", \"integration\": \""
-    << integration_name(c) << "\", \"metric\": \""
-    << (c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean") << "\", \"influences\": " << c.influences
-    << ", \"fit_order\": " << c.fit_order << ", \"voxel_hessians\": " << (c.hessians ? "true" : "false")
-    << ", \"samples\": " << r.samples << ", \"regions\": " << r.regions << ", \"points\": " << r.points
-    << ", \"tip_deflection\": " << r.tip << ", \"relative_error\": " << (r.tip / reference - 1.0)
-    << ", \"centre_tip_deflection\": " << r.centre_tip << ", \"precompute_s\": " << r.precompute_s
-    << ", \"solve_s\": " << r.solve_s << ", \"converged\": " << (r.converged ? "true" : "false")
-    << ", \"newton_iterations\": " << r.iterations << "}";
+  o << "{\"group\": \"" << c.label << "\", \"gradients\": \"" << to_string(c.gradients) << "\", \"h\": " << c.h
+    << ", \"frames\": " << c.frames << ", \"mode\": \"" << mode_name(c)
+    << "\", \"samples_per_frame\": " << c.samples_per_frame << ", \"integration\": \"" << integration_name(c)
+    << "\", \"metric\": \"" << (c.metric == distance::Metric::COMPLIANCE ? "compliance" : "euclidean")
+    << "\", \"influences\": " << c.influences << ", \"fit_order\": " << c.fit_order
+    << ", \"voxel_hessians\": " << (c.hessians ? "true" : "false") << ", \"samples\": " << r.samples
+    << ", \"regions\": " << r.regions << ", \"points\": " << r.points << ", \"tip_deflection\": " << r.tip
+    << ", \"relative_error\": " << (r.tip / reference - 1.0) << ", \"centre_tip_deflection\": " << r.centre_tip
+    << ", \"precompute_s\": " << r.precompute_s << ", \"solve_s\": " << r.solve_s
+    << ", \"converged\": " << (r.converged ? "true" : "false") << ", \"newton_iterations\": " << r.iterations << "}";
   return o.str();
 }
 
@@ -250,9 +250,9 @@ int main(int argc, char** argv) {
   const double reference = timoshenko_deflection();
   std::printf("Timoshenko tip deflection %.5e m (L = %g m, %g × %g m, E = %g Pa, ν = 0, P = %g N)\n\n", reference,
               LENGTH, WIDTH, WIDTH, YOUNG, LOAD);
-  std::printf(
-      "| group | gradients | h | frames | samples | integration | metric | k | fit | #samples (regions) | #points | tip (m) | "
-      "error | centre tip (m) | precompute (s) | solve (s) |\n");
+  std::printf("| group | gradients | h | frames | samples | integration | metric | k | fit | #samples (regions) | "
+              "#points | tip (m) | "
+              "error | centre tip (m) | precompute (s) | solve (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 
   std::vector<Config> configs;
@@ -263,7 +263,8 @@ int main(int argc, char** argv) {
       for (int integration : {0, 1, 2}) {
         for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION})
           configs.push_back(with_gradients(
-              with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "main"}, integration),
+              with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "main"},
+                               integration),
               g));
         for (int spf : {16, 32, 64})
           configs.push_back(with_gradients(with_integration({0.05, n, quadrature::SampleMode::ELASTON, spf, false,
@@ -289,9 +290,8 @@ int main(int argc, char** argv) {
     for (int n : frame_counts)
       for (int integration : {0, 1})
         for (auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION}) {
-          Config c = with_integration({0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false,
-                                       "quadratic frames"},
-                                      integration);
+          Config c = with_integration(
+              {0.05, n, mode, 0, false, distance::Metric::COMPLIANCE, 4, 2, false, "quadratic frames"}, integration);
           c.type = kinematics::FrameType::QUADRATIC;
           configs.push_back(c);
         }

@@ -57,7 +57,8 @@ Model& model(int frames, int samples, int quadratic) {
 }
 
 void BM_ImplicitNewtonIteration(benchmark::State& state) {
-  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  Model& m =
+      model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   const framesim::energy::TotalEnergy& total = m.sim->total_energy();
   const Eigen::VectorXd q = m.sim->q();
   framesim::solve::LinearSolver solver;
@@ -78,9 +79,9 @@ void BM_ImplicitNewtonIteration(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(m.sim->samples().size());
   state.counters["integration_points"] = static_cast<double>(m.sim->elastic().map().point_count());
   state.counters["dofs"] = static_cast<double>(q.size());
-  state.counters["seconds_per_sample"] = benchmark::Counter(static_cast<double>(m.sim->samples().size()),
-                                                       benchmark::Counter::kIsIterationInvariantRate |
-                                                           benchmark::Counter::kInvert);
+  state.counters["seconds_per_sample"] =
+      benchmark::Counter(static_cast<double>(m.sim->samples().size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ImplicitNewtonIteration)
     ->ArgNames({"frames", "samples", "quadratic"})
@@ -93,7 +94,8 @@ BENCHMARK(BM_ImplicitNewtonIteration)
 
 /// A whole implicit Euler step (Newton to convergence, typically 2–4 iterations) through Simulation::step().
 void BM_ImplicitStep(benchmark::State& state) {
-  Model& m = model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
+  Model& m =
+      model(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), static_cast<int>(state.range(2)));
   int iterations = 0;
   for (auto _ : state) {
     const auto report = m.sim->step();

@@ -58,8 +58,7 @@ void add_run_command(CLI::App& app, RunArguments& arguments, int& exit_code) {
       "run", "Simulate a scene (static load steps or implicit Euler) and write ParaView series, probes and stats");
   cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
   cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
-  cmd->add_option("--steps", arguments.steps, "number of steps (overrides analysis.steps)")
-      ->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", arguments.steps, "number of steps (overrides analysis.steps)")->check(CLI::PositiveNumber);
   cmd->add_option("--set", arguments.overrides,
                   "override a scene value before parsing, e.g. --set analysis.time_step=0.005 --set frames.count=20");
   cmd->callback([&] { exit_code = run_simulation(arguments); });
@@ -137,12 +136,10 @@ int run_simulation(const RunArguments& arguments) {
   if (spec.output.surface)
     writer.write_picture(arguments.output / "deformed.png");
   stats["result"] = exit_code == 0 ? "ok" : "solver failed";
-  stats["totals"] = {{"steps", simulation.step_index()},
-                     {"newton_iterations", newton_iterations},
-                     {"solve_seconds", solve_seconds},
-                     {"output_seconds", output_seconds},
-                     {"wall_seconds", seconds_since(start)},
-                     {"max_penalty_violation", simulation.max_penalty_violation()}};
+  stats["totals"] = {
+      {"steps", simulation.step_index()},     {"newton_iterations", newton_iterations},
+      {"solve_seconds", solve_seconds},       {"output_seconds", output_seconds},
+      {"wall_seconds", seconds_since(start)}, {"max_penalty_violation", simulation.max_penalty_violation()}};
   nlohmann::json probes = nlohmann::json::object();
   const auto u = writer.probe_displacements();
   for (std::size_t p = 0; p < u.size(); ++p)

@@ -14,7 +14,7 @@ namespace framesim::cli {
 struct RunArguments {
   std::filesystem::path scene;
   std::filesystem::path output;
-  std::optional<int> steps;          ///< overrides /analysis/steps
+  std::optional<int> steps;           ///< overrides /analysis/steps
   std::vector<std::string> overrides; ///< "key.path=value", applied to the scene document before parsing
 };
 

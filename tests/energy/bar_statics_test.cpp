@@ -219,11 +219,10 @@ TEST(EnergyBar, PiecewiseStiffBarWithRigidEndRegionsMatchesTheContinuum) {
   }
   EXPECT_NEAR(bar.u[0], 0.0, 1e-15); // the clamped frame's own column
   const Deviation d = deviation(bar, ritz, compliance_from_face);
-  std::cout << "[bar] voxel samples, rigid regions, smoothed gradients, rigid stiffening 1e6: "
-            << bar.report.summary() << "\n[bar] tip u = " << bar.u[NX - 1]
-            << " m, continuum f/A·C'' = " << FORCE / AREA * inner_compliance() << " m, tip deviation " << d.tip
-            << "\n[bar] max relative deviation from the discrete Ritz solution " << d.max_ritz
-            << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E from the inner face "
+  std::cout << "[bar] voxel samples, rigid regions, smoothed gradients, rigid stiffening 1e6: " << bar.report.summary()
+            << "\n[bar] tip u = " << bar.u[NX - 1] << " m, continuum f/A·C'' = " << FORCE / AREA * inner_compliance()
+            << " m, tip deviation " << d.tip << "\n[bar] max relative deviation from the discrete Ritz solution "
+            << d.max_ritz << "\n[bar] max relative deviation from the continuum u(x) = f/A ∫dx/E from the inner face "
             << d.max_continuum << "\n";
   EXPECT_LT(d.max_continuum, 1e-6);
 }

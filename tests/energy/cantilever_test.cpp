@@ -39,7 +39,7 @@ struct Tip {
 };
 
 Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integration,
-              kinematics::FrameType type = kinematics::FrameType::AFFINE) {
+               kinematics::FrameType type = kinematics::FrameType::AFFINE) {
   const int nx = static_cast<int>(std::lround(LENGTH / H)) + 1, ny = static_cast<int>(std::lround(WIDTH / H));
   image::VoxelGrid grid;
   grid.dims = {nx, ny, ny};

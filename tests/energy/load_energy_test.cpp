@@ -3,14 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "energy/energy_test_scenes.hpp"
-#include "framesim/energy/point_targets_energy.hpp"
-#include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/point_force_energy.hpp"
+#include "framesim/energy/point_targets_energy.hpp"
+#include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
 #include "support/finite_difference.hpp"
 
@@ -143,7 +143,6 @@ TEST(EnergyDragSpring, ValueGradientHessian) {
     EXPECT_EQ(spring.hessian(q).nonZeros(), nnz); // fixed pattern whatever k
   }
 }
-
 
 TEST(EnergyPointTargets, PenaltyValueGradientHessianAndRigidTargets) {
   const PointScene s = point_scene(8);

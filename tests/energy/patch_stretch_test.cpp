@@ -28,12 +28,12 @@ namespace framesim {
 namespace {
 
 constexpr double H = 0.025;
-constexpr int NX = 16, NY = 4, NZ = 4; // 0.4 × 0.1 × 0.1 m
-constexpr double STRETCH = 0.01;       // metres, the right region's motion along x
+constexpr int NX = 16, NY = 4, NZ = 4;      // 0.4 × 0.1 × 0.1 m
+constexpr double STRETCH = 0.01;            // metres, the right region's motion along x
 constexpr double X0 = H, X1 = (NX - 1) * H; // inner faces of the two regions
 
 struct PatchResult {
-  double max_error = 0.0;        ///< max over voxel centres of |u − u_exact| / STRETCH
+  double max_error = 0.0;          ///< max over voxel centres of |u − u_exact| / STRETCH
   double max_representation = 0.0; ///< the same for the least-squares best fit of u_exact by the frames
   bool converged = false;
   std::size_t samples = 0;
@@ -78,7 +78,7 @@ PatchResult patch(int automatic_frames, quadrature::SampleMode mode, quadrature:
   if (affine_ends) {
     for (int r = 0; r < 2; ++r) {
       prescribed[12 * r + 0] += strain * (sf.frame_positions[static_cast<std::size_t>(r)].x() - X0); // t_x
-      prescribed[12 * r + 3] += strain;                                                               // A_xx
+      prescribed[12 * r + 3] += strain;                                                              // A_xx
     }
   } else {
     prescribed[12 * 1 + 0] += STRETCH; // frame 1 (the right region): t_x
@@ -110,7 +110,8 @@ PatchResult patch(int automatic_frames, quadrature::SampleMode mode, quadrature:
   Eigen::MatrixXd J(3 * static_cast<Eigen::Index>(x.size()), n_free);
   Eigen::VectorXd b(J.rows());
   for (std::size_t p = 0; p < x.size(); ++p)
-    b.segment<3>(3 * static_cast<Eigen::Index>(p)) = points.points[p].rest_position + exact(points.points[p].rest_position) - x0[p];
+    b.segment<3>(3 * static_cast<Eigen::Index>(p)) =
+        points.points[p].rest_position + exact(points.points[p].rest_position) - x0[p];
   for (Eigen::Index c = 0; c < n_free; ++c) {
     Eigen::VectorXd e = Eigen::VectorXd::Zero(n_free);
     e[c] = 1.0;

@@ -25,8 +25,10 @@ double enclosed_volume(const BoundarySurface& s) {
   double v = 0.0;
   for (std::size_t q = 0; q < s.size(); ++q) {
     const auto& quad = s.quads[q];
-    const Eigen::Vector3d a = s.vertices[static_cast<std::size_t>(quad[1])] - s.vertices[static_cast<std::size_t>(quad[0])];
-    const Eigen::Vector3d b = s.vertices[static_cast<std::size_t>(quad[3])] - s.vertices[static_cast<std::size_t>(quad[0])];
+    const Eigen::Vector3d a =
+        s.vertices[static_cast<std::size_t>(quad[1])] - s.vertices[static_cast<std::size_t>(quad[0])];
+    const Eigen::Vector3d b =
+        s.vertices[static_cast<std::size_t>(quad[3])] - s.vertices[static_cast<std::size_t>(quad[0])];
     const Eigen::Vector3d area_normal = a.cross(b); // outward when counter-clockwise from outside
     EXPECT_GT(area_normal.dot(s.normal(q)), 0.0) << "quad " << q << " is not oriented outward";
     v += s.centre(q).dot(area_normal) / 3.0;

@@ -31,7 +31,9 @@ TEST(SurfacePicture, TwoQuadsColouredByValueOverTheRestSilhouette) {
   EXPECT_EQ(image.width, 200 + 2 * 20);
   EXPECT_EQ(image.height, 150 + 2 * 20 + 24 + 44);
   // Pixel rows: y = 1.5 m at the top of the plot (row 44), y = 0 at its bottom (row 194).
-  const auto at = [&](double x, double y) { return image.at(20 + static_cast<int>(x * 100), 44 + static_cast<int>((1.5 - y) * 100)); };
+  const auto at = [&](double x, double y) {
+    return image.at(20 + static_cast<int>(x * 100), 44 + static_cast<int>((1.5 - y) * 100));
+  };
   // Faces seen head-on (facing 1) are unshaded: the lowest value is viridis(0), the highest viridis(1).
   EXPECT_TRUE(same(at(0.5, 1.0), viridis(0.0)));
   EXPECT_TRUE(same(at(1.5, 1.0), viridis(1.0)));

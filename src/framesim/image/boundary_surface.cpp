@@ -43,7 +43,9 @@ BoundarySurface boundary_surface(const VoxelGrid& grid, std::span<const std::uin
       out.vertices.push_back(grid.origin + corner.cast<double>().cwiseProduct(grid.spacing));
     return it->second;
   };
-  const auto is_inside = [&](const Eigen::Vector3i& ijk) { return grid.contains(ijk) && inside[static_cast<std::size_t>(grid.index(ijk))] != 0; };
+  const auto is_inside = [&](const Eigen::Vector3i& ijk) {
+    return grid.contains(ijk) && inside[static_cast<std::size_t>(grid.index(ijk))] != 0;
+  };
   for (std::int64_t voxel = 0; voxel < grid.voxel_count(); ++voxel) {
     if (inside[static_cast<std::size_t>(voxel)] == 0)
       continue;

@@ -52,7 +52,8 @@ Rgb shade(Rgb c, double factor) {
 
 } // namespace
 
-RasterImage surface_picture(std::span<const Eigen::Vector3d> vertices, std::span<const Eigen::Vector3d> reference_vertices,
+RasterImage surface_picture(std::span<const Eigen::Vector3d> vertices,
+                            std::span<const Eigen::Vector3d> reference_vertices,
                             std::span<const std::array<std::int32_t, 4>> quads, std::span<const double> values,
                             const SurfacePictureOptions& options) {
   FRAMESIM_CHECK(values.size() == quads.size(), "{} values for {} quads", values.size(), quads.size());
@@ -70,7 +71,8 @@ RasterImage surface_picture(std::span<const Eigen::Vector3d> vertices, std::span
   const double scale = options.width / std::max(extent.x(), extent.y());
   const int plot_w = std::max(1, static_cast<int>(std::ceil(extent.x() * scale)));
   const int plot_h = std::max(1, static_cast<int>(std::ceil(extent.y() * scale)));
-  RasterImage image = RasterImage::filled(plot_w + 2 * MARGIN, plot_h + 2 * MARGIN + TITLE_HEIGHT + BAR_HEIGHT, BACKGROUND);
+  RasterImage image =
+      RasterImage::filled(plot_w + 2 * MARGIN, plot_h + 2 * MARGIN + TITLE_HEIGHT + BAR_HEIGHT, BACKGROUND);
   const auto pixel = [&](const Eigen::Vector3d& x) {
     return Eigen::Vector2d(MARGIN + (x[u] - box.min().x()) * scale,
                            TITLE_HEIGHT + MARGIN + plot_h - (x[v] - box.min().y()) * scale);

@@ -25,8 +25,9 @@ struct SampleOptions {
   /// ELASTON: a region whose linear-fit error per unit volume (mean of Σ_frames residual², dimensionless) is at
   /// most this counts as exactly linear and is not split (round-off of an exact fit is ~1e-30).
   double linear_tolerance = 1e-20;
-  /// Where each sample's ∇w comes from: SMOOTHED (the boundary integral over the sample's faces, smoothed_gradients.hpp;
-  /// passes the linear patch test) or FITTED (the least-squares fits). w and ∇²w are the fitted ones either way.
+  /// Where each sample's ∇w comes from: SMOOTHED (the boundary integral over the sample's faces,
+  /// smoothed_gradients.hpp; passes the linear patch test) or FITTED (the least-squares fits). w and ∇²w are the fitted
+  /// ones either way.
   GradientMode gradients = GradientMode::SMOOTHED;
   /// SMOOTHED: a face on the object's boundary takes the voxel's weight extrapolated with its fitted gradient,
   /// w + ∇w·(½h n) (true), or the voxel's weight itself (false).

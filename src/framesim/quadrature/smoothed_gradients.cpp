@@ -78,80 +78,81 @@ void smooth_gradients(const material::MaterialImage& material, const shape::Shap
   const Eigen::Vector3d h = grid.spacing;
   const Eigen::Vector3d area(h.y() * h.z(), h.x() * h.z(), h.x() * h.y());
 
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, samples.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
-    FaceSums faces;
-    for (std::size_t s = r.begin(); s != r.end(); ++s) {
-      faces.frames.clear();
-      faces.sums.clear();
-      Sample& sample = samples.samples[s];
-      // A sample inside one rigid region: every face carries w = 1 for its frame, and 1·Σ n_f A_f = 0 over the
-      // closed surface, which the sum would only give up to round-off (A_f need not be a power of two).
-      const std::int32_t owner = sf.rigid_owner_of(lists.voxels[lists.offsets[s]]);
-      if (owner >= 0 && std::all_of(lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s]),
-                                    lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s + 1]),
-                                    [&](std::int64_t v) { return sf.rigid_owner_of(v) == owner; })) {
-        for (shape::Influence& f : sample.influences)
-          f.gradient.setZero();
-        continue;
-      }
-      for (std::size_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k) {
-        const std::int64_t a = lists.voxels[k];
-        const Eigen::Vector3i ijk = grid.coords(a);
-        const int count_a = sf.count(a);
-        for (int axis = 0; axis < 3; ++axis)
-          for (const int side : {-1, 1}) {
-            Eigen::Vector3i u = ijk;
-            u[axis] += side;
-            Eigen::Vector3d nA = Eigen::Vector3d::Zero(); // n_f A_f
-            nA[axis] = side * area[axis];
-            const bool in_grid = grid.contains(u);
-            const std::int64_t b = in_grid ? grid.index(u) : -1;
-            if (in_grid && samples.voxel_sample[static_cast<std::size_t>(b)] == static_cast<std::int32_t>(s))
-              continue; // inside the sample: the two sides cancel
-            if (in_grid && material.inside[static_cast<std::size_t>(b)]) {
-              const auto [alpha_a, alpha_b] = face_coefficients(material, sf, a, b);
-              if (alpha_a != 0.0)
-                for (int t = 0; t < count_a; ++t)
-                  if (const double w = sf.weights[sf.slot(a, t)]; w != 0.0)
-                    faces.add(sf.frames[sf.slot(a, t)], (alpha_a * w) * nA);
-              if (alpha_b != 0.0)
-                for (int t = 0, count_b = sf.count(b); t < count_b; ++t)
-                  if (const double w = sf.weights[sf.slot(b, t)]; w != 0.0)
-                    faces.add(sf.frames[sf.slot(b, t)], (alpha_b * w) * nA);
-            } else {
-              // The object's boundary: only this side's weights exist.
-              for (int t = 0; t < count_a; ++t) {
-                const std::size_t slot = sf.slot(a, t);
-                double w = sf.weights[slot];
-                if (boundary_extrapolation)
-                  w += sf.gradients[slot][axis] * (0.5 * side * h[axis]);
-                if (w != 0.0)
-                  faces.add(sf.frames[slot], w * nA);
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, samples.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+        FaceSums faces;
+        for (std::size_t s = r.begin(); s != r.end(); ++s) {
+          faces.frames.clear();
+          faces.sums.clear();
+          Sample& sample = samples.samples[s];
+          // A sample inside one rigid region: every face carries w = 1 for its frame, and 1·Σ n_f A_f = 0 over the
+          // closed surface, which the sum would only give up to round-off (A_f need not be a power of two).
+          const std::int32_t owner = sf.rigid_owner_of(lists.voxels[lists.offsets[s]]);
+          if (owner >= 0 && std::all_of(lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s]),
+                                        lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s + 1]),
+                                        [&](std::int64_t v) { return sf.rigid_owner_of(v) == owner; })) {
+            for (shape::Influence& f : sample.influences)
+              f.gradient.setZero();
+            continue;
+          }
+          for (std::size_t k = lists.offsets[s]; k < lists.offsets[s + 1]; ++k) {
+            const std::int64_t a = lists.voxels[k];
+            const Eigen::Vector3i ijk = grid.coords(a);
+            const int count_a = sf.count(a);
+            for (int axis = 0; axis < 3; ++axis)
+              for (const int side : {-1, 1}) {
+                Eigen::Vector3i u = ijk;
+                u[axis] += side;
+                Eigen::Vector3d nA = Eigen::Vector3d::Zero(); // n_f A_f
+                nA[axis] = side * area[axis];
+                const bool in_grid = grid.contains(u);
+                const std::int64_t b = in_grid ? grid.index(u) : -1;
+                if (in_grid && samples.voxel_sample[static_cast<std::size_t>(b)] == static_cast<std::int32_t>(s))
+                  continue; // inside the sample: the two sides cancel
+                if (in_grid && material.inside[static_cast<std::size_t>(b)]) {
+                  const auto [alpha_a, alpha_b] = face_coefficients(material, sf, a, b);
+                  if (alpha_a != 0.0)
+                    for (int t = 0; t < count_a; ++t)
+                      if (const double w = sf.weights[sf.slot(a, t)]; w != 0.0)
+                        faces.add(sf.frames[sf.slot(a, t)], (alpha_a * w) * nA);
+                  if (alpha_b != 0.0)
+                    for (int t = 0, count_b = sf.count(b); t < count_b; ++t)
+                      if (const double w = sf.weights[sf.slot(b, t)]; w != 0.0)
+                        faces.add(sf.frames[sf.slot(b, t)], (alpha_b * w) * nA);
+                } else {
+                  // The object's boundary: only this side's weights exist.
+                  for (int t = 0; t < count_a; ++t) {
+                    const std::size_t slot = sf.slot(a, t);
+                    double w = sf.weights[slot];
+                    if (boundary_extrapolation)
+                      w += sf.gradients[slot][axis] * (0.5 * side * h[axis]);
+                    if (w != 0.0)
+                      faces.add(sf.frames[slot], w * nA);
+                  }
+                }
               }
+          }
+          const double inv_volume = 1.0 / sample.volume;
+          for (shape::Influence& f : sample.influences)
+            f.gradient.setZero();
+          for (std::size_t i = 0; i < faces.frames.size(); ++i) {
+            const Eigen::Vector3d g = inv_volume * faces.sums[i];
+            auto it = std::find_if(sample.influences.begin(), sample.influences.end(),
+                                   [&](const shape::Influence& f) { return f.frame == faces.frames[i]; });
+            if (it != sample.influences.end()) {
+              it->gradient = g;
+            } else if (!g.isZero(0.0)) {
+              shape::Influence f;
+              f.frame = faces.frames[i];
+              f.weight = 0.0;
+              f.gradient = g;
+              sample.influences.push_back(f);
             }
           }
-      }
-      const double inv_volume = 1.0 / sample.volume;
-      for (shape::Influence& f : sample.influences)
-        f.gradient.setZero();
-      for (std::size_t i = 0; i < faces.frames.size(); ++i) {
-        const Eigen::Vector3d g = inv_volume * faces.sums[i];
-        auto it = std::find_if(sample.influences.begin(), sample.influences.end(),
-                               [&](const shape::Influence& f) { return f.frame == faces.frames[i]; });
-        if (it != sample.influences.end()) {
-          it->gradient = g;
-        } else if (!g.isZero(0.0)) {
-          shape::Influence f;
-          f.frame = faces.frames[i];
-          f.weight = 0.0;
-          f.gradient = g;
-          sample.influences.push_back(f);
+          std::stable_sort(sample.influences.begin(), sample.influences.end(),
+                           [](const shape::Influence& x, const shape::Influence& y) { return x.weight > y.weight; });
         }
-      }
-      std::stable_sort(sample.influences.begin(), sample.influences.end(),
-                       [](const shape::Influence& x, const shape::Influence& y) { return x.weight > y.weight; });
-    }
-  });
+      });
 }
 
 void mark_rigid_samples(const shape::ShapeFunctions& sf, Samples& samples) {

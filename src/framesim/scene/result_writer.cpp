@@ -182,10 +182,12 @@ void ResultWriter::write_frames(const Eigen::VectorXd& q, const std::filesystem:
         axes[static_cast<std::size_t>(c)][i][r] = q[offset + 3 + r * M + c];
     index[i] = static_cast<std::int32_t>(i);
   }
-  const std::vector<io::DataArray> data = {
-      io::DataArray::scalars<std::int32_t>("frame", index), io::DataArray::vectors("displacement [m]", u),
-      io::DataArray::vectors("axis_x", axes[0]),           io::DataArray::vectors("axis_y", axes[1]),
-      io::DataArray::vectors("axis_z", axes[2]),           io::DataArray::scalars<std::uint8_t>("fixed", fixed)};
+  const std::vector<io::DataArray> data = {io::DataArray::scalars<std::int32_t>("frame", index),
+                                           io::DataArray::vectors("displacement [m]", u),
+                                           io::DataArray::vectors("axis_x", axes[0]),
+                                           io::DataArray::vectors("axis_y", axes[1]),
+                                           io::DataArray::vectors("axis_z", axes[2]),
+                                           io::DataArray::scalars<std::uint8_t>("fixed", fixed)};
   io::write_vtu(x, data, file);
 }
 
@@ -201,11 +203,10 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
     E[s] = samples[s].youngs_modulus;
     psi[s] = energies[s] / samples[s].volume;
   }
-  const std::vector<io::DataArray> data = {io::DataArray::scalars<double>("von_mises [Pa]", stress),
-                                           io::DataArray::vectors("displacement [m]", u),
-                                           io::DataArray::scalars<double>("volume [m3]", volume),
-                                           io::DataArray::scalars<double>("youngs_modulus [Pa]", E),
-                                           io::DataArray::scalars<double>("energy_density [J/m3]", psi)};
+  const std::vector<io::DataArray> data = {
+      io::DataArray::scalars<double>("von_mises [Pa]", stress), io::DataArray::vectors("displacement [m]", u),
+      io::DataArray::scalars<double>("volume [m3]", volume), io::DataArray::scalars<double>("youngs_modulus [Pa]", E),
+      io::DataArray::scalars<double>("energy_density [J/m3]", psi)};
   io::write_vtu(x, data, file);
 }
 
@@ -219,7 +220,6 @@ void ResultWriter::write_probes(const Eigen::VectorXd& q) {
   if (!m_probes)
     throw InputError(fmt::format("cannot write '{}'", (m_dir / "probes.csv").string()));
 }
-
 
 void ResultWriter::write_picture(const std::filesystem::path& file) const {
   if (!m_surface_pvd)

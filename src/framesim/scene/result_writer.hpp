@@ -54,13 +54,13 @@ private:
   const Simulation* m_sim;
   std::filesystem::path m_dir;
   image::BoundarySurface m_surface;
-  kinematics::LinearMap m_vertex_map;                      ///< surface vertices (POINT)
-  kinematics::LinearMap m_face_voxel_map;                  ///< distinct voxels under the surface (F)
-  std::vector<std::int32_t> m_quad_slot;                   ///< #quads index into m_face_voxel_map points
-  std::vector<constitutive::ConstitutiveLaw> m_face_laws;  ///< per face voxel
-  kinematics::LinearMap m_sample_map;                      ///< sample centroids (F)
+  kinematics::LinearMap m_vertex_map;                       ///< surface vertices (POINT)
+  kinematics::LinearMap m_face_voxel_map;                   ///< distinct voxels under the surface (F)
+  std::vector<std::int32_t> m_quad_slot;                    ///< #quads index into m_face_voxel_map points
+  std::vector<constitutive::ConstitutiveLaw> m_face_laws;   ///< per face voxel
+  kinematics::LinearMap m_sample_map;                       ///< sample centroids (F)
   std::vector<constitutive::ConstitutiveLaw> m_sample_laws; ///< per sample
-  kinematics::LinearMap m_probe_map;                       ///< probes (POINT)
+  kinematics::LinearMap m_probe_map;                        ///< probes (POINT)
   std::unique_ptr<io::PvdWriter> m_surface_pvd;
   std::unique_ptr<io::PvdWriter> m_frames_pvd;
   std::unique_ptr<io::PvdWriter> m_samples_pvd;

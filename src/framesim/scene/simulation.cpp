@@ -88,13 +88,12 @@ void Simulation::build_loads() {
     std::shared_ptr<const energy::EnergyTerm> term;
     switch (load.kind) {
     case LoadSpec::Kind::GRAVITY:
-      term = std::make_shared<energy::LinearEnergy>(
-          energy::gravity_energy(m_mass_map, m_mass_points.masses, load.vector));
+      term =
+          std::make_shared<energy::LinearEnergy>(energy::gravity_energy(m_mass_map, m_mass_points.masses, load.vector));
       break;
     case LoadSpec::Kind::REGION_FORCE:
       term = std::make_shared<energy::LinearEnergy>(energy::region_force_energy(
-          m_mass_map,
-          load.distribution == LoadSpec::Distribution::MASS ? m_mass_points.masses : m_mass_points.volumes,
+          m_mass_map, load.distribution == LoadSpec::Distribution::MASS ? m_mass_points.masses : m_mass_points.volumes,
           load.box, load.vector, load.where));
       break;
     case LoadSpec::Kind::TRACTION: {
@@ -184,8 +183,7 @@ void Simulation::build_boundary_conditions() {
         points.push_back(m_mass_points.points[p]);
         masses.push_back(m_mass_points.masses[p]);
         const auto v = static_cast<std::size_t>(m_mass_points.voxels[p]);
-        max_ratio =
-            std::max(max_ratio, m_pre->material.youngs_modulus[v] / (m_pre->material.density[v] * h * h));
+        max_ratio = std::max(max_ratio, m_pre->material.youngs_modulus[v] / (m_pre->material.density[v] * h * h));
       }
       if (points.empty())
         throw InputError(fmt::format("{}: the region holds no voxel centre of the object", bc.where));
@@ -244,8 +242,7 @@ double Simulation::max_penalty_violation() const {
   return worst;
 }
 
-std::size_t Simulation::add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target,
-                                        double stiffness) {
+std::size_t Simulation::add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness) {
   auto spring = std::make_shared<energy::DragSpringEnergy>(m_type, m_frame_positions,
                                                            point_influences(point, "drag spring"), stiffness);
   spring->set_target(target);
@@ -255,8 +252,8 @@ std::size_t Simulation::add_drag_spring(const Eigen::Vector3d& point, const Eige
 }
 
 void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
-  FRAMESIM_CHECK(q.size() == m_q.size() && v.size() == m_v.size(), "state sizes {} {} for {} DOFs", q.size(),
-                 v.size(), m_q.size());
+  FRAMESIM_CHECK(q.size() == m_q.size() && v.size() == m_v.size(), "state sizes {} {} for {} DOFs", q.size(), v.size(),
+                 m_q.size());
   m_q = q;
   m_q_previous.resize(0);
   m_v = v;

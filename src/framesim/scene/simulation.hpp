@@ -27,8 +27,8 @@ namespace framesim::scene {
 
 /// What one step did.
 struct StepReport {
-  int step = 0;       ///< 1-based index of the step just taken
-  double time = 0.0;  ///< time reached, seconds (pseudo-time for static analyses)
+  int step = 0;      ///< 1-based index of the step just taken
+  double time = 0.0; ///< time reached, seconds (pseudo-time for static analyses)
   solve::SolveReport solve;
   double seconds = 0.0;        ///< wall-clock time of the step (assembly and solve)
   double elastic_energy = 0.0; ///< J, at the new state
@@ -98,9 +98,9 @@ public:
 
 private:
   struct Prescribed {
-    std::int32_t frame = -1;                       ///< FRAME method
+    std::int32_t frame = -1;                             ///< FRAME method
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
-    std::size_t bc = 0;                            ///< index into spec().boundary_conditions
+    std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
   void build_loads();
   void build_boundary_conditions();
