@@ -13,7 +13,6 @@
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/surface_picture.hpp"
 #include "framesim/io/vtu_writer.hpp"
-#include "framesim/shape/shape_function_evaluator.hpp"
 
 namespace framesim::scene {
 
@@ -50,7 +49,7 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
   const SimulationSpec& spec = simulation.spec();
   const auto type = simulation.frame_type();
   const auto frames = simulation.frame_rest_positions();
-  const shape::ShapeFunctionEvaluator evaluator(pre.shape_functions, pre.material);
+  const shape::ShapeFunctionEvaluator& evaluator = simulation.evaluator();
   const auto law_of_voxel = [&](std::int64_t v) {
     const auto i = static_cast<std::size_t>(v);
     return constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, pre.material.youngs_modulus[i],

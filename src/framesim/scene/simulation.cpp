@@ -16,7 +16,6 @@
 #include "framesim/image/boundary_surface.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/shape/shape_function_evaluator.hpp"
 
 namespace framesim::scene {
 
@@ -34,8 +33,10 @@ constexpr double PENALTY_RATIO = 1e4;
 } // namespace
 
 Simulation::Simulation(const Scene& scene, const Precomputation& pre)
-    : m_scene(&scene), m_pre(&pre), m_type(scene.simulation.model.frame_type),
-      m_frame_positions(pre.shape_functions.frame_positions), m_solver(scene.simulation.solver.linear_solver) {
+    : m_scene(&scene), m_pre(&pre),
+      m_evaluator(std::make_unique<shape::ShapeFunctionEvaluator>(pre.shape_functions, pre.material)),
+      m_type(scene.simulation.model.frame_type), m_frame_positions(pre.shape_functions.frame_positions),
+      m_solver(scene.simulation.solver.linear_solver) {
   const SimulationSpec& spec = scene.simulation;
   const auto start = std::chrono::steady_clock::now();
   quadrature::SampleOptions sample_options = spec.samples;
@@ -72,8 +73,7 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
 }
 
 kinematics::PointInfluences Simulation::point_influences(const Eigen::Vector3d& point, const std::string& where) const {
-  const shape::ShapeFunctionEvaluator evaluator(m_pre->shape_functions, m_pre->material);
-  const shape::PointShapeFunctions sf = evaluator.evaluate(point);
+  const shape::PointShapeFunctions sf = m_evaluator->evaluate(point);
   if (sf.location == shape::PointLocation::FAR_OUTSIDE)
     throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
                                  "any inside voxel centre)",
@@ -100,7 +100,6 @@ void Simulation::build_loads() {
       if (!surface)
         surface = std::make_unique<image::BoundarySurface>(
             image::boundary_surface(m_pre->material.grid, m_pre->material.inside));
-      const shape::ShapeFunctionEvaluator evaluator(m_pre->shape_functions, m_pre->material);
       const int normal = 2 * load.face_axis + (load.face_sign > 0 ? 1 : 0);
       const image::VoxelGrid& grid = m_pre->material.grid;
       const double face_area = grid.voxel_volume() / grid.spacing[load.face_axis];
@@ -110,7 +109,7 @@ void Simulation::build_loads() {
         if (surface->quad_normal[f] != normal || !load.box.contains(surface->centre(f)))
           continue;
         const Eigen::Vector3d c = surface->centre(f);
-        points.push_back({c, evaluator.evaluate(c).influences});
+        points.push_back({c, m_evaluator->evaluate(c).influences});
         forces.push_back(face_area * load.vector);
       }
       if (points.empty())

@@ -20,6 +20,7 @@
 #include "framesim/quadrature/samples.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
+#include "framesim/shape/shape_function_evaluator.hpp"
 #include "framesim/solve/linear_solver.hpp"
 #include "framesim/solve/newton.hpp"
 
@@ -81,6 +82,8 @@ public:
   [[nodiscard]] const Precomputation& precomputation() const { return *m_pre; }
   [[nodiscard]] const Scene& scene() const { return *m_scene; }
   [[nodiscard]] const SimulationSpec& spec() const { return m_scene->simulation; }
+  /// Shape functions at any point (built once: its nearest-inside map costs one propagation over the grid).
+  [[nodiscard]] const shape::ShapeFunctionEvaluator& evaluator() const { return *m_evaluator; }
   /// Wall-clock time of building the samples and the terms.
   [[nodiscard]] const std::vector<StageTiming>& timings() const { return m_timings; }
   /// The total energy Newton minimises (all terms, with their current weights).
@@ -112,6 +115,7 @@ private:
 
   const Scene* m_scene;
   const Precomputation* m_pre;
+  std::unique_ptr<shape::ShapeFunctionEvaluator> m_evaluator;
   kinematics::FrameType m_type;
   std::vector<Eigen::Vector3d> m_frame_positions;
   quadrature::Samples m_samples;
