@@ -9,6 +9,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "run_command.hpp"
+#include "validate_command.hpp"
 #include "weights_command.hpp"
 
 int main(int argc, char** argv) {
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
   framesim::cli::add_weights_command(app, weights, exit_code);
   framesim::cli::RunArguments run;
   framesim::cli::add_run_command(app, run, exit_code);
+  framesim::cli::ValidateArguments validate;
+  framesim::cli::add_validate_command(app, validate, exit_code);
 
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {

@@ -70,7 +70,8 @@ int run_simulation(const RunArguments& arguments) {
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
   const scene::Scene scene = scene::load_scene(arguments.scene, overrides);
-  const scene::Precomputation pre = scene::precompute(scene);
+  const bool fem = scene.simulation.model.kind == scene::ModelSpec::Kind::FEM;
+  const scene::Precomputation pre = scene::precompute(scene, /*frames=*/!fem);
   scene::Simulation simulation(scene, pre);
   scene::ResultWriter writer(simulation, arguments.output);
   const scene::SimulationSpec& spec = scene.simulation;
@@ -80,7 +81,13 @@ int run_simulation(const RunArguments& arguments) {
   stats["name"] = scene.name;
   stats["analysis"] = spec.analysis.kind == scene::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
   stats["time_step"] = spec.analysis.time_step;
+  stats["model"] = std::string(scene::model_kind_name(spec.model.kind));
   stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.frame_type()));
+  if (fem) {
+    stats["elements"] = simulation.mesh().elements.size();
+    stats["subdivision"] = spec.model.subdivision;
+    stats["gauss_points"] = spec.model.gauss_points;
+  }
   stats["law"] = std::string(constitutive::to_string(spec.elasticity.law));
   stats["frames"] = simulation.frame_rest_positions().size();
   stats["samples"] = simulation.samples().size();

@@ -1,6 +1,8 @@
 #include "framesim/energy/elastic_energy.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include <tbb/blocked_range.h>
@@ -47,9 +49,22 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
   points.reserve(samples.size() * (options.moment_integration ? 6 : 1));
   m_laws.reserve(points.capacity());
   m_volumes.reserve(points.capacity());
+  // Rigid samples get E_r = max(E, factor · min(E, E_stiff)), E_stiff the stiffest deformable sample's E: rigid
+  // relative to everything that deforms, without compounding with a region that is much stiffer already (factor · E
+  // of a 1e11 Pa grip next to 1e5–1e7 Pa material would be 1e17 Pa, and the round-off of its stress would then
+  // floor the gradient norm Newton can reach).
+  double stiffest = 0.0;
+  for (const quadrature::Sample& sample : samples)
+    if (sample.rigid_frame < 0)
+      stiffest = std::max(stiffest, sample.youngs_modulus);
+  if (!(stiffest > 0.0))
+    stiffest = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const quadrature::Sample& sample = samples[s];
-    const double stiffening = sample.rigid_frame >= 0 ? options.rigid_stiffening : 1.0;
+    const double E_s = sample.youngs_modulus;
+    const double stiffening = sample.rigid_frame >= 0 && E_s > 0.0
+                                  ? std::max(E_s, options.rigid_stiffening * std::min(E_s, stiffest)) / E_s
+                                  : 1.0;
     const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape::Influence>& influences, double E, double nu,
                          double V) {
       points.push_back({p, influences});

@@ -34,7 +34,10 @@ struct ElasticEnergyOptions {
   /// linear law (ψ = ψ_normal + ψ_shear); for nonlinear laws a small-strain device (rigid motions still give zero
   /// energy, since then F_j = F_s). No effect without moment_integration.
   bool reduced_shear = false;
-  /// Factor on E of the samples lying in a rigid region (quadrature::Sample::rigid_frame >= 0); 1 = off, > 0.
+  /// Stiffening of the samples lying in a rigid region (quadrature::Sample::rigid_frame >= 0): their E becomes
+  /// max(E, factor · min(E, E_stiff)), E_stiff the largest E of the other samples (factor · E unless the region is
+  /// stiffer than all deformable material already, then at most factor · E_stiff, which bounds the conditioning).
+  /// 1 = off, > 0.
   /// Why: a region-sourced frame's region is a rigid body in the weights (w = 1, ∇w = 0 there), but its samples
   /// still see F = A_r, so a free region frame (a loaded end) can stretch its own region through A_r at the
   /// material's cost, which softens the model and couples A_r to the translation (tests/energy/bar_statics_test.cpp:

@@ -1,5 +1,6 @@
 #pragma once
 /// The potential of a total force spread over the mass points inside a box.
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -18,5 +19,12 @@ namespace framesim::energy {
 LinearEnergy region_force_energy(const kinematics::LinearMap& map, std::span<const double> amounts,
                                  const Eigen::AlignedBox3d& box, const Eigen::Vector3d& force,
                                  const std::string& where = "region force");
+
+/// The same with the points chosen by `selected` (map.point_count() flags, != 0 = shares the force) instead of by
+/// their rest position: the reference FEM's mass points are Gauss points, selected by their voxel's centre so that
+/// both models load the same material. `box` only names the region in the error message.
+LinearEnergy region_force_energy(const kinematics::LinearMap& map, std::span<const double> amounts,
+                                 std::span<const std::uint8_t> selected, const Eigen::AlignedBox3d& box,
+                                 const Eigen::Vector3d& force, const std::string& where = "region force");
 
 } // namespace framesim::energy

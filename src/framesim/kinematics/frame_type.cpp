@@ -12,6 +12,8 @@ std::string_view frame_type_name(FrameType type) {
     return "affine";
   case FrameType::QUADRATIC:
     return "quadratic";
+  case FrameType::NODE:
+    return "node";
   }
   return "unknown";
 }

@@ -67,12 +67,26 @@ struct QuadraticBasis {
   }
 };
 
+/// NODE frames (finite-element nodes): no monomials, x = Σ w_i t_i.
+struct NodeBasis {
+  static constexpr FrameType TYPE = FrameType::NODE;
+  static constexpr int MONOMIALS = 0;
+  using Vector = Eigen::Matrix<double, MONOMIALS, 1>;
+  using Jacobian = Eigen::Matrix<double, MONOMIALS, 3>;
+
+  static Vector monomials(const Eigen::Vector3d& /*u*/) { return Vector(); }
+  static Jacobian jacobian(const Eigen::Vector3d& /*u*/) { return Jacobian(); }
+  static Jacobian jacobian_derivative(int /*k*/) { return Jacobian(); }
+};
+
 /// Calls `f(Basis{})` with the traits struct of `type` (the one run-time → compile-time switch).
 template <class Function>
 decltype(auto) with_basis(FrameType type, Function&& f) {
   switch (type) {
   case FrameType::QUADRATIC:
     return f(QuadraticBasis{});
+  case FrameType::NODE:
+    return f(NodeBasis{});
   case FrameType::AFFINE:
   default:
     return f(AffineBasis{});

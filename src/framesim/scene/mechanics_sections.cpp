@@ -66,10 +66,22 @@ ModelSpec read_model(const JsonNode* node) {
   ModelSpec model;
   if (node == nullptr)
     return model;
-  node->allow_keys({"frame_type"});
+  node->allow_keys({"kind", "frame_type", "subdivision", "gauss_points"});
+  if (const auto kind = node->find("kind"))
+    model.kind = kind->choice({"frames", "fem"}) == "fem" ? ModelSpec::Kind::FEM : ModelSpec::Kind::FRAMES;
   if (const auto type = node->find("frame_type"))
     model.frame_type = kinematics::frame_type_from_name(type->choice({"affine", "quadratic"}), type->where());
+  if (model.kind == ModelSpec::Kind::FRAMES)
+    reject_keys(*node, {"subdivision", "gauss_points"}, "applies only with \"kind\": \"fem\"");
+  if (const auto subdivision = node->find("subdivision"))
+    model.subdivision = static_cast<int>(subdivision->integer_in(1, 4));
+  if (const auto gauss = node->find("gauss_points"))
+    model.gauss_points = static_cast<int>(gauss->integer_in(2, 4));
   return model;
+}
+
+std::string_view model_kind_name(ModelSpec::Kind kind) {
+  return kind == ModelSpec::Kind::FEM ? "fem" : "frames";
 }
 
 void read_samples(const JsonNode* node, const std::string& where, quadrature::SampleOptions& samples,

@@ -23,7 +23,7 @@ private:
 };
 } // namespace
 
-Precomputation precompute(const Scene& scene) {
+Precomputation precompute(const Scene& scene, bool frames) {
   Precomputation out;
   Stopwatch clock;
   out.material = material::rasterize_shapes(scene.grid, scene.materials, scene.shapes);
@@ -31,6 +31,8 @@ Precomputation precompute(const Scene& scene) {
   logger().info("material image: {} x {} x {} voxels, {} inside ({:.3f} s)", scene.grid.dims.x(), scene.grid.dims.y(),
                 scene.grid.dims.z(), out.material.inside_count(), out.timings.back().seconds);
 
+  if (!frames)
+    return out;
   out.placement = sampling::place_frames(out.material, scene.user_frames, scene.placement);
   out.timings.push_back({"frame placement", clock.lap()});
   logger().info("frames: {} ({} user), {} Lloyd iterations{} ({:.3f} s)", out.placement.frames.size(),

@@ -28,6 +28,8 @@ struct Precomputation {
 
 /// Runs material::rasterize_shapes, sampling::place_frames (user frames resolved with resolve_frame_source) and
 /// shape::build_shape_functions on `scene`, logging each stage. Throws InputError on bad input.
-Precomputation precompute(const Scene& scene);
+/// With `frames` false only the material image is built (what the reference FEM needs; placement and shape
+/// functions stay empty).
+Precomputation precompute(const Scene& scene, bool frames = true);
 
 } // namespace framesim::scene

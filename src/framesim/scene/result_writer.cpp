@@ -49,7 +49,6 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
   const SimulationSpec& spec = simulation.spec();
   const auto type = simulation.frame_type();
   const auto frames = simulation.frame_rest_positions();
-  const shape::ShapeFunctionEvaluator& evaluator = simulation.evaluator();
   const auto law_of_voxel = [&](std::int64_t v) {
     const auto i = static_cast<std::size_t>(v);
     return constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, pre.material.youngs_modulus[i],
@@ -60,14 +59,14 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
     std::vector<kinematics::PointInfluences> vertices;
     vertices.reserve(m_surface.vertices.size());
     for (const Eigen::Vector3d& v : m_surface.vertices)
-      vertices.push_back({v, evaluator.evaluate(v).influences});
+      vertices.push_back(simulation.point_influences(v, "surface vertex"));
     m_vertex_map = kinematics::LinearMap(type, frames, vertices, kinematics::MapOrder::POINT);
     std::map<std::int64_t, std::int32_t> slot;
     std::vector<kinematics::PointInfluences> voxels;
     for (std::int64_t v : m_surface.quad_voxel) {
       const auto [it, added] = slot.try_emplace(v, static_cast<std::int32_t>(voxels.size()));
       if (added) {
-        voxels.push_back({pre.material.grid.centre(v), pre.shape_functions.at(v)});
+        voxels.push_back(simulation.voxel_influences(v));
         m_face_laws.push_back(law_of_voxel(v));
       }
       m_quad_slot.push_back(it->second);
@@ -76,7 +75,7 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
     make_directory(m_dir / "surface");
     m_surface_pvd = std::make_unique<io::PvdWriter>(m_dir / "surface.pvd");
   }
-  if (spec.output.frames) {
+  if (spec.output.frames && !simulation.is_fem()) { // FEM nodes have no frame axes
     make_directory(m_dir / "frames");
     m_frames_pvd = std::make_unique<io::PvdWriter>(m_dir / "frames.pvd");
   }
@@ -93,12 +92,8 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
   }
   std::vector<kinematics::PointInfluences> probes;
   for (const ProbeSpec& probe : spec.output.probes) {
-    const shape::PointShapeFunctions sf = evaluator.evaluate(probe.point);
-    if (sf.location == shape::PointLocation::FAR_OUTSIDE)
-      throw InputError(fmt::format("{}: probe '{}' at [{:g}, {:g}, {:g}] lies outside the object",
-                                   simulation.scene().file.string(), probe.name, probe.point.x(), probe.point.y(),
-                                   probe.point.z()));
-    probes.push_back({probe.point, sf.influences});
+    probes.push_back(simulation.point_influences(
+        probe.point, fmt::format("{}: probe '{}'", simulation.scene().file.string(), probe.name)));
   }
   m_probe_map = kinematics::LinearMap(type, frames, probes, kinematics::MapOrder::POINT);
   const std::filesystem::path csv = m_dir / "probes.csv";

@@ -13,6 +13,7 @@
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
+#include "framesim/fem/fem_discretization.hpp"
 #include "framesim/image/boundary_surface.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
@@ -33,31 +34,51 @@ constexpr double PENALTY_RATIO = 1e4;
 } // namespace
 
 Simulation::Simulation(const Scene& scene, const Precomputation& pre)
-    : m_scene(&scene), m_pre(&pre),
-      m_evaluator(std::make_unique<shape::ShapeFunctionEvaluator>(pre.shape_functions, pre.material)),
-      m_type(scene.simulation.model.frame_type), m_frame_positions(pre.shape_functions.frame_positions),
+    : m_scene(&scene), m_pre(&pre), m_type(scene.simulation.model.frame_type),
       m_solver(scene.simulation.solver.linear_solver) {
   const SimulationSpec& spec = scene.simulation;
   const auto start = std::chrono::steady_clock::now();
-  quadrature::SampleOptions sample_options = spec.samples;
-  if (spec.samples_per_frame > 0.0)
-    sample_options.target_count =
-        static_cast<int>(std::lround(spec.samples_per_frame * static_cast<double>(m_frame_positions.size())));
-  m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options);
-  m_timings.push_back({"samples", seconds_since(start)});
-  logger().info("{} samples ({} mode, {} regions, {} splits) for {} frames", m_samples.size(),
-                quadrature::to_string(m_samples.mode), m_samples.region_count, m_samples.splits,
-                m_frame_positions.size());
-
-  const auto assembly = std::chrono::steady_clock::now();
   energy::ElasticEnergyOptions elastic;
   elastic.law = spec.elasticity.law;
   elastic.project_psd = spec.elasticity.project_psd;
   elastic.moment_integration = spec.elasticity.moment_integration;
+  if (is_fem()) {
+    // The reference FEM: nodes are NODE "frames", Gauss points are samples (fem/fem_discretization.hpp).
+    if (spec.analysis.kind == AnalysisSpec::Kind::DYNAMIC && spec.analysis.mass != energy::MassLumping::CONSISTENT)
+      throw InputError(fmt::format("{}: /analysis/mass: the FEM needs \"consistent\" mass (row sums of the 20-node "
+                                   "hexahedron's mass matrix are negative at its corners, so it has no lumped form)",
+                                   scene.file.string()));
+    m_mesh = std::make_unique<fem::HexMesh>(fem::build_hex_mesh(pre.material, spec.model.subdivision));
+    m_type = kinematics::FrameType::NODE;
+    m_frame_positions = m_mesh->nodes;
+    m_samples = fem::gauss_samples(*m_mesh, pre.material, spec.model.gauss_points);
+    m_mass_points = fem::fem_mass_points(*m_mesh, pre.material, spec.model.gauss_points);
+    elastic.moment_integration = false; // every Gauss point is a point
+    m_timings.push_back({"mesh", seconds_since(start)});
+    logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh->elements.size(),
+                  spec.model.subdivision * spec.model.subdivision * spec.model.subdivision, m_mesh->nodes.size(),
+                  m_samples.size());
+  } else {
+    FRAMESIM_CHECK(!pre.shape_functions.frame_positions.empty(), "{}: the precomputation has no frames",
+                   scene.file.string());
+    m_evaluator = std::make_unique<shape::ShapeFunctionEvaluator>(pre.shape_functions, pre.material);
+    m_frame_positions = pre.shape_functions.frame_positions;
+    quadrature::SampleOptions sample_options = spec.samples;
+    if (spec.samples_per_frame > 0.0)
+      sample_options.target_count =
+          static_cast<int>(std::lround(spec.samples_per_frame * static_cast<double>(m_frame_positions.size())));
+    m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options);
+    m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
+    m_timings.push_back({"samples", seconds_since(start)});
+    logger().info("{} samples ({} mode, {} regions, {} splits) for {} frames", m_samples.size(),
+                  quadrature::to_string(m_samples.mode), m_samples.region_count, m_samples.splits,
+                  m_frame_positions.size());
+  }
+
+  const auto assembly = std::chrono::steady_clock::now();
   m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_samples.samples, elastic);
   m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
   m_total->add(m_elastic);
-  m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
   m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
   m_rest = kinematics::rest_dofs(m_type, m_frame_positions);
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
@@ -73,12 +94,23 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
 }
 
 kinematics::PointInfluences Simulation::point_influences(const Eigen::Vector3d& point, const std::string& where) const {
-  const shape::PointShapeFunctions sf = m_evaluator->evaluate(point);
-  if (sf.location == shape::PointLocation::FAR_OUTSIDE)
-    throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
-                                 "any inside voxel centre)",
-                                 where, point.x(), point.y(), point.z()));
-  return {point, sf.influences};
+  if (m_mesh) {
+    if (const std::optional<fem::ElementPoint> located = fem::locate(*m_mesh, point))
+      return {point, fem::fem_point_influences(*m_mesh, *located)};
+  } else if (const shape::PointShapeFunctions sf = m_evaluator->evaluate(point);
+             sf.location != shape::PointLocation::FAR_OUTSIDE) {
+    return {point, sf.influences};
+  }
+  throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
+                               "any inside voxel centre)",
+                               where, point.x(), point.y(), point.z()));
+}
+
+kinematics::PointInfluences Simulation::voxel_influences(std::int64_t voxel) const {
+  const Eigen::Vector3d centre = m_pre->material.grid.centre(voxel);
+  if (m_mesh)
+    return point_influences(centre, "voxel centre");
+  return {centre, m_pre->shape_functions.at(voxel)};
 }
 
 void Simulation::build_loads() {
@@ -91,11 +123,16 @@ void Simulation::build_loads() {
       term =
           std::make_shared<energy::LinearEnergy>(energy::gravity_energy(m_mass_map, m_mass_points.masses, load.vector));
       break;
-    case LoadSpec::Kind::REGION_FORCE:
+    case LoadSpec::Kind::REGION_FORCE: {
+      // The material whose voxel centres lie in the box (the FEM's mass points are Gauss points of those voxels).
+      std::vector<std::uint8_t> selected(m_mass_points.size(), 0);
+      for (std::size_t p = 0; p < selected.size(); ++p)
+        selected[p] = load.box.contains(m_pre->material.grid.centre(m_mass_points.voxels[p])) ? 1 : 0;
       term = std::make_shared<energy::LinearEnergy>(energy::region_force_energy(
           m_mass_map, load.distribution == LoadSpec::Distribution::MASS ? m_mass_points.masses : m_mass_points.volumes,
-          load.box, load.vector, load.where));
+          selected, load.box, load.vector, load.where));
       break;
+    }
     case LoadSpec::Kind::TRACTION: {
       if (!surface)
         surface = std::make_unique<image::BoundarySurface>(
@@ -105,22 +142,32 @@ void Simulation::build_loads() {
       const double face_area = grid.voxel_volume() / grid.spacing[load.face_axis];
       std::vector<kinematics::PointInfluences> points;
       std::vector<Eigen::Vector3d> forces;
-      for (std::size_t f = 0; f < surface->size(); ++f) {
-        if (surface->quad_normal[f] != normal || !load.box.contains(surface->centre(f)))
-          continue;
-        const Eigen::Vector3d c = surface->centre(f);
-        points.push_back({c, m_evaluator->evaluate(c).influences});
-        forces.push_back(face_area * load.vector);
+      if (m_mesh) {
+        // Consistent nodal loads: every element face integrated with the element's Gauss rule.
+        fem::FacePoints face_points = fem::boundary_face_points(
+            *m_mesh, m_pre->material, load.face_axis, load.face_sign, load.box, m_scene->simulation.model.gauss_points);
+        points = std::move(face_points.points);
+        for (double area : face_points.areas)
+          forces.push_back(area * load.vector);
+      } else {
+        for (std::size_t f = 0; f < surface->size(); ++f) {
+          if (surface->quad_normal[f] != normal || !load.box.contains(surface->centre(f)))
+            continue;
+          const Eigen::Vector3d c = surface->centre(f);
+          points.push_back({c, m_evaluator->evaluate(c).influences});
+          forces.push_back(face_area * load.vector);
+        }
       }
       if (points.empty())
         throw InputError(fmt::format("{}: no boundary face with outward normal {}{} has its centre in the region",
                                      load.where, load.face_sign > 0 ? '+' : '-', "xyz"[load.face_axis]));
       const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
       term = std::make_shared<energy::LinearEnergy>(map.points_transpose_times(forces));
-      logger().debug("{}: traction on {} faces, total force [{:g}, {:g}, {:g}] N", load.where, points.size(),
-                     (face_area * static_cast<double>(points.size()) * load.vector).x(),
-                     (face_area * static_cast<double>(points.size()) * load.vector).y(),
-                     (face_area * static_cast<double>(points.size()) * load.vector).z());
+      Eigen::Vector3d total = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& f : forces)
+        total += f;
+      logger().debug("{}: traction on {} points, total force [{:g}, {:g}, {:g}] N", load.where, points.size(),
+                     total.x(), total.y(), total.z());
       break;
     }
     case LoadSpec::Kind::POINT_FORCE:
@@ -145,6 +192,28 @@ void Simulation::build_boundary_conditions() {
   const SimulationSpec& spec = m_scene->simulation;
   const auto& frames = m_pre->placement.frames;
   const int n = kinematics::dof_count(m_type);
+  const auto fix_node = [&](std::int32_t node) {
+    for (int d = 0; d < n; ++d)
+      m_fixed[static_cast<std::size_t>(node * n + d)] = 1;
+  };
+  // FEM: the nodes of the voxels a user frame is sourced on (its region, or the voxel holding its point).
+  const auto frame_nodes = [&](const std::string& name, const std::string& where) {
+    for (const sampling::FrameSource& source : m_scene->user_frames) {
+      if (source.name != name)
+        continue;
+      if (source.kind == sampling::FrameSource::Kind::REGION)
+        return fem::nodes_of_voxels_in(*m_mesh, source.box);
+      const std::optional<fem::ElementPoint> located = fem::locate(*m_mesh, source.point);
+      if (!located)
+        throw InputError(fmt::format("{}: frame '{}' lies outside the object", where, name));
+      const Eigen::Vector3d c =
+          m_pre->material.grid.centre(m_mesh->element_voxel[static_cast<std::size_t>(located->element)]);
+      return fem::nodes_of_voxels_in(*m_mesh, Eigen::AlignedBox3d(c, c));
+    }
+    throw InputError(fmt::format("{}: no user frame named '{}' (a FEM model has only the scene's user frames; "
+                                 "automatic frames do not exist in it)",
+                                 where, name));
+  };
   const auto frame_index = [&](const std::string& name, const std::string& where) {
     for (std::size_t i = 0; i < frames.size(); ++i)
       if (frames[i].name == name)
@@ -161,23 +230,40 @@ void Simulation::build_boundary_conditions() {
   for (std::size_t b = 0; b < spec.boundary_conditions.size(); ++b) {
     const BoundaryConditionSpec& bc = spec.boundary_conditions[b];
     if (bc.kind == BoundaryConditionSpec::Kind::FIXED_FRAMES) {
-      for (const std::string& name : bc.frames)
-        fix_frame(frame_index(name, bc.where));
+      for (const std::string& name : bc.frames) {
+        if (!m_mesh) {
+          fix_frame(frame_index(name, bc.where));
+          continue;
+        }
+        const std::vector<std::int32_t> nodes = frame_nodes(name, bc.where);
+        if (nodes.empty())
+          throw InputError(fmt::format("{}: frame '{}' holds no element of the FEM mesh", bc.where, name));
+        for (std::int32_t node : nodes)
+          fix_node(node);
+      }
       continue;
     }
     Prescribed prescribed;
     prescribed.bc = b;
-    if (bc.method == ConstraintMethod::FRAME) {
+    if (bc.method == ConstraintMethod::FRAME && m_mesh) {
+      // The FEM analogue of a region frame: every node of the region's voxels follows the rigid motion.
+      prescribed.nodes = fem::nodes_of_voxels_in(*m_mesh, bc.box);
+      if (prescribed.nodes.empty())
+        throw InputError(fmt::format("{}: the region holds no voxel centre of the object", bc.where));
+      for (std::int32_t node : prescribed.nodes)
+        fix_node(node);
+    } else if (bc.method == ConstraintMethod::FRAME) {
       prescribed.frame = frame_index(bc.frame, bc.where);
       fix_frame(prescribed.frame);
     } else {
+      const image::VoxelGrid& grid = m_pre->material.grid;
       std::vector<kinematics::PointInfluences> points;
       std::vector<double> masses;
       double max_ratio = 0.0; // E / (ρ h²) over the held voxels
-      const image::VoxelGrid& grid = m_pre->material.grid;
       const double h = grid.spacing.minCoeff();
       for (std::size_t p = 0; p < m_mass_points.size(); ++p) {
-        if (!bc.box.contains(m_mass_points.points[p].rest_position))
+        // Selected by voxel centre, as the frame model's mass points are (the FEM's are Gauss points).
+        if (!bc.box.contains(grid.centre(m_mass_points.voxels[p])))
           continue;
         points.push_back(m_mass_points.points[p]);
         masses.push_back(m_mass_points.masses[p]);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "framesim/core/error.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
@@ -16,6 +17,7 @@
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
+#include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/quadrature/samples.hpp"
 #include "framesim/scene/precompute.hpp"
@@ -82,8 +84,20 @@ public:
   [[nodiscard]] const Precomputation& precomputation() const { return *m_pre; }
   [[nodiscard]] const Scene& scene() const { return *m_scene; }
   [[nodiscard]] const SimulationSpec& spec() const { return m_scene->simulation; }
-  /// Shape functions at any point (built once: its nearest-inside map costs one propagation over the grid).
-  [[nodiscard]] const shape::ShapeFunctionEvaluator& evaluator() const { return *m_evaluator; }
+  /// Whether this is the reference FEM (ModelSpec::Kind::FEM): "frames" are then the mesh nodes (FrameType::NODE)
+  /// and samples its Gauss points.
+  [[nodiscard]] bool is_fem() const { return m_scene->simulation.model.kind == ModelSpec::Kind::FEM; }
+  /// The FEM mesh; precondition: is_fem().
+  [[nodiscard]] const fem::HexMesh& mesh() const {
+    FRAMESIM_CHECK(m_mesh != nullptr, "Simulation::mesh() of a frame model");
+    return *m_mesh;
+  }
+  /// The material point at rest position `point` with the influences that move it (frame shape functions, or the
+  /// FEM element's N and ∇N). Throws InputError naming `where` when the point lies more than one voxel outside.
+  [[nodiscard]] kinematics::PointInfluences point_influences(const Eigen::Vector3d& point,
+                                                             const std::string& where) const;
+  /// The influences at the centre of inside voxel `voxel` (the frame model's per-voxel shape functions).
+  [[nodiscard]] kinematics::PointInfluences voxel_influences(std::int64_t voxel) const;
   /// Wall-clock time of building the samples and the terms.
   [[nodiscard]] const std::vector<StageTiming>& timings() const { return m_timings; }
   /// The total energy Newton minimises (all terms, with their current weights).
@@ -102,6 +116,7 @@ public:
 private:
   struct Prescribed {
     std::int32_t frame = -1;                             ///< FRAME method
+    std::vector<std::int32_t> nodes;                     ///< FRAME method of the FEM: the region's nodes
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
     std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
@@ -111,11 +126,11 @@ private:
   /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
   /// and the fixed DOF values of `q_full` (free entries untouched).
   void apply_time(double time, Eigen::VectorXd& q_full);
-  kinematics::PointInfluences point_influences(const Eigen::Vector3d& point, const std::string& where) const;
 
   const Scene* m_scene;
   const Precomputation* m_pre;
-  std::unique_ptr<shape::ShapeFunctionEvaluator> m_evaluator;
+  std::unique_ptr<shape::ShapeFunctionEvaluator> m_evaluator; ///< frame models
+  std::unique_ptr<fem::HexMesh> m_mesh;                       ///< the FEM
   kinematics::FrameType m_type;
   std::vector<Eigen::Vector3d> m_frame_positions;
   quadrature::Samples m_samples;

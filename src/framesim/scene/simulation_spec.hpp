@@ -3,6 +3,7 @@
 /// solver and output (format: docs/scene-format.md). Plain descriptions; scene/simulation.hpp builds the model.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,10 +31,20 @@ struct Ramp {
 
 /// /model: which discretisation and which frame type.
 struct ModelSpec {
+  enum class Kind {
+    FRAMES, ///< the frame-based meshless model (the default)
+    FEM,    ///< the reference hexahedral FEM on the same voxel grid (fem/; 20-node serendipity elements)
+  };
+  Kind kind = Kind::FRAMES;
   /// Quadratic by default: affine frames lock in bending (docs/design/004-locking-study.md: a 20-frame cantilever
-  /// is 33% too stiff with affine frames and 4.5% with quadratic ones).
+  /// is 33% too stiff with affine frames and 4.5% with quadratic ones). Ignored by the FEM.
   kinematics::FrameType frame_type = kinematics::FrameType::QUADRATIC;
+  int subdivision = 1;  ///< FEM: elements per voxel edge (each voxel split s×s×s), 1..4
+  int gauss_points = 3; ///< FEM: Gauss points per element axis (3 = full integration of the 20-node hexahedron), 2..4
 };
+
+/// "frames" or "fem".
+std::string_view model_kind_name(ModelSpec::Kind kind);
 
 /// The sample options a scene gets when /samples says nothing: REGION samples (one per connected set of voxels
 /// with the same influence set and material) with smoothed gradients; with the moment cubature of

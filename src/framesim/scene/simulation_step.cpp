@@ -14,7 +14,11 @@ void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
   const int M = kinematics::monomial_count(m_type);
   for (const Prescribed& p : m_prescribed) {
     const BoundaryConditionSpec& bc = m_scene->simulation.boundary_conditions[p.bc];
-    if (p.frame >= 0) {
+    if (!p.nodes.empty()) {
+      for (std::int32_t node : p.nodes)
+        q_full.segment<3>(static_cast<Eigen::Index>(node) * n) =
+            bc.position(m_frame_positions[static_cast<std::size_t>(node)], time);
+    } else if (p.frame >= 0) {
       // The frame's matrix D = [t | Q] with t = x(c) of the rigid motion and Q = [R | 0]: every seed voxel of the
       // region (weight 1) then moves exactly rigidly.
       const Eigen::Index offset = static_cast<Eigen::Index>(p.frame) * n;

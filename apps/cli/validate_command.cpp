@@ -1,0 +1,254 @@
+// `framesim validate`: runs the reference FEM once and the frame model once per sweep value, compares them.
+#include "validate_command.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <functional>
+#include <iterator>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/scene/model_comparison.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/simulation.hpp"
+#include "run_command.hpp"
+#include "validation_report.hpp"
+
+namespace framesim::cli {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// "key=v1,v2,..." → key and values; InputError naming the option when malformed. Commas inside JSON values
+/// (objects, arrays, strings) do not split: key={"type":"hat"},{"type":"shepard"} has two values.
+std::pair<std::string, std::vector<std::string>> parse_list(const std::string& text, const char* option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError(fmt::format("{} '{}': expected key=value1,value2,... (e.g. frames.count=5,10,20)", option, text));
+  std::pair<std::string, std::vector<std::string>> out{text.substr(0, eq), {}};
+  std::string value;
+  int depth = 0;
+  bool quoted = false;
+  const auto finish = [&] {
+    if (value.empty())
+      throw InputError(fmt::format("{} '{}': empty value in the list", option, text));
+    out.second.push_back(value);
+    value.clear();
+  };
+  for (std::size_t i = eq + 1; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      quoted = !(c == '"' && text[i - 1] != '\\');
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    } else if (c == ',' && depth == 0) {
+      finish();
+      continue;
+    }
+    value += c;
+  }
+  if (quoted || depth != 0)
+    throw InputError(fmt::format("{} '{}': unbalanced quotes or brackets", option, text));
+  finish();
+  return out;
+}
+
+/// Runs every step of `run`'s analysis; false (with `run.failure` set) at the first failed step.
+bool run_to_end(ModelRun& run) {
+  const int steps = run.scene->simulation.analysis.steps;
+  Progress progress(run.label + " steps", static_cast<std::size_t>(steps));
+  for (int s = 0; s < steps; ++s) {
+    const scene::StepReport report = run.simulation->step();
+    run.newton_iterations += report.solve.iterations;
+    run.solve_seconds += report.seconds;
+    if (!report.ok()) {
+      run.failure = fmt::format("step {} (t = {:g} s): {}", report.step, report.time, report.solve.summary());
+      logger().error("{}: {}", run.label, run.failure);
+      return false;
+    }
+    progress.advance();
+  }
+  progress.finish();
+  run.steps = steps;
+  return true;
+}
+
+/// The cache file of the FEM state for `overrides`: a hash of the scene text, the overrides and the version.
+std::filesystem::path cache_file(const ValidateArguments& arguments, const std::vector<std::string>& overrides) {
+  std::ifstream in(arguments.scene);
+  std::string key((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string& o : overrides)
+    key += '\n' + o;
+  key += "\nframesim fem cache 1";
+  return *arguments.fem_cache / fmt::format("fem_{:016x}.json", std::hash<std::string>{}(key));
+}
+
+/// Restores a cached FEM state into `run`; false when there is none (or it does not fit).
+bool load_cached(ModelRun& run, const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in)
+    return false;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const auto q = j.at("q").get<std::vector<double>>();
+    if (static_cast<Eigen::Index>(q.size()) != run.simulation->dof_count())
+      return false;
+    run.simulation->set_state(Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())),
+                              Eigen::VectorXd::Zero(static_cast<Eigen::Index>(q.size())));
+    run.solve_seconds = j.at("solve_seconds").get<double>();
+    run.steps = j.at("steps").get<int>();
+    run.newton_iterations = j.at("newton_iterations").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    logger().warn("{}: unreadable FEM cache ({}); solving again", file.string(), e.what());
+    return false;
+  }
+  logger().info("FEM state from the cache {}", file.string());
+  return true;
+}
+
+void store_cached(const ModelRun& run, const std::filesystem::path& file) {
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  const Eigen::VectorXd& q = run.simulation->q();
+  const nlohmann::json j = {{"q", std::vector<double>(q.data(), q.data() + q.size())},
+                            {"solve_seconds", run.solve_seconds},
+                            {"steps", run.steps},
+                            {"newton_iterations", run.newton_iterations}};
+  std::ofstream out(file);
+  out << j.dump() << '\n';
+  if (!out)
+    logger().warn("cannot write the FEM cache {}", file.string());
+}
+
+ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std::string>& overrides, bool fem,
+                       std::string label) {
+  ModelRun run;
+  run.label = std::move(label);
+  run.overrides = overrides;
+  const auto start = std::chrono::steady_clock::now();
+  run.scene = std::make_unique<scene::Scene>(scene::load_scene(arguments.scene, overrides));
+  const bool is_fem = run.scene->simulation.model.kind == scene::ModelSpec::Kind::FEM;
+  if (!fem && is_fem)
+    throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
+                                 "so the scene must describe the frame model",
+                                 arguments.scene.string()));
+  run.pre = std::make_unique<scene::Precomputation>(scene::precompute(*run.scene, /*frames=*/!fem));
+  run.precompute_seconds = seconds_since(start);
+  const auto build = std::chrono::steady_clock::now();
+  run.simulation = std::make_unique<scene::Simulation>(*run.scene, *run.pre);
+  run.build_seconds = seconds_since(build);
+  const std::optional<std::filesystem::path> cache =
+      fem && arguments.fem_cache ? std::optional(cache_file(arguments, overrides)) : std::nullopt;
+  if (cache && load_cached(run, *cache)) {
+    run.ok = true;
+    return run;
+  }
+  run.ok = run_to_end(run);
+  if (cache && run.ok)
+    store_cached(run, *cache);
+  return run;
+}
+
+} // namespace
+
+void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit_code) {
+  CLI::App* cmd = app.add_subcommand(
+      "validate", "Compare the frame model of a scene with the reference hexahedral FEM on the same voxels (errors, "
+                  "costs, plots); optionally sweep a scene value");
+  cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
+  cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
+  cmd->add_option("--set", arguments.overrides, "override a scene value for both models, e.g. --set frames.count=20");
+  cmd->add_option("--fem-set", arguments.fem_overrides,
+                  "override a scene value for the FEM only, e.g. --fem-set elasticity.law=stable_neo_hookean");
+  cmd->add_option("--sweep", arguments.sweep,
+                  "run the frame model once per value: key=v1,v2,... e.g. frames.count=5,10,20,40");
+  cmd->add_option("--series", arguments.series,
+                  "repeat the sweep for each value (one curve each): key=a,b,... e.g. "
+                  "shape_functions.metric=compliance,euclidean");
+  cmd->add_option("--fem-cache", arguments.fem_cache,
+                  "directory keeping the FEM's solution for reuse by later validations of the same scene");
+  cmd->add_option("--fem-subdivision", arguments.fem_subdivision, "FEM elements per voxel edge (1..4)")
+      ->check(CLI::Range(1, 4));
+  cmd->add_option("--fem-gauss-points", arguments.fem_gauss_points, "FEM Gauss points per element axis (2..4)")
+      ->check(CLI::Range(2, 4));
+  cmd->callback([&] { exit_code = run_validation(arguments); });
+}
+
+int run_validation(const ValidateArguments& arguments) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::pair<std::string, std::string>> sweep_values; // (key, value)
+  std::vector<std::pair<std::string, std::string>> series_values;
+  if (arguments.sweep) {
+    const auto [key, values] = parse_list(*arguments.sweep, "--sweep");
+    for (const std::string& v : values)
+      sweep_values.emplace_back(key, v);
+  }
+  if (arguments.series) {
+    const auto [key, values] = parse_list(*arguments.series, "--series");
+    for (const std::string& v : values)
+      series_values.emplace_back(key, v);
+  }
+  if (sweep_values.empty())
+    sweep_values.emplace_back("", "");
+  if (series_values.empty())
+    series_values.emplace_back("", "");
+
+  // Bad input first, before the (longer) FEM solve: the scene must describe the frame model.
+  if (scene::load_scene(arguments.scene, arguments.overrides).simulation.model.kind == scene::ModelSpec::Kind::FEM)
+    throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
+                                 "so the scene must describe the frame model",
+                                 arguments.scene.string()));
+  std::vector<std::string> fem_overrides = arguments.overrides;
+  fem_overrides.push_back("model.kind=fem");
+  fem_overrides.push_back(fmt::format("model.subdivision={}", arguments.fem_subdivision));
+  fem_overrides.push_back(fmt::format("model.gauss_points={}", arguments.fem_gauss_points));
+  fem_overrides.insert(fem_overrides.end(), arguments.fem_overrides.begin(), arguments.fem_overrides.end());
+  logger().info("validate {}: the reference FEM", arguments.scene.string());
+  ModelRun fem = build_and_run(arguments, fem_overrides, true, "FEM");
+  if (!fem.ok) {
+    ValidationReport report(arguments, std::move(fem));
+    report.write(arguments.output, seconds_since(start));
+    return EXIT_SOLVER_FAILED;
+  }
+
+  ValidationReport report(arguments, std::move(fem));
+  bool all_ok = true;
+  for (const auto& [series_key, series_value] : series_values) {
+    for (const auto& [sweep_key, sweep_value] : sweep_values) {
+      std::vector<std::string> overrides = arguments.overrides;
+      std::string label;
+      if (!series_key.empty()) {
+        overrides.push_back(series_key + "=" + series_value);
+        label = series_key + "=" + series_value;
+      }
+      if (!sweep_key.empty()) {
+        overrides.push_back(sweep_key + "=" + sweep_value);
+        label += (label.empty() ? "" : " ") + sweep_key + "=" + sweep_value;
+      }
+      if (label.empty())
+        label = "frames";
+      logger().info("validate {}: frame model {}", arguments.scene.string(), label);
+      ModelRun run = build_and_run(arguments, overrides, false, label);
+      run.series = series_value;
+      run.sweep = sweep_value;
+      all_ok = all_ok && run.ok;
+      report.add(std::move(run));
+    }
+  }
+  report.write(arguments.output, seconds_since(start));
+  return all_ok ? 0 : EXIT_SOLVER_FAILED;
+}
+
+} // namespace framesim::cli

@@ -1,0 +1,374 @@
+// validation.json, table.md / table.csv and the PNG plots of `framesim validate`.
+#include "validation_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/io/line_plot.hpp"
+#include "framesim/io/png_writer.hpp"
+#include "framesim/io/slice_image.hpp"
+#include "framesim/io/vti_writer.hpp"
+#include "framesim/quadrature/sample_mode.hpp"
+#include "framesim/shape/shape_function_options.hpp"
+
+namespace framesim::cli {
+
+namespace {
+
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return {number(v.x()), number(v.y()), number(v.z())};
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out)
+    throw InputError(fmt::format("cannot write '{}'", path.string()));
+}
+
+/// The probe whose error the tables call "tip": the one named "tip", else the first; -1 without probes.
+int tip_probe(const scene::ModelComparison& c) {
+  for (std::size_t i = 0; i < c.probes.size(); ++i)
+    if (c.probes[i].name == "tip")
+      return static_cast<int>(i);
+  return c.probes.empty() ? -1 : 0;
+}
+
+double step_seconds(double solve_seconds, int steps) {
+  return steps > 0 ? solve_seconds / steps : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// A CSV field: the number, or empty when not finite.
+std::string csv_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string();
+}
+
+std::string percent(double v) {
+  return std::isfinite(v) ? fmt::format("{:.3g}%", 100.0 * v) : "–";
+}
+
+/// The inside voxels on the line through the object's centre along its longest extent: (voxels, axis).
+std::pair<std::vector<std::int64_t>, int> centre_line(const material::MaterialImage& m) {
+  Eigen::Vector3i lo = m.grid.dims, hi = Eigen::Vector3i::Constant(-1);
+  for (std::int64_t v = 0; v < m.grid.voxel_count(); ++v)
+    if (m.inside[static_cast<std::size_t>(v)] != 0) {
+      lo = lo.cwiseMin(m.grid.coords(v));
+      hi = hi.cwiseMax(m.grid.coords(v));
+    }
+  const Eigen::Vector3d extent = (hi - lo + Eigen::Vector3i::Ones()).cast<double>().cwiseProduct(m.grid.spacing);
+  int axis = 0;
+  extent.maxCoeff(&axis);
+  Eigen::Vector3i ijk = (lo + hi) / 2;
+  std::vector<std::int64_t> out;
+  for (int i = 0; i < m.grid.dims[axis]; ++i) {
+    ijk[axis] = i;
+    const std::int64_t v = m.grid.index(ijk);
+    if (m.inside[static_cast<std::size_t>(v)] != 0)
+      out.push_back(v);
+  }
+  return {out, axis};
+}
+
+} // namespace
+
+ValidationReport::ValidationReport(const ValidateArguments& arguments, ModelRun fem)
+    : m_arguments(&arguments), m_fem(std::move(fem)) {}
+
+void ValidationReport::add(ModelRun run) {
+  Row row;
+  row.label = run.label;
+  row.series = run.series;
+  row.sweep = run.sweep;
+  row.overrides = run.overrides;
+  row.ok = run.ok;
+  row.failure = run.failure;
+  const scene::Simulation& sim = *run.simulation;
+  row.frames = sim.frame_rest_positions().size();
+  row.samples = sim.samples().size();
+  row.integration_points = sim.elastic().map().point_count();
+  row.dofs = static_cast<long>(sim.dof_count());
+  row.free_dofs = static_cast<long>(sim.free_dof_count());
+  row.steps = run.steps;
+  row.newton_iterations = run.newton_iterations;
+  row.precompute_seconds = run.precompute_seconds;
+  row.build_seconds = run.build_seconds;
+  row.solve_seconds = run.solve_seconds;
+  row.frame_type = std::string(kinematics::frame_type_name(sim.frame_type()));
+  row.shape_functions = fmt::format("{}/{}", shape::to_string(run.scene->shape_functions.kind),
+                                    distance::to_string(run.scene->shape_functions.metric));
+  row.sample_mode = std::string(quadrature::to_string(sim.samples().mode));
+  if (run.ok) {
+    row.comparison = scene::compare_models(sim, *m_fem.simulation);
+    const scene::ModelComparison& c = *row.comparison;
+    const int tip = tip_probe(c);
+    logger().info("{}: L2 error {}, max {}, tip {}, energy {} ({} frames, {} samples)", row.label, percent(c.l2_error),
+                  percent(c.max_error),
+                  tip >= 0 ? percent(c.probes[static_cast<std::size_t>(tip)].relative_error()) : "–",
+                  percent(c.energy_error()), row.frames, row.samples);
+  }
+  m_rows.push_back(std::move(row));
+}
+
+nlohmann::json ValidationReport::json(double wall_seconds) const {
+  nlohmann::json j;
+  j["scene"] = m_arguments->scene.string();
+  j["overrides"] = m_arguments->overrides;
+  j["sweep"] = m_arguments->sweep ? nlohmann::json(*m_arguments->sweep) : nlohmann::json(nullptr);
+  j["series"] = m_arguments->series ? nlohmann::json(*m_arguments->series) : nlohmann::json(nullptr);
+  const scene::Simulation& fem = *m_fem.simulation;
+  const scene::ModelSpec& model = m_fem.scene->simulation.model;
+  j["fem"] = {{"ok", m_fem.ok},
+              {"failure", m_fem.failure},
+              {"element", "hex20 (20-node serendipity)"},
+              {"subdivision", model.subdivision},
+              {"gauss_points", model.gauss_points},
+              {"elements", fem.mesh().elements.size()},
+              {"nodes", fem.mesh().nodes.size()},
+              {"dofs", fem.dof_count()},
+              {"free_dofs", fem.free_dof_count()},
+              {"integration_points", fem.samples().size()},
+              {"law", std::string(constitutive::to_string(m_fem.scene->simulation.elasticity.law))},
+              {"precompute_seconds", m_fem.precompute_seconds},
+              {"build_seconds", m_fem.build_seconds},
+              {"solve_seconds", m_fem.solve_seconds},
+              {"steps", m_fem.steps},
+              {"newton_iterations", m_fem.newton_iterations},
+              {"step_seconds", number(step_seconds(m_fem.solve_seconds, m_fem.steps))},
+              {"elastic_energy", number(m_fem.ok ? fem.elastic().value(fem.q()) : NAN)}};
+  nlohmann::json runs = nlohmann::json::array();
+  for (const Row& r : m_rows) {
+    nlohmann::json row = {{"label", r.label},
+                          {"series", r.series},
+                          {"sweep", r.sweep},
+                          {"overrides", r.overrides},
+                          {"ok", r.ok},
+                          {"failure", r.failure},
+                          {"frame_type", r.frame_type},
+                          {"shape_functions", r.shape_functions},
+                          {"sample_mode", r.sample_mode},
+                          {"frames", r.frames},
+                          {"samples", r.samples},
+                          {"integration_points", r.integration_points},
+                          {"dofs", r.dofs},
+                          {"free_dofs", r.free_dofs},
+                          {"steps", r.steps},
+                          {"newton_iterations", r.newton_iterations},
+                          {"precompute_seconds", r.precompute_seconds},
+                          {"build_seconds", r.build_seconds},
+                          {"solve_seconds", r.solve_seconds},
+                          {"step_seconds", number(step_seconds(r.solve_seconds, r.steps))},
+                          {"fem_step_time_ratio", number(step_seconds(m_fem.solve_seconds, m_fem.steps) /
+                                                         step_seconds(r.solve_seconds, r.steps))}};
+    if (r.comparison) {
+      const scene::ModelComparison& c = *r.comparison;
+      const int tip = tip_probe(c);
+      row["l2_error"] = number(c.l2_error);
+      row["max_error"] = number(c.max_error);
+      row["max_displacement_fem"] = number(c.max_reference);
+      row["tip_error"] = tip >= 0 ? number(c.probes[static_cast<std::size_t>(tip)].relative_error()) : nullptr;
+      row["elastic_energy"] = number(c.energy_model);
+      row["elastic_energy_fem"] = number(c.energy_reference);
+      row["energy_error"] = number(c.energy_error());
+      nlohmann::json probes = nlohmann::json::object();
+      for (const scene::ProbeComparison& p : c.probes)
+        probes[p.name] = {
+            {"frames", vec(p.model)}, {"fem", vec(p.reference)}, {"relative_error", number(p.relative_error())}};
+      row["probes"] = probes;
+    }
+    runs.push_back(row);
+  }
+  j["runs"] = runs;
+  j["wall_seconds"] = wall_seconds;
+  return j;
+}
+
+void ValidationReport::write_tables(const std::filesystem::path& directory) const {
+  const double fem_step = step_seconds(m_fem.solve_seconds, m_fem.steps);
+  std::string md = fmt::format(
+      "FEM: {} hex20 elements (subdivision {}), {} DOFs, {} Gauss points; precompute {:.3g} s, step {:.3g} s\n\n",
+      m_fem.simulation->mesh().elements.size(), m_fem.scene->simulation.model.subdivision,
+      m_fem.simulation->dof_count(), m_fem.simulation->samples().size(), m_fem.precompute_seconds + m_fem.build_seconds,
+      fem_step);
+  md +=
+      "| run | frames | samples | DOFs | L2 error | max error | tip error | energy error | precompute [s] | step [s] | "
+      "FEM step / step |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+  std::string csv = "label,series,sweep,ok,frames,samples,dofs,l2_error,max_error,tip_error,energy_error,"
+                    "precompute_seconds,step_seconds,fem_step_seconds\n";
+  for (const Row& r : m_rows) {
+    const double step = step_seconds(r.solve_seconds, r.steps);
+    double l2 = NAN, mx = NAN, tip = NAN, energy = NAN;
+    if (r.comparison) {
+      l2 = r.comparison->l2_error;
+      mx = r.comparison->max_error;
+      energy = r.comparison->energy_error();
+      const int t = tip_probe(*r.comparison);
+      if (t >= 0)
+        tip = r.comparison->probes[static_cast<std::size_t>(t)].relative_error();
+    }
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {:.3g} | {:.3g} |\n",
+                      r.ok ? r.label : r.label + " (failed: " + r.failure + ")", r.frames, r.samples, r.dofs,
+                      percent(l2), percent(mx), percent(tip), percent(energy), r.precompute_seconds + r.build_seconds,
+                      step, fem_step / step);
+    csv +=
+        fmt::format("\"{}\",\"{}\",\"{}\",{},{},{},{},{},{},{},{},{},{},{}\n", r.label, r.series, r.sweep, r.ok ? 1 : 0,
+                    r.frames, r.samples, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
+                    csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
+  }
+  write_text(directory / "table.md", md);
+  write_text(directory / "table.csv", csv);
+}
+
+void ValidationReport::write_plots(const std::filesystem::path& directory) const {
+  const material::MaterialImage& material = m_fem.pre->material;
+  const scene::Simulation& fem = *m_fem.simulation;
+  const Row* last = nullptr;
+  for (const Row& r : m_rows)
+    if (r.comparison)
+      last = &r;
+  if (last == nullptr)
+    return;
+  const scene::ModelComparison& reference = *last->comparison;
+  const std::vector<Eigen::Vector3d>& u_fem = reference.reference.u;
+
+  // Centre line: the displacement component largest along it, FEM and (up to 8) frame runs.
+  const auto [line, axis] = centre_line(material);
+  std::vector<std::size_t> slot(static_cast<std::size_t>(material.grid.voxel_count()), 0);
+  for (std::size_t i = 0; i < reference.reference.voxels.size(); ++i)
+    slot[static_cast<std::size_t>(reference.reference.voxels[i])] = i;
+  int component = 2;
+  {
+    Eigen::Vector3d largest = Eigen::Vector3d::Zero();
+    for (std::int64_t v : line)
+      largest = largest.cwiseMax(u_fem[slot[static_cast<std::size_t>(v)]].cwiseAbs());
+    largest.maxCoeff(&component);
+  }
+  const auto line_series = [&](const std::vector<Eigen::Vector3d>& u, std::string label) {
+    io::PlotSeries s;
+    s.label = std::move(label);
+    for (std::int64_t v : line) {
+      s.x.push_back(material.grid.centre(v)[axis]);
+      s.y.push_back(u[slot[static_cast<std::size_t>(v)]][component]);
+    }
+    return s;
+  };
+  std::vector<io::PlotSeries> series;
+  series.push_back(line_series(u_fem, fmt::format("FEM ({} DOFs)", fem.dof_count())));
+  series.back().markers = false;
+  std::vector<const Row*> shown;
+  for (const Row& r : m_rows)
+    if (r.comparison)
+      shown.push_back(&r);
+  if (shown.size() > 8)
+    shown.erase(shown.begin(), shown.end() - 8);
+  for (const Row* r : shown) {
+    series.push_back(line_series(r->comparison->model.u, fmt::format("{} ({} frames)", r->label, r->frames)));
+    series.back().dashed = true;
+  }
+  const char* names = "xyz";
+  io::PlotAxes axes;
+  axes.title = fmt::format("centre line: u_{} along {}", names[component], names[axis]);
+  axes.x_label = fmt::format("{} [m]", names[axis]);
+  axes.y_label = fmt::format("u_{} [m]", names[component]);
+  io::write_line_plot(directory / "centreline.png", series, axes);
+
+  // Error map: the slice through the middle, normal to the axis the FEM moves least along.
+  Eigen::Vector3d moved = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& u : u_fem)
+    moved += u.cwiseAbs();
+  int normal = 0;
+  moved.minCoeff(&normal);
+  io::SliceOptions options;
+  options.axis = normal;
+  options.min = 0.0;
+  options.title = fmt::format("|u - u_FEM| / max |u_FEM|, {} ({} frames), slice normal to {}", last->label,
+                              last->frames, names[normal]);
+  const io::SliceImage slice = io::render_slice(material.grid, reference.voxel_error, material.inside, options);
+  io::write_png(slice.image, directory / "error_slice.png");
+
+  // ParaView: both displacement fields and the error per voxel.
+  std::vector<Eigen::Vector3d> uf(slot.size(), Eigen::Vector3d::Zero()), ur(slot.size(), Eigen::Vector3d::Zero());
+  for (std::size_t i = 0; i < reference.reference.voxels.size(); ++i) {
+    uf[static_cast<std::size_t>(reference.model.voxels[i])] = reference.model.u[i];
+    ur[static_cast<std::size_t>(reference.reference.voxels[i])] = reference.reference.u[i];
+  }
+  std::vector<double> error = reference.voxel_error;
+  for (double& e : error)
+    e = std::isfinite(e) ? e : 0.0;
+  const std::vector<io::DataArray> cells = {io::DataArray::vectors("displacement_frames [m]", uf),
+                                            io::DataArray::vectors("displacement_fem [m]", ur),
+                                            io::DataArray::scalars<double>("relative_error", error),
+                                            io::DataArray::scalars<std::uint8_t>("inside", material.inside)};
+  io::write_vti(material.grid, cells, directory / "error.vti");
+
+  // Sweeps: error against frames and against samples, one curve per series value (log–log).
+  if (!m_arguments->sweep)
+    return;
+  std::vector<std::string> series_names;
+  for (const Row& r : m_rows)
+    if (std::find(series_names.begin(), series_names.end(), r.series) == series_names.end())
+      series_names.push_back(r.series);
+  for (const bool by_frames : {true, false}) {
+    std::vector<io::PlotSeries> curves;
+    for (std::size_t k = 0; k < series_names.size(); ++k) {
+      const std::string& name = series_names[k];
+      io::PlotSeries l2, tip;
+      l2.label = (name.empty() ? std::string("L2") : name + " L2");
+      tip.label = (name.empty() ? std::string("tip") : name + " tip");
+      l2.colour = tip.colour = io::plot_colour(k);
+      tip.dashed = true;
+      for (const Row& r : m_rows) {
+        if (r.series != name || !r.comparison)
+          continue;
+        const double x = static_cast<double>(by_frames ? r.frames : r.samples);
+        if (r.comparison->l2_error > 0.0) {
+          l2.x.push_back(x);
+          l2.y.push_back(r.comparison->l2_error);
+        }
+        const int t = tip_probe(*r.comparison);
+        if (t >= 0 && r.comparison->probes[static_cast<std::size_t>(t)].relative_error() > 0.0) {
+          tip.x.push_back(x);
+          tip.y.push_back(r.comparison->probes[static_cast<std::size_t>(t)].relative_error());
+        }
+      }
+      if (!l2.x.empty())
+        curves.push_back(l2);
+      if (by_frames && !tip.x.empty())
+        curves.push_back(tip);
+    }
+    if (curves.empty())
+      continue;
+    io::PlotAxes sweep_axes;
+    sweep_axes.log_x = sweep_axes.log_y = true;
+    sweep_axes.title = fmt::format("error against the FEM, sweep {}", *m_arguments->sweep);
+    sweep_axes.x_label = by_frames ? "frames" : "samples";
+    sweep_axes.y_label = "relative error";
+    io::write_line_plot(directory / (by_frames ? "error_vs_frames.png" : "error_vs_samples.png"), curves, sweep_axes);
+  }
+}
+
+void ValidationReport::write(const std::filesystem::path& directory, double wall_seconds) const {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec)
+    throw InputError(fmt::format("cannot create the output directory '{}': {}", directory.string(), ec.message()));
+  std::ofstream out(directory / "validation.json");
+  out << json(wall_seconds).dump(2) << '\n';
+  if (!out)
+    throw InputError(fmt::format("cannot write '{}'", (directory / "validation.json").string()));
+  write_tables(directory);
+  write_plots(directory);
+  logger().info("validation report in {}", directory.string());
+}
+
+} // namespace framesim::cli

@@ -1,0 +1,71 @@
+#pragma once
+/// What `framesim validate` measured and how it is written: validation.json, tables and PNG plots.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "framesim/scene/model_comparison.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/simulation.hpp"
+#include "validate_command.hpp"
+
+namespace framesim::cli {
+
+/// One simulated model of the validation: its scene (with overrides), precomputation, simulation and costs.
+struct ModelRun {
+  std::string label;                  ///< "FEM", or the swept values ("frames.count=20")
+  std::vector<std::string> overrides; ///< the --set values it was built with
+  std::string series;                 ///< --series value ("" without)
+  std::string sweep;                  ///< --sweep value ("" without)
+  std::unique_ptr<scene::Scene> scene;
+  std::unique_ptr<scene::Precomputation> pre;
+  std::unique_ptr<scene::Simulation> simulation;
+  double precompute_seconds = 0.0; ///< scene parsing + material + frames + shape functions
+  double build_seconds = 0.0;      ///< samples / mesh, energy terms, constraints
+  double solve_seconds = 0.0;      ///< all steps
+  int steps = 0;                   ///< steps completed
+  int newton_iterations = 0;
+  bool ok = false;
+  std::string failure; ///< the failed step's report when !ok
+};
+
+/// Collects the FEM and every frame run, compares each with the FEM, and writes the report files.
+class ValidationReport {
+public:
+  ValidationReport(const ValidateArguments& arguments, ModelRun fem);
+
+  /// Compares `run` with the FEM (when it succeeded) and keeps the numbers; releases the run's simulation.
+  void add(ModelRun run);
+
+  /// Writes validation.json, table.md, table.csv, centreline.png, error_slice.png, error.vti and, for sweeps,
+  /// error_vs_frames.png and error_vs_samples.png into `directory` (created).
+  void write(const std::filesystem::path& directory, double wall_seconds) const;
+
+private:
+  struct Row {
+    std::string label, series, sweep;
+    std::vector<std::string> overrides;
+    bool ok = false;
+    std::string failure;
+    std::size_t frames = 0, samples = 0, integration_points = 0;
+    long dofs = 0, free_dofs = 0;
+    int steps = 0, newton_iterations = 0;
+    double precompute_seconds = 0.0, build_seconds = 0.0, solve_seconds = 0.0;
+    std::string frame_type, shape_functions, sample_mode;
+    std::optional<scene::ModelComparison> comparison;
+  };
+  [[nodiscard]] nlohmann::json json(double wall_seconds) const;
+  void write_tables(const std::filesystem::path& directory) const;
+  void write_plots(const std::filesystem::path& directory) const;
+
+  const ValidateArguments* m_arguments;
+  ModelRun m_fem;
+  std::vector<Row> m_rows;
+};
+
+} // namespace framesim::cli

@@ -1,0 +1,60 @@
+#pragma once
+/// How far one simulated model (the frames) is from another (the reference FEM) on the same scene.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "framesim/scene/simulation.hpp"
+
+namespace framesim::scene {
+
+/// Displacements u = x − p of every inside voxel centre of a model's material image, in increasing voxel order.
+struct VoxelDisplacements {
+  std::vector<std::int64_t> voxels; ///< linear voxel indices, increasing
+  std::vector<Eigen::Vector3d> u;   ///< metres
+  std::vector<double> volumes;      ///< m³ per voxel
+};
+
+/// The displacement of `simulation`'s current state at every inside voxel centre.
+VoxelDisplacements voxel_displacements(const Simulation& simulation);
+
+/// Displacement of `simulation`'s current state at the rest point `point` (metres). Throws InputError naming
+/// `where` when the point lies outside the object.
+Eigen::Vector3d displacement_at(const Simulation& simulation, const Eigen::Vector3d& point, const std::string& where);
+
+/// One probe's displacement in both models.
+struct ProbeComparison {
+  std::string name;
+  Eigen::Vector3d model = Eigen::Vector3d::Zero();     ///< metres
+  Eigen::Vector3d reference = Eigen::Vector3d::Zero(); ///< metres
+  /// |u_model − u_ref| / |u_ref| (|u_model − u_ref| when u_ref = 0).
+  [[nodiscard]] double relative_error() const {
+    const double r = reference.norm();
+    return r > 0.0 ? (model - reference).norm() / r : (model - reference).norm();
+  }
+};
+
+/// Errors of a model against a reference, over all voxel centres (volume-weighted) and at the scene's probes.
+struct ModelComparison {
+  double l2_error = 0.0;               ///< sqrt(Σ V |u − u_ref|²) / sqrt(Σ V |u_ref|²)
+  double max_error = 0.0;              ///< max |u − u_ref| / max |u_ref|
+  double max_reference = 0.0;          ///< max |u_ref|, metres
+  double energy_model = 0.0;           ///< elastic energy of the model's state, J
+  double energy_reference = 0.0;       ///< elastic energy of the reference's state, J
+  std::vector<ProbeComparison> probes; ///< the scene's output probes, in order
+  std::vector<double> voxel_error;     ///< #voxels of the grid: |u − u_ref| / max |u_ref|, NaN outside
+  VoxelDisplacements model;
+  VoxelDisplacements reference;
+  /// (E − E_ref) / E_ref (0 when both are 0).
+  [[nodiscard]] double energy_error() const {
+    return energy_reference != 0.0 ? (energy_model - energy_reference) / energy_reference : energy_model;
+  }
+};
+
+/// Compares the current states of `model` and `reference`, which must simulate the same material image (same grid
+/// and inside voxels; checked, InputError otherwise) with the same probes.
+ModelComparison compare_models(const Simulation& model, const Simulation& reference);
+
+} // namespace framesim::scene
