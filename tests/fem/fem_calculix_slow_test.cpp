@@ -46,6 +46,7 @@ TEST(FemCalculix, CantileverAgreesWithCalculixC3D20) {
       for (std::size_t a = 0; a < mesh.nodes.size(); ++a)
         inp << fmt::format("{}, {:.17g}, {:.17g}, {:.17g}\n", a + 1, mesh.nodes[a].x(), mesh.nodes[a].y(),
                            mesh.nodes[a].z());
+      inp << fmt::format("*NSET, NSET=NALL, GENERATE\n1, {}, 1\n", mesh.nodes.size());
       inp << "*ELEMENT, TYPE=C3D20, ELSET=EALL\n";
       for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
         inp << e + 1;
@@ -85,7 +86,8 @@ TEST(FemCalculix, CantileverAgreesWithCalculixC3D20) {
     ASSERT_EQ(read, mesh.nodes.size());
     std::cout << fmt::format("nu = {}: {} nodes, max |u| = {:.6e} m, max |u - u_ccx| = {:.3e} m\n", nu, read, largest,
                              worst);
-    EXPECT_LT(worst, 5e-3 * largest) << "nu = " << nu; // the issue's 0.5 %; the same element should agree far better
+    // The issue asks 0.5 %; the same element with the same loads agrees to the solvers' precision (4e-7 measured).
+    EXPECT_LT(worst, 1e-5 * largest) << "nu = " << nu;
     std::filesystem::remove_all(dir);
   }
 }

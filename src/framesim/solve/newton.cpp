@@ -37,6 +37,11 @@ namespace {
 
 /// Relative size of energy changes that are round-off (a few ulps of the sums of many terms).
 constexpr double ROUNDOFF = 1e-13;
+/// Largest Newton step (relative to max(1, |q|)) the round-off convergence rule accepts as converged.
+constexpr double ROUNDOFF_STEP = 1e-6;
+/// A line-search fraction this small means the step made no progress; that many such iterations end the solve.
+constexpr double STALLED_ALPHA = 1e-6;
+constexpr int STALLED_ITERATIONS = 3;
 
 Eigen::SparseMatrix<double> shifted(const Eigen::SparseMatrix<double>& H, double shift) {
   Eigen::SparseMatrix<double> I(H.rows(), H.cols());
@@ -66,6 +71,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
 
   Eigen::VectorXd dq;
   double last_shift = 0.0;
+  int stalled = 0; // consecutive iterations stalled at round-off
   for (int it = 0; it < options.max_iterations; ++it) {
     report.iterations = it + 1;
     const Eigen::SparseMatrix<double> H = objective.hessian(q);
@@ -90,8 +96,10 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     if (shift > 0.0)
       ++report.regularisations;
 
-    // Backtracking line search (Armijo).
     const double slope = g.dot(dq);
+    const double resolvable = ROUNDOFF * std::max(std::abs(energy), std::abs(report.initial_energy));
+
+    // Backtracking line search (Armijo).
     double alpha = 1.0;
     Eigen::VectorXd trial;
     double trial_energy = 0.0;
@@ -106,7 +114,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       // Near the solution the energy change drops below round-off and Armijo becomes a coin toss; there a full
       // step that does not raise the energy beyond round-off and reduces the gradient is taken instead.
       if (alpha == 1.0 && std::isfinite(trial_energy) &&
-          trial_energy <= energy + ROUNDOFF * std::max(std::abs(energy), std::abs(report.initial_energy)) &&
+          trial_energy <= energy + resolvable &&
           objective.gradient(trial).norm() < report.gradient_norm) {
         accepted = true;
         break;
@@ -124,6 +132,13 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       report.status = SolveStatus::LINE_SEARCH_FAILED;
       return report;
     }
+    // Stalled at round-off: the Newton model promises a decrease (−½ g·Δq) the energy cannot resolve, the step is
+    // small, and only a vanishing fraction of it was accepted, STALLED_ITERATIONS times in a row. Round-off in stiff
+    // samples can floor |g| above the gradient tolerance; a load step that starts at the previous equilibrium
+    // would otherwise crawl to the iteration cap with steps of 1e-19.
+    const bool stalled_now = alpha < STALLED_ALPHA && -0.5 * slope <= resolvable &&
+                             dq.norm() <= ROUNDOFF_STEP * std::max(1.0, q.norm());
+    stalled = stalled_now ? stalled + 1 : 0;
     q = trial;
     energy = trial_energy;
     g = objective.gradient(q);
@@ -137,6 +152,10 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     }
     if (report.gradient_norm <= gradient_goal) {
       report.status = SolveStatus::CONVERGED_GRADIENT;
+      return report;
+    }
+    if (stalled >= STALLED_ITERATIONS) {
+      report.status = SolveStatus::CONVERGED_STEP;
       return report;
     }
     // The full Newton step estimates the distance to the solution: once it is below the tolerance the iterate is
