@@ -58,6 +58,26 @@ std::string percent(double v) {
   return std::isfinite(v) ? fmt::format("{:.3g}%", 100.0 * v) : "–";
 }
 
+/// A run label for plot legends, without the JSON punctuation the picture font lacks:
+/// samples={"mode":"elaston","target_per_frame":25} → samples: mode=elaston target_per_frame=25.
+std::string plain_label(const std::string& label) {
+  std::string out;
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const char c = label[i];
+    if (c == '"' || c == '}' || c == ']')
+      continue;
+    if (c == '{' || c == '[') {
+      if (!out.empty() && out.back() == '=')
+        out.back() = ':';
+      if (!out.empty() && out.back() != ' ')
+        out += ' ';
+      continue;
+    }
+    out += c == ':' ? '=' : (c == ',' ? ' ' : c);
+  }
+  return out;
+}
+
 /// The inside voxels on the line through the object's centre along its longest extent: (voxels, axis).
 std::pair<std::vector<std::int64_t>, int> centre_line(const material::MaterialImage& m) {
   Eigen::Vector3i lo = m.grid.dims, hi = Eigen::Vector3i::Constant(-1);
@@ -272,7 +292,13 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
   if (shown.size() > 8)
     shown.erase(shown.begin(), shown.end() - 8);
   for (const Row* r : shown) {
-    series.push_back(line_series(r->comparison->model.u, fmt::format("{} ({} frames)", r->label, r->frames)));
+    // Short legend entries: the series and sweep values only (the keys are in validation.json and the table).
+    std::string name = plain_label(r->series);
+    if (!r->sweep.empty())
+      name += (name.empty() ? "" : ", ") + plain_label(r->sweep);
+    if (name.empty())
+      name = plain_label(r->label);
+    series.push_back(line_series(r->comparison->model.u, fmt::format("{} ({} frames)", name, r->frames)));
     series.back().dashed = true;
   }
   const char* names = "xyz";
@@ -280,6 +306,21 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
   axes.title = fmt::format("centre line: u_{} along {}", names[component], names[axis]);
   axes.x_label = fmt::format("{} [m]", names[axis]);
   axes.y_label = fmt::format("u_{} [m]", names[component]);
+  // Room for the legend: extend the range by half on the side the line ends on (the loaded end of a beam), so
+  // the corner at the line's start on that side is empty.
+  double lo = 0.0, hi = 0.0;
+  for (const io::PlotSeries& s : series)
+    for (double y : s.y) {
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  if (hi > lo && !series.front().y.empty()) {
+    const double end = series.front().y.back();
+    if (std::abs(end - lo) < std::abs(end - hi))
+      axes.y_min = lo - 0.6 * (hi - lo);
+    else
+      axes.y_max = hi + 0.6 * (hi - lo);
+  }
   io::write_line_plot(directory / "centreline.png", series, axes);
 
   // Error map: the slice through the middle, normal to the axis the FEM moves least along.
@@ -291,7 +332,7 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
   io::SliceOptions options;
   options.axis = normal;
   options.min = 0.0;
-  options.title = fmt::format("|u - u_FEM| / max |u_FEM|, {} ({} frames), slice normal to {}", last->label,
+  options.title = fmt::format("|u - u_FEM| / max |u_FEM|, {} ({} frames), slice normal to {}", plain_label(last->label),
                               last->frames, names[normal]);
   const io::SliceImage slice = io::render_slice(material.grid, reference.voxel_error, material.inside, options);
   io::write_png(slice.image, directory / "error_slice.png");
@@ -323,8 +364,8 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
     for (std::size_t k = 0; k < series_names.size(); ++k) {
       const std::string& name = series_names[k];
       io::PlotSeries l2, tip;
-      l2.label = (name.empty() ? std::string("L2") : name + " L2");
-      tip.label = (name.empty() ? std::string("tip") : name + " tip");
+      l2.label = (name.empty() ? std::string("L2") : plain_label(name) + " L2");
+      tip.label = (name.empty() ? std::string("tip") : plain_label(name) + " tip");
       l2.colour = tip.colour = io::plot_colour(k);
       tip.dashed = true;
       for (const Row& r : m_rows) {
@@ -350,7 +391,7 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
       continue;
     io::PlotAxes sweep_axes;
     sweep_axes.log_x = sweep_axes.log_y = true;
-    sweep_axes.title = fmt::format("error against the FEM, sweep {}", *m_arguments->sweep);
+    sweep_axes.title = fmt::format("error against the FEM, sweep {}", plain_label(*m_arguments->sweep));
     sweep_axes.x_label = by_frames ? "frames" : "samples";
     sweep_axes.y_label = "relative error";
     io::write_line_plot(directory / (by_frames ? "error_vs_frames.png" : "error_vs_samples.png"), curves, sweep_axes);

@@ -236,6 +236,28 @@ TEST(FemScene, GravityOnAClampedBlockBalancesTheReaction) {
   EXPECT_LT(sim.q()[3 * 0 + 2], 1e-12); // something sagged and nothing went up at a clamped node
 }
 
+TEST(FemScene, TractionOnAFlatRegionAtAnInexactCoordinateLoadsTheFace) {
+  // The end face sits at −0.05 + 41 · 0.05, which is not exactly 2.0 in floating point; a region with min = max =
+  // 2.0 must still select it, and the consistent loads must sum to traction × area.
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "grid": {"voxel_size": 0.05, "bounds": {"min": [-0.05, 0, 0], "max": [2.0, 0.05, 0.05]}},
+    "materials": [{"name": "m", "E": 1e5, "nu": 0.3, "rho": 1000}],
+    "shapes": [{"type": "box", "min": [-0.05, 0, 0], "max": [2.0, 0.05, 0.05], "material": "m"}],
+    "frames": {"count": 2},
+    "model": {"kind": "fem"},
+    "loads": [{"type": "traction", "region": {"min": [2.0, 0, 0], "max": [2.0, 0.05, 0.05]}, "face": "+x",
+               "traction": [0, 0, -40]}]
+  })");
+  const auto b = build(doc);
+  scene::Simulation sim(b->scene, b->pre);
+  const Eigen::VectorXd rest = sim.q();
+  const Eigen::VectorXd g = sim.total_energy().gradient(rest) - sim.elastic().gradient(rest);
+  double fz = 0.0;
+  for (Eigen::Index a = 0; a < g.size() / 3; ++a)
+    fz -= g[3 * a + 2];
+  EXPECT_NEAR(fz, -40.0 * 0.05 * 0.05, 1e-12);
+}
+
 TEST(FemScene, LumpedMassIsRejectedWithTheKey) {
   nlohmann::json doc = fem_block_scene();
   doc["analysis"] = {{"type", "dynamic"}, {"time_step", 0.01}, {"mass", "lumped"}};

@@ -139,19 +139,23 @@ void Simulation::build_loads() {
             image::boundary_surface(m_pre->material.grid, m_pre->material.inside));
       const int normal = 2 * load.face_axis + (load.face_sign > 0 ? 1 : 0);
       const image::VoxelGrid& grid = m_pre->material.grid;
+      // Faces lie on voxel boundaries, often exactly on a flat region (min = max along the axis): a round-off
+      // margin keeps a face at origin + n·h (which is not exactly representable) inside it.
+      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(1e-9 * grid.spacing.maxCoeff());
+      const Eigen::AlignedBox3d box(load.box.min() - margin, load.box.max() + margin);
       const double face_area = grid.voxel_volume() / grid.spacing[load.face_axis];
       std::vector<kinematics::PointInfluences> points;
       std::vector<Eigen::Vector3d> forces;
       if (m_mesh) {
         // Consistent nodal loads: every element face integrated with the element's Gauss rule.
         fem::FacePoints face_points = fem::boundary_face_points(
-            *m_mesh, m_pre->material, load.face_axis, load.face_sign, load.box, m_scene->simulation.model.gauss_points);
+            *m_mesh, m_pre->material, load.face_axis, load.face_sign, box, m_scene->simulation.model.gauss_points);
         points = std::move(face_points.points);
         for (double area : face_points.areas)
           forces.push_back(area * load.vector);
       } else {
         for (std::size_t f = 0; f < surface->size(); ++f) {
-          if (surface->quad_normal[f] != normal || !load.box.contains(surface->centre(f)))
+          if (surface->quad_normal[f] != normal || !box.contains(surface->centre(f)))
             continue;
           const Eigen::Vector3d c = surface->centre(f);
           points.push_back({c, m_evaluator->evaluate(c).influences});
