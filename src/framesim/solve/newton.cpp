@@ -113,8 +113,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       }
       // Near the solution the energy change drops below round-off and Armijo becomes a coin toss; there a full
       // step that does not raise the energy beyond round-off and reduces the gradient is taken instead.
-      if (alpha == 1.0 && std::isfinite(trial_energy) &&
-          trial_energy <= energy + resolvable &&
+      if (alpha == 1.0 && std::isfinite(trial_energy) && trial_energy <= energy + resolvable &&
           objective.gradient(trial).norm() < report.gradient_norm) {
         accepted = true;
         break;
@@ -136,8 +135,8 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     // small, and only a vanishing fraction of it was accepted, STALLED_ITERATIONS times in a row. Round-off in stiff
     // samples can floor |g| above the gradient tolerance; a load step that starts at the previous equilibrium
     // would otherwise crawl to the iteration cap with steps of 1e-19.
-    const bool stalled_now = alpha < STALLED_ALPHA && -0.5 * slope <= resolvable &&
-                             dq.norm() <= ROUNDOFF_STEP * std::max(1.0, q.norm());
+    const bool stalled_now =
+        alpha < STALLED_ALPHA && -0.5 * slope <= resolvable && dq.norm() <= ROUNDOFF_STEP * std::max(1.0, q.norm());
     stalled = stalled_now ? stalled + 1 : 0;
     q = trial;
     energy = trial_energy;
