@@ -15,6 +15,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/io/bitmap_font.hpp"
 #include "framesim/io/png_writer.hpp"
+#include "framesim/io/tick_labels.hpp"
 
 namespace framesim::io {
 namespace {
@@ -147,46 +148,6 @@ Range axis_range(std::span<const PlotSeries> series, char axis, bool log, std::o
 }
 
 // ---- Ticks -------------------------------------------------------------------------------------------------------
-
-/// A tick step mantissa × 10^exponent with mantissa 1, 2 or 5, kept as integers so tick values round once.
-struct Step {
-  int mantissa = 1;
-  int exponent = 0;
-
-  [[nodiscard]] double tick(double i) const {
-    const double p = std::pow(10.0, std::abs(exponent));
-    return exponent >= 0 ? i * mantissa * p : i * mantissa / p;
-  }
-  [[nodiscard]] double value() const { return tick(1.0); }
-  [[nodiscard]] Step next() const {
-    return mantissa == 1 ? Step{2, exponent} : mantissa == 2 ? Step{5, exponent} : Step{1, exponent + 1};
-  }
-};
-
-Step step_at_least(double raw) {
-  Step s{1, static_cast<int>(std::floor(std::log10(raw))) - 1};
-  while (s.value() < raw * (1.0 - 1e-9))
-    s = s.next();
-  return s;
-}
-
-int exponent10(double v) {
-  return static_cast<int>(std::floor(std::log10(std::abs(v)) + 1e-9));
-}
-
-/// `v` written with as many digits as a step of 10^step_exponent needs: fixed ("0.25", "1000") or, when
-/// `scientific`, "2.5e-4" / "1e6" (no "+", no leading zeros in the exponent).
-std::string tick_text(double v, int step_exponent, bool scientific) {
-  if (v == 0.0)
-    return "0";
-  if (!scientific)
-    return fmt::format("{:.{}f}", v, std::max(0, -step_exponent));
-  const std::string s = fmt::format("{:.{}e}", v, std::clamp(exponent10(v) - step_exponent, 0, 15));
-  const auto e = s.find('e');
-  std::string exponent = s.substr(e + 2);
-  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
-  return s.substr(0, e) + "e" + (s[e + 1] == '-' ? "-" : "") + exponent;
-}
 
 /// Labels the major ticks; one format for the whole axis: scientific when any label would need an exponent
 /// below -3 or above 4.
