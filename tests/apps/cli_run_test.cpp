@@ -161,21 +161,23 @@ TEST(CliRun, BadInputExitsWith2NamingTheProblem) {
   }
 }
 
-TEST(CliRun, CantileverAndGradedBeamMatchBeamTheory) {
-  // The default configuration (quadratic frames, region samples, smoothed gradients, cubature) with 20 frames:
-  // within 5% of Timoshenko for the homogeneous cantilever (measured −3.5%), and of Euler–Bernoulli + Timoshenko
-  // shear integrated with E(x) for the graded beam (measured +0.1%: 1.9017e-2 vs 1.899e-2 m).
+TEST(CliRun, CantileverAndGradedBeamMatchTheReferenceFem) {
+  // The default configuration (quadratic frames, region-transition Voronoi weights, voxel samples with smoothed
+  // gradients) with the examples' 20 frames against the reference FEM's displacement at the `tip` probe (20-node
+  // hexahedra on the same voxels, `framesim validate`; the FEM itself is checked against Timoshenko and CalculiX
+  // in tests/fem/). Measured −1.2% (cantilever: −1.2183e-3 m against −1.2330e-3 m) and −0.9% (graded beam:
+  // −1.7742e-2 m against −1.7904e-2 m; Euler–Bernoulli with E(x) says −1.899e-2 m, 6% beyond the 3D answer).
   struct Case {
     std::string example;
     double expected;
   };
-  for (const Case& c : {Case{"cantilever", -1.2797e-3}, Case{"graded_beam", -1.899e-2}}) {
+  for (const Case& c : {Case{"cantilever", -1.2330e-3}, Case{"graded_beam", -1.7904e-2}}) {
     const auto out = testing::fresh_temp_dir();
     const CliRun r =
         run_cli("run " + (testing::source_dir() / "examples" / (c.example + ".json")).string() + " -o " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const double tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
-    EXPECT_NEAR(tip / c.expected, 1.0, 0.05) << c.example << ": tip " << tip;
+    EXPECT_NEAR(tip / c.expected, 1.0, 0.025) << c.example << ": tip " << tip;
   }
 }
 

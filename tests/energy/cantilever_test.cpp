@@ -28,9 +28,11 @@ namespace {
 constexpr double LENGTH = 2.0, WIDTH = 0.4, YOUNG = 1e6, LOAD = 1.0, H = 0.05;
 
 /// Timoshenko: PL³/(3EI) + PL/(κGA) with ν = 0: κ = 5/6, G = E/2; 1.28e-3 m.
-double timoshenko() {
+/// At `length` from the clamp: the tip layer's voxel centres carry the load and are measured, so the tests use
+/// length = LENGTH − H/2 (1.2336e-3 m; the reference FEM gives 1.2330e-3 m at that point).
+double timoshenko(double length = LENGTH) {
   const double I = std::pow(WIDTH, 4) / 12.0, A = WIDTH * WIDTH;
-  return LOAD * std::pow(LENGTH, 3) / (3.0 * YOUNG * I) + LOAD * LENGTH / (5.0 / 6.0 * 0.5 * YOUNG * A);
+  return LOAD * std::pow(length, 3) / (3.0 * YOUNG * I) + LOAD * length / (5.0 / 6.0 * 0.5 * YOUNG * A);
 }
 
 struct Tip {
@@ -95,22 +97,24 @@ Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integra
   return tip;
 }
 
-TEST(EnergyCantilever, QuadraticFramesWithRegionCubatureMatchTimoshenkoWithTwentyFrames) {
-  // The configuration docs/design/006-smoothed-gradients.md recommends for the requirement: smoothed gradients
-  // (the default), region samples + moment cubature, quadratic frames. Measured −9.8% / −4.5% / +6.3% with
-  // 10 / 20 / 40 frames at this size.
-  const double reference = timoshenko();
-  EXPECT_NEAR(reference, 1.28e-3, 1e-9);
+TEST(EnergyCantilever, QuadraticFramesWithVoxelSamplesMatchTimoshenko) {
+  // The default configuration (docs/design/004-locking-study.md, 2026-12-16): quadratic frames, Voronoi weights in
+  // which the clamp's region frame reaches two voxels into the beam (shape::region_transition_weights), voxel
+  // samples with smoothed gradients and one point each. Measured MEASURED.
+  EXPECT_NEAR(timoshenko(), 1.28e-3, 1e-9);
+  const double reference = timoshenko(LENGTH - 0.5 * H);
   const auto quadratic = kinematics::FrameType::QUADRATIC;
-  const Tip t20 = cantilever(20, quadrature::SampleMode::REGION, true, quadratic);
-  const Tip t10 = cantilever(10, quadrature::SampleMode::REGION, true, quadratic);
-  ASSERT_TRUE(t20.converged && t10.converged);
-  std::cout << "[cantilever] Timoshenko " << reference << " m; quadratic frames, region + cubature: 20 frames "
-            << t20.deflection << " m (" << 100.0 * (t20.deflection / reference - 1.0) << "%), 10 frames "
-            << t10.deflection << " m (" << 100.0 * (t10.deflection / reference - 1.0) << "%)\n";
-  EXPECT_NEAR(t20.deflection / reference, 1.0, 0.05);
-  EXPECT_LT(t10.deflection, t20.deflection); // fewer frames are stiffer
-  EXPECT_GT(t10.deflection, 0.8 * reference);
+  const Tip t10 = cantilever(10, quadrature::SampleMode::VOXEL, false, quadratic);
+  const Tip t20 = cantilever(20, quadrature::SampleMode::VOXEL, false, quadratic);
+  const Tip t40 = cantilever(40, quadrature::SampleMode::VOXEL, false, quadratic);
+  ASSERT_TRUE(t10.converged && t20.converged && t40.converged);
+  std::cout << "[cantilever] Timoshenko " << reference << " m; quadratic frames, voxel samples: 10 / 20 / 40 frames "
+            << 100.0 * (t10.deflection / reference - 1.0) << "% / " << 100.0 * (t20.deflection / reference - 1.0)
+            << "% / " << 100.0 * (t40.deflection / reference - 1.0) << "%\n";
+  EXPECT_NEAR(t10.deflection / reference, 1.0, 0.025);
+  EXPECT_NEAR(t20.deflection / reference, 1.0, 0.02);
+  EXPECT_NEAR(t40.deflection / reference, 1.0, 0.01);
+  EXPECT_LT(t10.deflection, t40.deflection); // more frames, softer
 }
 
 TEST(EnergyCantilever, VoxelSamplesConvergeMonotonicallyFromTheStiffSide) {

@@ -128,16 +128,18 @@ PatchResult patch(int automatic_frames, quadrature::SampleMode mode, quadrature:
 }
 
 TEST(EnergyPatch, UniformStretchBetweenRigidRegions) {
-  // Printed for every configuration; asserted for voxel samples. Measured (max |u − u_exact|/δ over voxel centres):
-  //   rigid ends:  fitted 4.5e-2 (3 frames) / 1.5e-1 (8), smoothed 4.4e-2 / 4.1e-2; the uniform stretch between
-  //                rigid regions is NOT in the frames' span (best least-squares fit 3.65e-2 / 3.69e-2: the regions'
-  //                weights w_r(x) times their rigid motion cannot be cancelled by the free frames' w_i·affine), so no
-  //                quadrature can reach 1e-9 here; smoothed gradients bring the solution to near the best fit.
-  //   affine ends: (both region frames follow the global stretch: in the span to 1e-14) fitted 5.0e-2 / 1.4e-1,
-  //                smoothed 3.1e-3 / 4.4e-3. Not round-off: SCNI makes the translation modes consistent
+  // Printed for every configuration; asserted for voxel samples. Measured (max |u − u_exact|/δ over voxel centres,
+  // region-transition weights: the end regions reach two voxels into the bar, shape/region_transition.hpp):
+  //   rigid ends:  fitted 3.8e-2 (3 frames) / 1.5e-1 (8), smoothed 2.6e-2 / 3.2e-2; the uniform stretch between
+  //                rigid regions is NOT in the frames' span (best least-squares fit 1.9e-2 / 2.1e-2, against
+  //                3.7e-2 with the plain Voronoi weights: the regions' weights w_r(x) times their rigid motion cannot
+  //                be cancelled by the free frames' w_i·affine), so no quadrature can reach 1e-9 here; smoothed
+  //                gradients bring the solution to near the best fit.
+  //   affine ends: (both region frames follow the global stretch: in the span to 1e-14) fitted 2.7e-2 / 1.4e-1,
+  //                smoothed 6.4e-3 / 8.1e-3. Not round-off: SCNI makes the translation modes consistent
   //                (Σ_s V_s ∇̃w_i = ∮ w_i n dA), but the affine modes' derivative w_i I + (p − c_i)∇̃w_iᵀ is not the
   //                cell mean of ∇(w_i (p − c_i)) (that needs a per-influence 3×3 weight matrix in the kinematics).
-  //   region samples (one point each, 17 / 62 samples): 0.11–0.67 either way (under-integrated, not asserted).
+  //   region samples (one point each, 11 / 50 samples): 0.17–0.32 either way (under-integrated, not asserted).
   for (const int n : {3, 8})
     for (const auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION})
       for (const bool affine : {false, true}) {
@@ -156,11 +158,11 @@ TEST(EnergyPatch, UniformStretchBetweenRigidRegions) {
         const PatchResult& smoothed = r[1];
         if (affine) {
           EXPECT_LT(smoothed.max_representation, 1e-12);
-          EXPECT_LT(smoothed.max_error, 6e-3);
-          EXPECT_LT(smoothed.max_error, 0.1 * fitted.max_error);
+          EXPECT_LT(smoothed.max_error, 1e-2);
+          EXPECT_LT(smoothed.max_error, 0.25 * fitted.max_error);
         } else {
-          EXPECT_GT(smoothed.max_representation, 0.03); // the rigid-end stretch is not representable
-          EXPECT_LT(smoothed.max_error, 1.25 * smoothed.max_representation);
+          EXPECT_GT(smoothed.max_representation, 0.015); // the rigid-end stretch is not representable
+          EXPECT_LT(smoothed.max_error, 1.6 * smoothed.max_representation);
           EXPECT_LE(smoothed.max_error, fitted.max_error);
         }
       }

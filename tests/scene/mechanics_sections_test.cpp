@@ -27,10 +27,10 @@ fs::Scene parse(const json& j) {
 
 TEST(MechanicsDefaults, FoundationOnlySceneGetsTheHeaderDefaults) {
   const auto s = parse(minimal_scene()).simulation;
-  // The locking study's recommendation (docs/design/004-locking-study.md): quadratic frames, region samples with
-  // smoothed gradients, moment cubature.
+  // The best-measured configuration (docs/design/004-locking-study.md, 2026-12-16): quadratic frames, voxel samples
+  // with smoothed gradients and one point each; region and elaston samples get the moment cubature.
   EXPECT_EQ(s.model.frame_type, framesim::kinematics::FrameType::QUADRATIC);
-  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::REGION);
+  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::VOXEL);
   EXPECT_EQ(s.samples.gradients, framesim::quadrature::GradientMode::SMOOTHED);
   EXPECT_EQ(s.samples.target_count, 0);
   EXPECT_EQ(s.samples.fit_order, 2);
@@ -39,7 +39,10 @@ TEST(MechanicsDefaults, FoundationOnlySceneGetsTheHeaderDefaults) {
   EXPECT_EQ(s.samples_per_frame, 0.0);
   EXPECT_EQ(s.elasticity.law, framesim::constitutive::LawKind::COROTATIONAL);
   EXPECT_TRUE(s.elasticity.project_psd);
-  EXPECT_TRUE(s.elasticity.moment_integration);
+  EXPECT_FALSE(s.elasticity.moment_integration.has_value());
+  EXPECT_FALSE(s.elasticity.moment_integration_for(framesim::quadrature::SampleMode::VOXEL));
+  EXPECT_TRUE(s.elasticity.moment_integration_for(framesim::quadrature::SampleMode::REGION));
+  EXPECT_TRUE(s.elasticity.moment_integration_for(framesim::quadrature::SampleMode::ELASTON));
   EXPECT_TRUE(s.loads.empty());
   EXPECT_TRUE(s.boundary_conditions.empty());
   EXPECT_EQ(s.analysis.kind, fs::AnalysisSpec::Kind::STATIC);
@@ -66,7 +69,7 @@ TEST(MechanicsDefaults, EmptySectionsGiveDefaultsToo) {
   j["loads"] = json::array();
   j["boundary_conditions"] = json::array();
   const auto s = parse(j).simulation;
-  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::REGION);
+  EXPECT_EQ(s.samples.mode, framesim::quadrature::SampleMode::VOXEL);
   EXPECT_EQ(s.analysis.time_step, 1.0);
   EXPECT_EQ(s.output.every, 1);
 }
@@ -127,7 +130,7 @@ TEST(MechanicsSamples, Errors) {
   // Keys of another mode.
   EXPECT_HAS(scene_error(with("samples", {{"target", 100}})),
              "scene.json: /samples/target: applies only with \"mode\": \"elaston\" (this section has \"mode\": "
-             "\"region\")");
+             "\"voxel\")");
   EXPECT_HAS(scene_error(with("samples", {{"mode", "region"}, {"lloyd_iterations", 2}})),
              "/samples/lloyd_iterations: applies only with \"mode\": \"elaston\"");
   EXPECT_HAS(scene_error(with("samples", {{"mode", "voxel"}, {"fit_order", 1}})),
@@ -146,7 +149,10 @@ TEST(MechanicsElasticity, EveryLawAndFlag) {
                      .simulation.elasticity;
   EXPECT_EQ(e.law, framesim::constitutive::LawKind::LINEAR);
   EXPECT_FALSE(e.project_psd);
-  EXPECT_FALSE(e.moment_integration);
+  EXPECT_EQ(e.moment_integration, std::optional<bool>(false));
+  EXPECT_FALSE(e.moment_integration_for(framesim::quadrature::SampleMode::REGION));
+  EXPECT_TRUE(parse(with("elasticity", {{"moment_integration", true}}))
+                  .simulation.elasticity.moment_integration_for(framesim::quadrature::SampleMode::VOXEL));
 
   EXPECT_HAS(scene_error(with("elasticity", {{"law", "stable_neo_hooken"}})),
              "/elasticity/law = \"stable_neo_hooken\": unknown value; allowed: \"linear\", \"corotational\", "

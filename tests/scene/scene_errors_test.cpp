@@ -111,6 +111,8 @@ TEST(SceneErrors, OutOfRangeValues) {
   j = minimal_scene();
   j["shape_functions"] = {{"shepard_power", 0}};
   EXPECT_HAS(scene_error(j), "/shape_functions/shepard_power = 0: shepard_power must be > 0");
+  j["shape_functions"] = {{"region_transition", -1}};
+  EXPECT_HAS(scene_error(j), "/shape_functions/region_transition = -1: region_transition must be in 0 ... 1000 voxels");
 
   j = minimal_scene();
   j["frames"]["seed"] = -3;

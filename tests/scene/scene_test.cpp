@@ -71,6 +71,7 @@ TEST(SceneDefaults, FramesAndShapeFunctions) {
   EXPECT_EQ(scene.shape_functions.influences, 4);
   EXPECT_EQ(scene.shape_functions.shepard_power, 2.0);
   EXPECT_EQ(scene.shape_functions.hat_radius, 0.0);
+  EXPECT_EQ(scene.shape_functions.region_transition, 2.0);
   EXPECT_FALSE(scene.shape_functions.hessians);
   EXPECT_EQ(scene.materials[0].density, 1000.0);
 

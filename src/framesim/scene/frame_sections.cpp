@@ -93,7 +93,8 @@ shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sam
   options.distance_method = placement.distance_method;
   if (node == nullptr)
     return options;
-  node->allow_keys({"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians"});
+  node->allow_keys(
+      {"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians", "region_transition"});
   if (const auto type = node->find("type"))
     shape::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat"}), options.kind);
   if (const auto influences = node->find("influences"))
@@ -109,6 +110,11 @@ shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sam
   if (const auto radius = node->find("hat_radius")) {
     options.hat_radius = radius->number();
     radius->require(options.hat_radius >= 0.0, "hat_radius must be >= 0 m (0 = automatic)");
+  }
+  if (const auto transition = node->find("region_transition")) {
+    options.region_transition = transition->number();
+    transition->require(options.region_transition >= 0.0 && options.region_transition <= 1000.0,
+                        "region_transition must be in 0 ... 1000 voxels (0 = off)");
   }
   options.hessians = node->boolean_or("hessians", false);
   return options;

@@ -131,7 +131,8 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   elasticity.project_psd = node->boolean_or("project_psd", elasticity.project_psd);
-  elasticity.moment_integration = node->boolean_or("moment_integration", elasticity.moment_integration);
+  if (const auto moments = node->find("moment_integration"))
+    elasticity.moment_integration = moments->boolean();
   return elasticity;
 }
 

@@ -41,7 +41,7 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   energy::ElasticEnergyOptions elastic;
   elastic.law = spec.elasticity.law;
   elastic.project_psd = spec.elasticity.project_psd;
-  elastic.moment_integration = spec.elasticity.moment_integration;
+  elastic.moment_integration = spec.elasticity.moment_integration_for(spec.samples.mode);
   if (is_fem()) {
     // The reference FEM: nodes are NODE "frames", Gauss points are samples (fem/fem_discretization.hpp).
     if (spec.analysis.kind == AnalysisSpec::Kind::DYNAMIC && spec.analysis.mass != energy::MassLumping::CONSISTENT)

@@ -2,6 +2,7 @@
 /// The mechanics sections of a scene file: model, samples, elasticity, loads, boundary conditions, analysis,
 /// solver and output (format: docs/scene-format.md). Plain descriptions; scene/simulation.hpp builds the model.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,12 +47,14 @@ struct ModelSpec {
 /// "frames" or "fem".
 std::string_view model_kind_name(ModelSpec::Kind kind);
 
-/// The sample options a scene gets when /samples says nothing: REGION samples (one per connected set of voxels
-/// with the same influence set and material) with smoothed gradients; with the moment cubature of
-/// ElasticitySpec this is the configuration docs/design/004-locking-study.md recommends.
+/// The sample options a scene gets when /samples says nothing: one sample per voxel with smoothed gradients (the
+/// boundary integral (1/V)∮ w n dA over the voxel's faces). With the region-transition weights this is the
+/// best-measured configuration (docs/validation.md, docs/design/004-locking-study.md 2026-12-16): 1.6% L2 on the
+/// 20-frame cantilever, where REGION samples (one per set of voxels sharing their influences, with the moment
+/// cubature) come out 15% too soft and fitted voxel gradients 36% too soft.
 inline quadrature::SampleOptions default_sample_options() {
   quadrature::SampleOptions options;
-  options.mode = quadrature::SampleMode::REGION;
+  options.mode = quadrature::SampleMode::VOXEL;
   options.gradients = quadrature::GradientMode::SMOOTHED;
   return options;
 }
@@ -61,8 +64,16 @@ struct ElasticitySpec {
   constitutive::LawKind law = constitutive::LawKind::COROTATIONAL;
   bool project_psd = true; ///< project each sample's tangent to PSD (robust Newton); false = exact Hessian
   /// Integrate each sample with its volume moments (a 6-point cubature matching the second moments, so the strain
-  /// varying inside a sample is integrated) instead of one point at the centroid.
-  bool moment_integration = true;
+  /// varying inside a sample is integrated) instead of one point at the centroid. Unset: by the sample mode
+  /// (moment_integration_for()).
+  std::optional<bool> moment_integration;
+  /// The cubature when the scene names it, else on for REGION / ELASTON samples (a one-point rule over a region
+  /// is unstable with quadratic frames: 15–30% too soft on the cantilever) and off for VOXEL samples (one point per
+  /// voxel is stable and 1.6% from the FEM on the 20-frame cantilever, against 3.8% with the cubature, which
+  /// integrates the voxel's Taylor-extrapolated weights; docs/design/004-locking-study.md 2026-12-16).
+  [[nodiscard]] bool moment_integration_for(quadrature::SampleMode mode) const {
+    return moment_integration.value_or(mode != quadrature::SampleMode::VOXEL);
+  }
 };
 
 /// One entry of /loads.

@@ -9,6 +9,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/shape/kernel_weights.hpp"
+#include "framesim/shape/region_transition.hpp"
 #include "framesim/shape/rigid_regions.hpp"
 #include "framesim/shape/voronoi_weights.hpp"
 #include "framesim/shape/weight_fit.hpp"
@@ -22,6 +23,9 @@ void validate(const ShapeFunctionOptions& options, std::size_t frame_count) {
     throw InputError(fmt::format("shape functions: influences = {}: must be at least 1", options.influences));
   if (!(options.shepard_power > 0.0) || !std::isfinite(options.shepard_power))
     throw InputError(fmt::format("shape functions: shepard_power = {}: must be > 0", options.shepard_power));
+  if (!(options.region_transition >= 0.0) || !std::isfinite(options.region_transition))
+    throw InputError(fmt::format("shape functions: region_transition = {} voxels: must be >= 0 (0 = off)",
+                                 options.region_transition));
   if (!(options.hat_radius >= 0.0) || !std::isfinite(options.hat_radius))
     throw InputError(
         fmt::format("shape functions: hat_radius = {} m: must be >= 0 (0 = automatic)", options.hat_radius));
@@ -76,6 +80,7 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
   sf.shepard_power = options.shepard_power;
 
   distance::Slowness slowness = distance::slowness(material, options.metric);
+  const std::vector<double> plain_slowness = slowness.values;
   std::vector<std::int32_t> rigid_owners;
   if (options.rigid_regions) {
     rigid_owners = rigid_region_owners(material.grid, frames);
@@ -88,6 +93,12 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
   distance::DistanceField cells;
   if (options.kind == ShapeFunctionKind::VORONOI) {
     voronoi_weights(material, slowness.values, frames, options.distance_method, sf, cells);
+    if (!sf.rigid_owner.empty() && options.region_transition > 0.0) {
+      const double transition = options.region_transition * material.grid.spacing.minCoeff();
+      if (region_transition_weights(material, plain_slowness, frames, rigid_owners, transition, options.distance_method,
+                                    sf))
+        logger().info("shape functions: region frames reach {:.4g} m beyond their regions", transition);
+    }
     Progress fit("weight derivative fit", 1);
     fit_weight_derivatives(material, sf, rigid_owners);
     fit.advance();

@@ -25,6 +25,10 @@ struct ShapeFunctionOptions {
   /// from the region's boundary faces; fits skip region voxels and give them ∇w = 0 (rigid_regions.hpp). Off:
   /// the region's voxels keep their material's compliance (half a voxel beyond each face counts).
   bool rigid_regions = true;
+  /// VORONOI with rigid regions and at least one point-sourced frame: region frames reach only this many voxel
+  /// sizes beyond their region (region_transition.hpp); the free frames span the material up to the region's
+  /// faces. 0: the plain Voronoi weights, where a region frame competes with the point frames as one seed.
+  double region_transition = 2.0;
 };
 
 std::string_view to_string(ShapeFunctionKind kind);
