@@ -45,6 +45,8 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
   if (!(options.rigid_stiffening > 0.0) || !std::isfinite(options.rigid_stiffening))
     throw InputError(fmt::format("elastic energy: rigid_stiffening = {}: must be a finite number > 0 (1 = off)",
                                  options.rigid_stiffening));
+  FRAMESIM_CHECK(options.sample_cubature.empty() || options.sample_cubature.size() == samples.size(),
+                 "{} cubature flags for {} samples", options.sample_cubature.size(), samples.size());
   std::vector<kinematics::PointInfluences> points;
   points.reserve(samples.size() * (options.moment_integration ? 6 : 1));
   m_laws.reserve(points.capacity());
@@ -72,7 +74,9 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
       m_volumes.push_back(V);
       m_point_sample.push_back(static_cast<std::int32_t>(s));
     };
-    if (options.moment_integration && sample.volume > 0.0) {
+    const bool cubature =
+        options.sample_cubature.empty() ? options.moment_integration : options.sample_cubature[s] != 0;
+    if (cubature && sample.volume > 0.0) {
       // Same law checks as the one-point rule: the sample's own E, ν are validated first.
       (void)constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, sample.youngs_modulus,
                                                                sample.poisson_ratio);

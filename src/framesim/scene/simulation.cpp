@@ -17,6 +17,7 @@
 #include "framesim/image/boundary_surface.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
+#include "framesim/quadrature/cubature_selection.hpp"
 
 namespace framesim::scene {
 
@@ -69,6 +70,12 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
           static_cast<int>(std::lround(spec.samples_per_frame * static_cast<double>(m_frame_positions.size())));
     m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options);
     m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
+    if (!spec.elasticity.moment_integration.has_value() && m_samples.mode == quadrature::SampleMode::VOXEL) {
+      elastic.sample_cubature = quadrature::cubature_samples(m_samples.samples, pre.shape_functions);
+      const auto n = std::count(elastic.sample_cubature.begin(), elastic.sample_cubature.end(), std::uint8_t{1});
+      logger().info("voxel samples: {} of {} take the moment cubature (their frame's cell has fewer than {} voxels)", n,
+                    m_samples.size(), quadrature::ONE_POINT_MIN_CELL_VOXELS);
+    }
     m_timings.push_back({"samples", seconds_since(start)});
     logger().info("{} samples ({} mode, {} regions, {} splits) for {} frames", m_samples.size(),
                   quadrature::to_string(m_samples.mode), m_samples.region_count, m_samples.splits,
