@@ -1,10 +1,12 @@
-// `framesim validate`: runs the reference FEM once and the frame model once per sweep value, compares them.
+// `framesim validate`: runs the reference FEM once, each --fem-coarse FEM once and the frame model once per sweep
+// value, and compares them with the reference FEM.
 #include "validate_command.hpp"
 
 #include <chrono>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -61,6 +63,58 @@ std::pair<std::string, std::vector<std::string>> parse_list(const std::string& t
   }
   if (quoted || depth != 0)
     throw InputError(fmt::format("{} '{}': unbalanced quotes or brackets", option, text));
+  finish();
+  return out;
+}
+
+/// One --fem-coarse value: a coarser FEM of the same physical problem.
+struct CoarseFem {
+  std::string text;                   ///< the option's value, for messages
+  std::string label;                  ///< before the first ':'
+  std::vector<std::string> overrides; ///< KEY=VALUE, applied after --set and --fem-set
+};
+
+/// "LABEL:KEY=VALUE;KEY=VALUE..." → CoarseFem; InputError naming the option and the value when malformed. The label
+/// ends at the first ':'; the overrides split on ';' outside JSON brackets and quotes (JSON values hold commas and
+/// colons: h=0.1:grid.voxel_size=0.1;grid.bounds.min=[-0.1,0,0]).
+CoarseFem parse_coarse(const std::string& text) {
+  constexpr const char* EXAMPLE = "h=0.1:grid.voxel_size=0.1;grid.bounds.min=[-0.1,0,0]";
+  CoarseFem out{text, {}, {}};
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0)
+    throw InputError(
+        fmt::format("--fem-coarse '{}': expected LABEL:KEY=VALUE;KEY=VALUE... (e.g. '{}')", text, EXAMPLE));
+  out.label = text.substr(0, colon);
+  std::string value;
+  int depth = 0;
+  bool quoted = false;
+  const auto finish = [&] {
+    if (value.empty())
+      throw InputError(fmt::format("--fem-coarse '{}': empty KEY=VALUE (a ';' at the end or two in a row)", text));
+    const auto eq = value.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == value.size())
+      throw InputError(fmt::format("--fem-coarse '{}': '{}' is not KEY=VALUE (e.g. '{}')", text, value, EXAMPLE));
+    out.overrides.push_back(value);
+    value.clear();
+  };
+  for (std::size_t i = colon + 1; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quoted) {
+      quoted = !(c == '"' && text[i - 1] != '\\');
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    } else if (c == ';' && depth == 0) {
+      finish();
+      continue;
+    }
+    value += c;
+  }
+  if (quoted || depth != 0)
+    throw InputError(fmt::format("--fem-coarse '{}': unbalanced quotes or brackets", text));
   finish();
   return out;
 }
@@ -161,12 +215,33 @@ ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std
   return run;
 }
 
+/// The coarse FEMs' overrides, in order: the fine FEM's, then the value's own, then model.kind=fem (a coarse
+/// model is always a FEM).
+std::vector<std::string> coarse_overrides(const std::vector<std::string>& fem_overrides, const CoarseFem& coarse) {
+  std::vector<std::string> out = fem_overrides;
+  out.insert(out.end(), coarse.overrides.begin(), coarse.overrides.end());
+  out.emplace_back("model.kind=fem");
+  return out;
+}
+
+/// Rethrows an InputError of `f` with the --fem-coarse value it comes from in front.
+template <class F>
+auto naming_coarse(const CoarseFem& coarse, F&& f) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("--fem-coarse '{}': {}", coarse.text, e.what()));
+  }
+}
+
+int validate(const ValidateArguments& arguments, const std::vector<std::string>& fem_coarse);
+
 } // namespace
 
 void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "validate", "Compare the frame model of a scene with the reference hexahedral FEM on the same voxels (errors, "
-                  "costs, plots); optionally sweep a scene value");
+                  "costs, plots); optionally sweep a scene value, and compare coarser FEMs with the FEM");
   cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
   cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
   cmd->add_option("--set", arguments.overrides, "override a scene value for both models, e.g. --set frames.count=20");
@@ -183,10 +258,21 @@ void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit
       ->check(CLI::Range(1, 4));
   cmd->add_option("--fem-gauss-points", arguments.fem_gauss_points, "FEM Gauss points per element axis (2..4)")
       ->check(CLI::Range(2, 4));
-  cmd->callback([&] { exit_code = run_validation(arguments); });
+  // The --fem-coarse values live with the subcommand (owned by its callback), not in ValidateArguments.
+  auto fem_coarse = std::make_shared<std::vector<std::string>>();
+  cmd->add_option("--fem-coarse", *fem_coarse,
+                  "also solve a coarser FEM and compare it with the FEM (repeatable): LABEL:KEY=VALUE;KEY=VALUE... "
+                  "e.g. 'h=0.1:grid.voxel_size=0.1;grid.bounds.min=[-0.1,0,0]'");
+  cmd->callback([&arguments, &exit_code, fem_coarse] { exit_code = validate(arguments, *fem_coarse); });
 }
 
 int run_validation(const ValidateArguments& arguments) {
+  return validate(arguments, {});
+}
+
+namespace {
+
+int validate(const ValidateArguments& arguments, const std::vector<std::string>& fem_coarse) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::pair<std::string, std::string>> sweep_values; // (key, value)
   std::vector<std::pair<std::string, std::string>> series_values;
@@ -199,6 +285,14 @@ int run_validation(const ValidateArguments& arguments) {
     const auto [key, values] = parse_list(*arguments.series, "--series");
     for (const std::string& v : values)
       series_values.emplace_back(key, v);
+  }
+  std::vector<CoarseFem> coarse;
+  for (const std::string& text : fem_coarse) {
+    coarse.push_back(parse_coarse(text));
+    for (std::size_t k = 0; k + 1 < coarse.size(); ++k)
+      if (coarse[k].label == coarse.back().label)
+        throw InputError(fmt::format("--fem-coarse '{}': the label '{}' is already used by '{}'", text,
+                                     coarse.back().label, coarse[k].text));
   }
   if (sweep_values.empty())
     sweep_values.emplace_back("", "");
@@ -215,6 +309,8 @@ int run_validation(const ValidateArguments& arguments) {
   fem_overrides.push_back(fmt::format("model.subdivision={}", arguments.fem_subdivision));
   fem_overrides.push_back(fmt::format("model.gauss_points={}", arguments.fem_gauss_points));
   fem_overrides.insert(fem_overrides.end(), arguments.fem_overrides.begin(), arguments.fem_overrides.end());
+  for (const CoarseFem& c : coarse) // unknown keys and bad values before the solves
+    naming_coarse(c, [&] { return scene::load_scene(arguments.scene, coarse_overrides(fem_overrides, c)); });
   logger().info("validate {}: the reference FEM", arguments.scene.string());
   ModelRun fem = build_and_run(arguments, fem_overrides, true, "FEM");
   if (!fem.ok) {
@@ -225,6 +321,13 @@ int run_validation(const ValidateArguments& arguments) {
 
   ValidationReport report(arguments, std::move(fem));
   bool all_ok = true;
+  for (const CoarseFem& c : coarse) {
+    logger().info("validate {}: coarse FEM {}", arguments.scene.string(), c.label);
+    ModelRun run = naming_coarse(
+        c, [&] { return build_and_run(arguments, coarse_overrides(fem_overrides, c), true, "coarse FEM " + c.label); });
+    all_ok = all_ok && run.ok;
+    naming_coarse(c, [&] { report.add_fem_resolution(std::move(run), c.label, c.overrides); });
+  }
   for (const auto& [series_key, series_value] : series_values) {
     for (const auto& [sweep_key, sweep_value] : sweep_values) {
       std::vector<std::string> overrides = arguments.overrides;
@@ -250,5 +353,7 @@ int run_validation(const ValidateArguments& arguments) {
   report.write(arguments.output, seconds_since(start));
   return all_ok ? 0 : EXIT_SOLVER_FAILED;
 }
+
+} // namespace
 
 } // namespace framesim::cli

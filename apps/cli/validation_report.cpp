@@ -54,8 +54,31 @@ std::string csv_number(double v) {
   return std::isfinite(v) ? fmt::format("{:.9g}", v) : std::string();
 }
 
+/// A table number with 3 significant digits, "–" when not finite (a failed run's step time).
+std::string g3(double v) {
+  return std::isfinite(v) ? fmt::format("{:.3g}", v) : "–";
+}
+
 std::string percent(double v) {
   return std::isfinite(v) ? fmt::format("{:.3g}%", 100.0 * v) : "–";
+}
+
+/// A voxel size for tables: "0.1", or "0.07×0.05×0.05" when the voxels are not cubes.
+std::string voxel_size_text(const Eigen::Vector3d& h) {
+  if (h.x() == h.y() && h.y() == h.z())
+    return fmt::format("{:g}", h.x());
+  return fmt::format("{:g}×{:g}×{:g}", h.x(), h.y(), h.z());
+}
+
+/// The voxel size for validation.json: a number when the voxels are cubes, else [hx, hy, hz].
+nlohmann::json voxel_size_json(const Eigen::Vector3d& h) {
+  return h.x() == h.y() && h.y() == h.z() ? number(h.x()) : vec(h);
+}
+
+/// The tip probe's relative error, NaN without probes.
+double tip_error(const scene::ModelComparison& c) {
+  const int t = tip_probe(c);
+  return t >= 0 ? c.probes[static_cast<std::size_t>(t)].relative_error() : std::numeric_limits<double>::quiet_NaN();
 }
 
 /// A run label for plot legends, without the JSON punctuation the picture font lacks:
@@ -140,6 +163,35 @@ void ValidationReport::add(ModelRun run) {
   m_rows.push_back(std::move(row));
 }
 
+void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::vector<std::string> overrides) {
+  FemRow row;
+  row.label = std::move(label);
+  row.overrides = std::move(overrides);
+  row.ok = run.ok;
+  row.failure = run.failure;
+  const scene::Simulation& sim = *run.simulation;
+  row.voxel_size = run.pre->material.grid.spacing;
+  row.subdivision = run.scene->simulation.model.subdivision;
+  row.elements = sim.mesh().elements.size();
+  row.nodes = sim.mesh().nodes.size();
+  row.integration_points = sim.samples().size();
+  row.dofs = static_cast<long>(sim.dof_count());
+  row.free_dofs = static_cast<long>(sim.free_dof_count());
+  row.steps = run.steps;
+  row.newton_iterations = run.newton_iterations;
+  row.precompute_seconds = run.precompute_seconds;
+  row.build_seconds = run.build_seconds;
+  row.solve_seconds = run.solve_seconds;
+  if (run.ok) {
+    row.comparison = scene::compare_models_across_grids(sim, *m_fem.simulation);
+    const scene::ModelComparison& c = *row.comparison;
+    logger().info("FEM {} (voxel {}, {} DOFs): L2 error {}, max {}, tip {}, energy {}", row.label,
+                  voxel_size_text(row.voxel_size), row.dofs, percent(c.l2_error), percent(c.max_error),
+                  percent(tip_error(c)), percent(c.energy_error()));
+  }
+  m_fem_rows.push_back(std::move(row));
+}
+
 nlohmann::json ValidationReport::json(double wall_seconds) const {
   nlohmann::json j;
   j["scene"] = m_arguments->scene.string();
@@ -209,6 +261,44 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
     runs.push_back(row);
   }
   j["runs"] = runs;
+  const double fem_step = step_seconds(m_fem.solve_seconds, m_fem.steps);
+  nlohmann::json resolutions = nlohmann::json::array();
+  for (const FemRow& r : m_fem_rows) {
+    const double step = step_seconds(r.solve_seconds, r.steps);
+    nlohmann::json row = {{"label", r.label},
+                          {"overrides", r.overrides},
+                          {"ok", r.ok},
+                          {"failure", r.failure},
+                          {"voxel_size", voxel_size_json(r.voxel_size)},
+                          {"subdivision", r.subdivision},
+                          {"elements", r.elements},
+                          {"nodes", r.nodes},
+                          {"dofs", r.dofs},
+                          {"free_dofs", r.free_dofs},
+                          {"integration_points", r.integration_points},
+                          {"steps", r.steps},
+                          {"newton_iterations", r.newton_iterations},
+                          {"precompute_seconds", r.precompute_seconds},
+                          {"build_seconds", r.build_seconds},
+                          {"solve_seconds", r.solve_seconds},
+                          {"step_seconds", number(step)},
+                          {"fem_step_time_ratio", number(fem_step / step)}};
+    if (r.comparison) {
+      const scene::ModelComparison& c = *r.comparison;
+      row["l2_error"] = number(c.l2_error);
+      row["max_error"] = number(c.max_error);
+      row["tip_error"] = number(tip_error(c));
+      row["elastic_energy"] = number(c.energy_model);
+      row["energy_error"] = number(c.energy_error());
+      nlohmann::json probes = nlohmann::json::object();
+      for (const scene::ProbeComparison& p : c.probes)
+        probes[p.name] = {
+            {"coarse", vec(p.model)}, {"fem", vec(p.reference)}, {"relative_error", number(p.relative_error())}};
+      row["probes"] = probes;
+    }
+    resolutions.push_back(row);
+  }
+  j["fem_resolutions"] = resolutions;
   j["wall_seconds"] = wall_seconds;
   return j;
 }
@@ -236,14 +326,42 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
       if (t >= 0)
         tip = r.comparison->probes[static_cast<std::size_t>(t)].relative_error();
     }
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {:.3g} | {:.3g} | {:.3g} |\n",
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
                       r.ok ? r.label : r.label + " (failed: " + r.failure + ")", r.frames, r.samples, r.dofs,
-                      percent(l2), percent(mx), percent(tip), percent(energy), r.precompute_seconds + r.build_seconds,
-                      step, fem_step / step);
+                      percent(l2), percent(mx), percent(tip), percent(energy),
+                      g3(r.precompute_seconds + r.build_seconds), g3(step), g3(fem_step / step));
     csv +=
         fmt::format("\"{}\",\"{}\",\"{}\",{},{},{},{},{},{},{},{},{},{},{}\n", r.label, r.series, r.sweep, r.ok ? 1 : 0,
                     r.frames, r.samples, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
                     csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
+  }
+  if (!m_fem_rows.empty()) {
+    md +=
+        "\nCoarser FEMs against the FEM above (errors over its voxel centres):\n\n"
+        "| FEM | voxel [m] | elements | DOFs | L2 error | max error | tip error | energy error | precompute [s] | "
+        "step [s] | FEM step / step |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    std::string fem_csv = "label,ok,voxel_x,voxel_y,voxel_z,elements,dofs,l2_error,max_error,tip_error,energy_error,"
+                          "precompute_seconds,step_seconds,fem_step_seconds\n";
+    for (const FemRow& r : m_fem_rows) {
+      const double step = step_seconds(r.solve_seconds, r.steps);
+      double l2 = NAN, mx = NAN, tip = NAN, energy = NAN;
+      if (r.comparison) {
+        l2 = r.comparison->l2_error;
+        mx = r.comparison->max_error;
+        tip = tip_error(*r.comparison);
+        energy = r.comparison->energy_error();
+      }
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        r.ok ? r.label : r.label + " (failed: " + r.failure + ")", voxel_size_text(r.voxel_size),
+                        r.elements, r.dofs, percent(l2), percent(mx), percent(tip), percent(energy),
+                        g3(r.precompute_seconds + r.build_seconds), g3(step), g3(fem_step / step));
+      fem_csv +=
+          fmt::format("\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.label, r.ok ? 1 : 0,
+                      csv_number(r.voxel_size.x()), csv_number(r.voxel_size.y()), csv_number(r.voxel_size.z()),
+                      r.elements, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
+                      csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
+    }
+    write_text(directory / "fem_resolutions.csv", fem_csv);
   }
   write_text(directory / "table.md", md);
   write_text(directory / "table.csv", csv);

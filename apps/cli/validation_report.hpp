@@ -34,7 +34,7 @@ struct ModelRun {
   std::string failure; ///< the failed step's report when !ok
 };
 
-/// Collects the FEM and every frame run, compares each with the FEM, and writes the report files.
+/// Collects the FEM, every coarser FEM and every frame run, compares each with the FEM, and writes the report files.
 class ValidationReport {
 public:
   ValidationReport(const ValidateArguments& arguments, ModelRun fem);
@@ -42,8 +42,15 @@ public:
   /// Compares `run` with the FEM (when it succeeded) and keeps the numbers; releases the run's simulation.
   void add(ModelRun run);
 
-  /// Writes validation.json, table.md, table.csv, centreline.png, error_slice.png, error.vti and, for sweeps,
-  /// error_vs_frames.png and error_vs_samples.png into `directory` (created).
+  /// Compares the coarser FEM `run` (a --fem-coarse value: `label`, and `overrides` its own KEY=VALUE) with the FEM
+  /// on the FEM's voxel centres (scene::compare_models_across_grids) when it succeeded, and keeps the numbers;
+  /// releases the run's simulation. Throws InputError when the FEM's voxels are not covered by the coarse FEM's
+  /// object.
+  void add_fem_resolution(ModelRun run, std::string label, std::vector<std::string> overrides);
+
+  /// Writes validation.json, table.md, table.csv, centreline.png, error_slice.png, error.vti, for sweeps
+  /// error_vs_frames.png and error_vs_samples.png and, with coarse FEMs, fem_resolutions.csv into `directory`
+  /// (created).
   void write(const std::filesystem::path& directory, double wall_seconds) const;
 
 private:
@@ -59,6 +66,20 @@ private:
     std::string frame_type, shape_functions, sample_mode;
     std::optional<scene::ModelComparison> comparison;
   };
+  /// A coarser FEM (--fem-coarse) against the FEM.
+  struct FemRow {
+    std::string label;
+    std::vector<std::string> overrides;
+    bool ok = false;
+    std::string failure;
+    Eigen::Vector3d voxel_size = Eigen::Vector3d::Zero(); ///< metres
+    int subdivision = 1;
+    std::size_t elements = 0, nodes = 0, integration_points = 0;
+    long dofs = 0, free_dofs = 0;
+    int steps = 0, newton_iterations = 0;
+    double precompute_seconds = 0.0, build_seconds = 0.0, solve_seconds = 0.0;
+    std::optional<scene::ModelComparison> comparison;
+  };
   [[nodiscard]] nlohmann::json json(double wall_seconds) const;
   void write_tables(const std::filesystem::path& directory) const;
   void write_plots(const std::filesystem::path& directory) const;
@@ -66,6 +87,7 @@ private:
   const ValidateArguments* m_arguments;
   ModelRun m_fem;
   std::vector<Row> m_rows;
+  std::vector<FemRow> m_fem_rows;
 };
 
 } // namespace framesim::cli

@@ -1,6 +1,8 @@
 #pragma once
-/// How far one simulated model (the frames) is from another (the reference FEM) on the same scene.
+/// How far one simulated model (the frames, or a coarser FEM) is from another (the reference FEM) on the same scene.
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -56,5 +58,21 @@ struct ModelComparison {
 /// Compares the current states of `model` and `reference`, which must simulate the same material image (same grid
 /// and inside voxels; checked, InputError otherwise) with the same probes.
 ModelComparison compare_models(const Simulation& model, const Simulation& reference);
+
+/// Displacement of `simulation`'s current state at each rest point of `points` (metres), #points: x(q) − x(q0)
+/// through Simulation::point_influences, so that a point up to one voxel outside the object gets the displacement
+/// of the material it is attached to (a FEM projects it onto the nearest element; x(q0) is that projection) rather
+/// than a spurious offset. `where(i)` names point i in the InputError thrown when it lies farther outside.
+std::vector<Eigen::Vector3d> displacements_at(const Simulation& simulation, std::span<const Eigen::Vector3d> points,
+                                              const std::function<std::string(std::size_t)>& where);
+
+/// compare_models for a `model` whose material image has a different grid than `reference`'s (e.g. a coarser FEM
+/// of the same physical problem against the fine FEM): the model's displacement is evaluated at the reference's
+/// inside voxel centres (displacements_at), and every error is taken over the reference's voxels with its volumes,
+/// exactly as compare_models does (`voxel_error` has the reference grid's #voxels; `model.voxels` and
+/// `model.volumes` are the reference's). Probes are the reference's, evaluated in both models. Works for any grids,
+/// the same one included. Throws InputError naming the voxel (or probe) when a reference voxel centre lies more than
+/// one of the model's voxels outside the model's object.
+ModelComparison compare_models_across_grids(const Simulation& model, const Simulation& reference);
 
 } // namespace framesim::scene
