@@ -258,16 +258,14 @@ void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit
       ->check(CLI::Range(1, 4));
   cmd->add_option("--fem-gauss-points", arguments.fem_gauss_points, "FEM Gauss points per element axis (2..4)")
       ->check(CLI::Range(2, 4));
-  // The --fem-coarse values live with the subcommand (owned by its callback), not in ValidateArguments.
-  auto fem_coarse = std::make_shared<std::vector<std::string>>();
-  cmd->add_option("--fem-coarse", *fem_coarse,
+  cmd->add_option("--fem-coarse", arguments.fem_coarse,
                   "also solve a coarser FEM and compare it with the FEM (repeatable): LABEL:KEY=VALUE;KEY=VALUE... "
                   "e.g. 'h=0.1:grid.voxel_size=0.1;grid.bounds.min=[-0.1,0,0]'");
-  cmd->callback([&arguments, &exit_code, fem_coarse] { exit_code = validate(arguments, *fem_coarse); });
+  cmd->callback([&arguments, &exit_code] { exit_code = validate(arguments, arguments.fem_coarse); });
 }
 
 int run_validation(const ValidateArguments& arguments) {
-  return validate(arguments, {});
+  return validate(arguments, arguments.fem_coarse);
 }
 
 namespace {
