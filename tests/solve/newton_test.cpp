@@ -153,9 +153,8 @@ TEST(Newton, FailuresAreReportedNotThrown) {
   EXPECT_NE(capped.summary().find("iteration cap"), std::string::npos);
 }
 
-
-// E(q) = C + noise + ½ (q − 1)ᵀ diag(d) (q − 1) with a huge constant C: the energy decrease of the last iterations is far
-// below the round-off of C, so Armijo alone cannot be decided; Newton must still converge (on the gradient).
+// E(q) = C + noise + ½ (q − 1)ᵀ diag(d) (q − 1) with a huge constant C: the energy decrease of the last iterations is
+// far below the round-off of C, so Armijo alone cannot be decided; Newton must still converge (on the gradient).
 class OffsetQuadratic : public solve::Objective {
 public:
   Eigen::Index size() const override { return 4; }
@@ -190,6 +189,61 @@ TEST(Newton, ConvergesWhenTheEnergyChangeIsBelowRoundOff) {
   // Full steps are taken (one to the minimiser, one to confirm): without the round-off rule the line search
   // halves every step and needs ~25 iterations.
   EXPECT_LE(report.iterations, 3) << report.summary();
+}
+
+/// A solve stuck at round-off: the gradient is floored at `floor` (as round-off in very stiff samples floors it),
+/// the Hessian is 2, and the energy (≈ 1e6 J, so 1e-7 J is its round-off) goes up for any move but one below
+/// 1e-13 m, which lowers it by 1e-9 J. So Newton's step −floor/2 is only ever accepted at α ≈ 1.2e-7.
+class RoundOffFloor : public solve::Objective {
+public:
+  explicit RoundOffFloor(double floor) : m_floor(floor) {}
+  Eigen::Index size() const override { return 1; }
+  double value(const Eigen::VectorXd& q) const override {
+    if (q[0] == m_current)
+      return m_energy;
+    m_trial = q[0];
+    m_trial_energy = std::abs(q[0] - m_current) <= 1e-13 ? m_energy - 1e-9 : m_energy + 1.0;
+    return m_trial_energy;
+  }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+    if (q[0] != m_current && q[0] == m_trial) { // Newton moved to the accepted trial point
+      m_current = q[0];
+      m_energy = m_trial_energy;
+    }
+    return Eigen::VectorXd::Constant(1, m_floor);
+  }
+  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
+    Eigen::SparseMatrix<double> H(1, 1);
+    H.insert(0, 0) = 2.0;
+    return H;
+  }
+
+private:
+  double m_floor;
+  mutable double m_current = 1.0, m_energy = 1e6, m_trial = 0.0, m_trial_energy = 0.0;
+};
+
+TEST(Newton, StallAtRoundOffEndsAsConvergedAfterThreeIterations) {
+  // |Δq| = 5e-7 <= 1e-6 max(1, |q|), −½ g·Δq = 2.5e-13 J below the energy's round-off, α < 1e-6: the solve is at
+  // round-off, and three such iterations in a row end it as CONVERGED_STEP instead of crawling to the cap.
+  RoundOffFloor stuck(1e-6);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 1.0);
+  const solve::SolveReport report = solve::newton(stuck, q, {});
+  EXPECT_EQ(report.status, solve::SolveStatus::CONVERGED_STEP) << report.summary();
+  EXPECT_EQ(report.iterations, 3) << report.summary();
+  EXPECT_LT(std::abs(q[0] - 1.0), 1e-12);
+}
+
+TEST(Newton, LargeStepsWithTinyProgressAreNotCalledConverged) {
+  // The same, with a Newton step of 5e-6 (> 1e-6): the iterate is not at round-off, so the solve must report the
+  // iteration cap rather than convergence.
+  RoundOffFloor far(1e-5);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 1.0);
+  solve::NewtonOptions options;
+  options.max_iterations = 10;
+  const solve::SolveReport report = solve::newton(far, q, options);
+  EXPECT_EQ(report.status, solve::SolveStatus::MAX_ITERATIONS) << report.summary();
+  EXPECT_FALSE(report.converged());
 }
 
 } // namespace
