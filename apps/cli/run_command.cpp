@@ -8,6 +8,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/scene/energy_placement.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/result_writer.hpp"
 #include "framesim/scene/scene.hpp"
@@ -71,7 +72,7 @@ int run_simulation(const RunArguments& arguments) {
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
   const scene::Scene scene = scene::load_scene(arguments.scene, overrides);
   const bool fem = scene.simulation.model.kind == scene::ModelSpec::Kind::FEM;
-  const scene::Precomputation pre = scene::precompute(scene, /*frames=*/!fem);
+  const scene::Precomputation pre = scene::precompute_for_run(scene);
   scene::Simulation simulation(scene, pre);
   scene::ResultWriter writer(simulation, arguments.output);
   const scene::SimulationSpec& spec = scene.simulation;

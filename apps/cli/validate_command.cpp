@@ -14,6 +14,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/scene/energy_placement.hpp"
 #include "framesim/scene/model_comparison.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
@@ -198,7 +199,7 @@ ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std
     throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));
-  run.pre = std::make_unique<scene::Precomputation>(scene::precompute(*run.scene, /*frames=*/!fem));
+  run.pre = std::make_unique<scene::Precomputation>(scene::precompute_for_run(*run.scene));
   run.precompute_seconds = seconds_since(start);
   const auto build = std::chrono::steady_clock::now();
   run.simulation = std::make_unique<scene::Simulation>(*run.scene, *run.pre);

@@ -28,7 +28,7 @@ struct ValidateArguments {
   int fem_gauss_points = 3;
   /// --fem-coarse LABEL:KEY=VALUE;KEY=VALUE... (repeatable): coarser FEMs of the same problem, each solved and
   /// compared with the FEM at its voxel centres (the cost of the FEM at the frame model's accuracy).
-  std::vector<std::string> fem_coarse;
+  std::vector<std::string> fem_coarse = {};
 };
 
 /// Registers the `validate` subcommand on `app`; the callback runs it and stores its exit code in `exit_code`.

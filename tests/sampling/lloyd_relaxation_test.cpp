@@ -34,6 +34,30 @@ TEST(Lloyd, StepMovesAFrameToItsCellCentroid) {
   EXPECT_EQ(frames[0].seed_voxels, (std::vector<std::int64_t>{0}));
 }
 
+TEST(Lloyd, DensityWeightsTheCentroid) {
+  // The same bar with density 1 on voxels 0..7 and 9 on voxels 8..10: the weighted centroid is
+  // (Σ_{0..7} i + 9 (8 + 9 + 10)) / (8 + 27) = (28 + 243) / 35 = 7.74, so the frame moves to voxel 8.
+  const material::MaterialImage m = homogeneous_block(grid_of({11, 1, 1}, Eigen::Vector3d::Constant(0.1)));
+  std::vector<Frame> frames(1);
+  frames[0].seed_voxels = {0};
+  frames[0].rest_position = m.grid.centre(std::int64_t{0});
+  const std::vector<std::int32_t> labels(11, 0);
+  std::vector<std::int64_t> inside(11);
+  std::vector<double> density(11, 1.0);
+  for (std::int64_t v = 0; v < 11; ++v) {
+    inside[static_cast<std::size_t>(v)] = v;
+    if (v >= 8)
+      density[static_cast<std::size_t>(v)] = 9.0;
+  }
+  EXPECT_EQ(lloyd_step(m.grid, labels, inside, frames, density).moved, 1);
+  EXPECT_EQ(frames[0].seed_voxels, (std::vector<std::int64_t>{8}));
+  // Uniform density is the unweighted step.
+  frames[0].seed_voxels = {0};
+  frames[0].rest_position = m.grid.centre(std::int64_t{0});
+  (void)lloyd_step(m.grid, labels, inside, frames, std::vector<double>(11, 3.0));
+  EXPECT_EQ(frames[0].seed_voxels, (std::vector<std::int64_t>{5}));
+}
+
 TEST(Lloyd, MovesShrinkUntilNothingMovesOnAHomogeneousBlock) {
   const material::MaterialImage m = homogeneous_block(grid_of({20, 20, 20}, Eigen::Vector3d::Constant(0.01)));
   const distance::Slowness s = distance::slowness(m, distance::Metric::EUCLIDEAN);

@@ -29,7 +29,7 @@ struct ElasticEnergyOptions {
   bool moment_integration = false;
   /// #samples, or empty: when given, sample s takes the cubature iff sample_cubature[s] != 0, whatever
   /// moment_integration says (quadrature::cubature_samples() picks them by frame density).
-  std::vector<std::uint8_t> sample_cubature;
+  std::vector<std::uint8_t> sample_cubature = {};
   /// With moment_integration: selective reduced integration of the shear strains. Each cubature point's F keeps
   /// its diagonal and skew parts, its symmetric off-diagonal (shear) part is the sample centre's one-point F:
   /// F_j' = F_j + S(F_s − F_j), S(X) = offdiag(sym X). Normal strains (bending) are integrated by the cubature,

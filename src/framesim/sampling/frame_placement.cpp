@@ -75,7 +75,7 @@ FramePlacement place_frames(const material::MaterialImage& material, std::span<c
   if (options.method == PlacementMethod::FARTHEST_POINT_LLOYD && options.lloyd_iterations > 0) {
     Progress progress("frame placement: Lloyd relaxation", static_cast<std::size_t>(options.lloyd_iterations));
     for (int iteration = 1; iteration <= options.lloyd_iterations; ++iteration) {
-      const LloydStep step = lloyd_step(material.grid, propagator.labels(), inside, out.frames);
+      const LloydStep step = lloyd_step(material.grid, propagator.labels(), inside, out.frames, options.density);
       out.lloyd_iterations = iteration;
       logger().debug("{}: Lloyd iteration {}: {} frames moved, largest move {:.4g} m", where, iteration, step.moved,
                      step.max_move);

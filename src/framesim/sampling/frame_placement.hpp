@@ -26,6 +26,10 @@ struct PlacementOptions {
   int lloyd_iterations = 20; ///< cap on Lloyd iterations
   std::uint64_t seed = 0;    ///< random seed (first frame when there are no user frames)
   std::string where;         ///< location for error messages, e.g. "scene.json: /frames"
+  /// #voxels Lloyd weights (> 0 inside), or empty for the unweighted centroids: Lloyd moves each automatic frame
+  /// to its cell's density-weighted centroid, so frames gather where the density is high (energy placement,
+  /// scene/energy_placement.hpp).
+  std::vector<double> density = {};
 };
 
 struct FramePlacement {

@@ -9,9 +9,13 @@
 namespace framesim::sampling {
 
 LloydStep lloyd_step(const image::VoxelGrid& grid, std::span<const std::int32_t> labels,
-                     std::span<const std::int64_t> inside_voxels, std::vector<Frame>& frames) {
+                     std::span<const std::int64_t> inside_voxels, std::vector<Frame>& frames,
+                     std::span<const double> density) {
   const std::size_t n_frames = frames.size();
+  FRAMESIM_CHECK(density.empty() || static_cast<std::int64_t>(density.size()) == grid.voxel_count(),
+                 "{} densities for {} voxels", density.size(), grid.voxel_count());
   std::vector<Eigen::Vector3d> sum(n_frames, Eigen::Vector3d::Zero());
+  std::vector<double> cell_mass(n_frames, 0.0);
   std::vector<std::int64_t> cell_size(n_frames, 0);
   for (const std::int64_t v : inside_voxels) {
     const std::int32_t l = labels[static_cast<std::size_t>(v)];
@@ -19,13 +23,17 @@ LloydStep lloyd_step(const image::VoxelGrid& grid, std::span<const std::int32_t>
       continue;
     FRAMESIM_CHECK(static_cast<std::size_t>(l) < n_frames, "voxel {} has label {} but there are {} frames", v, l,
                    n_frames);
-    sum[static_cast<std::size_t>(l)] += grid.centre(v);
+    const double rho = density.empty() ? 1.0 : density[static_cast<std::size_t>(v)];
+    sum[static_cast<std::size_t>(l)] += rho * grid.centre(v);
+    cell_mass[static_cast<std::size_t>(l)] += rho;
     ++cell_size[static_cast<std::size_t>(l)];
   }
   std::vector<Eigen::Vector3d> centroid(n_frames);
   for (std::size_t f = 0; f < n_frames; ++f)
-    if (cell_size[f] > 0)
-      centroid[f] = sum[f] / static_cast<double>(cell_size[f]);
+    if (cell_size[f] > 0 && cell_mass[f] > 0.0)
+      centroid[f] = sum[f] / cell_mass[f];
+    else
+      cell_size[f] = 0; // no centroid: the frame stays
 
   std::unordered_map<std::int64_t, std::int32_t> occupant;
   for (std::size_t f = 0; f < n_frames; ++f)
@@ -39,6 +47,8 @@ LloydStep lloyd_step(const image::VoxelGrid& grid, std::span<const std::int32_t>
     if (l < 0 || frames[static_cast<std::size_t>(l)].user)
       continue;
     const auto f = static_cast<std::size_t>(l);
+    if (cell_size[f] == 0)
+      continue;
     const double dist2 = (grid.centre(v) - centroid[f]).squaredNorm();
     if (dist2 < best_distance[f]) {
       if (const auto it = occupant.find(v); it != occupant.end() && it->second != l)

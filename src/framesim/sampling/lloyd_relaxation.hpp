@@ -17,13 +17,15 @@ struct LloydStep {
 };
 
 /// Moves every automatic frame (user == false, one seed voxel) to the inside voxel of its Voronoi cell closest
-/// (Euclidean) to the cell's unweighted voxel-centre centroid, unless another frame occupies it (then the
-/// frame stays). User frames never move. Ties go to the lowest voxel index.
+/// (Euclidean) to the cell's voxel-centre centroid, weighted by `density` (#voxels, > 0; empty: unweighted),
+/// unless another frame occupies it (then the frame stays). User frames never move. Ties go to the lowest voxel
+/// index.
 /// @param grid           the voxel grid
 /// @param labels         #voxels Voronoi labels (frame indices; -1 unreached/outside) of `frames`
 /// @param inside_voxels  the inside voxel indices in increasing order
 /// @param frames         updated in place (seed_voxels and rest_position of moved frames)
 LloydStep lloyd_step(const image::VoxelGrid& grid, std::span<const std::int32_t> labels,
-                     std::span<const std::int64_t> inside_voxels, std::vector<Frame>& frames);
+                     std::span<const std::int64_t> inside_voxels, std::vector<Frame>& frames,
+                     std::span<const double> density = {});
 
 } // namespace framesim::sampling

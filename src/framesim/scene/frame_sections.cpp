@@ -53,13 +53,16 @@ sampling::FrameSource read_user_frame(const JsonNode& node, std::size_t index) {
 } // namespace
 
 void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
-                 std::vector<sampling::FrameSource>& user_frames) {
+                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement) {
   placement = sampling::PlacementOptions{};
   placement.count = 8;
   user_frames.clear();
+  strain_energy_placement = false;
   if (node == nullptr)
     return;
-  node->allow_keys({"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed"});
+  node->allow_keys({"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed", "density"});
+  if (const auto density = node->find("density"))
+    strain_energy_placement = density->choice({"uniform", "strain_energy"}) == "strain_energy";
   if (const auto count = node->find("count"))
     placement.count = static_cast<int>(count->integer_in(0, 100'000));
   if (const auto user = node->find("user")) {

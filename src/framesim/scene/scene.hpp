@@ -31,6 +31,9 @@ struct Scene {
 
   sampling::PlacementOptions placement;           ///< automatic frames
   std::vector<sampling::FrameSource> user_frames; ///< fixed user frames, in file order
+  /// /frames/density = "strain_energy": the frames are placed twice, the second time with Lloyd centroids
+  /// weighted by the strain energy of a static solve on the first placement (energy_placement.hpp).
+  bool strain_energy_placement = false;
   shape::ShapeFunctionOptions shape_functions;
   SimulationSpec simulation; ///< the mechanics sections (model, samples, elasticity, loads, ...); all optional
 

@@ -26,7 +26,7 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
 
 /// /frames (may be absent: `node` is then nullptr): automatic-frame options and user frame sources.
 void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
-                 std::vector<sampling::FrameSource>& user_frames);
+                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement);
 
 /// /shape_functions (may be absent): defaults for metric and distance come from `placement`.
 shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sampling::PlacementOptions& placement);
