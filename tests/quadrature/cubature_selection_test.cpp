@@ -27,10 +27,12 @@ TEST(CubatureSelection, DenseFramesTakeTheCubatureSparseFramesOnePoint) {
   ASSERT_EQ(flags.size(), samples.size());
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const int i = m.grid.coords(samples.samples[s].voxel).x();
-    if (i < 10)
+    if (i < 10) {
       EXPECT_EQ(flags[s], 0) << "column " << i; // frame 0's cell: one point
-    if (i >= 26)
+    }
+    if (i >= 26) {
       EXPECT_EQ(flags[s], 1) << "column " << i; // the crowded frames: cubature
+    }
   }
   // Everything takes one point above a threshold no cell reaches... and the cubature below one every cell reaches.
   for (const std::uint8_t f : quadrature::cubature_samples(samples.samples, sf, 1))
