@@ -89,9 +89,10 @@ TEST(RegionTransition, DerivativesKeepThePartitionOfUnity) {
     for (int s = 0; s < sf.influences; ++s)
       sum += sf.gradients[sf.slot(v, s)];
     ASSERT_LT(sum.norm(), 1e-9) << "voxel " << v;
-    if (beam.material.grid.coords(v).x() == 0)
+    if (beam.material.grid.coords(v).x() == 0) {
       for (int s = 0; s < sf.influences; ++s)
         ASSERT_EQ(sf.gradients[sf.slot(v, s)].norm(), 0.0); // rigid region: ∇w = 0
+    }
   }
 }
 
