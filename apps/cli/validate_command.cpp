@@ -30,23 +30,14 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// "key=v1,v2,..." → key and values; InputError naming the option when malformed. Commas inside JSON values
-/// (objects, arrays, strings) do not split: key={"type":"hat"},{"type":"shepard"} has two values.
-std::pair<std::string, std::vector<std::string>> parse_list(const std::string& text, const char* option) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
-    throw InputError(fmt::format("{} '{}': expected key=value1,value2,... (e.g. frames.count=5,10,20)", option, text));
-  std::pair<std::string, std::vector<std::string>> out{text.substr(0, eq), {}};
-  std::string value;
+/// Splits text[begin, end) at `separator` outside JSON objects, arrays and strings (JSON values hold commas and
+/// colons). Pieces may be empty; InputError (naming `option` and `text`) for unbalanced quotes or brackets.
+std::vector<std::string> split_top_level(const std::string& text, std::size_t begin, char separator,
+                                         const std::string& option) {
+  std::vector<std::string> out(1);
   int depth = 0;
   bool quoted = false;
-  const auto finish = [&] {
-    if (value.empty())
-      throw InputError(fmt::format("{} '{}': empty value in the list", option, text));
-    out.second.push_back(value);
-    value.clear();
-  };
-  for (std::size_t i = eq + 1; i < text.size(); ++i) {
+  for (std::size_t i = begin; i < text.size(); ++i) {
     const char c = text[i];
     if (quoted) {
       quoted = !(c == '"' && text[i - 1] != '\\');
@@ -56,15 +47,27 @@ std::pair<std::string, std::vector<std::string>> parse_list(const std::string& t
       ++depth;
     } else if (c == '}' || c == ']') {
       --depth;
-    } else if (c == ',' && depth == 0) {
-      finish();
+    } else if (c == separator && depth == 0) {
+      out.emplace_back();
       continue;
     }
-    value += c;
+    out.back() += c;
   }
   if (quoted || depth != 0)
     throw InputError(fmt::format("{} '{}': unbalanced quotes or brackets", option, text));
-  finish();
+  return out;
+}
+
+/// "key=v1,v2,..." → key and values; InputError naming the option when malformed. Commas inside JSON values
+/// (objects, arrays, strings) do not split: key={"type":"hat"},{"type":"shepard"} has two values.
+std::pair<std::string, std::vector<std::string>> parse_list(const std::string& text, const char* option) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw InputError(fmt::format("{} '{}': expected key=value1,value2,... (e.g. frames.count=5,10,20)", option, text));
+  std::pair<std::string, std::vector<std::string>> out{text.substr(0, eq), split_top_level(text, eq + 1, ',', option)};
+  for (const std::string& value : out.second)
+    if (value.empty())
+      throw InputError(fmt::format("{} '{}': empty value in the list", option, text));
   return out;
 }
 
@@ -86,37 +89,14 @@ CoarseFem parse_coarse(const std::string& text) {
     throw InputError(
         fmt::format("--fem-coarse '{}': expected LABEL:KEY=VALUE;KEY=VALUE... (e.g. '{}')", text, EXAMPLE));
   out.label = text.substr(0, colon);
-  std::string value;
-  int depth = 0;
-  bool quoted = false;
-  const auto finish = [&] {
+  out.overrides = split_top_level(text, colon + 1, ';', "--fem-coarse");
+  for (const std::string& value : out.overrides) {
     if (value.empty())
       throw InputError(fmt::format("--fem-coarse '{}': empty KEY=VALUE (a ';' at the end or two in a row)", text));
     const auto eq = value.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == value.size())
       throw InputError(fmt::format("--fem-coarse '{}': '{}' is not KEY=VALUE (e.g. '{}')", text, value, EXAMPLE));
-    out.overrides.push_back(value);
-    value.clear();
-  };
-  for (std::size_t i = colon + 1; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      quoted = !(c == '"' && text[i - 1] != '\\');
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == '{' || c == '[') {
-      ++depth;
-    } else if (c == '}' || c == ']') {
-      --depth;
-    } else if (c == ';' && depth == 0) {
-      finish();
-      continue;
-    }
-    value += c;
   }
-  if (quoted || depth != 0)
-    throw InputError(fmt::format("--fem-coarse '{}': unbalanced quotes or brackets", text));
-  finish();
   return out;
 }
 
