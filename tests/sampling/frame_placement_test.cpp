@@ -1,9 +1,13 @@
+#include <algorithm>
+#include <cmath>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "distance/material_blocks.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator.hpp"
 #include "framesim/sampling/frame_placement.hpp"
 #include "framesim/sampling/frame_seeds.hpp"
@@ -245,6 +249,55 @@ TEST(Placement, ErrorPathsThrowInputErrorNamingWhere) {
   users[0].where = "scene.json: /frames/user/0";
   options.count = 1;
   expect_input_error(users, "scene.json: /frames/user/0");
+}
+
+TEST(Placement, InitialVoxelsAreKeptAndTheRestInserted) {
+  const material::MaterialImage m = homogeneous_block(grid_of({10, 4, 4}));
+  PlacementOptions options;
+  options.count = 5;
+  options.lloyd_iterations = 0;
+  options.initial_voxels = {m.grid.index({9, 0, 0}), m.grid.index({0, 3, 3})};
+  const FramePlacement p = place_frames(m, {}, options);
+  expect_valid(m, p);
+  ASSERT_EQ(p.frames.size(), 5U);
+  EXPECT_EQ(p.frames[0].seed_voxels.front(), options.initial_voxels[0]);
+  EXPECT_EQ(p.frames[1].seed_voxels.front(), options.initial_voxels[1]);
+  for (std::size_t i = 0; i < p.frames.size(); ++i)
+    EXPECT_EQ(p.frames[i].name, "auto_" + std::to_string(i));
+  // Farthest-point insertion continues from them: the third frame is at the voxel farthest from both.
+  const std::vector<Frame> first_two(p.frames.begin(), p.frames.begin() + 2);
+  const distance::DistanceField d = distance::propagate(m.grid, distance::slowness(m, options.metric).values,
+                                                        frame_seeds(first_two), options.distance_method);
+  const double farthest = *std::max_element(d.distance.begin(), d.distance.end(), [](double a, double b) {
+    return (std::isfinite(a) ? a : -1.0) < (std::isfinite(b) ? b : -1.0);
+  });
+  EXPECT_DOUBLE_EQ(d.distance[static_cast<std::size_t>(p.frames[2].seed_voxels.front())], farthest);
+}
+
+TEST(Placement, BadInitialVoxelsAreInputErrors) {
+  const material::MaterialImage m = material_of(grid_of({4, 2, 2}), [](const Eigen::Vector3i& c) {
+    return c.x() == 3 ? 0.0 : 1e6; // the last slab is outside
+  });
+  PlacementOptions options;
+  options.where = "scene.json: /frames";
+  options.count = 2;
+  auto error_of = [&](std::vector<std::int64_t> initial, std::vector<FrameSource> users = {}) -> std::string {
+    options.initial_voxels = std::move(initial);
+    try {
+      (void)place_frames(m, users, options);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_NE(error_of({0, 1, 2}).find("3 initial automatic frames for a count of 2"), std::string::npos);
+  EXPECT_NE(error_of({m.grid.index({3, 0, 0})}).find("is not an inside voxel"), std::string::npos);
+  EXPECT_NE(error_of({-1}).find("is not an inside voxel"), std::string::npos);
+  EXPECT_NE(error_of({5, 5}).find("shares it with another frame"), std::string::npos);
+  std::vector<FrameSource> users(1);
+  users[0].point = m.grid.centre(std::int64_t{0});
+  EXPECT_NE(error_of({0}, users).find("shares it with another frame"), std::string::npos);
+  EXPECT_EQ(error_of({0, 1}), "no error");
 }
 
 } // namespace

@@ -57,6 +57,29 @@ FramePlacement place_frames(const material::MaterialImage& material, std::span<c
   const distance::Slowness s = distance::slowness(material, options.metric);
   distance::Propagator propagator(material.grid, s.values, options.distance_method);
   int to_insert = options.count;
+  if (static_cast<std::int64_t>(options.initial_voxels.size()) > options.count)
+    throw InputError(fmt::format("{}: {} initial automatic frames for a count of {}", where,
+                                 options.initial_voxels.size(), options.count));
+  {
+    std::vector<std::uint8_t> taken(material.inside.size(), 0);
+    for (const Frame& f : out.frames)
+      for (const std::int64_t v : f.seed_voxels)
+        taken[static_cast<std::size_t>(v)] = 1;
+    for (const std::int64_t v : options.initial_voxels) {
+      if (v < 0 || v >= static_cast<std::int64_t>(material.inside.size()) ||
+          material.inside[static_cast<std::size_t>(v)] == 0)
+        throw InputError(fmt::format("{}: initial automatic frame at voxel {} is not an inside voxel", where, v));
+      if (taken[static_cast<std::size_t>(v)] != 0)
+        throw InputError(fmt::format("{}: initial automatic frame at voxel {} shares it with another frame", where, v));
+      taken[static_cast<std::size_t>(v)] = 1;
+      Frame frame;
+      frame.rest_position = material.grid.centre(v);
+      frame.seed_voxels = {v};
+      frame.name = fmt::format("auto_{}", out.frames.size() - user_frames.size());
+      out.frames.push_back(std::move(frame));
+      --to_insert;
+    }
+  }
   if (out.frames.empty()) {
     // No user frame to start from: a random inside voxel. rng() % n rather than a std distribution keeps the
     // choice identical across standard libraries (the bias is below 2^-40 for any real grid).

@@ -30,6 +30,11 @@ struct PlacementOptions {
   /// to its cell's density-weighted centroid, so frames gather where the density is high (energy placement,
   /// scene/energy_placement.hpp).
   std::vector<double> density = {};
+  /// Voxels of the first automatic frames (at most `count`, each inside, distinct and free of user frames), or
+  /// empty: the remaining count − #initial_voxels frames are added by farthest-point insertion around them, then
+  /// Lloyd relaxes all automatic frames as usual (error-driven insertion, scene/frame_insertion.hpp, passes the
+  /// frames it has so far and lloyd_iterations = 0 to keep them where it put them).
+  std::vector<std::int64_t> initial_voxels = {};
 };
 
 struct FramePlacement {
@@ -50,7 +55,8 @@ Frame resolve_frame_source(const material::MaterialImage& material, const FrameS
 /// frame to the inside voxel of its cell closest to the cell's centroid, until nothing moves or the cap.
 /// Deterministic for a given options.seed. Throws InputError (naming options.where, or the user frame's
 /// `where`) if count < 0, if there are no frames at all, if a user source finds no inside voxel, or if the
-/// object has fewer free inside voxels than automatic frames (frames never share a voxel).
+/// object has fewer free inside voxels than automatic frames (frames never share a voxel), or if an initial voxel
+/// is outside the object, repeated, taken by a user frame, or there are more of them than `count`.
 FramePlacement place_frames(const material::MaterialImage& material, std::span<const FrameSource> user_frames,
                             const PlacementOptions& options);
 

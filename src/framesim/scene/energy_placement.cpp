@@ -5,6 +5,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/scene/frame_insertion.hpp"
 
 namespace framesim::scene {
 
@@ -42,8 +43,21 @@ std::vector<double> placement_density(const material::MaterialImage& material, c
   return rho;
 }
 
+void solve_pilot(Simulation& simulation, const std::string& what) {
+  const Scene& scene = simulation.scene();
+  Progress progress(what, static_cast<std::size_t>(scene.simulation.analysis.steps));
+  for (int step = 0; step < scene.simulation.analysis.steps; ++step) {
+    if (!simulation.step().ok())
+      throw InputError(fmt::format("{}: {} failed at step {}", scene.file.string(), what, step + 1));
+    progress.advance();
+  }
+  progress.finish();
+}
+
 Precomputation precompute_for_run(const Scene& scene) {
   const bool fem = scene.simulation.model.kind == ModelSpec::Kind::FEM;
+  if (!fem && scene.insertion.enabled)
+    return precompute_with_insertion(scene);
   if (fem || !scene.strain_energy_placement)
     return precompute(scene, /*frames=*/!fem);
   if (scene.simulation.analysis.kind != AnalysisSpec::Kind::STATIC)
@@ -51,23 +65,12 @@ Precomputation precompute_for_run(const Scene& scene) {
                                  "whose strain energy places the frames)",
                                  scene.file.string()));
   Precomputation pilot = precompute(scene);
-  {
-    Simulation simulation(scene, pilot);
-    Progress progress("strain-energy placement: pilot solve",
-                      static_cast<std::size_t>(scene.simulation.analysis.steps));
-    for (int step = 0; step < scene.simulation.analysis.steps; ++step) {
-      const StepReport report = simulation.step();
-      if (!report.ok())
-        throw InputError(fmt::format("{}: /frames/density = \"strain_energy\": the pilot solve failed at step {}",
-                                     scene.file.string(), step + 1));
-      progress.advance();
-    }
-    progress.finish();
-    Scene weighted = scene;
-    weighted.placement.density = placement_density(pilot.material, voxel_energy_density(simulation));
-    logger().info("strain-energy placement: placing the frames again with Lloyd weighted by the pilot's energy");
-    return precompute(weighted);
-  }
+  Simulation simulation(scene, pilot);
+  solve_pilot(simulation, "strain-energy placement: pilot solve");
+  Scene weighted = scene;
+  weighted.placement.density = placement_density(pilot.material, voxel_energy_density(simulation));
+  logger().info("strain-energy placement: placing the frames again with Lloyd weighted by the pilot's energy");
+  return precompute(weighted);
 }
 
 } // namespace framesim::scene

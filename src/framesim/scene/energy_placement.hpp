@@ -1,5 +1,6 @@
 #pragma once
 /// Frame placement driven by strain energy: a pilot solve, then Lloyd centroids weighted by its energy density.
+#include <string>
 #include <vector>
 
 #include "framesim/scene/precompute.hpp"
@@ -16,6 +17,10 @@ std::vector<double> voxel_energy_density(const Simulation& simulation);
 /// e), 0 outside; all ones inside when e vanishes everywhere.
 std::vector<double> placement_density(const material::MaterialImage& material, const std::vector<double>& energy);
 
+/// Solves every step of `simulation`'s (static) analysis with a progress bar titled `what`; throws InputError
+/// naming the scene file, `what` and the step when one fails.
+void solve_pilot(Simulation& simulation, const std::string& what);
+
 /// The precomputation `framesim run` and `framesim validate` use: precompute(scene) unless the scene asks for
 /// "frames": {"density": "strain_energy"}; then (the Validation issue's "placement driven by strain energy")
 ///   1. precompute(scene): the usual placement;
@@ -23,7 +28,8 @@ std::vector<double> placement_density(const material::MaterialImage& material, c
 ///   3. the placement again, with Lloyd centroids weighted by placement_density() of the pilot's energy, so frames
 ///      move to where the strain energy is, e.g. out of a soft region that holds little of it.
 /// The same number of frames; user frames stay. Throws InputError for a dynamic analysis (no static state to
-/// weigh by) and when the pilot solve fails (naming its step).
+/// weigh by) and when the pilot solve fails (naming its step). "placement": "error_insertion" goes to
+/// precompute_with_insertion() (frame_insertion.hpp).
 Precomputation precompute_for_run(const Scene& scene);
 
 } // namespace framesim::scene

@@ -53,14 +53,17 @@ sampling::FrameSource read_user_frame(const JsonNode& node, std::size_t index) {
 } // namespace
 
 void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
-                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement) {
+                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement,
+                 FrameInsertionSpec& insertion) {
   placement = sampling::PlacementOptions{};
   placement.count = 8;
   user_frames.clear();
   strain_energy_placement = false;
+  insertion = FrameInsertionSpec{};
   if (node == nullptr)
     return;
-  node->allow_keys({"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed", "density"});
+  node->allow_keys(
+      {"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed", "density", "insertion"});
   if (const auto density = node->find("density"))
     strain_energy_placement = density->choice({"uniform", "strain_energy"}) == "strain_energy";
   if (const auto count = node->find("count"))
@@ -74,10 +77,32 @@ void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
           items[i].at("name").fail_value(fmt::format("duplicate frame name (also {}/{}/name)", user->pointer(), j));
     }
   }
-  if (const auto method = node->find("placement"))
-    placement.method = method->choice({"farthest_point_lloyd", "farthest_point"}) == "farthest_point"
-                           ? sampling::PlacementMethod::FARTHEST_POINT
-                           : sampling::PlacementMethod::FARTHEST_POINT_LLOYD;
+  if (const auto method = node->find("placement")) {
+    const std::string name = method->choice({"farthest_point_lloyd", "farthest_point", "error_insertion"});
+    placement.method = name == "farthest_point" ? sampling::PlacementMethod::FARTHEST_POINT
+                                                : sampling::PlacementMethod::FARTHEST_POINT_LLOYD;
+    insertion.enabled = name == "error_insertion";
+  }
+  if (const auto section = node->find("insertion")) {
+    if (!insertion.enabled)
+      section->fail("\"insertion\" needs \"placement\": \"error_insertion\"");
+    section->allow_keys({"start", "growth", "lloyd_iterations"});
+    if (const auto start = section->find("start"))
+      insertion.start = static_cast<int>(start->integer_in(1, 100'000));
+    if (const auto growth = section->find("growth")) {
+      insertion.growth = growth->number();
+      growth->require(insertion.growth > 1.0 && insertion.growth <= 2.0, "growth must be in (1, 2]");
+    }
+    if (const auto iterations = section->find("lloyd_iterations"))
+      insertion.lloyd_iterations = static_cast<int>(iterations->integer_in(0, 100'000));
+  }
+  if (insertion.enabled && strain_energy_placement)
+    node->fail("\"placement\": \"error_insertion\" and \"density\": \"strain_energy\" exclude each other");
+  if (insertion.enabled && insertion.start > placement.count)
+    node->at("insertion")
+        .at("start")
+        .fail_value(
+            fmt::format("start must be <= count = {} (the automatic frames of the last round)", placement.count));
   if (const auto metric = node->find("metric"))
     placement.metric = read_metric(*metric);
   if (const auto iterations = node->find("lloyd_iterations"))

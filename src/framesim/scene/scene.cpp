@@ -73,7 +73,8 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   scene.grid = read_grid(root.at("grid"), scene.shapes);
 
   const auto frames = root.find("frames");
-  read_frames(optional_section(frames), scene.placement, scene.user_frames, scene.strain_energy_placement);
+  read_frames(optional_section(frames), scene.placement, scene.user_frames, scene.strain_energy_placement,
+              scene.insertion);
   scene.placement.where = frames ? frames->where() : file + ": /frames";
   const auto shape_functions = root.find("shape_functions");
   scene.shape_functions = read_shape_functions(optional_section(shape_functions), scene.placement);

@@ -18,6 +18,15 @@
 
 namespace framesim::scene {
 
+/// /frames/placement = "error_insertion": the automatic frames are added in rounds where the residual error
+/// indicator of a static solve is largest (frame_insertion.hpp).
+struct FrameInsertionSpec {
+  bool enabled = false;
+  int start = 0;            ///< automatic frames of the first round; 0 = max(1, count / 4)
+  double growth = 1.5;      ///< each round adds ceil(n · (growth − 1)) frames (at least one), 1 < growth <= 2
+  int lloyd_iterations = 0; ///< Lloyd steps after each insertion, weighted by the indicator (0: frames stay put)
+};
+
 /// Everything a scene file says, validated and in library types. It only describes: the stages
 /// (material::rasterize_shapes, sampling::place_frames, ...) are run by whoever composes them.
 struct Scene {
@@ -34,6 +43,7 @@ struct Scene {
   /// /frames/density = "strain_energy": the frames are placed twice, the second time with Lloyd centroids
   /// weighted by the strain energy of a static solve on the first placement (energy_placement.hpp).
   bool strain_energy_placement = false;
+  FrameInsertionSpec insertion;
   shape::ShapeFunctionOptions shape_functions;
   SimulationSpec simulation; ///< the mechanics sections (model, samples, elasticity, loads, ...); all optional
 

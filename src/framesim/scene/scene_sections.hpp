@@ -10,6 +10,7 @@
 #include "framesim/sampling/frame.hpp"
 #include "framesim/sampling/frame_placement.hpp"
 #include "framesim/scene/json_reader.hpp"
+#include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation_spec.hpp"
 #include "framesim/shape/shape_function_options.hpp"
 
@@ -26,7 +27,8 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
 
 /// /frames (may be absent: `node` is then nullptr): automatic-frame options and user frame sources.
 void read_frames(const JsonNode* node, sampling::PlacementOptions& placement,
-                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement);
+                 std::vector<sampling::FrameSource>& user_frames, bool& strain_energy_placement,
+                 FrameInsertionSpec& insertion);
 
 /// /shape_functions (may be absent): defaults for metric and distance come from `placement`.
 shape::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const sampling::PlacementOptions& placement);
