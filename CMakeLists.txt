@@ -25,6 +25,7 @@ find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Teem REQUIRED)
 find_package(CHOLMOD REQUIRED)
+find_package(assimp REQUIRED) # surface meshes (OBJ, STL, PLY) for the Geometry stage
 
 # Warnings and sanitizers apply to every framesim target through this interface library.
 add_library(framesim_options INTERFACE)
@@ -45,7 +46,7 @@ add_library(framesim::framesim ALIAS framesim)
 target_include_directories(framesim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
 target_link_libraries(framesim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
-  PRIVATE framesim_options TBB::tbb PNG::PNG Teem::Teem CHOLMOD::CHOLMOD)
+  PRIVATE framesim_options TBB::tbb PNG::PNG Teem::Teem CHOLMOD::CHOLMOD assimp::assimp)
 
 if(FRAMESIM_BUILD_APPS)
   add_subdirectory(apps)
