@@ -150,6 +150,40 @@ print(pd.GetNumberOfComponents(), repr(pd.GetComponent(5, 2)))
   EXPECT_EQ(lines[4], "3 0.125");
 }
 
+TEST(VtuWriter, VtkReadsTrianglesWithActiveNormals) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  const std::vector<std::array<std::int32_t, 3>> triangles = {{0, 1, 2}, {0, 2, 3}};
+  const std::vector<Eigen::Vector3d> normals(points.size(), Eigen::Vector3d::UnitZ());
+  const std::vector<Eigen::Vector3d> u(points.size(), Eigen::Vector3d(0.5, 0.25, 0.125));
+  const std::vector<DataArray> point_data = {DataArray::vectors("Normals", normals),
+                                             DataArray::vectors("displacement [m]", u)};
+  const auto dir = fresh_temp_dir();
+  write_vtu_triangles(points, triangles, point_data, {}, dir / "mesh.vtu");
+  const std::string script = R"(
+import sys, vtk
+r = vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(sys.argv[1])
+r.Update()
+g = r.GetOutput()
+print(g.GetNumberOfPoints(), g.GetNumberOfCells())
+for c in range(g.GetNumberOfCells()):
+    cell = g.GetCell(c)
+    print(cell.GetCellType(), *[cell.GetPointId(i) for i in range(cell.GetNumberOfPoints())])
+n = g.GetPointData().GetNormals()
+print(n.GetName(), repr(n.GetComponent(3, 2)))
+print(g.GetPointData().GetVectors().GetName())
+)";
+  const auto lines = framesim::testing::run_python(dir, "triangles", script, {(dir / "mesh.vtu").string()});
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "4 2");
+  EXPECT_EQ(lines[1], "5 0 1 2"); // VTK_TRIANGLE
+  EXPECT_EQ(lines[2], "5 0 2 3");
+  EXPECT_EQ(lines[3], "Normals 1.0");
+  EXPECT_EQ(lines[4], "displacement [m]");
+}
+
 TEST(VtuWriter, QuadWithAVertexOutOfRangeIsAnInternalError) {
   const std::vector<Eigen::Vector3d> points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}};
   const std::vector<std::array<std::int32_t, 4>> quads = {{0, 1, 2, 3}};

@@ -13,18 +13,22 @@ namespace framesim::io {
 
 namespace {
 
-/// The first scalar and first 3-vector arrays, checked to have `n` tuples each.
+/// The first scalar and first 3-vector arrays (other than "Normals", which become the active normals), checked to
+/// have `n` tuples each.
 std::string data_section(const char* tag, std::span<const DataArray> arrays, std::size_t n, const char* what,
                          detail::VtkAppendedData& data) {
   const DataArray* scalars = nullptr;
   const DataArray* vectors = nullptr;
+  const DataArray* normals = nullptr;
   for (const auto& array : arrays) {
     FRAMESIM_CHECK(array.tuple_count() == n && array.value_count() == n * static_cast<std::size_t>(array.components),
                    "{} array '{}' has {} values ({} components) for {} {}", tag, array.name, array.value_count(),
                    array.components, n, what);
     if (scalars == nullptr && array.components == 1)
       scalars = &array;
-    if (vectors == nullptr && array.components == 3)
+    if (normals == nullptr && array.components == 3 && array.name == "Normals")
+      normals = &array;
+    else if (vectors == nullptr && array.components == 3)
       vectors = &array;
   }
   std::string text = fmt::format("      <{}", tag);
@@ -32,6 +36,8 @@ std::string data_section(const char* tag, std::span<const DataArray> arrays, std
     text += fmt::format(" Scalars=\"{}\"", detail::xml_escape(scalars->name));
   if (vectors != nullptr)
     text += fmt::format(" Vectors=\"{}\"", detail::xml_escape(vectors->name));
+  if (normals != nullptr)
+    text += " Normals=\"Normals\"";
   text += ">\n";
   for (const auto& array : arrays)
     text += "        " + data.element(array) + "\n";
@@ -76,23 +82,42 @@ void write_vtu(std::span<const Eigen::Vector3d> points, std::span<const DataArra
   write_unstructured(points, connectivity, offsets, types, point_data, {}, path);
 }
 
+namespace {
+
+/// Cells of N vertices each, all of VTK type `type`.
+template <std::size_t N>
+void write_polygons(std::span<const Eigen::Vector3d> points, std::span<const std::array<std::int32_t, N>> cells,
+                    std::uint8_t type, std::span<const DataArray> point_data, std::span<const DataArray> cell_data,
+                    const std::filesystem::path& path) {
+  const std::size_t n = points.size();
+  std::vector<std::int32_t> connectivity;
+  connectivity.reserve(N * cells.size());
+  for (const auto& cell : cells)
+    for (std::int32_t v : cell) {
+      FRAMESIM_CHECK(v >= 0 && static_cast<std::size_t>(v) < n, "cell vertex {} of {} points", v, n);
+      connectivity.push_back(v);
+    }
+  std::vector<std::int32_t> offsets(cells.size());
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    offsets[c] = static_cast<std::int32_t>(N * (c + 1));
+  const std::vector<std::uint8_t> types(cells.size(), type);
+  write_unstructured(points, connectivity, offsets, types, point_data, cell_data, path);
+}
+
+} // namespace
+
 void write_vtu_quads(std::span<const Eigen::Vector3d> points, std::span<const std::array<std::int32_t, 4>> quads,
                      std::span<const DataArray> point_data, std::span<const DataArray> cell_data,
                      const std::filesystem::path& path) {
-  const std::size_t n = points.size();
-  std::vector<std::int32_t> connectivity;
-  connectivity.reserve(4 * quads.size());
-  for (const auto& quad : quads)
-    for (std::int32_t v : quad) {
-      FRAMESIM_CHECK(v >= 0 && static_cast<std::size_t>(v) < n, "quad vertex {} of {} points", v, n);
-      connectivity.push_back(v);
-    }
-  std::vector<std::int32_t> offsets(quads.size());
-  for (std::size_t q = 0; q < quads.size(); ++q)
-    offsets[q] = static_cast<std::int32_t>(4 * (q + 1));
   constexpr std::uint8_t VTK_QUAD = 9;
-  const std::vector<std::uint8_t> types(quads.size(), VTK_QUAD);
-  write_unstructured(points, connectivity, offsets, types, point_data, cell_data, path);
+  write_polygons<4>(points, quads, VTK_QUAD, point_data, cell_data, path);
+}
+
+void write_vtu_triangles(std::span<const Eigen::Vector3d> points,
+                         std::span<const std::array<std::int32_t, 3>> triangles, std::span<const DataArray> point_data,
+                         std::span<const DataArray> cell_data, const std::filesystem::path& path) {
+  constexpr std::uint8_t VTK_TRIANGLE = 5;
+  write_polygons<3>(points, triangles, VTK_TRIANGLE, point_data, cell_data, path);
 }
 
 } // namespace framesim::io

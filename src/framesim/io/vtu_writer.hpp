@@ -37,4 +37,10 @@ void write_vtu_quads(std::span<const Eigen::Vector3d> points, std::span<const st
                      std::span<const DataArray> point_data, std::span<const DataArray> cell_data,
                      const std::filesystem::path& path);
 
+/// Writes a triangle surface mesh (e.g. an embedded output mesh, deformed) as a .vtu file with VTK_TRIANGLE cells;
+/// otherwise as write_vtu_quads(). A point array named "Normals" with 3 components is what ParaView shades with.
+void write_vtu_triangles(std::span<const Eigen::Vector3d> points,
+                         std::span<const std::array<std::int32_t, 3>> triangles, std::span<const DataArray> point_data,
+                         std::span<const DataArray> cell_data, const std::filesystem::path& path);
+
 } // namespace framesim::io
