@@ -2,6 +2,7 @@
 // bad input exit non-zero with a message, and a failed step is never written as a result.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -96,8 +97,40 @@ INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
                          ::testing::Values(RunCase{"bar_pulled", ""}, RunCase{"cantilever", ""},
                                            RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
                                            RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
-                                           RunCase{"sagging_block", "--steps 10"}),
+                                           RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""},
+                                           RunCase{"steak", ""}),
                          [](const ::testing::TestParamInfo<RunCase>& test) { return test.param.example; });
+
+TEST(CliRun, FingerWritesTheDeformedSkinMeshAsVtuAndObj) {
+  const auto out = testing::fresh_temp_dir();
+  const CliRun r =
+      run_cli("run " + (testing::source_dir() / "examples" / "finger.json").string() + " -o " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(std::filesystem::exists(out / "finger_skin.pvd"));
+  EXPECT_EQ(pvd_entries(out / "finger_skin.pvd"), 5); // rest + 4 load steps
+  const auto last = out / "finger_skin_obj" / "finger_skin_000004.obj";
+  ASSERT_TRUE(std::filesystem::exists(last));
+  // The OBJ has the skin's full resolution (every input vertex, with a normal) and the tip went down.
+  std::ifstream in(last);
+  std::string line;
+  int vertices = 0, normals = 0, faces = 0;
+  double min_z = 0.0;
+  while (std::getline(in, line)) {
+    if (line.rfind("v ", 0) == 0) {
+      ++vertices;
+      std::istringstream ss(line.substr(2));
+      double x = 0, y = 0, z = 0;
+      ss >> x >> y >> z;
+      min_z = std::min(min_z, z);
+    }
+    normals += line.rfind("vn ", 0) == 0;
+    faces += line.rfind("f ", 0) == 0;
+  }
+  EXPECT_EQ(vertices, 1106);
+  EXPECT_EQ(normals, vertices);
+  EXPECT_EQ(faces, 2208);
+  EXPECT_LT(min_z, -0.009 - 0.004); // radius 9 mm, the tip pressed down by more than 4 mm
+}
 
 TEST(CliRun, BarPulledMatchesTheAnalyticTipDisplacement) {
   // u(tip) = F/A · ∫ dx/E between the clamped and the loaded end layers' inner faces (the layers are rigid):

@@ -17,6 +17,7 @@ struct MaterialShape {
   std::optional<ScalarField> youngs_modulus; ///< E override, pascals
   std::optional<ScalarField> poisson_ratio;  ///< ν override, dimensionless
   std::optional<ScalarField> density;        ///< ρ override, kg/m³
+  std::string name;                          ///< the scene's "name" of the shape, or empty
   std::string where;                         ///< location for error messages, e.g. "scene.json: /shapes/2"
 };
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
 
 namespace framesim::material {
 
@@ -55,6 +56,19 @@ MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Mat
     Eigen::Vector3i hi;
     for (int k = 0; k < 3; ++k)
       centre_range(grid, box, k, lo[k], hi[k]);
+    if (const auto* mesh = std::get_if<MeshSolid>(&shape.variant())) {
+      // A mesh is voxelised on the whole grid at once (ray parity or winding number), not point by point.
+      image::MeshVoxelizeOptions options;
+      options.method = mesh->method;
+      image::MeshVoxelizeReport report;
+      const std::vector<std::uint8_t> mask = image::voxelize_mesh(*mesh->mesh, grid, options, &report);
+      logger().info("{}: {}: {}; {} voxels inside", shapes[s].where, mesh->file, report.summary(),
+                    report.inside_voxels);
+      for (std::size_t v = 0; v < n; ++v)
+        if (mask[v] != 0)
+          owner[v] = static_cast<std::int32_t>(s);
+      continue;
+    }
     for (int z = lo.z(); z < hi.z(); ++z)
       for (int y = lo.y(); y < hi.y(); ++y)
         for (int x = lo.x(); x < hi.x(); ++x) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framesim/image/winding_number.hpp"
+
 namespace framesim::material {
 
 namespace {
@@ -29,6 +31,7 @@ bool Shape::contains(const Eigen::Vector3d& p) const {
               return false;
             return (p - (s.a + t * axis)).squaredNorm() <= s.radius * s.radius;
           },
+          [&](const MeshSolid& s) { return image::winding_number(*s.mesh, p) >= 0.5; },
       },
       m_shape);
 }
@@ -49,6 +52,7 @@ Eigen::AlignedBox3d Shape::bounding_box() const {
                             extent[k] = s.radius * std::sqrt(std::max(0.0, 1.0 - n[k] * n[k]));
                           return Eigen::AlignedBox3d(s.a.cwiseMin(s.b) - extent, s.a.cwiseMax(s.b) + extent);
                         },
+                        [](const MeshSolid& s) { return s.mesh->bounds(); },
                     },
                     m_shape);
 }
@@ -58,6 +62,7 @@ std::string_view Shape::type_name() const {
                         [](const Box&) { return std::string_view("box"); },
                         [](const Sphere&) { return std::string_view("sphere"); },
                         [](const Cylinder&) { return std::string_view("cylinder"); },
+                        [](const MeshSolid&) { return std::string_view("mesh"); },
                     },
                     m_shape);
 }

@@ -105,10 +105,11 @@ std::vector<material::Material> read_materials(const JsonNode& node) {
   return materials;
 }
 
-std::vector<material::MaterialShape> read_shapes(const JsonNode& node, std::span<const material::Material> materials) {
+std::vector<material::MaterialShape> read_shapes(const JsonNode& node, std::span<const material::Material> materials,
+                                                 const std::filesystem::path& directory) {
   const auto items = node.elements();
   if (items.empty())
-    node.fail("the shapes list is empty; give at least one shape (box, sphere or cylinder)");
+    node.fail("the shapes list is empty; give at least one shape (box, sphere, cylinder or mesh)");
   std::vector<std::string> names;
   for (const auto& m : materials)
     names.push_back(m.name);
@@ -117,18 +118,37 @@ std::vector<material::MaterialShape> read_shapes(const JsonNode& node, std::span
   for (const auto& item : items) {
     if (!item.is_object())
       item.fail_value("expected an object {\"type\", geometry, \"material\"}");
-    const std::string type = item.at("type").choice({"box", "sphere", "cylinder"});
+    const std::string type = item.at("type").choice({"box", "sphere", "cylinder", "mesh"});
     if (type == "box")
       item.allow_keys({"type", "name", "material", "E", "nu", "rho", "min", "max"});
     else if (type == "sphere")
       item.allow_keys({"type", "name", "material", "E", "nu", "rho", "centre", "radius"});
-    else
+    else if (type == "cylinder")
       item.allow_keys({"type", "name", "material", "E", "nu", "rho", "a", "b", "radius"});
-    (void)item.string_or("name", "");
+    else
+      item.allow_keys(
+          {"type", "name", "material", "E", "nu", "rho", "file", "scale", "rotation", "translation", "method"});
 
     material::MaterialShape shape;
     shape.where = item.where();
-    shape.shape = read_geometry(item, type);
+    shape.name = item.string_or("name", "");
+    for (const auto& other : shapes)
+      if (!shape.name.empty() && other.name == shape.name)
+        item.at("name").fail_value(fmt::format("duplicate shape name (also {})", other.where));
+    if (type == "mesh") {
+      material::MeshSolid solid;
+      solid.file = item.at("file").string();
+      if (const auto method = item.find("method")) {
+        const std::string m = method->choice({"auto", "parity", "winding_number"});
+        solid.method = m == "parity"           ? image::MeshVoxelizeMethod::PARITY
+                       : m == "winding_number" ? image::MeshVoxelizeMethod::WINDING_NUMBER
+                                               : image::MeshVoxelizeMethod::AUTO;
+      }
+      solid.mesh = read_placed_mesh(item, directory);
+      shape.shape = std::move(solid);
+    } else {
+      shape.shape = read_geometry(item, type);
+    }
     const JsonNode material = item.at("material");
     const std::string material_name = material.string();
     const auto it = std::find(names.begin(), names.end(), material_name);

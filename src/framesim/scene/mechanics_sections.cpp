@@ -186,11 +186,54 @@ solve::NewtonOptions read_solver(const JsonNode* node) {
   return solver;
 }
 
-OutputSpec read_output(const JsonNode* node) {
+OutputSpec read_output(const JsonNode* node, std::span<const material::MaterialShape> shapes,
+                       const std::filesystem::path& directory) {
   OutputSpec output;
-  if (node == nullptr)
+  const auto default_meshes = [&] {
+    for (std::size_t i = 0; i < shapes.size(); ++i)
+      if (const auto* solid = std::get_if<material::MeshSolid>(&shapes[i].shape.variant()))
+        output.meshes.push_back(
+            {shapes[i].name.empty() ? fmt::format("mesh_{}", i) : shapes[i].name, solid->mesh, false, shapes[i].where});
+  };
+  if (node == nullptr) {
+    default_meshes();
     return output;
-  node->allow_keys({"every", "probes", "surface", "frames", "samples"});
+  }
+  node->allow_keys({"every", "probes", "surface", "frames", "samples", "meshes"});
+  if (const auto meshes = node->find("meshes")) {
+    const auto items = meshes->elements();
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const JsonNode& item = items[i];
+      OutputMeshSpec mesh;
+      mesh.where = item.where();
+      if (const auto shape = item.find("shape")) {
+        item.allow_keys({"shape", "name", "obj"});
+        const std::string wanted = shape->string();
+        for (const auto& s : shapes)
+          if (s.name == wanted)
+            if (const auto* solid = std::get_if<material::MeshSolid>(&s.shape.variant()))
+              mesh.mesh = solid->mesh;
+        if (!mesh.mesh)
+          shape->fail_value("no mesh shape has this name");
+        mesh.name = item.string_or("name", wanted);
+      } else {
+        item.allow_keys({"file", "scale", "rotation", "translation", "name", "obj"});
+        mesh.mesh = read_placed_mesh(item, directory);
+        mesh.name = item.string_or("name", std::filesystem::path(item.at("file").string()).stem().string());
+      }
+      const bool valid_name = !mesh.name.empty() && mesh.name.find_first_of("/\\") == std::string::npos;
+      if (!valid_name)
+        (item.has("name") ? item.at("name") : item)
+            .fail_value(fmt::format("mesh name \"{}\" must be non-empty, without slashes", mesh.name));
+      for (const auto& other : output.meshes)
+        if (other.name == mesh.name)
+          item.fail_value(fmt::format("duplicate output mesh name \"{}\" (also {})", mesh.name, other.where));
+      mesh.obj = item.boolean_or("obj", false);
+      output.meshes.push_back(std::move(mesh));
+    }
+  } else {
+    default_meshes();
+  }
   if (const auto every = node->find("every"))
     output.every = static_cast<int>(every->integer_in(1, 10'000'000));
   if (const auto probes = node->find("probes")) {

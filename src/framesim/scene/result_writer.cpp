@@ -10,6 +10,9 @@
 
 #include "framesim/constitutive/stress_measures.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/image/mesh_topology.hpp"
+#include "framesim/io/mesh_reader.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/surface_picture.hpp"
 #include "framesim/io/vtu_writer.hpp"
@@ -90,6 +93,17 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
     make_directory(m_dir / "samples");
     m_samples_pvd = std::make_unique<io::PvdWriter>(m_dir / "samples.pvd");
   }
+  for (const OutputMeshSpec& mesh : spec.output.meshes) {
+    m_meshes.emplace_back(simulation, *mesh.mesh, mesh.name, mesh.where);
+    if (m_meshes.back().outside_vertices() > 0)
+      logger().info("{}: {} of {} vertices lie outside the voxelised material (influences of the nearest inside "
+                    "voxel, extrapolated)",
+                    mesh.where, m_meshes.back().outside_vertices(), mesh.mesh->vertex_count());
+    make_directory(m_dir / mesh.name);
+    if (mesh.obj)
+      make_directory(m_dir / (mesh.name + "_obj"));
+    m_mesh_pvds.push_back(std::make_unique<io::PvdWriter>(m_dir / (mesh.name + ".pvd")));
+  }
   std::vector<kinematics::PointInfluences> probes;
   for (const ProbeSpec& probe : spec.output.probes) {
     probes.push_back(simulation.point_influences(
@@ -130,7 +144,25 @@ void ResultWriter::write() {
     write_samples(q, file);
     m_samples_pvd->add(m_sim->time(), file);
   }
+  for (std::size_t i = 0; i < m_meshes.size(); ++i)
+    write_mesh(i, q, stem);
   write_probes(q);
+}
+
+void ResultWriter::write_mesh(std::size_t index, const Eigen::VectorXd& q, const std::string& stem) {
+  const EmbeddedMesh& mesh = m_meshes[index];
+  const image::TriangleMesh deformed = mesh.deformed(q);
+  const std::vector<Eigen::Vector3d> normals = image::vertex_normals(deformed);
+  std::vector<Eigen::Vector3d> u(deformed.vertex_count());
+  for (std::size_t v = 0; v < u.size(); ++v)
+    u[v] = deformed.vertices[v] - mesh.rest().vertices[v];
+  const std::vector<io::DataArray> point_data = {io::DataArray::vectors("Normals", normals),
+                                                 io::DataArray::vectors("displacement [m]", u)};
+  const auto file = m_dir / mesh.name() / (mesh.name() + "_" + stem + ".vtu");
+  io::write_vtu_triangles(deformed.vertices, deformed.triangles, point_data, {}, file);
+  m_mesh_pvds[index]->add(m_sim->time(), file);
+  if (m_sim->spec().output.meshes[index].obj)
+    io::write_obj(deformed, m_dir / (mesh.name() + "_obj") / (mesh.name() + "_" + stem + ".obj"), normals);
 }
 
 void ResultWriter::write_surface(const Eigen::VectorXd& q, const std::filesystem::path& file) {

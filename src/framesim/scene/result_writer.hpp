@@ -12,6 +12,7 @@
 #include "framesim/image/boundary_surface.hpp"
 #include "framesim/io/pvd_writer.hpp"
 #include "framesim/kinematics/linear_map.hpp"
+#include "framesim/scene/embedded_mesh.hpp"
 #include "framesim/scene/simulation.hpp"
 
 namespace framesim::scene {
@@ -21,6 +22,9 @@ namespace framesim::scene {
 ///                                               displacement; cell data von Mises stress, E, material label
 ///   frames.pvd + frames/frames_NNNNNN.vtu       frame origins with their axes (columns of A), displacement, fixed
 ///   samples.pvd + samples/samples_NNNNNN.vtu   integration samples: displacement, volume, E, von Mises, ψ
+///   NAME.pvd + NAME/NAME_NNNNNN.vtu            each embedded output mesh (output.meshes): its triangles carried by
+///                                               the frames, point data Normals and displacement
+///   NAME_obj/NAME_NNNNNN.obj                   the same as an OBJ sequence with vertex normals (output mesh "obj")
 ///   probes.csv                                 step, time, then x, y, z displacement of every output.probes entry
 ///   deformed.png (write_picture)               the last state's surface coloured by von Mises stress
 /// The series files are rewritten at every output, so they open in ParaView while a run is going on.
@@ -50,6 +54,7 @@ private:
   void write_frames(const Eigen::VectorXd& q, const std::filesystem::path& file);
   void write_samples(const Eigen::VectorXd& q, const std::filesystem::path& file);
   void write_probes(const Eigen::VectorXd& q);
+  void write_mesh(std::size_t index, const Eigen::VectorXd& q, const std::string& stem);
 
   const Simulation* m_sim;
   std::filesystem::path m_dir;
@@ -64,6 +69,8 @@ private:
   std::unique_ptr<io::PvdWriter> m_surface_pvd;
   std::unique_ptr<io::PvdWriter> m_frames_pvd;
   std::unique_ptr<io::PvdWriter> m_samples_pvd;
+  std::vector<EmbeddedMesh> m_meshes;                      ///< output.meshes, in order
+  std::vector<std::unique_ptr<io::PvdWriter>> m_mesh_pvds; ///< one series per mesh
   std::ofstream m_probes;
   double m_last_max_von_mises = 0.0;
 };

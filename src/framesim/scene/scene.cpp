@@ -62,15 +62,27 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   scene.raw = std::move(document);
 
   const JsonNode root(scene.raw, file);
-  root.allow_keys({"name", "description", "grid", "materials", "shapes", "frames", "shape_functions", "model",
-                   "samples", "elasticity", "loads", "boundary_conditions", "analysis", "solver", "output"});
+  root.allow_keys({"name", "description", "grid", "materials", "shapes", "material_image", "frames", "shape_functions",
+                   "model", "samples", "elasticity", "loads", "boundary_conditions", "analysis", "solver", "output"});
   scene.name = root.string_or("name", file_for_messages.stem().string());
   (void)root.string_or("description", "");
 
   // Materials first (shapes name them), then shapes (a grid without bounds covers them), then the grid.
-  scene.materials = read_materials(root.at("materials"));
-  scene.shapes = read_shapes(root.at("shapes"), scene.materials);
-  scene.grid = read_grid(root.at("grid"), scene.shapes);
+  // A volume image (/material_image) replaces the shapes and brings its own grid.
+  if (const auto image = root.find("material_image")) {
+    if (root.has("shapes"))
+      root.fail("give either \"shapes\" or \"material_image\", not both");
+    if (root.has("grid"))
+      root.fail("\"grid\" goes with \"shapes\"; a \"material_image\" brings its own grid (origin, spacing, size)");
+    if (root.has("materials") || image->has("labels"))
+      scene.materials = read_materials(root.at("materials"));
+    scene.volume = read_material_image(*image, scene.materials, scene.directory);
+    scene.grid = scene.volume->grid;
+  } else {
+    scene.materials = read_materials(root.at("materials"));
+    scene.shapes = read_shapes(root.at("shapes"), scene.materials, scene.directory);
+    scene.grid = read_grid(root.at("grid"), scene.shapes);
+  }
 
   const auto frames = root.find("frames");
   read_frames(optional_section(frames), scene.placement, scene.user_frames, scene.strain_energy_placement,
@@ -92,7 +104,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
       read_boundary_conditions(optional_section(root.find("boundary_conditions")), scene.user_frames);
   simulation.analysis = read_analysis(optional_section(root.find("analysis")));
   simulation.solver = read_solver(optional_section(root.find("solver")));
-  simulation.output = read_output(optional_section(root.find("output")));
+  simulation.output = read_output(optional_section(root.find("output")), scene.shapes, scene.directory);
   return scene;
 }
 

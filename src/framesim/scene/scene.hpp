@@ -2,6 +2,7 @@
 /// A scene file: grid, materials, shapes, frames and shape-function options (format: docs/scene-format.md).
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "framesim/image/voxel_grid.hpp"
 #include "framesim/material/material.hpp"
+#include "framesim/material/material_image.hpp"
 #include "framesim/material/material_shape.hpp"
 #include "framesim/sampling/frame.hpp"
 #include "framesim/sampling/frame_placement.hpp"
@@ -37,6 +39,8 @@ struct Scene {
   image::VoxelGrid grid;                       ///< metres
   std::vector<material::Material> materials;   ///< in file order; shapes refer to them by index
   std::vector<material::MaterialShape> shapes; ///< in file order (later shapes override earlier ones)
+  /// /material_image: the material read from a volume image (then `shapes` is empty and `grid` is the image's).
+  std::shared_ptr<const material::MaterialImage> volume;
 
   sampling::PlacementOptions placement;           ///< automatic frames
   std::vector<sampling::FrameSource> user_frames; ///< fixed user frames, in file order

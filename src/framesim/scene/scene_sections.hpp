@@ -1,11 +1,14 @@
 #pragma once
 /// The section readers of parse_scene (internal to the scene layer; each validates one part of the document).
+#include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "framesim/image/voxel_grid.hpp"
 #include "framesim/material/material.hpp"
+#include "framesim/material/material_image.hpp"
 #include "framesim/material/material_shape.hpp"
 #include "framesim/sampling/frame.hpp"
 #include "framesim/sampling/frame_placement.hpp"
@@ -20,7 +23,8 @@ namespace framesim::scene {
 std::vector<material::Material> read_materials(const JsonNode& node);
 
 /// /shapes: a non-empty array of shapes whose "material" names one of `materials`.
-std::vector<material::MaterialShape> read_shapes(const JsonNode& node, std::span<const material::Material> materials);
+std::vector<material::MaterialShape> read_shapes(const JsonNode& node, std::span<const material::Material> materials,
+                                                 const std::filesystem::path& directory);
 
 /// /grid: voxel_size with bounds, with dims (+ origin), or alone (bounds = union of the shapes' bounding boxes).
 image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::MaterialShape> shapes);
@@ -66,6 +70,27 @@ AnalysisSpec read_analysis(const JsonNode* node);
 solve::NewtonOptions read_solver(const JsonNode* node);
 
 /// /output: {"every", "probes", "surface", "frames", "samples"}.
-OutputSpec read_output(const JsonNode* node);
+/// /output. Embedded meshes: /output/meshes entries are {"shape": NAME} (a mesh shape's surface) or a placed mesh
+/// ({"file", "scale", "rotation", "translation"}), each with optional "name" and "obj"; without the key, every
+/// mesh shape is one.
+OutputSpec read_output(const JsonNode* node, std::span<const material::MaterialShape> shapes,
+                       const std::filesystem::path& directory);
+
+/// The placement of a mesh (mesh_sections.cpp): x ↦ T R S x with "scale" (number or [sx, sy, sz], > 0; default 1),
+/// "rotation" ([rx, ry, rz] degrees about the fixed x, then y, then z axes; default none) and "translation"
+/// ([x, y, z] m; default 0).
+Eigen::Affine3d read_mesh_placement(const JsonNode& node);
+
+/// Reads node's "file" (relative to `directory`) with io::read_mesh and applies read_mesh_placement(node); errors
+/// name the key.
+std::shared_ptr<const image::TriangleMesh> read_placed_mesh(const JsonNode& node,
+                                                            const std::filesystem::path& directory);
+
+/// /material_image (volume_sections.cpp): {"labels": FILE, "table": {"1": "meat", "0": null, ...}} or
+/// {"E": FILE, "nu": FILE or number, "rho": FILE or number}, with "unit" ("m", "cm", "mm", "um") for the files'
+/// lengths. FILE is .nrrd/.nhdr or .mhd/.mha, relative to `directory`; the image's own grid is the scene's.
+std::shared_ptr<const material::MaterialImage> read_material_image(const JsonNode& node,
+                                                                   std::span<const material::Material> materials,
+                                                                   const std::filesystem::path& directory);
 
 } // namespace framesim::scene

@@ -2,6 +2,7 @@
 /// The mechanics sections of a scene file: model, samples, elasticity, loads, boundary conditions, analysis,
 /// solver and output (format: docs/scene-format.md). Plain descriptions; scene/simulation.hpp builds the model.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -12,6 +13,7 @@
 
 #include "framesim/constitutive/law_kind.hpp"
 #include "framesim/energy/mass_matrix.hpp"
+#include "framesim/image/triangle_mesh.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/quadrature/sample_options.hpp"
 #include "framesim/solve/newton.hpp"
@@ -156,12 +158,22 @@ struct ProbeSpec {
   std::string name;
   Eigen::Vector3d point = Eigen::Vector3d::Zero(); ///< material point at rest, metres
 };
+/// One embedded output mesh (/output/meshes): a surface carried by the frames (scene/embedded_mesh.hpp).
+struct OutputMeshSpec {
+  std::string name;                                ///< series name: <name>.pvd, <name>/<name>_NNNNNN.vtu
+  std::shared_ptr<const image::TriangleMesh> mesh; ///< rest vertices in metres (transform applied)
+  bool obj = false;                                ///< also an OBJ sequence <name>_obj/<name>_NNNNNN.obj
+  std::string where;                               ///< "scene.json: /output/meshes/0" or the mesh shape's
+};
+
 struct OutputSpec {
   int every = 1; ///< write the series every this many steps (the last step is always written), >= 1
   std::vector<ProbeSpec> probes;
   bool surface = true; ///< boundary surface series
   bool frames = true;  ///< frame series
   bool samples = true; ///< sample series
+  /// Embedded meshes; when /output/meshes is absent, one per mesh shape (its own surface at full resolution).
+  std::vector<OutputMeshSpec> meshes = {};
 };
 
 /// All mechanics sections of a scene (each has defaults, so a Foundation-only scene is valid).
