@@ -130,7 +130,8 @@ TEST(MeshTopology, SphereVolumeConvergesAndNormalsAreRadial) {
 TEST(MeshTopology, TransformsKeepOrientation) {
   const TriangleMesh s = torus(1.0, 0.25, 32, 16);
   const double v = signed_volume(s);
-  Eigen::Affine3d rigid = Eigen::Translation3d(1.0, 2.0, -3.0) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  Eigen::Affine3d rigid =
+      Eigen::Translation3d(1.0, 2.0, -3.0) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
   EXPECT_NEAR(signed_volume(transformed(s, rigid)), v, 1e-12);
   Eigen::Affine3d scale(Eigen::Scaling(2.0, 0.5, 3.0));
   EXPECT_NEAR(signed_volume(transformed(s, scale)), 3.0 * v, 1e-12);

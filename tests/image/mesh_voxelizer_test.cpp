@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -72,8 +72,8 @@ void expect_volume_close(const TriangleMesh& m, const VoxelGrid& g, const char* 
   // of radius 0.1 (6.4 voxels): −1.5% relative, 9.7% of `bound` (sampling the thin tube's cross-section by rows
   // of centres aliases; the analytic torus on the same grid is off by a similar amount, see the next test).
   EXPECT_LE(std::abs(v_vox - v), 0.15 * bound) << what << ": error " << v_vox - v << ", bound " << bound;
-  std::printf("[ measure  ] %s: V = %.6g, V_vox − V = %.3g (%.2g relative, %.2g of the bound)\n", what, v,
-              v_vox - v, (v_vox - v) / v, std::abs(v_vox - v) / bound);
+  std::printf("[ measure  ] %s: V = %.6g, V_vox − V = %.3g (%.2g relative, %.2g of the bound)\n", what, v, v_vox - v,
+              (v_vox - v) / v, std::abs(v_vox - v) / bound);
 }
 
 TEST(MeshVoxelizer, SphereAndTorusVolumesWithinTheVoxelBoundaryTolerance) {
@@ -90,8 +90,8 @@ TEST(MeshVoxelizer, TorusMaskMatchesTheAnalyticTorusExceptWithinTheChordError) {
   const double minor = 0.1;
   const Eigen::Vector3d centre(0.011, 0.003, -0.017);
   const auto mask = voxelize_mesh(torus(major, minor, 96, 48, centre), g);
-  const double sagitta = (major + minor) * (1.0 - std::cos(std::numbers::pi / 96)) +
-                         minor * (1.0 - std::cos(std::numbers::pi / 48));
+  const double sagitta =
+      (major + minor) * (1.0 - std::cos(std::numbers::pi / 96)) + minor * (1.0 - std::cos(std::numbers::pi / 48));
   std::int64_t analytic = 0;
   std::int64_t far_mismatches = 0;
   std::int64_t near_mismatches = 0;
@@ -304,8 +304,8 @@ TEST(WindingNumber, TreeMatchesTheExactSumAndBatchMatchesSingle) {
     // Measured worst error of the second-order expansion over these 400 points (seed 12345): 0.022 for β = 2,
     // 0.0074 for β = 3 (0.0029 for β = 4); the error concentrates where a cluster is just beyond β radii.
     EXPECT_LT(worst, tolerance) << "beta " << beta;
-    std::printf("[ measure  ] winding number tree, beta %g: worst |fast − exact| = %.2g over %zu points\n", beta,
-                worst, points.size());
+    std::printf("[ measure  ] winding number tree, beta %g: worst |fast − exact| = %.2g over %zu points\n", beta, worst,
+                points.size());
   }
   for (std::size_t i = 0; i < points.size(); ++i) {
     EXPECT_EQ(exact[i], winding_number(t, points[i])); // same summation order

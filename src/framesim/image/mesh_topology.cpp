@@ -66,9 +66,8 @@ MeshTopology analyse_topology(const TriangleMesh& mesh) {
       half_edges.push_back({std::min(from, to), std::max(from, to), from < to});
     }
   }
-  std::sort(half_edges.begin(), half_edges.end(), [](const HalfEdge& x, const HalfEdge& y) {
-    return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi;
-  });
+  std::sort(half_edges.begin(), half_edges.end(),
+            [](const HalfEdge& x, const HalfEdge& y) { return x.lo != y.lo ? x.lo < y.lo : x.hi < y.hi; });
   for (std::size_t i = 0; i < half_edges.size();) {
     std::size_t j = i + 1;
     while (j < half_edges.size() && half_edges[j].lo == half_edges[i].lo && half_edges[j].hi == half_edges[i].hi)
@@ -86,8 +85,7 @@ MeshTopology analyse_topology(const TriangleMesh& mesh) {
 }
 
 TriangleMesh weld_vertices(const TriangleMesh& mesh, double tolerance) {
-  FRAMESIM_CHECK(std::isfinite(tolerance) && tolerance >= 0.0, "weld tolerance {} must be finite and >= 0",
-                 tolerance);
+  FRAMESIM_CHECK(std::isfinite(tolerance) && tolerance >= 0.0, "weld tolerance {} must be finite and >= 0", tolerance);
   check_indices(mesh);
   TriangleMesh out;
   std::vector<std::int32_t> remap(mesh.vertices.size(), -1);
@@ -141,8 +139,7 @@ TriangleMesh weld_vertices(const TriangleMesh& mesh, double tolerance) {
   }
   out.triangles.reserve(mesh.triangles.size());
   for (const auto& t : mesh.triangles) {
-    const std::array<std::int32_t, 3> w = {remap[static_cast<std::size_t>(t[0])],
-                                           remap[static_cast<std::size_t>(t[1])],
+    const std::array<std::int32_t, 3> w = {remap[static_cast<std::size_t>(t[0])], remap[static_cast<std::size_t>(t[1])],
                                            remap[static_cast<std::size_t>(t[2])]};
     if (!repeats_index(w))
       out.triangles.push_back(w);
@@ -173,8 +170,7 @@ std::vector<Eigen::Vector3d> vertex_normals(const TriangleMesh& mesh) {
   check_indices(mesh);
   std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());
   for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d n =
-        (vertex(mesh, t[1]) - vertex(mesh, t[0])).cross(vertex(mesh, t[2]) - vertex(mesh, t[0]));
+    const Eigen::Vector3d n = (vertex(mesh, t[1]) - vertex(mesh, t[0])).cross(vertex(mesh, t[2]) - vertex(mesh, t[0]));
     for (std::int32_t v : t)
       normals[static_cast<std::size_t>(v)] += n;
   }

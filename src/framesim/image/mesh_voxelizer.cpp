@@ -120,9 +120,8 @@ void vote_along_axis(const TriangleMesh& mesh, const VoxelGrid& grid, int axis, 
           hits.push_back({i, d, -s0});
         }
       }
-      std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) {
-        return x.row != y.row ? x.row < y.row : x.depth < y.depth;
-      });
+      std::sort(hits.begin(), hits.end(),
+                [](const Hit& x, const Hit& y) { return x.row != y.row ? x.row < y.row : x.depth < y.depth; });
       Eigen::Vector3i ijk = Eigen::Vector3i::Zero();
       ijk[v] = j;
       for (std::size_t first = 0; first < hits.size();) {
@@ -195,9 +194,9 @@ std::string topology_problems(const MeshTopology& t) {
 std::string MeshVoxelizeReport::summary() const {
   if (method == MeshVoxelizeMethod::WINDING_NUMBER) {
     const std::string problems = topology_problems(topology);
-    return fmt::format("{}: generalised winding number",
-                       problems.empty() ? std::string("closed mesh, winding number requested")
-                                        : "mesh has " + problems);
+    return fmt::format("{}: generalised winding number", problems.empty()
+                                                             ? std::string("closed mesh, winding number requested")
+                                                             : "mesh has " + problems);
   }
   const std::string problems = topology_problems(topology);
   if (!problems.empty())

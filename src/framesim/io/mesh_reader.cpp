@@ -6,8 +6,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -32,7 +32,8 @@ static_assert(std::endian::native == std::endian::little, "binary STL I/O assume
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return ext;
 }
 
@@ -81,8 +82,8 @@ void check_text_coordinates(const std::filesystem::path& path, const std::string
         break; // malformed lines are assimp's to report
       const double x = std::strtod(token.c_str(), nullptr);
       if (!std::isfinite(x))
-        fail(path, fmt::format("line {}: vertex {} has a non-finite coordinate '{}'", line_number, vertex_number,
-                               token));
+        fail(path,
+             fmt::format("line {}: vertex {} has a non-finite coordinate '{}'", line_number, vertex_number, token));
     }
   }
 }
@@ -194,13 +195,13 @@ image::TriangleMesh read_mesh(const std::filesystem::path& path) {
 
 void write_obj(const image::TriangleMesh& mesh, const std::filesystem::path& path,
                std::span<const Eigen::Vector3d> normals) {
-  FRAMESIM_CHECK(normals.empty() || normals.size() == mesh.vertices.size(),
-                 "write_obj: {} normals for {} vertices", normals.size(), mesh.vertices.size());
+  FRAMESIM_CHECK(normals.empty() || normals.size() == mesh.vertices.size(), "write_obj: {} normals for {} vertices",
+                 normals.size(), mesh.vertices.size());
   check_indices(mesh);
   std::ofstream out;
   open_for_writing(out, path);
-  std::string text = fmt::format("# framesim triangle mesh: {} vertices, {} triangles\n", mesh.vertices.size(),
-                                 mesh.triangles.size());
+  std::string text =
+      fmt::format("# framesim triangle mesh: {} vertices, {} triangles\n", mesh.vertices.size(), mesh.triangles.size());
   for (const Eigen::Vector3d& v : mesh.vertices)
     text += fmt::format("v {:.17g} {:.17g} {:.17g}\n", v.x(), v.y(), v.z());
   for (const Eigen::Vector3d& n : normals)

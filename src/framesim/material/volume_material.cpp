@@ -116,9 +116,8 @@ MaterialImage material_from_labels(const io::ScalarImage& labels, std::span<cons
     }
     if (listed < missing.size())
       list += fmt::format(" and {} more labels ({} voxels)", missing.size() - listed, unlisted_voxels);
-    throw InputError(fmt::format("{}: {} {} {} not in the label table (map each to a material, or to outside)",
-                                 where, missing.size() == 1 ? "label" : "labels", list,
-                                 missing.size() == 1 ? "is" : "are"));
+    throw InputError(fmt::format("{}: {} {} {} not in the label table (map each to a material, or to outside)", where,
+                                 missing.size() == 1 ? "label" : "labels", list, missing.size() == 1 ? "is" : "are"));
   }
   if (m.inside_count() == 0)
     throw InputError(fmt::format("{}: no voxel is inside: every label of the image is 0 or maps to outside", where));
