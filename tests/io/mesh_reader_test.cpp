@@ -1,6 +1,9 @@
 // Surface mesh files: OBJ / STL / PLY round trips and every malformed-file error path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -115,7 +118,11 @@ TEST(MeshReader, MalformedFilesFailWithTheirName) {
   expect_input_error(write_file(dir / "points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1 2 3\nl 1 2\n"), "");
   expect_input_error(write_file(dir / "vertices.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "");
   expect_input_error(write_file(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n"), "");
-  expect_input_error(write_file(dir / "garbage.ply", "this is not a ply file\n"), "assimp");
+  expect_input_error(write_file(dir / "garbage.ply", "this is not a ply file\n"), "not a PLY file");
+  // Found by the reader fuzz test: without "end_header" assimp's PLY reader never returned (now io::read_ply).
+  expect_input_error(write_file(dir / "no_end.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                                    "property float y\nproperty float z\n0 0 0\n1 0 0\n0 1 0\n"),
+                     "\"end_header\"");
 
   // Truncated binary STL: a valid file cut in the middle of its second triangle, and one cut in the header.
   const image::TriangleMesh c = image::testing::cube({0, 0, 0}, {1, 1, 1});
@@ -124,6 +131,38 @@ TEST(MeshReader, MalformedFilesFailWithTheirName) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   expect_input_error(write_file(dir / "cut.stl", bytes.substr(0, 84 + 50 + 20)), "truncated");
   expect_input_error(write_file(dir / "header.stl", bytes.substr(0, 40)), "truncated");
+}
+
+TEST(MeshReader, BinaryPlyInBothByteOrders) {
+  const auto dir = fresh_temp_dir();
+  for (const bool big : {false, true}) {
+    std::string ply = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                      " 1.0\nelement vertex 4\nproperty double x\nproperty double y\nproperty double z\n"
+                      "property uchar red\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const auto put = [&](const void* p, std::size_t n) {
+      const auto* b = static_cast<const char*>(p);
+      std::string bytes(b, n);
+      if (big == (std::endian::native == std::endian::little))
+        std::reverse(bytes.begin(), bytes.end());
+      ply += bytes;
+    };
+    const double xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0.5}};
+    for (const auto& v : xyz) {
+      for (const double c : v)
+        put(&c, 8);
+      ply += '\x7f'; // red, skipped
+    }
+    ply += '\x04'; // one quad
+    for (const std::int32_t i : {0, 1, 2, 3})
+      put(&i, 4);
+    const image::TriangleMesh quad = read_mesh(write_file(dir / (big ? "big.ply" : "little.ply"), ply));
+    ASSERT_EQ(quad.vertex_count(), 4u) << big;
+    ASSERT_EQ(quad.triangle_count(), 2u) << big; // the quad as a fan
+    EXPECT_EQ(quad.vertices[3], Eigen::Vector3d(0, 1, 0.5)) << big;
+    EXPECT_EQ(quad.triangles[1], (std::array<std::int32_t, 3>{0, 2, 3})) << big;
+    // Cut inside the face data: an error, not a crash.
+    expect_input_error(write_file(dir / "cut.ply", ply.substr(0, ply.size() - 3)), "data ends early");
+  }
 }
 
 TEST(MeshReader, UnwritablePathsFailWithTheirName) {

@@ -222,6 +222,19 @@ TEST(NrrdErrors, TruncatedDataNamesPath) {
   expect_throws_naming(dir / "short.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
 }
 
+TEST(NrrdErrors, WrongSizesUnknownEncodingAndTypeNamePath) {
+  const auto dir = fresh_temp_dir();
+  // Three sizes for a dimension of 2, and a 2D image where a volume is needed.
+  write_file(dir / "sizes.nrrd", "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2 2\nencoding: raw\n\n12345678");
+  expect_throws_naming(dir / "sizes.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
+  write_file(dir / "flat.nrrd", "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n1234");
+  expect_throws_naming(dir / "flat.nrrd", "", [](const auto& p) { return read_scalar_nrrd(p); });
+  write_file(dir / "encoding.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nencoding: morse\n\n.");
+  expect_throws_naming(dir / "encoding.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
+  write_file(dir / "type.nrrd", "NRRD0004\ntype: quaternion\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n.");
+  expect_throws_naming(dir / "type.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
+}
+
 TEST(NrrdErrors, UnwritablePathNamesPath) {
   const auto dir = fresh_temp_dir();
   const auto path = dir / "no" / "such" / "dir" / "m.nrrd";

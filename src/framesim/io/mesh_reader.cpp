@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/io/ply_reader.hpp"
 
 namespace framesim::io {
 namespace {
@@ -96,18 +97,19 @@ void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     bool any = false;
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
-      if (face.mNumIndices != 3)
-        continue; // points and lines (triangulation has split every polygon)
+      if (face.mNumIndices < 3 || face.mIndices == nullptr)
+        continue; // points and lines
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh.mNumVertices)
+          throw InputError(fmt::format("face {} of mesh {} refers to vertex {} of {}", f, node.mMeshes[m],
+                                       face.mIndices[k], mesh.mNumVertices));
       any = true;
-      std::array<std::int32_t, 3> t = {};
-      for (unsigned k = 0; k < 3; ++k) {
-        const std::int64_t index = face.mIndices[k];
-        if (index >= mesh.mNumVertices)
-          throw InputError(fmt::format("triangle {} of mesh {} refers to vertex {} of {}", f, node.mMeshes[m], index,
-                                       mesh.mNumVertices));
-        t[k] = static_cast<std::int32_t>(base + index);
-      }
-      out.triangles.push_back(t);
+      // Polygons become fans around their first vertex (exact for convex faces). assimp's own triangulation is
+      // not used: on malformed PLY faces Debian's build aborts in an assertion (found by the reader fuzz test).
+      for (unsigned k = 1; k + 1 < face.mNumIndices; ++k)
+        out.triangles.push_back({static_cast<std::int32_t>(base + face.mIndices[0]),
+                                 static_cast<std::int32_t>(base + face.mIndices[k]),
+                                 static_cast<std::int32_t>(base + face.mIndices[k + 1])});
     }
     if (!any)
       continue;
@@ -156,6 +158,8 @@ image::TriangleMesh read_mesh(const std::filesystem::path& path) {
     fail(path, fmt::format("cannot read: {}", ec.message()));
   if (size == 0)
     fail(path, "empty file");
+  if (ext == ".ply")
+    return read_ply(path); // not assimp: see ply_reader.hpp
   std::ifstream in(path, std::ios::binary);
   if (!in)
     fail(path, fmt::format("cannot open for reading: {}", std::generic_category().message(errno)));
@@ -169,7 +173,7 @@ image::TriangleMesh read_mesh(const std::filesystem::path& path) {
     check_text_coordinates(path, ext);
 
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_JoinIdenticalVertices);
   if (scene == nullptr) {
     std::string message = importer.GetErrorString();
     while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back())) != 0)

@@ -10,8 +10,10 @@
 
 namespace framesim::io {
 
-/// Reads a triangle mesh from a Wavefront OBJ, STL (ASCII or binary) or PLY file with assimp
-/// (aiProcess_Triangulate | aiProcess_JoinIdenticalVertices). Polygons are triangulated; points and lines are
+/// Reads a triangle mesh from a Wavefront OBJ or STL (ASCII or binary) file with assimp
+/// (aiProcess_JoinIdenticalVertices), or a PLY file with io::read_ply (ply_reader.hpp: assimp's PLY reader hangs
+/// or crashes on malformed files). Polygons are split into fans around their first vertex (exact for convex
+/// faces; assimp's triangulation aborts on some malformed faces in Debian's build); points and lines are
 /// ignored; all meshes of the file's scene are merged into one, each instance placed by its node's accumulated
 /// transform. Vertices are float-precise for STL and as written for OBJ / PLY.
 /// @throws InputError naming `path` and the problem: missing or unreadable file, extension other than .obj, .stl,
