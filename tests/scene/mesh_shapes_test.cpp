@@ -88,6 +88,23 @@ TEST(MeshShapes, BonesInsideTheSkinTakeTheirMaterialAndTranslationMovesTheMask) 
   }
 }
 
+TEST(MeshShapes, GridMarginPadsTheMeshBounds) {
+  const Scene scene = parse(R"({"grid": {"voxel_size": 0.002, "margin": 0.004}, "materials": [{"name": "tissue",
+      "E": 5e4, "nu": 0.3}], "shapes": [)" +
+                            SKIN + "}]}");
+  EXPECT_EQ(scene.grid.dims, Eigen::Vector3i(44, 13, 13)); // 40 × 9 × 9 plus 2 voxels on each side
+  EXPECT_NEAR(scene.grid.origin.x(), -0.004, 1e-12);
+  const std::string e = error_of(R"({"grid": {"voxel_size": 0.002, "margin": 0.004, "bounds": {"min": [0, 0, 0],
+      "max": [1, 1, 1]}}, "materials": [{"name": "tissue", "E": 5e4, "nu": 0.3}], "shapes": [)" +
+                                 SKIN + "}]}");
+  EXPECT_NE(e.find("\"margin\" goes with"), std::string::npos) << e;
+  EXPECT_NE(error_of(R"({"grid": {"voxel_size": 0.002, "margin": -1}, "materials": [{"name": "tissue", "E": 5e4,
+      "nu": 0.3}], "shapes": [)" +
+                     SKIN + "}]}")
+                .find("margin must be >= 0"),
+            std::string::npos);
+}
+
 TEST(MeshShapes, OutputMeshesDefaultToTheMeshShapes) {
   const Scene scene = parse(scene_text("[" + SKIN + R"(}, {"type": "box", "min": [0, 0, 0], "max": [0.01, 0.01,
       0.01], "material": "bone"}])"));

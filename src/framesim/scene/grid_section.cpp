@@ -33,7 +33,7 @@ Eigen::Vector3i dims_covering(const Eigen::Vector3d& min, const Eigen::Vector3d&
 } // namespace
 
 image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::MaterialShape> shapes) {
-  node.allow_keys({"voxel_size", "bounds", "dims", "origin"});
+  node.allow_keys({"voxel_size", "bounds", "dims", "origin", "margin"});
   image::VoxelGrid grid;
   const JsonNode size = node.at("voxel_size");
   grid.spacing = size.scalar_or_vector3();
@@ -43,6 +43,8 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
   const auto dims = node.find("dims");
   if (bounds && dims)
     node.fail("give either \"bounds\" or \"dims\" (with \"origin\"), not both");
+  if ((bounds || dims) && node.has("margin"))
+    node.fail("\"margin\" goes with a grid sized from the shapes (no \"bounds\" or \"dims\")");
   if (bounds) {
     if (node.has("origin"))
       node.fail("\"origin\" goes with \"dims\"; with \"bounds\" the origin is bounds.min");
@@ -62,12 +64,17 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
       grid.dims[k] = static_cast<int>(items[static_cast<std::size_t>(k)].integer_in(1, 1'000'000'000));
     grid.origin = node.has("origin") ? node.at("origin").vector3() : Eigen::Vector3d::Zero();
   } else {
-    // Neither: the grid covers the union of the shapes' bounding boxes.
+    // Neither: the grid covers the union of the shapes' bounding boxes, plus an optional margin.
     if (node.has("origin"))
       node.fail("\"origin\" goes with \"dims\"");
     Eigen::AlignedBox3d box;
     for (const auto& s : shapes)
       box.extend(s.shape.bounding_box());
+    if (const auto margin = node.find("margin")) {
+      const Eigen::Vector3d m = margin->scalar_or_vector3();
+      margin->require((m.array() >= 0.0).all() && m.allFinite(), "margin must be >= 0 m");
+      box = Eigen::AlignedBox3d(box.min() - m, box.max() + m);
+    }
     grid.origin = box.min();
     grid.dims = dims_covering(box.min(), box.max(), grid.spacing, node);
   }
