@@ -105,6 +105,19 @@ TEST(MeshShapes, GridMarginPadsTheMeshBounds) {
             std::string::npos);
 }
 
+TEST(MeshShapes, GridFromTheMeshBoundsAndATargetVoxelCount) {
+  const Scene scene = parse(R"({"grid": {"voxel_count": 20000, "margin": 0.002}, "materials": [{"name": "tissue",
+      "E": 5e4, "nu": 0.3}], "shapes": [)" +
+                            SKIN + "}]}");
+  EXPECT_LE(scene.grid.voxel_count(), 20000);
+  EXPECT_GE(scene.grid.voxel_count(), 18000);
+  EXPECT_NEAR(scene.grid.origin.x(), -0.002, 1e-12);
+  const double h = scene.grid.spacing.x();
+  EXPECT_EQ(scene.grid.spacing, Eigen::Vector3d::Constant(h));
+  // The finger's box is 0.08 x 0.018 x 0.018 m; with the margin 0.084 x 0.022 x 0.022 m.
+  EXPECT_EQ(scene.grid.dims.x(), static_cast<int>(std::ceil(0.084 / h - 1e-9)));
+}
+
 TEST(MeshShapes, OutputMeshesDefaultToTheMeshShapes) {
   const Scene scene = parse(scene_text("[" + SKIN + R"(}, {"type": "box", "min": [0, 0, 0], "max": [0.01, 0.01,
       0.01], "material": "bone"}])"));

@@ -55,6 +55,47 @@ TEST(SceneGrid, DefaultBoundsAreTheShapesBoundingBoxes) {
   EXPECT_EQ(scene.grid.dims, Eigen::Vector3i(13, 6, 6)); // [0, 1.3] x [-0.05, 0.55]²
 }
 
+TEST(SceneGrid, VoxelCountSizesCubicVoxels) {
+  auto j = minimal_scene();
+  // The box is 1 x 0.5 x 0.5 m³ = 0.25 m³; 2,000 voxels → h = cbrt(0.25 / 2000) = 0.05 m exactly: 20 x 10 x 10.
+  j["grid"] = {{"voxel_count", 2000}, {"bounds", {{"min", {0, 0, 0}}, {"max", {1, 0.5, 0.5}}}}};
+  auto scene = parse(j);
+  EXPECT_EQ(scene.grid.dims, Eigen::Vector3i(20, 10, 10));
+  EXPECT_NEAR(scene.grid.spacing.x(), 0.05, 1e-12);
+  EXPECT_EQ(scene.grid.spacing.x(), scene.grid.spacing.y());
+  EXPECT_EQ(scene.grid.spacing.x(), scene.grid.spacing.z());
+  // Without bounds: the shapes' box plus the margin, never more voxels than asked, and close to it.
+  j["grid"] = {{"voxel_count", 100000}, {"margin", 0.1}};
+  j["shapes"].push_back({{"type", "sphere"}, {"centre", {1.0, 0.25, 0.25}}, {"radius", 0.3}, {"material", "stiff"}});
+  scene = parse(j);
+  EXPECT_LE(scene.grid.voxel_count(), 100000);
+  EXPECT_GE(scene.grid.voxel_count(), 90000);
+  EXPECT_TRUE(scene.grid.origin.isApprox(Eigen::Vector3d(-0.1, -0.15, -0.15)));
+  const Eigen::Vector3d covered = scene.grid.origin + scene.grid.spacing.cwiseProduct(scene.grid.dims.cast<double>());
+  EXPECT_TRUE((covered.array() >= Eigen::Array3d(1.4, 0.65, 0.65) - 1e-9).all()) << covered.transpose();
+  // A thin plate: rounding each axis up matters; the count still holds.
+  j = minimal_scene();
+  j["grid"] = {{"voxel_count", 1000}, {"bounds", {{"min", {0, 0, 0}}, {"max", {1, 1, 0.01}}}}};
+  scene = parse(j);
+  EXPECT_LE(scene.grid.voxel_count(), 1000);
+  EXPECT_GE(scene.grid.voxel_count(), 900);
+  EXPECT_EQ(scene.grid.dims.z(), 1);
+}
+
+TEST(SceneGrid, VoxelCountErrors) {
+  auto j = minimal_scene();
+  j["grid"] = {{"voxel_count", 1000}, {"voxel_size", 0.1}};
+  EXPECT_NE(framesim::testing::scene_error(j).find("either \"voxel_size\" or \"voxel_count\""), std::string::npos);
+  j["grid"] = {{"voxel_count", 1000}, {"dims", {10, 10, 10}}};
+  EXPECT_NE(framesim::testing::scene_error(j).find("with \"dims\" give \"voxel_size\""), std::string::npos);
+  j["grid"] = {{"voxel_count", 0}};
+  EXPECT_NE(framesim::testing::scene_error(j).find("/grid/voxel_count"), std::string::npos);
+  j["grid"] = {{"voxel_count", 2.5}};
+  EXPECT_NE(framesim::testing::scene_error(j).find("/grid/voxel_count"), std::string::npos);
+  j["grid"] = nlohmann::json::object();
+  EXPECT_NE(framesim::testing::scene_error(j).find("voxel_size"), std::string::npos);
+}
+
 TEST(SceneDefaults, FramesAndShapeFunctions) {
   auto j = minimal_scene();
   j.erase("frames");

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <vector>
@@ -225,11 +227,12 @@ private:
 
 TEST(Newton, StallAtRoundOffEndsAsConvergedAfterThreeIterations) {
   // |Δq| = 5e-7 <= 1e-6 max(1, |q|), −½ g·Δq = 2.5e-13 J below the energy's round-off, α < 1e-6: the solve is at
-  // round-off, and three such iterations in a row end it as CONVERGED_STEP instead of crawling to the cap.
+  // round-off, and three such iterations in a row end it as CONVERGED_ROUNDOFF instead of crawling to the cap.
   RoundOffFloor stuck(1e-6);
   Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 1.0);
   const solve::SolveReport report = solve::newton(stuck, q, {});
-  EXPECT_EQ(report.status, solve::SolveStatus::CONVERGED_STEP) << report.summary();
+  EXPECT_EQ(report.status, solve::SolveStatus::CONVERGED_ROUNDOFF) << report.summary();
+  EXPECT_TRUE(report.converged());
   EXPECT_EQ(report.iterations, 3) << report.summary();
   EXPECT_LT(std::abs(q[0] - 1.0), 1e-12);
 }
@@ -244,6 +247,65 @@ TEST(Newton, LargeStepsWithTinyProgressAreNotCalledConverged) {
   const solve::SolveReport report = solve::newton(far, q, options);
   EXPECT_EQ(report.status, solve::SolveStatus::MAX_ITERATIONS) << report.summary();
   EXPECT_FALSE(report.converged());
+}
+
+/// E(q) = ½ Σ a_i q_i², exact, with a gradient carrying deterministic pseudo-random noise of size `noise` that
+/// changes with q, as round-off in the force sums of stiff samples does. The noise is far above the gradient
+/// tolerance, so |g| cannot reach it; the energy, computed exactly, shows that the iterate cannot be improved.
+class NoisyGradient : public solve::Objective {
+public:
+  explicit NoisyGradient(double noise) : m_noise(noise) {}
+  Eigen::Index size() const override { return 5; }
+  double value(const Eigen::VectorXd& q) const override {
+    double e = 0.0;
+    for (int i = 0; i < 5; ++i)
+      e += 0.5 * a(i) * q[i] * q[i];
+    return e;
+  }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
+    Eigen::VectorXd g(5);
+    for (int i = 0; i < 5; ++i) {
+      // A hash of q's bits in [-1, 1]: any move changes the noise, as round-off does.
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &q[i], sizeof bits);
+      bits = (bits ^ (bits >> 29) ^ static_cast<std::uint64_t>(i + 1)) * 0x9E3779B97F4A7C15ULL;
+      const double unit = static_cast<double>(bits >> 11) / static_cast<double>(1ULL << 53);
+      g[i] = a(i) * q[i] + m_noise * (2.0 * unit - 1.0);
+    }
+    return g;
+  }
+  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
+    Eigen::SparseMatrix<double> H(5, 5);
+    for (int i = 0; i < 5; ++i)
+      H.insert(i, i) = a(i);
+    return H;
+  }
+
+private:
+  static double a(int i) { return 1.0 + 2.0 * i; }
+  double m_noise;
+};
+
+TEST(Newton, GradientAtItsRoundOffFloorEndsAsConvergedRoundOff) {
+  NoisyGradient noisy(1e-6);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(5, 1.0);
+  const solve::SolveReport report = solve::newton(noisy, q, {});
+  EXPECT_EQ(report.status, solve::SolveStatus::CONVERGED_ROUNDOFF) << report.summary();
+  EXPECT_LE(report.iterations, 10) << report.summary();
+  // The iterate is as close to the minimiser (0) as the noise allows: |q_i| <= noise / a_i, up to a few times.
+  EXPECT_LT(q.cwiseAbs().maxCoeff(), 5e-6) << q.transpose();
+  EXPECT_GT(report.gradient_norm, 1e-8 * report.initial_gradient_norm) << report.summary();
+  EXPECT_EQ(solve::to_string(report.status), "converged (round-off)");
+}
+
+TEST(Newton, NoiseAboveTheRoundOffGoalIsNotCalledConverged) {
+  // The same noise, 1e-2, is above √tol · |∇E(q₀)| = 1e-4 · 10.2: not round-off of a finished solve.
+  NoisyGradient noisy(1e-2);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(5, 1.0);
+  solve::NewtonOptions options;
+  options.max_iterations = 30;
+  const solve::SolveReport report = solve::newton(noisy, q, options);
+  EXPECT_FALSE(report.converged()) << report.summary();
 }
 
 } // namespace

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/scene_sections.hpp"
 
@@ -30,14 +31,55 @@ Eigen::Vector3i dims_covering(const Eigen::Vector3d& min, const Eigen::Vector3d&
   return dims;
 }
 
+/// Cubic voxel edge for a target voxel count over the box [min, max]: the smallest edge h whose covering grid
+/// (dims_covering) has at most `target` voxels. The continuous estimate cbrt(volume / target) is refined by
+/// bisection, because rounding each axis up adds voxels (a 1 x 1 x 0.01 m plate with target 1000 needs h = 0.1,
+/// not 0.0215).
+double edge_for_count(const Eigen::Vector3d& min, const Eigen::Vector3d& max, std::int64_t target) {
+  const Eigen::Vector3d extent = max - min;
+  const auto count = [&](double h) {
+    std::int64_t n = 1;
+    for (int k = 0; k < 3; ++k)
+      n *= static_cast<std::int64_t>(std::max(1.0, std::ceil(extent[k] / h - 1e-9)));
+    return n;
+  };
+  // An edge as long as the longest side gives one voxel; the volume estimate is a lower bound on the answer.
+  double hi = extent.maxCoeff();
+  double lo = std::min(hi, std::cbrt(extent.prod() / static_cast<double>(target)));
+  if (count(lo) <= target)
+    return lo;
+  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (count(mid) <= target ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 } // namespace
 
 image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::MaterialShape> shapes) {
-  node.allow_keys({"voxel_size", "bounds", "dims", "origin", "margin"});
+  node.allow_keys({"voxel_size", "voxel_count", "bounds", "dims", "origin", "margin"});
   image::VoxelGrid grid;
-  const JsonNode size = node.at("voxel_size");
-  grid.spacing = size.scalar_or_vector3();
-  size.require((grid.spacing.array() > 0.0).all(), "voxel_size must be > 0 m");
+  const auto count = node.find("voxel_count");
+  if (count) {
+    if (node.has("voxel_size"))
+      node.fail("give either \"voxel_size\" or \"voxel_count\" (a target number of voxels), not both");
+    if (node.has("dims"))
+      node.fail("\"voxel_count\" sizes the voxels of a region (\"bounds\", or the shapes' bounds); with \"dims\" "
+                "give \"voxel_size\"");
+  } else {
+    const JsonNode size = node.at("voxel_size");
+    grid.spacing = size.scalar_or_vector3();
+    size.require((grid.spacing.array() > 0.0).all(), "voxel_size must be > 0 m");
+  }
+  // With a target count, cubic voxels sized so the region's covering grid has at most that many voxels.
+  const auto size_from_count = [&](const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
+    if (count) {
+      const std::int64_t target = count->integer_in(1, MAX_SCENE_VOXELS);
+      grid.spacing = Eigen::Vector3d::Constant(edge_for_count(min, max, target));
+      logger().info("{}: voxel_count {} gives voxels of {:.6g} m", node.where(), target, grid.spacing.x());
+    }
+  };
 
   const auto bounds = node.find("bounds");
   const auto dims = node.find("dims");
@@ -55,6 +97,7 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
     max_node.require((max.array() > min.array()).all(),
                      fmt::format("bounds max must exceed min = {} on every axis", vec3(min)));
     grid.origin = min;
+    size_from_count(min, max);
     grid.dims = dims_covering(min, max, grid.spacing, node);
   } else if (dims) {
     if (!dims->json().is_array() || dims->json().size() != 3)
@@ -75,7 +118,10 @@ image::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Mater
       margin->require((m.array() >= 0.0).all() && m.allFinite(), "margin must be >= 0 m");
       box = Eigen::AlignedBox3d(box.min() - m, box.max() + m);
     }
+    if (count && !((box.max() - box.min()).array() > 0.0).all())
+      node.fail("the shapes' bounds are flat along an axis; give \"bounds\" or a \"margin\"");
     grid.origin = box.min();
+    size_from_count(box.min(), box.max());
     grid.dims = dims_covering(box.min(), box.max(), grid.spacing, node);
   }
 

@@ -15,6 +15,8 @@ std::string_view to_string(SolveStatus status) {
     return "converged (gradient)";
   case SolveStatus::CONVERGED_STEP:
     return "converged (step)";
+  case SolveStatus::CONVERGED_ROUNDOFF:
+    return "converged (round-off)";
   case SolveStatus::MAX_ITERATIONS:
     return "iteration cap reached";
   case SolveStatus::LINE_SEARCH_FAILED:
@@ -64,6 +66,11 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     return report;
   }
   const double gradient_goal = options.gradient_tolerance * std::max(1.0, report.initial_gradient_norm);
+  // Once the gradient is this far down, a line search that cannot lower the energy beyond round-off means the
+  // gradient left is round-off of the force sums (stiff inclusions put it far above the tolerance: the finger
+  // example floors at |g| = 7e-8 with forces of 5e5 N/m per sample), not an unfinished solve.
+  // Relative to the start only (no max(1, ·)), so that the rule does not depend on the units of the gradient.
+  const double noise_goal = std::sqrt(options.gradient_tolerance) * report.initial_gradient_norm;
   if (report.gradient_norm <= gradient_goal) {
     report.status = SolveStatus::CONVERGED_GRADIENT;
     return report;
@@ -123,20 +130,27 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     }
     report.step_norm = alpha * dq.norm();
     if (!accepted) {
-      // At round-off level the energy cannot decrease any more: converged if the full step was tiny.
+      // At round-off level the energy cannot decrease any more: converged if the full step was tiny, or if the
+      // gradient has dropped far enough that what is left of it is round-off.
       if (dq.norm() <= options.step_tolerance * std::max(1.0, q.norm())) {
         report.status = SolveStatus::CONVERGED_STEP;
+        return report;
+      }
+      if (report.gradient_norm <= noise_goal) {
+        report.status = SolveStatus::CONVERGED_ROUNDOFF;
         return report;
       }
       report.status = SolveStatus::LINE_SEARCH_FAILED;
       return report;
     }
-    // Stalled at round-off: the Newton model promises a decrease (−½ g·Δq) the energy cannot resolve, the step is
-    // small, and only a vanishing fraction of it was accepted, STALLED_ITERATIONS times in a row. Round-off in stiff
-    // samples can floor |g| above the gradient tolerance; a load step that starts at the previous equilibrium
-    // would otherwise crawl to the iteration cap with steps of 1e-19.
-    const bool stalled_now =
-        alpha < STALLED_ALPHA && -0.5 * slope <= resolvable && dq.norm() <= ROUNDOFF_STEP * std::max(1.0, q.norm());
+    // Stalled at round-off: only a vanishing fraction of the step was accepted, it changed the energy by no more
+    // than round-off, and either the Newton model promises a decrease (−½ g·Δq) the energy cannot resolve with a
+    // small step, or the gradient has already dropped to noise_goal; STALLED_ITERATIONS times in a row. Round-off
+    // in stiff samples can floor |g| above the gradient tolerance; a load step that starts at the previous
+    // equilibrium would otherwise crawl to the iteration cap with steps of 1e-19.
+    const bool unresolvable_model = -0.5 * slope <= resolvable && dq.norm() <= ROUNDOFF_STEP * std::max(1.0, q.norm());
+    const bool stalled_now = alpha < STALLED_ALPHA && energy - trial_energy <= resolvable &&
+                             (unresolvable_model || report.gradient_norm <= noise_goal);
     stalled = stalled_now ? stalled + 1 : 0;
     q = trial;
     energy = trial_energy;
@@ -154,7 +168,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       return report;
     }
     if (stalled >= STALLED_ITERATIONS) {
-      report.status = SolveStatus::CONVERGED_STEP;
+      report.status = SolveStatus::CONVERGED_ROUNDOFF;
       return report;
     }
     // The full Newton step estimates the distance to the solution: once it is below the tolerance the iterate is

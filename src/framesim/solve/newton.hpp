@@ -13,7 +13,8 @@ namespace framesim::solve {
 struct NewtonOptions {
   int max_iterations = 50;
   double gradient_tolerance = 1e-8; ///< converged when |∇E| <= tol · max(1, |∇E(q₀)|) ...
-  double step_tolerance = 1e-12;    ///< ... or when the Newton step |Δq| <= tol · max(1, |q|)
+  double step_tolerance = 1e-12;    ///< ... or when the Newton step |Δq| <= tol · max(1, |q|), or at round-off:
+                                    ///< |∇E| <= √tol · |∇E(q₀)| and the energy cannot be lowered further
   double armijo = 1e-4;             ///< sufficient decrease: E(q + αΔq) <= E(q) + armijo·α·∇E·Δq
   double backtrack = 0.5;           ///< α ← backtrack·α
   int max_line_search_steps = 40;
@@ -23,6 +24,7 @@ struct NewtonOptions {
 enum class SolveStatus {
   CONVERGED_GRADIENT,  ///< gradient norm below tolerance
   CONVERGED_STEP,      ///< Newton step below tolerance
+  CONVERGED_ROUNDOFF,  ///< the energy cannot be lowered beyond round-off and the gradient left is round-off
   MAX_ITERATIONS,      ///< iteration cap reached
   LINE_SEARCH_FAILED,  ///< no step length decreased the energy
   NOT_FINITE,          ///< NaN or inf in the energy, gradient or step at the start or after a step
@@ -43,7 +45,8 @@ struct SolveReport {
   int line_search_backtracks = 0; ///< total over all iterations
   int regularisations = 0;        ///< iterations that needed a diagonal shift to factorise
   [[nodiscard]] bool converged() const {
-    return status == SolveStatus::CONVERGED_GRADIENT || status == SolveStatus::CONVERGED_STEP;
+    return status == SolveStatus::CONVERGED_GRADIENT || status == SolveStatus::CONVERGED_STEP ||
+           status == SolveStatus::CONVERGED_ROUNDOFF;
   }
   /// One line for logs and error messages, e.g. "converged (gradient) in 4 iterations, |g| = 3.1e-11".
   [[nodiscard]] std::string summary() const;
