@@ -3,6 +3,7 @@
 /// block of 1 cm voxels with 20 quadratic frames (the default frame type) and a clamped end.
 #include <benchmark/benchmark.h>
 
+#include "framesim/image/mesh_primitives.hpp"
 #include "framesim/scene/embedded_mesh.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
@@ -11,30 +12,7 @@ namespace {
 
 using namespace framesim;
 
-/// The surface of the box [lo, hi], each face split n × n into 2n² triangles: 6 (n + 1)² vertices.
-image::TriangleMesh box_surface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n) {
-  image::TriangleMesh mesh;
-  for (int axis = 0; axis < 3; ++axis)
-    for (const int side : {0, 1}) {
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      const auto base = static_cast<std::int32_t>(mesh.vertices.size());
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          Eigen::Vector3d p;
-          p[axis] = side ? hi[axis] : lo[axis];
-          p[u] = lo[u] + (hi[u] - lo[u]) * i / n;
-          p[w] = lo[w] + (hi[w] - lo[w]) * j / n;
-          mesh.vertices.push_back(p);
-        }
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const std::int32_t a = base + j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-          mesh.triangles.push_back(side ? std::array<std::int32_t, 3>{a, b, d} : std::array<std::int32_t, 3>{a, d, b});
-          mesh.triangles.push_back(side ? std::array<std::int32_t, 3>{a, d, c} : std::array<std::int32_t, 3>{a, c, d});
-        }
-    }
-  return mesh;
-}
+using image::box_surface;
 
 struct Block {
   scene::Scene scene = scene::parse_scene(R"({

@@ -1,84 +1,19 @@
 #pragma once
-/// Triangle meshes generated in code for the mesh tests: icosphere, torus, cube and its broken variants.
+/// Triangle meshes for the mesh tests: the library's icosphere and torus, a cube with a known face order and its
+/// broken variants.
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <map>
-#include <numbers>
 #include <utility>
 
+#include "framesim/image/mesh_primitives.hpp"
 #include "framesim/image/mesh_topology.hpp"
 #include "framesim/image/triangle_mesh.hpp"
 
 namespace framesim::image::testing {
 
-/// Icosahedron subdivided `levels` times and projected on the sphere (20·4^levels triangles, outward).
-inline TriangleMesh icosphere(double radius, int levels, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  const double g = (1.0 + std::sqrt(5.0)) / 2.0;
-  TriangleMesh m;
-  m.vertices = {{-1, g, 0},  {1, g, 0},  {-1, -g, 0}, {1, -g, 0}, {0, -1, g},  {0, 1, g},
-                {0, -1, -g}, {0, 1, -g}, {g, 0, -1},  {g, 0, 1},  {-g, 0, -1}, {-g, 0, 1}};
-  for (auto& v : m.vertices)
-    v.normalize();
-  m.triangles = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                 {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
-  for (int level = 0; level < levels; ++level) {
-    std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> mid;
-    const auto midpoint = [&](std::int32_t a, std::int32_t b) {
-      const auto key = std::minmax(a, b);
-      const auto it = mid.find(key);
-      if (it != mid.end())
-        return it->second;
-      const auto id = static_cast<std::int32_t>(m.vertices.size());
-      m.vertices.push_back(
-          (m.vertices[static_cast<std::size_t>(a)] + m.vertices[static_cast<std::size_t>(b)]).normalized());
-      mid.emplace(key, id);
-      return id;
-    };
-    std::vector<std::array<std::int32_t, 3>> next;
-    next.reserve(4 * m.triangles.size());
-    for (const auto& t : m.triangles) {
-      const std::int32_t ab = midpoint(t[0], t[1]);
-      const std::int32_t bc = midpoint(t[1], t[2]);
-      const std::int32_t ca = midpoint(t[2], t[0]);
-      next.push_back({t[0], ab, ca});
-      next.push_back({t[1], bc, ab});
-      next.push_back({t[2], ca, bc});
-      next.push_back({ab, bc, ca});
-    }
-    m.triangles = std::move(next);
-  }
-  for (auto& v : m.vertices)
-    v = centre + radius * v;
-  if (signed_volume(m) < 0.0)
-    for (auto& t : m.triangles)
-      std::swap(t[1], t[2]);
-  return m;
-}
-
-/// Torus around the z axis: major radius R, minor radius r, nu × nv quads split in two (outward).
-inline TriangleMesh torus(double major, double minor, int nu, int nv,
-                          const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
-  TriangleMesh m;
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      const double u = 2.0 * std::numbers::pi * i / nu;
-      const double v = 2.0 * std::numbers::pi * j / nv;
-      m.vertices.push_back(centre + Eigen::Vector3d((major + minor * std::cos(v)) * std::cos(u),
-                                                    (major + minor * std::cos(v)) * std::sin(u), minor * std::sin(v)));
-    }
-  const auto id = [&](int i, int j) { return static_cast<std::int32_t>(((i + nu) % nu) * nv + (j + nv) % nv); };
-  for (int i = 0; i < nu; ++i)
-    for (int j = 0; j < nv; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  if (signed_volume(m) < 0.0)
-    for (auto& t : m.triangles)
-      std::swap(t[1], t[2]);
-  return m;
-}
+using image::icosphere; // library primitives (image/mesh_primitives.hpp), named here for the tests
+using image::torus;
 
 /// Axis-aligned box [lo, hi] with 8 shared vertices and 12 outward triangles; face f (−x, +x, −y, +y, −z, +z) is
 /// triangles 2f and 2f + 1.

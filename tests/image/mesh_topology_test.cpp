@@ -45,6 +45,30 @@ TEST(MeshTopology, SphereAndTorusAreClosedWithEulerCharacteristic) {
   }
 }
 
+TEST(MeshPrimitives, BoxSurfaceWeldsClosedWithExactVolumeAndArea) {
+  const TriangleMesh box = box_surface({-0.1, 0.2, 0.3}, {0.4, 0.5, 1.3}, 3); // 0.5 × 0.3 × 1.0
+  EXPECT_EQ(box.triangle_count(), 12u * 9u);
+  EXPECT_EQ(box.vertex_count(), 6u * 16u);
+  EXPECT_FALSE(analyse_topology(box).closed()); // each face has its own vertices
+  const TriangleMesh welded = weld_vertices(box, 1e-12);
+  const MeshTopology t = analyse_topology(welded);
+  EXPECT_TRUE(t.oriented());
+  EXPECT_EQ(t.degenerate_triangles, 0);
+  EXPECT_NEAR(signed_volume(welded), 0.15, 1e-14);
+  EXPECT_NEAR(surface_area(box), 2.0 * (0.15 + 0.5 + 0.3), 1e-14);
+  // Every vertex normal of a face points along that face's outward axis.
+  const auto normals = vertex_normals(box);
+  for (std::size_t v = 0; v < box.vertex_count(); ++v)
+    EXPECT_NEAR(normals[v].cwiseAbs().maxCoeff(), 1.0, 1e-12) << v;
+}
+
+TEST(MeshPrimitives, BadArgumentsAreInternalErrors) {
+  EXPECT_THROW((void)box_surface({0, 0, 0}, {1, 0, 1}, 2), InternalError);
+  EXPECT_THROW((void)box_surface({0, 0, 0}, {1, 1, 1}, 0), InternalError);
+  EXPECT_THROW((void)icosphere(-1.0, 2), InternalError);
+  EXPECT_THROW((void)torus(0.3, 1.0, 24, 12), InternalError);
+}
+
 TEST(MeshTopology, RemovedFaceGivesFourBoundaryEdges) {
   TriangleMesh c = cube({0, 0, 0}, {1, 1, 1});
   c.triangles.erase(c.triangles.begin() + 10, c.triangles.end()); // drop +z

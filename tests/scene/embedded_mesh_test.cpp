@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "framesim/core/error.hpp"
+#include "framesim/image/mesh_primitives.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/scene/embedded_mesh.hpp"
 #include "framesim/scene/energy_placement.hpp"
@@ -18,35 +19,7 @@ Scene cantilever(const std::vector<std::string>& overrides) {
   return load_scene(testing::source_dir() / "examples" / "cantilever.json", overrides);
 }
 
-/// The surface of the box [lo, hi] as 12 triangles per face split n × n (outward counter-clockwise).
-image::TriangleMesh box_surface(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int n) {
-  image::TriangleMesh mesh;
-  for (int axis = 0; axis < 3; ++axis)
-    for (const int side : {0, 1}) {
-      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-      const auto base = static_cast<std::int32_t>(mesh.vertices.size());
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          Eigen::Vector3d p;
-          p[axis] = side ? hi[axis] : lo[axis];
-          p[u] = lo[u] + (hi[u] - lo[u]) * i / n;
-          p[w] = lo[w] + (hi[w] - lo[w]) * j / n;
-          mesh.vertices.push_back(p);
-        }
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const std::int32_t a = base + j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-          if (side) {
-            mesh.triangles.push_back({a, b, d});
-            mesh.triangles.push_back({a, d, c});
-          } else {
-            mesh.triangles.push_back({a, d, b});
-            mesh.triangles.push_back({a, c, d});
-          }
-        }
-    }
-  return mesh;
-}
+using image::box_surface;
 
 /// DOFs moving every frame by x ↦ F x + b.
 Eigen::VectorXd affine_motion(const Simulation& simulation, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
