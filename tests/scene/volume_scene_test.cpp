@@ -99,10 +99,72 @@ TEST(VolumeScene, BadVolumeInputNamesTheKey) {
   e = error_in(dir,
                "{" + MATERIALS + R"(, "material_image": {"labels": "labels.mha", "E": "labels.mha", "table": {}}})");
   EXPECT_NE(e.find("either \"labels\""), std::string::npos) << e;
-  e = error_in(dir, "{" + MATERIALS + R"(, "shapes": [], "material_image": {"E": "labels.mha"}})");
-  EXPECT_NE(e.find("not both"), std::string::npos) << e;
+  e = error_in(dir, R"({"shapes": [{"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "material": "meat"}],
+      "material_image": {"E": "labels.mha"}})");
+  EXPECT_NE(e.find("materials"), std::string::npos) << e; // shapes name materials
   e = error_in(dir, R"({"grid": {"voxel_size": 1}, "material_image": {"E": "labels.mha"}})");
   EXPECT_NE(e.find("brings its own grid"), std::string::npos) << e;
+}
+
+TEST(VolumeScene, ShapesArePaintedOverALabelImage) {
+  // A stiff implant (a box of "bone") drawn into the steak, partly sticking out of it into the air.
+  const Scene plain = load_scene(testing::source_dir() / "examples" / "steak.json");
+  const std::vector<std::string> implant = {
+      R"(shapes=[{"type": "box", "min": [-0.02, -0.02, -0.05], "max": [0.02, 0.02, 0.05], "material": "bone"}])"};
+  const Scene scene = load_scene(testing::source_dir() / "examples" / "steak.json", implant);
+  ASSERT_TRUE(scene.volume);
+  ASSERT_EQ(scene.shapes.size(), 1u);
+  const Precomputation a = precompute(plain, /*frames=*/false);
+  const Precomputation b = precompute(scene, /*frames=*/false);
+  EXPECT_EQ(b.material.label_names, a.material.label_names); // a label image: labels stay the material indices
+  const int bone = 2;
+  std::int64_t painted = 0, unchanged = 0, added = 0;
+  for (std::int64_t v = 0; v < scene.grid.voxel_count(); ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    const Eigen::Vector3d c = scene.grid.centre(scene.grid.coords(v));
+    const bool in_box = (c.array().abs() < Eigen::Array3d(0.02, 0.02, 0.05)).all();
+    if (in_box) {
+      ASSERT_EQ(b.material.label[i], bone) << v;
+      ASSERT_EQ(b.material.youngs_modulus[i], scene.materials[bone].youngs_modulus);
+      ++painted;
+      added += a.material.inside[i] == 0;
+    } else {
+      ASSERT_EQ(b.material.label[i], a.material.label[i]) << v;
+      ASSERT_EQ(b.material.youngs_modulus[i], a.material.youngs_modulus[i]);
+      ++unchanged;
+    }
+  }
+  EXPECT_EQ(painted, 16 * 16 * 14); // 4 cm / 2.5 mm voxels across, the whole 14-voxel thickness
+  EXPECT_GT(added, 0);              // the box sticks out of the slab: air voxels become bone
+  EXPECT_EQ(b.material.inside_count(), a.material.inside_count() + added);
+}
+
+TEST(VolumeScene, ShapesOverAnImageOfEGetLabelsOfTheirOwn) {
+  const auto dir = testing::fresh_temp_dir();
+  image::VoxelGrid grid;
+  grid.dims = {6, 4, 3};
+  grid.spacing = Eigen::Vector3d::Constant(0.01);
+  io::write_metaimage(grid, std::vector<double>(static_cast<std::size_t>(grid.voxel_count()), 1e6), dir / "e.mhd");
+  const std::string shapes = R"(, "frames": {"count": 2}, "shapes": [{"type": "box", "min": [0, 0, 0],
+      "max": [0.02, 0.04, 0.03], "material": "bone"}]})";
+  const Scene scene = parse_in(dir, "{" + MATERIALS + R"(, "material_image": {"E": "e.mhd"})" + shapes);
+  const Precomputation pre = precompute(scene, /*frames=*/false);
+  EXPECT_EQ(pre.material.label_names, (std::vector<std::string>{"volume", "meat", "fat", "bone"}));
+  EXPECT_EQ(pre.material.label[0], 3); // x = 0.005: in the box
+  EXPECT_EQ(pre.material.youngs_modulus[0], 2e10);
+  EXPECT_EQ(pre.material.label[static_cast<std::size_t>(grid.index({5, 0, 0}))], 0); // the image's
+  // A shape that misses the image entirely is an error naming it.
+  const Scene off = parse_in(dir, "{" + MATERIALS + R"(, "material_image": {"E": "e.mhd"}, "frames": {"count": 2},
+      "shapes": [{"type": "sphere", "centre": [5, 5, 5], "radius": 0.1, "material": "bone"}]})");
+  try {
+    (void)precompute(off, /*frames=*/false);
+    ADD_FAILURE() << "a shape outside the image was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no voxel centre of the material image lies inside any shape"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("/shapes/0"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace

@@ -37,16 +37,9 @@ void check_value(double value, bool ok, const MaterialShape& shape, std::string_
                                value, vec3(centre), ijk.x(), ijk.y(), ijk.z(), rule));
 }
 
-} // namespace
-
-MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
-                               std::span<const MaterialShape> shapes) {
-  for (const auto& s : shapes)
-    FRAMESIM_CHECK(s.material >= 0 && static_cast<std::size_t>(s.material) < materials.size(),
-                   "{}: material index {} out of range (materials: {})", s.where, s.material, materials.size());
-
-  // Pass 1: owner[v] = index of the last shape containing the centre of v. Each shape visits only the voxels
-  // of its bounding box, so the cost is the sum of the shapes' bounding-box volumes, not voxels × shapes.
+/// Pass 1: owner[v] = index of the last shape containing the centre of v, or -1. Each shape visits only the voxels
+/// of its bounding box, so the cost is the sum of the shapes' bounding-box volumes, not voxels × shapes.
+std::vector<std::int32_t> shape_owners(const image::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
   const auto n = static_cast<std::size_t>(grid.voxel_count());
   std::vector<std::int32_t> owner(n, -1);
   for (std::size_t s = 0; s < shapes.size(); ++s) {
@@ -77,14 +70,17 @@ MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Mat
             owner[static_cast<std::size_t>(grid.index(ijk))] = static_cast<std::int32_t>(s);
         }
   }
+  return owner;
+}
 
-  // Pass 2: material values at the owned voxels.
-  MaterialImage image = MaterialImage::empty(grid);
-  image.label_names.reserve(materials.size());
-  for (const auto& m : materials)
-    image.label_names.push_back(m.name);
-  std::int64_t inside = 0;
-  for (std::size_t v = 0; v < n; ++v) {
+/// Pass 2: the material values of the owned voxels, written into `image` with label = label_offset + material
+/// index. Returns the number of voxels painted.
+std::int64_t paint_owned(MaterialImage& image, const std::vector<std::int32_t>& owner,
+                         std::span<const Material> materials, std::span<const MaterialShape> shapes,
+                         std::int32_t label_offset) {
+  const image::VoxelGrid& grid = image.grid;
+  std::int64_t painted = 0;
+  for (std::size_t v = 0; v < owner.size(); ++v) {
     if (owner[v] < 0)
       continue;
     const MaterialShape& shape = shapes[static_cast<std::size_t>(owner[v])];
@@ -101,24 +97,67 @@ MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Mat
     image.poisson_ratio[v] = nu;
     image.density[v] = rho;
     image.inside[v] = 1;
-    image.label[v] = shape.material;
-    ++inside;
+    image.label[v] = label_offset + shape.material;
+    ++painted;
   }
+  return painted;
+}
 
-  if (inside == 0) {
-    std::string list;
-    for (const auto& s : shapes) {
-      const Eigen::AlignedBox3d box = s.shape.bounding_box();
-      list += fmt::format("\n  {} ({}): bounding box {} .. {}", s.where, s.shape.type_name(), vec3(box.min()),
-                          vec3(box.max()));
-    }
-    if (shapes.empty())
-      list = " none";
-    throw InputError(fmt::format("empty image: no voxel centre lies inside any shape; grid {}x{}x{} voxels of {} m "
-                                 "from {} to {} m; shapes:{}",
-                                 grid.dims.x(), grid.dims.y(), grid.dims.z(), vec3(grid.spacing), vec3(grid.origin),
-                                 vec3(grid.upper()), list));
+/// The shapes and the grid, for "no voxel inside" messages.
+std::string shapes_and_grid(const image::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
+  std::string list;
+  for (const auto& s : shapes) {
+    const Eigen::AlignedBox3d box = s.shape.bounding_box();
+    list += fmt::format("\n  {} ({}): bounding box {} .. {}", s.where, s.shape.type_name(), vec3(box.min()),
+                        vec3(box.max()));
   }
+  if (shapes.empty())
+    list = " none";
+  return fmt::format("grid {}x{}x{} voxels of {} m from {} to {} m; shapes:{}", grid.dims.x(), grid.dims.y(),
+                     grid.dims.z(), vec3(grid.spacing), vec3(grid.origin), vec3(grid.upper()), list);
+}
+
+void check_material_indices(std::span<const Material> materials, std::span<const MaterialShape> shapes) {
+  for (const auto& s : shapes)
+    FRAMESIM_CHECK(s.material >= 0 && static_cast<std::size_t>(s.material) < materials.size(),
+                   "{}: material index {} out of range (materials: {})", s.where, s.material, materials.size());
+}
+
+} // namespace
+
+MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
+                               std::span<const MaterialShape> shapes) {
+  check_material_indices(materials, shapes);
+  MaterialImage image = MaterialImage::empty(grid);
+  image.label_names.reserve(materials.size());
+  for (const auto& m : materials)
+    image.label_names.push_back(m.name);
+  if (paint_owned(image, shape_owners(grid, shapes), materials, shapes, 0) == 0)
+    throw InputError(
+        fmt::format("empty image: no voxel centre lies inside any shape; {}", shapes_and_grid(grid, shapes)));
+  return image;
+}
+
+MaterialImage paint_shapes(MaterialImage image, std::span<const Material> materials,
+                           std::span<const MaterialShape> shapes) {
+  check_material_indices(materials, shapes);
+  if (shapes.empty())
+    return image;
+  // A label image's labels are already the material indices; otherwise the materials get labels of their own
+  // after the image's (an image of E has the single label "volume").
+  std::vector<std::string> names;
+  for (const auto& m : materials)
+    names.push_back(m.name);
+  std::int32_t offset = 0;
+  if (image.label_names != names) {
+    offset = static_cast<std::int32_t>(image.label_names.size());
+    image.label_names.insert(image.label_names.end(), names.begin(), names.end());
+  }
+  const std::int64_t painted = paint_owned(image, shape_owners(image.grid, shapes), materials, shapes, offset);
+  if (painted == 0)
+    throw InputError(fmt::format("no voxel centre of the material image lies inside any shape; {}",
+                                 shapes_and_grid(image.grid, shapes)));
+  logger().info("shapes painted over the material image: {} voxels", painted);
   return image;
 }
 

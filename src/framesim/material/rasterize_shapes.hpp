@@ -24,4 +24,16 @@ namespace framesim::material {
 MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
                                std::span<const MaterialShape> shapes);
 
+/// Paints `shapes` over an existing material image (the scene path of a /material_image with /shapes: an implant
+/// or a tumour drawn into a CT volume). Voxels whose CENTRE lies inside a shape take the last such shape's material,
+/// inside or outside before; all other voxels keep theirs. When image.label_names are the material names (a label
+/// image), labels stay the material indices; otherwise (an image of E, labelled "volume") the material names are
+/// appended to label_names and a painted voxel's label is the image's label count plus the material index.
+///
+/// @throws InputError as rasterize_shapes for out-of-range values, and naming the shapes and the grid when no voxel
+///         centre of the image lies inside any of them.
+/// Precondition (FRAMESIM_CHECK): every material index is valid.
+MaterialImage paint_shapes(MaterialImage image, std::span<const Material> materials,
+                           std::span<const MaterialShape> shapes);
+
 } // namespace framesim::material

@@ -26,7 +26,8 @@ private:
 Precomputation precompute(const Scene& scene, bool frames) {
   Precomputation out;
   Stopwatch clock;
-  out.material = scene.volume ? *scene.volume : material::rasterize_shapes(scene.grid, scene.materials, scene.shapes);
+  out.material = scene.volume ? material::paint_shapes(*scene.volume, scene.materials, scene.shapes)
+                              : material::rasterize_shapes(scene.grid, scene.materials, scene.shapes);
   out.timings.push_back({"material", clock.lap()});
   logger().info("material image: {} x {} x {} voxels, {} inside ({:.3f} s)", scene.grid.dims.x(), scene.grid.dims.y(),
                 scene.grid.dims.z(), out.material.inside_count(), out.timings.back().seconds);

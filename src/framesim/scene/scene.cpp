@@ -68,16 +68,16 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   (void)root.string_or("description", "");
 
   // Materials first (shapes name them), then shapes (a grid without bounds covers them), then the grid.
-  // A volume image (/material_image) replaces the shapes and brings its own grid.
+  // A volume image (/material_image) brings its own grid; shapes, if given, are painted over it.
   if (const auto image = root.find("material_image")) {
-    if (root.has("shapes"))
-      root.fail("give either \"shapes\" or \"material_image\", not both");
     if (root.has("grid"))
       root.fail("\"grid\" goes with \"shapes\"; a \"material_image\" brings its own grid (origin, spacing, size)");
-    if (root.has("materials") || image->has("labels"))
+    if (root.has("materials") || image->has("labels") || root.has("shapes"))
       scene.materials = read_materials(root.at("materials"));
     scene.volume = read_material_image(*image, scene.materials, scene.directory);
     scene.grid = scene.volume->grid;
+    if (const auto shapes = root.find("shapes"))
+      scene.shapes = read_shapes(*shapes, scene.materials, scene.directory);
   } else {
     scene.materials = read_materials(root.at("materials"));
     scene.shapes = read_shapes(root.at("shapes"), scene.materials, scene.directory);

@@ -39,7 +39,8 @@ struct Scene {
   image::VoxelGrid grid;                       ///< metres
   std::vector<material::Material> materials;   ///< in file order; shapes refer to them by index
   std::vector<material::MaterialShape> shapes; ///< in file order (later shapes override earlier ones)
-  /// /material_image: the material read from a volume image (then `shapes` is empty and `grid` is the image's).
+  /// /material_image: the material read from a volume image (then `grid` is the image's, and `shapes`, if any,
+  /// are painted over it: material::paint_shapes).
   std::shared_ptr<const material::MaterialImage> volume;
 
   sampling::PlacementOptions placement;           ///< automatic frames
