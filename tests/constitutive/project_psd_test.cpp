@@ -61,7 +61,8 @@ TEST_P(LawProjectedTangent, IsPsdAndEqualsTheProjectedExactTangent) {
       const Matrix9d exact = first_piola_derivative(kind, F, lame);
       const Matrix9d projected = first_piola_derivative(kind, F, lame, true);
       EXPECT_GE(min_eigenvalue(projected), -1e-9 * projected.norm());
-      EXPECT_EQ(projected, project_psd(exact));
+      // Laws with a closed-form eigensystem (corotational) project analytically: equal up to round-off.
+      EXPECT_LE((projected - project_psd(exact)).norm(), 1e-10 * exact.norm()) << to_string(kind);
       EXPECT_EQ(evaluate(kind, F, lame, true).dPdF, projected);
     }
 }

@@ -1,7 +1,9 @@
 #include "framesim/constitutive/corotational.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "framesim/constitutive/polar_decomposition.hpp"
-#include "framesim/constitutive/project_psd.hpp"
 #include "framesim/constitutive/rotation_variant_svd.hpp"
 
 namespace framesim::constitutive {
@@ -18,12 +20,31 @@ Eigen::Matrix3d stress_of(const Eigen::Matrix3d& F, const Eigen::Matrix3d& R, co
   return 2.0 * lame.mu * (F - R) + lame.lambda * (svd.sigma.sum() - 3.0) * R;
 }
 
+/// The tangent in closed form, with its eigensystem (Smith et al. 2019, "Analytic eigensystems for isotropic
+/// distortion energies"): ∂R/∂F = Σ_k 2/(σ_a + σ_b) t_k t_kᵀ over the three twist modes t_k = vec(u_a v_bᵀ −
+/// u_b v_aᵀ)/√2, which are orthonormal and orthogonal to vec(R). So H = 2μ I + λ r rᵀ + c ∂R/∂F, c = λ tr(S − I)
+/// − 2μ, has the eigenvalues 2μ + 2c/(σ_a + σ_b) on the twist modes and 2μ, 2μ, 2μ, 2μ, 2μ, 2μ + 3λ > 0 on the
+/// other six. The PSD projection clamps only the twist eigenvalues at 0: no 9×9 eigendecomposition.
 Matrix9d tangent_of(const Eigen::Matrix3d& R, const RotationVariantSvd& svd, const LameParameters& lame, bool project) {
   const Vector9d r = flatten(R);
   Matrix9d H = 2.0 * lame.mu * Matrix9d::Identity();
   H.noalias() += lame.lambda * r * r.transpose();
-  H.noalias() += (lame.lambda * (svd.sigma.sum() - 3.0) - 2.0 * lame.mu) * rotation_derivative(svd);
-  return project ? constitutive::project_psd(H) : H;
+  const double c = lame.lambda * (svd.sigma.sum() - 3.0) - 2.0 * lame.mu;
+  const double floor = 1e-12 * std::max(svd.sigma.cwiseAbs().maxCoeff(), 1.0);
+  constexpr int PAIRS[3][2] = {{0, 1}, {1, 2}, {0, 2}};
+  for (const auto& pair : PAIRS) {
+    const int a = pair[0];
+    const int b = pair[1];
+    double sum = svd.sigma[a] + svd.sigma[b];
+    if (std::abs(sum) < floor) // as rotation_derivative()
+      sum = sum < 0.0 ? -floor : floor;
+    const double twist = c * 2.0 / sum; // this mode's eigenvalue is 2μ + twist
+    const double weight = project ? std::max(twist, -2.0 * lame.mu) : twist;
+    const Vector9d t =
+        flatten((svd.U.col(a) * svd.V.col(b).transpose() - svd.U.col(b) * svd.V.col(a).transpose()) / std::sqrt(2.0));
+    H.noalias() += weight * t * t.transpose();
+  }
+  return H;
 }
 
 } // namespace

@@ -39,6 +39,22 @@ std::int64_t BlockPattern::block(std::int32_t i, std::int32_t j) const {
   return static_cast<std::int64_t>(it - m_rows.begin());
 }
 
+void BlockPattern::mirror_upper(std::span<double> values) const {
+  FRAMESIM_CHECK(values.size() == value_count(), "{} block values for a pattern of {}", values.size(), value_count());
+  const auto n = static_cast<std::size_t>(m_block_size);
+  for (std::int32_t j = 0; j < m_frame_count; ++j)
+    for (std::size_t b = m_start[static_cast<std::size_t>(j)]; b < m_start[static_cast<std::size_t>(j) + 1]; ++b) {
+      const std::int32_t i = m_rows[b];
+      if (i <= j)
+        continue; // (i, j) with i > j is a lower block: the transpose of (j, i)
+      const double* upper = values.data() + static_cast<std::size_t>(block(j, i)) * n * n;
+      double* lower = values.data() + b * n * n;
+      for (std::size_t c = 0; c < n; ++c)
+        for (std::size_t r = 0; r < n; ++r)
+          lower[r + n * c] = upper[c + n * r];
+    }
+}
+
 Eigen::SparseMatrix<double> BlockPattern::assemble(std::span<const double> values) const {
   FRAMESIM_CHECK(values.size() == value_count(), "{} block values for a pattern of {}", values.size(), value_count());
   const Eigen::Index n = m_block_size;

@@ -34,6 +34,10 @@ public:
   /// The block index of pair (row frame i, column frame j); −1 when they do not couple.
   [[nodiscard]] std::int64_t block(std::int32_t i, std::int32_t j) const;
 
+  /// Sets every lower block (i, j), i > j, to the transpose of the upper block (j, i): for symmetric matrices whose
+  /// assembly only accumulated the upper blocks (i <= j).
+  void mirror_upper(std::span<double> values) const;
+
   /// The sparse matrix, (frame_count·n)², whose blocks hold `values` (value_count() doubles, layout above).
   [[nodiscard]] Eigen::SparseMatrix<double> assemble(std::span<const double> values) const;
 

@@ -11,6 +11,8 @@
 #include <tbb/parallel_reduce.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/energy/hessian_blocks.hpp"
+#include "framesim/kinematics/monomial_basis.hpp"
 #include "framesim/quadrature/cubature.hpp"
 
 namespace framesim::energy {
@@ -178,34 +180,60 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) con
   const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   tbb::enumerable_thread_specific<std::vector<double>> local(
       [&] { return std::vector<double>(m_pattern.value_count(), 0.0); });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-    std::vector<double>& blocks = local.local();
-    std::vector<kinematics::DeformationGradientBlock> B;
-    for (std::size_t j = range.begin(); j != range.end(); ++j) {
-      const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
-      const int k = m_map.influence_count(j);
-      B.resize(static_cast<std::size_t>(k));
-      const auto s = static_cast<std::size_t>(m_point_sample[j]);
-      for (int a = 0; a < k; ++a) {
-        B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(j, a);
-        if (m_reduced_shear)
+  if (!m_reduced_shear) {
+    // J_aᵀ C J_b from the Kronecker structure of the Jacobians (energy/hessian_blocks.hpp).
+    kinematics::with_basis(m_map.frame_type(), [&]<class Basis>(Basis) {
+      constexpr int M = Basis::MONOMIALS;
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
+        std::vector<double>& blocks = local.local();
+        std::vector<const double*> G;
+        std::vector<double> workspace;
+        for (std::size_t j = range.begin(); j != range.end(); ++j) {
+          const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
+          const int k = m_map.influence_count(j);
+          G.resize(static_cast<std::size_t>(k));
+          for (int a = 0; a < k; ++a)
+            G[static_cast<std::size_t>(a)] = m_map.gradient_coefficients(j, a);
+          workspace.resize(std::max(workspace.size(), kronecker_workspace_size<M>(k)));
+          const auto s = static_cast<std::size_t>(m_point_sample[j]);
+          add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, m_pair_blocks.data() + m_pair_offsets[s],
+                                          blocks.data(), workspace.data());
+        }
+      });
+    });
+  } else {
+    // Reduced shear mixes the point's and the centre's F per component, which breaks the Kronecker structure:
+    // dense blocks ∂F'/∂q_a = (I − S) J_a + S J_a,centre.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
+      std::vector<double>& blocks = local.local();
+      std::vector<kinematics::DeformationGradientBlock> B;
+      for (std::size_t j = range.begin(); j != range.end(); ++j) {
+        const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
+        const int k = m_map.influence_count(j);
+        B.resize(static_cast<std::size_t>(k));
+        const auto s = static_cast<std::size_t>(m_point_sample[j]);
+        for (int a = 0; a < k; ++a) {
+          B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(j, a);
           B[static_cast<std::size_t>(a)] +=
               S * (m_centre_map.deformation_gradient_block(s, a) - B[static_cast<std::size_t>(a)]);
-      }
-      const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
-      for (int b = 0; b < k; ++b) {
-        const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];
-        for (int a = 0; a < k; ++a) {
-          Eigen::Map<Eigen::MatrixXd> block(blocks.data() + static_cast<std::size_t>(pair[b * k + a]) * n2, n, n);
-          block.noalias() += B[static_cast<std::size_t>(a)].transpose() * CB;
+        }
+        const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
+        for (int b = 0; b < k; ++b) {
+          const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];
+          for (int a = 0; a < k; ++a) {
+            Eigen::Map<Eigen::MatrixXd> block(blocks.data() + static_cast<std::size_t>(pair[b * k + a]) * n2, n, n);
+            block.noalias() += B[static_cast<std::size_t>(a)].transpose() * CB;
+          }
         }
       }
-    }
-  });
+    });
+  }
   std::vector<double> total(m_pattern.value_count(), 0.0);
   for (const std::vector<double>& blocks : local)
     for (std::size_t i = 0; i < total.size(); ++i)
       total[i] += blocks[i];
+  if (!m_reduced_shear)
+    m_pattern.mirror_upper(total);
   return m_pattern.assemble(total);
 }
 

@@ -57,6 +57,8 @@ public:
     return static_cast<int>(m_offsets[point + 1] - m_offsets[point]);
   }
   [[nodiscard]] std::int32_t frame(std::size_t point, int slot) const { return m_frames[m_offsets[point] + slot]; }
+  /// The influence_count(point) frames of `point`, in slot order.
+  [[nodiscard]] const std::int32_t* frames(std::size_t point) const { return m_frames.data() + m_offsets[point]; }
   [[nodiscard]] const Eigen::Vector3d& rest_position(std::size_t point) const { return m_rest_positions[point]; }
 
   /// x(p) at every point, #points, metres. `q`: dof_count() stacked frame DOFs. Parallel over points.
@@ -85,6 +87,11 @@ public:
   void add_deformation_gradient_derivative_transpose_times(std::size_t point, const DeformationGradientDerivative& Pi,
                                                            Eigen::Ref<Eigen::VectorXd> gradient) const;
 
+  /// The coefficients G of F's dependence on frame(point, slot): (1 + M) × 3, column-major, so that
+  /// F = Σ_slots D_i G (jacobian_blocks.hpp). Needs order >= DEFORMATION_GRADIENT.
+  [[nodiscard]] const double* gradient_coefficients(std::size_t point, int slot) const {
+    return coefficients(3, m_offsets[point] + static_cast<std::size_t>(slot));
+  }
   /// ∂x(point)/∂q_i for i = frame(point, slot): 3 × dof_count(type); affine [w I₃ | I₃ ⊗ (w u)ᵀ].
   [[nodiscard]] PointBlock point_block(std::size_t point, int slot) const;
   /// ∂vec(F)/∂q_i, 9 × dof_count(type), rows row-major F(r, c) at 3r + c.
