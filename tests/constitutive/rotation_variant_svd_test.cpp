@@ -1,5 +1,9 @@
 // The rotation-variant SVD, the polar decomposition built on it and the rotation derivative ∂R/∂F.
+#include <limits>
 #include <random>
+#include <vector>
+
+#include <Eigen/SVD>
 
 #include <gtest/gtest.h>
 
@@ -91,6 +95,47 @@ TEST(PolarDecomposition, RotationIsItsOwnRotation) {
   const PolarDecomposition polar = polar_decomposition(Q);
   EXPECT_LT((polar.R - Q).norm(), ROUND_OFF);
   EXPECT_LT((polar.S - Eigen::Matrix3d::Identity()).norm(), ROUND_OFF);
+}
+
+TEST(SvdRotationVariant, DegenerateAndExtremeMatricesAndAgreementWithEigen) {
+  // Zero, rank one and two, repeated values, a flattened inverted element, wide scales, and random matrices:
+  // reconstruction, rotations, order and sign, and |σ| equal to Eigen's two-sided Jacobi SVD.
+  std::mt19937_64 rng(testing::test_seeds().front());
+  const Eigen::Matrix3d Q = testing::random_rotation(rng), P = testing::random_rotation(rng);
+  std::vector<Eigen::Matrix3d> cases = {
+      Eigen::Matrix3d::Zero(),
+      Eigen::Matrix3d::Identity(),
+      Q,
+      Q * Eigen::Vector3d(3.0, 0.0, 0.0).asDiagonal() * P.transpose(),   // rank one
+      Q * Eigen::Vector3d(2.0, 1.0, 0.0).asDiagonal() * P.transpose(),   // rank two
+      Q * Eigen::Vector3d(2.0, 2.0, 2.0).asDiagonal() * P.transpose(),   // all equal
+      Q * Eigen::Vector3d(1.0, 1.0, -1e-9).asDiagonal() * P.transpose(), // flattened, inverted
+      Q * Eigen::Vector3d(1.0, 1.0 + 1e-12, 1.0 - 1e-12).asDiagonal() * P.transpose(),
+      1e150 * Q,
+      1e-150 * Q * Eigen::Vector3d(3.0, 2.0, -1.0).asDiagonal() * P.transpose(),
+  };
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 200; ++i) {
+    Eigen::Matrix3d F;
+    for (int k = 0; k < 9; ++k)
+      F.data()[k] = u(rng);
+    cases.push_back(F);
+  }
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    SCOPED_TRACE(::testing::Message() << "case " << c);
+    const Eigen::Matrix3d& F = cases[c];
+    const RotationVariantSvd svd = rotation_variant_svd(F);
+    expect_rotation(svd.U);
+    expect_rotation(svd.V);
+    const double scale = std::max(F.norm(), std::numeric_limits<double>::min());
+    EXPECT_LE((svd.U * svd.sigma.asDiagonal() * svd.V.transpose() - F).norm(), ROUND_OFF * scale);
+    EXPECT_GE(svd.sigma[0], svd.sigma[1]);
+    EXPECT_GE(svd.sigma[1], std::abs(svd.sigma[2]));
+    if (F.determinant() != 0.0)
+      EXPECT_EQ(svd.sigma[2] < 0.0, F.determinant() < 0.0);
+    const Eigen::Vector3d reference = Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
+    EXPECT_LE((svd.sigma.cwiseAbs() - reference).norm(), ROUND_OFF * scale);
+  }
 }
 
 } // namespace

@@ -153,14 +153,14 @@ TEST(EnergyCubature, SampleEnergiesSumTheirPointsAndThePatternIsUnchanged) {
 
 TEST(EnergyCubature, SamplesWithoutSecondMomentsReduceToTheOnePointRule) {
   // random_samples() carries zero moments: every sample is one centre point of weight V, so the energy is the
-  // one-point energy bit for bit.
+  // one-point energy up to round-off (the centre map's F enters the shear part as F + S(F_c − F), F_c − F ≈ 0).
   const testing::RandomSamples scene = testing::random_samples(3, 50, 6, 4);
   const energy::ElasticEnergy one_point(FrameType::AFFINE, scene.frames, scene.samples);
   const energy::ElasticEnergy cubature(FrameType::AFFINE, scene.frames, scene.samples,
                                        options(LawKind::COROTATIONAL, true));
   const Eigen::VectorXd q = testing::random_state(3, FrameType::AFFINE, scene.frames, 0.05);
   EXPECT_EQ(cubature.map().point_count(), scene.samples.size());
-  EXPECT_EQ(cubature.value(q), one_point.value(q));
+  EXPECT_NEAR(cubature.value(q), one_point.value(q), 1e-14 * std::abs(one_point.value(q)));
   EXPECT_LT(testing::relative_error(cubature.gradient(q), one_point.gradient(q)), 1e-15);
 }
 

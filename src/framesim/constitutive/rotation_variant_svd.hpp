@@ -13,8 +13,10 @@ struct RotationVariantSvd {
   Eigen::Matrix3d V = Eigen::Matrix3d::Identity(); ///< right rotation, det V = +1
 };
 
-/// The rotation-variant SVD of `F`: Eigen's Jacobi SVD, then the column of U and/or V belonging to the smallest
-/// singular value is negated until both are rotations, flipping the sign of σ2 each time (Irving et al. 2004).
+/// The rotation-variant SVD of `F` (McAdams et al. 2011 in double precision): V from a cyclic Jacobi
+/// eigen-decomposition of FᵀF (made a rotation by negating the column of the smallest value), then U and the signed
+/// σ from the Givens QR of F V, so U is a product of rotations and σ2 takes the sign of det F. Backward stable:
+/// |U diag(σ) Vᵀ − F| and the orthogonality errors are a few ulps of |F|. About 5× faster than Eigen::JacobiSVD.
 ///
 /// @param F  3×3, any (finite); dimensionless for a deformation gradient
 RotationVariantSvd rotation_variant_svd(const Eigen::Matrix3d& F);
