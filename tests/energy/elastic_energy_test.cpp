@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include <Eigen/Eigenvalues>
+#include <tbb/task_arena.h>
 
 #include "energy/energy_test_scenes.hpp"
 #include "framesim/energy/elastic_energy.hpp"
@@ -101,7 +102,7 @@ TEST(EnergyElastic, AffinePatchTestGivesExactEnergy) {
 }
 
 TEST(EnergyElastic, HessianEqualsSparseJacobianAssembly) {
-  // 700 samples: three TBB chunks (grain 256), so the thread-local block accumulation is exercised.
+  // 700 samples in many colours, several samples per colour: the coloured parallel scatter is exercised.
   for (FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC}) {
     const testing::RandomSamples scene = testing::random_samples(11, 700, 6, 4);
     const energy::ElasticEnergy energy(type, scene.frames, scene.samples, {LawKind::STABLE_NEO_HOOKEAN, true});
@@ -158,6 +159,32 @@ TEST(EnergyElastic, SampleEnergiesSumToValue) {
   for (double e : energy.sample_energies(q))
     sum += e;
   EXPECT_NEAR(energy.value(q), sum, 1e-12 * std::abs(sum));
+}
+
+TEST(EnergyElastic, ResultsAreBitwiseTheSameOnOneAndTwoThreads) {
+  // 3,000 samples (colours with hundreds of samples each, so the parallel path runs), with and without the
+  // cubature and reduced shear, affine and quadratic frames.
+  for (FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC})
+    for (const bool cubature : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "quadratic " << (type == FrameType::QUADRATIC) << " cubature " << cubature);
+      const testing::RandomSamples scene = testing::random_samples(7, 3000, 12, 4);
+      energy::ElasticEnergyOptions options{LawKind::COROTATIONAL, true};
+      options.moment_integration = cubature;
+      options.reduced_shear = cubature;
+      const energy::ElasticEnergy energy(type, scene.frames, scene.samples, options);
+      const Eigen::VectorXd q = testing::random_state(7, type, scene.frames, 0.1);
+      const auto run = [&](int threads) {
+        tbb::task_arena arena(threads);
+        return arena.execute(
+            [&] { return std::make_tuple(energy.value(q), energy.gradient(q), Eigen::MatrixXd(energy.hessian(q))); });
+      };
+      const auto [e1, g1, H1] = run(1);
+      const auto [e2, g2, H2] = run(2);
+      EXPECT_EQ(e1, e2);
+      EXPECT_TRUE(g1 == g2);
+      EXPECT_TRUE(H1 == H2);
+      EXPECT_LT((H1 - H1.transpose()).cwiseAbs().maxCoeff(), 1e-14 * H1.cwiseAbs().maxCoeff());
+    }
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 #include "framesim/energy/elastic_energy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -19,6 +20,10 @@ namespace framesim::energy {
 namespace {
 
 constexpr std::size_t GRAIN = 256;
+/// Sample chunks of the Hessian assembly: each holds a whole block array, so as many as this machine has cores.
+constexpr std::size_t HESSIAN_CHUNKS = 2;
+/// Most influences of one integration point the Hessian assembly takes (FRAMESIM_CHECK at construction).
+constexpr int MAX_INFLUENCES = 64;
 
 /// S(X) = the symmetric off-diagonal (shear) part of X.
 Eigen::Matrix3d shear_part(const Eigen::Matrix3d& X) {
@@ -116,6 +121,25 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
         m_pair_blocks.push_back(m_pattern.block(m_map.frame(j, a), m_map.frame(j, b)));
     m_pair_offsets.push_back(m_pair_blocks.size());
   }
+  for (std::size_t j = 0; j < m_map.point_count(); ++j)
+    FRAMESIM_CHECK(m_map.influence_count(j) <= MAX_INFLUENCES, "integration point {} has {} influences (at most {})", j,
+                   m_map.influence_count(j), MAX_INFLUENCES);
+  partition_samples();
+}
+
+void ElasticEnergy::partition_samples() {
+  // Contiguous sample ranges of about equal point counts; the partition depends on the samples only.
+  const std::size_t points = m_map.point_count();
+  const std::size_t chunks = std::clamp<std::size_t>(points / 256, 1, HESSIAN_CHUNKS);
+  m_chunk_offsets.assign(1, 0);
+  for (std::size_t c = 1; c < chunks; ++c) {
+    const std::size_t target = points * c / chunks;
+    std::size_t s = m_chunk_offsets.back();
+    while (s < sample_count() && m_point_offsets[s] < target)
+      ++s;
+    m_chunk_offsets.push_back(s);
+  }
+  m_chunk_offsets.push_back(sample_count());
 }
 
 std::vector<Eigen::Matrix3d> ElasticEnergy::point_deformation_gradients(const Eigen::VectorXd& q) const {
@@ -175,63 +199,71 @@ Eigen::VectorXd ElasticEnergy::gradient(const Eigen::VectorXd& q) const {
 
 Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) const {
   const std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
-  const int n = kinematics::dof_count(m_map.frame_type());
-  const Matrix9d S = shear_projection();
-  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
-  tbb::enumerable_thread_specific<std::vector<double>> local(
-      [&] { return std::vector<double>(m_pattern.value_count(), 0.0); });
+  // A fixed partition of the samples into chunks (partition_samples), each accumulated in order into its own block
+  // array, the arrays then summed in chunk order: the same bits for any number of threads, no races.
+  const std::size_t chunks = m_chunk_offsets.size() - 1;
+  std::vector<std::vector<double>> partial(chunks);
+  const auto for_each_sample = [&](auto&& per_sample) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
+      for (std::size_t c = range.begin(); c != range.end(); ++c) {
+        partial[c].assign(m_pattern.value_count(), 0.0);
+        for (std::size_t s = m_chunk_offsets[c]; s < m_chunk_offsets[c + 1]; ++s)
+          per_sample(s, partial[c].data());
+      }
+    });
+  };
   if (!m_reduced_shear) {
-    // J_aᵀ C J_b from the Kronecker structure of the Jacobians (energy/hessian_blocks.hpp).
+    // J_aᵀ C J_b from the Kronecker structure of the Jacobians (energy/hessian_blocks.hpp), upper blocks only.
     kinematics::with_basis(m_map.frame_type(), [&]<class Basis>(Basis) {
       constexpr int M = Basis::MONOMIALS;
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-        std::vector<double>& blocks = local.local();
-        std::vector<const double*> G;
-        std::vector<double> workspace;
-        for (std::size_t j = range.begin(); j != range.end(); ++j) {
+      tbb::enumerable_thread_specific<std::vector<double>> workspaces;
+      for_each_sample([&](std::size_t s, double* total) {
+        std::vector<double>& workspace = workspaces.local();
+        std::array<const double*, MAX_INFLUENCES> G{};
+        const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
+        for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
           const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
           const int k = m_map.influence_count(j);
-          G.resize(static_cast<std::size_t>(k));
           for (int a = 0; a < k; ++a)
             G[static_cast<std::size_t>(a)] = m_map.gradient_coefficients(j, a);
-          workspace.resize(std::max(workspace.size(), kronecker_workspace_size<M>(k)));
-          const auto s = static_cast<std::size_t>(m_point_sample[j]);
-          add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, m_pair_blocks.data() + m_pair_offsets[s],
-                                          blocks.data(), workspace.data());
+          if (workspace.size() < kronecker_workspace_size<M>(k))
+            workspace.resize(kronecker_workspace_size<M>(k));
+          add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, pair, total, workspace.data());
         }
       });
     });
   } else {
     // Reduced shear mixes the point's and the centre's F per component, which breaks the Kronecker structure:
     // dense blocks ∂F'/∂q_a = (I − S) J_a + S J_a,centre.
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-      std::vector<double>& blocks = local.local();
+    const int n = kinematics::dof_count(m_map.frame_type());
+    const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+    const Matrix9d S = shear_projection();
+    for_each_sample([&](std::size_t s, double* total) {
       std::vector<kinematics::DeformationGradientBlock> B;
-      for (std::size_t j = range.begin(); j != range.end(); ++j) {
+      const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
+      for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
         const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
         const int k = m_map.influence_count(j);
         B.resize(static_cast<std::size_t>(k));
-        const auto s = static_cast<std::size_t>(m_point_sample[j]);
         for (int a = 0; a < k; ++a) {
           B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(j, a);
           B[static_cast<std::size_t>(a)] +=
               S * (m_centre_map.deformation_gradient_block(s, a) - B[static_cast<std::size_t>(a)]);
         }
-        const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
         for (int b = 0; b < k; ++b) {
           const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];
           for (int a = 0; a < k; ++a) {
-            Eigen::Map<Eigen::MatrixXd> block(blocks.data() + static_cast<std::size_t>(pair[b * k + a]) * n2, n, n);
+            Eigen::Map<Eigen::MatrixXd> block(total + static_cast<std::size_t>(pair[b * k + a]) * n2, n, n);
             block.noalias() += B[static_cast<std::size_t>(a)].transpose() * CB;
           }
         }
       }
     });
   }
-  std::vector<double> total(m_pattern.value_count(), 0.0);
-  for (const std::vector<double>& blocks : local)
+  std::vector<double>& total = partial[0];
+  for (std::size_t c = 1; c < chunks; ++c)
     for (std::size_t i = 0; i < total.size(); ++i)
-      total[i] += blocks[i];
+      total[i] += partial[c][i];
   if (!m_reduced_shear)
     m_pattern.mirror_upper(total);
   return m_pattern.assemble(total);

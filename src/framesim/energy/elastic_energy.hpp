@@ -62,8 +62,9 @@ struct ElasticEnergyOptions {
 /// assembled into one dof_count(type)² block per pair of frames sharing a sample (pattern fixed at construction,
 /// the same with or without moment integration). All three are parallel over points (TBB) with cost linear in
 /// #points·influences². The one-point rule is exact for voxel samples; the cubature is exact for integrands
-/// quadratic in p over any sample. value() is bitwise deterministic (deterministic reduce); hessian() sums
-/// thread-local blocks, so it may differ in the last bits between runs.
+/// quadratic in p over any sample. All three are bitwise deterministic, the same for any number of threads: value()
+/// and gradient() use deterministic reductions; hessian() accumulates a fixed partition of the samples (up to two
+/// chunks of equal point counts, independent of the thread count) into one block array each, summed in order.
 class ElasticEnergy final : public EnergyTerm {
 public:
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
@@ -90,6 +91,8 @@ public:
   [[nodiscard]] std::vector<double> sample_energies(const Eigen::VectorXd& q) const;
 
 private:
+  /// Fills m_chunk_offsets: the samples in up to HESSIAN_CHUNKS contiguous ranges of about equal point counts.
+  void partition_samples();
   /// F_j' at every point (F_j, or with reduced_shear its shear part taken from the sample centre).
   [[nodiscard]] std::vector<Eigen::Matrix3d> point_deformation_gradients(const Eigen::VectorXd& q) const;
 
@@ -104,6 +107,7 @@ private:
   BlockPattern m_pattern;
   std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
   std::vector<std::int64_t> m_pair_blocks;    ///< per sample, influences² block indices (slot a row, slot b column)
+  std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
 };
 
 } // namespace framesim::energy
