@@ -1,0 +1,167 @@
+// The scenes of the Performance issue's target table, each at the thread count the target names:
+//
+//   scene                          law                  what                                  target
+//   10 frames, 200 samples         corotational         implicit Euler step, 1 Newton iteration  >= 2,000 steps/s, 1
+//   thread 10 frames, 200 samples         corotational         step converged to 1e-6 relative          >= 500 steps/s,
+//   1 thread 100 frames, 2,000 samples      corotational         1 Newton iteration                       >= 150
+//   steps/s, 1 thread 1,000 frames, 20,000 samples   stable Neo-Hookean   1 Newton iteration                       >=
+//   10 steps/s, 2 threads 128³ voxels, 100 frames        -                    all precomputation <= 20 s, 2 threads
+//
+// plus the same scenes on the other thread count (the 2-vs-1 speed-up). Samples are elastons (the default
+// moment cubature: up to 6 integration points each); the `one_point` variants integrate each elaston at its
+// centre only, the cost model of the original implementation. A soft gel beam clamped at one end under gravity, voxel
+// size chosen so that the samples have voxels to spare; states are a few steps into the swing.
+//
+//   build/bench/step_targets_bench --benchmark_out=targets.json --benchmark_out_format=json
+//   build/bench/step_targets_bench --benchmark_filter=small     # only the 10- and 100-frame scenes
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include "framesim/core/log.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/simulation.hpp"
+
+namespace {
+
+using framesim::scene::Precomputation;
+using framesim::scene::Scene;
+using framesim::scene::Simulation;
+
+struct Model {
+  Scene scene;
+  Precomputation pre;
+  std::unique_ptr<Simulation> sim;
+};
+
+/// A beam `length` × 0.2 × 0.2 m of voxels `voxel`, `frames` frames (affine), `samples` elastons integrated with
+/// the moment cubature (`mode` "elaston") or at their centre ("one_point"), `law`.
+nlohmann::json beam(int frames, int samples, const std::string& mode, const std::string& law, double length,
+                    double voxel) {
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "materials": [{"name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000}],
+    "loads": [{"type": "gravity", "acceleration": [0, 0, -9.81]}],
+    "analysis": {"type": "dynamic", "steps": 1, "time_step": 0.01},
+    "model": {"frame_type": "affine"}
+  })");
+  doc["grid"] = {{"voxel_size", voxel}, {"bounds", {{"min", {0, 0, 0}}, {"max", {length, 0.2, 0.2}}}}};
+  doc["shapes"] = {{{"type", "box"}, {"min", {0, 0, 0}}, {"max", {length, 0.2, 0.2}}, {"material", "gel"}}};
+  doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", {{"min", {0, 0, 0}}, {"max", {voxel, 0.2, 0.2}}}}}};
+  // "one_point": elastons integrated at their centre only (the original implementation's cost model).
+  doc["elasticity"] = {{"law", law}, {"moment_integration", mode != "one_point"}};
+  doc["frames"] = {{"count", frames - 1}}; // the clamp adds a region frame
+  doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
+  return doc;
+}
+
+Model& model(int frames, int samples, const std::string& mode, const std::string& law) {
+  static std::map<std::tuple<int, int, std::string, std::string>, std::unique_ptr<Model>> cache;
+  auto& slot = cache[{frames, samples, mode, law}];
+  if (!slot) {
+    framesim::logger().set_level(spdlog::level::warn);
+    // About 25 voxels per sample and a 5:1 beam.
+    const double length = frames >= 1000 ? 2.0 : 1.0;
+    const double voxel = frames >= 1000 ? 0.008 : 0.01;
+    slot = std::make_unique<Model>();
+    slot->scene =
+        framesim::scene::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
+    slot->pre = framesim::scene::precompute(slot->scene);
+    slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
+    for (int s = 0; s < 3; ++s)
+      (void)slot->sim->step(); // a deformed, moving state
+  }
+  return *slot;
+}
+
+/// One implicit Euler step through Simulation::step() with Newton capped at `iterations` (1: the step is one
+/// Newton iteration; it is then not accepted, so every repetition starts from the same state) or converged to
+/// `tolerance` (relative gradient).
+void run_steps(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law,
+               int iterations, double tolerance) {
+  const int threads = static_cast<int>(state.range(0));
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  Model& m = model(frames, samples, mode, law);
+  Simulation& sim = *m.sim;
+  m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene
+  m.scene.simulation.solver.gradient_tolerance = tolerance;
+  int newton = 0;
+  for (auto _ : state) {
+    const auto report = sim.step();
+    newton += report.solve.iterations;
+    if (iterations > 1 && !report.ok())
+      state.SkipWithError("step failed");
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["newton_iterations"] =
+      benchmark::Counter(static_cast<double>(newton), benchmark::Counter::kAvgIterations);
+  state.counters["frames"] = static_cast<double>(sim.frame_rest_positions().size());
+  state.counters["samples"] = static_cast<double>(sim.samples().size());
+  state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
+  state.counters["threads"] = threads;
+}
+
+void BM_small_10f_200s_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "elaston", "corotational", 1, 1e-6);
+}
+void BM_small_10f_200s_converged(benchmark::State& state) {
+  run_steps(state, 10, 200, "elaston", "corotational", 50, 1e-6);
+}
+void BM_small_10f_200s_one_point_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "one_point", "corotational", 1, 1e-6);
+}
+void BM_small_100f_2000s_one_iteration(benchmark::State& state) {
+  run_steps(state, 100, 2000, "elaston", "corotational", 1, 1e-6);
+}
+void BM_small_100f_2000s_one_point_one_iteration(benchmark::State& state) {
+  run_steps(state, 100, 2000, "one_point", "corotational", 1, 1e-6);
+}
+void BM_large_1000f_20000s_one_iteration(benchmark::State& state) {
+  run_steps(state, 1000, 20000, "elaston", "stable_neo_hookean", 1, 1e-6);
+}
+BENCHMARK(BM_small_10f_200s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_converged)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_one_point_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_one_point_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_1000f_20000s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+/// All precomputation of a 128³-voxel cube with 100 frames: material image, distances, Lloyd placement, Voronoi
+/// weights and gradients, elaston samples, and the simulation set-up (mass matrix, energy terms).
+void BM_large_precompute_128_100f(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  framesim::logger().set_level(spdlog::level::warn);
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "grid": {"voxel_size": 0.0078125, "bounds": {"min": [0, 0, 0], "max": [1, 1, 1]}},
+    "materials": [{"name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000}],
+    "shapes": [{"type": "box", "min": [0, 0, 0], "max": [1, 1, 1], "material": "gel"}],
+    "frames": {"count": 100}, "samples": {"mode": "elaston", "target": 2000},
+    "analysis": {"type": "dynamic", "steps": 1, "time_step": 0.01}
+  })");
+  const Scene scene = framesim::scene::parse_scene(doc.dump(), "precompute_128.json");
+  for (auto _ : state) {
+    const Precomputation pre = framesim::scene::precompute(scene);
+    const Simulation sim(scene, pre);
+    benchmark::DoNotOptimize(sim.q().data());
+  }
+  state.counters["voxels"] = static_cast<double>(scene.grid.voxel_count());
+  state.counters["threads"] = threads;
+}
+BENCHMARK(BM_large_precompute_128_100f)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+
+} // namespace
+
+BENCHMARK_MAIN();
