@@ -131,8 +131,9 @@ TEST(SvdRotationVariant, DegenerateAndExtremeMatricesAndAgreementWithEigen) {
     EXPECT_LE((svd.U * svd.sigma.asDiagonal() * svd.V.transpose() - F).norm(), ROUND_OFF * scale);
     EXPECT_GE(svd.sigma[0], svd.sigma[1]);
     EXPECT_GE(svd.sigma[1], std::abs(svd.sigma[2]));
-    if (F.determinant() != 0.0)
+    if (F.determinant() != 0.0) {
       EXPECT_EQ(svd.sigma[2] < 0.0, F.determinant() < 0.0);
+    }
     const Eigen::Vector3d reference = Eigen::JacobiSVD<Eigen::Matrix3d>(F).singularValues();
     EXPECT_LE((svd.sigma.cwiseAbs() - reference).norm(), ROUND_OFF * scale);
   }
