@@ -63,22 +63,9 @@ Eigen::VectorXd ReducedObjective::gradient(const Eigen::VectorXd& q) const {
 }
 
 Eigen::SparseMatrix<double> ReducedObjective::hessian(const Eigen::VectorXd& q) const {
-  const Eigen::SparseMatrix<double> H = m_full->hessian(to_full(q));
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(H.nonZeros()));
-  for (Eigen::Index c = 0; c < H.outerSize(); ++c) {
-    const Eigen::Index rc = m_reduced[static_cast<std::size_t>(c)];
-    if (rc < 0)
-      continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(H, c); it; ++it) {
-      const Eigen::Index rr = m_reduced[static_cast<std::size_t>(it.row())];
-      if (rr >= 0)
-        triplets.emplace_back(rr, rc, it.value());
-    }
-  }
-  Eigen::SparseMatrix<double> Hr(size(), size());
-  Hr.setFromTriplets(triplets.begin(), triplets.end());
-  return Hr;
+  Eigen::SparseMatrix<double> H = m_full->hessian(to_full(q));
+  H.makeCompressed();
+  return (*m_restriction)(H, m_reduced, size());
 }
 
 } // namespace framesim::energy

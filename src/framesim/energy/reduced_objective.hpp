@@ -1,12 +1,14 @@
 #pragma once
 /// Eliminating fixed DOFs (clamped frames) from an objective, for Newton.
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "framesim/energy/sparse_sum.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/solve/objective.hpp"
 
@@ -43,6 +45,7 @@ private:
   Eigen::VectorXd m_full_values;
   std::vector<Eigen::Index> m_free;    ///< #free full index of each reduced DOF
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
+  std::shared_ptr<SparseRestriction> m_restriction = std::make_shared<SparseRestriction>(); ///< cached sub-pattern
 };
 
 } // namespace framesim::energy

@@ -1,5 +1,7 @@
 #include "framesim/energy/total_energy.hpp"
 
+#include <vector>
+
 #include "framesim/core/error.hpp"
 
 namespace framesim::energy {
@@ -26,12 +28,17 @@ Eigen::VectorXd TotalEnergy::gradient(const Eigen::VectorXd& q) const {
 }
 
 Eigen::SparseMatrix<double> TotalEnergy::hessian(const Eigen::VectorXd& q) const {
-  Eigen::SparseMatrix<double> H(m_dof_count, m_dof_count);
+  if (m_terms.empty())
+    return Eigen::SparseMatrix<double>(m_dof_count, m_dof_count);
+  std::vector<Eigen::SparseMatrix<double>> terms;
+  std::vector<double> weights;
+  terms.reserve(m_terms.size());
   for (const Weighted& t : m_terms) {
-    const Eigen::SparseMatrix<double> Ht = t.term->hessian(q);
-    H = Eigen::SparseMatrix<double>(H + t.weight * Ht); // sparse sums keep the union pattern, zeros included
+    terms.push_back(t.term->hessian(q));
+    terms.back().makeCompressed();
+    weights.push_back(t.weight);
   }
-  return H;
+  return (*m_sum)(terms, weights); // the union of the terms' patterns, zeros included
 }
 
 } // namespace framesim::energy

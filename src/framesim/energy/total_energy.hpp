@@ -7,6 +7,7 @@
 #include <Eigen/SparseCore>
 
 #include "framesim/energy/energy_term.hpp"
+#include "framesim/energy/sparse_sum.hpp"
 #include "framesim/solve/objective.hpp"
 
 namespace framesim::energy {
@@ -38,6 +39,7 @@ private:
   };
   Eigen::Index m_dof_count = 0;
   std::vector<Weighted> m_terms;
+  std::shared_ptr<SparseSum> m_sum = std::make_shared<SparseSum>(); ///< the union pattern, reused across calls
 };
 
 } // namespace framesim::energy
