@@ -30,18 +30,11 @@ Matrix9d tangent_of(const Eigen::Matrix3d& R, const RotationVariantSvd& svd, con
   Matrix9d H = 2.0 * lame.mu * Matrix9d::Identity();
   H.noalias() += lame.lambda * r * r.transpose();
   const double c = lame.lambda * (svd.sigma.sum() - 3.0) - 2.0 * lame.mu;
-  const double floor = 1e-12 * std::max(svd.sigma.cwiseAbs().maxCoeff(), 1.0);
-  constexpr int PAIRS[3][2] = {{0, 1}, {1, 2}, {0, 2}};
-  for (const auto& pair : PAIRS) {
-    const int a = pair[0];
-    const int b = pair[1];
-    double sum = svd.sigma[a] + svd.sigma[b];
-    if (std::abs(sum) < floor) // as rotation_derivative()
-      sum = sum < 0.0 ? -floor : floor;
-    const double twist = c * 2.0 / sum; // this mode's eigenvalue is 2μ + twist
+  const RotationDerivativeModes modes = rotation_derivative_modes(svd);
+  for (int k = 0; k < 3; ++k) {
+    const double twist = c * modes.eigenvalue[k]; // this mode's eigenvalue is 2μ + twist
     const double weight = project ? std::max(twist, -2.0 * lame.mu) : twist;
-    const Vector9d t =
-        flatten((svd.U.col(a) * svd.V.col(b).transpose() - svd.U.col(b) * svd.V.col(a).transpose()) / std::sqrt(2.0));
+    const Vector9d& t = modes.twist[static_cast<std::size_t>(k)];
     H.noalias() += weight * t * t.transpose();
   }
   return H;

@@ -1,5 +1,7 @@
 #pragma once
 /// Polar decomposition F = R S with R a proper rotation, robust to inverted F.
+#include <array>
+
 #include <Eigen/Core>
 
 #include "framesim/constitutive/rotation_variant_svd.hpp"
@@ -28,5 +30,14 @@ PolarDecomposition polar_decomposition(const Eigen::Matrix3d& F);
 /// Precondition-free but singular where σa + σb = 0 (R is discontinuous there, e.g. F with two zero singular
 /// values, or an inverted F with σ1 = −σ2): the denominator is then clamped away from 0 at 1e-12 · max(|σ|, 1).
 Matrix9d rotation_derivative(const RotationVariantSvd& svd);
+
+/// The eigensystem of ∂R/∂F behind rotation_derivative(): ∂R/∂F = Σ_k eigenvalue[k] twist[k] twist[k]ᵀ over the
+/// orthonormal twist modes vec((u_a v_bᵀ − u_b v_aᵀ)/√2), (a, b) = (0, 1), (1, 2), (0, 2), with eigenvalue
+/// 2/(σ_a + σ_b) (the same clamped denominator); every direction orthogonal to them is in the null space.
+struct RotationDerivativeModes {
+  std::array<Vector9d, 3> twist;
+  Eigen::Vector3d eigenvalue;
+};
+RotationDerivativeModes rotation_derivative_modes(const RotationVariantSvd& svd);
 
 } // namespace framesim::constitutive
