@@ -106,6 +106,11 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   state.counters["frames"] = static_cast<double>(sim.frame_rest_positions().size());
   state.counters["samples"] = static_cast<double>(sim.samples().size());
   state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
+  const framesim::kinematics::LinearMap& map = sim.elastic().map();
+  double influences = 0.0;
+  for (std::size_t j = 0; j < map.point_count(); ++j)
+    influences += map.influence_count(j);
+  state.counters["influences"] = influences / static_cast<double>(std::max<std::size_t>(1, map.point_count()));
   state.counters["threads"] = threads;
 }
 

@@ -38,7 +38,7 @@ TEST(MechanicsDefaults, FoundationOnlySceneGetsTheHeaderDefaults) {
   EXPECT_EQ(s.samples.where, "scene.json: /samples");
   EXPECT_EQ(s.samples_per_frame, 0.0);
   EXPECT_EQ(s.elasticity.law, framesim::constitutive::LawKind::COROTATIONAL);
-  EXPECT_TRUE(s.elasticity.project_psd);
+  EXPECT_EQ(s.elasticity.project_psd, framesim::scene::ElasticitySpec::Projection::AUTO);
   EXPECT_FALSE(s.elasticity.moment_integration.has_value());
   EXPECT_FALSE(s.elasticity.moment_integration_for(framesim::quadrature::SampleMode::VOXEL));
   EXPECT_TRUE(s.elasticity.moment_integration_for(framesim::quadrature::SampleMode::REGION));
@@ -148,7 +148,11 @@ TEST(MechanicsElasticity, EveryLawAndFlag) {
   const auto e = parse(with("elasticity", {{"law", "linear"}, {"project_psd", false}, {"moment_integration", false}}))
                      .simulation.elasticity;
   EXPECT_EQ(e.law, framesim::constitutive::LawKind::LINEAR);
-  EXPECT_FALSE(e.project_psd);
+  EXPECT_EQ(e.project_psd, framesim::scene::ElasticitySpec::Projection::NEVER);
+  EXPECT_EQ(parse(with("elasticity", {{"project_psd", true}})).simulation.elasticity.project_psd,
+            framesim::scene::ElasticitySpec::Projection::ALWAYS);
+  EXPECT_EQ(parse(with("elasticity", {{"project_psd", "auto"}})).simulation.elasticity.project_psd,
+            framesim::scene::ElasticitySpec::Projection::AUTO);
   EXPECT_EQ(e.moment_integration, std::optional<bool>(false));
   EXPECT_FALSE(e.moment_integration_for(framesim::quadrature::SampleMode::REGION));
   EXPECT_TRUE(parse(with("elasticity", {{"moment_integration", true}}))
@@ -158,7 +162,10 @@ TEST(MechanicsElasticity, EveryLawAndFlag) {
              "/elasticity/law = \"stable_neo_hooken\": unknown value; allowed: \"linear\", \"corotational\", "
              "\"st_venant_kirchhoff\", \"stable_neo_hookean\", \"mooney_rivlin\"; did you mean 'stable_neo_hookean'?");
   EXPECT_HAS(scene_error(with("elasticity", {{"law", 3}})), "/elasticity/law = 3: expected a string, got a number");
-  EXPECT_HAS(scene_error(with("elasticity", {{"project_psd", 1}})), "/elasticity/project_psd = 1: expected a boolean");
+  EXPECT_HAS(scene_error(with("elasticity", {{"project_psd", 1}})),
+             "/elasticity/project_psd = 1: expected true, false or \"auto\"");
+  EXPECT_HAS(scene_error(with("elasticity", {{"project_psd", "always"}})),
+             "/elasticity/project_psd = \"always\": expected true, false or \"auto\"");
   EXPECT_HAS(scene_error(with("elasticity", {{"projectpsd", true}})),
              "unknown key /elasticity/projectpsd; did you mean 'project_psd'?");
 }

@@ -45,6 +45,15 @@ Matrix9d first_piola_derivative(LawKind kind, const Eigen::Matrix3d& F, const La
   return dispatch(kind, [&](auto law) { return law.first_piola_derivative(F, lame, project_psd); });
 }
 
+StressEvaluation energy_and_stress(LawKind kind, const Eigen::Matrix3d& F, const LameParameters& lame) {
+  return dispatch(kind, [&](auto law) -> StressEvaluation {
+    if constexpr (requires { law.energy_and_stress(F, lame); })
+      return law.energy_and_stress(F, lame);
+    else
+      return {law.energy_density(F, lame), law.first_piola(F, lame)};
+  });
+}
+
 LawEvaluation evaluate(LawKind kind, const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd) {
   return dispatch(kind, [&](auto law) { return law.evaluate(F, lame, project_psd); });
 }

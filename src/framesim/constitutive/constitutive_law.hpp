@@ -23,6 +23,9 @@ Eigen::Matrix3d first_piola(LawKind kind, const Eigen::Matrix3d& F, const LamePa
 Matrix9d first_piola_derivative(LawKind kind, const Eigen::Matrix3d& F, const LameParameters& lame,
                                 bool project_psd = false);
 
+/// ψ and P at once, sharing the work between them (one SVD for COROTATIONAL).
+StressEvaluation energy_and_stress(LawKind kind, const Eigen::Matrix3d& F, const LameParameters& lame);
+
 /// ψ, P and ∂P/∂F at once, sharing the work between them (one SVD for COROTATIONAL).
 LawEvaluation evaluate(LawKind kind, const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd = false);
 
@@ -41,6 +44,9 @@ struct ConstitutiveLaw {
   Eigen::Matrix3d first_piola(const Eigen::Matrix3d& F) const { return constitutive::first_piola(kind, F, lame); }
   Matrix9d first_piola_derivative(const Eigen::Matrix3d& F, bool project_psd = false) const {
     return constitutive::first_piola_derivative(kind, F, lame, project_psd);
+  }
+  StressEvaluation energy_and_stress(const Eigen::Matrix3d& F) const {
+    return constitutive::energy_and_stress(kind, F, lame);
   }
   LawEvaluation evaluate(const Eigen::Matrix3d& F, bool project_psd = false) const {
     return constitutive::evaluate(kind, F, lame, project_psd);

@@ -56,6 +56,11 @@ Matrix9d Corotational::first_piola_derivative(const Eigen::Matrix3d& F, const La
   return tangent_of(svd.U * svd.V.transpose(), svd, lame, project_psd);
 }
 
+StressEvaluation Corotational::energy_and_stress(const Eigen::Matrix3d& F, const LameParameters& lame) {
+  const RotationVariantSvd svd = rotation_variant_svd(F);
+  return {energy_of(svd, lame), stress_of(F, svd.U * svd.V.transpose(), svd, lame)};
+}
+
 LawEvaluation Corotational::evaluate(const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd) {
   const RotationVariantSvd svd = rotation_variant_svd(F);
   const Eigen::Matrix3d R = svd.U * svd.V.transpose();

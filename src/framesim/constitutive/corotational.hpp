@@ -27,6 +27,9 @@ struct Corotational {
   static Matrix9d first_piola_derivative(const Eigen::Matrix3d& F, const LameParameters& lame,
                                          bool project_psd = false);
 
+  /// ψ and P together, with one SVD.
+  static StressEvaluation energy_and_stress(const Eigen::Matrix3d& F, const LameParameters& lame);
+
   /// ψ, P and ∂P/∂F together, with one SVD.
   static LawEvaluation evaluate(const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd = false);
 };

@@ -6,6 +6,12 @@
 
 namespace framesim::constitutive {
 
+/// The value and first derivative of an energy density at one deformation gradient F.
+struct StressEvaluation {
+  double psi = 0.0;                            ///< ψ(F), J/m³
+  Eigen::Matrix3d P = Eigen::Matrix3d::Zero(); ///< ∂ψ/∂F, pascals
+};
+
 /// The value and both derivatives of an energy density at one deformation gradient F.
 struct LawEvaluation {
   double psi = 0.0;                            ///< ψ(F), energy per unit rest volume, J/m³ = Pa

@@ -84,4 +84,16 @@ Eigen::SparseMatrix<double> BlockPattern::assemble(std::span<const double> value
   return A;
 }
 
+std::vector<std::int32_t> BlockPattern::assembled_positions() const {
+  const auto n = static_cast<std::size_t>(m_block_size);
+  std::vector<std::int32_t> positions(value_count());
+  std::int32_t k = 0;
+  for (std::int32_t j = 0; j < m_frame_count; ++j)
+    for (std::size_t c = 0; c < n; ++c)
+      for (std::size_t b = m_start[static_cast<std::size_t>(j)]; b < m_start[static_cast<std::size_t>(j) + 1]; ++b)
+        for (std::size_t r = 0; r < n; ++r)
+          positions[b * n * n + c * n + r] = k++;
+  return positions;
+}
+
 } // namespace framesim::energy

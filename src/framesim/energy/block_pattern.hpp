@@ -41,6 +41,10 @@ public:
   /// The sparse matrix, (frame_count·n)², whose blocks hold `values` (value_count() doubles, layout above).
   [[nodiscard]] Eigen::SparseMatrix<double> assemble(std::span<const double> values) const;
 
+  /// For every block value (the layout above), its index among the stored entries of assemble(): value_count()
+  /// entries, a permutation.
+  [[nodiscard]] std::vector<std::int32_t> assembled_positions() const;
+
 private:
   std::int32_t m_frame_count = 0;
   int m_block_size = 0;

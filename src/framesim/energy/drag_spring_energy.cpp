@@ -10,6 +10,7 @@ DragSpringEnergy::DragSpringEnergy(kinematics::FrameType type, std::span<const E
       m_target(point.rest_position) {
   const Eigen::SparseMatrix<double> J = m_map.point_matrix();
   m_jacobian_gram = Eigen::SparseMatrix<double>(J.transpose() * J);
+  m_jacobian_gram.makeCompressed();
   set_stiffness(stiffness);
 }
 
@@ -17,6 +18,7 @@ void DragSpringEnergy::set_stiffness(double stiffness) {
   FRAMESIM_CHECK(stiffness >= 0.0, "drag spring stiffness {} N/m", stiffness);
   m_stiffness = stiffness;
   m_hessian = stiffness * m_jacobian_gram; // same pattern for every k (explicit zeros kept)
+  m_hessian.makeCompressed();
 }
 
 double DragSpringEnergy::value(const Eigen::VectorXd& q) const {

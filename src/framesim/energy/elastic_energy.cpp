@@ -125,6 +125,7 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
     FRAMESIM_CHECK(m_map.influence_count(j) <= MAX_INFLUENCES, "integration point {} has {} influences (at most {})", j,
                    m_map.influence_count(j), MAX_INFLUENCES);
   partition_samples();
+  m_csc_index = m_pattern.assembled_positions();
 }
 
 void ElasticEnergy::partition_samples() {
@@ -142,73 +143,118 @@ void ElasticEnergy::partition_samples() {
   m_chunk_offsets.push_back(sample_count());
 }
 
-std::vector<Eigen::Matrix3d> ElasticEnergy::point_deformation_gradients(const Eigen::VectorXd& q) const {
-  std::vector<Eigen::Matrix3d> F = m_map.deformation_gradients(q);
-  if (m_reduced_shear) {
-    const std::vector<Eigen::Matrix3d> Fc = m_centre_map.deformation_gradients(q);
-    for (std::size_t j = 0; j < F.size(); ++j)
-      F[j] += shear_part(Fc[static_cast<std::size_t>(m_point_sample[j])] - F[j]);
+ElasticEnergy::Workspace& ElasticEnergy::state(const Eigen::VectorXd& q, bool stress) const {
+  FRAMESIM_CHECK(q.size() == dof_count(), "q has {} entries, the energy has {} DOFs", q.size(), dof_count());
+  Workspace& ws = m_workspace;
+  const std::size_t points = m_map.point_count();
+  if (ws.q.size() != q.size() || ws.q != q) {
+    ws.q = q;
+    ws.has_stress = false;
+    ws.F.resize(points);
+    m_map.deformation_gradients(q, ws.F);
+    if (m_reduced_shear) {
+      ws.centre_F.resize(sample_count());
+      m_centre_map.deformation_gradients(q, ws.centre_F);
+      for (std::size_t j = 0; j < points; ++j)
+        ws.F[j] += shear_part(ws.centre_F[static_cast<std::size_t>(m_point_sample[j])] - ws.F[j]);
+    }
   }
-  return F;
+  if (stress && !ws.has_stress) {
+    ws.psi.resize(points);
+    ws.P.resize(points);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points, GRAIN), [&](const auto& range) {
+      for (std::size_t j = range.begin(); j != range.end(); ++j) {
+        const constitutive::StressEvaluation e = m_laws[j].energy_and_stress(ws.F[j]);
+        ws.psi[j] = m_volumes[j] * e.psi;
+        ws.P[j] = m_volumes[j] * e.P;
+      }
+    });
+    ws.has_stress = true;
+  }
+  return ws;
 }
 
 std::vector<double> ElasticEnergy::sample_energies(const Eigen::VectorXd& q) const {
-  const std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
+  const Workspace& ws = state(q, true);
   std::vector<double> e(sample_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, e.size(), GRAIN), [&](const auto& range) {
-    for (std::size_t s = range.begin(); s != range.end(); ++s) {
-      double sum = 0.0;
-      for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j)
-        sum += m_volumes[j] * m_laws[j].energy_density(F[j]);
-      e[s] = sum;
-    }
-  });
+  for (std::size_t s = 0; s < e.size(); ++s) {
+    double sum = 0.0;
+    for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j)
+      sum += ws.psi[j];
+    e[s] = sum;
+  }
   return e;
 }
 
 double ElasticEnergy::value(const Eigen::VectorXd& q) const {
-  const std::vector<double> e = sample_energies(q);
+  const Workspace& ws = state(q, true);
   // Deterministic so that the line search sees the same value for the same q on any thread count.
   return tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<std::size_t>(0, e.size(), GRAIN), 0.0,
+      tbb::blocked_range<std::size_t>(0, sample_count(), GRAIN), 0.0,
       [&](const auto& range, double sum) {
-        for (std::size_t s = range.begin(); s != range.end(); ++s)
-          sum += e[s];
+        for (std::size_t s = range.begin(); s != range.end(); ++s) {
+          double sample = 0.0;
+          for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j)
+            sample += ws.psi[j];
+          sum += sample;
+        }
         return sum;
       },
       [](double a, double b) { return a + b; });
 }
 
 Eigen::VectorXd ElasticEnergy::gradient(const Eigen::VectorXd& q) const {
-  std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const auto& range) {
-    for (std::size_t j = range.begin(); j != range.end(); ++j)
-      F[j] = m_volumes[j] * m_laws[j].first_piola(F[j]);
-  });
-  if (!m_reduced_shear)
-    return m_map.deformation_gradients_transpose_times(F);
-  // ∂F_j'/∂q = (I − S) J_F,j + S J_F,s: the shear part of each point's stress goes to its sample's centre.
-  std::vector<Eigen::Matrix3d> Pc(sample_count(), Eigen::Matrix3d::Zero());
-  for (std::size_t j = 0; j < F.size(); ++j) {
-    const Eigen::Matrix3d S = shear_part(F[j]);
-    Pc[static_cast<std::size_t>(m_point_sample[j])] += S;
-    F[j] -= S;
-  }
-  return m_map.deformation_gradients_transpose_times(F) + m_centre_map.deformation_gradients_transpose_times(Pc);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(dof_count());
+  add_gradient(q, 1.0, g);
+  return g;
 }
 
-Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) const {
-  const std::vector<Eigen::Matrix3d> F = point_deformation_gradients(q);
+void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
+  FRAMESIM_CHECK(g.size() == dof_count(), "gradient has {} entries, the energy has {} DOFs", g.size(), dof_count());
+  Workspace& ws = state(q, true);
+  const std::size_t chunks = m_chunk_offsets.size() - 1;
+  ws.gradients.resize(chunks);
+  // J_Fᵀ vec(V P) per chunk of samples into its own vector, the chunks then summed in order: the same bits for any
+  // number of threads. With reduced shear, ∂F_j'/∂q = (I − S) J_F,j + S J_F,s: the shear part of each point's
+  // stress goes to its sample's centre.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
+    for (std::size_t c = range.begin(); c != range.end(); ++c) {
+      Eigen::VectorXd& part = ws.gradients[c];
+      part.setZero(dof_count());
+      for (std::size_t s = m_chunk_offsets[c]; s < m_chunk_offsets[c + 1]; ++s) {
+        Eigen::Matrix3d centre = Eigen::Matrix3d::Zero();
+        for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
+          if (m_reduced_shear) {
+            const Eigen::Matrix3d S = shear_part(ws.P[j]);
+            centre += S;
+            m_map.add_deformation_gradient_transpose_times(j, ws.P[j] - S, part);
+          } else {
+            m_map.add_deformation_gradient_transpose_times(j, ws.P[j], part);
+          }
+        }
+        if (m_reduced_shear)
+          m_centre_map.add_deformation_gradient_transpose_times(s, centre, part);
+      }
+    }
+  });
+  for (std::size_t c = 0; c < chunks; ++c)
+    g.noalias() += weight * ws.gradients[c];
+}
+
+const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) const {
+  Workspace& ws = state(q, false);
+  const std::vector<Eigen::Matrix3d>& F = ws.F;
   // A fixed partition of the samples into chunks (partition_samples), each accumulated in order into its own block
   // array, the arrays then summed in chunk order: the same bits for any number of threads, no races.
   const std::size_t chunks = m_chunk_offsets.size() - 1;
-  std::vector<std::vector<double>> partial(chunks);
+  ws.blocks.resize(chunks);
+  ws.kronecker.resize(chunks);
   const auto for_each_sample = [&](auto&& per_sample) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
       for (std::size_t c = range.begin(); c != range.end(); ++c) {
-        partial[c].assign(m_pattern.value_count(), 0.0);
+        ws.blocks[c].assign(m_pattern.value_count(), 0.0);
         for (std::size_t s = m_chunk_offsets[c]; s < m_chunk_offsets[c + 1]; ++s)
-          per_sample(s, partial[c].data());
+          per_sample(c, s, ws.blocks[c].data());
       }
     });
   };
@@ -216,13 +262,12 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) con
     // J_aᵀ C J_b from the Kronecker structure of the Jacobians (energy/hessian_blocks.hpp), upper blocks only.
     kinematics::with_basis(m_map.frame_type(), [&]<class Basis>(Basis) {
       constexpr int M = Basis::MONOMIALS;
-      tbb::enumerable_thread_specific<std::vector<double>> workspaces;
-      for_each_sample([&](std::size_t s, double* total) {
-        std::vector<double>& workspace = workspaces.local();
+      for_each_sample([&](std::size_t c, std::size_t s, double* total) {
+        std::vector<double>& workspace = ws.kronecker[c];
         std::array<const double*, MAX_INFLUENCES> G{};
         const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
         for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
-          const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
+          const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], project);
           const int k = m_map.influence_count(j);
           for (int a = 0; a < k; ++a)
             G[static_cast<std::size_t>(a)] = m_map.gradient_coefficients(j, a);
@@ -238,17 +283,18 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) con
     const int n = kinematics::dof_count(m_map.frame_type());
     const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
     const Matrix9d S = shear_projection();
-    for_each_sample([&](std::size_t s, double* total) {
-      std::vector<kinematics::DeformationGradientBlock> B;
+    ws.dense_blocks.resize(chunks);
+    for_each_sample([&](std::size_t c, std::size_t s, double* total) {
+      std::vector<kinematics::DeformationGradientBlock>& B = ws.dense_blocks[c];
+      B.resize(static_cast<std::size_t>(m_map.influence_count(m_point_offsets[s])));
       const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
       for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
-        const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], m_project_psd);
+        const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], project);
         const int k = m_map.influence_count(j);
-        B.resize(static_cast<std::size_t>(k));
         for (int a = 0; a < k; ++a) {
-          B[static_cast<std::size_t>(a)] = m_map.deformation_gradient_block(j, a);
-          B[static_cast<std::size_t>(a)] +=
-              S * (m_centre_map.deformation_gradient_block(s, a) - B[static_cast<std::size_t>(a)]);
+          auto& Ba = B[static_cast<std::size_t>(a)];
+          Ba = m_map.deformation_gradient_block(j, a);
+          Ba += S * (m_centre_map.deformation_gradient_block(s, a) - Ba);
         }
         for (int b = 0; b < k; ++b) {
           const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];
@@ -260,13 +306,35 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) con
       }
     });
   }
-  std::vector<double>& total = partial[0];
+  std::vector<double>& total = ws.blocks[0];
   for (std::size_t c = 1; c < chunks; ++c)
     for (std::size_t i = 0; i < total.size(); ++i)
-      total[i] += partial[c][i];
+      total[i] += ws.blocks[c][i];
   if (!m_reduced_shear)
     m_pattern.mirror_upper(total);
-  return m_pattern.assemble(total);
+  return total;
+}
+
+Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) const {
+  return m_pattern.assemble(hessian_blocks(q, m_project_psd));
+}
+
+Eigen::SparseMatrix<double> ElasticEnergy::hessian_pattern() const {
+  return m_pattern.assemble(std::vector<double>(m_pattern.value_count(), 0.0));
+}
+
+void ElasticEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                       std::span<const std::int32_t> slots, std::span<double> values) const {
+  FRAMESIM_CHECK(slots.size() == m_pattern.value_count(), "{} slots for a Hessian pattern of {} entries",
+                 slots.size(), m_pattern.value_count());
+  const std::vector<double>& blocks = hessian_blocks(q, m_project_psd || tangent == solve::Tangent::PROJECTED);
+  const std::int32_t* csc = m_csc_index.data();
+  double* out = values.data();
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const std::int32_t slot = slots[static_cast<std::size_t>(csc[i])];
+    if (slot >= 0)
+      out[slot] += weight * blocks[i];
+  }
 }
 
 } // namespace framesim::energy

@@ -63,8 +63,13 @@ struct ElasticEnergyOptions {
 /// the same with or without moment integration). All three are parallel over points (TBB) with cost linear in
 /// #points·influences². The one-point rule is exact for voxel samples; the cubature is exact for integrands
 /// quadratic in p over any sample. All three are bitwise deterministic, the same for any number of threads: value()
-/// and gradient() use deterministic reductions; hessian() accumulates a fixed partition of the samples (up to two
-/// chunks of equal point counts, independent of the thread count) into one block array each, summed in order.
+/// uses a deterministic reduction; the gradient and the Hessian accumulate a fixed partition of the samples (up to
+/// two chunks of equal point counts, independent of the thread count) into one array each, summed in order.
+///
+/// The term keeps the state of its last q (F_j, V_j ψ_j and V_j P_j at every point, computed together with one SVD
+/// per point for the corotational law), so that value(), gradient() and the Hessian at the same q (what Newton
+/// asks for: the energy of a line-search trial, then its gradient, then its Hessian) share one evaluation of the law
+/// and of F. Workspaces are kept between calls (no allocation once warm), so calls must not overlap.
 class ElasticEnergy final : public EnergyTerm {
 public:
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
@@ -77,6 +82,11 @@ public:
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override;
+  void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
+  /// solve::Tangent::PROJECTED projects every point's ∂P/∂F to PSD, whatever options.project_psd says.
+  void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override;
 
   /// The map at the integration points (F_j = deformation_gradients(q)[j]): the samples themselves unless
   /// moment_integration, then the cubature points of sample s at indices [point_offset(s), point_offset(s + 1)).
@@ -91,10 +101,27 @@ public:
   [[nodiscard]] std::vector<double> sample_energies(const Eigen::VectorXd& q) const;
 
 private:
+  /// What the term knows about its last q; every vector keeps its capacity between calls.
+  struct Workspace {
+    Eigen::VectorXd q;                           ///< the q of F (empty: none yet)
+    bool has_stress = false;                     ///< psi and P are those of q
+    std::vector<Eigen::Matrix3d> F;              ///< #points F_j' (F_j, or with reduced shear the mixed F)
+    std::vector<Eigen::Matrix3d> centre_F;       ///< reduced shear: #samples F at the sample centres
+    std::vector<double> psi;                     ///< #points V_j ψ_j(F_j')
+    std::vector<Eigen::Matrix3d> P;              ///< #points V_j P_j(F_j')
+    std::vector<Eigen::Matrix3d> centre_P;       ///< reduced shear: #samples, the shear stress sent to the centre
+    std::vector<Eigen::VectorXd> gradients;      ///< #chunks partial gradients
+    std::vector<std::vector<double>> blocks;     ///< #chunks partial block arrays (m_pattern layout)
+    std::vector<std::vector<double>> kronecker;  ///< #chunks Kronecker workspaces
+    std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
+  };
+
   /// Fills m_chunk_offsets: the samples in up to HESSIAN_CHUNKS contiguous ranges of about equal point counts.
   void partition_samples();
-  /// F_j' at every point (F_j, or with reduced_shear its shear part taken from the sample centre).
-  [[nodiscard]] std::vector<Eigen::Matrix3d> point_deformation_gradients(const Eigen::VectorXd& q) const;
+  /// The workspace with F (and, if `stress`, ψ and P) at q, recomputed only when q differs from the last call's.
+  Workspace& state(const Eigen::VectorXd& q, bool stress) const;
+  /// The Hessian's block values (m_pattern layout, mirrored) at q, in m_workspace.blocks[0].
+  const std::vector<double>& hessian_blocks(const Eigen::VectorXd& q, bool project) const;
 
   kinematics::LinearMap m_map;
   kinematics::LinearMap m_centre_map; ///< reduced_shear: the one-point map at the sample positions
@@ -108,6 +135,8 @@ private:
   std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
   std::vector<std::int64_t> m_pair_blocks;    ///< per sample, influences² block indices (slot a row, slot b column)
   std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
+  std::vector<std::int32_t> m_csc_index; ///< m_pattern.value_count(): each block value's index in hessian_pattern()
+  mutable Workspace m_workspace;
 };
 
 } // namespace framesim::energy

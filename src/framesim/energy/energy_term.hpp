@@ -1,7 +1,12 @@
 #pragma once
 /// The interface every energy term implements (PolyFEM's Form): a scalar of the stacked frame DOFs q.
+#include <cstdint>
+#include <span>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+
+#include "framesim/solve/objective.hpp"
 
 namespace framesim::energy {
 
@@ -10,8 +15,10 @@ namespace framesim::energy {
 ///
 /// Contract: gradient() is ∂E/∂q (dof_count() entries); hessian() is ∂²E/∂q², dof_count() × dof_count(),
 /// symmetric with both triangles stored, and its sparsity pattern (explicit zeros included) does not depend on q,
-/// so a Newton solver can keep its symbolic factorisation. Terms are immutable apart from explicit setters
-/// (targets, q̃), and const calls are safe to run concurrently.
+/// so a Newton solver can keep its symbolic factorisation. The in-place forms (add_gradient, hessian_pattern,
+/// add_hessian_values) are what TotalEnergy uses in the Newton loop; terms override them to avoid allocating.
+/// Terms are immutable apart from explicit setters (targets, q̃) and internal workspaces: calls on one term must
+/// not overlap (each may run in parallel internally).
 class EnergyTerm {
 public:
   virtual ~EnergyTerm() = default;
@@ -24,11 +31,27 @@ public:
   /// ∂²E/∂q², dof_count() × dof_count(), fixed pattern.
   [[nodiscard]] virtual Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const = 0;
 
+  /// g += weight · ∂E/∂q (g: dof_count() entries). Default: through gradient().
+  virtual void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const;
+  /// The fixed pattern of hessian() (compressed, values zero). Default: the pattern of hessian(0).
+  [[nodiscard]] virtual Eigen::SparseMatrix<double> hessian_pattern() const;
+  /// values[slots[k]] += weight · h_k for the k-th stored entry of ∂²E/∂q² in the order of hessian_pattern()
+  /// (slots[k] < 0: dropped). solve::Tangent::PROJECTED asks for PSD-projected material tangents (terms without
+  /// any ignore it). Default: through hessian().
+  virtual void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                  std::span<const std::int32_t> slots, std::span<double> values) const;
+
   EnergyTerm() = default;
   EnergyTerm(const EnergyTerm&) = default;
   EnergyTerm& operator=(const EnergyTerm&) = default;
   EnergyTerm(EnergyTerm&&) = default;
   EnergyTerm& operator=(EnergyTerm&&) = default;
+
+protected:
+  /// For terms with a stored Hessian: values[slots[k]] += weight · A's k-th value, after checking that A has
+  /// slots.size() entries (the pattern the slots were made for).
+  static void add_matrix_values(const Eigen::SparseMatrix<double>& A, double weight,
+                                std::span<const std::int32_t> slots, std::span<double> values);
 };
 
 } // namespace framesim::energy

@@ -20,12 +20,22 @@ public:
       : m_mass(std::move(mass)), m_time_step(time_step), m_x_tilde(Eigen::VectorXd::Zero(m_mass.rows())) {
     FRAMESIM_CHECK(m_mass.rows() == m_mass.cols(), "mass matrix {}x{}", m_mass.rows(), m_mass.cols());
     FRAMESIM_CHECK(time_step > 0.0, "time step {}", time_step);
+    m_mass.makeCompressed();
   }
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_mass.rows(); }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override {
-    const Eigen::VectorXd d = q - m_x_tilde;
-    return 0.5 * d.dot(m_mass * d) / (m_time_step * m_time_step);
+    m_work = q - m_x_tilde;
+    m_product.noalias() = m_mass * m_work;
+    return 0.5 * m_work.dot(m_product) / (m_time_step * m_time_step);
+  }
+  void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const override {
+    m_work = q - m_x_tilde;
+    g.noalias() += (weight / (m_time_step * m_time_step)) * (m_mass * m_work);
+  }
+  void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override {
+    add_matrix_values(m_mass, weight / (m_time_step * m_time_step), slots, values);
   }
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
     return m_mass * (q - m_x_tilde) / (m_time_step * m_time_step);
@@ -46,6 +56,7 @@ private:
   Eigen::SparseMatrix<double> m_mass;
   double m_time_step;
   Eigen::VectorXd m_x_tilde;
+  mutable Eigen::VectorXd m_work, m_product; ///< workspaces (no allocation once sized)
 };
 
 } // namespace framesim::energy

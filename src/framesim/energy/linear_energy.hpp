@@ -23,6 +23,11 @@ public:
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
     return Eigen::SparseMatrix<double>(m_force.size(), m_force.size());
   }
+  void add_gradient(const Eigen::VectorXd& /*q*/, double weight, Eigen::VectorXd& g) const override {
+    g.noalias() -= weight * m_force;
+  }
+  void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double /*weight*/,
+                          std::span<const std::int32_t> /*slots*/, std::span<double> /*values*/) const override {}
   /// f = −gradient.
   [[nodiscard]] const Eigen::VectorXd& generalised_force() const { return m_force; }
 

@@ -22,6 +22,7 @@ PointTargetsEnergy::PointTargetsEnergy(kinematics::LinearMap map, std::span<cons
     diagonal.segment<3>(3 * static_cast<Eigen::Index>(p)).setConstant(stiffness * m_amounts[p]);
   const Eigen::SparseMatrix<double> weighted = diagonal.asDiagonal() * J;
   m_hessian = Eigen::SparseMatrix<double>(Eigen::SparseMatrix<double>(J.transpose()) * weighted);
+  m_hessian.makeCompressed();
 }
 
 void PointTargetsEnergy::set_targets(std::vector<Eigen::Vector3d> targets) {

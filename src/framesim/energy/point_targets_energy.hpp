@@ -24,6 +24,10 @@ public:
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override { return m_hessian; }
+  void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override {
+    add_matrix_values(m_hessian, weight, slots, values);
+  }
 
   /// The held points (rest positions and influences).
   [[nodiscard]] const kinematics::LinearMap& map() const { return m_map; }

@@ -1,5 +1,6 @@
 #include "framesim/energy/reduced_objective.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -54,18 +55,75 @@ Eigen::VectorXd ReducedObjective::to_reduced(const Eigen::VectorXd& q_full) cons
   return out;
 }
 
+const Eigen::VectorXd& ReducedObjective::full_of(const Eigen::VectorXd& q) const {
+  FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
+  m_full_q = m_full_values;
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    m_full_q[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+  return m_full_q;
+}
+
 double ReducedObjective::value(const Eigen::VectorXd& q) const {
-  return m_full->value(to_full(q));
+  return m_full->value(full_of(q));
+}
+
+void ReducedObjective::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
+  m_full->gradient_into(full_of(q), m_full_g);
+  g.resize(size());
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    g[static_cast<Eigen::Index>(r)] = m_full_g[m_free[r]];
 }
 
 Eigen::VectorXd ReducedObjective::gradient(const Eigen::VectorXd& q) const {
-  return to_reduced(m_full->gradient(to_full(q)));
+  Eigen::VectorXd g;
+  gradient_into(q, g);
+  return g;
+}
+
+void ReducedObjective::bind() const {
+  if (m_bound && m_bound_version == m_full->hessian_pattern_version())
+    return;
+  Eigen::SparseMatrix<double> full = m_full->hessian_pattern();
+  full.makeCompressed();
+  m_pattern = solve::restricted_pattern(full, m_reduced, size(), m_positions);
+  m_outer_slots.clear();
+  m_composed.clear();
+  m_bound = true;
+  m_bound_version = m_full->hessian_pattern_version();
+}
+
+Eigen::SparseMatrix<double> ReducedObjective::hessian_pattern() const {
+  bind();
+  return m_pattern;
+}
+
+void ReducedObjective::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent,
+                                    Eigen::SparseMatrix<double>& H) const {
+  bind();
+  if (!solve::same_pattern(H, m_pattern))
+    H = m_pattern;
+  const std::span<double> values = solve::values_of(H);
+  std::fill(values.begin(), values.end(), 0.0);
+  m_full->add_hessian_values(full_of(q), tangent, 1.0, m_positions, values);
+}
+
+void ReducedObjective::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                          std::span<const std::int32_t> slots, std::span<double> values) const {
+  bind();
+  FRAMESIM_CHECK(slots.size() == static_cast<std::size_t>(m_pattern.nonZeros()),
+                 "{} slots for a Hessian pattern of {} entries", slots.size(), m_pattern.nonZeros());
+  if (m_composed.size() != m_positions.size() ||
+      !std::equal(slots.begin(), slots.end(), m_outer_slots.begin(), m_outer_slots.end())) {
+    m_outer_slots.assign(slots.begin(), slots.end());
+    solve::compose_slots(m_positions, m_outer_slots, m_composed);
+  }
+  m_full->add_hessian_values(full_of(q), tangent, weight, m_composed, values);
 }
 
 Eigen::SparseMatrix<double> ReducedObjective::hessian(const Eigen::VectorXd& q) const {
-  Eigen::SparseMatrix<double> H = m_full->hessian(to_full(q));
-  H.makeCompressed();
-  return (*m_restriction)(H, m_reduced, size());
+  Eigen::SparseMatrix<double> H;
+  hessian_into(q, solve::Tangent::CONFIGURED, H);
+  return H;
 }
 
 } // namespace framesim::energy

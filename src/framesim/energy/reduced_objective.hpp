@@ -8,9 +8,9 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "framesim/energy/sparse_sum.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/solve/objective.hpp"
+#include "framesim/solve/sparse_patterns.hpp"
 
 namespace framesim::energy {
 
@@ -21,7 +21,9 @@ std::vector<std::uint8_t> fixed_frame_mask(kinematics::FrameType type, std::int3
 /// The objective restricted to the free DOFs (DESIGN.md §3 "fixed frames eliminated"): E_r(q_r) = E(P q_r + q_fixed),
 /// where the full DOFs take `full_values` at fixed entries and q_r at free ones (in increasing DOF order). Its
 /// gradient and Hessian are the free rows (and columns) of the full ones; the Hessian pattern stays fixed.
-/// `full` must outlive this object.
+/// hessian_into() has the full objective add its values straight into the free-DOF pattern (a scatter map from the
+/// full pattern, rebuilt when the full pattern's version changes): no full matrix is formed. `full` must outlive
+/// this object.
 class ReducedObjective final : public solve::Objective {
 public:
   /// `fixed`: full.size() flags (non-zero = fixed). `full_values`: full.size() DOFs, of which the fixed entries are
@@ -32,6 +34,12 @@ public:
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override;
+  void gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
+  [[nodiscard]] std::uint64_t hessian_pattern_version() const override { return m_full->hessian_pattern_version(); }
+  void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override;
+  void hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const override;
 
   /// The full DOFs for reduced `q`, full.size() entries.
   [[nodiscard]] Eigen::VectorXd to_full(const Eigen::VectorXd& q) const;
@@ -41,11 +49,21 @@ public:
   void set_full_values(const Eigen::VectorXd& full_values);
 
 private:
+  /// Builds the free-DOF pattern and the full pattern's scatter map into it, if the full pattern changed.
+  void bind() const;
+  /// The full DOFs for reduced `q`, in m_full_q (no allocation once sized).
+  const Eigen::VectorXd& full_of(const Eigen::VectorXd& q) const;
+
   const solve::Objective* m_full;
   Eigen::VectorXd m_full_values;
   std::vector<Eigen::Index> m_free;    ///< #free full index of each reduced DOF
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
-  std::shared_ptr<SparseRestriction> m_restriction = std::make_shared<SparseRestriction>(); ///< cached sub-pattern
+  mutable bool m_bound = false;
+  mutable std::uint64_t m_bound_version = 0;
+  mutable Eigen::SparseMatrix<double> m_pattern; ///< the free rows and columns of the full pattern
+  mutable solve::Slots m_positions;              ///< full pattern entry → m_pattern entry, or −1
+  mutable solve::Slots m_outer_slots, m_composed; ///< add_hessian_values: the caller's slots, composed
+  mutable Eigen::VectorXd m_full_q, m_full_g;    ///< workspaces
 };
 
 } // namespace framesim::energy

@@ -1,5 +1,6 @@
 #include "framesim/energy/total_energy.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "framesim/core/error.hpp"
@@ -10,6 +11,8 @@ std::size_t TotalEnergy::add(std::shared_ptr<const EnergyTerm> term, double weig
   FRAMESIM_CHECK(term != nullptr, "null energy term");
   FRAMESIM_CHECK(term->dof_count() == m_dof_count, "term has {} DOFs, the total {}", term->dof_count(), m_dof_count);
   m_terms.push_back({std::move(term), weight});
+  m_bound = false;
+  ++m_version;
   return m_terms.size() - 1;
 }
 
@@ -20,25 +23,76 @@ double TotalEnergy::value(const Eigen::VectorXd& q) const {
   return e;
 }
 
-Eigen::VectorXd TotalEnergy::gradient(const Eigen::VectorXd& q) const {
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(m_dof_count);
+void TotalEnergy::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
+  g.setZero(m_dof_count);
   for (const Weighted& t : m_terms)
-    g += t.weight * t.term->gradient(q);
+    if (t.weight != 0.0)
+      t.term->add_gradient(q, t.weight, g);
+}
+
+Eigen::VectorXd TotalEnergy::gradient(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd g;
+  gradient_into(q, g);
   return g;
 }
 
-Eigen::SparseMatrix<double> TotalEnergy::hessian(const Eigen::VectorXd& q) const {
-  if (m_terms.empty())
-    return Eigen::SparseMatrix<double>(m_dof_count, m_dof_count);
-  std::vector<Eigen::SparseMatrix<double>> terms;
-  std::vector<double> weights;
-  terms.reserve(m_terms.size());
+void TotalEnergy::bind() const {
+  if (m_bound)
+    return;
+  std::vector<Eigen::SparseMatrix<double>> patterns;
+  patterns.reserve(m_terms.size() + 1);
+  patterns.emplace_back(m_dof_count, m_dof_count); // so that an empty sum has a (0-entry) pattern too
+  patterns.back().makeCompressed();
   for (const Weighted& t : m_terms) {
-    terms.push_back(t.term->hessian(q));
-    terms.back().makeCompressed();
-    weights.push_back(t.weight);
+    patterns.push_back(t.term->hessian_pattern());
+    patterns.back().makeCompressed();
   }
-  return (*m_sum)(terms, weights); // the union of the terms' patterns, zeros included
+  std::vector<solve::Slots> positions;
+  m_pattern = solve::union_pattern(patterns, positions);
+  m_positions.assign(positions.begin() + 1, positions.end());
+  m_outer_slots.clear();
+  m_composed.clear();
+  m_bound = true;
+}
+
+Eigen::SparseMatrix<double> TotalEnergy::hessian_pattern() const {
+  bind();
+  return m_pattern;
+}
+
+void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent,
+                               Eigen::SparseMatrix<double>& H) const {
+  bind();
+  if (!solve::same_pattern(H, m_pattern))
+    H = m_pattern;
+  const std::span<double> values = solve::values_of(H);
+  std::fill(values.begin(), values.end(), 0.0);
+  for (std::size_t t = 0; t < m_terms.size(); ++t)
+    if (m_terms[t].weight != 0.0)
+      m_terms[t].term->add_hessian_values(q, tangent, m_terms[t].weight, m_positions[t], values);
+}
+
+void TotalEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                     std::span<const std::int32_t> slots, std::span<double> values) const {
+  bind();
+  FRAMESIM_CHECK(slots.size() == static_cast<std::size_t>(m_pattern.nonZeros()),
+                 "{} slots for a Hessian pattern of {} entries", slots.size(), m_pattern.nonZeros());
+  if (m_composed.size() != m_terms.size() || !std::equal(slots.begin(), slots.end(), m_outer_slots.begin(),
+                                                          m_outer_slots.end())) {
+    m_outer_slots.assign(slots.begin(), slots.end());
+    m_composed.resize(m_terms.size());
+    for (std::size_t t = 0; t < m_terms.size(); ++t)
+      solve::compose_slots(m_positions[t], m_outer_slots, m_composed[t]);
+  }
+  for (std::size_t t = 0; t < m_terms.size(); ++t)
+    if (m_terms[t].weight != 0.0)
+      m_terms[t].term->add_hessian_values(q, tangent, weight * m_terms[t].weight, m_composed[t], values);
+}
+
+Eigen::SparseMatrix<double> TotalEnergy::hessian(const Eigen::VectorXd& q) const {
+  Eigen::SparseMatrix<double> H;
+  hessian_into(q, solve::Tangent::CONFIGURED, H);
+  return H;
 }
 
 } // namespace framesim::energy

@@ -65,6 +65,8 @@ public:
   [[nodiscard]] std::vector<Eigen::Vector3d> points(const Eigen::VectorXd& q) const;
   /// F(p) at every point, #points 3×3, dimensionless. Needs order >= DEFORMATION_GRADIENT.
   [[nodiscard]] std::vector<Eigen::Matrix3d> deformation_gradients(const Eigen::VectorXd& q) const;
+  /// The same into `out` (point_count() matrices), without allocating: for the Newton loop.
+  void deformation_gradients(const Eigen::VectorXd& q, std::span<Eigen::Matrix3d> out) const;
   /// ∇F(p) at every point, #points × 3 × 3×3, 1/m. Needs order DEFORMATION_GRADIENT_DERIVATIVE.
   [[nodiscard]] std::vector<DeformationGradientDerivative>
   deformation_gradient_derivatives(const Eigen::VectorXd& q) const;

@@ -38,6 +38,28 @@ std::vector<Result> evaluate(const std::vector<std::size_t>& offsets, const std:
   return out;
 }
 
+/// F(p) = Σ_s D_frame(s) G_s at every point into `out`, reading D_i = [t_i | Q_i] straight from q (no frame
+/// matrices stored, no allocation).
+template <int M>
+void deformation_gradients_into(const std::vector<std::size_t>& offsets, const std::vector<std::int32_t>& frames,
+                                const double* data, const Eigen::VectorXd& q, std::span<Eigen::Matrix3d> out) {
+  constexpr int N = 3 + 3 * M;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), GRAIN), [&](const auto& range) {
+    for (std::size_t p = range.begin(); p != range.end(); ++p) {
+      Eigen::Matrix3d F = Eigen::Matrix3d::Zero();
+      for (std::size_t s = offsets[p]; s != offsets[p + 1]; ++s) {
+        const double* qi = q.data() + static_cast<Eigen::Index>(frames[s]) * N;
+        const auto G = coefficient<M, 3>(data, s);
+        const Eigen::Map<const Eigen::Vector3d> t(qi);
+        const Eigen::Map<const Eigen::Matrix<double, 3, M, Eigen::RowMajor>> Q(qi + 3);
+        F.noalias() += t * G.row(0);
+        F.noalias() += Q * G.template bottomRows<M>();
+      }
+      out[p] = F;
+    }
+  });
+}
+
 /// gradient += Σ_s ∂(D C_s)/∂q ᵀ Ȳ over the slots of one point: ∂/∂D_i = Ȳ C_sᵀ.
 template <int M, int K, class Gradient>
 void add_transpose(std::size_t begin, std::size_t end, const std::vector<std::int32_t>& frames, const double* data,
@@ -87,6 +109,15 @@ std::vector<Eigen::Matrix3d> LinearMap::deformation_gradients(const Eigen::Vecto
   return with_basis(m_type, [&]<class Basis>(Basis) {
     return evaluate<Basis::MONOMIALS, 3, Eigen::Matrix3d>(m_offsets, m_frames, m_G.data(), q,
                                                           [](const Eigen::Matrix3d& Y) { return Y; });
+  });
+}
+
+void LinearMap::deformation_gradients(const Eigen::VectorXd& q, std::span<Eigen::Matrix3d> out) const {
+  check_order(MapOrder::DEFORMATION_GRADIENT, "deformation_gradients");
+  FRAMESIM_CHECK(q.size() == dof_count(), "q has {} entries, the map has {} DOFs", q.size(), dof_count());
+  FRAMESIM_CHECK(out.size() == point_count(), "{} outputs for {} points", out.size(), point_count());
+  with_basis(m_type, [&]<class Basis>(Basis) {
+    deformation_gradients_into<Basis::MONOMIALS>(m_offsets, m_frames, m_G.data(), q, out);
   });
 }
 

@@ -47,6 +47,7 @@ public:
   /// the closest allowed key ("unknown key /frames/cout; did you mean 'count'?").
   void allow_keys(std::initializer_list<std::string_view> allowed) const;
   [[nodiscard]] bool is_object() const { return m_value->is_object(); }
+  [[nodiscard]] bool is_boolean() const { return m_value->is_boolean(); }
   [[nodiscard]] bool has(std::string_view key) const;
   /// The member `key`; throws if this is not an object or `key` is missing.
   [[nodiscard]] JsonNode at(std::string_view key) const;

@@ -130,7 +130,15 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   node->allow_keys({"law", "project_psd", "moment_integration"});
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
-  elasticity.project_psd = node->boolean_or("project_psd", elasticity.project_psd);
+  if (const auto projection = node->find("project_psd")) {
+    if (projection->is_boolean())
+      elasticity.project_psd = projection->boolean() ? ElasticitySpec::Projection::ALWAYS
+                                                     : ElasticitySpec::Projection::NEVER;
+    else if (projection->value_text() == "\"auto\"")
+      elasticity.project_psd = ElasticitySpec::Projection::AUTO;
+    else
+      projection->fail_value("expected true, false or \"auto\"");
+  }
   if (const auto moments = node->find("moment_integration"))
     elasticity.moment_integration = moments->boolean();
   return elasticity;

@@ -41,7 +41,7 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   const auto start = std::chrono::steady_clock::now();
   energy::ElasticEnergyOptions elastic;
   elastic.law = spec.elasticity.law;
-  elastic.project_psd = spec.elasticity.project_psd;
+  elastic.project_psd = spec.elasticity.project_psd == ElasticitySpec::Projection::ALWAYS;
   elastic.moment_integration = spec.elasticity.moment_integration_for(spec.samples.mode);
   if (is_fem()) {
     // The reference FEM: nodes are NODE "frames", Gauss points are samples (fem/fem_discretization.hpp).

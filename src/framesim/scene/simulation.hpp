@@ -148,6 +148,7 @@ private:
   std::shared_ptr<energy::InertiaEnergy> m_inertia;
   std::shared_ptr<energy::QuadraticEnergy> m_damping;
   solve::LinearSolver m_solver;
+  solve::NewtonWorkspace m_newton; ///< Newton's Hessian and vectors, kept between steps
   Eigen::VectorXd m_q;
   Eigen::VectorXd m_q_previous; ///< the state before the last accepted step (static extrapolation)
   Eigen::VectorXd m_v;

@@ -64,7 +64,13 @@ inline quadrature::SampleOptions default_sample_options() {
 /// /elasticity: the constitutive law of every sample (E, ν per sample from the material image).
 struct ElasticitySpec {
   constitutive::LawKind law = constitutive::LawKind::COROTATIONAL;
-  bool project_psd = true; ///< project each sample's tangent to PSD (robust Newton); false = exact Hessian
+  /// How Newton treats indefinite material tangents: ALWAYS (true) projects each point's ∂P/∂F to PSD in every
+  /// iteration (robust, but only linear convergence where the exact tangent is indefinite or the rotational
+  /// stiffness matters: 11 iterations per step on the swinging beam); NEVER (false) takes the exact Hessian with
+  /// diagonal shifts where it does not factorise; AUTO ("auto", the default) the exact Hessian, and the projected one
+  /// for the iterations where the exact one does not factorise (2–3 iterations per step on the same beam).
+  enum class Projection { AUTO, ALWAYS, NEVER };
+  Projection project_psd = Projection::AUTO;
   /// Integrate each sample with its volume moments (a 6-point cubature matching the second moments, so the strain
   /// varying inside a sample is integrated) instead of one point at the centroid. Unset: by the sample mode
   /// (moment_integration_for()).

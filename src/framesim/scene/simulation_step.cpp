@@ -74,7 +74,9 @@ StepReport Simulation::step() {
     m_reduced->set_full_values(q_full);
     q_reduced = m_reduced->to_reduced(q_full);
   }
-  report.solve = solve::newton(*m_reduced, q_reduced, m_scene->simulation.solver, &m_solver);
+  solve::NewtonOptions options = m_scene->simulation.solver;
+  options.projected_fallback = m_scene->simulation.elasticity.project_psd == ElasticitySpec::Projection::AUTO;
+  report.solve = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
   const Eigen::VectorXd q_new = m_reduced->to_full(q_reduced);
   report.accepted = report.solve.converged() && q_new.allFinite();
   if (report.accepted) {

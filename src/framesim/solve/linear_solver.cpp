@@ -7,6 +7,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
+#include "framesim/solve/sparse_patterns.hpp"
 
 namespace framesim::solve {
 
@@ -34,17 +35,6 @@ bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out) {
 namespace {
 constexpr Eigen::Index DENSE_LIMIT = 200;
 
-bool same_pattern(const Eigen::SparseMatrix<double>& a, const Eigen::SparseMatrix<double>& b) {
-  if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros())
-    return false;
-  for (Eigen::Index j = 0; j <= a.outerSize(); ++j)
-    if (a.outerIndexPtr()[j] != b.outerIndexPtr()[j])
-      return false;
-  for (Eigen::Index k = 0; k < a.nonZeros(); ++k)
-    if (a.innerIndexPtr()[k] != b.innerIndexPtr()[k])
-      return false;
-  return true;
-}
 } // namespace
 
 struct LinearSolver::Impl {
@@ -53,6 +43,7 @@ struct LinearSolver::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholmod;
   Eigen::LDLT<Eigen::MatrixXd> dense;
+  Eigen::MatrixXd dense_matrix; ///< DENSE_LDLT: A as a dense matrix (kept, so no allocation per factorisation)
   Eigen::SparseMatrix<double> pattern;
   bool analysed = false;
   bool factorized = false;
@@ -75,11 +66,12 @@ bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
                  : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
   s.factorized = false;
   if (s.used == LinearSolverKind::DENSE_LDLT) {
-    s.dense.compute(Eigen::MatrixXd(A));
+    s.dense_matrix = A;
+    s.dense.compute(s.dense_matrix);
     s.factorized = s.dense.info() == Eigen::Success && s.dense.isPositive();
     return s.factorized;
   }
-  if (!s.analysed || !same_pattern(s.pattern, A)) {
+  if (!s.analysed || !same_pattern(s.pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
     if (s.used == LinearSolverKind::SIMPLICIAL_LDLT)
       s.ldlt.analyzePattern(A);
     else
@@ -104,6 +96,7 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
     return false;
   switch (s.used) {
   case LinearSolverKind::DENSE_LDLT:
+    x.resize(b.size());
     x = s.dense.solve(b);
     break;
   case LinearSolverKind::SIMPLICIAL_LDLT:

@@ -45,20 +45,42 @@ constexpr double ROUNDOFF_STEP = 1e-6;
 constexpr double STALLED_ALPHA = 1e-6;
 constexpr int STALLED_ITERATIONS = 3;
 
-Eigen::SparseMatrix<double> shifted(const Eigen::SparseMatrix<double>& H, double shift) {
-  Eigen::SparseMatrix<double> I(H.rows(), H.cols());
-  I.setIdentity();
-  return H + shift * I;
+/// Where each diagonal entry of H sits among its values (−1 when the pattern lacks it).
+void find_diagonal(const Eigen::SparseMatrix<double>& H, std::vector<std::int32_t>& diagonal) {
+  diagonal.assign(static_cast<std::size_t>(H.cols()), -1);
+  for (Eigen::Index c = 0; c < H.cols(); ++c) {
+    const int* first = H.innerIndexPtr() + H.outerIndexPtr()[c];
+    const int* last = H.innerIndexPtr() + H.outerIndexPtr()[c + 1];
+    const int* it = std::lower_bound(first, last, static_cast<int>(c));
+    if (it != last && *it == c)
+      diagonal[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(it - H.innerIndexPtr());
+  }
+}
+
+/// H + shift·I in place (values saved in `unshifted` on the first shift), or false when the pattern lacks a
+/// diagonal entry.
+bool shift_in_place(NewtonWorkspace& ws, double shift) {
+  if (std::find(ws.diagonal.begin(), ws.diagonal.end(), -1) != ws.diagonal.end())
+    return false;
+  double* values = ws.H.valuePtr();
+  for (std::size_t c = 0; c < ws.diagonal.size(); ++c)
+    values[ws.diagonal[c]] = ws.unshifted[static_cast<std::size_t>(ws.diagonal[c])] + shift;
+  return true;
 }
 
 } // namespace
 
-SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options, LinearSolver* solver) {
+SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options, LinearSolver* solver,
+                   NewtonWorkspace* workspace) {
   LinearSolver local(options.linear_solver);
   LinearSolver& linear = solver ? *solver : local;
+  NewtonWorkspace local_workspace;
+  NewtonWorkspace& ws = workspace ? *workspace : local_workspace;
   SolveReport report;
   double energy = objective.value(q);
-  Eigen::VectorXd g = objective.gradient(q);
+  Eigen::VectorXd& g = ws.g;
+  Eigen::VectorXd& dq = ws.dq;
+  objective.gradient_into(q, g);
   report.initial_energy = report.energy = energy;
   report.initial_gradient_norm = report.gradient_norm = g.norm();
   if (!std::isfinite(energy) || !g.allFinite()) {
@@ -76,24 +98,43 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     return report;
   }
 
-  Eigen::VectorXd dq;
   double last_shift = 0.0;
   int stalled = 0; // consecutive iterations stalled at round-off
   for (int it = 0; it < options.max_iterations; ++it) {
     report.iterations = it + 1;
-    const Eigen::SparseMatrix<double> H = objective.hessian(q);
-    // Newton direction; if H does not factorise or gives no descent direction, shift its diagonal, starting
-    // near the last shift that worked (indefinite regions tend to persist over a few iterations).
-    const double scale = std::max(1e-300, H.diagonal().cwiseAbs().maxCoeff());
-    double shift = 0.0;
-    bool ok = false;
-    for (int attempt = 0; attempt < 30; ++attempt) {
-      const bool factorized = linear.factorize(shift > 0.0 ? shifted(H, shift) : H);
-      if (factorized && linear.solve(-g, dq) && g.dot(dq) < 0.0) {
-        ok = true;
-        break;
+    // Newton direction from the configured Hessian; if it does not factorise or gives no descent direction, the
+    // projected one (options.projected_fallback), then shifts of its diagonal, starting near the last shift that
+    // worked (indefinite regions tend to persist over a few iterations).
+    ws.rhs = -g;
+    const auto direction = [&](double shift) {
+      if (shift > 0.0) {
+        if (!shift_in_place(ws, shift)) {
+          Eigen::SparseMatrix<double> I(ws.H.rows(), ws.H.cols());
+          I.setIdentity();
+          Eigen::SparseMatrix<double> shifted = ws.H + shift * I;
+          return linear.factorize(shifted) && linear.solve(ws.rhs, dq) && g.dot(dq) < 0.0;
+        }
       }
-      shift = shift == 0.0 ? std::max(1e-8 * scale, 0.25 * last_shift) : shift * 4.0;
+      return linear.factorize(ws.H) && linear.solve(ws.rhs, dq) && g.dot(dq) < 0.0;
+    };
+    const auto take_hessian = [&](Tangent tangent) { objective.hessian_into(q, tangent, ws.H); };
+    take_hessian(Tangent::CONFIGURED);
+    double shift = 0.0;
+    bool ok = direction(0.0);
+    if (!ok && options.projected_fallback) {
+      take_hessian(Tangent::PROJECTED);
+      ok = direction(0.0);
+      if (ok)
+        ++report.projected_iterations;
+    }
+    if (!ok) {
+      find_diagonal(ws.H, ws.diagonal);
+      ws.unshifted.assign(ws.H.valuePtr(), ws.H.valuePtr() + ws.H.nonZeros());
+      const double scale = std::max(1e-300, ws.H.diagonal().cwiseAbs().maxCoeff());
+      for (int attempt = 0; attempt < 30 && !ok; ++attempt) {
+        shift = shift == 0.0 ? std::max(1e-8 * scale, 0.25 * last_shift) : shift * 4.0;
+        ok = direction(shift);
+      }
     }
     last_shift = shift;
     if (!ok) {
@@ -108,11 +149,12 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
 
     // Backtracking line search (Armijo).
     double alpha = 1.0;
-    Eigen::VectorXd trial;
+    Eigen::VectorXd& trial = ws.trial;
     double trial_energy = 0.0;
     bool accepted = false;
     for (int ls = 0; ls < options.max_line_search_steps; ++ls) {
-      trial = q + alpha * dq;
+      trial = q;
+      trial.noalias() += alpha * dq;
       trial_energy = objective.value(trial);
       if (std::isfinite(trial_energy) && trial_energy <= energy + options.armijo * alpha * slope) {
         accepted = true;
@@ -120,10 +162,12 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       }
       // Near the solution the energy change drops below round-off and Armijo becomes a coin toss; there a full
       // step that does not raise the energy beyond round-off and reduces the gradient is taken instead.
-      if (alpha == 1.0 && std::isfinite(trial_energy) && trial_energy <= energy + resolvable &&
-          objective.gradient(trial).norm() < report.gradient_norm) {
-        accepted = true;
-        break;
+      if (alpha == 1.0 && std::isfinite(trial_energy) && trial_energy <= energy + resolvable) {
+        objective.gradient_into(trial, ws.trial_g);
+        if (ws.trial_g.norm() < report.gradient_norm) {
+          accepted = true;
+          break;
+        }
       }
       alpha *= options.backtrack;
       ++report.line_search_backtracks;
@@ -154,7 +198,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     stalled = stalled_now ? stalled + 1 : 0;
     q = trial;
     energy = trial_energy;
-    g = objective.gradient(q);
+    objective.gradient_into(q, g);
     report.energy = energy;
     report.gradient_norm = g.norm();
     logger().debug("newton {}: energy {:.10g}, |g| {:.3e}, |step| {:.3e}, alpha {}", it + 1, energy,

@@ -1,7 +1,9 @@
 #pragma once
 /// Newton's method with backtracking line search on an Objective (static equilibrium, implicit steps).
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -19,6 +21,10 @@ struct NewtonOptions {
   double backtrack = 0.5;           ///< α ← backtrack·α
   int max_line_search_steps = 40;
   LinearSolverKind linear_solver = LinearSolverKind::AUTO;
+  /// When the configured Hessian does not factorise (or gives no descent direction), retry with the projected
+  /// tangent (Tangent::PROJECTED) before shifting the diagonal: the exact Hessian's quadratic convergence where it
+  /// is positive definite, a projected Newton step where it is not.
+  bool projected_fallback = true;
 };
 
 enum class SolveStatus {
@@ -44,6 +50,7 @@ struct SolveReport {
   double step_norm = 0.0;
   int line_search_backtracks = 0; ///< total over all iterations
   int regularisations = 0;        ///< iterations that needed a diagonal shift to factorise
+  int projected_iterations = 0;   ///< iterations that took the projected Hessian (NewtonOptions::projected_fallback)
   [[nodiscard]] bool converged() const {
     return status == SolveStatus::CONVERGED_GRADIENT || status == SolveStatus::CONVERGED_STEP ||
            status == SolveStatus::CONVERGED_ROUNDOFF;
@@ -52,11 +59,21 @@ struct SolveReport {
   [[nodiscard]] std::string summary() const;
 };
 
+/// What newton() keeps between calls so that a solve does not allocate once warm (the Hessian with its fixed
+/// pattern, the vectors). Optional: newton() makes a local one when given none.
+struct NewtonWorkspace {
+  Eigen::SparseMatrix<double> H;
+  std::vector<std::int32_t> diagonal; ///< index of each diagonal entry among H's values (−1: not in the pattern)
+  std::vector<double> unshifted;      ///< H's values before a diagonal shift
+  Eigen::VectorXd g, rhs, dq, trial, trial_g;
+};
+
 /// Minimises `objective` from `q` (updated in place; on failure it holds the last accepted iterate, which has an
 /// energy no larger than the start). Each iteration solves ∇²E Δq = −∇E (with a growing diagonal shift when the
 /// factorisation fails or Δq is not a descent direction), then backtracks until the Armijo condition holds, so
 /// the energy decreases monotonically. The linear solver keeps its symbolic factorisation across iterations.
+/// The Hessian is taken with Objective::hessian_into() into `workspace` (its fixed pattern reused across solves).
 SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options,
-                   LinearSolver* solver = nullptr);
+                   LinearSolver* solver = nullptr, NewtonWorkspace* workspace = nullptr);
 
 } // namespace framesim::solve

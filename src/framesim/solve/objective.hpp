@@ -1,14 +1,29 @@
 #pragma once
 /// What a Newton solver minimises: a scalar function of the stacked DOFs with gradient and sparse Hessian.
+#include <cstdint>
+#include <span>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
 namespace framesim::solve {
 
+/// Which Hessian an objective assembles.
+enum class Tangent {
+  CONFIGURED, ///< as the objective was set up: exact, or projected where a term always projects
+  PROJECTED,  ///< every material point's tangent ∂P/∂F projected to PSD (Newton's fallback when CONFIGURED does
+              ///< not factorise); objectives without such a projection return their configured Hessian
+};
+
 /// A twice-differentiable objective E(q) (PolyFEM's Form: Newton sees only this).
 /// value() may return +inf for inadmissible states (e.g. inverted elements of a law undefined there): the line
 /// search then backs off. The Hessian's sparsity pattern must not depend on q, so the symbolic factorisation is
 /// computed once.
+///
+/// Two ways to get the Hessian: hessian() returns a new matrix (simple, allocates); hessian_into() and
+/// add_hessian_values() write the values into a pattern fixed at set-up (hessian_pattern()), which objectives made
+/// of energy terms do without allocating once warm: what the Newton loop uses. Objectives keep workspaces
+/// (mutable), so calls on one object must not overlap; each call may run in parallel internally (TBB).
 class Objective {
 public:
   virtual ~Objective() = default;
@@ -21,6 +36,21 @@ public:
   /// ∇²E(q), size() × size(), symmetric (both triangles stored), positive semi-definite where the caller asked
   /// for projected tangents.
   [[nodiscard]] virtual Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const = 0;
+
+  /// ∇E(q) into g (resized to size()). Default: g = gradient(q).
+  virtual void gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const { g = gradient(q); }
+  /// The fixed pattern of the Hessian (compressed, values zero). Default: the pattern of hessian(0).
+  [[nodiscard]] virtual Eigen::SparseMatrix<double> hessian_pattern() const;
+  /// values[slots[k]] += weight · h_k for the k-th stored entry h_k of ∇²E(q) (`tangent`) in the order of
+  /// hessian_pattern(); entries with slots[k] < 0 are dropped. `slots`: hessian_pattern().nonZeros() entries.
+  /// Default: through hessian(q) (which must have the pattern of hessian_pattern()).
+  virtual void add_hessian_values(const Eigen::VectorXd& q, Tangent tangent, double weight,
+                                  std::span<const std::int32_t> slots, std::span<double> values) const;
+  /// Changes whenever hessian_pattern() changes (a term added to a sum), so wrappers know to rebuild their maps.
+  [[nodiscard]] virtual std::uint64_t hessian_pattern_version() const { return 0; }
+  /// ∇²E(q) (`tangent`) into H: H takes hessian_pattern() unless it holds it already, then only its values are
+  /// written. Default: H = hessian(q).
+  virtual void hessian_into(const Eigen::VectorXd& q, Tangent tangent, Eigen::SparseMatrix<double>& H) const;
 
   Objective() = default;
   Objective(const Objective&) = default;
