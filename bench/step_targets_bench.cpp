@@ -29,6 +29,7 @@
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation.hpp"
+#include "framesim/solve/blas_threads.hpp"
 
 namespace {
 
@@ -88,6 +89,7 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
                int iterations, double tolerance) {
   const int threads = static_cast<int>(state.range(0));
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  framesim::solve::set_blas_threads(threads); // CHOLMOD's OpenBLAS on as many threads as TBB
   Model& m = model(frames, samples, mode, law);
   Simulation& sim = *m.sim;
   m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene

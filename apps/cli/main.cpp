@@ -8,6 +8,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/solve/blas_threads.hpp"
 #include "run_command.hpp"
 #include "validate_command.hpp"
 #include "weights_command.hpp"
@@ -34,9 +35,11 @@ int main(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {
     framesim::logger().set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
-    if (threads > 0)
+    if (threads > 0) {
       thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                            static_cast<std::size_t>(threads));
+      framesim::solve::set_blas_threads(threads); // CHOLMOD's BLAS too, so that -j 1 means one thread
+    }
   });
   try {
     app.parse(argc, argv);

@@ -126,6 +126,9 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
                    m_map.influence_count(j), MAX_INFLUENCES);
   partition_samples();
   m_csc_index = m_pattern.assembled_positions();
+  m_constant_tangent = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
+    return law.kind == constitutive::LawKind::LINEAR; // C constant and PSD: projected = exact
+  });
 }
 
 void ElasticEnergy::partition_samples() {
@@ -242,6 +245,8 @@ void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen:
 }
 
 const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) const {
+  if (m_constant_tangent && m_workspace.constant_blocks)
+    return m_workspace.blocks[0];
   Workspace& ws = state(q, false);
   const std::vector<Eigen::Matrix3d>& F = ws.F;
   // A fixed partition of the samples into chunks (partition_samples), each accumulated in order into its own block
@@ -312,6 +317,7 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
       total[i] += ws.blocks[c][i];
   if (!m_reduced_shear)
     m_pattern.mirror_upper(total);
+  ws.constant_blocks = m_constant_tangent;
   return total;
 }
 
@@ -325,8 +331,8 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian_pattern() const {
 
 void ElasticEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                                        std::span<const std::int32_t> slots, std::span<double> values) const {
-  FRAMESIM_CHECK(slots.size() == m_pattern.value_count(), "{} slots for a Hessian pattern of {} entries",
-                 slots.size(), m_pattern.value_count());
+  FRAMESIM_CHECK(slots.size() == m_pattern.value_count(), "{} slots for a Hessian pattern of {} entries", slots.size(),
+                 m_pattern.value_count());
   const std::vector<double>& blocks = hessian_blocks(q, m_project_psd || tangent == solve::Tangent::PROJECTED);
   const std::int32_t* csc = m_csc_index.data();
   double* out = values.data();

@@ -69,7 +69,8 @@ struct ElasticEnergyOptions {
 /// The term keeps the state of its last q (F_j, V_j ψ_j and V_j P_j at every point, computed together with one SVD
 /// per point for the corotational law), so that value(), gradient() and the Hessian at the same q (what Newton
 /// asks for: the energy of a line-search trial, then its gradient, then its Hessian) share one evaluation of the law
-/// and of F. Workspaces are kept between calls (no allocation once warm), so calls must not overlap.
+/// and of F. With the linear law the Hessian is constant: it is assembled once and kept. Workspaces are kept between
+/// calls (no allocation once warm), so calls must not overlap.
 class ElasticEnergy final : public EnergyTerm {
 public:
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
@@ -103,17 +104,18 @@ public:
 private:
   /// What the term knows about its last q; every vector keeps its capacity between calls.
   struct Workspace {
-    Eigen::VectorXd q;                           ///< the q of F (empty: none yet)
-    bool has_stress = false;                     ///< psi and P are those of q
-    std::vector<Eigen::Matrix3d> F;              ///< #points F_j' (F_j, or with reduced shear the mixed F)
-    std::vector<Eigen::Matrix3d> centre_F;       ///< reduced shear: #samples F at the sample centres
-    std::vector<double> psi;                     ///< #points V_j ψ_j(F_j')
-    std::vector<Eigen::Matrix3d> P;              ///< #points V_j P_j(F_j')
-    std::vector<Eigen::Matrix3d> centre_P;       ///< reduced shear: #samples, the shear stress sent to the centre
-    std::vector<Eigen::VectorXd> gradients;      ///< #chunks partial gradients
-    std::vector<std::vector<double>> blocks;     ///< #chunks partial block arrays (m_pattern layout)
-    std::vector<std::vector<double>> kronecker;  ///< #chunks Kronecker workspaces
+    Eigen::VectorXd q;                          ///< the q of F (empty: none yet)
+    bool has_stress = false;                    ///< psi and P are those of q
+    std::vector<Eigen::Matrix3d> F;             ///< #points F_j' (F_j, or with reduced shear the mixed F)
+    std::vector<Eigen::Matrix3d> centre_F;      ///< reduced shear: #samples F at the sample centres
+    std::vector<double> psi;                    ///< #points V_j ψ_j(F_j')
+    std::vector<Eigen::Matrix3d> P;             ///< #points V_j P_j(F_j')
+    std::vector<Eigen::Matrix3d> centre_P;      ///< reduced shear: #samples, the shear stress sent to the centre
+    std::vector<Eigen::VectorXd> gradients;     ///< #chunks partial gradients
+    std::vector<std::vector<double>> blocks;    ///< #chunks partial block arrays (m_pattern layout)
+    std::vector<std::vector<double>> kronecker; ///< #chunks Kronecker workspaces
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
+    bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
   };
 
   /// Fills m_chunk_offsets: the samples in up to HESSIAN_CHUNKS contiguous ranges of about equal point counts.
@@ -135,6 +137,7 @@ private:
   std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
   std::vector<std::int64_t> m_pair_blocks;    ///< per sample, influences² block indices (slot a row, slot b column)
   std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
+  bool m_constant_tangent = false; ///< every point has the linear law: ∂P/∂F and so the Hessian do not depend on q
   std::vector<std::int32_t> m_csc_index; ///< m_pattern.value_count(): each block value's index in hessian_pattern()
   mutable Workspace m_workspace;
 };

@@ -41,25 +41,34 @@ void ReducedObjective::set_full_values(const Eigen::VectorXd& full_values) {
 }
 
 Eigen::VectorXd ReducedObjective::to_full(const Eigen::VectorXd& q) const {
-  FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
-  Eigen::VectorXd out = m_full_values;
-  for (std::size_t r = 0; r < m_free.size(); ++r)
-    out[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+  Eigen::VectorXd out;
+  to_full(q, out);
   return out;
 }
 
+void ReducedObjective::to_full(const Eigen::VectorXd& q, Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
+  out = m_full_values;
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    out[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+}
+
 Eigen::VectorXd ReducedObjective::to_reduced(const Eigen::VectorXd& q_full) const {
-  Eigen::VectorXd out(size());
+  Eigen::VectorXd out;
+  to_reduced(q_full, out);
+  return out;
+}
+
+void ReducedObjective::to_reduced(const Eigen::VectorXd& q_full, Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(q_full.size() == m_full->size(), "full q has {} entries, expected {}", q_full.size(), m_full->size());
+  out.resize(size());
   for (std::size_t r = 0; r < m_free.size(); ++r)
     out[static_cast<Eigen::Index>(r)] = q_full[m_free[r]];
-  return out;
 }
 
 const Eigen::VectorXd& ReducedObjective::full_of(const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
-  m_full_q = m_full_values;
-  for (std::size_t r = 0; r < m_free.size(); ++r)
-    m_full_q[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+  to_full(q, m_full_q);
   return m_full_q;
 }
 

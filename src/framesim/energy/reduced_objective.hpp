@@ -45,6 +45,9 @@ public:
   [[nodiscard]] Eigen::VectorXd to_full(const Eigen::VectorXd& q) const;
   /// The free entries of full DOFs `q_full`.
   [[nodiscard]] Eigen::VectorXd to_reduced(const Eigen::VectorXd& q_full) const;
+  /// The same into `out` (resized; no allocation once sized).
+  void to_full(const Eigen::VectorXd& q, Eigen::VectorXd& out) const;
+  void to_reduced(const Eigen::VectorXd& q_full, Eigen::VectorXd& out) const;
   /// Sets the values the fixed DOFs take (prescribed motion), full.size() entries; free entries are ignored.
   void set_full_values(const Eigen::VectorXd& full_values);
 
@@ -60,10 +63,10 @@ private:
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
   mutable bool m_bound = false;
   mutable std::uint64_t m_bound_version = 0;
-  mutable Eigen::SparseMatrix<double> m_pattern; ///< the free rows and columns of the full pattern
-  mutable solve::Slots m_positions;              ///< full pattern entry → m_pattern entry, or −1
+  mutable Eigen::SparseMatrix<double> m_pattern;  ///< the free rows and columns of the full pattern
+  mutable solve::Slots m_positions;               ///< full pattern entry → m_pattern entry, or −1
   mutable solve::Slots m_outer_slots, m_composed; ///< add_hessian_values: the caller's slots, composed
-  mutable Eigen::VectorXd m_full_q, m_full_g;    ///< workspaces
+  mutable Eigen::VectorXd m_full_q, m_full_g;     ///< workspaces
 };
 
 } // namespace framesim::energy

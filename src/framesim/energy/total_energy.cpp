@@ -60,8 +60,7 @@ Eigen::SparseMatrix<double> TotalEnergy::hessian_pattern() const {
   return m_pattern;
 }
 
-void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent,
-                               Eigen::SparseMatrix<double>& H) const {
+void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const {
   bind();
   if (!solve::same_pattern(H, m_pattern))
     H = m_pattern;
@@ -77,8 +76,8 @@ void TotalEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent ta
   bind();
   FRAMESIM_CHECK(slots.size() == static_cast<std::size_t>(m_pattern.nonZeros()),
                  "{} slots for a Hessian pattern of {} entries", slots.size(), m_pattern.nonZeros());
-  if (m_composed.size() != m_terms.size() || !std::equal(slots.begin(), slots.end(), m_outer_slots.begin(),
-                                                          m_outer_slots.end())) {
+  if (m_composed.size() != m_terms.size() ||
+      !std::equal(slots.begin(), slots.end(), m_outer_slots.begin(), m_outer_slots.end())) {
     m_outer_slots.assign(slots.begin(), slots.end());
     m_composed.resize(m_terms.size());
     for (std::size_t t = 0; t < m_terms.size(); ++t)

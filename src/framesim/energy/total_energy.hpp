@@ -56,10 +56,10 @@ private:
   std::vector<Weighted> m_terms;
   std::uint64_t m_version = 0;
   mutable bool m_bound = false;
-  mutable Eigen::SparseMatrix<double> m_pattern;     ///< the union of the terms' patterns
-  mutable std::vector<solve::Slots> m_positions;     ///< per term: its entries' indices in m_pattern
-  mutable solve::Slots m_outer_slots;                ///< add_hessian_values: the slots m_composed was made for
-  mutable std::vector<solve::Slots> m_composed;      ///< per term: m_positions then m_outer_slots
+  mutable Eigen::SparseMatrix<double> m_pattern; ///< the union of the terms' patterns
+  mutable std::vector<solve::Slots> m_positions; ///< per term: its entries' indices in m_pattern
+  mutable solve::Slots m_outer_slots;            ///< add_hessian_values: the slots m_composed was made for
+  mutable std::vector<solve::Slots> m_composed;  ///< per term: m_positions then m_outer_slots
 };
 
 } // namespace framesim::energy

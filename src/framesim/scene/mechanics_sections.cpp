@@ -132,8 +132,8 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   if (const auto projection = node->find("project_psd")) {
     if (projection->is_boolean())
-      elasticity.project_psd = projection->boolean() ? ElasticitySpec::Projection::ALWAYS
-                                                     : ElasticitySpec::Projection::NEVER;
+      elasticity.project_psd =
+          projection->boolean() ? ElasticitySpec::Projection::ALWAYS : ElasticitySpec::Projection::NEVER;
     else if (projection->value_text() == "\"auto\"")
       elasticity.project_psd = ElasticitySpec::Projection::AUTO;
     else

@@ -327,7 +327,9 @@ std::vector<std::uint8_t> Simulation::fixed_frames() const {
 double Simulation::kinetic_energy() const {
   if (m_mass.rows() == 0)
     return 0.0;
-  return 0.5 * m_v.dot(m_mass * m_v);
+  Eigen::VectorXd& Mv = m_work.mass_v; // a workspace: no allocation per step
+  Mv.noalias() = m_mass * m_v;
+  return 0.5 * m_v.dot(Mv);
 }
 
 double Simulation::max_penalty_violation() const {

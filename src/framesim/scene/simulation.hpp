@@ -152,6 +152,10 @@ private:
   Eigen::VectorXd m_q;
   Eigen::VectorXd m_q_previous; ///< the state before the last accepted step (static extrapolation)
   Eigen::VectorXd m_v;
+  struct StepWorkspace {
+    Eigen::VectorXd q_full, x_tilde, q_reduced, q_new, mass_v;
+  };
+  mutable StepWorkspace m_work; ///< step()'s (and kinetic_energy()'s) vectors, kept between steps
   double m_time = 0.0;
   int m_step = 0;
   std::vector<StageTiming> m_timings;

@@ -47,9 +47,13 @@ StepReport Simulation::step() {
   report.step = m_step + 1;
   report.time = static_cast<double>(m_step + 1) * h;
 
-  Eigen::VectorXd q_full = m_q;
+  // Member workspaces, so that a step allocates nothing once warm (tests/scene/step_allocation_test.cpp).
+  Eigen::VectorXd& q_full = m_work.q_full;
+  q_full = m_q;
   if (dynamic) {
-    const Eigen::VectorXd x_tilde = m_q + h * m_v;
+    Eigen::VectorXd& x_tilde = m_work.x_tilde;
+    x_tilde = m_q;
+    x_tilde.noalias() += h * m_v;
     m_inertia->set_x_tilde(x_tilde);
     if (m_damping) {
       m_damping->set_centre(m_q);
@@ -66,18 +70,20 @@ StepReport Simulation::step() {
   }
   apply_time(report.time, q_full);
   m_reduced->set_full_values(q_full);
-  Eigen::VectorXd q_reduced = m_reduced->to_reduced(q_full);
+  Eigen::VectorXd& q_reduced = m_work.q_reduced;
+  m_reduced->to_reduced(q_full, q_reduced);
   if (!dynamic && m_step >= 1 && !std::isfinite(m_reduced->value(q_reduced))) {
     // The extrapolated guess left the law's domain (an inverted sample of Mooney–Rivlin): start from q_n.
     q_full = m_q;
     apply_time(report.time, q_full);
     m_reduced->set_full_values(q_full);
-    q_reduced = m_reduced->to_reduced(q_full);
+    m_reduced->to_reduced(q_full, q_reduced);
   }
   solve::NewtonOptions options = m_scene->simulation.solver;
   options.projected_fallback = m_scene->simulation.elasticity.project_psd == ElasticitySpec::Projection::AUTO;
   report.solve = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
-  const Eigen::VectorXd q_new = m_reduced->to_full(q_reduced);
+  Eigen::VectorXd& q_new = m_work.q_new;
+  m_reduced->to_full(q_reduced, q_new);
   report.accepted = report.solve.converged() && q_new.allFinite();
   if (report.accepted) {
     if (dynamic)
@@ -88,7 +94,8 @@ StepReport Simulation::step() {
     m_step = report.step;
   } else {
     // Back to the last accepted time: weights, targets and prescribed values as they were.
-    Eigen::VectorXd q_old = m_q;
+    Eigen::VectorXd& q_old = m_work.q_full;
+    q_old = m_q;
     apply_time(m_time, q_old);
     m_reduced->set_full_values(q_old);
   }

@@ -1,5 +1,7 @@
 #include "framesim/solve/linear_solver.hpp"
 
+#include <algorithm>
+
 #include "framesim/core/parse_name.hpp"
 
 #include <Eigen/CholmodSupport>
@@ -7,6 +9,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
+#include "framesim/solve/cholmod_memory.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
 
 namespace framesim::solve {
@@ -37,7 +40,13 @@ constexpr Eigen::Index DENSE_LIMIT = 200;
 
 } // namespace
 
+/// Installs the CHOLMOD block cache before the first CHOLMOD object exists (a member ahead of them in Impl).
+struct CholmodMemory {
+  CholmodMemory() { install_cholmod_block_cache(); }
+};
+
 struct LinearSolver::Impl {
+  CholmodMemory memory;
   LinearSolverKind requested;
   LinearSolverKind used = LinearSolverKind::AUTO;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
@@ -48,6 +57,9 @@ struct LinearSolver::Impl {
   bool analysed = false;
   bool factorized = false;
   int symbolic = 0;
+  int numeric = 0;
+  int reused = 0;
+  Eigen::SparseMatrix<double> factor; ///< the matrix of the last successful factorisation
 };
 
 LinearSolver::LinearSolver(LinearSolverKind kind) : m_impl(std::make_unique<Impl>()) {
@@ -64,29 +76,39 @@ bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
     s.used = s.requested != LinearSolverKind::AUTO
                  ? s.requested
                  : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
+  // The same matrix as the last successful factorisation (a linear law's constant Hessian, a repeated solve):
+  // keep that factorisation. Comparing the values costs one pass, far less than factorising.
+  if (s.factorized && s.factor.rows() == A.rows() && same_pattern(s.factor, A) &&
+      std::equal(A.valuePtr(), A.valuePtr() + A.nonZeros(), s.factor.valuePtr())) {
+    ++s.reused;
+    return true;
+  }
   s.factorized = false;
+  ++s.numeric;
   if (s.used == LinearSolverKind::DENSE_LDLT) {
     s.dense_matrix = A;
     s.dense.compute(s.dense_matrix);
     s.factorized = s.dense.info() == Eigen::Success && s.dense.isPositive();
-    return s.factorized;
-  }
-  if (!s.analysed || !same_pattern(s.pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
-    if (s.used == LinearSolverKind::SIMPLICIAL_LDLT)
-      s.ldlt.analyzePattern(A);
-    else
-      s.cholmod.analyzePattern(A);
-    s.pattern = A;
-    s.analysed = true;
-    ++s.symbolic;
-  }
-  if (s.used == LinearSolverKind::SIMPLICIAL_LDLT) {
-    s.ldlt.factorize(A);
-    s.factorized = s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0.0).all();
   } else {
-    s.cholmod.factorize(A);
-    s.factorized = s.cholmod.info() == Eigen::Success;
+    if (!s.analysed || !same_pattern(s.pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
+      if (s.used == LinearSolverKind::SIMPLICIAL_LDLT)
+        s.ldlt.analyzePattern(A);
+      else
+        s.cholmod.analyzePattern(A);
+      s.pattern = A;
+      s.analysed = true;
+      ++s.symbolic;
+    }
+    if (s.used == LinearSolverKind::SIMPLICIAL_LDLT) {
+      s.ldlt.factorize(A);
+      s.factorized = s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0.0).all();
+    } else {
+      s.cholmod.factorize(A);
+      s.factorized = s.cholmod.info() == Eigen::Success;
+    }
   }
+  if (s.factorized && A.isCompressed())
+    s.factor = A; // same pattern as last time: a copy of the values, no allocation
   return s.factorized;
 }
 
@@ -114,6 +136,12 @@ LinearSolverKind LinearSolver::kind() const {
 }
 int LinearSolver::symbolic_factorizations() const {
   return m_impl->symbolic;
+}
+int LinearSolver::numeric_factorizations() const {
+  return m_impl->numeric;
+}
+int LinearSolver::reused_factorizations() const {
+  return m_impl->reused;
 }
 
 } // namespace framesim::solve

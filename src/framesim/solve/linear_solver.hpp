@@ -30,7 +30,9 @@ public:
   LinearSolver& operator=(const LinearSolver&) = delete;
 
   /// Numeric factorisation of A (square, symmetric, both triangles stored). Returns false when the matrix is
-  /// numerically not positive definite (CHOLMOD) or singular (LDLT); no exception.
+  /// numerically not positive definite (CHOLMOD) or singular (LDLT); no exception. When A equals (pattern and
+  /// values, bit for bit) the matrix of the last successful factorisation, that factorisation is kept: a linear
+  /// law's constant Hessian is factorised once.
   bool factorize(const Eigen::SparseMatrix<double>& A);
   /// x = A⁻¹ b with the last successful factorisation. Returns false when the result is not finite.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
@@ -38,6 +40,9 @@ public:
   [[nodiscard]] LinearSolverKind kind() const;
   /// Number of symbolic analyses done so far (1 for a fixed pattern).
   [[nodiscard]] int symbolic_factorizations() const;
+  /// Numeric factorisations done so far, and factorize() calls that kept the last one (same matrix).
+  [[nodiscard]] int numeric_factorizations() const;
+  [[nodiscard]] int reused_factorizations() const;
 
 private:
   struct Impl;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -72,10 +73,15 @@ bool shift_in_place(NewtonWorkspace& ws, double shift) {
 
 SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options, LinearSolver* solver,
                    NewtonWorkspace* workspace) {
-  LinearSolver local(options.linear_solver);
-  LinearSolver& linear = solver ? *solver : local;
-  NewtonWorkspace local_workspace;
-  NewtonWorkspace& ws = workspace ? *workspace : local_workspace;
+  // Local ones only when the caller keeps none (constructing either allocates).
+  std::optional<LinearSolver> local;
+  if (solver == nullptr)
+    local.emplace(options.linear_solver);
+  LinearSolver& linear = solver ? *solver : *local;
+  std::optional<NewtonWorkspace> local_workspace;
+  if (workspace == nullptr)
+    local_workspace.emplace();
+  NewtonWorkspace& ws = workspace ? *workspace : *local_workspace;
   SolveReport report;
   double energy = objective.value(q);
   Eigen::VectorXd& g = ws.g;

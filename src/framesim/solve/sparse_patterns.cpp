@@ -30,7 +30,8 @@ Eigen::SparseMatrix<double> union_pattern(std::span<const Eigen::SparseMatrix<do
   for (Eigen::Index c = 0; c < cols; ++c) {
     column.clear();
     for (const auto& A : inputs)
-      column.insert(column.end(), A.innerIndexPtr() + A.outerIndexPtr()[c], A.innerIndexPtr() + A.outerIndexPtr()[c + 1]);
+      column.insert(column.end(), A.innerIndexPtr() + A.outerIndexPtr()[c],
+                    A.innerIndexPtr() + A.outerIndexPtr()[c + 1]);
     std::sort(column.begin(), column.end());
     column.erase(std::unique(column.begin(), column.end()), column.end());
     inner.insert(inner.end(), column.begin(), column.end());
@@ -58,8 +59,9 @@ Eigen::SparseMatrix<double> union_pattern(std::span<const Eigen::SparseMatrix<do
   return U;
 }
 
-Eigen::SparseMatrix<double> restricted_pattern(const Eigen::SparseMatrix<double>& A, std::span<const Eigen::Index> index,
-                                               Eigen::Index kept, Slots& positions) {
+Eigen::SparseMatrix<double> restricted_pattern(const Eigen::SparseMatrix<double>& A,
+                                               std::span<const Eigen::Index> index, Eigen::Index kept,
+                                               Slots& positions) {
   FRAMESIM_CHECK(A.isCompressed() && A.rows() == A.cols() && static_cast<Eigen::Index>(index.size()) == A.rows(),
                  "restriction of a {}x{} matrix with {} indices", A.rows(), A.cols(), index.size());
   // Count the kept entries per kept column, then place them in column order (rows stay sorted).

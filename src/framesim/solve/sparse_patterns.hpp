@@ -23,8 +23,9 @@ Eigen::SparseMatrix<double> union_pattern(std::span<const Eigen::SparseMatrix<do
 /// The pattern of the submatrix A(keep, keep) of a square compressed A (values zero): `index[i]` is i's position
 /// among the kept rows/columns or −1, increasing over the kept ones. positions[k] = the index in the result's values
 /// of A's entry k, or −1 when its row or column is dropped.
-Eigen::SparseMatrix<double> restricted_pattern(const Eigen::SparseMatrix<double>& A, std::span<const Eigen::Index> index,
-                                               Eigen::Index kept, Slots& positions);
+Eigen::SparseMatrix<double> restricted_pattern(const Eigen::SparseMatrix<double>& A,
+                                               std::span<const Eigen::Index> index, Eigen::Index kept,
+                                               Slots& positions);
 
 /// target[slots[k]] += weight · source[k] for every k with slots[k] >= 0 (source.size() == slots.size()).
 void scatter_add(std::span<const double> source, double weight, std::span<const std::int32_t> slots,
