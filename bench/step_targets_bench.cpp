@@ -26,10 +26,12 @@
 #include <tbb/global_control.h>
 
 #include "framesim/core/log.hpp"
+#include "framesim/energy/reduced_objective.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation.hpp"
 #include "framesim/solve/blas_threads.hpp"
+#include "framesim/solve/linear_solver.hpp"
 
 namespace {
 
@@ -134,16 +136,120 @@ void BM_small_100f_2000s_one_point_one_iteration(benchmark::State& state) {
 void BM_large_1000f_20000s_one_iteration(benchmark::State& state) {
   run_steps(state, 1000, 20000, "elaston", "stable_neo_hookean", 1, 1e-6);
 }
-BENCHMARK(BM_small_10f_200s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_small_10f_200s_converged)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_small_10f_200s_one_point_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_small_100f_2000s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_converged)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_one_point_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_small_100f_2000s_one_point_one_iteration)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_large_1000f_20000s_one_iteration)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_1000f_20000s_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// Where one Newton iteration's time goes, phase by phase, on the scenes above at 1 thread (TBB and BLAS): the
+/// energy, the gradient, the Hessian assembled into its fixed free-DOF pattern, the CHOLMOD factorisation and the
+/// solve, each timed on its own at a fresh q (so no phase reuses another's law evaluation), in milliseconds.
+void phases(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law) {
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+  framesim::solve::set_blas_threads(1);
+  Model& m = model(frames, samples, mode, law);
+  const Simulation& sim = *m.sim;
+  const framesim::energy::ReducedObjective reduced(sim.total_energy(), sim.fixed_dofs(), sim.q());
+  const Eigen::VectorXd q0 = reduced.to_reduced(sim.q());
+  Eigen::VectorXd g, dq;
+  Eigen::SparseMatrix<double> H;
+  framesim::solve::LinearSolver solver;
+  reduced.hessian_into(q0, framesim::solve::Tangent::CONFIGURED, H);
+  (void)solver.factorize(H); // symbolic analysis outside the timings
+  std::map<std::string, double> total;
+  double sink = 0.0;
+  int round = 0;
+  const auto timed = [&](const char* name, auto&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    total[name] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  for (auto _ : state) {
+    const auto fresh = [&] { return Eigen::VectorXd(q0.array() + 1e-9 * ++round); };
+    const Eigen::VectorXd q1 = fresh(), q2 = fresh(), q3 = fresh();
+    timed("value_ms", [&] { sink += reduced.value(q1); });
+    timed("gradient_ms", [&] { reduced.gradient_into(q2, g); });
+    timed("hessian_ms", [&] { reduced.hessian_into(q3, framesim::solve::Tangent::CONFIGURED, H); });
+    timed("factorize_ms", [&] { sink += solver.factorize(H) ? 1.0 : 0.0; });
+    timed("solve_ms", [&] { sink += solver.solve(g, dq) ? dq[0] : 0.0; });
+  }
+  benchmark::DoNotOptimize(sink);
+  for (const auto& [name, ms] : total)
+    state.counters[name] = ms / static_cast<double>(state.iterations());
+  state.counters["free_dofs"] = static_cast<double>(reduced.size());
+  state.counters["hessian_entries"] = static_cast<double>(H.nonZeros());
+  state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
+}
+void BM_small_phases_10f_200s(benchmark::State& state) {
+  phases(state, 10, 200, "elaston", "corotational");
+}
+void BM_small_phases_100f_2000s(benchmark::State& state) {
+  phases(state, 100, 2000, "elaston", "corotational");
+}
+void BM_small_phases_100f_2000s_one_point(benchmark::State& state) {
+  phases(state, 100, 2000, "one_point", "corotational");
+}
+void BM_large_phases_1000f_20000s(benchmark::State& state) {
+  phases(state, 1000, 20000, "elaston", "stable_neo_hookean");
+}
+void BM_large_phases_1000f_20000s_one_point(benchmark::State& state) {
+  phases(state, 1000, 20000, "one_point", "stable_neo_hookean");
+}
+void BM_large_1000f_20000s_one_point_one_iteration(benchmark::State& state) {
+  run_steps(state, 1000, 20000, "one_point", "stable_neo_hookean", 1, 1e-6);
+}
+void BM_small_10f_200s_one_point_converged(benchmark::State& state) {
+  run_steps(state, 10, 200, "one_point", "corotational", 50, 1e-6);
+}
+BENCHMARK(BM_small_10f_200s_one_point_converged)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_1000f_20000s_one_point_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_phases_10f_200s)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_phases_100f_2000s)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_phases_100f_2000s_one_point)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_phases_1000f_20000s)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_phases_1000f_20000s_one_point)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 /// All precomputation of a 128³-voxel cube with 100 frames: material image, distances, Lloyd placement, Voronoi
 /// weights and gradients, elaston samples, and the simulation set-up (mass matrix, energy terms).
@@ -167,7 +273,13 @@ void BM_large_precompute_128_100f(benchmark::State& state) {
   state.counters["voxels"] = static_cast<double>(scene.grid.voxel_count());
   state.counters["threads"] = threads;
 }
-BENCHMARK(BM_large_precompute_128_100f)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_large_precompute_128_100f)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 } // namespace
 

@@ -254,6 +254,8 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
   const std::size_t chunks = m_chunk_offsets.size() - 1;
   ws.blocks.resize(chunks);
   ws.kronecker.resize(chunks);
+  ws.sample_blocks.resize(chunks);
+  ws.local_pairs.resize(chunks);
   const auto for_each_sample = [&](auto&& per_sample) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
       for (std::size_t c = range.begin(); c != range.end(); ++c) {
@@ -267,18 +269,51 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
     // J_aᵀ C J_b from the Kronecker structure of the Jacobians (energy/hessian_blocks.hpp), upper blocks only.
     kinematics::with_basis(m_map.frame_type(), [&]<class Basis>(Basis) {
       constexpr int M = Basis::MONOMIALS;
+      constexpr std::size_t N2 = static_cast<std::size_t>(3 + 3 * M) * static_cast<std::size_t>(3 + 3 * M);
       for_each_sample([&](std::size_t c, std::size_t s, double* total) {
         std::vector<double>& workspace = ws.kronecker[c];
+        std::vector<double>& local = ws.sample_blocks[c];
         std::array<const double*, MAX_INFLUENCES> G{};
         const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
-        for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
+        const std::size_t first = m_point_offsets[s];
+        const std::size_t points = m_point_offsets[s + 1] - first;
+        const int k = points > 0 ? m_map.influence_count(first) : 0;
+        const auto kk = static_cast<std::size_t>(k) * static_cast<std::size_t>(k);
+        // Several cubature points: accumulate the sample's blocks in a small local array (k² blocks, in cache)
+        // and add them to the large block array once, instead of once per point (the large array of 1,000 frames
+        // is 70 MB, and its blocks were the memory traffic of the assembly).
+        const bool gather = points > 1;
+        if (gather) {
+          local.assign(kk * N2, 0.0);
+          std::vector<std::int64_t>& local_pair = ws.local_pairs[c];
+          local_pair.resize(kk);
+          for (std::size_t i = 0; i < kk; ++i)
+            local_pair[i] = static_cast<std::int64_t>(i);
+        }
+        const std::int64_t* target_pair = gather ? ws.local_pairs[c].data() : pair;
+        double* target = gather ? local.data() : total;
+        if (workspace.size() < kronecker_workspace_size<M>(k))
+          workspace.resize(kronecker_workspace_size<M>(k));
+        for (std::size_t j = first; j < first + points; ++j) {
           const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], project);
-          const int k = m_map.influence_count(j);
           for (int a = 0; a < k; ++a)
             G[static_cast<std::size_t>(a)] = m_map.gradient_coefficients(j, a);
-          if (workspace.size() < kronecker_workspace_size<M>(k))
-            workspace.resize(kronecker_workspace_size<M>(k));
-          add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, pair, total, workspace.data());
+          add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, target_pair, target, workspace.data());
+        }
+        if (gather) {
+          // The kernel wrote the upper pairs (frames[a] <= frames[b]) at local index b·k + a.
+          const std::int32_t* frames = m_map.frames(first);
+          for (int i = 0; i < k; ++i)
+            for (int jj = i; jj < k; ++jj) {
+              const int a = frames[i] <= frames[jj] ? i : jj;
+              const int b = a == i ? jj : i;
+              const std::size_t slot =
+                  static_cast<std::size_t>(b) * static_cast<std::size_t>(k) + static_cast<std::size_t>(a);
+              const double* from = local.data() + slot * N2;
+              double* to = total + static_cast<std::size_t>(pair[slot]) * N2;
+              for (std::size_t e = 0; e < N2; ++e)
+                to[e] += from[e];
+            }
         }
       });
     });

@@ -104,16 +104,18 @@ public:
 private:
   /// What the term knows about its last q; every vector keeps its capacity between calls.
   struct Workspace {
-    Eigen::VectorXd q;                          ///< the q of F (empty: none yet)
-    bool has_stress = false;                    ///< psi and P are those of q
-    std::vector<Eigen::Matrix3d> F;             ///< #points F_j' (F_j, or with reduced shear the mixed F)
-    std::vector<Eigen::Matrix3d> centre_F;      ///< reduced shear: #samples F at the sample centres
-    std::vector<double> psi;                    ///< #points V_j ψ_j(F_j')
-    std::vector<Eigen::Matrix3d> P;             ///< #points V_j P_j(F_j')
-    std::vector<Eigen::Matrix3d> centre_P;      ///< reduced shear: #samples, the shear stress sent to the centre
-    std::vector<Eigen::VectorXd> gradients;     ///< #chunks partial gradients
-    std::vector<std::vector<double>> blocks;    ///< #chunks partial block arrays (m_pattern layout)
-    std::vector<std::vector<double>> kronecker; ///< #chunks Kronecker workspaces
+    Eigen::VectorXd q;                              ///< the q of F (empty: none yet)
+    bool has_stress = false;                        ///< psi and P are those of q
+    std::vector<Eigen::Matrix3d> F;                 ///< #points F_j' (F_j, or with reduced shear the mixed F)
+    std::vector<Eigen::Matrix3d> centre_F;          ///< reduced shear: #samples F at the sample centres
+    std::vector<double> psi;                        ///< #points V_j ψ_j(F_j')
+    std::vector<Eigen::Matrix3d> P;                 ///< #points V_j P_j(F_j')
+    std::vector<Eigen::Matrix3d> centre_P;          ///< reduced shear: #samples, the shear stress sent to the centre
+    std::vector<Eigen::VectorXd> gradients;         ///< #chunks partial gradients
+    std::vector<std::vector<double>> blocks;        ///< #chunks partial block arrays (m_pattern layout)
+    std::vector<std::vector<double>> kronecker;     ///< #chunks Kronecker workspaces
+    std::vector<std::vector<double>> sample_blocks; ///< #chunks, one sample's blocks (cubature points)
+    std::vector<std::vector<std::int64_t>> local_pairs; ///< #chunks, slot pair -> its index in sample_blocks
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
     bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
   };

@@ -179,8 +179,9 @@ solve::NewtonOptions read_solver(const JsonNode* node) {
   solve::NewtonOptions solver;
   if (node == nullptr)
     return solver;
-  node->allow_keys(
-      {"max_iterations", "gradient_tolerance", "step_tolerance", "linear_solver", "max_line_search_steps"});
+  node->allow_keys({"max_iterations", "gradient_tolerance", "step_tolerance", "linear_solver", "max_line_search_steps",
+                    "lagged_factorization"});
+  solver.lagged_factorization = node->boolean_or("lagged_factorization", solver.lagged_factorization);
   if (const auto iterations = node->find("max_iterations"))
     solver.max_iterations = static_cast<int>(iterations->integer_in(1, 10'000));
   if (const auto tolerance = node->find("gradient_tolerance"))

@@ -59,7 +59,20 @@ struct LinearSolver::Impl {
   int symbolic = 0;
   int numeric = 0;
   int reused = 0;
-  Eigen::SparseMatrix<double> factor; ///< the matrix of the last successful factorisation
+  Eigen::SparseMatrix<double> factor;                   ///< the matrix of the last successful factorisation
+  bool lagged = false;                                  ///< set_lagged_factorization()
+  const Eigen::SparseMatrix<double>* pending = nullptr; ///< lagged: the matrix solve() works on, not factorised
+  bool refresh = false;                                 ///< lagged: factorise at the next factorize()
+  int lagged_solves = 0;
+  int lagged_iterations = 0;
+  Eigen::VectorXd r, z, p, Ap; ///< CG workspaces
+
+  /// Numeric (and, for a new pattern, symbolic) factorisation of A.
+  bool factor_now(const Eigen::SparseMatrix<double>& A);
+  /// Preconditioned CG on `pending` from x = M⁻¹ b; false when it does not converge or meets negative curvature.
+  bool conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  /// x = M⁻¹ b with the last factorisation.
+  void direct_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 };
 
 LinearSolver::LinearSolver(LinearSolverKind kind) : m_impl(std::make_unique<Impl>()) {
@@ -76,59 +89,128 @@ bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
     s.used = s.requested != LinearSolverKind::AUTO
                  ? s.requested
                  : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
+  s.pending = nullptr;
   // The same matrix as the last successful factorisation (a linear law's constant Hessian, a repeated solve):
   // keep that factorisation. Comparing the values costs one pass, far less than factorising.
-  if (s.factorized && s.factor.rows() == A.rows() && same_pattern(s.factor, A) &&
-      std::equal(A.valuePtr(), A.valuePtr() + A.nonZeros(), s.factor.valuePtr())) {
+  const bool same = s.factorized && same_pattern(s.factor, A);
+  if (same && std::equal(A.valuePtr(), A.valuePtr() + A.nonZeros(), s.factor.valuePtr())) {
     ++s.reused;
     return true;
   }
-  s.factorized = false;
-  ++s.numeric;
-  if (s.used == LinearSolverKind::DENSE_LDLT) {
-    s.dense_matrix = A;
-    s.dense.compute(s.dense_matrix);
-    s.factorized = s.dense.info() == Eigen::Success && s.dense.isPositive();
+  if (same && s.lagged && !s.refresh && s.used != LinearSolverKind::DENSE_LDLT && A.rows() >= LAGGED_MIN_UNKNOWNS) {
+    s.pending = &A; // solve() runs CG on A, preconditioned by the factorisation of s.factor
+    return true;
+  }
+  return s.factor_now(A);
+}
+
+bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A) {
+  factorized = false;
+  pending = nullptr;
+  refresh = false;
+  ++numeric;
+  if (used == LinearSolverKind::DENSE_LDLT) {
+    dense_matrix = A;
+    dense.compute(dense_matrix);
+    factorized = dense.info() == Eigen::Success && dense.isPositive();
   } else {
-    if (!s.analysed || !same_pattern(s.pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
-      if (s.used == LinearSolverKind::SIMPLICIAL_LDLT)
-        s.ldlt.analyzePattern(A);
+    if (!analysed || !same_pattern(pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
+      if (used == LinearSolverKind::SIMPLICIAL_LDLT)
+        ldlt.analyzePattern(A);
       else
-        s.cholmod.analyzePattern(A);
-      s.pattern = A;
-      s.analysed = true;
-      ++s.symbolic;
+        cholmod.analyzePattern(A);
+      pattern = A;
+      analysed = true;
+      ++symbolic;
     }
-    if (s.used == LinearSolverKind::SIMPLICIAL_LDLT) {
-      s.ldlt.factorize(A);
-      s.factorized = s.ldlt.info() == Eigen::Success && (s.ldlt.vectorD().array() > 0.0).all();
+    if (used == LinearSolverKind::SIMPLICIAL_LDLT) {
+      ldlt.factorize(A);
+      factorized = ldlt.info() == Eigen::Success && (ldlt.vectorD().array() > 0.0).all();
     } else {
-      s.cholmod.factorize(A);
-      s.factorized = s.cholmod.info() == Eigen::Success;
+      cholmod.factorize(A);
+      factorized = cholmod.info() == Eigen::Success;
     }
   }
-  if (s.factorized && A.isCompressed())
-    s.factor = A; // same pattern as last time: a copy of the values, no allocation
-  return s.factorized;
+  if (factorized && A.isCompressed())
+    factor = A; // same pattern as last time: a copy of the values, no allocation
+  return factorized;
+}
+
+void LinearSolver::Impl::direct_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  switch (used) {
+  case LinearSolverKind::DENSE_LDLT:
+    x.resize(b.size());
+    x = dense.solve(b);
+    break;
+  case LinearSolverKind::SIMPLICIAL_LDLT:
+    x = ldlt.solve(b);
+    break;
+  default:
+    x = cholmod.solve(b);
+    break;
+  }
+}
+
+bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  const Eigen::SparseMatrix<double>& A = *pending;
+  const double goal = LAGGED_TOLERANCE * b.norm();
+  direct_solve(b, x); // the old factorisation's answer: the start
+  r = b;
+  r.noalias() -= A * x;
+  double rz = 0.0;
+  for (int it = 0; it <= LAGGED_MAX_ITERATIONS; ++it) {
+    if (!(r.norm() > goal)) { // also ends on NaN, which the caller's allFinite() then reports
+      ++lagged_solves;
+      lagged_iterations += it;
+      refresh = it > LAGGED_REFRESH_ITERATIONS;
+      return true;
+    }
+    if (it == LAGGED_MAX_ITERATIONS)
+      break;
+    direct_solve(r, z);
+    const double rz_new = r.dot(z);
+    if (it == 0)
+      p = z;
+    else
+      p = z + (rz_new / rz) * p;
+    rz = rz_new;
+    Ap.noalias() = A * p;
+    const double curvature = p.dot(Ap);
+    if (!(curvature > 0.0))
+      return false; // A is not positive definite along p (or NaN)
+    const double alpha = rz / curvature;
+    x.noalias() += alpha * p;
+    r.noalias() -= alpha * Ap;
+  }
+  return false;
 }
 
 bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
-  const Impl& s = *m_impl;
+  Impl& s = *m_impl;
   if (!s.factorized)
     return false;
-  switch (s.used) {
-  case LinearSolverKind::DENSE_LDLT:
-    x.resize(b.size());
-    x = s.dense.solve(b);
-    break;
-  case LinearSolverKind::SIMPLICIAL_LDLT:
-    x = s.ldlt.solve(b);
-    break;
-  default:
-    x = s.cholmod.solve(b);
-    break;
+  if (s.pending != nullptr) {
+    const Eigen::SparseMatrix<double>& A = *s.pending;
+    if (s.conjugate_gradients(b, x))
+      return x.allFinite();
+    // CG did not make it: factorise A itself, which also tells whether it is positive definite.
+    if (!s.factor_now(A))
+      return false;
   }
+  s.direct_solve(b, x);
   return x.allFinite();
+}
+
+void LinearSolver::set_lagged_factorization(bool on) {
+  m_impl->lagged = on;
+  if (!on)
+    m_impl->pending = nullptr;
+}
+int LinearSolver::lagged_solves() const {
+  return m_impl->lagged_solves;
+}
+int LinearSolver::lagged_iterations() const {
+  return m_impl->lagged_iterations;
 }
 
 LinearSolverKind LinearSolver::kind() const {

@@ -30,12 +30,29 @@ public:
   LinearSolver& operator=(const LinearSolver&) = delete;
 
   /// Numeric factorisation of A (square, symmetric, both triangles stored). Returns false when the matrix is
-  /// numerically not positive definite (CHOLMOD) or singular (LDLT); no exception. When A equals (pattern and
-  /// values, bit for bit) the matrix of the last successful factorisation, that factorisation is kept: a linear
-  /// law's constant Hessian is factorised once.
+  /// numerically not positive definite (CHOLMOD) or singular (LDLT); no exception. When A is compressed and
+  /// equals (pattern and values, bit for bit) the matrix of the last factorisation, and that one succeeded, it is
+  /// kept: a linear law's constant Hessian is factorised once.
   bool factorize(const Eigen::SparseMatrix<double>& A);
   /// x = A⁻¹ b with the last successful factorisation. Returns false when the result is not finite.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+
+  /// Lagged factorisation (off by default; sparse solvers with at least LAGGED_MIN_UNKNOWNS unknowns): factorize()
+  /// of a matrix with the last factorisation's pattern factorises nothing but keeps a reference to A (which must
+  /// outlive the solves that follow, as Newton's workspace does), and solve() runs conjugate gradients on A
+  /// preconditioned by the last factorisation, to a relative residual of LAGGED_TOLERANCE. A fresh factorisation
+  /// is made when CG does not converge in LAGGED_MAX_ITERATIONS or meets negative curvature (then solve() answers
+  /// like a direct solve: false when A is not positive definite), and at the next factorize() after a CG solve
+  /// needed more than LAGGED_REFRESH_ITERATIONS. For Newton on slowly changing Hessians (implicit steps): one
+  /// factorisation serves many iterations and steps.
+  void set_lagged_factorization(bool on);
+  static constexpr Eigen::Index LAGGED_MIN_UNKNOWNS = 1000;
+  static constexpr double LAGGED_TOLERANCE = 1e-10;
+  static constexpr int LAGGED_MAX_ITERATIONS = 40;
+  static constexpr int LAGGED_REFRESH_ITERATIONS = 12;
+  /// Solves done by preconditioned CG, and their CG iterations in all.
+  [[nodiscard]] int lagged_solves() const;
+  [[nodiscard]] int lagged_iterations() const;
   /// The solver actually used (AUTO resolved at the first factorize()).
   [[nodiscard]] LinearSolverKind kind() const;
   /// Number of symbolic analyses done so far (1 for a fixed pattern).

@@ -78,6 +78,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
   if (solver == nullptr)
     local.emplace(options.linear_solver);
   LinearSolver& linear = solver ? *solver : *local;
+  linear.set_lagged_factorization(options.lagged_factorization);
   std::optional<NewtonWorkspace> local_workspace;
   if (workspace == nullptr)
     local_workspace.emplace();

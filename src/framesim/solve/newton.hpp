@@ -25,6 +25,9 @@ struct NewtonOptions {
   /// tangent (Tangent::PROJECTED) before shifting the diagonal: the exact Hessian's quadratic convergence where it
   /// is positive definite, a projected Newton step where it is not.
   bool projected_fallback = true;
+  /// LinearSolver::set_lagged_factorization: on systems of 1,000+ unknowns, CG preconditioned by the last
+  /// factorisation instead of a factorisation per iteration (refreshed when CG slows down).
+  bool lagged_factorization = true;
 };
 
 enum class SolveStatus {
