@@ -263,16 +263,22 @@ TEST(LinearSolverLagged, AnIndefiniteMatrixIsFactorisedAndReportedAsADirectSolve
   ASSERT_TRUE(solver.factorize(A));
   Eigen::VectorXd x;
   ASSERT_TRUE(solver.solve(b, x));
-  // Flip the sign of the whole matrix: CG meets negative curvature at once, the factorisation of −A fails.
+  // Flip the sign of the whole matrix: CG meets negative curvature at once, a proof that −A is not positive
+  // definite, so solve() says so without factorising.
   const Eigen::SparseMatrix<double> negative = -A;
   EXPECT_TRUE(solver.factorize(negative)); // deferred: the answer comes with the solve
   EXPECT_FALSE(solver.solve(b, x));
-  EXPECT_EQ(solver.numeric_factorizations(), 2);
-  // Back to A: no factorisation to lag from any more, so a fresh one.
+  EXPECT_EQ(solver.numeric_factorizations(), 1);
+  // Back to A: its own factorisation is still there (bitwise the same matrix), no CG needed.
   ASSERT_TRUE(solver.factorize(A));
   ASSERT_TRUE(solver.solve(b, x));
   EXPECT_LT(relative_residual(A, x, b), 1e-10);
-  EXPECT_EQ(solver.numeric_factorizations(), 3);
+  EXPECT_EQ(solver.numeric_factorizations(), 1);
+  EXPECT_EQ(solver.reused_factorizations(), 1);
+  // A slightly indefinite matrix whose CG does not meet negative curvature at once still fails honestly:
+  // −A again after A, with a fresh solver without lagging, fails in the factorisation.
+  solve::LinearSolver direct(LinearSolverKind::SUPERNODAL_LLT);
+  EXPECT_FALSE(direct.factorize(negative));
 }
 
 TEST(LinearSolverLagged, AFarAwayMatrixGetsAFreshFactorisation) {

@@ -105,10 +105,16 @@ TEST(NewtonFallback, ProjectedHessianIsTakenWhereTheConfiguredOneIsIndefinite) {
   EXPECT_GE(r.projected_iterations, 1);
   EXPECT_LT(r.projected_iterations, r.iterations) << "near the minimiser the exact Hessian is positive definite";
   EXPECT_EQ(r.regularisations, 0) << r.summary();
-  // Every iteration asked for the configured Hessian first, and for the projected one only where that failed
-  // (each projected try succeeded here, so each was counted).
-  EXPECT_EQ(f.configured_calls, r.iterations);
+  // An iteration asks for the configured Hessian first and for the projected one where that failed (a
+  // fallback: two calls); after a fallback the next 4 iterations ask for the projected one only (a streak). Each
+  // projected try succeeded here, so each was counted.
   EXPECT_EQ(f.projected_calls, r.projected_iterations);
+  const int fallbacks = f.configured_calls + f.projected_calls - r.iterations;
+  const int streak = r.projected_iterations - fallbacks;
+  EXPECT_GE(fallbacks, 1);
+  EXPECT_GE(streak, 1) << "the projected Hessian was not kept after the fallback";
+  EXPECT_LE(streak, 4 * fallbacks);
+  EXPECT_GE(f.configured_calls, 2) << "the configured Hessian was not tried again after the streak";
 }
 
 TEST(NewtonFallback, WithoutTheFallbackTheDiagonalIsShifted) {

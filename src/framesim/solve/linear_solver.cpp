@@ -65,7 +65,8 @@ struct LinearSolver::Impl {
   bool refresh = false;                                 ///< lagged: factorise at the next factorize()
   int lagged_solves = 0;
   int lagged_iterations = 0;
-  Eigen::VectorXd r, z, p, Ap; ///< CG workspaces
+  Eigen::VectorXd r, z, p, Ap;     ///< CG workspaces
+  bool negative_curvature = false; ///< the last CG met pᵀAp <= 0
 
   /// Numeric (and, for a new pattern, symbolic) factorisation of A.
   bool factor_now(const Eigen::SparseMatrix<double>& A);
@@ -154,6 +155,7 @@ void LinearSolver::Impl::direct_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
 bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const Eigen::SparseMatrix<double>& A = *pending;
   const double goal = LAGGED_TOLERANCE * b.norm();
+  negative_curvature = false;
   direct_solve(b, x); // the old factorisation's answer: the start
   r = b;
   r.noalias() -= A * x;
@@ -176,8 +178,10 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
     rz = rz_new;
     Ap.noalias() = A * p;
     const double curvature = p.dot(Ap);
-    if (!(curvature > 0.0))
-      return false; // A is not positive definite along p (or NaN)
+    if (!(curvature > 0.0)) {
+      negative_curvature = true; // pᵀAp <= 0: A is not positive definite (or NaN crept in)
+      return false;
+    }
     const double alpha = rz / curvature;
     x.noalias() += alpha * p;
     r.noalias() -= alpha * Ap;
@@ -193,6 +197,8 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
     const Eigen::SparseMatrix<double>& A = *s.pending;
     if (s.conjugate_gradients(b, x))
       return x.allFinite();
+    if (s.negative_curvature)
+      return false; // a proof that A is not positive definite: no factorisation needed to say so
     // CG did not make it: factorise A itself, which also tells whether it is positive definite.
     if (!s.factor_now(A))
       return false;

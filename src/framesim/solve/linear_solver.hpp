@@ -41,9 +41,10 @@ public:
   /// of a matrix with the last factorisation's pattern factorises nothing but keeps a reference to A (which must
   /// outlive the solves that follow, as Newton's workspace does), and solve() runs conjugate gradients on A
   /// preconditioned by the last factorisation, to a relative residual of LAGGED_TOLERANCE. A fresh factorisation
-  /// is made when CG does not converge in LAGGED_MAX_ITERATIONS or meets negative curvature (then solve() answers
-  /// like a direct solve: false when A is not positive definite), and at the next factorize() after a CG solve
-  /// needed more than LAGGED_REFRESH_ITERATIONS. For Newton on slowly changing Hessians (implicit steps): one
+  /// is made when CG does not converge in LAGGED_MAX_ITERATIONS (then solve() answers like a direct solve: false
+  /// when A is not positive definite), and at the next factorize() after a CG solve needed more than
+  /// LAGGED_REFRESH_ITERATIONS. When CG meets negative curvature (pᵀAp <= 0, a proof that A is not positive
+  /// definite), solve() returns false at once. For Newton on slowly changing Hessians (implicit steps): one
   /// factorisation serves many iterations and steps.
   void set_lagged_factorization(bool on);
   static constexpr Eigen::Index LAGGED_MIN_UNKNOWNS = 1000;

@@ -45,6 +45,8 @@ constexpr double ROUNDOFF_STEP = 1e-6;
 /// A line-search fraction this small means the step made no progress; that many such iterations end the solve.
 constexpr double STALLED_ALPHA = 1e-6;
 constexpr int STALLED_ITERATIONS = 3;
+/// Iterations that take the projected Hessian at once after the configured one failed (NewtonWorkspace).
+constexpr int PROJECTED_STREAK = 4;
 
 /// Where each diagonal entry of H sits among its values (−1 when the pattern lacks it).
 void find_diagonal(const Eigen::SparseMatrix<double>& H, std::vector<std::int32_t>& diagonal) {
@@ -125,14 +127,24 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       return linear.factorize(ws.H) && linear.solve(ws.rhs, dq) && g.dot(dq) < 0.0;
     };
     const auto take_hessian = [&](Tangent tangent) { objective.hessian_into(q, tangent, ws.H); };
-    take_hessian(Tangent::CONFIGURED);
+    // Right after the configured Hessian failed, the next PROJECTED_STREAK iterations (of this solve and the next
+    // ones with the same workspace) take the projected one at once: where the exact Hessian stays indefinite, that
+    // saves assembling and trying it every time; then it is tried again.
+    const bool projected_first = options.projected_fallback && ws.projected_ahead > 0;
+    if (projected_first)
+      --ws.projected_ahead;
+    take_hessian(projected_first ? Tangent::PROJECTED : Tangent::CONFIGURED);
     double shift = 0.0;
     bool ok = direction(0.0);
-    if (!ok && options.projected_fallback) {
+    if (ok && projected_first)
+      ++report.projected_iterations;
+    if (!ok && options.projected_fallback && !projected_first) {
       take_hessian(Tangent::PROJECTED);
       ok = direction(0.0);
-      if (ok)
+      if (ok) {
         ++report.projected_iterations;
+        ws.projected_ahead = PROJECTED_STREAK;
+      }
     }
     if (!ok) {
       find_diagonal(ws.H, ws.diagonal);

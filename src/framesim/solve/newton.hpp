@@ -23,7 +23,8 @@ struct NewtonOptions {
   LinearSolverKind linear_solver = LinearSolverKind::AUTO;
   /// When the configured Hessian does not factorise (or gives no descent direction), retry with the projected
   /// tangent (Tangent::PROJECTED) before shifting the diagonal: the exact Hessian's quadratic convergence where it
-  /// is positive definite, a projected Newton step where it is not.
+  /// is positive definite, a projected Newton step where it is not. After such a fallback the next 4 iterations
+  /// (counted in the NewtonWorkspace, so across the solves that share it) take the projected Hessian at once.
   bool projected_fallback = true;
   /// LinearSolver::set_lagged_factorization: on systems of 1,000+ unknowns, CG preconditioned by the last
   /// factorisation instead of a factorisation per iteration (refreshed when CG slows down).
@@ -68,6 +69,7 @@ struct NewtonWorkspace {
   Eigen::SparseMatrix<double> H;
   std::vector<std::int32_t> diagonal; ///< index of each diagonal entry among H's values (−1: not in the pattern)
   std::vector<double> unshifted;      ///< H's values before a diagonal shift
+  int projected_ahead = 0;            ///< iterations left that take the projected Hessian first (projected_fallback)
   Eigen::VectorXd g, rhs, dq, trial, trial_g;
 };
 
