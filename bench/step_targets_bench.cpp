@@ -72,7 +72,7 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
     framesim::logger().set_level(spdlog::level::warn);
     // About 25 voxels per sample and a 5:1 beam.
     const double length = frames >= 1000 ? 2.0 : 1.0;
-    const double voxel = frames >= 1000 ? 0.008 : 0.01;
+    const double voxel = frames >= 1000 || samples > 4000 ? 0.008 : 0.01;
     slot = std::make_unique<Model>();
     slot->scene =
         framesim::scene::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
@@ -88,8 +88,8 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
 /// Newton iteration; it is then not accepted, so every repetition starts from the same state) or converged to
 /// `tolerance` (relative gradient).
 void run_steps(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law,
-               int iterations, double tolerance) {
-  const int threads = static_cast<int>(state.range(0));
+               int iterations, double tolerance, int fixed_threads = 0) {
+  const int threads = fixed_threads > 0 ? fixed_threads : static_cast<int>(state.range(0));
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   framesim::solve::set_blas_threads(threads); // CHOLMOD's OpenBLAS on as many threads as TBB
   Model& m = model(frames, samples, mode, law);
@@ -250,6 +250,34 @@ BENCHMARK(BM_small_phases_100f_2000s)->UseRealTime()->Unit(benchmark::kMilliseco
 BENCHMARK(BM_small_phases_100f_2000s_one_point)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_large_phases_1000f_20000s)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_large_phases_1000f_20000s_one_point)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+/// The growth of a one-iteration step with the samples at 20 frames (400 … 3,200 elastons, one point each, so
+/// that the samples are the integration points) and with the frames at 20 samples per frame (25 … 400 frames), 1
+/// thread: the per-sample work is linear in the samples; the frames add the factorisation.
+void BM_growth_samples_20f(benchmark::State& state) {
+  run_steps(state, 20, static_cast<int>(state.range(0)), "one_point", "corotational", 1, 1e-6, 1);
+}
+void BM_growth_frames_20_per_frame(benchmark::State& state) {
+  const int frames = static_cast<int>(state.range(0));
+  run_steps(state, frames, 20 * frames, "one_point", "corotational", 1, 1e-6, 1);
+}
+BENCHMARK(BM_growth_samples_20f)
+    ->ArgName("samples")
+    ->Arg(400)
+    ->Arg(800)
+    ->Arg(1600)
+    ->Arg(3200)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_growth_frames_20_per_frame)
+    ->ArgName("frames")
+    ->Arg(25)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 /// All precomputation of a 128³-voxel cube with 100 frames: material image, distances, Lloyd placement, Voronoi
 /// weights and gradients, elaston samples, and the simulation set-up (mass matrix, energy terms).

@@ -82,6 +82,14 @@ TEST_P(EnergyMassMatrix, TotalMassMomentumSymmetryPsd) {
     for (std::size_t p = 0; p < xdot.size(); ++p)
       kinetic += s.points.masses[p] * xdot[p].squaredNorm();
     EXPECT_NEAR(qdot.dot(M * qdot), kinetic, 1e-12 * kinetic);
+    // Entry by entry: M = J_xᵀ diag(m ⊗ 1₃) J_x from the map's sparse Jacobian (independent of the Kronecker
+    // assembly), with every pair of frames sharing a point in the pattern.
+    Eigen::VectorXd m3(3 * static_cast<Eigen::Index>(s.points.masses.size()));
+    for (std::size_t p = 0; p < s.points.masses.size(); ++p)
+      m3.segment<3>(3 * static_cast<Eigen::Index>(p)).setConstant(s.points.masses[p]);
+    const Eigen::SparseMatrix<double> J = map.point_matrix();
+    const Eigen::MatrixXd expected = Eigen::MatrixXd(J.transpose() * m3.asDiagonal() * J);
+    EXPECT_LT((Md - expected).cwiseAbs().maxCoeff(), 1e-13 * expected.cwiseAbs().maxCoeff());
   } else {
     // Block-diagonal: no coupling between frames.
     for (Eigen::Index c = 0; c < M.outerSize(); ++c)

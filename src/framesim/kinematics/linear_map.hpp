@@ -89,6 +89,10 @@ public:
   void add_deformation_gradient_derivative_transpose_times(std::size_t point, const DeformationGradientDerivative& Pi,
                                                            Eigen::Ref<Eigen::VectorXd> gradient) const;
 
+  /// The coefficients φ of x's dependence on frame(point, slot): 1 + M values, so that x = Σ_slots D_i φ.
+  [[nodiscard]] const double* point_coefficients(std::size_t point, int slot) const {
+    return coefficients(1, m_offsets[point] + static_cast<std::size_t>(slot));
+  }
   /// The coefficients G of F's dependence on frame(point, slot): (1 + M) × 3, column-major, so that
   /// F = Σ_slots D_i G (jacobian_blocks.hpp). Needs order >= DEFORMATION_GRADIENT.
   [[nodiscard]] const double* gradient_coefficients(std::size_t point, int slot) const {
