@@ -61,6 +61,17 @@ StressEvaluation Corotational::energy_and_stress(const Eigen::Matrix3d& F, const
   return {energy_of(svd, lame), stress_of(F, svd.U * svd.V.transpose(), svd, lame)};
 }
 
+StressEvaluation Corotational::energy_and_stress(const Eigen::Matrix3d& F, const LameParameters& lame,
+                                                 RotationVariantSvd& svd) {
+  svd = rotation_variant_svd(F);
+  return {energy_of(svd, lame), stress_of(F, svd.U * svd.V.transpose(), svd, lame)};
+}
+
+Matrix9d Corotational::first_piola_derivative(const RotationVariantSvd& svd, const LameParameters& lame,
+                                              bool project_psd) {
+  return tangent_of(svd.U * svd.V.transpose(), svd, lame, project_psd);
+}
+
 LawEvaluation Corotational::evaluate(const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd) {
   const RotationVariantSvd svd = rotation_variant_svd(F);
   const Eigen::Matrix3d R = svd.U * svd.V.transpose();

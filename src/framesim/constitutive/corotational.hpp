@@ -4,6 +4,7 @@
 
 #include "framesim/constitutive/lame_parameters.hpp"
 #include "framesim/constitutive/law_evaluation.hpp"
+#include "framesim/constitutive/rotation_variant_svd.hpp"
 #include "framesim/core/tensor_layout.hpp"
 
 namespace framesim::constitutive {
@@ -29,6 +30,12 @@ struct Corotational {
 
   /// ψ and P together, with one SVD.
   static StressEvaluation energy_and_stress(const Eigen::Matrix3d& F, const LameParameters& lame);
+  /// The same, handing out the SVD of F (rotation_variant_svd) for a later first_piola_derivative at the same F.
+  static StressEvaluation energy_and_stress(const Eigen::Matrix3d& F, const LameParameters& lame,
+                                            RotationVariantSvd& svd);
+  /// ∂vec(P)/∂vec(F) from the SVD of F (the same bits as first_piola_derivative(F, ...)).
+  static Matrix9d first_piola_derivative(const RotationVariantSvd& svd, const LameParameters& lame,
+                                         bool project_psd = false);
 
   /// ψ, P and ∂P/∂F together, with one SVD.
   static LawEvaluation evaluate(const Eigen::Matrix3d& F, const LameParameters& lame, bool project_psd = false);

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include "framesim/constitutive/corotational.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/hessian_blocks.hpp"
 #include "framesim/kinematics/monomial_basis.hpp"
@@ -126,6 +127,9 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
                    m_map.influence_count(j), MAX_INFLUENCES);
   partition_samples();
   m_csc_index = m_pattern.assembled_positions();
+  m_corotational = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
+    return law.kind == constitutive::LawKind::COROTATIONAL;
+  });
   m_constant_tangent = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
     return law.kind == constitutive::LawKind::LINEAR; // C constant and PSD: projected = exact
   });
@@ -165,9 +169,13 @@ ElasticEnergy::Workspace& ElasticEnergy::state(const Eigen::VectorXd& q, bool st
   if (stress && !ws.has_stress) {
     ws.psi.resize(points);
     ws.P.resize(points);
+    if (m_corotational)
+      ws.svd.resize(points);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points, GRAIN), [&](const auto& range) {
       for (std::size_t j = range.begin(); j != range.end(); ++j) {
-        const constitutive::StressEvaluation e = m_laws[j].energy_and_stress(ws.F[j]);
+        const constitutive::StressEvaluation e =
+            m_corotational ? constitutive::Corotational::energy_and_stress(ws.F[j], m_laws[j].lame, ws.svd[j])
+                           : m_laws[j].energy_and_stress(ws.F[j]);
         ws.psi[j] = m_volumes[j] * e.psi;
         ws.P[j] = m_volumes[j] * e.P;
       }
@@ -249,6 +257,14 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
     return m_workspace.blocks[0];
   Workspace& ws = state(q, false);
   const std::vector<Eigen::Matrix3d>& F = ws.F;
+  // ∂P/∂F at point j; for the corotational law from the SVD the stress at this q computed (Newton asks for the
+  // energy and the gradient at a q before its Hessian): the same bits as from F.
+  const bool reuse_svd = m_corotational && ws.has_stress;
+  const auto tangent = [&](std::size_t j) -> Matrix9d {
+    if (reuse_svd)
+      return constitutive::Corotational::first_piola_derivative(ws.svd[j], m_laws[j].lame, project);
+    return m_laws[j].first_piola_derivative(F[j], project);
+  };
   // A fixed partition of the samples into chunks (partition_samples), each accumulated in order into its own block
   // array, the arrays then summed in chunk order: the same bits for any number of threads, no races.
   const std::size_t chunks = m_chunk_offsets.size() - 1;
@@ -295,7 +311,7 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
         if (workspace.size() < kronecker_workspace_size<M>(k))
           workspace.resize(kronecker_workspace_size<M>(k));
         for (std::size_t j = first; j < first + points; ++j) {
-          const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], project);
+          const Matrix9d C = m_volumes[j] * tangent(j);
           for (int a = 0; a < k; ++a)
             G[static_cast<std::size_t>(a)] = m_map.gradient_coefficients(j, a);
           add_kronecker_hessian_blocks<M>(C, G.data(), m_map.frames(j), k, target_pair, target, workspace.data());
@@ -329,7 +345,7 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
       B.resize(static_cast<std::size_t>(m_map.influence_count(m_point_offsets[s])));
       const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];
       for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
-        const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(F[j], project);
+        const Matrix9d C = m_volumes[j] * tangent(j);
         const int k = m_map.influence_count(j);
         for (int a = 0; a < k; ++a) {
           auto& Ba = B[static_cast<std::size_t>(a)];

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCore>
 
 #include "framesim/constitutive/constitutive_law.hpp"
+#include "framesim/constitutive/rotation_variant_svd.hpp"
 #include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
 #include "framesim/kinematics/frame_type.hpp"
@@ -104,17 +105,18 @@ public:
 private:
   /// What the term knows about its last q; every vector keeps its capacity between calls.
   struct Workspace {
-    Eigen::VectorXd q;                              ///< the q of F (empty: none yet)
-    bool has_stress = false;                        ///< psi and P are those of q
-    std::vector<Eigen::Matrix3d> F;                 ///< #points F_j' (F_j, or with reduced shear the mixed F)
-    std::vector<Eigen::Matrix3d> centre_F;          ///< reduced shear: #samples F at the sample centres
-    std::vector<double> psi;                        ///< #points V_j ψ_j(F_j')
-    std::vector<Eigen::Matrix3d> P;                 ///< #points V_j P_j(F_j')
-    std::vector<Eigen::Matrix3d> centre_P;          ///< reduced shear: #samples, the shear stress sent to the centre
-    std::vector<Eigen::VectorXd> gradients;         ///< #chunks partial gradients
-    std::vector<std::vector<double>> blocks;        ///< #chunks partial block arrays (m_pattern layout)
-    std::vector<std::vector<double>> kronecker;     ///< #chunks Kronecker workspaces
-    std::vector<std::vector<double>> sample_blocks; ///< #chunks, one sample's blocks (cubature points)
+    Eigen::VectorXd q;                                 ///< the q of F (empty: none yet)
+    bool has_stress = false;                           ///< psi and P are those of q
+    std::vector<Eigen::Matrix3d> F;                    ///< #points F_j' (F_j, or with reduced shear the mixed F)
+    std::vector<Eigen::Matrix3d> centre_F;             ///< reduced shear: #samples F at the sample centres
+    std::vector<double> psi;                           ///< #points V_j ψ_j(F_j')
+    std::vector<Eigen::Matrix3d> P;                    ///< #points V_j P_j(F_j')
+    std::vector<constitutive::RotationVariantSvd> svd; ///< corotational: #points SVD of F_j', with psi and P
+    std::vector<Eigen::Matrix3d> centre_P;             ///< reduced shear: #samples, the shear stress sent to the centre
+    std::vector<Eigen::VectorXd> gradients;            ///< #chunks partial gradients
+    std::vector<std::vector<double>> blocks;           ///< #chunks partial block arrays (m_pattern layout)
+    std::vector<std::vector<double>> kronecker;        ///< #chunks Kronecker workspaces
+    std::vector<std::vector<double>> sample_blocks;    ///< #chunks, one sample's blocks (cubature points)
     std::vector<std::vector<std::int64_t>> local_pairs; ///< #chunks, slot pair -> its index in sample_blocks
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
     bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
@@ -139,6 +141,7 @@ private:
   std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
   std::vector<std::int64_t> m_pair_blocks;    ///< per sample, influences² block indices (slot a row, slot b column)
   std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
+  bool m_corotational = false;     ///< every point has the corotational law: the Hessian reuses the stress's SVD
   bool m_constant_tangent = false; ///< every point has the linear law: ∂P/∂F and so the Hessian do not depend on q
   std::vector<std::int32_t> m_csc_index; ///< m_pattern.value_count(): each block value's index in hessian_pattern()
   mutable Workspace m_workspace;
