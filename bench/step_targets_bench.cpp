@@ -254,14 +254,14 @@ BENCHMARK(BM_large_phases_1000f_20000s_one_point)->UseRealTime()->Unit(benchmark
 /// The growth of a one-iteration step with the samples at 20 frames (400 … 3,200 elastons, one point each, so
 /// that the samples are the integration points) and with the frames at 20 samples per frame (25 … 400 frames), 1
 /// thread: the per-sample work is linear in the samples; the frames add the factorisation.
-void BM_growth_samples_20f(benchmark::State& state) {
+void BM_small_growth_samples_20f(benchmark::State& state) {
   run_steps(state, 20, static_cast<int>(state.range(0)), "one_point", "corotational", 1, 1e-6, 1);
 }
-void BM_growth_frames_20_per_frame(benchmark::State& state) {
+void BM_small_growth_frames_20_per_frame(benchmark::State& state) {
   const int frames = static_cast<int>(state.range(0));
   run_steps(state, frames, 20 * frames, "one_point", "corotational", 1, 1e-6, 1);
 }
-BENCHMARK(BM_growth_samples_20f)
+BENCHMARK(BM_small_growth_samples_20f)
     ->ArgName("samples")
     ->Arg(400)
     ->Arg(800)
@@ -269,7 +269,7 @@ BENCHMARK(BM_growth_samples_20f)
     ->Arg(3200)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_growth_frames_20_per_frame)
+BENCHMARK(BM_small_growth_frames_20_per_frame)
     ->ArgName("frames")
     ->Arg(25)
     ->Arg(50)
