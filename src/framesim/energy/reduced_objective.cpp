@@ -109,10 +109,7 @@ Eigen::SparseMatrix<double> ReducedObjective::hessian_pattern() const {
 void ReducedObjective::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent,
                                     Eigen::SparseMatrix<double>& H) const {
   bind();
-  if (!solve::same_pattern(H, m_pattern))
-    H = m_pattern;
-  const std::span<double> values = solve::values_of(H);
-  std::fill(values.begin(), values.end(), 0.0);
+  const std::span<double> values = solve::zeroed_values_in_pattern(H, m_pattern);
   m_full->add_hessian_values(full_of(q), tangent, 1.0, m_positions, values);
 }
 

@@ -62,10 +62,7 @@ Eigen::SparseMatrix<double> TotalEnergy::hessian_pattern() const {
 
 void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const {
   bind();
-  if (!solve::same_pattern(H, m_pattern))
-    H = m_pattern;
-  const std::span<double> values = solve::values_of(H);
-  std::fill(values.begin(), values.end(), 0.0);
+  const std::span<double> values = solve::zeroed_values_in_pattern(H, m_pattern);
   for (std::size_t t = 0; t < m_terms.size(); ++t)
     if (m_terms[t].weight != 0.0)
       m_terms[t].term->add_hessian_values(q, tangent, m_terms[t].weight, m_positions[t], values);

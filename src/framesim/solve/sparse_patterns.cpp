@@ -96,6 +96,13 @@ Eigen::SparseMatrix<double> restricted_pattern(const Eigen::SparseMatrix<double>
   return R;
 }
 
+std::span<double> zeroed_values_in_pattern(Eigen::SparseMatrix<double>& H, const Eigen::SparseMatrix<double>& pattern) {
+  if (!same_pattern(H, pattern))
+    H = pattern;
+  std::fill(H.valuePtr(), H.valuePtr() + H.nonZeros(), 0.0);
+  return {H.valuePtr(), static_cast<std::size_t>(H.nonZeros())};
+}
+
 void scatter_add(std::span<const double> source, double weight, std::span<const std::int32_t> slots,
                  std::span<double> target) {
   FRAMESIM_CHECK(source.size() == slots.size(), "{} values for {} slots", source.size(), slots.size());

@@ -34,6 +34,10 @@ void scatter_add(std::span<const double> source, double weight, std::span<const 
 /// composed[k] = outer[inner[k]] (or −1 where inner[k] < 0): the scatter map of "inner, then outer".
 void compose_slots(std::span<const std::int32_t> inner, std::span<const std::int32_t> outer, Slots& composed);
 
+/// Gives H `pattern` unless it has it already (then its storage is kept), sets its values to zero and returns them:
+/// the start of every hessian_into().
+std::span<double> zeroed_values_in_pattern(Eigen::SparseMatrix<double>& H, const Eigen::SparseMatrix<double>& pattern);
+
 /// The values of a compressed sparse matrix as a span.
 inline std::span<double> values_of(Eigen::SparseMatrix<double>& A) {
   return {A.valuePtr(), static_cast<std::size_t>(A.nonZeros())};
