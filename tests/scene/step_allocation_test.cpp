@@ -56,7 +56,7 @@ namespace {
 
 /// A clamped beam under gravity (the shape of bench/step_targets_bench.cpp, smaller), dynamic, `frames` affine
 /// frames, elastons with the moment cubature.
-nlohmann::json beam(int frames, const std::string& law) {
+[[maybe_unused]] nlohmann::json beam(int frames, const std::string& law) { // unused where malloc is not counted
   nlohmann::json doc = nlohmann::json::parse(R"({
     "grid": {"voxel_size": 0.02, "bounds": {"min": [0, 0, 0], "max": [0.6, 0.12, 0.12]}},
     "materials": [{"name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000}],
