@@ -17,6 +17,10 @@ option(FRAMESIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FRAMESIM_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(FRAMESIM_BUILD_APPS "Build the command-line tool" ON)
 
+set(FRAMESIM_SIMD "auto" CACHE STRING
+    "Compile for x86-64-v3 (AVX2, FMA): auto (when the compiler and the machine building it support it), on, off")
+set_property(CACHE FRAMESIM_SIMD PROPERTY STRINGS auto on off)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -44,6 +48,10 @@ file(GLOB_RECURSE FRAMESIM_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
 add_library(framesim ${FRAMESIM_SOURCES})
 add_library(framesim::framesim ALIAS framesim)
 target_include_directories(framesim PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src")
+# PUBLIC: every target that sees framesim's Eigen types must agree on their alignment (docs/performance.md).
+include(FramesimSimd)
+framesim_simd_flags(FRAMESIM_SIMD_FLAGS)
+target_compile_options(framesim PUBLIC ${FRAMESIM_SIMD_FLAGS})
 target_link_libraries(framesim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt
   PRIVATE framesim_options TBB::tbb PNG::PNG Teem::Teem CHOLMOD::CHOLMOD assimp::assimp)

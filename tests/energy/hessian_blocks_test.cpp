@@ -11,6 +11,16 @@
 namespace framesim::energy {
 namespace {
 
+/// `block` (frame DOF order) with its rows and columns in the row-interleaved order of the kernel.
+template <int M, class Block>
+Block interleaved(const Block& block) {
+  Block out;
+  for (int j = 0; j < block.cols(); ++j)
+    for (int i = 0; i < block.rows(); ++i)
+      out(i, j) = block(frame_dof_of_interleaved(M, i), frame_dof_of_interleaved(M, j));
+  return out;
+}
+
 /// Blocks with frames[a] <= frames[b] hold J_aᵀ C J_b (twice: two calls add), the others stay zero.
 template <int M>
 void check_against_dense(int k, unsigned seed) {
@@ -48,7 +58,8 @@ void check_against_dense(int k, unsigned seed) {
       const auto Jb = kinematics::deformation_gradient_jacobian_block<R>(G[static_cast<std::size_t>(b)]);
       const bool upper = frames[static_cast<std::size_t>(a)] <= frames[static_cast<std::size_t>(b)];
       const Eigen::Matrix<double, N, N> dense =
-          upper ? Eigen::Matrix<double, N, N>(2.0 * Ja.transpose() * C * Jb) : Eigen::Matrix<double, N, N>::Zero();
+          upper ? interleaved<M>(Eigen::Matrix<double, N, N>(2.0 * Ja.transpose() * C * Jb))
+                : Eigen::Matrix<double, N, N>::Zero();
       const Eigen::Map<const Eigen::Matrix<double, N, N>> block(blocks.data() +
                                                                 static_cast<std::size_t>(b * k + a) * N * N);
       scale = std::max(scale, dense.cwiseAbs().maxCoeff());
@@ -88,7 +99,20 @@ TEST(HessianBlocks, AnAsymmetricTangentIsSymmetrised) {
   EXPECT_EQ(ab, ba.transpose());
   const Matrix9d Cs = 0.5 * (C + C.transpose());
   const auto J = kinematics::deformation_gradient_jacobian_block<4>(G);
-  EXPECT_LT((ab - J.transpose() * Cs * J).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((ab - interleaved<3>(Eigen::Matrix<double, 12, 12>(J.transpose() * Cs * J))).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(HessianBlocks, TheInterleavedOrderIsAPermutationOfTheFrameDofs) {
+  // Affine: row r of F moves translation r and the linear coefficients 3 + 3r .. 5 + 3r.
+  const int expected[12] = {0, 3, 4, 5, 1, 6, 7, 8, 2, 9, 10, 11};
+  for (int i = 0; i < 12; ++i)
+    EXPECT_EQ(frame_dof_of_interleaved(3, i), expected[i]) << i;
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(frame_dof_of_interleaved(0, i), i); // nodes: the identity
+  std::vector<int> seen(30, 0);
+  for (int i = 0; i < 30; ++i)
+    ++seen[static_cast<std::size_t>(frame_dof_of_interleaved(9, i))]; // quadratic
+  EXPECT_EQ(seen, std::vector<int>(30, 1));
 }
 
 } // namespace

@@ -2,9 +2,16 @@
 
 #include <algorithm>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "framesim/core/error.hpp"
 
 namespace framesim::energy {
+
+namespace {
+constexpr std::size_t PARALLEL_BLOCKS = 2048; ///< mirror_upper runs on one thread below this many blocks
+} // namespace
 
 BlockPattern::BlockPattern(std::int32_t frame_count, int block_size,
                            std::span<const std::pair<std::int32_t, std::int32_t>> pairs)
@@ -42,17 +49,25 @@ std::int64_t BlockPattern::block(std::int32_t i, std::int32_t j) const {
 void BlockPattern::mirror_upper(std::span<double> values) const {
   FRAMESIM_CHECK(values.size() == value_count(), "{} block values for a pattern of {}", values.size(), value_count());
   const auto n = static_cast<std::size_t>(m_block_size);
-  for (std::int32_t j = 0; j < m_frame_count; ++j)
-    for (std::size_t b = m_start[static_cast<std::size_t>(j)]; b < m_start[static_cast<std::size_t>(j) + 1]; ++b) {
-      const std::int32_t i = m_rows[b];
-      if (i <= j)
-        continue; // (i, j) with i > j is a lower block: the transpose of (j, i)
-      const double* upper = values.data() + static_cast<std::size_t>(block(j, i)) * n * n;
-      double* lower = values.data() + b * n * n;
-      for (std::size_t c = 0; c < n; ++c)
-        for (std::size_t r = 0; r < n; ++r)
-          lower[r + n * c] = upper[c + n * r];
-    }
+  const auto column_frames = [&](std::int32_t first, std::int32_t last) {
+    for (std::int32_t j = first; j < last; ++j)
+      for (std::size_t b = m_start[static_cast<std::size_t>(j)]; b < m_start[static_cast<std::size_t>(j) + 1]; ++b) {
+        const std::int32_t i = m_rows[b];
+        if (i <= j)
+          continue; // (i, j) with i > j is a lower block: the transpose of (j, i)
+        const double* upper = values.data() + static_cast<std::size_t>(block(j, i)) * n * n;
+        double* lower = values.data() + b * n * n;
+        for (std::size_t c = 0; c < n; ++c)
+          for (std::size_t r = 0; r < n; ++r)
+            lower[r + n * c] = upper[c + n * r];
+      }
+  };
+  // Each lower block is written by its column frame's task and only upper blocks are read: no races.
+  if (block_count() < PARALLEL_BLOCKS)
+    column_frames(0, m_frame_count);
+  else
+    tbb::parallel_for(tbb::blocked_range<std::int32_t>(0, m_frame_count, 8),
+                      [&](const auto& range) { column_frames(range.begin(), range.end()); });
 }
 
 Eigen::SparseMatrix<double> BlockPattern::assemble(std::span<const double> values) const {

@@ -25,6 +25,8 @@ constexpr std::size_t GRAIN = 256;
 constexpr std::size_t HESSIAN_CHUNKS = 2;
 /// Most influences of one integration point the Hessian assembly takes (FRAMESIM_CHECK at construction).
 constexpr int MAX_INFLUENCES = 64;
+/// Block values per task of the element-wise passes over the Hessian's blocks (sum of chunks, scatter).
+constexpr std::size_t VALUE_GRAIN = 1 << 15;
 
 /// S(X) = the symmetric off-diagonal (shear) part of X.
 Eigen::Matrix3d shear_part(const Eigen::Matrix3d& X) {
@@ -127,6 +129,21 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
                    m_map.influence_count(j), MAX_INFLUENCES);
   partition_samples();
   m_csc_index = m_pattern.assembled_positions();
+  if (!m_reduced_shear) {
+    // The Kronecker assembly writes its blocks in the row-interleaved DOF order (energy/hessian_blocks.hpp): fold
+    // that permutation into the block values' positions in the assembled matrix, once.
+    const int n = m_pattern.block_size();
+    const int monomials = n / 3 - 1;
+    const auto n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+    std::vector<std::int32_t> frame_order = std::move(m_csc_index);
+    m_csc_index.resize(frame_order.size());
+    for (std::size_t b = 0; b < m_pattern.block_count(); ++b)
+      for (int col = 0; col < n; ++col)
+        for (int row = 0; row < n; ++row)
+          m_csc_index[b * n2 + static_cast<std::size_t>(col * n + row)] =
+              frame_order[b * n2 + static_cast<std::size_t>(frame_dof_of_interleaved(monomials, col) * n +
+                                                            frame_dof_of_interleaved(monomials, row))];
+  }
   m_corotational = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
     return law.kind == constitutive::LawKind::COROTATIONAL;
   });
@@ -363,9 +380,12 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
     });
   }
   std::vector<double>& total = ws.blocks[0];
-  for (std::size_t c = 1; c < chunks; ++c)
-    for (std::size_t i = 0; i < total.size(); ++i)
-      total[i] += ws.blocks[c][i];
+  if (chunks > 1)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, total.size(), VALUE_GRAIN), [&](const auto& range) {
+      for (std::size_t c = 1; c < chunks; ++c) // in chunk order: the same bits for any number of threads
+        for (std::size_t i = range.begin(); i != range.end(); ++i)
+          total[i] += ws.blocks[c][i];
+    });
   if (!m_reduced_shear)
     m_pattern.mirror_upper(total);
   ws.constant_blocks = m_constant_tangent;
@@ -373,7 +393,12 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
 }
 
 Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) const {
-  return m_pattern.assemble(hessian_blocks(q, m_project_psd));
+  const std::vector<double>& blocks = hessian_blocks(q, m_project_psd);
+  Eigen::SparseMatrix<double> H = hessian_pattern();
+  double* values = H.valuePtr();
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    values[m_csc_index[i]] = blocks[i];
+  return H;
 }
 
 Eigen::SparseMatrix<double> ElasticEnergy::hessian_pattern() const {
@@ -387,11 +412,15 @@ void ElasticEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent 
   const std::vector<double>& blocks = hessian_blocks(q, m_project_psd || tangent == solve::Tangent::PROJECTED);
   const std::int32_t* csc = m_csc_index.data();
   double* out = values.data();
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const std::int32_t slot = slots[static_cast<std::size_t>(csc[i])];
-    if (slot >= 0)
-      out[slot] += weight * blocks[i];
-  }
+  // Distinct entries have distinct slots (a scatter map embeds one pattern in another): no two ranges write the
+  // same value.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), VALUE_GRAIN), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      const std::int32_t slot = slots[static_cast<std::size_t>(csc[i])];
+      if (slot >= 0)
+        out[slot] += weight * blocks[i];
+    }
+  });
 }
 
 } // namespace framesim::energy

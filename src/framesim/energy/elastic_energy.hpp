@@ -114,9 +114,9 @@ private:
     std::vector<constitutive::RotationVariantSvd> svd; ///< corotational: #points SVD of F_j', with psi and P
     std::vector<Eigen::Matrix3d> centre_P;             ///< reduced shear: #samples, the shear stress sent to the centre
     std::vector<Eigen::VectorXd> gradients;            ///< #chunks partial gradients
-    std::vector<std::vector<double>> blocks;           ///< #chunks partial block arrays (m_pattern layout)
-    std::vector<std::vector<double>> kronecker;        ///< #chunks Kronecker workspaces
-    std::vector<std::vector<double>> sample_blocks;    ///< #chunks, one sample's blocks (cubature points)
+    std::vector<std::vector<double>> blocks;    ///< #chunks partial block arrays (m_pattern blocks; see m_csc_index)
+    std::vector<std::vector<double>> kronecker; ///< #chunks Kronecker workspaces
+    std::vector<std::vector<double>> sample_blocks;     ///< #chunks, one sample's blocks (cubature points)
     std::vector<std::vector<std::int64_t>> local_pairs; ///< #chunks, slot pair -> its index in sample_blocks
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
     bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
@@ -126,7 +126,8 @@ private:
   void partition_samples();
   /// The workspace with F (and, if `stress`, ψ and P) at q, recomputed only when q differs from the last call's.
   Workspace& state(const Eigen::VectorXd& q, bool stress) const;
-  /// The Hessian's block values (m_pattern layout, mirrored) at q, in m_workspace.blocks[0].
+  /// The Hessian's block values (m_pattern's blocks, mirrored; the DOF order inside a block is row-interleaved
+  /// except with reduced shear, see m_csc_index) at q, in m_workspace.blocks[0].
   const std::vector<double>& hessian_blocks(const Eigen::VectorXd& q, bool project) const;
 
   kinematics::LinearMap m_map;
@@ -143,7 +144,9 @@ private:
   std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
   bool m_corotational = false;     ///< every point has the corotational law: the Hessian reuses the stress's SVD
   bool m_constant_tangent = false; ///< every point has the linear law: ∂P/∂F and so the Hessian do not depend on q
-  std::vector<std::int32_t> m_csc_index; ///< m_pattern.value_count(): each block value's index in hessian_pattern()
+  /// m_pattern.value_count(): each block value's index in hessian_pattern(); with the Kronecker assembly (no reduced
+  /// shear) the block's rows and columns are in the row-interleaved order of energy/hessian_blocks.hpp.
+  std::vector<std::int32_t> m_csc_index;
   mutable Workspace m_workspace;
 };
 

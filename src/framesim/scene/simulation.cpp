@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <tbb/task_group.h>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
@@ -68,8 +69,23 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
     if (spec.samples_per_frame > 0.0)
       sample_options.target_count =
           static_cast<int>(std::lround(spec.samples_per_frame * static_cast<double>(m_frame_positions.size())));
-    m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options);
-    m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
+    // The samples (elastons: Dijkstra propagations, mostly serial) and the mass (parallel over runs of voxels) do
+    // not depend on each other: the samples are built in a task while this thread computes the mass, which
+    // keeps both cores busy (the Performance issue's 2-thread precomputation). Same results in any order.
+    tbb::task_group concurrent;
+    concurrent.run([&] { m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options); });
+    try {
+      m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
+      if (spec.analysis.kind == AnalysisSpec::Kind::DYNAMIC) {
+        m_mass_map =
+            kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
+        m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, spec.analysis.mass);
+      }
+    } catch (...) {
+      concurrent.wait();
+      throw;
+    }
+    concurrent.wait(); // rethrows what build_samples threw
     if (!spec.elasticity.moment_integration.has_value() && m_samples.mode == quadrature::SampleMode::VOXEL) {
       elastic.sample_cubature = quadrature::cubature_samples(m_samples.samples, pre.shape_functions);
       const auto n = std::count(elastic.sample_cubature.begin(), elastic.sample_cubature.end(), std::uint8_t{1});
@@ -86,7 +102,8 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_samples.samples, elastic);
   m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
   m_total->add(m_elastic);
-  m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
+  if (m_mass_map.point_count() == 0)
+    m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
   m_rest = kinematics::rest_dofs(m_type, m_frame_positions);
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
   build_loads();
@@ -300,7 +317,8 @@ void Simulation::build_dynamics() {
       logger().warn("{}: damping is ignored by a static analysis", m_scene->file.string());
     return;
   }
-  m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, analysis.mass);
+  if (m_mass.rows() == 0) // the FEM's (frames build theirs with the samples)
+    m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, analysis.mass);
   m_inertia = std::make_shared<energy::InertiaEnergy>(m_mass, analysis.time_step);
   m_total->add(m_inertia);
   if (analysis.damping_mass > 0.0 || analysis.damping_stiffness > 0.0) {

@@ -11,6 +11,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/solve/cholmod_memory.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
+#include "framesim/solve/symmetric_product.hpp"
 
 namespace framesim::solve {
 
@@ -157,8 +158,8 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
   const double goal = LAGGED_TOLERANCE * b.norm();
   negative_curvature = false;
   direct_solve(b, x); // the old factorisation's answer: the start
-  r = b;
-  r.noalias() -= A * x;
+  symmetric_times(A, x, r);
+  r = b - r;
   double rz = 0.0;
   for (int it = 0; it <= LAGGED_MAX_ITERATIONS; ++it) {
     if (!(r.norm() > goal)) { // also ends on NaN, which the caller's allFinite() then reports
@@ -176,7 +177,7 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
     else
       p = z + (rz_new / rz) * p;
     rz = rz_new;
-    Ap.noalias() = A * p;
+    symmetric_times(A, p, Ap);
     const double curvature = p.dot(Ap);
     if (!(curvature > 0.0)) {
       negative_curvature = true; // pᵀAp <= 0: A is not positive definite (or NaN crept in)
