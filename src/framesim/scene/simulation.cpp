@@ -55,6 +55,7 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
     m_frame_positions = m_mesh->nodes;
     m_samples = fem::gauss_samples(*m_mesh, pre.material, spec.model.gauss_points);
     m_mass_points = fem::fem_mass_points(*m_mesh, pre.material, spec.model.gauss_points);
+    build_mass();
     elastic.moment_integration = false; // every Gauss point is a point
     m_timings.push_back({"mesh", seconds_since(start)});
     logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh->elements.size(),
@@ -76,11 +77,7 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
     concurrent.run([&] { m_samples = quadrature::build_samples(pre.material, pre.shape_functions, sample_options); });
     try {
       m_mass_points = energy::mass_points(pre.material, pre.shape_functions);
-      if (spec.analysis.kind == AnalysisSpec::Kind::DYNAMIC) {
-        m_mass_map =
-            kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
-        m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, spec.analysis.mass);
-      }
+      build_mass();
     } catch (...) {
       concurrent.wait();
       throw;
@@ -102,8 +99,6 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_samples.samples, elastic);
   m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
   m_total->add(m_elastic);
-  if (m_mass_map.point_count() == 0)
-    m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
   m_rest = kinematics::rest_dofs(m_type, m_frame_positions);
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
   build_loads();
@@ -310,6 +305,12 @@ void Simulation::build_boundary_conditions() {
   }
 }
 
+void Simulation::build_mass() {
+  m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, m_mass_points.points, kinematics::MapOrder::POINT);
+  if (m_scene->simulation.analysis.kind == AnalysisSpec::Kind::DYNAMIC)
+    m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, m_scene->simulation.analysis.mass);
+}
+
 void Simulation::build_dynamics() {
   const AnalysisSpec& analysis = m_scene->simulation.analysis;
   if (analysis.kind != AnalysisSpec::Kind::DYNAMIC) {
@@ -317,8 +318,6 @@ void Simulation::build_dynamics() {
       logger().warn("{}: damping is ignored by a static analysis", m_scene->file.string());
     return;
   }
-  if (m_mass.rows() == 0) // the FEM's (frames build theirs with the samples)
-    m_mass = energy::mass_matrix(m_mass_map, m_mass_points.masses, analysis.mass);
   m_inertia = std::make_shared<energy::InertiaEnergy>(m_mass, analysis.time_step);
   m_total->add(m_inertia);
   if (analysis.damping_mass > 0.0 || analysis.damping_stiffness > 0.0) {

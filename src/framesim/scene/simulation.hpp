@@ -122,6 +122,8 @@ private:
   };
   void build_loads();
   void build_boundary_conditions();
+  /// The map of the mass points and, for a dynamic analysis, the mass matrix (m_mass_points first).
+  void build_mass();
   void build_dynamics();
   /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
   /// and the fixed DOF values of `q_full` (free entries untouched).
