@@ -1,11 +1,11 @@
 // The scenes of the Performance issue's target table, each at the thread count the target names:
 //
-//   scene                          law                  what                                  target
-//   10 frames, 200 samples         corotational         implicit Euler step, 1 Newton iteration  >= 2,000 steps/s, 1
-//   thread 10 frames, 200 samples         corotational         step converged to 1e-6 relative          >= 500 steps/s,
-//   1 thread 100 frames, 2,000 samples      corotational         1 Newton iteration                       >= 150
-//   steps/s, 1 thread 1,000 frames, 20,000 samples   stable Neo-Hookean   1 Newton iteration                       >=
-//   10 steps/s, 2 threads 128³ voxels, 100 frames        -                    all precomputation <= 20 s, 2 threads
+//   scene                         law                 what                               target
+//   10 frames, 200 samples        corotational        implicit Euler step, 1 iteration   >= 2,000 steps/s, 1 thread
+//   10 frames, 200 samples        corotational        step converged to 1e-6 relative    >= 500 steps/s, 1 thread
+//   100 frames, 2,000 samples     corotational        1 Newton iteration                 >= 150 steps/s, 1 thread
+//   1,000 frames, 20,000 samples  stable Neo-Hookean  1 Newton iteration                 >= 10 steps/s, 2 threads
+//   128³ voxels, 100 frames       -                   all precomputation                 <= 20 s, 2 threads
 //
 // plus the same scenes on the other thread count (the 2-vs-1 speed-up). Samples are elastons (the default
 // moment cubature: up to 6 integration points each); the `one_point` variants integrate each elaston at its
@@ -43,7 +43,12 @@ struct Model {
   Scene scene;
   Precomputation pre;
   std::unique_ptr<Simulation> sim;
+  Eigen::VectorXd q, v; ///< the state the benchmarks start from (and return to every SWING steps)
 };
+
+/// Steps after which a run returns to the model's start state: about one swing of the beams (h = 0.01 s), so that
+/// the runs measure a moving beam, not one that implicit Euler's damping has brought to rest.
+constexpr int SWING = 100;
 
 /// A beam `length` × 0.2 × 0.2 m of voxels `voxel`, `frames` frames (affine), `samples` elastons integrated with
 /// the moment cubature (`mode` "elaston") or at their centre ("one_point"), `law`.
@@ -80,13 +85,17 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
     slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
     for (int s = 0; s < 3; ++s)
       (void)slot->sim->step(); // a deformed, moving state
+    slot->q = slot->sim->q();
+    slot->v = slot->sim->velocity();
   }
   return *slot;
 }
 
-/// One implicit Euler step through Simulation::step() with Newton capped at `iterations` (1: the step is one
-/// Newton iteration; it is then not accepted, so every repetition starts from the same state) or converged to
-/// `tolerance` (relative gradient).
+/// One implicit Euler step through Simulation::step() with Newton capped at `iterations` or converged to `tolerance`
+/// (relative gradient). A one-iteration step is the real-time mode: the linearly implicit Euler step (Newton
+/// starts at q_n, /analysis/start "previous") accepted after its one iteration (/analysis/accept_iteration_cap), so
+/// each step starts where the last one ended, as in an interactive run. Every SWING steps the beam is put back to
+/// the model's start state (for every row, so that no row measures a beam another row has brought to rest).
 void run_steps(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law,
                int iterations, double tolerance, int fixed_threads = 0) {
   const int threads = fixed_threads > 0 ? fixed_threads : static_cast<int>(state.range(0));
@@ -96,11 +105,18 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   Simulation& sim = *m.sim;
   m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene
   m.scene.simulation.solver.gradient_tolerance = tolerance;
+  m.scene.simulation.analysis.start =
+      iterations == 1 ? framesim::scene::AnalysisSpec::Start::PREVIOUS : framesim::scene::AnalysisSpec::Start::INERTIAL;
+  m.scene.simulation.analysis.accept_iteration_cap = iterations == 1;
   int newton = 0;
+  int steps = 0;
+  sim.set_state(m.q, m.v);
   for (auto _ : state) {
+    if (++steps % SWING == 0)
+      sim.set_state(m.q, m.v);
     const auto report = sim.step();
     newton += report.solve.iterations;
-    if (iterations > 1 && !report.ok())
+    if (!report.ok())
       state.SkipWithError("step failed");
   }
   state.counters["steps_per_s"] =

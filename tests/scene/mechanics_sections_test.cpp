@@ -196,6 +196,15 @@ TEST(MechanicsAnalysis, StaticAndDynamic) {
   EXPECT_EQ(full.damping_stiffness, 1e-3);
   EXPECT_EQ(parse(with("analysis", {{"type", "dynamic"}, {"mass", "consistent"}})).simulation.analysis.mass,
             framesim::energy::MassLumping::CONSISTENT);
+  EXPECT_EQ(dy.start, fs::AnalysisSpec::Start::INERTIAL) << "default start";
+  EXPECT_FALSE(dy.accept_iteration_cap) << "default: a capped solve is rejected";
+  const auto real_time =
+      parse(with("analysis", {{"type", "dynamic"}, {"start", "previous"}, {"accept_iteration_cap", true}}))
+          .simulation.analysis;
+  EXPECT_EQ(real_time.start, fs::AnalysisSpec::Start::PREVIOUS);
+  EXPECT_TRUE(real_time.accept_iteration_cap);
+  EXPECT_TRUE(parse(with("analysis", {{"accept_iteration_cap", true}})).simulation.analysis.accept_iteration_cap)
+      << "static load steps may take a fixed budget too";
 }
 
 TEST(MechanicsAnalysis, Errors) {
@@ -216,6 +225,11 @@ TEST(MechanicsAnalysis, Errors) {
   EXPECT_HAS(scene_error(with("analysis", {{"type", "dynamic"}, {"damping", {{"alpha", 1}}}})),
              "unknown key /analysis/damping/alpha");
   EXPECT_HAS(scene_error(with("analysis", {{"step", 3}})), "unknown key /analysis/step; did you mean 'steps'?");
+  EXPECT_HAS(scene_error(with("analysis", {{"start", "previous"}})),
+             "scene.json: /analysis/start: applies only with \"type\": \"dynamic\"");
+  EXPECT_HAS(scene_error(with("analysis", {{"type", "dynamic"}, {"start", "inertia"}})),
+             "/analysis/start = \"inertia\": unknown value; allowed: \"inertial\", \"previous\"");
+  EXPECT_HAS(scene_error(with("analysis", {{"accept_iteration_cap", 1}})), "/analysis/accept_iteration_cap = 1");
 }
 
 TEST(MechanicsSolver, EveryKeyAndErrors) {

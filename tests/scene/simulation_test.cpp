@@ -162,6 +162,69 @@ TEST(Simulation, RayleighDampingSettlesFaster) {
   EXPECT_LT(damped, 0.5 * undamped);
 }
 
+/// A clamped block swinging under gravity, `steps` steps of h = 0.005 s with `analysis` keys added.
+std::unique_ptr<Built> swinging(const std::string& law, const nlohmann::json& analysis, int max_iterations) {
+  nlohmann::json doc = block(3, law);
+  doc["grid"]["voxel_size"] = 0.05;
+  doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", region(0.0, 0.05)}}};
+  doc["loads"] = {{{"type", "gravity"}, {"acceleration", {0, 0, -9.81}}}};
+  doc["analysis"] = {{"type", "dynamic"}, {"steps", 20}, {"time_step", 0.005}};
+  doc["analysis"].update(analysis);
+  doc["solver"] = {{"max_iterations", max_iterations}, {"gradient_tolerance", 1e-12}};
+  return build(doc);
+}
+
+TEST(Simulation, OneCappedIterationIsExactForALinearLawFromEitherStart) {
+  // With the linear law the implicit Euler objective is quadratic: one full Newton step from q_n (the linearly
+  // implicit Euler step of Baraff & Witkin) or from x̃ lands on the converged step.
+  const auto converged = swinging("linear", nlohmann::json::object(), 50);
+  const auto previous = swinging("linear", {{"start", "previous"}, {"accept_iteration_cap", true}}, 1);
+  const auto inertial = swinging("linear", {{"accept_iteration_cap", true}}, 1);
+  Simulation a(converged->scene, converged->pre), b(previous->scene, previous->pre), c(inertial->scene, inertial->pre);
+  for (int s = 0; s < 20; ++s) {
+    ASSERT_TRUE(a.step().ok());
+    const StepReport rb = b.step(), rc = c.step();
+    ASSERT_TRUE(rb.ok()) << rb.solve.summary();
+    ASSERT_TRUE(rc.ok()) << rc.solve.summary();
+  }
+  EXPECT_EQ(b.step_index(), 20);
+  const double scale = (a.q() - kinematics::rest_dofs(a.frame_type(), a.frame_rest_positions())).norm();
+  ASSERT_GT(scale, 1e-5); // it has moved
+  EXPECT_LT((b.q() - a.q()).norm(), 1e-7 * scale);
+  EXPECT_LT((c.q() - a.q()).norm(), 1e-7 * scale);
+  EXPECT_LT((b.velocity() - a.velocity()).norm(), 1e-6 * a.velocity().norm());
+}
+
+TEST(Simulation, CappedStepsAreRejectedUnlessAcceptedAndFollowTheConvergedMotion) {
+  // A nonlinear law: one iteration per step is no longer the converged step, but with a small h it follows it
+  // closely; without accept_iteration_cap the capped solve is not a step.
+  const auto rejected = swinging("corotational", {{"start", "previous"}}, 1);
+  Simulation r(rejected->scene, rejected->pre);
+  const Eigen::VectorXd q0 = r.q();
+  const StepReport report = r.step();
+  EXPECT_FALSE(report.ok());
+  EXPECT_EQ(report.solve.status, solve::SolveStatus::MAX_ITERATIONS);
+  EXPECT_EQ(r.step_index(), 0);
+  EXPECT_EQ(r.q(), q0);
+
+  const auto converged = swinging("corotational", nlohmann::json::object(), 50);
+  const auto capped = swinging("corotational", {{"start", "previous"}, {"accept_iteration_cap", true}}, 1);
+  Simulation a(converged->scene, converged->pre), b(capped->scene, capped->pre);
+  for (int s = 0; s < 20; ++s) {
+    ASSERT_TRUE(a.step().ok());
+    const StepReport rb = b.step();
+    ASSERT_TRUE(rb.ok()) << rb.solve.summary();
+    EXPECT_EQ(rb.solve.iterations, 1);
+  }
+  EXPECT_EQ(b.step_index(), 20);
+  EXPECT_DOUBLE_EQ(b.time(), a.time());
+  const Eigen::VectorXd rest = kinematics::rest_dofs(a.frame_type(), a.frame_rest_positions());
+  const double scale = (a.q() - rest).norm();
+  ASSERT_GT(scale, 1e-5);
+  EXPECT_GT((b.q() - a.q()).norm(), 0.0) << "a nonlinear law: one iteration is not the converged step";
+  EXPECT_LT((b.q() - a.q()).norm(), 0.05 * scale);
+}
+
 TEST(Simulation, DragSpringPullsThePointTowardsItsTarget) {
   nlohmann::json doc = block(4, "corotational");
   doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", region(0.0, 0.025)}}};
@@ -191,7 +254,6 @@ TEST(Simulation, UnknownFrameAndEmptyRegionsAreInputErrors) {
   EXPECT_THROW(Simulation(b->scene, b->pre), InputError);
 }
 
-
 TEST(Simulation, LoadsApplyTheirTotalForce) {
   // Σ_i ∂x/∂t_i = I (partition of unity), so the translation parts of a load's generalised force add up to the
   // total force it applies: traction × face area, the region force, m·g, the point force.
@@ -206,18 +268,18 @@ TEST(Simulation, LoadsApplyTheirTotalForce) {
   Simulation sim(b->scene, b->pre);
   const double mass = 1000.0 * 0.4 * 0.1 * 0.1;
   const std::vector<Eigen::Vector3d> expected = {
-      Eigen::Vector3d(100.0, 0.0, -50.0) * 0.01, Eigen::Vector3d(0.0, 2.0, 0.0), Eigen::Vector3d(0.0, 0.0, -9.81 * mass),
-      Eigen::Vector3d(1.0, 1.0, 1.0)};
+      Eigen::Vector3d(100.0, 0.0, -50.0) * 0.01, Eigen::Vector3d(0.0, 2.0, 0.0),
+      Eigen::Vector3d(0.0, 0.0, -9.81 * mass), Eigen::Vector3d(1.0, 1.0, 1.0)};
   const int n = kinematics::dof_count(sim.frame_type());
   for (std::size_t l = 0; l < expected.size(); ++l) {
     const Eigen::VectorXd f = -sim.total_energy().term(l + 1).gradient(sim.q()); // term 0 is the elastic energy
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < sim.frame_rest_positions().size(); ++i)
       total += f.segment<3>(static_cast<Eigen::Index>(i) * n);
-    EXPECT_LT((total - expected[l]).norm(), 1e-12 * (1.0 + expected[l].norm())) << "load " << l << ": " << total.transpose();
+    EXPECT_LT((total - expected[l]).norm(), 1e-12 * (1.0 + expected[l].norm()))
+        << "load " << l << ": " << total.transpose();
   }
 }
-
 
 TEST(Simulation, PenaltyClampDriftIsInverselyProportionalToItsStiffness) {
   // A penalty clamp holds the mass points of the box by springs: under gravity they drift by force / stiffness,

@@ -148,13 +148,13 @@ AnalysisSpec read_analysis(const JsonNode* node) {
   AnalysisSpec analysis;
   if (node == nullptr)
     return analysis;
-  node->allow_keys({"type", "steps", "time_step", "mass", "damping"});
+  node->allow_keys({"type", "steps", "time_step", "mass", "damping", "start", "accept_iteration_cap"});
   if (const auto type = node->find("type"))
     analysis.kind =
         type->choice({"static", "dynamic"}) == "dynamic" ? AnalysisSpec::Kind::DYNAMIC : AnalysisSpec::Kind::STATIC;
   const bool dynamic = analysis.kind == AnalysisSpec::Kind::DYNAMIC;
   if (!dynamic)
-    reject_keys(*node, {"mass", "damping"},
+    reject_keys(*node, {"mass", "damping", "start"},
                 "applies only with \"type\": \"dynamic\" (a static analysis has no inertia)");
 
   if (const auto steps = node->find("steps"))
@@ -172,6 +172,10 @@ AnalysisSpec read_analysis(const JsonNode* node) {
     if (const auto beta = damping->find("stiffness"))
       analysis.damping_stiffness = non_negative(*beta, "Rayleigh stiffness damping must be >= 0 (s)");
   }
+  if (const auto start = node->find("start"))
+    analysis.start = start->choice({"inertial", "previous"}) == "previous" ? AnalysisSpec::Start::PREVIOUS
+                                                                           : AnalysisSpec::Start::INERTIAL;
+  analysis.accept_iteration_cap = node->boolean_or("accept_iteration_cap", analysis.accept_iteration_cap);
   return analysis;
 }
 

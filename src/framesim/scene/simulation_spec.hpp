@@ -157,6 +157,14 @@ struct AnalysisSpec {
   energy::MassLumping mass = energy::MassLumping::CONSISTENT;
   double damping_mass = 0.0;      ///< Rayleigh α (1/s): D = α M + β K
   double damping_stiffness = 0.0; ///< Rayleigh β (s)
+  /// DYNAMIC: where Newton starts. INERTIAL: x̃ = q_n + h v_n (closest to the solution for smooth motion);
+  /// PREVIOUS: q_n, so that one Newton iteration is the linearly implicit Euler step of Baraff & Witkin (1998), and
+  /// its tangent is that of the state the last step ended in (the elastic term's last evaluation is reused).
+  enum class Start { INERTIAL, PREVIOUS };
+  Start start = Start::INERTIAL;
+  /// A step whose Newton solve reaches solver.max_iterations (finite, every iteration a descent step) is accepted
+  /// instead of rejected: a fixed budget of iterations per step (real-time use), not a converged solve.
+  bool accept_iteration_cap = false;
 };
 
 /// /output: what `framesim run` writes.

@@ -62,7 +62,8 @@ StepReport Simulation::step() {
         m_damping->set_matrix((analysis.damping_mass * m_mass + analysis.damping_stiffness * m_elastic->hessian(m_q)) /
                               h);
     }
-    q_full = x_tilde;
+    if (analysis.start == AnalysisSpec::Start::INERTIAL)
+      q_full = x_tilde;
   } else if (m_step >= 1 && m_q_previous.size() == m_q.size()) {
     // Load steps follow a path: start Newton from the linear extrapolation of the last two equilibria (exact for
     // a linear response to a ramp), which for the twisted bar halves the iterations per step.
@@ -84,7 +85,8 @@ StepReport Simulation::step() {
   report.solve = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
   Eigen::VectorXd& q_new = m_work.q_new;
   m_reduced->to_full(q_reduced, q_new);
-  report.accepted = report.solve.converged() && q_new.allFinite();
+  const bool capped = analysis.accept_iteration_cap && report.solve.status == solve::SolveStatus::MAX_ITERATIONS;
+  report.accepted = (report.solve.converged() || capped) && q_new.allFinite();
   if (report.accepted) {
     if (dynamic)
       m_v = (q_new - m_q) / h;
