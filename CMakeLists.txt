@@ -16,6 +16,7 @@ option(FRAMESIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(FRAMESIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FRAMESIM_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(FRAMESIM_BUILD_APPS "Build the command-line tool" ON)
+option(FRAMESIM_BUILD_VIEWER "Build the interactive viewer framesim-view (GLFW, OpenGL 3.3, Dear ImGui)" ON)
 
 set(FRAMESIM_SIMD "auto" CACHE STRING
     "Compile for x86-64-v3 (AVX2, FMA): auto (when the compiler and the machine building it support it), on, off")

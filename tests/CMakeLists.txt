@@ -8,7 +8,9 @@ set(FRAMESIM_TEST_SOURCES "")
 set(FRAMESIM_SLOW_TEST_SOURCES "")
 set(FRAMESIM_SUPPORT_SOURCES "")
 foreach(f ${FRAMESIM_ALL_TEST_SOURCES})
-  if(f MATCHES "/support/")
+  if(f MATCHES "/apps/viewer/" AND NOT TARGET framesim_viewer_core)
+    continue() # the viewer is not built (FRAMESIM_BUILD_VIEWER=OFF)
+  elseif(f MATCHES "/support/")
     list(APPEND FRAMESIM_SUPPORT_SOURCES ${f})
   elseif(f MATCHES "_slow_test\\.cpp$")
     list(APPEND FRAMESIM_SLOW_TEST_SOURCES ${f})
@@ -23,13 +25,18 @@ target_link_libraries(framesim_test_support PUBLIC framesim::framesim GTest::gte
 target_compile_definitions(framesim_test_support PUBLIC
   FRAMESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FRAMESIM_PYTHON="/usr/bin/python3"
-  $<$<TARGET_EXISTS:framesim_cli>:FRAMESIM_CLI="$<TARGET_FILE:framesim_cli>">)
+  $<$<TARGET_EXISTS:framesim_cli>:FRAMESIM_CLI="$<TARGET_FILE:framesim_cli>">
+  $<$<TARGET_EXISTS:framesim_view>:FRAMESIM_VIEW="$<TARGET_FILE:framesim_view>">)
 
 function(framesim_add_test_executable name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE framesim_test_support framesim_options GTest::gtest_main TBB::tbb)
   if(TARGET framesim_cli)
     add_dependencies(${name} framesim_cli)
+  endif()
+  if(TARGET framesim_viewer_core)
+    target_link_libraries(${name} PRIVATE framesim_viewer_core)
+    add_dependencies(${name} framesim_view)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${label}")
 endfunction()

@@ -51,6 +51,11 @@ public:
   }
   [[nodiscard]] const Eigen::VectorXd& x_tilde() const { return m_x_tilde; }
   [[nodiscard]] double time_step() const { return m_time_step; }
+  /// A new h (> 0, checked) for the next evaluations (the viewer's time-step slider).
+  void set_time_step(double time_step) {
+    FRAMESIM_CHECK(time_step > 0.0, "time step {}", time_step);
+    m_time_step = time_step;
+  }
 
 private:
   Eigen::SparseMatrix<double> m_mass;

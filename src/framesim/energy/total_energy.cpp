@@ -16,6 +16,16 @@ std::size_t TotalEnergy::add(std::shared_ptr<const EnergyTerm> term, double weig
   return m_terms.size() - 1;
 }
 
+void TotalEnergy::replace(std::size_t index, std::shared_ptr<const EnergyTerm> term) {
+  FRAMESIM_CHECK(index < m_terms.size(), "term {} of {}", index, m_terms.size());
+  FRAMESIM_CHECK(term != nullptr, "null energy term");
+  FRAMESIM_CHECK(term->dof_count() == m_dof_count, "term has {} DOFs, the total {}", term->dof_count(), m_dof_count);
+  m_terms[index].term = std::move(term);
+  m_bound = false;
+  m_composed.clear(); // its slots were composed for the old term's positions
+  ++m_version;
+}
+
 double TotalEnergy::value(const Eigen::VectorXd& q) const {
   double e = 0.0;
   for (const Weighted& t : m_terms)

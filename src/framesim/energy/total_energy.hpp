@@ -28,6 +28,8 @@ public:
 
   /// Adds `term` (dof_count() DOFs, checked) with `weight`; returns its index. Changes the Hessian pattern.
   std::size_t add(std::shared_ptr<const EnergyTerm> term, double weight = 1.0);
+  /// Replaces term `index` by `term` (dof_count() DOFs, checked), keeping its weight. Changes the Hessian pattern.
+  void replace(std::size_t index, std::shared_ptr<const EnergyTerm> term);
   void set_weight(std::size_t index, double weight) { m_terms.at(index).weight = weight; }
   [[nodiscard]] double weight(std::size_t index) const { return m_terms.at(index).weight; }
   [[nodiscard]] std::size_t term_count() const { return m_terms.size(); }

@@ -98,7 +98,9 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   const auto assembly = std::chrono::steady_clock::now();
   m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_samples.samples, elastic);
   m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
-  m_total->add(m_elastic);
+  m_elastic_term = m_total->add(m_elastic);
+  m_live.time_step = spec.analysis.time_step;
+  m_live.mass_damping = spec.analysis.damping_mass;
   m_rest = kinematics::rest_dofs(m_type, m_frame_positions);
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
   build_loads();
@@ -207,7 +209,7 @@ void Simulation::build_loads() {
     }
     }
     const std::size_t index = m_total->add(term, load.ramp.factor(0.0));
-    m_ramped.emplace_back(index, load.ramp);
+    m_ramped.push_back({index, load.ramp, load.kind == LoadSpec::Kind::GRAVITY});
   }
 }
 
@@ -320,13 +322,19 @@ void Simulation::build_dynamics() {
   }
   m_inertia = std::make_shared<energy::InertiaEnergy>(m_mass, analysis.time_step);
   m_total->add(m_inertia);
-  if (analysis.damping_mass > 0.0 || analysis.damping_stiffness > 0.0) {
-    // Pattern: M ∪ K, fixed for the run (explicit zeros are kept by the sparse sum).
-    const Eigen::SparseMatrix<double> K = m_elastic->hessian(m_rest);
-    const Eigen::SparseMatrix<double> D = analysis.damping_mass * m_mass + analysis.damping_stiffness * K;
-    m_damping = std::make_shared<energy::QuadraticEnergy>(D / analysis.time_step);
-    m_total->add(m_damping);
+  // Rayleigh damping D = α M + β K as two quadratic terms, α M with weight 1/h and β K with weight s/h (s the
+  // live stiffness scale), so that the viewer's sliders change weights, not matrices.
+  if (analysis.damping_mass > 0.0)
+    add_mass_damping();
+  if (analysis.damping_stiffness > 0.0) {
+    m_damping = std::make_shared<energy::QuadraticEnergy>(analysis.damping_stiffness * m_elastic->hessian(m_rest));
+    m_damping_term = m_total->add(m_damping, 1.0 / analysis.time_step);
   }
+}
+
+void Simulation::add_mass_damping() {
+  m_mass_damping = std::make_shared<energy::QuadraticEnergy>(m_mass);
+  m_mass_damping_term = m_total->add(m_mass_damping, m_live.mass_damping / m_live.time_step);
 }
 
 std::vector<std::uint8_t> Simulation::fixed_frames() const {

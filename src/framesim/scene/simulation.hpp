@@ -29,6 +29,14 @@
 namespace framesim::scene {
 
 /// What one step did.
+/// What an interactive session changes between steps (the viewer's sliders); each takes effect at the next step().
+struct LiveSettings {
+  double time_step = 1.0;       ///< h, seconds, > 0 (the scene's /analysis/time_step to start with)
+  double mass_damping = 0.0;    ///< Rayleigh α, 1/s, >= 0 (dynamic analyses)
+  double gravity_scale = 1.0;   ///< factor on every gravity load (finite; 0 switches gravity off)
+  double stiffness_scale = 1.0; ///< factor on the elastic energy and its stiffness damping, > 0
+};
+
 struct StepReport {
   int step = 0;      ///< 1-based index of the step just taken
   double time = 0.0; ///< time reached, seconds (pseudo-time for static analyses)
@@ -66,6 +74,9 @@ public:
   [[nodiscard]] const Eigen::VectorXd& q() const { return m_q; }
   /// q̇ (zero for static analyses).
   [[nodiscard]] const Eigen::VectorXd& velocity() const { return m_v; }
+  /// Back to the start: rest DOFs (with the prescribed values of t = 0), zero velocity, time 0, step 0. Live
+  /// settings, springs and the grab stay as they are.
+  void reset();
   /// Replaces the state (e.g. a restart); sizes are checked.
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
@@ -113,6 +124,25 @@ public:
   std::size_t add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
   energy::DragSpringEnergy& drag_spring(std::size_t index) { return *m_springs.at(index); }
 
+  /// The viewer's grab: one drag spring, re-used by every grab, pulls material point `point` (rest position,
+  /// metres) towards `target` with `stiffness` (N/m, >= 0). The first grab adds the spring, later ones replace its
+  /// point (the Hessian pattern changes: one symbolic analysis per grab). Throws InputError when `point` lies
+  /// outside the object or the stiffness is negative or not finite.
+  void grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
+  /// Moves the grabbed point's target (metres); does nothing unless grabbing().
+  void move_grab(const Eigen::Vector3d& target);
+  /// Sets the grab spring's stiffness (N/m, >= 0; InputError otherwise), grabbing or not.
+  void set_grab_stiffness(double stiffness);
+  /// Lets go: the spring stays in the pattern with weight 0.
+  void release();
+  [[nodiscard]] bool grabbing() const { return m_grab_term != NO_TERM && m_total->weight(m_grab_term) != 0.0; }
+  /// The grab spring (precondition: grab() was called once).
+  [[nodiscard]] const energy::DragSpringEnergy& grab_spring() const;
+
+  [[nodiscard]] const LiveSettings& live_settings() const { return m_live; }
+  /// Applies `settings` from the next step on. Throws InputError naming the value that is out of range.
+  void set_live_settings(const LiveSettings& settings);
+
 private:
   struct Prescribed {
     std::int32_t frame = -1;                             ///< FRAME method
@@ -125,6 +155,8 @@ private:
   /// The map of the mass points and, for a dynamic analysis, the mass matrix (m_mass_points first).
   void build_mass();
   void build_dynamics();
+  /// Adds the mass-proportional damping term (α M, weight α / h).
+  void add_mass_damping();
   /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
   /// and the fixed DOF values of `q_full` (free entries untouched).
   void apply_time(double time, Eigen::VectorXd& q_full);
@@ -140,7 +172,12 @@ private:
   kinematics::LinearMap m_mass_map;
   std::shared_ptr<energy::ElasticEnergy> m_elastic;
   std::shared_ptr<energy::TotalEnergy> m_total;
-  std::vector<std::pair<std::size_t, Ramp>> m_ramped; ///< (term index, ramp) of the loads
+  struct RampedLoad {
+    std::size_t term = 0; ///< index in m_total
+    Ramp ramp;
+    bool gravity = false; ///< scaled by LiveSettings::gravity_scale
+  };
+  std::vector<RampedLoad> m_ramped; ///< the loads
   std::vector<Prescribed> m_prescribed;
   std::vector<std::shared_ptr<energy::DragSpringEnergy>> m_springs;
   std::vector<std::uint8_t> m_fixed;
@@ -148,7 +185,19 @@ private:
   std::unique_ptr<energy::ReducedObjective> m_reduced;
   Eigen::SparseMatrix<double> m_mass;
   std::shared_ptr<energy::InertiaEnergy> m_inertia;
-  std::shared_ptr<energy::QuadraticEnergy> m_damping;
+  std::shared_ptr<energy::QuadraticEnergy> m_damping;      ///< stiffness-proportional damping β K / h (β > 0)
+  std::shared_ptr<energy::QuadraticEnergy> m_mass_damping; ///< M, weight α / h (made when α first becomes > 0)
+  static constexpr std::size_t NO_TERM = static_cast<std::size_t>(-1);
+  std::size_t m_mass_damping_term = NO_TERM;
+  std::size_t m_damping_term = NO_TERM;
+  std::size_t m_elastic_term = 0;
+  std::shared_ptr<energy::DragSpringEnergy> m_grab; ///< the grab spring
+  std::size_t m_grab_term = NO_TERM;
+  double m_grab_stiffness = 0.0;
+  LiveSettings m_live;
+  /// The time and step index at the last change of h (times are t₀ + (step − step₀)·h, exact multiples of h).
+  double m_time_base = 0.0;
+  int m_step_base = 0;
   solve::LinearSolver m_solver;
   solve::NewtonWorkspace m_newton; ///< Newton's Hessian and vectors, kept between steps
   Eigen::VectorXd m_q;

@@ -8,8 +8,8 @@
 namespace framesim::scene {
 
 void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
-  for (const auto& [index, ramp] : m_ramped)
-    m_total->set_weight(index, ramp.factor(time));
+  for (const RampedLoad& load : m_ramped)
+    m_total->set_weight(load.term, load.ramp.factor(time) * (load.gravity ? m_live.gravity_scale : 1.0));
   const int n = kinematics::dof_count(m_type);
   const int M = kinematics::monomial_count(m_type);
   for (const Prescribed& p : m_prescribed) {
@@ -41,11 +41,11 @@ void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
 StepReport Simulation::step() {
   const auto start = std::chrono::steady_clock::now();
   const AnalysisSpec& analysis = m_scene->simulation.analysis;
-  const double h = analysis.time_step;
+  const double h = m_live.time_step;
   const bool dynamic = analysis.kind == AnalysisSpec::Kind::DYNAMIC;
   StepReport report;
   report.step = m_step + 1;
-  report.time = static_cast<double>(m_step + 1) * h;
+  report.time = m_time_base + static_cast<double>(m_step + 1 - m_step_base) * h;
 
   // Member workspaces, so that a step allocates nothing once warm (tests/scene/step_allocation_test.cpp).
   Eigen::VectorXd& q_full = m_work.q_full;
@@ -55,12 +55,13 @@ StepReport Simulation::step() {
     x_tilde = m_q;
     x_tilde.noalias() += h * m_v;
     m_inertia->set_x_tilde(x_tilde);
+    if (m_mass_damping)
+      m_mass_damping->set_centre(m_q);
     if (m_damping) {
       m_damping->set_centre(m_q);
       // Stiffness-proportional damping follows the tangent of nonlinear laws (pattern unchanged).
-      if (analysis.damping_stiffness > 0.0 && m_scene->simulation.elasticity.law != constitutive::LawKind::LINEAR)
-        m_damping->set_matrix((analysis.damping_mass * m_mass + analysis.damping_stiffness * m_elastic->hessian(m_q)) /
-                              h);
+      if (m_scene->simulation.elasticity.law != constitutive::LawKind::LINEAR)
+        m_damping->set_matrix(analysis.damping_stiffness * m_elastic->hessian(m_q));
     }
     if (analysis.start == AnalysisSpec::Start::INERTIAL)
       q_full = x_tilde;
@@ -101,7 +102,7 @@ StepReport Simulation::step() {
     apply_time(m_time, q_old);
     m_reduced->set_full_values(q_old);
   }
-  report.elastic_energy = m_elastic->value(m_q);
+  report.elastic_energy = m_live.stiffness_scale * m_elastic->value(m_q);
   report.kinetic_energy = kinetic_energy();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

@@ -1,0 +1,190 @@
+#include "core/view_surface.hpp"
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "framesim/constitutive/stress_measures.hpp"
+#include "framesim/core/error.hpp"
+#include "framesim/image/boundary_surface.hpp"
+
+namespace framesim::viewer {
+
+std::string_view to_string(ColourField field) {
+  switch (field) {
+  case ColourField::NONE:
+    return "material";
+  case ColourField::YOUNGS_MODULUS:
+    return "Young's modulus E [Pa]";
+  case ColourField::VON_MISES:
+    return "von Mises stress [Pa]";
+  case ColourField::FRAME_WEIGHT:
+    return "weight of the selected frame";
+  case ColourField::VORONOI:
+    return "Voronoi cells";
+  }
+  return "?";
+}
+
+bool is_categorical(ColourField field) {
+  return field == ColourField::VORONOI;
+}
+
+namespace {
+
+/// The inside voxel holding `p`, else the nearest inside voxel centre among the 27 around it, else −1.
+std::int64_t voxel_near(const material::MaterialImage& material, const Eigen::Vector3d& p) {
+  const image::VoxelGrid& grid = material.grid;
+  const Eigen::Vector3i ijk = grid.voxel_of(p);
+  if (grid.contains(ijk) && material.inside[static_cast<std::size_t>(grid.index(ijk))] != 0)
+    return grid.index(ijk);
+  std::int64_t best = -1;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector3i n = ijk + Eigen::Vector3i(dx, dy, dz);
+        if (!grid.contains(n) || material.inside[static_cast<std::size_t>(grid.index(n))] == 0)
+          continue;
+        const double d = (grid.centre(n) - p).squaredNorm();
+        if (d < best_distance) {
+          best_distance = d;
+          best = grid.index(n);
+        }
+      }
+  return best;
+}
+
+} // namespace
+
+ViewSurface::ViewSurface(const scene::Simulation& simulation)
+    : m_sim(&simulation), m_frame_count(static_cast<int>(simulation.frame_rest_positions().size())) {
+  const scene::Precomputation& pre = simulation.precomputation();
+  const auto& meshes = simulation.spec().output.meshes;
+  if (!meshes.empty() && !simulation.is_fem()) {
+    const scene::OutputMeshSpec& mesh = meshes.front();
+    m_source = "mesh '" + mesh.name + "'";
+    m_rest = mesh.mesh->vertices;
+    m_triangles = mesh.mesh->triangles;
+    for (const Eigen::Vector3d& v : m_rest)
+      m_vertex_voxel.push_back(voxel_near(pre.material, v));
+  } else {
+    m_source = "voxel boundary";
+    const image::BoundarySurface surface = image::boundary_surface(pre.material.grid, pre.material.inside);
+    if (surface.size() == 0)
+      throw InputError("the scene has no inside voxels: nothing to show");
+    m_rest = surface.vertices;
+    m_vertex_voxel.assign(m_rest.size(), -1);
+    for (std::size_t q = 0; q < surface.size(); ++q) {
+      const auto& quad = surface.quads[q];
+      m_triangles.push_back({quad[0], quad[1], quad[2]});
+      m_triangles.push_back({quad[0], quad[2], quad[3]});
+      for (std::int32_t v : quad)
+        if (m_vertex_voxel[static_cast<std::size_t>(v)] < 0)
+          m_vertex_voxel[static_cast<std::size_t>(v)] = surface.quad_voxel[q];
+    }
+  }
+  // Influences: the model's at the vertex; a mesh vertex the model cannot place (beyond the material) takes those
+  // of its voxel.
+  m_influences.reserve(m_rest.size());
+  for (std::size_t v = 0; v < m_rest.size(); ++v) {
+    try {
+      m_influences.push_back(simulation.point_influences(m_rest[v], "surface vertex"));
+    } catch (const InputError&) {
+      if (m_vertex_voxel[v] < 0)
+        throw InputError(fmt::format("{}: vertex {} at ({:g}, {:g}, {:g}) lies farther than one voxel from the "
+                                     "material",
+                                     m_source, v, m_rest[v].x(), m_rest[v].y(), m_rest[v].z()));
+      kinematics::PointInfluences voxel = simulation.voxel_influences(m_vertex_voxel[v]);
+      voxel.rest_position = m_rest[v];
+      m_influences.push_back(std::move(voxel));
+    }
+  }
+  const auto type = simulation.frame_type();
+  const auto frames = simulation.frame_rest_positions();
+  m_vertex_map = kinematics::LinearMap(type, frames, m_influences, kinematics::MapOrder::POINT);
+
+  std::map<std::int64_t, std::int32_t> slot;
+  std::vector<kinematics::PointInfluences> voxels;
+  const auto law = simulation.spec().elasticity.law;
+  for (std::int64_t voxel : m_vertex_voxel) {
+    if (voxel < 0) {
+      m_vertex_slot.push_back(-1);
+      continue;
+    }
+    const auto [it, added] = slot.try_emplace(voxel, static_cast<std::int32_t>(voxels.size()));
+    if (added) {
+      voxels.push_back(simulation.voxel_influences(voxel));
+      const auto i = static_cast<std::size_t>(voxel);
+      m_voxel_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(law, pre.material.youngs_modulus[i],
+                                                                                pre.material.poisson_ratio[i]));
+    }
+    m_vertex_slot.push_back(it->second);
+  }
+  m_voxel_map = kinematics::LinearMap(type, frames, voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
+}
+
+std::vector<Eigen::Vector3d> ViewSurface::positions(const Eigen::VectorXd& q) const {
+  return m_vertex_map.points(q);
+}
+
+std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd& q, int frame) const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> out(m_rest.size(), 0.0);
+  const scene::Precomputation& pre = m_sim->precomputation();
+  switch (field) {
+  case ColourField::NONE:
+    break;
+  case ColourField::YOUNGS_MODULUS:
+    for (std::size_t v = 0; v < out.size(); ++v)
+      out[v] = m_vertex_voxel[v] < 0 ? nan : pre.material.youngs_modulus[static_cast<std::size_t>(m_vertex_voxel[v])];
+    break;
+  case ColourField::VON_MISES: {
+    const std::vector<Eigen::Matrix3d> F = m_voxel_map.deformation_gradients(q);
+    std::vector<double> stress(F.size());
+    for (std::size_t s = 0; s < F.size(); ++s)
+      stress[s] = constitutive::von_mises_stress(constitutive::cauchy_stress(m_voxel_laws[s].first_piola(F[s]), F[s]));
+    const double scale = m_sim->live_settings().stiffness_scale;
+    for (std::size_t v = 0; v < out.size(); ++v)
+      out[v] = m_vertex_slot[v] < 0 ? nan : scale * stress[static_cast<std::size_t>(m_vertex_slot[v])];
+    break;
+  }
+  case ColourField::FRAME_WEIGHT:
+    for (std::size_t v = 0; v < out.size(); ++v)
+      for (const shape::Influence& influence : m_influences[v].influences)
+        if (influence.frame == frame)
+          out[v] += influence.weight;
+    break;
+  case ColourField::VORONOI:
+    for (std::size_t v = 0; v < out.size(); ++v) {
+      const std::int64_t voxel = m_vertex_voxel[v];
+      out[v] = voxel < 0 || pre.voronoi.label.empty()
+                   ? nan
+                   : static_cast<double>(pre.voronoi.label[static_cast<std::size_t>(voxel)]);
+    }
+    break;
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3f> smooth_normals(const std::vector<Eigen::Vector3d>& positions,
+                                            const std::vector<std::array<std::int32_t, 3>>& triangles) {
+  std::vector<Eigen::Vector3d> sum(positions.size(), Eigen::Vector3d::Zero());
+  for (const auto& t : triangles) {
+    const Eigen::Vector3d& a = positions[static_cast<std::size_t>(t[0])];
+    const Eigen::Vector3d& b = positions[static_cast<std::size_t>(t[1])];
+    const Eigen::Vector3d& c = positions[static_cast<std::size_t>(t[2])];
+    const Eigen::Vector3d n = (b - a).cross(c - a); // |n| = 2 × area: area weighting
+    for (std::int32_t v : t)
+      sum[static_cast<std::size_t>(v)] += n;
+  }
+  std::vector<Eigen::Vector3f> out(positions.size(), Eigen::Vector3f::Zero());
+  for (std::size_t v = 0; v < sum.size(); ++v) {
+    const double length = sum[v].norm();
+    if (length > 0.0)
+      out[v] = (sum[v] / length).cast<float>();
+  }
+  return out;
+}
+
+} // namespace framesim::viewer

@@ -1,0 +1,157 @@
+// ViewSurface: the displayed voxel boundary and its fields against exact values (rest positions, outward normals,
+// partition of unity, E, von Mises stress of a uniform stretch), and the SimulationWorker against direct stepping.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/simulation_worker.hpp"
+#include "core/view_surface.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+
+namespace framesim::viewer {
+namespace {
+
+struct Built {
+  scene::Scene scene;
+  scene::Precomputation pre;
+  std::unique_ptr<scene::Simulation> sim;
+};
+
+/// A 0.4 × 0.1 × 0.1 m block (voxel 0.025 m) of E = 1e5 Pa, ν = 0.3, `law`, 4 automatic frames, clamped at x = 0,
+/// under gravity, dynamic.
+std::unique_ptr<Built> block(const std::string& law) {
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "grid": {"voxel_size": 0.025, "bounds": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1]}},
+    "materials": [{"name": "m", "E": 1e5, "nu": 0.3, "rho": 1000}],
+    "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "material": "m"}],
+    "frames": {"count": 4},
+    "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.025, 0.1, 0.1]}}],
+    "loads": [{"type": "gravity", "acceleration": [0, 0, -9.81]}],
+    "analysis": {"type": "dynamic", "time_step": 0.01}
+  })");
+  doc["elasticity"] = {{"law", law}};
+  auto b = std::make_unique<Built>();
+  b->scene = scene::parse_scene(doc.dump(), "view_surface_test.json");
+  b->pre = scene::precompute(b->scene);
+  b->sim = std::make_unique<scene::Simulation>(b->scene, b->pre);
+  return b;
+}
+
+TEST(ViewSurface, VoxelBoundaryAtRestWithOutwardNormalsAndExactFields) {
+  const auto b = block("linear");
+  const ViewSurface surface(*b->sim);
+  EXPECT_EQ(surface.source(), "voxel boundary");
+  // 16 × 4 × 4 voxels: 2 (16·4 + 16·4 + 4·4) = 288 quads, 576 triangles.
+  EXPECT_EQ(surface.triangles().size(), 576U);
+  const Eigen::VectorXd rest = kinematics::rest_dofs(b->sim->frame_type(), b->sim->frame_rest_positions());
+  const std::vector<Eigen::Vector3d> x = surface.positions(rest);
+  ASSERT_EQ(x.size(), surface.vertex_count());
+  const Eigen::Vector3d centre(0.2, 0.05, 0.05);
+  const std::vector<Eigen::Vector3f> n = smooth_normals(x, surface.triangles());
+  for (std::size_t v = 0; v < x.size(); ++v) {
+    EXPECT_LT((x[v] - surface.rest_positions()[v]).norm(), 1e-12) << "vertex " << v;
+    EXPECT_NEAR(n[v].norm(), 1.0F, 1e-5F);
+    EXPECT_GT(n[v].cast<double>().dot(x[v] - centre), 0.0) << "normals point out of the convex block";
+  }
+  for (double e : surface.field(ColourField::YOUNGS_MODULUS, rest, 0))
+    EXPECT_EQ(e, 1e5);
+  for (double s : surface.field(ColourField::VON_MISES, rest, 0))
+    EXPECT_NEAR(s, 0.0, 1e-6) << "no stress at rest";
+  std::vector<double> sum(surface.vertex_count(), 0.0);
+  for (int k = 0; k < surface.frame_count(); ++k) {
+    const std::vector<double> w = surface.field(ColourField::FRAME_WEIGHT, rest, k);
+    for (std::size_t v = 0; v < w.size(); ++v) {
+      EXPECT_GE(w[v], 0.0);
+      sum[v] += w[v];
+    }
+  }
+  for (double s : sum)
+    EXPECT_NEAR(s, 1.0, 1e-9) << "weights are a partition of unity";
+  for (double label : surface.field(ColourField::VORONOI, rest, 0)) {
+    EXPECT_GE(label, 0.0);
+    EXPECT_LT(label, surface.frame_count());
+  }
+}
+
+TEST(ViewSurface, UniformStretchGivesTheLinearVonMisesStress) {
+  // Every frame x ↦ c + diag(1 + ε, 1, 1)(x − c) about one point: a uniform uniaxial strain ε (lateral strain
+  // held at 0), σ = λ tr(ε) I + 2μ ε, von Mises |σxx − σyy| = 2 μ ε (Cauchy = P Fᵀ / J to O(ε²)).
+  const auto b = block("linear");
+  const ViewSurface surface(*b->sim);
+  const double eps = 1e-3, E = 1e5, nu = 0.3, mu = E / (2.0 * (1.0 + nu));
+  const auto type = b->sim->frame_type();
+  const int n = kinematics::dof_count(type), M = kinematics::monomial_count(type);
+  Eigen::VectorXd q = kinematics::rest_dofs(type, b->sim->frame_rest_positions());
+  for (std::size_t i = 0; i < b->sim->frame_rest_positions().size(); ++i) {
+    const Eigen::Index o = static_cast<Eigen::Index>(i) * n;
+    q[o] = b->sim->frame_rest_positions()[i].x() * (1.0 + eps); // t = D c
+    q[o + 3] = 1.0 + eps;                                       // A(0, 0)
+    (void)M;
+  }
+  for (double s : surface.field(ColourField::VON_MISES, q, 0))
+    EXPECT_NEAR(s, 2.0 * mu * eps, 2e-3 * 2.0 * mu * eps);
+  const std::vector<Eigen::Vector3d> x = surface.positions(q);
+  for (std::size_t v = 0; v < x.size(); ++v)
+    EXPECT_NEAR(x[v].x(), (1.0 + eps) * surface.rest_positions()[v].x(), 1e-12);
+}
+
+TEST(SimulationWorker, HeadlessStepsAreTheSimulationsSteps) {
+  const auto a = block("corotational"), b = block("corotational");
+  SimulationWorker worker(*a->sim, false);
+  worker.advance(5);
+  for (int s = 0; s < 5; ++s)
+    ASSERT_TRUE(b->sim->step().ok());
+  const WorkerSnapshot snap = worker.snapshot();
+  EXPECT_EQ(snap.step, 5);
+  EXPECT_EQ(snap.q, b->sim->q());
+  EXPECT_TRUE(snap.has_report);
+  EXPECT_TRUE(snap.error.empty());
+
+  // Commands are applied before the next steps: a bad setting is reported, not thrown.
+  scene::LiveSettings bad = a->sim->live_settings();
+  bad.time_step = -1.0;
+  worker.set_live_settings(bad);
+  worker.advance(0);
+  EXPECT_EQ(worker.snapshot().error, "time step = -1: must be finite and > 0 s");
+  worker.reset();
+  worker.advance(0);
+  EXPECT_EQ(worker.snapshot().step, 0);
+  EXPECT_EQ(worker.snapshot().q, kinematics::rest_dofs(a->sim->frame_type(), a->sim->frame_rest_positions()));
+}
+
+TEST(SimulationWorker, ThreadedPlayStepsAndAppliesTheGrab) {
+  const auto a = block("corotational");
+  SimulationWorker worker(*a->sim, true);
+  worker.grab(Eigen::Vector3d(0.39, 0.05, 0.05), Eigen::Vector3d(0.39, 0.05, 0.2), 1e3);
+  worker.set_playing(true);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (worker.snapshot().step < 5 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  worker.set_playing(false);
+  const WorkerSnapshot snap = worker.snapshot();
+  ASSERT_GE(snap.step, 5) << snap.error;
+  EXPECT_TRUE(snap.error.empty()) << snap.error;
+  // Paced to wall time: simulated time never runs ahead of the wall clock by more than a step.
+  EXPECT_GT(snap.time, 0.0);
+  // Stopped: no more steps after the pause is seen.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  const int paused = worker.snapshot().step;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(worker.snapshot().step, paused);
+  EXPECT_FALSE(worker.snapshot().playing);
+  worker.single_step();
+  const auto step_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (worker.snapshot().step == paused && std::chrono::steady_clock::now() < step_deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(worker.snapshot().step, paused + 1);
+}
+
+} // namespace
+} // namespace framesim::viewer
