@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   app.add_option("--steps-per-frame", options.steps_per_frame,
                  "headless: simulation steps per rendered frame (default 1)")
       ->check(CLI::Range(0, 10000));
+  app.add_option("--max-fps", options.max_fps, "interactive: at most this many frames per second (0: no limit)")
+      ->check(CLI::Range(0, 1000));
   app.add_option("--drag", drag, "grab material point x,y,z and pull it by dx,dy,dz: \"x,y,z:dx,dy,dz\" (metres)");
   app.add_option("--record", options.record,
                  "write every frame as DIR/frame_NNNNNN.png (and DIR/movie.mp4 with ffmpeg)");

@@ -11,6 +11,7 @@
 #include <regex>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -26,6 +27,7 @@
 #include "core/real_time_pacer.hpp"
 #include "core/simulation_worker.hpp"
 #include "core/surface_picking.hpp"
+#include "core/view_model.hpp"
 #include "core/view_surface.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
@@ -45,77 +47,6 @@ namespace {
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
-
-/// A scene with its precomputation, simulation, displayed surface and the map of its samples (for the overlay).
-/// Not movable: the simulation points into the scene and the precomputation.
-struct Model {
-  scene::Scene scene;
-  scene::Precomputation pre;
-  std::unique_ptr<scene::Simulation> sim;
-  std::unique_ptr<ViewSurface> surface;
-  kinematics::LinearMap sample_map;
-  std::vector<Eigen::Vector3f> rest_edges; ///< pairs: the rest surface's edges
-};
-
-std::unique_ptr<Model> build_model(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-  auto m = std::make_unique<Model>();
-  m->scene = scene::load_scene(path, overrides);
-  m->pre = scene::precompute(m->scene);
-  m->sim = std::make_unique<scene::Simulation>(m->scene, m->pre);
-  m->surface = std::make_unique<ViewSurface>(*m->sim);
-  std::vector<kinematics::PointInfluences> points;
-  for (const quadrature::Sample& s : m->sim->samples().samples)
-    points.push_back({s.position, s.influences});
-  m->sample_map =
-      kinematics::LinearMap(m->sim->frame_type(), m->sim->frame_rest_positions(), points, kinematics::MapOrder::POINT);
-  std::set<std::pair<std::int32_t, std::int32_t>> edges;
-  for (const auto& t : m->surface->triangles())
-    for (int e = 0; e < 3; ++e)
-      edges.emplace(std::min(t[e], t[(e + 1) % 3]), std::max(t[e], t[(e + 1) % 3]));
-  for (const auto& [a, b] : edges) {
-    m->rest_edges.push_back(m->surface->rest_positions()[static_cast<std::size_t>(a)].cast<float>());
-    m->rest_edges.push_back(m->surface->rest_positions()[static_cast<std::size_t>(b)].cast<float>());
-  }
-  return m;
-}
-
-/// A drag stiffness that moves the object noticeably without tearing it: 0.1 · mean E (of the inside voxels) ·
-/// the object's bounding diagonal, N/m (a spring about a tenth as stiff as the object itself at its own scale).
-double default_drag_stiffness(const Model& m) {
-  double sum = 0.0;
-  std::int64_t count = 0;
-  Eigen::AlignedBox3d box;
-  for (std::size_t v = 0; v < m.pre.material.inside.size(); ++v)
-    if (m.pre.material.inside[v] != 0) {
-      sum += m.pre.material.youngs_modulus[v];
-      ++count;
-    }
-  for (const Eigen::Vector3d& p : m.surface->rest_positions())
-    box.extend(p);
-  return count == 0 ? 1.0 : 0.1 * sum / static_cast<double>(count) * box.diagonal().norm();
-}
-
-/// Captures the library's progress lines ("voronoi weights: 40% (2/5)") during a rebuild.
-class ProgressSink final : public spdlog::sinks::base_sink<std::mutex> {
-public:
-  [[nodiscard]] std::pair<std::string, double> last() {
-    const std::lock_guard lock(mutex_);
-    return {m_text, m_fraction};
-  }
-
-protected:
-  void sink_it_(const spdlog::details::log_msg& message) override {
-    m_text.assign(message.payload.data(), message.payload.size());
-    static const std::regex percent(R"((\d+)%)");
-    std::smatch match;
-    m_fraction = std::regex_search(m_text, match, percent) ? std::stod(match[1].str()) / 100.0 : -1.0;
-  }
-  void flush_() override {}
-
-private:
-  std::string m_text;
-  double m_fraction = -1.0;
-};
 
 Eigen::Vector3f to_colour(io::Rgb c) {
   return Eigen::Vector3f(c.r, c.g, c.b) / 255.0F;
@@ -173,7 +104,7 @@ void frame_axes(const scene::Simulation& sim, const Eigen::VectorXd& q, float le
   }
 }
 
-std::string describe(const Model& m) {
+std::string describe(const ViewModel& m) {
   return fmt::format("{}: {} frames, {} samples, {} ({} triangles)", m.scene.file.filename().string(),
                      m.sim->frame_rest_positions().size(), m.sim->samples().size(), m.surface->source(),
                      m.surface->triangles().size());
@@ -200,7 +131,7 @@ public:
   int run();
 
 private:
-  void install(std::unique_ptr<Model> model);
+  void install(std::unique_ptr<ViewModel> model);
   void update_geometry(const WorkerSnapshot& snapshot, bool force);
   void handle_mouse(int width, int height);
   void handle_keys();
@@ -212,7 +143,7 @@ private:
   ViewerOptions m_options;
   GLFWwindow* m_window = nullptr;
   std::unique_ptr<SceneRenderer> m_renderer;
-  std::unique_ptr<Model> m_model;
+  std::unique_ptr<ViewModel> m_model;
   std::unique_ptr<SimulationWorker> m_worker;
   OrbitCamera m_camera;
   PanelState m_panel;
@@ -224,14 +155,14 @@ private:
   std::uint64_t m_shown_version = 0;
   PanelState m_shown_panel;
   RateCounter m_fps;
-  std::future<std::unique_ptr<Model>> m_rebuild;
+  std::future<std::unique_ptr<ViewModel>> m_rebuild;
   std::shared_ptr<ProgressSink> m_progress;
   std::string m_rebuild_error;
 };
 
 Viewer::Viewer(const ViewerOptions& options) : m_options(options) {
   // The scene first: a bad scene is reported before any window opens.
-  std::unique_ptr<Model> model = build_model(options.scene, options.overrides);
+  std::unique_ptr<ViewModel> model = build_view_model(options.scene, options.overrides);
   glfwSetErrorCallback([](int code, const char* text) { logger().debug("GLFW error {}: {}", code, text); });
   if (glfwInit() == GLFW_FALSE)
     throw std::runtime_error("cannot initialise GLFW: no display? (headless: run under xvfb-run -a)");
@@ -280,7 +211,7 @@ Viewer::~Viewer() {
   }
 }
 
-void Viewer::install(std::unique_ptr<Model> model) {
+void Viewer::install(std::unique_ptr<ViewModel> model) {
   m_worker.reset();
   m_grab = {};
   m_model = std::move(model);
@@ -305,7 +236,7 @@ void Viewer::update_geometry(const WorkerSnapshot& snapshot, bool force) {
                                m_panel.show_rest != m_shown_panel.show_rest;
   if (!force && !display_changed && snapshot.version == m_shown_version && !m_grab.active)
     return;
-  const Model& m = *m_model;
+  const ViewModel& m = *m_model;
   if (force || snapshot.version != m_shown_version || display_changed) {
     m_positions = m.surface->positions(snapshot.q);
     const std::vector<double> values = m.surface->field(m_panel.colour, snapshot.q, m_panel.frame);
@@ -422,12 +353,8 @@ void Viewer::start_rebuild() {
   if (m_rebuild.valid())
     return;
   static const char* const TYPES[] = {"voronoi", "shepard", "hat"};
-  std::vector<std::string> overrides = m_options.overrides;
-  // /frames/count counts the automatic frames only: user frames and clamps' region frames come on top.
-  const int total = static_cast<int>(m_model->sim->frame_rest_positions().size());
-  const int others = total - m_model->scene.placement.count;
-  overrides.push_back(fmt::format("frames.count={}", std::max(0, m_panel.frame_count - others)));
-  overrides.push_back(fmt::format("shape_functions.type={}", TYPES[std::clamp(m_panel.shape_type, 0, 2)]));
+  const std::vector<std::string> overrides = rebuild_overrides(*m_model, m_options.overrides, m_panel.frame_count,
+                                                               TYPES[std::clamp(m_panel.shape_type, 0, 2)]);
   m_progress = std::make_shared<ProgressSink>();
   auto logger = std::make_shared<spdlog::logger>(
       "framesim", spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), m_progress});
@@ -435,15 +362,14 @@ void Viewer::start_rebuild() {
   set_logger(logger);
   m_rebuild_error.clear();
   const std::filesystem::path path = m_options.scene;
-  m_rebuild = std::async(std::launch::async, [path, overrides] { return build_model(path, overrides); });
+  m_rebuild = std::async(std::launch::async, [path, overrides] { return build_view_model(path, overrides); });
 }
 
 void Viewer::poll_rebuild() {
   if (!m_rebuild.valid() || m_rebuild.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
   try {
-    std::unique_ptr<Model> model = m_rebuild.get();
-    m_options.overrides.clear();
+    std::unique_ptr<ViewModel> model = m_rebuild.get();
     install(std::move(model));
   } catch (const std::exception& e) {
     m_rebuild_error = e.what();
@@ -518,6 +444,12 @@ int Viewer::run() {
       break;
     }
     glfwSwapBuffers(m_window);
+    if (!m_options.headless() && m_options.max_fps > 0) {
+      // A software renderer (llvmpipe) draws on the CPU cores the simulation needs: no more frames than asked.
+      const double budget = 1.0 / m_options.max_fps - (now_seconds() - now);
+      if (budget > 0.0)
+        std::this_thread::sleep_for(std::chrono::duration<double>(budget));
+    }
   }
   const WorkerSnapshot last = m_worker->snapshot();
   const double wall = std::max(now_seconds() - start, 1e-9);

@@ -97,6 +97,29 @@ TEST(SimulationLive, ATimeStepChangeTakesEffectAtTheNextStep) {
   EXPECT_LT((sim.q() - reference.q()).norm(), 1e-10 * sim.q().norm());
 }
 
+TEST(SimulationLive, NewtonIterationsIsTheSceneRealTimeMode) {
+  // Live newton_iterations = 1 takes the same steps as a scene with max_iterations 1, start "previous" and
+  // accept_iteration_cap.
+  const auto live_scene = beam("corotational", {{"type", "dynamic"}, {"time_step", 0.01}});
+  auto doc_scene =
+      beam("corotational",
+           {{"type", "dynamic"}, {"time_step", 0.01}, {"start", "previous"}, {"accept_iteration_cap", true}});
+  doc_scene->scene.simulation.solver.max_iterations = 1;
+  Simulation live(live_scene->scene, live_scene->pre), scene(doc_scene->scene, doc_scene->pre);
+  LiveSettings settings = live.live_settings();
+  settings.newton_iterations = 1;
+  live.set_live_settings(settings);
+  for (int s = 0; s < 5; ++s) {
+    const StepReport a = live.step(), b = scene.step();
+    ASSERT_TRUE(a.ok()) << a.solve.summary();
+    ASSERT_TRUE(b.ok()) << b.solve.summary();
+    EXPECT_EQ(a.solve.iterations, 1);
+  }
+  EXPECT_EQ(live.q(), scene.q());
+  settings.newton_iterations = 101;
+  EXPECT_THROW(live.set_live_settings(settings), InputError);
+}
+
 TEST(SimulationLive, ResetReturnsToTheStartAndRepeatsTheRun) {
   const auto b = beam("corotational", {{"type", "dynamic"}, {"time_step", 0.01}});
   Simulation sim(b->scene, b->pre);

@@ -1,6 +1,7 @@
 #include "core/simulation_worker.hpp"
 
 #include <chrono>
+#include <future>
 
 #include "framesim/core/error.hpp"
 
@@ -166,8 +167,6 @@ void SimulationWorker::advance(int steps) {
 void SimulationWorker::run() {
   double last = now_seconds();
   for (;;) {
-    bool playing = false;
-    int singles = 0;
     {
       std::unique_lock lock(m_mutex);
       // Asleep while paused with nothing to do; while playing, wake at least once per step of wall time.
@@ -175,11 +174,20 @@ void SimulationWorker::run() {
       m_wake.wait(lock, idle);
       if (m_stop)
         return;
+    }
+    bool changed = drain(); // before reading the play state: a pause posted before is seen now
+    bool playing = false;
+    int singles = 0;
+    {
+      const std::lock_guard lock(m_mutex);
       playing = m_playing;
       singles = m_single_steps;
       m_single_steps = 0;
     }
-    bool changed = drain();
+    const auto still_playing = [&] {
+      const std::lock_guard lock(m_mutex);
+      return m_playing && !m_stop;
+    };
     const double now = now_seconds();
     for (int s = 0; s < singles; ++s) {
       changed = true;
@@ -188,7 +196,7 @@ void SimulationWorker::run() {
     }
     if (playing) {
       const int due = m_pacer.due(now - last, MAX_CATCH_UP);
-      for (int s = 0; s < due; ++s) {
+      for (int s = 0; s < due && still_playing(); ++s) {
         changed = true;
         if (!step_once(now_seconds()))
           break;
@@ -203,6 +211,18 @@ void SimulationWorker::run() {
     if (changed || playing)
       publish();
   }
+}
+
+void SimulationWorker::flush() {
+  if (!m_threaded) {
+    drain();
+    publish();
+    return;
+  }
+  std::promise<void> done;
+  std::future<void> applied = done.get_future();
+  post([&done](scene::Simulation&) { done.set_value(); });
+  applied.wait();
 }
 
 WorkerSnapshot SimulationWorker::snapshot() const {

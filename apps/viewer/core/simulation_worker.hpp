@@ -54,6 +54,9 @@ public:
 
   /// Headless: applies the pending commands and takes `steps` steps on this thread (precondition: !threaded).
   void advance(int steps);
+  /// Returns once every command posted before has been applied (and, after set_playing(false), no further step
+  /// starts); headless, applies them now.
+  void flush();
   /// A copy of the latest state (thread-safe).
   [[nodiscard]] WorkerSnapshot snapshot() const;
 

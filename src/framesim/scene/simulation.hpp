@@ -35,6 +35,10 @@ struct LiveSettings {
   double mass_damping = 0.0;    ///< Rayleigh α, 1/s, >= 0 (dynamic analyses)
   double gravity_scale = 1.0;   ///< factor on every gravity load (finite; 0 switches gravity off)
   double stiffness_scale = 1.0; ///< factor on the elastic energy and its stiffness damping, > 0
+  /// 0: each step solved as the scene says (/solver, /analysis/start and accept_iteration_cap); N in [1, 100]: the
+  /// real-time mode, at most N Newton iterations per step from q_n, accepted when the cap is reached (one
+  /// iteration: the linearly implicit Euler step).
+  int newton_iterations = 0;
 };
 
 struct StepReport {

@@ -29,6 +29,9 @@ void Simulation::set_live_settings(const LiveSettings& settings) {
   require(std::isfinite(settings.gravity_scale), "gravity scale", settings.gravity_scale, "finite");
   require(std::isfinite(settings.stiffness_scale) && settings.stiffness_scale > 0.0, "stiffness scale",
           settings.stiffness_scale, "finite and > 0");
+  if (settings.newton_iterations < 0 || settings.newton_iterations > 100)
+    throw InputError(fmt::format("Newton iterations per step = {}: must be 0 (as the scene says) to 100",
+                                 settings.newton_iterations));
   if (settings.time_step != m_live.time_step) {
     // Times stay t₀ + k·h with t₀ the time reached so far.
     m_time_base = m_time;

@@ -63,7 +63,7 @@ StepReport Simulation::step() {
       if (m_scene->simulation.elasticity.law != constitutive::LawKind::LINEAR)
         m_damping->set_matrix(analysis.damping_stiffness * m_elastic->hessian(m_q));
     }
-    if (analysis.start == AnalysisSpec::Start::INERTIAL)
+    if (analysis.start == AnalysisSpec::Start::INERTIAL && m_live.newton_iterations == 0)
       q_full = x_tilde;
   } else if (m_step >= 1 && m_q_previous.size() == m_q.size()) {
     // Load steps follow a path: start Newton from the linear extrapolation of the last two equilibria (exact for
@@ -83,10 +83,13 @@ StepReport Simulation::step() {
   }
   solve::NewtonOptions options = m_scene->simulation.solver;
   options.projected_fallback = m_scene->simulation.elasticity.project_psd == ElasticitySpec::Projection::AUTO;
+  if (m_live.newton_iterations > 0)
+    options.max_iterations = m_live.newton_iterations;
   report.solve = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
   Eigen::VectorXd& q_new = m_work.q_new;
   m_reduced->to_full(q_reduced, q_new);
-  const bool capped = analysis.accept_iteration_cap && report.solve.status == solve::SolveStatus::MAX_ITERATIONS;
+  const bool capped = (analysis.accept_iteration_cap || m_live.newton_iterations > 0) &&
+                      report.solve.status == solve::SolveStatus::MAX_ITERATIONS;
   report.accepted = (report.solve.converged() || capped) && q_new.allFinite();
   if (report.accepted) {
     if (dynamic)

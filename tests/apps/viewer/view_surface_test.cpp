@@ -9,11 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "core/simulation_worker.hpp"
+#include "core/view_model.hpp"
 #include "core/view_surface.hpp"
+#include "framesim/core/log.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
+#include "support/paths.hpp"
 
 namespace framesim::viewer {
 namespace {
@@ -135,14 +138,14 @@ TEST(SimulationWorker, ThreadedPlayStepsAndAppliesTheGrab) {
   while (worker.snapshot().step < 5 && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   worker.set_playing(false);
+  worker.flush();
   const WorkerSnapshot snap = worker.snapshot();
   ASSERT_GE(snap.step, 5) << snap.error;
   EXPECT_TRUE(snap.error.empty()) << snap.error;
   // Paced to wall time: simulated time never runs ahead of the wall clock by more than a step.
   EXPECT_GT(snap.time, 0.0);
-  // Stopped: no more steps after the pause is seen.
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const int paused = worker.snapshot().step;
+  // Stopped: no more steps once the pause is applied.
+  const int paused = snap.step;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(worker.snapshot().step, paused);
   EXPECT_FALSE(worker.snapshot().playing);
@@ -151,6 +154,43 @@ TEST(SimulationWorker, ThreadedPlayStepsAndAppliesTheGrab) {
   while (worker.snapshot().step == paused && std::chrono::steady_clock::now() < step_deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(worker.snapshot().step, paused + 1);
+}
+
+TEST(ViewModel, RebuildTakesTheRequestedFramesAndShapeFunctionsAndReportsProgress) {
+  const auto dir = testing::fresh_temp_dir();
+  const auto path = testing::write_file(dir / "beam.json", R"({
+    "grid": {"voxel_size": 0.025, "bounds": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1]}},
+    "materials": [{"name": "m", "E": 1e5, "nu": 0.3, "rho": 1000}],
+    "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "material": "m"}],
+    "frames": {"count": 4},
+    "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.025, 0.1, 0.1]}}],
+    "analysis": {"type": "dynamic"}
+  })");
+  const auto model = build_view_model(path, {});
+  ASSERT_EQ(model->sim->frame_rest_positions().size(), 5U) << "4 automatic frames and the clamp's";
+  EXPECT_EQ(model->rest_edges.size() % 2, 0U);
+  EXPECT_EQ(model->sample_map.point_count(), model->sim->samples().size());
+  EXPECT_GT(default_drag_stiffness(*model), 0.0);
+
+  auto sink = std::make_shared<ProgressSink>();
+  auto logger = std::make_shared<spdlog::logger>("framesim", sink);
+  logger->set_level(spdlog::level::info);
+  set_logger(logger);
+  const auto rebuilt = build_view_model(path, rebuild_overrides(*model, {}, 8, "hat"));
+  set_logger(nullptr);
+  EXPECT_EQ(rebuilt->sim->frame_rest_positions().size(), 8U) << "8 frames in all, the clamp's included";
+  EXPECT_EQ(rebuilt->scene.shape_functions.kind, shape::ShapeFunctionKind::HAT);
+  EXPECT_FALSE(sink->last().first.empty()) << "the rebuild logged its stages";
+  EXPECT_THROW((void)build_view_model(path, rebuild_overrides(*model, {}, 8, "cubic")), InputError);
+}
+
+TEST(ViewModel, ProgressSinkReadsThePercentage) {
+  ProgressSink sink;
+  sink.log(spdlog::details::log_msg("framesim", spdlog::level::info, "voronoi weights: 40% (2/5)"));
+  EXPECT_EQ(sink.last().first, "voronoi weights: 40% (2/5)");
+  EXPECT_DOUBLE_EQ(sink.last().second, 0.4);
+  sink.log(spdlog::details::log_msg("framesim", spdlog::level::info, "24 DOFs (12 free)"));
+  EXPECT_EQ(sink.last().second, -1.0);
 }
 
 } // namespace
