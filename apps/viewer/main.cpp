@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
   app.add_option("--steps-per-frame", options.steps_per_frame,
                  "headless: simulation steps per rendered frame (default 1)")
       ->check(CLI::Range(0, 10000));
+  app.add_option("--newton-iterations", options.newton_iterations,
+                 "Newton iterations per step: 0 converges as the scene says, N >= 1 takes N and accepts the step "
+                 "(real time; 1 is the linearly implicit Euler step)")
+      ->check(CLI::Range(0, 100));
   app.add_option("--max-fps", options.max_fps, "interactive: at most this many frames per second (0: no limit)")
       ->check(CLI::Range(0, 1000));
   app.add_option("--drag", drag, "grab material point x,y,z and pull it by dx,dy,dz: \"x,y,z:dx,dy,dz\" (metres)");

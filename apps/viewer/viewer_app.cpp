@@ -158,6 +158,7 @@ private:
   std::future<std::unique_ptr<ViewModel>> m_rebuild;
   std::shared_ptr<ProgressSink> m_progress;
   std::string m_rebuild_error;
+  bool m_installed = false; ///< a model was installed before (a rebuild keeps the panel's live settings)
 };
 
 Viewer::Viewer(const ViewerOptions& options) : m_options(options) {
@@ -215,8 +216,18 @@ void Viewer::install(std::unique_ptr<ViewModel> model) {
   m_worker.reset();
   m_grab = {};
   m_model = std::move(model);
-  m_worker = std::make_unique<SimulationWorker>(*m_model->sim, !m_options.headless());
+  // Before the worker owns the simulation: the first model starts from the scene's settings (and
+  // --newton-iterations), a rebuilt one keeps what the panel had.
+  if (m_installed) {
+    m_model->sim->set_live_settings(m_panel.live);
+  } else if (m_options.newton_iterations >= 0) {
+    scene::LiveSettings live = m_model->sim->live_settings();
+    live.newton_iterations = m_options.newton_iterations;
+    m_model->sim->set_live_settings(live);
+  }
+  m_installed = true;
   m_panel.live = m_model->sim->live_settings();
+  m_worker = std::make_unique<SimulationWorker>(*m_model->sim, !m_options.headless());
   m_panel.frame_count = static_cast<int>(m_model->sim->frame_rest_positions().size());
   m_panel.frame = std::clamp(m_panel.frame, 0, std::max(0, m_panel.frame_count - 1));
   m_renderer->set_triangles(m_model->surface->triangles());
@@ -395,6 +406,7 @@ int Viewer::run() {
   int frame = 0;
   const double start = now_seconds();
   const int start_step = m_worker->snapshot().step;
+  double next_frame = start;
   while (glfwWindowShouldClose(m_window) == GLFW_FALSE) {
     glfwPollEvents();
     if (m_options.headless())
@@ -446,9 +458,10 @@ int Viewer::run() {
     glfwSwapBuffers(m_window);
     if (!m_options.headless() && m_options.max_fps > 0) {
       // A software renderer (llvmpipe) draws on the CPU cores the simulation needs: no more frames than asked.
-      const double budget = 1.0 / m_options.max_fps - (now_seconds() - now);
-      if (budget > 0.0)
-        std::this_thread::sleep_for(std::chrono::duration<double>(budget));
+      next_frame = std::max(next_frame + 1.0 / m_options.max_fps, now_seconds() - 0.1);
+      const double wait = next_frame - now_seconds();
+      if (wait > 0.0)
+        std::this_thread::sleep_for(std::chrono::duration<double>(wait));
     }
   }
   const WorkerSnapshot last = m_worker->snapshot();
@@ -456,7 +469,9 @@ int Viewer::run() {
   const int steps = last.step - start_step;
   logger().info("{} frames in {:.2f} s ({:.1f} fps), {} simulation steps ({:.1f} steps/s), t = {:.4g} s{}", frame, wall,
                 frame / wall, steps, steps / wall, last.time,
-                m_options.headless() ? "" : (last.time >= 0.95 * wall ? ", real time" : ", slower than real time"));
+                m_options.headless()
+                    ? ""
+                    : (last.keeping_up ? ", real time" : fmt::format(", slower than real time ({:.2f}x)", last.speed)));
   if (!m_options.record.empty() && frame > 0 && ffmpeg_available()) {
     const std::string command =
         fmt::format("ffmpeg -y -loglevel error -framerate 30 -i '{}/frame_%06d.png' -pix_fmt yuv420p "

@@ -18,6 +18,7 @@ struct ViewerOptions {
   std::filesystem::path screenshot;       ///< --screenshot: save the last of `frames` frames here and exit
   std::filesystem::path record;           ///< --record: a PNG per frame here (and an MP4 when ffmpeg exists)
   int frames = 0;                         ///< frames to render before exiting (0: until the window closes)
+  int newton_iterations = -1;             ///< >= 0: LiveSettings::newton_iterations from the start (-1: the scene's)
   int max_fps = 60;                       ///< interactive: at most this many frames per second (0: no limit)
   int steps_per_frame = 1;                ///< headless (screenshot/record with frames): steps per rendered frame
   std::optional<DragScript> drag;         ///< --drag: grab this material point and pull it by the offset

@@ -38,9 +38,9 @@ ImU32 colour_u32(io::Rgb c) {
 PanelActions draw_panel(PanelState& state, int frames, bool playing, bool rebuilding) {
   PanelActions actions;
   const ImGuiViewport* viewport = ImGui::GetMainViewport();
-  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x + viewport->WorkSize.x - 330.0F, viewport->WorkPos.y + 10.0F),
+  ImGui::SetNextWindowPos(ImVec2(viewport->WorkPos.x + viewport->WorkSize.x - 370.0F, viewport->WorkPos.y + 10.0F),
                           ImGuiCond_FirstUseEver);
-  ImGui::SetNextWindowSize(ImVec2(320.0F, 0.0F), ImGuiCond_FirstUseEver);
+  ImGui::SetNextWindowSize(ImVec2(360.0F, 0.0F), ImGuiCond_FirstUseEver);
   ImGui::Begin("framesim");
   if (ImGui::Button(playing ? "Pause" : "Play"))
     actions.toggle_play = true;

@@ -120,7 +120,7 @@ TEST_F(ViewerWindow, AScriptedDragMovesTheObjectWhereItIsPulled) {
   for (int y = 0; y < HEIGHT; ++y)
     for (int x = 0; x < WIDTH; ++x) {
       const io::Rgb p = a.at(x, y), q = b.at(x, y);
-      const bool panel = y < 115 || x > WIDTH - 340 || (x < 280 && y > HEIGHT - 100);
+      const bool panel = y < 115 || x > WIDTH - 380 || (x < 280 && y > HEIGHT - 100);
       if (!panel && (std::abs(p.r - q.r) + std::abs(p.g - q.g) + std::abs(p.b - q.b) > 30)) {
         sum += Eigen::Vector2d(x, y);
         ++changed;
