@@ -60,7 +60,7 @@ PanelActions draw_panel(PanelState& state, int frames, bool playing, bool rebuil
     actions.live_changed |= slider("gravity ×", state.live.gravity_scale, -2.0, 4.0, "%.2f");
     actions.live_changed |= log_slider("stiffness ×", state.live.stiffness_scale, 0.01, 100.0, "%.3g");
     actions.live_changed |= ImGui::SliderInt("Newton its/step", &state.live.newton_iterations, 0, 10,
-                                             state.live.newton_iterations == 0 ? "converge" : "%d");
+                                             state.live.newton_iterations == 0 ? "as the scene says" : "%d");
     actions.drag_stiffness_changed |= log_slider("drag stiffness [N/m]", state.drag_stiffness, 1e-2, 1e9, "%.3g");
   }
   if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
