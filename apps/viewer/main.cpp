@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-fps", options.max_fps, "interactive: at most this many frames per second (0: no limit)")
       ->check(CLI::Range(0, 1000));
   app.add_option("--drag", drag, "grab material point x,y,z and pull it by dx,dy,dz: \"x,y,z:dx,dy,dz\" (metres)");
+  std::string rebuild;
+  app.add_option(
+      "--rebuild", rebuild,
+      "press Rebuild at rendered frame K with N frames and a shape-function type: \"K:N[:voronoi|shepard|hat]\"");
   app.add_option("--record", options.record,
                  "write every frame as DIR/frame_NNNNNN.png (and DIR/movie.mp4 with ffmpeg)");
   app.add_option("--colour", colour, "colour map: none, E, stress, weight, voronoi")
@@ -50,6 +54,8 @@ int main(int argc, char** argv) {
     framesim::logger().set_level(quiet ? spdlog::level::warn : spdlog::level::info);
     if (!drag.empty())
       options.drag = fv::parse_drag_script(drag);
+    if (!rebuild.empty())
+      options.rebuild = fv::parse_rebuild_script(rebuild);
     const std::map<std::string, fv::ColourField> colours = {{"none", fv::ColourField::NONE},
                                                             {"E", fv::ColourField::YOUNGS_MODULUS},
                                                             {"stress", fv::ColourField::VON_MISES},

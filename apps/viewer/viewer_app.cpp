@@ -159,6 +159,7 @@ private:
   std::shared_ptr<ProgressSink> m_progress;
   std::string m_rebuild_error;
   bool m_installed = false; ///< a model was installed before (a rebuild keeps the panel's live settings)
+  spdlog::level::level_enum m_log_level = spdlog::level::info; ///< the library logger's level before a rebuild
 };
 
 Viewer::Viewer(const ViewerOptions& options) : m_options(options) {
@@ -369,7 +370,8 @@ void Viewer::start_rebuild() {
   m_progress = std::make_shared<ProgressSink>();
   auto logger = std::make_shared<spdlog::logger>(
       "framesim", spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), m_progress});
-  logger->set_level(framesim::logger().level());
+  m_log_level = framesim::logger().level();
+  logger->set_level(m_log_level);
   set_logger(logger);
   m_rebuild_error.clear();
   const std::filesystem::path path = m_options.scene;
@@ -379,14 +381,17 @@ void Viewer::start_rebuild() {
 void Viewer::poll_rebuild() {
   if (!m_rebuild.valid() || m_rebuild.wait_for(std::chrono::seconds(0)) != std::future_status::ready)
     return;
+  m_progress.reset();
+  set_logger(nullptr);
+  logger().set_level(m_log_level);
   try {
     std::unique_ptr<ViewModel> model = m_rebuild.get();
     install(std::move(model));
+    logger().info("rebuilt: {}", describe(*m_model));
   } catch (const std::exception& e) {
     m_rebuild_error = e.what();
+    logger().error("rebuild failed: {}", m_rebuild_error);
   }
-  m_progress.reset();
-  set_logger(nullptr);
 }
 
 void Viewer::save(const std::filesystem::path& file) {
@@ -409,9 +414,16 @@ int Viewer::run() {
   double next_frame = start;
   while (glfwWindowShouldClose(m_window) == GLFW_FALSE) {
     glfwPollEvents();
+    if (m_options.rebuild && frame == m_options.rebuild->at_frame) {
+      m_panel.frame_count = m_options.rebuild->frames;
+      m_panel.shape_type = m_options.rebuild->shape_type;
+      start_rebuild();
+    }
+    if (m_options.headless() && m_rebuild.valid())
+      m_rebuild.wait(); // headless runs are deterministic: the rebuilt model is used from the next frame
+    poll_rebuild();
     if (m_options.headless())
       m_worker->advance(m_options.steps_per_frame);
-    poll_rebuild();
     const WorkerSnapshot snapshot = m_worker->snapshot();
     int width = 0, height = 0;
     glfwGetFramebufferSize(m_window, &width, &height);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/drag_script.hpp"
+#include "core/rebuild_script.hpp"
 #include "core/view_surface.hpp"
 
 namespace framesim::viewer {
@@ -21,6 +22,7 @@ struct ViewerOptions {
   int newton_iterations = -1;             ///< >= 0: LiveSettings::newton_iterations from the start (-1: the scene's)
   int max_fps = 60;                       ///< interactive: at most this many frames per second (0: no limit)
   int steps_per_frame = 1;                ///< headless (screenshot/record with frames): steps per rendered frame
+  std::optional<RebuildScript> rebuild;   ///< --rebuild: press Rebuild at a frame (tests, demos)
   std::optional<DragScript> drag;         ///< --drag: grab this material point and pull it by the offset
   ColourField colour = ColourField::NONE; ///< initial colour map
   int frame = 0;                          ///< frame whose weight FRAME_WEIGHT shows

@@ -1,9 +1,11 @@
-// parse_drag_script: the text of --drag "x,y,z:dx,dy,dz", and the message of every way it can be wrong.
+// parse_drag_script and parse_rebuild_script: the texts of --drag "x,y,z:dx,dy,dz" and --rebuild "K:N:type", and
+// the message of every way they can be wrong.
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "core/drag_script.hpp"
+#include "core/rebuild_script.hpp"
 #include "framesim/core/error.hpp"
 
 namespace framesim::viewer {
@@ -72,6 +74,38 @@ TEST(ViewerDragScript, NonFiniteNumbers) {
   expect_error("1,2,3:0,inf,1", "\"inf\", which is not finite");
   expect_error("1,2,3:0,0,-Infinity", "\"-Infinity\", which is not finite");
   expect_error("1e999,2,3:0,0,1", "\"1e999\", which is out of range");
+}
+
+} // namespace
+} // namespace framesim::viewer
+
+// The --rebuild option's parser.
+
+namespace framesim::viewer {
+namespace {
+
+TEST(ViewerRebuildScript, ParsesFrameCountAndType) {
+  const RebuildScript a = parse_rebuild_script("3:12");
+  EXPECT_EQ(a.at_frame, 3);
+  EXPECT_EQ(a.frames, 12);
+  EXPECT_EQ(a.shape_type, 0);
+  EXPECT_EQ(parse_rebuild_script("0:1:hat").shape_type, 2);
+  EXPECT_EQ(parse_rebuild_script("0:1:shepard").shape_type, 1);
+  const auto message = [](const std::string& text) {
+    try {
+      (void)parse_rebuild_script(text);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("3"), "--rebuild \"3\": expected \"K:N[:voronoi|shepard|hat]\" (rebuild at rendered frame K >= 0 "
+                          "with N >= 1 frames): 1 fields");
+  EXPECT_NE(message("3:0").find("\"0\" is not an integer >= 1"), std::string::npos);
+  EXPECT_NE(message("-1:4").find("\"-1\" is not an integer >= 0"), std::string::npos);
+  EXPECT_NE(message("1:4x").find("\"4x\" is not an integer"), std::string::npos);
+  EXPECT_NE(message("1:4:cubic").find("unknown shape-function type \"cubic\""), std::string::npos);
+  EXPECT_NE(message("1:4:hat:9").find("4 fields"), std::string::npos);
 }
 
 } // namespace

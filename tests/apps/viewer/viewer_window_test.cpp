@@ -161,6 +161,28 @@ TEST_F(ViewerWindow, BadScenesAndOptionsExitWithTheLoadersError) {
   EXPECT_FALSE(std::filesystem::exists(dir / "y.png"));
 }
 
+TEST_F(ViewerWindow, RecordWritesEveryFrameAndRebuildSwapsTheModel) {
+  const auto record = dir / "record";
+  // Rebuild with 7 frames and hat functions at frame 1 of 3: the pictures after it show the new model.
+  const ViewRun r = run_view(fmt::format("{} --width 320 --height 200 --frames 3 --record {} --rebuild 1:7:hat",
+                                         scene.string(), record.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (int f = 0; f < 3; ++f) {
+    const auto file = record / fmt::format("frame_{:06d}.png", f);
+    ASSERT_TRUE(std::filesystem::exists(file)) << file;
+    const io::RasterImage image = io::read_png(file);
+    EXPECT_EQ(image.width, 320);
+    EXPECT_EQ(image.height, 200);
+  }
+  EXPECT_FALSE(std::filesystem::exists(record / "frame_000003.png"));
+  EXPECT_NE(r.output.find("rebuilt: beam.json: 7 frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("hat"), std::string::npos) << r.output;
+
+  const ViewRun bad = run_view(scene.string() + " --frames 3 --rebuild 1:7:cubic");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--rebuild \"1:7:cubic\""), std::string::npos) << bad.output;
+}
+
 TEST(ViewerNoDisplay, ExitsWithAMessageInsteadOfCrashing) {
   // Without a display (DISPLAY unset), the window cannot open: a clear message, exit 3.
   const auto dir = testing::fresh_temp_dir();
