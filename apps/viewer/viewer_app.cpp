@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <future>
 #include <limits>
@@ -43,6 +44,13 @@
 namespace framesim::viewer {
 
 namespace {
+
+/// Set by SIGINT / SIGTERM: the main loop ends as if the window were closed (records and the MP4 are finished).
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_interrupt(int /*signal*/) {
+  g_interrupted = 1;
+}
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -412,7 +420,9 @@ int Viewer::run() {
   const double start = now_seconds();
   const int start_step = m_worker->snapshot().step;
   double next_frame = start;
-  while (glfwWindowShouldClose(m_window) == GLFW_FALSE) {
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  while (glfwWindowShouldClose(m_window) == GLFW_FALSE && g_interrupted == 0) {
     glfwPollEvents();
     if (m_options.rebuild && frame == m_options.rebuild->at_frame) {
       m_panel.frame_count = m_options.rebuild->frames;
