@@ -8,6 +8,7 @@
 #include <string>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -29,8 +30,10 @@ bool have_xvfb() {
 
 /// Runs framesim-view under a 1280×720 virtual screen (or, with `display` false, without xvfb-run).
 ViewRun run_view(const std::string& arguments, bool display = true) {
-  const std::string command = (display ? std::string("xvfb-run -a -s '-screen 0 1280x720x24' ") : std::string()) +
-                              FRAMESIM_VIEW + " " + arguments + " 2>&1";
+  // ctest runs tests in parallel: each process searches for a free X display from its own number, so that two
+  // xvfb-run -a starting at once do not race for the same one.
+  const std::string xvfb = fmt::format("xvfb-run -a -n {} -s '-screen 0 1280x720x24' ", 100 + getpid() % 800);
+  const std::string command = (display ? xvfb : std::string()) + FRAMESIM_VIEW + " " + arguments + " 2>&1";
   ViewRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr)
