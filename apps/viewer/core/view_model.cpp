@@ -1,7 +1,7 @@
 #include "core/view_model.hpp"
 
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <set>
 
 #include <fmt/format.h>
@@ -62,9 +62,16 @@ std::pair<std::string, double> ProgressSink::last() {
 
 void ProgressSink::sink_it_(const spdlog::details::log_msg& message) {
   m_text.assign(message.payload.data(), message.payload.size());
-  static const std::regex PERCENT(R"((\d+)%)");
-  std::smatch match;
-  m_fraction = std::regex_search(m_text, match, PERCENT) ? std::stod(match[1].str()) / 100.0 : -1.0;
+  // The digits before the first '%' (the Progress reporter's "stage: NN% (i/n)").
+  m_fraction = -1.0;
+  const std::size_t percent = m_text.find('%');
+  if (percent == std::string::npos)
+    return;
+  std::size_t first = percent;
+  while (first > 0 && std::isdigit(static_cast<unsigned char>(m_text[first - 1])) != 0)
+    --first;
+  if (first < percent)
+    m_fraction = std::stod(m_text.substr(first, percent - first)) / 100.0;
 }
 
 } // namespace framesim::viewer

@@ -191,6 +191,10 @@ TEST(ViewModel, ProgressSinkReadsThePercentage) {
   EXPECT_DOUBLE_EQ(sink.last().second, 0.4);
   sink.log(spdlog::details::log_msg("framesim", spdlog::level::info, "24 DOFs (12 free)"));
   EXPECT_EQ(sink.last().second, -1.0);
+  sink.log(spdlog::details::log_msg("framesim", spdlog::level::info, "simulation steps: 100% (150/150)"));
+  EXPECT_DOUBLE_EQ(sink.last().second, 1.0);
+  sink.log(spdlog::details::log_msg("framesim", spdlog::level::info, "a bare % sign"));
+  EXPECT_EQ(sink.last().second, -1.0);
 }
 
 } // namespace
