@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
@@ -11,6 +12,9 @@ namespace framesim {
 namespace {
 std::mutex g_logger_mutex;
 std::shared_ptr<spdlog::logger> g_logger;
+/// Loggers replaced by set_logger(), kept until exit: another thread may still be writing through the reference
+/// logger() gave it (the viewer swaps in a progress logger while its simulation thread logs).
+std::vector<std::shared_ptr<spdlog::logger>> g_retired;
 
 std::shared_ptr<spdlog::logger> default_logger() {
   auto sink = std::make_shared<spdlog::sinks::stderr_color_sink_mt>();
@@ -29,6 +33,8 @@ spdlog::logger& logger() {
 
 void set_logger(std::shared_ptr<spdlog::logger> replacement) {
   std::lock_guard lock(g_logger_mutex);
+  if (g_logger)
+    g_retired.push_back(std::move(g_logger));
   g_logger = replacement ? std::move(replacement) : default_logger();
 }
 
