@@ -12,8 +12,7 @@ namespace framesim {
 /// Replace it with set_logger() to redirect or silence the library.
 spdlog::logger& logger();
 
-/// Replaces the library logger; passing nullptr restores the default stderr logger. Thread-safe: the replaced
-/// logger is kept alive until exit, so a reference another thread got from logger() stays valid.
+/// Replaces the library logger (nullptr: the default stderr one); the old one lives on (threads may hold it).
 void set_logger(std::shared_ptr<spdlog::logger> replacement);
 
 /// Reports the progress of a long stage ("distances 40%") at info level, at most every `step` percent.
