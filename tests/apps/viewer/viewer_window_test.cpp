@@ -33,7 +33,12 @@ ViewRun run_view(const std::string& arguments, bool display = true) {
   // ctest runs tests in parallel: each process searches for a free X display from its own number, so that two
   // xvfb-run -a starting at once do not race for the same one.
   const std::string xvfb = fmt::format("xvfb-run -a -n {} -s '-screen 0 1280x720x24' ", 100 + getpid() % 800);
-  const std::string command = (display ? xvfb : std::string()) + FRAMESIM_VIEW + " " + arguments + " 2>&1";
+  // Under the sanitizers, LeakSanitizer reports two 56-byte blocks that Mesa allocates in a driver it unloads
+  // before exit: their stacks are gone, so no suppression can name them. The viewer process runs without leak
+  // checking; its window-free core is leak-checked in-process by the other tests (core/).
+  const std::string no_leak_check = "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" ";
+  const std::string command =
+      no_leak_check + (display ? xvfb : std::string()) + FRAMESIM_VIEW + " " + arguments + " 2>&1";
   ViewRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr)
