@@ -1,11 +1,23 @@
 #include "gl_program.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace framesim::viewer {
 
 namespace {
+
+/// The driver's log of a shader or a program (glGetShaderiv / glGetShaderInfoLog or the program pair).
+template <typename GetIv, typename GetLog>
+std::string info_log(GLuint object, GetIv get_iv, GetLog get_log) {
+  GLint length = 0;
+  get_iv(object, GL_INFO_LOG_LENGTH, &length);
+  std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)), '\0');
+  get_log(object, length, nullptr, log.data());
+  return log.data();
+}
 
 GLuint compile(const std::string& name, GLenum kind, const char* source) {
   const GLuint shader = glCreateShader(kind);
@@ -14,13 +26,10 @@ GLuint compile(const std::string& name, GLenum kind, const char* source) {
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (ok == 0) {
-    GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
-    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    const std::string log = info_log(shader, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(shader);
     throw std::runtime_error(name + (kind == GL_VERTEX_SHADER ? " vertex" : " fragment") +
-                             " shader does not compile: " + log.data());
+                             " shader does not compile: " + log);
   }
   return shader;
 }
@@ -39,12 +48,9 @@ GlProgram::GlProgram(const std::string& name, const char* vertex_source, const c
   GLint ok = 0;
   glGetProgramiv(m_program, GL_LINK_STATUS, &ok);
   if (ok == 0) {
-    GLint length = 0;
-    glGetProgramiv(m_program, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<std::size_t>(std::max(length, 1)));
-    glGetProgramInfoLog(m_program, length, nullptr, log.data());
+    const std::string log = info_log(m_program, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(m_program);
-    throw std::runtime_error(name + " program does not link: " + log.data());
+    throw std::runtime_error(name + " program does not link: " + log);
   }
 }
 

@@ -132,14 +132,15 @@ void SceneRenderer::set_triangles(const std::vector<std::array<std::int32_t, 3>>
 }
 
 void SceneRenderer::set_surface(const std::vector<Eigen::Vector3d>& positions,
-                                const std::vector<Eigen::Vector3f>& normals,
+                                const std::vector<Eigen::Vector3d>& normals,
                                 const std::vector<Eigen::Vector3f>& colours) {
   std::vector<float> data;
   data.reserve(positions.size() * 9);
   for (std::size_t v = 0; v < positions.size(); ++v) {
     const Eigen::Vector3f p = positions[v].cast<float>();
     data.insert(data.end(), p.data(), p.data() + 3);
-    data.insert(data.end(), normals[v].data(), normals[v].data() + 3);
+    const Eigen::Vector3f n = normals[v].cast<float>();
+    data.insert(data.end(), n.data(), n.data() + 3);
     data.insert(data.end(), colours[v].data(), colours[v].data() + 3);
   }
   glBindBuffer(GL_ARRAY_BUFFER, m_surface_vbo);

@@ -31,7 +31,7 @@ public:
   /// The triangles of the surface (once; vertex count fixed from then on).
   void set_triangles(const std::vector<std::array<std::int32_t, 3>>& triangles);
   /// Per-vertex positions (metres), unit normals and sRGB colours in [0, 1].
-  void set_surface(const std::vector<Eigen::Vector3d>& positions, const std::vector<Eigen::Vector3f>& normals,
+  void set_surface(const std::vector<Eigen::Vector3d>& positions, const std::vector<Eigen::Vector3d>& normals,
                    const std::vector<Eigen::Vector3f>& colours);
   void set_lines(const Lines& lines);
   void set_points(const Lines& points);

@@ -31,6 +31,7 @@
 #include "core/view_surface.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/image/mesh_topology.hpp"
 #include "framesim/io/colormap.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/kinematics/frame_type.hpp"
@@ -155,7 +156,7 @@ private:
   OrbitCamera m_camera;
   PanelState m_panel;
   LegendRange m_range;
-  std::vector<Eigen::Vector3d> m_positions;
+  image::TriangleMesh m_shown; ///< the surface as drawn: the model's triangles on the snapshot's positions
   Grab m_grab;
   bool m_orbiting = false, m_panning = false;
   Eigen::Vector2d m_last_mouse = Eigen::Vector2d::Zero();
@@ -239,6 +240,7 @@ void Viewer::install(std::unique_ptr<ViewModel> model) {
   m_panel.frame_count = static_cast<int>(m_model->sim->frame_rest_positions().size());
   m_panel.frame = std::clamp(m_panel.frame, 0, std::max(0, m_panel.frame_count - 1));
   m_renderer->set_triangles(m_model->surface->triangles());
+  m_shown.triangles = m_model->surface->triangles();
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& p : m_model->surface->rest_positions())
     box.extend(p);
@@ -257,9 +259,9 @@ void Viewer::update_geometry(const WorkerSnapshot& snapshot, bool force) {
     return;
   const ViewModel& m = *m_model;
   if (force || snapshot.version != m_shown_version || display_changed) {
-    m_positions = m.surface->positions(snapshot.q);
+    m_shown.vertices = m.surface->positions(snapshot.q);
     const std::vector<double> values = m.surface->field(m_panel.colour, snapshot.q, m_panel.frame);
-    m_renderer->set_surface(m_positions, smooth_normals(m_positions, m.surface->triangles()),
+    m_renderer->set_surface(m_shown.vertices, image::vertex_normals(m_shown),
                             colours_of(m_panel.colour, values, m_range));
   }
   Lines lines;
@@ -271,7 +273,7 @@ void Viewer::update_geometry(const WorkerSnapshot& snapshot, bool force) {
     frame_axes(*m.sim, snapshot.q, static_cast<float>(0.05 * m_camera.distance()), lines);
   Lines points;
   if (m_grab.active) {
-    const Eigen::Vector3d grabbed = interpolate(m_grab.hit, m_positions, m.surface->triangles());
+    const Eigen::Vector3d grabbed = interpolate(m_grab.hit, m_shown.vertices, m_shown.triangles);
     lines.points.push_back(grabbed.cast<float>());
     lines.points.push_back(m_grab.target.cast<float>());
     lines.colours.insert(lines.colours.end(), 2, Eigen::Vector3f(0.95F, 0.45F, 0.0F));
@@ -305,7 +307,7 @@ void Viewer::handle_mouse(int width, int height) {
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !io.KeyShift) {
       const Eigen::Vector2d p = ndc(mouse);
       const OrbitCamera::Ray ray = m_camera.ray(p.x(), p.y(), aspect);
-      if (const auto hit = pick_surface(ray, m_positions, m_model->surface->triangles())) {
+      if (const auto hit = pick_surface(ray, m_shown.vertices, m_shown.triangles)) {
         m_grab.active = true;
         m_grab.hit = *hit;
         m_grab.anchor = hit->point;

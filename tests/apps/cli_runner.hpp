@@ -17,9 +17,8 @@ struct CliRun {
   std::string output; // stdout and stderr
 };
 
-/// Runs `framesim <arguments>` (FRAMESIM_CLI) and returns its exit status and output.
-inline CliRun run_cli(const std::string& arguments) {
-  const std::string command = std::string(FRAMESIM_CLI) + " " + arguments + " 2>&1";
+/// Runs the shell command `command` (stderr joined to stdout) and returns its exit status and output.
+inline CliRun run_command(const std::string& command) {
   CliRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe)
@@ -30,6 +29,11 @@ inline CliRun run_cli(const std::string& arguments) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Runs `framesim <arguments>` (FRAMESIM_CLI) and returns its exit status and output.
+inline CliRun run_cli(const std::string& arguments) {
+  return run_command(std::string(FRAMESIM_CLI) + " " + arguments + " 2>&1");
 }
 
 inline nlohmann::json read_json(const std::filesystem::path& path) {

@@ -140,10 +140,8 @@ std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd&
       out[v] = m_vertex_voxel[v] < 0 ? nan : pre.material.youngs_modulus[static_cast<std::size_t>(m_vertex_voxel[v])];
     break;
   case ColourField::VON_MISES: {
-    const std::vector<Eigen::Matrix3d> F = m_voxel_map.deformation_gradients(q);
-    std::vector<double> stress(F.size());
-    for (std::size_t s = 0; s < F.size(); ++s)
-      stress[s] = constitutive::von_mises_stress(constitutive::cauchy_stress(m_voxel_laws[s].first_piola(F[s]), F[s]));
+    const std::vector<double> stress =
+        constitutive::von_mises_stresses(m_voxel_map.deformation_gradients(q), m_voxel_laws);
     const double scale = m_sim->live_settings().stiffness_scale;
     for (std::size_t v = 0; v < out.size(); ++v)
       out[v] = m_vertex_slot[v] < 0 ? nan : scale * stress[static_cast<std::size_t>(m_vertex_slot[v])];
@@ -163,26 +161,6 @@ std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd&
                    : static_cast<double>(pre.voronoi.label[static_cast<std::size_t>(voxel)]);
     }
     break;
-  }
-  return out;
-}
-
-std::vector<Eigen::Vector3f> smooth_normals(const std::vector<Eigen::Vector3d>& positions,
-                                            const std::vector<std::array<std::int32_t, 3>>& triangles) {
-  std::vector<Eigen::Vector3d> sum(positions.size(), Eigen::Vector3d::Zero());
-  for (const auto& t : triangles) {
-    const Eigen::Vector3d& a = positions[static_cast<std::size_t>(t[0])];
-    const Eigen::Vector3d& b = positions[static_cast<std::size_t>(t[1])];
-    const Eigen::Vector3d& c = positions[static_cast<std::size_t>(t[2])];
-    const Eigen::Vector3d n = (b - a).cross(c - a); // |n| = 2 × area: area weighting
-    for (std::int32_t v : t)
-      sum[static_cast<std::size_t>(v)] += n;
-  }
-  std::vector<Eigen::Vector3f> out(positions.size(), Eigen::Vector3f::Zero());
-  for (std::size_t v = 0; v < sum.size(); ++v) {
-    const double length = sum[v].norm();
-    if (length > 0.0)
-      out[v] = (sum[v] / length).cast<float>();
   }
   return out;
 }

@@ -65,9 +65,4 @@ private:
   int m_frame_count = 0;
 };
 
-/// Area-weighted vertex normals (unit; zero for a vertex of degenerate triangles only) of the triangle mesh
-/// `positions` / `triangles`, counter-clockwise triangles seen from outside giving outward normals.
-[[nodiscard]] std::vector<Eigen::Vector3f> smooth_normals(const std::vector<Eigen::Vector3d>& positions,
-                                                          const std::vector<std::array<std::int32_t, 3>>& triangles);
-
 } // namespace framesim::viewer

@@ -1,9 +1,13 @@
 #pragma once
 /// Stress measures for output: Cauchy stress from the first Piola stress, and the von Mises equivalent stress.
 #include <cmath>
+#include <span>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+
+#include "framesim/constitutive/constitutive_law.hpp"
 
 namespace framesim::constitutive {
 
@@ -21,6 +25,16 @@ inline double von_mises_stress(const Eigen::Matrix3d& sigma) {
   const Eigen::Matrix3d sym = 0.5 * (sigma + sigma.transpose());
   const Eigen::Matrix3d s = sym - sym.trace() / 3.0 * Eigen::Matrix3d::Identity();
   return std::sqrt(1.5 * s.squaredNorm());
+}
+
+/// Von Mises stress of the Cauchy stress of each point: `F` and `laws` of the same length (checked by the caller),
+/// pascals, one value per point (the surface pictures and the viewer's stress colours).
+inline std::vector<double> von_mises_stresses(std::span<const Eigen::Matrix3d> F,
+                                              std::span<const ConstitutiveLaw> laws) {
+  std::vector<double> out(F.size());
+  for (std::size_t p = 0; p < F.size(); ++p)
+    out[p] = von_mises_stress(cauchy_stress(laws[p].first_piola(F[p]), F[p]));
+  return out;
 }
 
 } // namespace framesim::constitutive

@@ -37,10 +37,7 @@ std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x
 
 std::vector<double> von_mises(const std::vector<Eigen::Matrix3d>& F,
                               const std::vector<constitutive::ConstitutiveLaw>& laws) {
-  std::vector<double> out(F.size());
-  for (std::size_t p = 0; p < F.size(); ++p)
-    out[p] = constitutive::von_mises_stress(constitutive::cauchy_stress(laws[p].first_piola(F[p]), F[p]));
-  return out;
+  return constitutive::von_mises_stresses(F, laws);
 }
 
 } // namespace

@@ -28,7 +28,6 @@
 
 namespace framesim::scene {
 
-/// What one step did.
 /// What an interactive session changes between steps (the viewer's sliders); each takes effect at the next step().
 struct LiveSettings {
   double time_step = 1.0;       ///< h, seconds, > 0 (the scene's /analysis/time_step to start with)
@@ -41,6 +40,7 @@ struct LiveSettings {
   int newton_iterations = 0;
 };
 
+/// What one step did.
 struct StepReport {
   int step = 0;      ///< 1-based index of the step just taken
   double time = 0.0; ///< time reached, seconds (pseudo-time for static analyses)
@@ -164,6 +164,8 @@ private:
   /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
   /// and the fixed DOF values of `q_full` (free entries untouched).
   void apply_time(double time, Eigen::VectorXd& q_full);
+  /// The loads' weights at time `time`: ramp factor, and the live gravity scale for gravity loads.
+  void apply_load_weights(double time);
 
   const Scene* m_scene;
   const Precomputation* m_pre;
@@ -197,7 +199,6 @@ private:
   std::size_t m_elastic_term = 0;
   std::shared_ptr<energy::DragSpringEnergy> m_grab; ///< the grab spring
   std::size_t m_grab_term = NO_TERM;
-  double m_grab_stiffness = 0.0;
   LiveSettings m_live;
   /// The time and step index at the last change of h (times are t₀ + (step − step₀)·h, exact multiples of h).
   double m_time_base = 0.0;

@@ -49,9 +49,7 @@ void Simulation::set_live_settings(const LiveSettings& settings) {
     if (m_damping)
       m_total->set_weight(m_damping_term, m_live.stiffness_scale / h);
   }
-  Eigen::VectorXd& q = m_work.q_full;
-  q = m_q;
-  apply_time(m_time, q); // the gravity weights at the current time
+  apply_load_weights(m_time); // the gravity factor from now on
 }
 
 void Simulation::reset() {
@@ -70,7 +68,6 @@ void Simulation::grab(const Eigen::Vector3d& point, const Eigen::Vector3d& targe
                                                            point_influences(point, "grabbed point"), stiffness);
   spring->set_target(target);
   m_grab = spring;
-  m_grab_stiffness = stiffness;
   if (m_grab_term == NO_TERM)
     m_grab_term = m_total->add(spring);
   else
@@ -85,7 +82,6 @@ void Simulation::move_grab(const Eigen::Vector3d& target) {
 
 void Simulation::set_grab_stiffness(double stiffness) {
   require_stiffness(stiffness);
-  m_grab_stiffness = stiffness;
   if (m_grab)
     m_grab->set_stiffness(stiffness);
 }

@@ -7,9 +7,13 @@
 
 namespace framesim::scene {
 
-void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
+void Simulation::apply_load_weights(double time) {
   for (const RampedLoad& load : m_ramped)
     m_total->set_weight(load.term, load.ramp.factor(time) * (load.gravity ? m_live.gravity_scale : 1.0));
+}
+
+void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
+  apply_load_weights(time);
   const int n = kinematics::dof_count(m_type);
   const int M = kinematics::monomial_count(m_type);
   for (const Prescribed& p : m_prescribed) {

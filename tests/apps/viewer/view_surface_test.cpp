@@ -12,6 +12,7 @@
 #include "core/view_model.hpp"
 #include "core/view_surface.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/image/mesh_topology.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/scene/precompute.hpp"
@@ -57,11 +58,11 @@ TEST(ViewSurface, VoxelBoundaryAtRestWithOutwardNormalsAndExactFields) {
   const std::vector<Eigen::Vector3d> x = surface.positions(rest);
   ASSERT_EQ(x.size(), surface.vertex_count());
   const Eigen::Vector3d centre(0.2, 0.05, 0.05);
-  const std::vector<Eigen::Vector3f> n = smooth_normals(x, surface.triangles());
+  const std::vector<Eigen::Vector3d> n = image::vertex_normals({x, surface.triangles()});
   for (std::size_t v = 0; v < x.size(); ++v) {
     EXPECT_LT((x[v] - surface.rest_positions()[v]).norm(), 1e-12) << "vertex " << v;
-    EXPECT_NEAR(n[v].norm(), 1.0F, 1e-5F);
-    EXPECT_GT(n[v].cast<double>().dot(x[v] - centre), 0.0) << "normals point out of the convex block";
+    EXPECT_NEAR(n[v].norm(), 1.0, 1e-12);
+    EXPECT_GT(n[v].dot(x[v] - centre), 0.0) << "normals point out of the convex block";
   }
   for (double e : surface.field(ColourField::YOUNGS_MODULUS, rest, 0))
     EXPECT_EQ(e, 1e5);

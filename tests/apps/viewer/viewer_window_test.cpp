@@ -2,16 +2,14 @@
 // object, a scripted drag moves it where it was pulled, and bad scenes or options exit with the loader's error.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <string>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
 
+#include "apps/cli_runner.hpp"
 #include "core/orbit_camera.hpp"
 #include "framesim/io/png_reader.hpp"
 #include "support/paths.hpp"
@@ -19,10 +17,7 @@
 namespace framesim::viewer {
 namespace {
 
-struct ViewRun {
-  int exit_code = -1;
-  std::string output;
-};
+using ViewRun = testing::CliRun;
 
 bool have_xvfb() {
   return std::system("command -v xvfb-run > /dev/null 2>&1") == 0;
@@ -39,16 +34,7 @@ ViewRun run_view(const std::string& arguments, bool display = true) {
   const std::string no_leak_check = "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" ";
   const std::string command =
       no_leak_check + (display ? xvfb : std::string()) + FRAMESIM_VIEW + " " + arguments + " 2>&1";
-  ViewRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr)
-    return r;
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr)
-    r.output += buffer.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return testing::run_command(command);
 }
 
 /// A beam 0.4 × 0.1 × 0.1 m clamped at x = 0, soft, 4 frames, dynamic: small enough for a test.
