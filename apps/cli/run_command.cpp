@@ -1,7 +1,9 @@
 #include "run_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <limits>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -43,6 +45,27 @@ nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
           {"regularisations", r.solve.regularisations},
           {"solve_seconds", r.seconds},
           {"output_seconds", output_seconds}};
+}
+
+nlohmann::json vector_json(const Eigen::Vector3d& v) {
+  return {number(v.x()), number(v.y()), number(v.z())};
+}
+
+/// The contact forces at the simulation's state: totals on the body, per obstacle, the closest distance.
+nlohmann::json contact_json(const scene::Simulation& simulation) {
+  const contact::ContactForces f = simulation.contact_forces();
+  nlohmann::json obstacles = nlohmann::json::object();
+  const auto& specs = simulation.spec().contact.obstacles;
+  for (std::size_t o = 0; o < specs.size(); ++o)
+    obstacles[specs[o].name] = vector_json(f.on_obstacle[o]);
+  double closest = std::numeric_limits<double>::infinity();
+  for (double d : f.distance)
+    closest = std::min(closest, d);
+  return {{"normal_force", vector_json(f.total_normal)},
+          {"friction_force", vector_json(f.total_friction)},
+          {"active_points", f.active},
+          {"min_distance", number(closest)},
+          {"force_on_obstacles", obstacles}};
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
@@ -112,6 +135,7 @@ int run_simulation(const RunArguments& arguments) {
   int newton_iterations = 0;
   double solve_seconds = 0.0;
   int exit_code = 0;
+  double min_contact_distance = std::numeric_limits<double>::infinity();
   {
     Progress progress("simulation steps", static_cast<std::size_t>(steps));
     for (int s = 0; s < steps; ++s) {
@@ -135,7 +159,14 @@ int run_simulation(const RunArguments& arguments) {
         step_output = seconds_since(output_start);
         output_seconds += step_output;
       }
-      stats["steps"].push_back(step_json(report, step_output));
+      nlohmann::json step = step_json(report, step_output);
+      if (simulation.contact() != nullptr) {
+        step["contact"] = contact_json(simulation);
+        step["contact"]["energy"] = number(report.contact_energy);
+        step["contact"]["substeps"] = report.contact_substeps;
+        min_contact_distance = std::min(min_contact_distance, report.min_contact_distance);
+      }
+      stats["steps"].push_back(step);
       progress.advance();
     }
     if (exit_code == 0)
@@ -148,6 +179,15 @@ int run_simulation(const RunArguments& arguments) {
       {"steps", simulation.step_index()},     {"newton_iterations", newton_iterations},
       {"solve_seconds", solve_seconds},       {"output_seconds", output_seconds},
       {"wall_seconds", seconds_since(start)}, {"max_penalty_violation", simulation.max_penalty_violation()}};
+  if (const contact::ObstacleContactEnergy* contact = simulation.contact()) {
+    const contact::ContactParameters& p = contact->parameters();
+    stats["contact"] = contact_json(simulation);
+    stats["contact"]["collision_points"] = contact->points().size();
+    stats["contact"]["dhat"] = p.dhat;
+    stats["contact"]["stiffness"] = p.stiffness;
+    stats["contact"]["friction_smoothing"] = p.friction_smoothing;
+    stats["contact"]["min_distance_over_run"] = number(min_contact_distance);
+  }
   nlohmann::json probes = nlohmann::json::object();
   const auto u = writer.probe_displacements();
   for (std::size_t p = 0; p < u.size(); ++p)

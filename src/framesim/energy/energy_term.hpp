@@ -40,6 +40,11 @@ public:
   /// any ignore it). Default: through hessian().
   virtual void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                                   std::span<const std::int32_t> slots, std::span<double> values) const;
+  /// The largest step length α in (0, 1] along `dq` (dof_count() entries) from `q` that keeps the term finite for
+  /// every shorter step (solve::Objective::max_step; contact's continuous collision detection). Default 1.
+  [[nodiscard]] virtual double max_step(const Eigen::VectorXd& /*q*/, const Eigen::VectorXd& /*dq*/) const {
+    return 1.0;
+  }
 
   EnergyTerm() = default;
   EnergyTerm(const EnergyTerm&) = default;

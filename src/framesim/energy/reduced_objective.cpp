@@ -76,6 +76,14 @@ double ReducedObjective::value(const Eigen::VectorXd& q) const {
   return m_full->value(full_of(q));
 }
 
+double ReducedObjective::max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+  FRAMESIM_CHECK(dq.size() == size(), "reduced step has {} entries, expected {}", dq.size(), size());
+  m_full_dq.setZero(m_full->size());
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    m_full_dq[m_free[r]] = dq[static_cast<Eigen::Index>(r)];
+  return m_full->max_step(full_of(q), m_full_dq);
+}
+
 void ReducedObjective::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
   m_full->gradient_into(full_of(q), m_full_g);
   g.resize(size());

@@ -40,6 +40,8 @@ public:
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
   void hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const override;
+  /// The full objective's bound along the full step (zero at the fixed DOFs).
+  [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
 
   /// The full DOFs for reduced `q`, full.size() entries.
   [[nodiscard]] Eigen::VectorXd to_full(const Eigen::VectorXd& q) const;
@@ -63,10 +65,10 @@ private:
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
   mutable bool m_bound = false;
   mutable std::uint64_t m_bound_version = 0;
-  mutable Eigen::SparseMatrix<double> m_pattern;  ///< the free rows and columns of the full pattern
-  mutable solve::Slots m_positions;               ///< full pattern entry → m_pattern entry, or −1
-  mutable solve::Slots m_outer_slots, m_composed; ///< add_hessian_values: the caller's slots, composed
-  mutable Eigen::VectorXd m_full_q, m_full_g;     ///< workspaces
+  mutable Eigen::SparseMatrix<double> m_pattern;         ///< the free rows and columns of the full pattern
+  mutable solve::Slots m_positions;                      ///< full pattern entry → m_pattern entry, or −1
+  mutable solve::Slots m_outer_slots, m_composed;        ///< add_hessian_values: the caller's slots, composed
+  mutable Eigen::VectorXd m_full_q, m_full_g, m_full_dq; ///< workspaces
 };
 
 } // namespace framesim::energy

@@ -33,6 +33,14 @@ double TotalEnergy::value(const Eigen::VectorXd& q) const {
   return e;
 }
 
+double TotalEnergy::max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+  double alpha = 1.0;
+  for (const Weighted& t : m_terms)
+    if (t.weight != 0.0)
+      alpha = std::min(alpha, t.term->max_step(q, dq));
+  return alpha;
+}
+
 void TotalEnergy::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
   g.setZero(m_dof_count);
   for (const Weighted& t : m_terms)

@@ -45,6 +45,8 @@ public:
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
   void hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const override;
+  /// The smallest max_step() of the terms with non-zero weight.
+  [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
 
 private:
   struct Weighted {

@@ -101,6 +101,12 @@ ResultWriter::ResultWriter(const Simulation& simulation, std::filesystem::path d
       make_directory(m_dir / (mesh.name + "_obj"));
     m_mesh_pvds.push_back(std::make_unique<io::PvdWriter>(m_dir / (mesh.name + ".pvd")));
   }
+  if (simulation.contact() != nullptr) {
+    make_directory(m_dir / "contact");
+    make_directory(m_dir / "obstacles");
+    m_contact_pvd = std::make_unique<io::PvdWriter>(m_dir / "contact.pvd");
+    m_obstacles_pvd = std::make_unique<io::PvdWriter>(m_dir / "obstacles.pvd");
+  }
   std::vector<kinematics::PointInfluences> probes;
   for (const ProbeSpec& probe : spec.output.probes) {
     probes.push_back(simulation.point_influences(
@@ -143,7 +149,45 @@ void ResultWriter::write() {
   }
   for (std::size_t i = 0; i < m_meshes.size(); ++i)
     write_mesh(i, q, stem);
+  if (m_contact_pvd)
+    write_contact(q, stem);
   write_probes(q);
+}
+
+void ResultWriter::write_contact(const Eigen::VectorXd& q, const std::string& stem) {
+  const contact::ObstacleContactEnergy& contact = *m_sim->contact();
+  const contact::ContactForces forces = contact.forces(q);
+  const std::vector<Eigen::Vector3d> x = contact.points().map.points(q);
+  std::vector<double> pressure(x.size());
+  for (std::size_t p = 0; p < x.size(); ++p)
+    pressure[p] = forces.normal[p].norm() / contact.points().areas[p];
+  const std::vector<io::DataArray> point_data = {io::DataArray::vectors("normal_force [N]", forces.normal),
+                                                 io::DataArray::vectors("friction_force [N]", forces.friction),
+                                                 io::DataArray::scalars<double>("pressure [Pa]", pressure),
+                                                 io::DataArray::scalars<double>("distance [m]", forces.distance),
+                                                 io::DataArray::scalars<double>("area [m2]", contact.points().areas)};
+  const auto points_file = m_dir / "contact" / ("contact_" + stem + ".vtu");
+  io::write_vtu(x, point_data, points_file);
+  m_contact_pvd->add(m_sim->time(), points_file);
+  // Every obstacle's surface at this time, one mesh; planes as a square patch twice the object's size.
+  const image::VoxelGrid& grid = m_sim->precomputation().material.grid;
+  const double extent = (grid.spacing.array() * grid.dims.cast<double>().array()).matrix().norm();
+  image::TriangleMesh all;
+  std::vector<std::int32_t> index;
+  const std::vector<contact::ObstacleContact>& obstacles = contact.obstacles();
+  for (std::size_t o = 0; o < obstacles.size(); ++o) {
+    const image::TriangleMesh mesh = obstacles[o].obstacle->surface(m_sim->time(), extent);
+    const auto offset = static_cast<std::int32_t>(all.vertices.size());
+    all.vertices.insert(all.vertices.end(), mesh.vertices.begin(), mesh.vertices.end());
+    for (const auto& t : mesh.triangles) {
+      all.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+      index.push_back(static_cast<std::int32_t>(o));
+    }
+  }
+  const std::vector<io::DataArray> cell_data = {io::DataArray::scalars<std::int32_t>("obstacle", index)};
+  const auto obstacles_file = m_dir / "obstacles" / ("obstacles_" + stem + ".vtu");
+  io::write_vtu_triangles(all.vertices, all.triangles, {}, cell_data, obstacles_file);
+  m_obstacles_pvd->add(m_sim->time(), obstacles_file);
 }
 
 void ResultWriter::write_mesh(std::size_t index, const Eigen::VectorXd& q, const std::string& stem) {

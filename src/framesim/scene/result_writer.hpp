@@ -25,6 +25,10 @@ namespace framesim::scene {
 ///   NAME.pvd + NAME/NAME_NNNNNN.vtu            each embedded output mesh (output.meshes): its triangles carried by
 ///                                               the frames, point data Normals and displacement
 ///   NAME_obj/NAME_NNNNNN.obj                   the same as an OBJ sequence with vertex normals (output mesh "obj")
+///   contact.pvd + contact/contact_NNNNNN.vtu   contact scenes: the collision points with point data normal_force,
+///                                               friction_force (N), pressure (Pa), distance to the nearest obstacle
+///                                               (m) and area (m²)
+///   obstacles.pvd + obstacles/obstacles_NNNNNN.vtu  the obstacles' surfaces at that time, cell data obstacle index
 ///   probes.csv                                 step, time, then x, y, z displacement of every output.probes entry
 ///   deformed.png (write_picture)               the last state's surface coloured by von Mises stress
 /// The series files are rewritten at every output, so they open in ParaView while a run is going on.
@@ -55,6 +59,7 @@ private:
   void write_samples(const Eigen::VectorXd& q, const std::filesystem::path& file);
   void write_probes(const Eigen::VectorXd& q);
   void write_mesh(std::size_t index, const Eigen::VectorXd& q, const std::string& stem);
+  void write_contact(const Eigen::VectorXd& q, const std::string& stem);
 
   const Simulation* m_sim;
   std::filesystem::path m_dir;
@@ -71,6 +76,8 @@ private:
   std::unique_ptr<io::PvdWriter> m_samples_pvd;
   std::vector<EmbeddedMesh> m_meshes;                      ///< output.meshes, in order
   std::vector<std::unique_ptr<io::PvdWriter>> m_mesh_pvds; ///< one series per mesh
+  std::unique_ptr<io::PvdWriter> m_contact_pvd;            ///< collision points with their forces (contact scenes)
+  std::unique_ptr<io::PvdWriter> m_obstacles_pvd;          ///< the obstacles' surfaces
   std::ofstream m_probes;
   double m_last_max_von_mises = 0.0;
 };

@@ -63,7 +63,8 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
 
   const JsonNode root(scene.raw, file);
   root.allow_keys({"name", "description", "grid", "materials", "shapes", "material_image", "frames", "shape_functions",
-                   "model", "samples", "elasticity", "loads", "boundary_conditions", "analysis", "solver", "output"});
+                   "model", "samples", "elasticity", "loads", "boundary_conditions", "analysis", "solver", "output",
+                   "contact"});
   scene.name = root.string_or("name", file_for_messages.stem().string());
   (void)root.string_or("description", "");
 
@@ -105,6 +106,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   simulation.analysis = read_analysis(optional_section(root.find("analysis")));
   simulation.solver = read_solver(optional_section(root.find("solver")));
   simulation.output = read_output(optional_section(root.find("output")), scene.shapes, scene.directory);
+  simulation.contact = read_contact(optional_section(root.find("contact")), scene.directory, file);
   return scene;
 }
 

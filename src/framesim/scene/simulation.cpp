@@ -19,6 +19,7 @@
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/cubature_selection.hpp"
+#include "framesim/scene/contact_model.hpp"
 
 namespace framesim::scene {
 
@@ -109,6 +110,8 @@ Simulation::Simulation(const Scene& scene, const Precomputation& pre)
   m_q = m_rest;
   m_v = Eigen::VectorXd::Zero(m_rest.size());
   apply_time(0.0, m_q);
+  if (spec.contact.enabled())
+    build_contact();
   m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, m_q);
   m_timings.push_back({"assembly", seconds_since(assembly)});
   logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());
@@ -380,6 +383,32 @@ void Simulation::set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   m_q = q;
   m_q_previous.resize(0);
   m_v = v;
+}
+
+} // namespace framesim::scene
+
+namespace framesim::scene {
+
+void Simulation::build_contact() {
+  m_contact = build_obstacle_contact(*this);
+  m_contact->set_time(0.0);
+  const std::vector<Eigen::Vector3d> x = m_contact->points().map.points(m_q);
+  const std::vector<contact::ObstacleContact>& obstacles = m_contact->obstacles();
+  for (std::size_t o = 0; o < obstacles.size(); ++o)
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      const double d = obstacles[o].obstacle->distance(x[p], 0.0).value;
+      if (!(d > 0.0))
+        throw InputError(fmt::format("{}: the object starts inside obstacle \"{}\": collision point [{:g}, {:g}, "
+                                     "{:g}] is at signed distance {:.3g} m (it must be > 0 at t = 0)",
+                                     spec().contact.obstacles[o].where, spec().contact.obstacles[o].name, x[p].x(),
+                                     x[p].y(), x[p].z(), d));
+    }
+  m_total->add(m_contact);
+}
+
+contact::ContactForces Simulation::contact_forces() const {
+  FRAMESIM_CHECK(m_contact != nullptr, "contact_forces() of a scene without contact");
+  return m_contact->forces(m_q);
 }
 
 } // namespace framesim::scene

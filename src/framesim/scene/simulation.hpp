@@ -1,6 +1,7 @@
 #pragma once
 /// The Mechanics stages composed for one scene: samples → energy terms → constraints → static or implicit Euler steps.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
@@ -48,6 +50,13 @@ struct StepReport {
   double seconds = 0.0;        ///< wall-clock time of the step (assembly and solve)
   double elastic_energy = 0.0; ///< J, at the new state
   double kinetic_energy = 0.0; ///< J, ½ vᵀ M v (dynamic analyses; 0 for static)
+  double contact_energy = 0.0; ///< J, the contact barrier's potential at the new state (0 without contact)
+  /// Metres: the smallest signed distance of a collision point to an obstacle at the new state (+inf without
+  /// contact); the barrier keeps it > 0.
+  double min_contact_distance = std::numeric_limits<double>::infinity();
+  /// Solves the step took: 1, or more when a kinematic obstacle moved into the body's start state and the step
+  /// followed the obstacle's motion in sub-steps (contact).
+  int contact_substeps = 1;
   /// True when the step converged and the new state is finite: only then is the state accepted.
   [[nodiscard]] bool ok() const { return accepted; }
   bool accepted = false;
@@ -121,6 +130,10 @@ public:
   [[nodiscard]] double kinetic_energy() const;
   /// Largest distance of a penalty-held point from its target, metres (0 without penalty regions).
   [[nodiscard]] double max_penalty_violation() const;
+  /// The contact with obstacles (/contact), or null when the scene has none. Its time is the last step's.
+  [[nodiscard]] const contact::ObstacleContactEnergy* contact() const { return m_contact.get(); }
+  /// The contact forces at the current state (precondition: contact() is not null).
+  [[nodiscard]] contact::ContactForces contact_forces() const;
 
   /// A drag spring (the viewer's mouse): pulls the material point `point` (rest position, metres) towards
   /// `target` with `stiffness` (N/m). Returns its index; replaces nothing. Throws InputError when `point` lies
@@ -161,6 +174,14 @@ private:
   void build_dynamics();
   /// Adds the mass-proportional damping term (α M, weight α / h).
   void add_mass_damping();
+  /// Adds the obstacle-contact term (scene/contact_model.hpp) and checks that the rest state is outside every
+  /// obstacle at t = 0.
+  void build_contact();
+  /// Newton on the reduced objective from `q_reduced` (updated) for the step to `time`, with the contact's
+  /// obstacles following their motion from the last accepted time in as many sub-steps as keep each start outside
+  /// them; `substeps` counts the solves. A start the contact cannot admit is moved back towards q_n first.
+  solve::SolveReport solve_step(double time, const solve::NewtonOptions& options, Eigen::VectorXd& q_reduced,
+                                int& substeps);
   /// Applies the loads' ramps and the prescribed motions at time `time` to the term weights, the penalty targets
   /// and the fixed DOF values of `q_full` (free entries untouched).
   void apply_time(double time, Eigen::VectorXd& q_full);
@@ -197,7 +218,8 @@ private:
   std::size_t m_mass_damping_term = NO_TERM;
   std::size_t m_damping_term = NO_TERM;
   std::size_t m_elastic_term = 0;
-  std::shared_ptr<energy::DragSpringEnergy> m_grab; ///< the grab spring
+  std::shared_ptr<contact::ObstacleContactEnergy> m_contact; ///< /contact (null without obstacles)
+  std::shared_ptr<energy::DragSpringEnergy> m_grab;          ///< the grab spring
   std::size_t m_grab_term = NO_TERM;
   LiveSettings m_live;
   /// The time and step index at the last change of h (times are t₀ + (step − step₀)·h, exact multiples of h).

@@ -16,6 +16,7 @@
 #include "framesim/image/triangle_mesh.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/quadrature/sample_options.hpp"
+#include "framesim/scene/contact_spec.hpp"
 #include "framesim/solve/newton.hpp"
 
 namespace framesim::scene {
@@ -204,6 +205,7 @@ struct SimulationSpec {
   AnalysisSpec analysis;
   solve::NewtonOptions solver;
   OutputSpec output;
+  ContactSpec contact; ///< /contact: obstacles and the contact model (none by default)
 };
 
 } // namespace framesim::scene

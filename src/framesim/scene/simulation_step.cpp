@@ -1,8 +1,11 @@
 // Simulation: ramps, prescribed motions and one static or implicit Euler step.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
+#include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
 #include "framesim/scene/simulation.hpp"
 
 namespace framesim::scene {
@@ -40,6 +43,66 @@ void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
       p.penalty->set_targets(std::move(targets));
     }
   }
+}
+
+solve::SolveReport Simulation::solve_step(double time, const solve::NewtonOptions& options, Eigen::VectorXd& q_reduced,
+                                          int& substeps) {
+  substeps = 1;
+  if (!m_contact)
+    return solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
+  // Friction is lagged at the last accepted state (IPC's lagged friction, one lag per step).
+  m_contact->lag_friction(m_q, m_time);
+  Eigen::VectorXd& q_full = m_work.q_full;
+  const auto admissible = [&](const Eigen::VectorXd& q) {
+    m_reduced->to_full(q, q_full);
+    return m_contact->min_distance(q_full) > 0.0 && std::isfinite(m_reduced->value(q));
+  };
+  // The start q_n (with this step's prescribed values): outside the obstacles where they were at the last
+  // accepted time m_time, and still outside at `time` unless a kinematic obstacle moved into it.
+  Eigen::VectorXd& q_n = m_work.q_new;
+  m_reduced->to_reduced(m_q, q_n);
+  m_contact->set_time(time);
+  if (!admissible(q_reduced)) {
+    // An inertial or extrapolated start inside an obstacle: as far towards it from q_n as contact admits.
+    const Eigen::VectorXd towards = q_reduced - q_n;
+    q_reduced = q_n;
+    if (admissible(q_n)) {
+      const double alpha = m_reduced->max_step(q_n, towards);
+      q_reduced.noalias() += alpha * towards;
+    }
+  }
+  // Sub-steps of the obstacles' motion from m_time: each as long as keeps the start outside with a margin
+  // (CCD_SEPARATION of the clearance it had), halved until it does.
+  constexpr int MAX_SUBSTEPS = 64;
+  double reached = m_time;
+  solve::SolveReport report;
+  for (substeps = 1; substeps <= MAX_SUBSTEPS; ++substeps) {
+    m_contact->set_time(reached);
+    m_reduced->to_full(q_reduced, q_full);
+    const double clearance = std::min(m_contact->min_distance(q_full), m_contact->parameters().dhat);
+    double next = time;
+    for (int halving = 0; halving < 30; ++halving) {
+      m_contact->set_time(next);
+      m_reduced->to_full(q_reduced, q_full);
+      if (m_contact->min_distance(q_full) > contact::CCD_SEPARATION * clearance)
+        break;
+      next = 0.5 * (reached + next);
+    }
+    m_contact->set_time(next);
+    if (!admissible(q_reduced)) {
+      report.status = solve::SolveStatus::NOT_FINITE;
+      return report;
+    }
+    report = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
+    const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
+    if (next == time || !(report.converged() || (capped && report.status == solve::SolveStatus::MAX_ITERATIONS)))
+      return report;
+    reached = next;
+  }
+  logger().warn("step to t = {:g} s: the obstacles' motion needed more than {} sub-steps to keep the body outside",
+                time, MAX_SUBSTEPS);
+  report.status = solve::SolveStatus::LINE_SEARCH_FAILED;
+  return report;
 }
 
 StepReport Simulation::step() {
@@ -89,7 +152,7 @@ StepReport Simulation::step() {
   options.projected_fallback = m_scene->simulation.elasticity.project_psd == ElasticitySpec::Projection::AUTO;
   if (m_live.newton_iterations > 0)
     options.max_iterations = m_live.newton_iterations;
-  report.solve = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
+  report.solve = solve_step(report.time, options, q_reduced, report.contact_substeps);
   Eigen::VectorXd& q_new = m_work.q_new;
   m_reduced->to_full(q_reduced, q_new);
   const bool capped = (analysis.accept_iteration_cap || m_live.newton_iterations > 0) &&
@@ -108,6 +171,11 @@ StepReport Simulation::step() {
     q_old = m_q;
     apply_time(m_time, q_old);
     m_reduced->set_full_values(q_old);
+  }
+  if (m_contact) {
+    m_contact->set_time(m_time);
+    report.contact_energy = m_contact->barrier_energy(m_q);
+    report.min_contact_distance = m_contact->min_distance(m_q);
   }
   report.elastic_energy = m_live.stiffness_scale * m_elastic->value(m_q);
   report.kinetic_energy = kinetic_energy();

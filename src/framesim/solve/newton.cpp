@@ -166,8 +166,14 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     const double slope = g.dot(dq);
     const double resolvable = ROUNDOFF * std::max(std::abs(energy), std::abs(report.initial_energy));
 
-    // Backtracking line search (Armijo).
-    double alpha = 1.0;
+    // Backtracking line search (Armijo), from the longest step the objective admits (contact's continuous
+    // collision bound; 1 without contact).
+    const double alpha_max = objective.max_step(q, dq);
+    if (!(alpha_max > 0.0)) {
+      report.status = SolveStatus::LINE_SEARCH_FAILED;
+      return report;
+    }
+    double alpha = std::min(1.0, alpha_max);
     Eigen::VectorXd& trial = ws.trial;
     double trial_energy = 0.0;
     bool accepted = false;

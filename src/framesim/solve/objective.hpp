@@ -51,6 +51,11 @@ public:
   /// ∇²E(q) (`tangent`) into H: H takes hessian_pattern() unless it holds it already, then only its values are
   /// written. Default: H = hessian(q).
   virtual void hessian_into(const Eigen::VectorXd& q, Tangent tangent, Eigen::SparseMatrix<double>& H) const;
+  /// The largest step length α in (0, 1] that the line search may try along `dq` from `q`: every q + α'·dq with
+  /// α' <= α is admissible (continuous collision detection of contact, IPC's line-search filter). Default 1.
+  [[nodiscard]] virtual double max_step(const Eigen::VectorXd& /*q*/, const Eigen::VectorXd& /*dq*/) const {
+    return 1.0;
+  }
 
   Objective() = default;
   Objective(const Objective&) = default;
