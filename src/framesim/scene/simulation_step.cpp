@@ -71,32 +71,46 @@ solve::SolveReport Simulation::solve_step(double time, const solve::NewtonOption
       q_reduced.noalias() += alpha * towards;
     }
   }
-  // Sub-steps of the obstacles' motion from m_time: each as long as keeps the start outside with a margin
-  // (CCD_SEPARATION of the clearance it had), halved until it does.
+  // Sub-steps of the obstacles' motion from m_time. Each starts from the last sub-step's solution carried on along
+  // the secant of the last two (the body moves with a pressing obstacle), and is as long as keeps that start outside
+  // with a margin (CCD_SEPARATION of the clearance the solution had): halved until it does, doubled after a success.
   constexpr int MAX_SUBSTEPS = 64;
   double reached = m_time;
+  double previous_time = m_time;
+  double length = time - m_time;
+  Eigen::VectorXd previous_solution, start;
   solve::SolveReport report;
+  const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
   for (substeps = 1; substeps <= MAX_SUBSTEPS; ++substeps) {
     m_contact->set_time(reached);
     m_reduced->to_full(q_reduced, q_full);
     const double clearance = std::min(m_contact->min_distance(q_full), m_contact->parameters().dhat);
-    double next = time;
-    for (int halving = 0; halving < 30; ++halving) {
+    double next = std::min(time, reached + length);
+    bool found = false;
+    for (int halving = 0; halving < 40 && !found; ++halving) {
       m_contact->set_time(next);
-      m_reduced->to_full(q_reduced, q_full);
-      if (m_contact->min_distance(q_full) > contact::CCD_SEPARATION * clearance)
-        break;
-      next = 0.5 * (reached + next);
+      // With the secant predictor first, then without it.
+      for (int predicted = previous_solution.size() > 0 ? 1 : 0; predicted >= 0 && !found; --predicted) {
+        start = q_reduced;
+        if (predicted == 1)
+          start += ((next - reached) / (reached - previous_time)) * (q_reduced - previous_solution);
+        m_reduced->to_full(start, q_full);
+        found = m_contact->min_distance(q_full) > contact::CCD_SEPARATION * clearance && admissible(start);
+      }
+      if (!found)
+        next = reached + 0.5 * (next - reached);
     }
-    m_contact->set_time(next);
-    if (!admissible(q_reduced)) {
+    if (!found) {
       report.status = solve::SolveStatus::NOT_FINITE;
       return report;
     }
+    previous_solution = q_reduced;
+    q_reduced = start;
     report = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
-    const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
     if (next == time || !(report.converged() || (capped && report.status == solve::SolveStatus::MAX_ITERATIONS)))
       return report;
+    previous_time = reached;
+    length = 2.0 * (next - reached);
     reached = next;
   }
   logger().warn("step to t = {:g} s: the obstacles' motion needed more than {} sub-steps to keep the body outside",
