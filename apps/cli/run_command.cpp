@@ -1,4 +1,5 @@
 #include "run_command.hpp"
+#include "run_world.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -89,6 +90,8 @@ void add_run_command(CLI::App& app, RunArguments& arguments, int& exit_code) {
 }
 
 int run_simulation(const RunArguments& arguments) {
+  if (is_world_file(arguments.scene))
+    return run_world(arguments);
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> overrides = arguments.overrides;
   if (arguments.steps)

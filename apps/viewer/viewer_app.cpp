@@ -90,6 +90,21 @@ std::vector<Eigen::Vector3f> colours_of(ColourField field, const std::vector<dou
 }
 
 /// The frames' axes (t + A e_k · length, red / green / blue), for affine and quadratic frames.
+/// The wireframe of every contact obstacle at `time` (planes as a patch of half-size `extent`), in slate blue.
+void obstacle_edges(const scene::Simulation& sim, double time, double extent, Lines& lines) {
+  if (sim.contact() == nullptr)
+    return;
+  for (const contact::ObstacleContact& o : sim.contact()->obstacles()) {
+    const image::TriangleMesh mesh = o.obstacle->surface(time, extent);
+    for (const auto& t : mesh.triangles)
+      for (int e = 0; e < 3; ++e) {
+        lines.points.push_back(mesh.vertices[static_cast<std::size_t>(t[e])].cast<float>());
+        lines.points.push_back(mesh.vertices[static_cast<std::size_t>(t[(e + 1) % 3])].cast<float>());
+        lines.colours.insert(lines.colours.end(), 2, Eigen::Vector3f(0.35F, 0.45F, 0.65F));
+      }
+  }
+}
+
 void frame_axes(const scene::Simulation& sim, const Eigen::VectorXd& q, float length, Lines& lines) {
   const kinematics::FrameType type = sim.frame_type();
   const int M = kinematics::monomial_count(type);
@@ -271,6 +286,7 @@ void Viewer::update_geometry(const WorkerSnapshot& snapshot, bool force) {
   }
   if (m_panel.show_frames)
     frame_axes(*m.sim, snapshot.q, static_cast<float>(0.05 * m_camera.distance()), lines);
+  obstacle_edges(*m.sim, snapshot.time, m_camera.distance(), lines);
   Lines points;
   if (m_grab.active) {
     const Eigen::Vector3d grabbed = interpolate(m_grab.hit, m_shown.vertices, m_shown.triangles);

@@ -1,4 +1,5 @@
-// Every examples/*.json loads, rasterizes to a non-empty small image, and declares at least one frame.
+// Every examples/*.json loads (world files: every body), rasterizes to a non-empty small image, and declares at least
+// one frame.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,6 +9,7 @@
 
 #include "framesim/material/rasterize_shapes.hpp"
 #include "framesim/scene/scene.hpp"
+#include "framesim/scene/world_scene.hpp"
 #include "support/paths.hpp"
 
 namespace {
@@ -32,6 +34,15 @@ TEST(SceneExamples, EveryExampleLoadsAndRasterizes) {
   ASSERT_GE(scenes.size(), 4u);
   for (const auto& path : scenes) {
     SCOPED_TRACE(path.string());
+    const std::string text = framesim::scene::read_scene_file(path);
+    if (framesim::scene::is_world_document(framesim::scene::parse_scene_text(text, path.string()))) {
+      // A world file: every body is a scene of its own.
+      const auto world = framesim::scene::load_world(path);
+      EXPECT_GE(world.bodies.size(), 2u);
+      for (const auto& body : world.bodies)
+        EXPECT_GT(framesim::material::rasterize_shapes(body.grid, body.materials, body.shapes).inside_count(), 0);
+      continue;
+    }
     const auto scene = framesim::scene::load_scene(path);
     // The steak's labelled volume has 51,744 voxels (38,400 inside) and runs in 3 s.
     EXPECT_LE(scene.grid.voxel_count(), 60'000) << "examples must run in a few seconds";

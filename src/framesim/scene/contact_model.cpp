@@ -65,7 +65,7 @@ std::shared_ptr<contact::Obstacle> make_obstacle(const ObstacleSpec& spec) {
   return obstacle;
 }
 
-contact::CollisionPoints boundary_collision_points(const Simulation& simulation, int subdivision) {
+contact::ContactSurface boundary_contact_surface(const Simulation& simulation, int subdivision) {
   FRAMESIM_CHECK(subdivision >= 1, "subdivision {}", subdivision);
   const material::MaterialImage& material = simulation.precomputation().material;
   const image::BoundarySurface surface = image::boundary_surface(material.grid, material.inside);
@@ -75,12 +75,14 @@ contact::CollisionPoints boundary_collision_points(const Simulation& simulation,
   std::unordered_map<std::uint64_t, std::int32_t> index;
   std::vector<Eigen::Vector3d> rest;
   std::vector<double> areas;
+  std::vector<std::array<std::int32_t, 3>> triangles;
   const int s = subdivision;
+  std::vector<std::int32_t> local(static_cast<std::size_t>((s + 1) * (s + 1)));
   for (std::size_t q = 0; q < surface.size(); ++q) {
     const int axis = surface.quad_normal[q] / 2;
+    const bool positive = surface.quad_normal[q] % 2 != 0;
     const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    const Eigen::Vector3d& corner0 = surface.vertices[static_cast<std::size_t>(surface.quads[q][0])];
-    Eigen::Vector3d low = corner0;
+    Eigen::Vector3d low = surface.vertices[static_cast<std::size_t>(surface.quads[q][0])];
     for (std::int32_t c : surface.quads[q])
       low = low.cwiseMin(surface.vertices[static_cast<std::size_t>(c)]);
     const double sub_area = step[u] * step[v];
@@ -102,13 +104,33 @@ contact::CollisionPoints boundary_collision_points(const Simulation& simulation,
         } else {
           areas[static_cast<std::size_t>(it->second)] += share;
         }
+        local[static_cast<std::size_t>(i * (s + 1) + j)] = it->second;
+      }
+    // Two triangles per sub-face, counter-clockwise seen from outside (e_u × e_v = e_axis).
+    const auto at = [&](int i, int j) { return local[static_cast<std::size_t>(i * (s + 1) + j)]; };
+    for (int i = 0; i < s; ++i)
+      for (int j = 0; j < s; ++j) {
+        if (positive) {
+          triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+          triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        } else {
+          triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+          triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+        }
       }
   }
-  return collision_points(simulation, std::move(rest), std::move(areas), "the voxel boundary");
+  contact::ContactSurface out;
+  out.points = collision_points(simulation, std::move(rest), std::move(areas), "the voxel boundary");
+  out.triangles = std::move(triangles);
+  return out;
 }
 
-contact::CollisionPoints mesh_collision_points(const Simulation& simulation, const image::TriangleMesh& mesh,
-                                               const std::string& where) {
+contact::CollisionPoints boundary_collision_points(const Simulation& simulation, int subdivision) {
+  return boundary_contact_surface(simulation, subdivision).points;
+}
+
+contact::ContactSurface mesh_contact_surface(const Simulation& simulation, const image::TriangleMesh& mesh,
+                                             const std::string& where) {
   std::vector<double> areas(mesh.vertex_count(), 0.0);
   for (const auto& t : mesh.triangles) {
     const Eigen::Vector3d& a = mesh.vertices[static_cast<std::size_t>(t[0])];
@@ -118,17 +140,46 @@ contact::CollisionPoints mesh_collision_points(const Simulation& simulation, con
     for (std::int32_t v : t)
       areas[static_cast<std::size_t>(v)] += third;
   }
-  // Vertices no triangle uses carry no area: they are dropped.
+  // Vertices no triangle with an area uses are dropped; the triangles are renumbered.
+  std::vector<std::int32_t> renumber(areas.size(), -1);
   std::vector<Eigen::Vector3d> rest;
   std::vector<double> kept;
   for (std::size_t v = 0; v < areas.size(); ++v)
     if (areas[v] > 0.0) {
+      renumber[v] = static_cast<std::int32_t>(rest.size());
       rest.push_back(mesh.vertices[v]);
       kept.push_back(areas[v]);
     }
   if (rest.empty())
     throw InputError(fmt::format("{}: the collision mesh has no triangle with an area", where));
-  return collision_points(simulation, std::move(rest), std::move(kept), where);
+  contact::ContactSurface out;
+  for (const auto& t : mesh.triangles) {
+    const std::array<std::int32_t, 3> r = {renumber[static_cast<std::size_t>(t[0])],
+                                           renumber[static_cast<std::size_t>(t[1])],
+                                           renumber[static_cast<std::size_t>(t[2])]};
+    if (r[0] >= 0 && r[1] >= 0 && r[2] >= 0)
+      out.triangles.push_back(r);
+  }
+  out.points = collision_points(simulation, std::move(rest), std::move(kept), where);
+  return out;
+}
+
+contact::ContactSurface contact_surface(const Simulation& simulation, const ContactSpec& spec) {
+  if (spec.points.source == CollisionPointsSpec::Source::BOUNDARY)
+    return boundary_contact_surface(simulation, spec.points.subdivision);
+  const std::vector<OutputMeshSpec>& meshes = simulation.spec().output.meshes;
+  const auto it = std::find_if(meshes.begin(), meshes.end(), [&](const OutputMeshSpec& m) {
+    return spec.points.mesh.empty() || m.name == spec.points.mesh;
+  });
+  if (it == meshes.end())
+    throw InputError(fmt::format("{}/points/mesh: no output mesh named \"{}\" (/output/meshes or a mesh shape)",
+                                 spec.where, spec.points.mesh));
+  return mesh_contact_surface(simulation, *it->mesh, spec.where + "/points");
+}
+
+contact::CollisionPoints mesh_collision_points(const Simulation& simulation, const image::TriangleMesh& mesh,
+                                               const std::string& where) {
+  return mesh_contact_surface(simulation, mesh, where).points;
 }
 
 contact::ContactParameters contact_parameters(const ContactSpec& spec, const Simulation& simulation) {
@@ -158,19 +209,7 @@ std::shared_ptr<contact::ObstacleContactEnergy> build_obstacle_contact(const Sim
   std::vector<contact::ObstacleContact> obstacles;
   for (const ObstacleSpec& o : spec.obstacles)
     obstacles.push_back({make_obstacle(o), o.friction.value_or(spec.friction)});
-  contact::CollisionPoints points;
-  if (spec.points.source == CollisionPointsSpec::Source::BOUNDARY) {
-    points = boundary_collision_points(simulation, spec.points.subdivision);
-  } else {
-    const std::vector<OutputMeshSpec>& meshes = simulation.spec().output.meshes;
-    const auto it = std::find_if(meshes.begin(), meshes.end(), [&](const OutputMeshSpec& m) {
-      return spec.points.mesh.empty() || m.name == spec.points.mesh;
-    });
-    if (it == meshes.end())
-      throw InputError(fmt::format("{}/points/mesh: no output mesh named \"{}\" (/output/meshes or a mesh shape)",
-                                   spec.where, spec.points.mesh));
-    points = mesh_collision_points(simulation, *it->mesh, spec.where + "/points");
-  }
+  contact::CollisionPoints points = contact_surface(simulation, spec).points;
   const contact::ContactParameters parameters = contact_parameters(spec, simulation);
   logger().info("contact: {} collision points, {} obstacles, dhat {:.3g} m, stiffness {:.3g} Pa/m", points.size(),
                 obstacles.size(), parameters.dhat, parameters.stiffness);

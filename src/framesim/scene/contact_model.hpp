@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "framesim/contact/collision_points.hpp"
+#include "framesim/contact/contact_surface.hpp"
 #include "framesim/contact/obstacle.hpp"
 #include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/image/triangle_mesh.hpp"
@@ -23,6 +24,18 @@ std::shared_ptr<contact::Obstacle> make_obstacle(const ObstacleSpec& spec);
 /// face split `subdivision` × `subdivision` (points shared by faces once), each standing for the area of its
 /// share of the faces around it (Σ areas = the boundary's area). Influences are evaluated in parallel.
 contact::CollisionPoints boundary_collision_points(const Simulation& simulation, int subdivision);
+
+/// The same points with the boundary faces' sub-faces as triangles (two each, outward): the body's surface for
+/// body–body contact.
+contact::ContactSurface boundary_contact_surface(const Simulation& simulation, int subdivision);
+
+/// The collision surface /contact/points selects (the voxel boundary, or an output mesh's vertices and
+/// triangles); dof_offset 0. Throws InputError naming the key for an unknown mesh.
+contact::ContactSurface contact_surface(const Simulation& simulation, const ContactSpec& spec);
+
+/// The collision surface of `mesh`'s vertices and triangles (vertices without area dropped, triangles renumbered).
+contact::ContactSurface mesh_contact_surface(const Simulation& simulation, const image::TriangleMesh& mesh,
+                                             const std::string& where);
 
 /// Collision points at the vertices of `mesh` (metres, rest), each with a third of the area of its triangles.
 /// Throws InputError naming `where` for a vertex outside the object or a mesh without area.

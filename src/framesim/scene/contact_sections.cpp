@@ -152,13 +152,18 @@ CollisionPointsSpec read_collision_points(const JsonNode& node) {
 
 } // namespace
 
-ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& directory, const std::string& file) {
+ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& directory, const std::string& file,
+                         bool world) {
   ContactSpec spec;
   spec.where = file + ": /contact";
   if (node == nullptr)
     return spec;
   spec.where = node->where();
-  node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing"});
+  if (world)
+    node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing", "between_bodies"});
+  else
+    node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing"});
+  spec.between_bodies = world && node->boolean_or("between_bodies", true);
   if (const auto d = node->find("dhat"))
     spec.dhat = positive(*d, "dhat must be > 0 m (the distance below which the barrier acts)");
   if (const auto k = node->find("stiffness"))
@@ -172,9 +177,11 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
                                            "friction sticks)");
   if (const auto p = node->find("points"))
     spec.points = read_collision_points(*p);
+  if (world && !node->has("obstacles"))
+    return spec;
   const JsonNode list = node->at("obstacles");
   const std::vector<JsonNode> items = list.elements();
-  if (items.empty())
+  if (items.empty() && !world)
     list.fail("needs at least one obstacle (remove /contact for a scene without contact)");
   std::vector<std::string> names;
   for (std::size_t i = 0; i < items.size(); ++i) {

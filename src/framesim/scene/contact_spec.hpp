@@ -52,6 +52,7 @@ struct ContactSpec {
   double friction = 0.0;           ///< μ >= 0 of obstacles that give none
   double friction_smoothing = 0.0; ///< ε_u, metres > 0; 0: 1e-2 × d̂
   std::string where;               ///< "scene.json: /contact"
+  bool between_bodies = false;     ///< world files: the bodies collide with each other (default there: true)
   [[nodiscard]] bool enabled() const { return !obstacles.empty(); }
 };
 

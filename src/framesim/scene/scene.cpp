@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -54,11 +55,12 @@ const JsonNode* optional_section(const std::optional<JsonNode>& node) {
 }
 
 /// parse_scene on an already parsed document.
-Scene parse_document(nlohmann::json document, const std::filesystem::path& file_for_messages) {
+Scene parse_document(nlohmann::json document, const std::filesystem::path& file_for_messages,
+                     const std::optional<std::filesystem::path>& directory = std::nullopt) {
   const std::string file = file_for_messages.string();
   Scene scene;
   scene.file = file_for_messages;
-  scene.directory = file_for_messages.parent_path();
+  scene.directory = directory ? *directory : file_for_messages.parent_path();
   scene.raw = std::move(document);
 
   const JsonNode root(scene.raw, file);
@@ -142,6 +144,19 @@ Scene load_scene(const std::filesystem::path& path, std::span<const std::string>
   } catch (const InputError& e) {
     throw InputError(fmt::format("{} (with --set {})", e.what(), applied));
   }
+}
+
+Scene parse_scene_document(nlohmann::json document, const std::filesystem::path& file_for_messages,
+                           const std::filesystem::path& directory) {
+  return parse_document(std::move(document), file_for_messages, directory);
+}
+
+std::string read_scene_file(const std::filesystem::path& path) {
+  return read_scene_text(path);
+}
+
+nlohmann::json parse_scene_text(const std::string& text, const std::string& file) {
+  return parse_scene_json(text, file);
 }
 
 Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages) {

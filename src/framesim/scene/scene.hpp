@@ -81,4 +81,14 @@ Scene load_scene(const std::filesystem::path& path, std::span<const std::string>
 /// read_boundary_conditions in scene_sections.hpp).
 Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages);
 
+/// parse_scene on a parsed document, with relative paths resolved against `directory` (the bodies of a world
+/// file, scene/world_scene.hpp, are parsed with the world file's directory and "<world file>: /bodies/<i>" in
+/// messages).
+Scene parse_scene_document(nlohmann::json document, const std::filesystem::path& file_for_messages,
+                           const std::filesystem::path& directory);
+/// The text of the scene file at `path`; InputError naming it when it cannot be read.
+std::string read_scene_file(const std::filesystem::path& path);
+/// `text` as JSON; InputError "<file>:<line>:<column>: malformed JSON: ..." otherwise.
+nlohmann::json parse_scene_text(const std::string& text, const std::string& file);
+
 } // namespace framesim::scene

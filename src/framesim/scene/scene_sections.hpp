@@ -78,7 +78,10 @@ OutputSpec read_output(const JsonNode* node, std::span<const material::MaterialS
 
 /// /contact (contact_sections.cpp; may be absent): {"obstacles", "points", "dhat", "stiffness", "friction",
 /// "friction_smoothing"}. Mesh obstacles are read relative to `directory`; `file` names the scene in messages.
-ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& directory, const std::string& file);
+/// `world`: the /contact of a world file (scene/world_scene.hpp), which may have no obstacles and takes
+/// "between_bodies" (default true).
+ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& directory, const std::string& file,
+                         bool world = false);
 
 /// The placement of a mesh (mesh_sections.cpp): x ↦ T R S x with "scale" (number or [sx, sy, sz], > 0; default 1),
 /// "rotation" ([rx, ry, rz] degrees about the fixed x, then y, then z axes; default none) and "translation"

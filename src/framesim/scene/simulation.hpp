@@ -81,6 +81,20 @@ public:
   /// !report.ok() the state is unchanged.
   StepReport step();
 
+  /// Several bodies stepped together (scene::World) take step() apart: prepare_step() sets this step's ramps,
+  /// prescribed values, q̃ and damping centres and gives Newton's start (full DOFs, `q_start`) and options, with the
+  /// report's step and time; the caller solves reduced_objective() (stacked with the other bodies') and hands the
+  /// solution to finish_step(), which accepts it when report.solve converged (or reached the real-time cap) and it
+  /// is finite, else restores the last accepted time, and fills the report's energies.
+  StepReport prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options);
+  void finish_step(const Eigen::VectorXd& q_new, StepReport& report);
+  /// Lags the obstacle contact's friction at the current state (what step() does first; for scene::World).
+  void lag_contact_friction();
+  /// The objective Newton minimises: the total energy with the fixed and prescribed DOFs eliminated.
+  [[nodiscard]] const energy::ReducedObjective& reduced_objective() const { return *m_reduced; }
+  /// The obstacle contact, for placing its obstacles (scene::World); null without /contact.
+  [[nodiscard]] contact::ObstacleContactEnergy* mutable_contact() { return m_contact.get(); }
+
   [[nodiscard]] int step_index() const { return m_step; }
   [[nodiscard]] double time() const { return m_time; }
   /// Stacked frame DOFs, #frames · dof_count(frame_type()).

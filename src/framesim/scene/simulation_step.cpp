@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cmath>
 
-#include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/scene/contact_step.hpp"
 #include "framesim/scene/simulation.hpp"
 
 namespace framesim::scene {
@@ -52,84 +52,23 @@ solve::SolveReport Simulation::solve_step(double time, const solve::NewtonOption
     return solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
   // Friction is lagged at the last accepted state (IPC's lagged friction, one lag per step).
   m_contact->lag_friction(m_q, m_time);
-  Eigen::VectorXd& q_full = m_work.q_full;
-  const auto admissible = [&](const Eigen::VectorXd& q) {
-    m_reduced->to_full(q, q_full);
-    return m_contact->min_distance(q_full) > 0.0 && std::isfinite(m_reduced->value(q));
-  };
-  // The start q_n (with this step's prescribed values): outside the obstacles where they were at the last
-  // accepted time m_time, and still outside at `time` unless a kinematic obstacle moved into it.
-  Eigen::VectorXd& q_n = m_work.q_new;
-  m_reduced->to_reduced(m_q, q_n);
-  m_contact->set_time(time);
-  if (!admissible(q_reduced)) {
-    // An inertial or extrapolated start inside an obstacle: as far towards it from q_n as contact admits.
-    const Eigen::VectorXd towards = q_reduced - q_n;
-    q_reduced = q_n;
-    if (admissible(q_n)) {
-      const double alpha = m_reduced->max_step(q_n, towards);
-      q_reduced.noalias() += alpha * towards;
-    }
-  }
-  // Sub-steps of the obstacles' motion from m_time. Each starts from the last sub-step's solution carried on along
-  // the secant of the last two (the body moves with a pressing obstacle), and is as long as keeps that start outside
-  // with a margin (CCD_SEPARATION of the clearance the solution had): halved until it does, doubled after a success.
-  constexpr int MAX_SUBSTEPS = 64;
-  double reached = m_time;
-  double previous_time = m_time;
-  double length = time - m_time;
-  Eigen::VectorXd previous_solution, start;
-  solve::SolveReport report;
+  ContactSolveHooks hooks;
+  hooks.set_time = [this](double t) { m_contact->set_time(t); };
+  hooks.min_obstacle_distance = [this](const Eigen::VectorXd& q) { return m_contact->min_distance(q); };
+  hooks.dhat = m_contact->parameters().dhat;
   const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
-  for (substeps = 1; substeps <= MAX_SUBSTEPS; ++substeps) {
-    m_contact->set_time(reached);
-    m_reduced->to_full(q_reduced, q_full);
-    const double clearance = std::min(m_contact->min_distance(q_full), m_contact->parameters().dhat);
-    double next = std::min(time, reached + length);
-    bool found = false;
-    for (int halving = 0; halving < 40 && !found; ++halving) {
-      m_contact->set_time(next);
-      // With the secant predictor first, then without it.
-      for (int predicted = previous_solution.size() > 0 ? 1 : 0; predicted >= 0 && !found; --predicted) {
-        start = q_reduced;
-        if (predicted == 1)
-          start += ((next - reached) / (reached - previous_time)) * (q_reduced - previous_solution);
-        m_reduced->to_full(start, q_full);
-        found = m_contact->min_distance(q_full) > contact::CCD_SEPARATION * clearance && admissible(start);
-      }
-      if (!found)
-        next = reached + 0.5 * (next - reached);
-    }
-    if (!found) {
-      report.status = solve::SolveStatus::NOT_FINITE;
-      return report;
-    }
-    previous_solution = q_reduced;
-    q_reduced = start;
-    report = solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
-    if (next == time || !(report.converged() || (capped && report.status == solve::SolveStatus::MAX_ITERATIONS)))
-      return report;
-    previous_time = reached;
-    length = 2.0 * (next - reached);
-    reached = next;
-  }
-  logger().warn("step to t = {:g} s: the obstacles' motion needed more than {} sub-steps to keep the body outside",
-                time, MAX_SUBSTEPS);
-  report.status = solve::SolveStatus::LINE_SEARCH_FAILED;
-  return report;
+  return solve_with_contact(*m_reduced, hooks, m_time, time, m_q, capped, options, m_solver, m_newton, q_reduced,
+                            substeps);
 }
 
-StepReport Simulation::step() {
-  const auto start = std::chrono::steady_clock::now();
+StepReport Simulation::prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options) {
   const AnalysisSpec& analysis = m_scene->simulation.analysis;
   const double h = m_live.time_step;
   const bool dynamic = analysis.kind == AnalysisSpec::Kind::DYNAMIC;
   StepReport report;
   report.step = m_step + 1;
   report.time = m_time_base + static_cast<double>(m_step + 1 - m_step_base) * h;
-
-  // Member workspaces, so that a step allocates nothing once warm (tests/scene/step_allocation_test.cpp).
-  Eigen::VectorXd& q_full = m_work.q_full;
+  Eigen::VectorXd& q_full = q_start;
   q_full = m_q;
   if (dynamic) {
     Eigen::VectorXd& x_tilde = m_work.x_tilde;
@@ -160,21 +99,22 @@ StepReport Simulation::step() {
     q_full = m_q;
     apply_time(report.time, q_full);
     m_reduced->set_full_values(q_full);
-    m_reduced->to_reduced(q_full, q_reduced);
   }
-  solve::NewtonOptions options = m_scene->simulation.solver;
+  options = m_scene->simulation.solver;
   options.projected_fallback = m_scene->simulation.elasticity.project_psd == ElasticitySpec::Projection::AUTO;
   if (m_live.newton_iterations > 0)
     options.max_iterations = m_live.newton_iterations;
-  report.solve = solve_step(report.time, options, q_reduced, report.contact_substeps);
-  Eigen::VectorXd& q_new = m_work.q_new;
-  m_reduced->to_full(q_reduced, q_new);
+  return report;
+}
+
+void Simulation::finish_step(const Eigen::VectorXd& q_new, StepReport& report) {
+  const AnalysisSpec& analysis = m_scene->simulation.analysis;
   const bool capped = (analysis.accept_iteration_cap || m_live.newton_iterations > 0) &&
                       report.solve.status == solve::SolveStatus::MAX_ITERATIONS;
   report.accepted = (report.solve.converged() || capped) && q_new.allFinite();
   if (report.accepted) {
-    if (dynamic)
-      m_v = (q_new - m_q) / h;
+    if (analysis.kind == AnalysisSpec::Kind::DYNAMIC)
+      m_v = (q_new - m_q) / m_live.time_step;
     m_q_previous = m_q;
     m_q = q_new;
     m_time = report.time;
@@ -193,6 +133,24 @@ StepReport Simulation::step() {
   }
   report.elastic_energy = m_live.stiffness_scale * m_elastic->value(m_q);
   report.kinetic_energy = kinetic_energy();
+}
+
+void Simulation::lag_contact_friction() {
+  if (m_contact)
+    m_contact->lag_friction(m_q, m_time);
+}
+
+StepReport Simulation::step() {
+  const auto start = std::chrono::steady_clock::now();
+  // Member workspaces, so that a step allocates nothing once warm (tests/scene/step_allocation_test.cpp).
+  solve::NewtonOptions options;
+  StepReport report = prepare_step(m_work.q_full, options);
+  Eigen::VectorXd& q_reduced = m_work.q_reduced;
+  m_reduced->to_reduced(m_work.q_full, q_reduced);
+  report.solve = solve_step(report.time, options, q_reduced, report.contact_substeps);
+  Eigen::VectorXd& q_new = m_work.q_new;
+  m_reduced->to_full(q_reduced, q_new);
+  finish_step(q_new, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -1,0 +1,563 @@
+#include "framesim/contact/body_contact_energy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <tuple>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include "framesim/contact/barrier.hpp"
+#include "framesim/contact/box_hash_grid.hpp"
+#include "framesim/contact/conservative_advancement.hpp"
+#include "framesim/contact/point_triangle_distance.hpp"
+#include "framesim/core/error.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+
+namespace framesim::contact {
+
+namespace {
+
+using Matrix12 = Eigen::Matrix<double, 12, 12>;
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+using Positions = std::vector<std::vector<Eigen::Vector3d>>;
+
+constexpr std::size_t GRAIN = 64; ///< points per TBB task
+
+/// The nearest PSD matrix of a symmetric 12×12 (negative eigenvalues clamped to 0).
+Matrix12 project_psd12(const Matrix12& K) {
+  const Matrix12 S = 0.5 * (K + K.transpose());
+  Eigen::SelfAdjointEigenSolver<Matrix12> eigen(S);
+  const Vector12 lambda = eigen.eigenvalues();
+  if (lambda.minCoeff() >= 0.0)
+    return S;
+  return eigen.eigenvectors() * lambda.cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
+}
+
+/// The points of every (point body, triangle body) pair flattened into one index range for parallel loops.
+class PointTasks {
+public:
+  PointTasks(const std::vector<ContactSurface>& surfaces, const std::vector<std::pair<int, int>>& ordered) {
+    for (const auto& [point_body, triangle_body] : ordered)
+      m_start.push_back(m_start.back() + surfaces[static_cast<std::size_t>(point_body)].points.size());
+  }
+  [[nodiscard]] std::size_t size() const { return m_start.back(); }
+  /// (ordered pair, point) of task g.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> locate(std::size_t g) const {
+    const auto it = std::upper_bound(m_start.begin(), m_start.end(), g) - 1;
+    return {static_cast<std::size_t>(it - m_start.begin()), g - *it};
+  }
+
+private:
+  std::vector<std::size_t> m_start{0};
+};
+
+/// Per body that holds triangles of some pair, the grid of its triangles' boxes: the box of the vertices at x (and
+/// at x + dx when `dx` is given: the swept box of a linear motion), inflated by `inflation` metres.
+std::vector<BoxHashGrid> triangle_grids(const std::vector<ContactSurface>& surfaces,
+                                        const std::vector<std::pair<int, int>>& ordered, const Positions& x,
+                                        const Positions* dx, double inflation) {
+  std::vector<BoxHashGrid> grids(surfaces.size());
+  std::vector<bool> needed(surfaces.size(), false);
+  for (const auto& [point_body, triangle_body] : ordered)
+    needed[static_cast<std::size_t>(triangle_body)] = true;
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(inflation);
+  for (std::size_t body = 0; body < surfaces.size(); ++body) {
+    if (!needed[body])
+      continue;
+    std::vector<Eigen::AlignedBox3d> boxes;
+    boxes.reserve(surfaces[body].triangles.size());
+    for (const auto& triangle : surfaces[body].triangles) {
+      Eigen::AlignedBox3d box;
+      for (const std::int32_t v : triangle) {
+        const Eigen::Vector3d& y = x[body][static_cast<std::size_t>(v)];
+        box.extend(y);
+        if (dx != nullptr)
+          box.extend(Eigen::Vector3d(y + (*dx)[body][static_cast<std::size_t>(v)]));
+      }
+      boxes.emplace_back(box.min() - pad, box.max() + pad);
+    }
+    grids[body] = BoxHashGrid(std::move(boxes), inflation);
+  }
+  return grids;
+}
+
+/// Calls visit(point_body, point, triangle_body, triangle) in parallel (visit must be thread-safe) for every point
+/// of every ordered pair whose box `point_box(point_body, point)` meets a triangle box of the other body's grid.
+template <class PointBox, class Visit>
+void visit_candidates(const std::vector<ContactSurface>& surfaces, const std::vector<std::pair<int, int>>& ordered,
+                      const std::vector<BoxHashGrid>& grids, const PointBox& point_box, const Visit& visit) {
+  const PointTasks tasks(surfaces, ordered);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), GRAIN), [&](const auto& range) {
+    std::vector<std::int32_t> found;
+    for (std::size_t g = range.begin(); g != range.end(); ++g) {
+      const auto [o, p] = tasks.locate(g);
+      const auto [point_body, triangle_body] = ordered[o];
+      found.clear();
+      grids[static_cast<std::size_t>(triangle_body)].query(point_box(point_body, p), found);
+      for (const std::int32_t t : found)
+        visit(point_body, static_cast<std::int32_t>(p), triangle_body, t);
+    }
+  });
+}
+
+/// Conservative advancement of one point–triangle pair on the linear trajectories x + α dx over [α₀, α₁]: the
+/// first α there where d reaches its floor min(CCD_SEPARATION · d(0), d̂) (within 1e-3 of the clearance above it,
+/// capped at 10 d̂), α₁ when it does not. Each advance is the clearance left over the motion bound |dp| + max_i |dv_i|
+/// (d is 1-Lipschitz in the point and in each vertex, and a triangle point moves at most as fast as its fastest
+/// vertex), so d stays above the floor. Capping the floor at d̂ makes the answer independent of the sub-steps: a pair
+/// that is no candidate in a sub-step stays farther than d̂ in it. 0 when the pair starts on the triangle.
+double pair_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
+                        double alpha_begin, double alpha_end, double dhat) {
+  const auto distance = [&](double alpha) {
+    return point_triangle_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
+                                         *x[3] + alpha * *dx[3]);
+  };
+  const double d0 = distance(0.0);
+  if (!(d0 > 0.0))
+    return 0.0;
+  const double bound = dx[0]->norm() + std::max({dx[1]->norm(), dx[2]->norm(), dx[3]->norm()});
+  if (bound == 0.0)
+    return alpha_end;
+  // floor = CCD_SEPARATION · min(d₀, 10 d̂) = min(CCD_SEPARATION · d₀, d̂); the tolerance scales with it.
+  const double reference = std::min(d0, dhat / CCD_SEPARATION);
+  const double floor = CCD_SEPARATION * reference;
+  const double tolerance = 1e-3 * (reference - floor);
+  // It converges geometrically towards the first time the floor is reached (or passes α₁ when it is not).
+  constexpr int MAX_ADVANCES = 100;
+  double alpha = alpha_begin;
+  double clearance = alpha_begin == 0.0 ? d0 - floor : distance(alpha_begin) - floor;
+  for (int i = 0; i < MAX_ADVANCES && clearance > tolerance; ++i) {
+    const double advance = clearance / bound;
+    if (alpha + advance >= alpha_end)
+      return alpha_end;
+    alpha += advance;
+    clearance = distance(alpha) - floor;
+  }
+  return alpha; // at the floor: this is the step bound
+}
+
+} // namespace
+
+BodyContactEnergy::BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen::Index total_dofs,
+                                     std::vector<std::pair<int, int>> pairs, ContactParameters parameters)
+    : m_surfaces(std::move(surfaces)), m_total_dofs(total_dofs), m_parameters(parameters) {
+  FRAMESIM_CHECK(parameters.dhat > 0.0 && parameters.stiffness > 0.0, "contact parameters d̂ {}, κ {} must be > 0",
+                 parameters.dhat, parameters.stiffness);
+  FRAMESIM_CHECK(total_dofs >= 0, "total_dofs {}", total_dofs);
+  // Blocks of one frame's DOFs; without bodies any block size works (the pattern is then the diagonal).
+  m_frame_dofs = m_surfaces.empty() ? 1 : kinematics::dof_count(m_surfaces.front().points.map.frame_type());
+  const Eigen::Index n = m_frame_dofs;
+  FRAMESIM_CHECK(total_dofs % n == 0, "{} DOFs are not whole frames of {} DOFs", total_dofs, n);
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges;
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i) {
+    const ContactSurface& s = m_surfaces[i];
+    const kinematics::LinearMap& map = s.points.map;
+    FRAMESIM_CHECK(map.frame_type() == m_surfaces.front().points.map.frame_type(),
+                   "body {} has frame type {}, body 0 {}: all bodies must share one", i,
+                   kinematics::frame_type_name(map.frame_type()),
+                   kinematics::frame_type_name(m_surfaces.front().points.map.frame_type()));
+    FRAMESIM_CHECK(s.points.areas.size() == map.point_count(), "body {}: {} areas for {} collision points", i,
+                   s.points.areas.size(), map.point_count());
+    FRAMESIM_CHECK(s.dof_offset >= 0 && s.dof_offset % n == 0 && s.dof_offset + map.dof_count() <= total_dofs,
+                   "body {}: DOFs [{}, {}) are not whole frames within [0, {})", i, s.dof_offset,
+                   s.dof_offset + map.dof_count(), total_dofs);
+    for (std::size_t t = 0; t < s.triangles.size(); ++t)
+      for (const std::int32_t v : s.triangles[t])
+        FRAMESIM_CHECK(v >= 0 && static_cast<std::size_t>(v) < map.point_count(),
+                       "body {}: triangle {} names point {} of {}", i, t, v, map.point_count());
+    ranges.emplace_back(s.dof_offset, s.dof_offset + map.dof_count());
+    m_frame_offsets.push_back(static_cast<std::int32_t>(s.dof_offset / n));
+  }
+  std::sort(ranges.begin(), ranges.end());
+  for (std::size_t i = 1; i < ranges.size(); ++i)
+    FRAMESIM_CHECK(ranges[i].first >= ranges[i - 1].second, "bodies' DOF ranges [{}, {}) and [{}, {}) overlap",
+                   ranges[i - 1].first, ranges[i - 1].second, ranges[i].first, ranges[i].second);
+  const int bodies = static_cast<int>(m_surfaces.size());
+  for (auto [i, j] : pairs) {
+    FRAMESIM_CHECK(i >= 0 && i < bodies && j >= 0 && j < bodies && i != j,
+                   "contact pair ({}, {}) must name two different bodies of {}", i, j, bodies);
+    m_pairs.emplace_back(std::min(i, j), std::max(i, j));
+  }
+  std::sort(m_pairs.begin(), m_pairs.end());
+  m_pairs.erase(std::unique(m_pairs.begin(), m_pairs.end()), m_pairs.end());
+  for (const auto& [i, j] : m_pairs) {
+    m_ordered_pairs.emplace_back(i, j);
+    m_ordered_pairs.emplace_back(j, i);
+  }
+
+  // The pattern: within each colliding body the frames sharing a point or a triangle; across each pair all frames
+  // that move some collision point (others never get a value).
+  std::vector<std::pair<std::int32_t, std::int32_t>> coupled;
+  std::vector<std::vector<std::int32_t>> used(m_surfaces.size());
+  std::vector<bool> colliding(m_surfaces.size(), false);
+  for (const auto& [i, j] : m_pairs)
+    colliding[static_cast<std::size_t>(i)] = colliding[static_cast<std::size_t>(j)] = true;
+  const auto couple_all = [&](const std::vector<std::int32_t>& frames) {
+    for (std::size_t a = 0; a < frames.size(); ++a)
+      for (std::size_t b = a; b < frames.size(); ++b)
+        coupled.emplace_back(frames[a], frames[b]);
+  };
+  std::vector<std::int32_t> frames;
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i) {
+    if (!colliding[i])
+      continue;
+    const kinematics::LinearMap& map = m_surfaces[i].points.map;
+    const std::int32_t offset = m_frame_offsets[i];
+    for (std::size_t p = 0; p < map.point_count(); ++p) {
+      frames.clear();
+      for (int s = 0; s < map.influence_count(p); ++s)
+        frames.push_back(offset + map.frame(p, s));
+      couple_all(frames);
+      used[i].insert(used[i].end(), frames.begin(), frames.end());
+    }
+    for (const auto& triangle : m_surfaces[i].triangles) {
+      frames.clear();
+      for (const std::int32_t v : triangle)
+        for (int s = 0; s < map.influence_count(static_cast<std::size_t>(v)); ++s)
+          frames.push_back(offset + map.frame(static_cast<std::size_t>(v), s));
+      std::sort(frames.begin(), frames.end());
+      frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+      couple_all(frames);
+    }
+    std::sort(used[i].begin(), used[i].end());
+    used[i].erase(std::unique(used[i].begin(), used[i].end()), used[i].end());
+  }
+  for (const auto& [i, j] : m_pairs)
+    for (const std::int32_t a : used[static_cast<std::size_t>(i)])
+      for (const std::int32_t b : used[static_cast<std::size_t>(j)])
+        coupled.emplace_back(a, b);
+  m_pattern = energy::BlockPattern(static_cast<std::int32_t>(total_dofs / n), m_frame_dofs, coupled);
+  m_positions = m_pattern.assembled_positions();
+}
+
+BodyContactEnergy::Positions BodyContactEnergy::positions(const Eigen::VectorXd& q) const {
+  FRAMESIM_CHECK(q.size() == m_total_dofs, "{} DOFs for a contact term of {}", q.size(), m_total_dofs);
+  FRAMESIM_CHECK(q.allFinite(), "contact positions of non-finite DOFs");
+  Positions x(m_surfaces.size());
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i) {
+    const kinematics::LinearMap& map = m_surfaces[i].points.map;
+    x[i] = map.points(Eigen::VectorXd(q.segment(m_surfaces[i].dof_offset, map.dof_count())));
+  }
+  return x;
+}
+
+std::array<const Eigen::Vector3d*, 4> BodyContactEnergy::vertices(const Positions& x, const Candidate& c) const {
+  const auto pb = static_cast<std::size_t>(c.point_body);
+  const auto tb = static_cast<std::size_t>(c.triangle_body);
+  const auto& triangle = m_surfaces[tb].triangles[static_cast<std::size_t>(c.triangle)];
+  return {&x[pb][static_cast<std::size_t>(c.point)], &x[tb][static_cast<std::size_t>(triangle[0])],
+          &x[tb][static_cast<std::size_t>(triangle[1])], &x[tb][static_cast<std::size_t>(triangle[2])]};
+}
+
+std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const Positions& x, double range) const {
+  const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, x, nullptr, range);
+  tbb::enumerable_thread_specific<std::vector<Candidate>> found;
+  const auto point_box = [&](int body, std::size_t p) {
+    const Eigen::Vector3d& y = x[static_cast<std::size_t>(body)][p];
+    return Eigen::AlignedBox3d(y, y);
+  };
+  visit_candidates(m_surfaces, m_ordered_pairs, grids, point_box,
+                   [&](std::int32_t point_body, std::int32_t point, std::int32_t triangle_body, std::int32_t triangle) {
+                     Candidate c{point_body, point, triangle_body, triangle, 0.0};
+                     const auto v = vertices(x, c);
+                     c.distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]);
+                     if (c.distance < range)
+                       found.local().push_back(c);
+                   });
+  std::vector<Candidate> pairs;
+  for (const std::vector<Candidate>& local : found)
+    pairs.insert(pairs.end(), local.begin(), local.end());
+  std::sort(pairs.begin(), pairs.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.point_body, a.point, a.triangle_body, a.triangle) <
+           std::tie(b.point_body, b.point, b.triangle_body, b.triangle);
+  });
+  return pairs;
+}
+
+double BodyContactEnergy::value(const Eigen::VectorXd& q) const {
+  if (!q.allFinite())
+    return std::numeric_limits<double>::quiet_NaN(); // as the other terms: the solver reports it
+  const Positions x = positions(q);
+  const double dhat = m_parameters.dhat;
+  double sum = 0.0;
+  for (const Candidate& c : close_pairs(x, dhat)) {
+    if (!(c.distance > 0.0))
+      return std::numeric_limits<double>::infinity();
+    sum += m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)] *
+           barrier(c.distance, dhat);
+  }
+  return m_parameters.stiffness * sum;
+}
+
+std::vector<Eigen::Matrix<double, 12, 1>> BodyContactEnergy::pair_gradients(const Positions& x,
+                                                                            const std::vector<Candidate>& pairs) const {
+  std::vector<Vector12> g(pairs.size(), Vector12::Zero());
+  const double dhat = m_parameters.dhat;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const Candidate& c = pairs[k];
+      if (!(c.distance > 0.0))
+        continue; // on the triangle: E = +inf, no derivative
+      const auto v = vertices(x, c);
+      const PointTriangleDistance d = point_triangle_distance(*v[0], *v[1], *v[2], *v[3], false);
+      const double weight =
+          m_parameters.stiffness *
+          m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
+      g[k] = weight * barrier_first_derivative(d.value, dhat) * d.gradient;
+    }
+  });
+  return g;
+}
+
+Eigen::VectorXd BodyContactEnergy::gradient(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(m_total_dofs);
+  add_gradient(q, 1.0, g);
+  return g;
+}
+
+BodyContactEnergy::Forces BodyContactEnergy::forces(const Eigen::VectorXd& q) const {
+  const Positions x = positions(q);
+  const std::vector<Candidate> pairs = close_pairs(x, m_parameters.dhat);
+  const std::vector<Vector12> g = pair_gradients(x, pairs);
+  Forces out;
+  out.on_points.resize(m_surfaces.size());
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i)
+    out.on_points[i].assign(m_surfaces[i].points.size(), Eigen::Vector3d::Zero());
+  out.totals.assign(m_surfaces.size(), Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const Candidate& c = pairs[k];
+    if (c.distance > 0.0)
+      ++out.active;
+    const auto pb = static_cast<std::size_t>(c.point_body);
+    const auto tb = static_cast<std::size_t>(c.triangle_body);
+    const auto& triangle = m_surfaces[tb].triangles[static_cast<std::size_t>(c.triangle)];
+    out.on_points[pb][static_cast<std::size_t>(c.point)] -= g[k].segment<3>(0);
+    for (int v = 0; v < 3; ++v)
+      out.on_points[tb][static_cast<std::size_t>(triangle[static_cast<std::size_t>(v)])] -= g[k].segment<3>(3 + 3 * v);
+  }
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i)
+    for (const Eigen::Vector3d& f : out.on_points[i])
+      out.totals[i] += f;
+  return out;
+}
+
+void BodyContactEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
+  FRAMESIM_CHECK(g.size() == m_total_dofs, "gradient of {} entries for a contact term of {}", g.size(), m_total_dofs);
+  if (!q.allFinite()) {
+    g.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return;
+  }
+  const Forces f = forces(q);
+  for (std::size_t i = 0; i < m_surfaces.size(); ++i) {
+    const kinematics::LinearMap& map = m_surfaces[i].points.map;
+    auto body_g = g.segment(m_surfaces[i].dof_offset, map.dof_count());
+    for (std::size_t p = 0; p < f.on_points[i].size(); ++p)
+      if (!f.on_points[i][p].isZero(0.0))
+        map.add_point_transpose_times(p, -weight * f.on_points[i][p], body_g);
+  }
+}
+
+bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) const {
+  if (!q.allFinite()) {
+    m_blocks.assign(m_pattern.value_count(), std::numeric_limits<double>::quiet_NaN());
+    return true;
+  }
+  const Positions x = positions(q);
+  const std::vector<Candidate> pairs = close_pairs(x, m_parameters.dhat);
+  m_blocks.assign(m_pattern.value_count(), 0.0);
+  if (pairs.empty())
+    return false;
+  const double dhat = m_parameters.dhat;
+  std::vector<Matrix12> K(pairs.size(), Matrix12::Zero());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 16), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const Candidate& c = pairs[k];
+      if (!(c.distance > 0.0))
+        continue;
+      const auto v = vertices(x, c);
+      const PointTriangleDistance d = point_triangle_distance(*v[0], *v[1], *v[2], *v[3], true);
+      const double weight =
+          m_parameters.stiffness *
+          m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
+      const Matrix12 exact = weight * (barrier_second_derivative(d.value, dhat) * d.gradient * d.gradient.transpose() +
+                                       barrier_first_derivative(d.value, dhat) * d.hessian);
+      K[k] = project ? project_psd12(exact) : Matrix12(0.5 * (exact + exact.transpose()));
+    }
+  });
+  // Serial scatter over the (few) active pairs: J_pair = [J_p; J_a; J_b; J_c], one 12×n column block per frame
+  // moving any of the four points (a frame may move several of them), then J_fᵀ K J_g into block (f, g).
+  const int n = m_frame_dofs;
+  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  using Column = Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, kinematics::MAX_FRAME_DOFS>;
+  std::vector<std::int32_t> frames;
+  std::vector<Column> columns;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (K[k].isZero(0.0))
+      continue;
+    const Candidate& c = pairs[k];
+    const auto tb = static_cast<std::size_t>(c.triangle_body);
+    const auto& triangle = m_surfaces[tb].triangles[static_cast<std::size_t>(c.triangle)];
+    const std::array<std::pair<std::size_t, std::size_t>, 4> corners{
+        {{static_cast<std::size_t>(c.point_body), static_cast<std::size_t>(c.point)},
+         {tb, static_cast<std::size_t>(triangle[0])},
+         {tb, static_cast<std::size_t>(triangle[1])},
+         {tb, static_cast<std::size_t>(triangle[2])}}};
+    frames.clear();
+    columns.clear();
+    for (std::size_t corner = 0; corner < 4; ++corner) {
+      const auto [body, point] = corners[corner];
+      const kinematics::LinearMap& map = m_surfaces[body].points.map;
+      for (int s = 0; s < map.influence_count(point); ++s) {
+        const std::int32_t frame = m_frame_offsets[body] + map.frame(point, s);
+        const auto it = std::find(frames.begin(), frames.end(), frame);
+        std::size_t column = static_cast<std::size_t>(it - frames.begin());
+        if (it == frames.end()) {
+          frames.push_back(frame);
+          columns.push_back(Column::Zero(12, n));
+        }
+        columns[column].middleRows<3>(static_cast<Eigen::Index>(3 * corner)) += map.point_block(point, s);
+      }
+    }
+    for (std::size_t b = 0; b < frames.size(); ++b) {
+      const Column KJb = K[k].lazyProduct(columns[b]); // small: no GEMM blocking
+      for (std::size_t a = 0; a < frames.size(); ++a) {
+        const std::int64_t block = m_pattern.block(frames[a], frames[b]);
+        FRAMESIM_DCHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frames[a], frames[b]);
+        Eigen::Map<Eigen::MatrixXd> target(m_blocks.data() + static_cast<std::size_t>(block) * n2, n, n);
+        target.noalias() += columns[a].transpose().lazyProduct(KJb);
+      }
+    }
+  }
+  return true;
+}
+
+Eigen::SparseMatrix<double> BodyContactEnergy::hessian_pattern() const {
+  const std::vector<double> zeros(m_pattern.value_count(), 0.0);
+  Eigen::SparseMatrix<double> H = m_pattern.assemble(zeros);
+  H.makeCompressed();
+  return H;
+}
+
+Eigen::SparseMatrix<double> BodyContactEnergy::assembled_hessian(const Eigen::VectorXd& q, bool project) const {
+  hessian_blocks(q, project);
+  Eigen::SparseMatrix<double> H = m_pattern.assemble(m_blocks);
+  H.makeCompressed();
+  return H;
+}
+
+Eigen::SparseMatrix<double> BodyContactEnergy::hessian(const Eigen::VectorXd& q) const {
+  return assembled_hessian(q, true);
+}
+
+Eigen::SparseMatrix<double> BodyContactEnergy::unprojected_hessian(const Eigen::VectorXd& q) const {
+  return assembled_hessian(q, false);
+}
+
+void BodyContactEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent /*tangent*/, double weight,
+                                           std::span<const std::int32_t> slots, std::span<double> values) const {
+  FRAMESIM_CHECK(slots.size() == m_positions.size(), "{} slots for a contact pattern of {} entries", slots.size(),
+                 m_positions.size());
+  if (!hessian_blocks(q, true))
+    return;
+  for (std::size_t v = 0; v < m_blocks.size(); ++v) {
+    const std::int32_t slot = slots[static_cast<std::size_t>(m_positions[v])];
+    if (slot >= 0 && m_blocks[v] != 0.0)
+      values[static_cast<std::size_t>(slot)] += weight * m_blocks[v];
+  }
+}
+
+double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
+  if (m_ordered_pairs.empty())
+    return 1.0;
+  if (!q.allFinite() || !dq.allFinite())
+    return 0.0; // no step along a broken direction
+  const Positions x = positions(q);
+  const Positions dx = positions(dq);
+  // Swept boxes much longer than the triangles would make the grid's cells huge and the broad phase quadratic, so
+  // the step is cut into K sub-steps whose sweeps are about four triangle boxes long (K <= MAX_INTERVALS: a
+  // measured balance between the cells a sweep spans and the grids built), taken in order: the first sub-step in
+  // which some pair reaches its floor holds the bound, later ones are never built.
+  constexpr int MAX_INTERVALS = 16;
+  double longest = 0.0;
+  double extent = 0.0;
+  std::size_t triangles = 0;
+  for (const auto& [point_body, triangle_body] : m_ordered_pairs) {
+    for (const Eigen::Vector3d& d : dx[static_cast<std::size_t>(point_body)])
+      longest = std::max(longest, d.norm());
+    for (const auto& triangle : m_surfaces[static_cast<std::size_t>(triangle_body)].triangles) {
+      Eigen::AlignedBox3d box;
+      for (const std::int32_t v : triangle)
+        box.extend(x[static_cast<std::size_t>(triangle_body)][static_cast<std::size_t>(v)]);
+      extent += box.sizes().maxCoeff() + 2.0 * m_parameters.dhat;
+      ++triangles;
+    }
+  }
+  if (triangles == 0 || longest == 0.0)
+    return 1.0;
+  extent /= static_cast<double>(triangles);
+  const int intervals = static_cast<int>(std::clamp(std::ceil(longest / (4.0 * extent)), 1.0, double{MAX_INTERVALS}));
+  Positions y = x;
+  Positions step = dx;
+  for (std::vector<Eigen::Vector3d>& body : step)
+    for (Eigen::Vector3d& d : body)
+      d /= intervals;
+  for (int k = 0; k < intervals; ++k) {
+    const double alpha_begin = static_cast<double>(k) / intervals;
+    const double alpha_end = k + 1 == intervals ? 1.0 : static_cast<double>(k + 1) / intervals;
+    for (std::size_t i = 0; i < y.size(); ++i)
+      for (std::size_t p = 0; p < y[i].size(); ++p)
+        y[i][p] = x[i][p] + alpha_begin * dx[i][p];
+    const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, y, &step, m_parameters.dhat);
+    tbb::enumerable_thread_specific<double> alpha(alpha_end);
+    const auto point_box = [&](int body, std::size_t p) {
+      const Eigen::Vector3d& start = y[static_cast<std::size_t>(body)][p];
+      Eigen::AlignedBox3d box(start, start);
+      box.extend(Eigen::Vector3d(start + step[static_cast<std::size_t>(body)][p]));
+      return box;
+    };
+    visit_candidates(
+        m_surfaces, m_ordered_pairs, grids, point_box,
+        [&](std::int32_t point_body, std::int32_t point, std::int32_t triangle_body, std::int32_t triangle) {
+          const Candidate c{point_body, point, triangle_body, triangle, 0.0};
+          double& local = alpha.local();
+          if (local > alpha_begin) // else this sub-step already holds the bound (no pair gives less)
+            local = std::min(
+                local, pair_advancement(vertices(x, c), vertices(dx, c), alpha_begin, alpha_end, m_parameters.dhat));
+        });
+    double result = alpha_end;
+    for (const double a : alpha)
+      result = std::min(result, a);
+    if (result < alpha_end)
+      return result;
+  }
+  return 1.0;
+}
+
+double BodyContactEnergy::min_distance(const Eigen::VectorXd& q, double range) const {
+  FRAMESIM_CHECK(range > 0.0, "min_distance range {} must be > 0", range);
+  const Positions x = positions(q);
+  double closest = std::numeric_limits<double>::infinity();
+  if (std::isfinite(range)) {
+    for (const Candidate& c : close_pairs(x, range))
+      closest = std::min(closest, c.distance);
+    return closest;
+  }
+  // Every pair: no broad phase can bound an infinite range.
+  for (const auto& [point_body, triangle_body] : m_ordered_pairs) {
+    const ContactSurface& triangles = m_surfaces[static_cast<std::size_t>(triangle_body)];
+    for (std::size_t p = 0; p < x[static_cast<std::size_t>(point_body)].size(); ++p)
+      for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
+        const Candidate c{point_body, static_cast<std::int32_t>(p), triangle_body, static_cast<std::int32_t>(t), 0.0};
+        const auto v = vertices(x, c);
+        closest = std::min(closest, point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]));
+      }
+  }
+  return closest;
+}
+
+} // namespace framesim::contact

@@ -1,0 +1,128 @@
+#pragma once
+/// Contact between the surfaces of different bodies: IPC's point–triangle barrier.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/contact/contact_surface.hpp"
+#include "framesim/contact/obstacle_contact_energy.hpp"
+#include "framesim/energy/block_pattern.hpp"
+#include "framesim/energy/energy_term.hpp"
+
+namespace framesim::contact {
+
+/// E(q) = κ Σ_{(A,B) ∈ pairs} [ Σ_{p ∈ A} Σ_{t ∈ B} a_p b(d(x_p, t)) + Σ_{p ∈ B} Σ_{t ∈ A} a_p b(d(x_p, t)) ]: the
+/// IPC barrier (contact/barrier.hpp; Li et al. 2020, eq. 6) on the unsigned distance d (point_triangle_distance())
+/// from each collision point x_p of one body to each surface triangle t of the other, weighted by the point's area
+/// a_p as in ObstacleContactEnergy; only pairs closer than d̂ contribute. q is the stacked DOF vector of all bodies
+/// (total_dofs entries), body i's DOFs at surfaces[i].dof_offset. Edge–edge contact is not modelled: a point
+/// sampling that is dense compared with the triangles keeps edges from crossing.
+///
+/// Gradient: per active pair the 12 derivatives κ a_p b'(d) ∇d over [x_p, x_a, x_b, x_c], mapped by the points'
+/// Jacobians. Hessian: per active pair J_pairᵀ K J_pair with K = κ a_p (b'' ∇d ∇dᵀ + b' ∇²d), 12×12, projected to
+/// PSD (b' < 0 makes the ∇²d part indefinite), so Newton's direction is a descent one. Pairs are found by a
+/// uniform hash grid over the triangles' boxes inflated by d̂ (BoxHashGrid), rebuilt from the current positions at
+/// every call: near-linear in #points + #triangles. max_step() is the continuous collision bound of the line
+/// search (conservative advancement on every pair whose swept boxes come within d̂), so no iterate moves a point
+/// through a triangle.
+class BodyContactEnergy final : public energy::EnergyTerm {
+public:
+  /// `surfaces`: the bodies, all with the same frame type, areas matching points, triangle indices in range, DOF
+  /// ranges [dof_offset, dof_offset + points.map.dof_count()) disjoint, within [0, total_dofs) and aligned to whole
+  /// frames. `pairs`: unordered body index pairs that collide (i != j; duplicates merged). `parameters`: d̂ and κ
+  /// > 0 are used, friction_smoothing is unused for now. Violations throw InternalError (the scene layer validates
+  /// user values).
+  BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen::Index total_dofs,
+                    std::vector<std::pair<int, int>> pairs, ContactParameters parameters);
+
+  [[nodiscard]] Eigen::Index dof_count() const override { return m_total_dofs; }
+  /// E(q), joules; +inf when a point is on a triangle of the other body (d = 0). Non-finite q gives NaN here, NaN
+  /// gradients and Hessian values and a zero max_step() (so the solver reports it); forces() and min_distance()
+  /// require finite q (InternalError).
+  [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override;
+  void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const override;
+  /// Fixed, independent of q: dense blocks between the (point-influencing) frames of the two bodies of every
+  /// colliding pair, and within a body every frame pair that shares a triangle or a collision point.
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
+  /// The PSD-projected Hessian's values (`tangent` is ignored: the pair blocks are always projected).
+  void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override;
+  /// Largest α ∈ [0, 1] such that every point–triangle pair keeps, along the straight motion q + α' dq,
+  /// α' ∈ [0, α], a distance >= min(CCD_SEPARATION · d₀, d̂), d₀ its distance at q (pairs starting farther than
+  /// 10 d̂ may come as close as d̂, where the barrier is still zero): conservative advancement with the bound
+  /// |Δd| <= (|dx_p| + max_i |dx_i|) Δα on every pair whose swept boxes come within d̂. Long sweeps are cut into
+  /// sub-steps about four triangle boxes long (at most 16), broad-phased in order, so the cost stays near-linear.
+  /// 0 when a pair starts at distance 0.
+  [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
+
+  /// The exact Hessian, pair blocks not projected (same pattern as hessian()): for derivative tests and
+  /// diagnostics, not for Newton (indefinite).
+  [[nodiscard]] Eigen::SparseMatrix<double> unprojected_hessian(const Eigen::VectorXd& q) const;
+
+  /// Smallest point–triangle distance over all colliding body pairs (metres), looking only at pairs closer than
+  /// `range` (metres > 0; pairs farther report as +inf, so +inf when none is within range). An infinite `range`
+  /// checks every pair: O(#points · #triangles).
+  [[nodiscard]] double min_distance(const Eigen::VectorXd& q, double range) const;
+  /// min_distance() within d̂.
+  [[nodiscard]] double min_distance(const Eigen::VectorXd& q) const { return min_distance(q, m_parameters.dhat); }
+
+  /// Contact forces at a state.
+  struct Forces {
+    /// #bodies × #points of the body, N: −∂E/∂x_p, the point's own barrier forces plus its share as a triangle
+    /// vertex of the other body's points.
+    std::vector<std::vector<Eigen::Vector3d>> on_points;
+    std::vector<Eigen::Vector3d> totals; ///< #bodies, N: the sum over the body's points
+    std::int64_t active = 0;             ///< point–triangle pairs closer than d̂
+  };
+  /// The forces at `q` (Σ totals = 0: action and reaction).
+  [[nodiscard]] Forces forces(const Eigen::VectorXd& q) const;
+
+  [[nodiscard]] const std::vector<ContactSurface>& surfaces() const { return m_surfaces; }
+  [[nodiscard]] const std::vector<std::pair<int, int>>& pairs() const { return m_pairs; }
+  [[nodiscard]] const ContactParameters& parameters() const { return m_parameters; }
+
+private:
+  /// A point of one body close to a triangle of another.
+  struct Candidate {
+    std::int32_t point_body = 0;
+    std::int32_t point = 0;
+    std::int32_t triangle_body = 0;
+    std::int32_t triangle = 0;
+    double distance = 0.0; ///< metres
+  };
+  using Positions = std::vector<std::vector<Eigen::Vector3d>>; ///< #bodies × #points, metres
+
+  [[nodiscard]] Positions positions(const Eigen::VectorXd& q) const;
+  /// The point–triangle pairs closer than `range` (finite, > 0), sorted (point body, point, triangle body,
+  /// triangle) so that sums over them are deterministic.
+  [[nodiscard]] std::vector<Candidate> close_pairs(const Positions& x, double range) const;
+  /// The vertices of a pair: x_p, x_a, x_b, x_c.
+  [[nodiscard]] std::array<const Eigen::Vector3d*, 4> vertices(const Positions& x, const Candidate& c) const;
+  /// ∂E/∂[x_p, x_a, x_b, x_c] of each close pair (12 each), in close_pairs() order.
+  [[nodiscard]] std::vector<Eigen::Matrix<double, 12, 1>> pair_gradients(const Positions& x,
+                                                                         const std::vector<Candidate>& pairs) const;
+  /// The Hessian's block values (m_pattern layout) into m_blocks, PSD-projected pair blocks when `project`;
+  /// false when no pair is active (all zero).
+  bool hessian_blocks(const Eigen::VectorXd& q, bool project) const;
+  [[nodiscard]] Eigen::SparseMatrix<double> assembled_hessian(const Eigen::VectorXd& q, bool project) const;
+
+  std::vector<ContactSurface> m_surfaces;
+  Eigen::Index m_total_dofs = 0;
+  std::vector<std::pair<int, int>> m_pairs;         ///< sorted (i < j), unique
+  std::vector<std::pair<int, int>> m_ordered_pairs; ///< (point body, triangle body), both directions of m_pairs
+  ContactParameters m_parameters;
+  int m_frame_dofs = 0;                      ///< n, DOFs per frame
+  std::vector<std::int32_t> m_frame_offsets; ///< #bodies, global index of each body's frame 0
+  energy::BlockPattern m_pattern;
+  std::vector<std::int32_t> m_positions; ///< block value → index in the assembled pattern
+  mutable std::vector<double> m_blocks;  ///< workspace: block values
+};
+
+} // namespace framesim::contact

@@ -1,0 +1,151 @@
+// Several bodies in one solve (scene::World): a cube dropped onto a block resting on the ground never enters it
+// (every collision point of each body checked against the other's deformed surface at every step), comes to rest
+// on it with its weight carried; world files report bad input by key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "framesim/image/winding_number.hpp"
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/world.hpp"
+#include "framesim/scene/world_scene.hpp"
+#include "scene/scene_test_util.hpp"
+
+namespace framesim::scene {
+namespace {
+
+nlohmann::json box_body(const std::string& name, const Eigen::Vector3d& min, const Eigen::Vector3d& max, double E) {
+  return {{"name", name},
+          {"grid",
+           {{"voxel_size", 0.01},
+            {"bounds", {{"min", {min.x(), min.y(), min.z()}}, {"max", {max.x(), max.y(), max.z()}}}}}},
+          {"materials", {{{"name", "m"}, {"E", E}, {"nu", 0.3}, {"rho", 1000}}}},
+          {"shapes",
+           {{{"type", "box"},
+             {"min", {min.x(), min.y(), min.z()}},
+             {"max", {max.x(), max.y(), max.z()}},
+             {"material", "m"}}}},
+          {"frames", {{"count", 4}}},
+          {"model", {{"frame_type", "affine"}}},
+          {"loads", {{{"type", "gravity"}, {"acceleration", {0, 0, -9.81}}}}}};
+}
+
+/// A 0.1 × 0.1 × 0.04 m base 0.5 mm above the ground and a 6 cm cube 1 cm above it.
+nlohmann::json two_blocks(int steps) {
+  return {{"bodies",
+           {box_body("base", {0, 0, 0.0005}, {0.1, 0.1, 0.0405}, 1e5),
+            box_body("cube", {0.02, 0.02, 0.0505}, {0.08, 0.08, 0.1105}, 1e6)}},
+          {"contact",
+           {{"friction", 0.5},
+            {"dhat", 2e-4},
+            {"obstacles", {{{"type", "plane"}, {"name", "ground"}, {"normal", {0, 0, 1}}}}}}},
+          {"analysis", {{"type", "dynamic"}, {"steps", steps}, {"time_step", 0.005}}}};
+}
+
+struct Built {
+  WorldScene scene;
+  std::vector<std::unique_ptr<Precomputation>> pre;
+  std::unique_ptr<World> world;
+};
+
+std::unique_ptr<Built> build(const nlohmann::json& doc) {
+  auto b = std::make_unique<Built>();
+  b->scene = parse_world(doc.dump(), "world_test.json");
+  std::vector<const Precomputation*> pointers;
+  for (const Scene& body : b->scene.bodies) {
+    b->pre.push_back(std::make_unique<Precomputation>(precompute(body)));
+    pointers.push_back(b->pre.back().get());
+  }
+  b->world = std::make_unique<World>(b->scene, pointers);
+  return b;
+}
+
+/// Body b's deformed collision surface (points and triangles) at the world's state.
+image::TriangleMesh deformed_surface(const World& world, std::size_t b) {
+  const contact::ContactSurface& s = world.body_contact()->surfaces()[b];
+  image::TriangleMesh mesh;
+  mesh.vertices = s.points.map.points(world.body(b).q());
+  mesh.triangles = s.triangles;
+  return mesh;
+}
+
+TEST(World, ACubeDroppedOnABlockNeverEntersItAndComesToRestOnIt) {
+  const int steps = 70;
+  const auto b = build(two_blocks(steps));
+  World& world = *b->world;
+  ASSERT_EQ(world.body_count(), 2u);
+  ASSERT_NE(world.body_contact(), nullptr);
+  bool touched = false;
+  for (int s = 0; s < steps; ++s) {
+    const WorldStepReport r = world.step();
+    ASSERT_TRUE(r.ok()) << "step " << r.step << ": " << r.solve.summary();
+    EXPECT_GT(r.min_body_distance, 0.0) << "step " << r.step;
+    touched = touched || std::isfinite(r.min_body_distance);
+    for (const StepReport& body : r.bodies)
+      ASSERT_GT(body.min_contact_distance, 0.0) << "step " << r.step; // both above the ground
+    // No collision point of either body inside the other's closed deformed surface (winding number < ½).
+    for (std::size_t a = 0; a < 2; ++a) {
+      const image::TriangleMesh other = deformed_surface(world, 1 - a);
+      const std::vector<Eigen::Vector3d> points = deformed_surface(world, a).vertices;
+      const std::vector<double> w = image::winding_numbers(other, points);
+      for (std::size_t p = 0; p < w.size(); ++p)
+        ASSERT_LT(w[p], 0.5) << "step " << r.step << ": point " << p << " of body " << a << " is inside the other";
+    }
+  }
+  EXPECT_TRUE(touched);
+  // At rest: the cube's weight (0.216 kg) carried by the base, the ground carrying both (0.616 kg).
+  const contact::BodyContactEnergy::Forces between = world.body_contact()->forces(world.q());
+  const double cube = 0.06 * 0.06 * 0.06 * 1000 * 9.81, base = 0.1 * 0.1 * 0.04 * 1000 * 9.81;
+  EXPECT_NEAR(between.totals[1].z(), cube, 0.02 * cube);
+  EXPECT_NEAR(between.totals[0].z(), -cube, 0.02 * cube);
+  EXPECT_NEAR(world.body(0).contact_forces().total_normal.z(), cube + base, 0.02 * (cube + base));
+  EXPECT_LT(world.body(1).kinetic_energy(), 1e-4);
+}
+
+TEST(World, BadWorldFilesAreReportedByKey) {
+  using testing::scene_error;
+  const auto error = [](const nlohmann::json& doc) -> std::string {
+    try {
+      (void)parse_world(doc.dump(), "world.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    ADD_FAILURE() << "accepted: " << doc.dump();
+    return {};
+  };
+  nlohmann::json doc = two_blocks(1);
+  doc["bodies"] = nlohmann::json::array();
+  EXPECT_HAS(error(doc), "/bodies");
+  doc = two_blocks(1);
+  doc["bodies"][1]["name"] = "base";
+  EXPECT_HAS(error(doc), "duplicate body name \"base\"");
+  doc = two_blocks(1);
+  doc["bodies"][0]["analysis"] = {{"type", "static"}};
+  EXPECT_HAS(error(doc), "/bodies/0/analysis");
+  doc = two_blocks(1);
+  doc["bodies"][1]["grid"]["voxel_size"] = -1;
+  EXPECT_HAS(error(doc), "/bodies/1");
+  doc = two_blocks(1);
+  doc["bodies"][0] = {{"name", "base"}, {"scene", "no_such_file.json"}};
+  EXPECT_HAS(error(doc), "no_such_file.json");
+  doc = two_blocks(1);
+  doc["contact"]["between_bodies"] = "yes";
+  EXPECT_HAS(error(doc), "/contact/between_bodies");
+}
+
+TEST(World, BodiesStartingInsideEachOtherAreAnInputError) {
+  nlohmann::json doc = two_blocks(1);
+  doc["bodies"][1] = box_body("cube", {0.02, 0.02, 0.0305}, {0.08, 0.08, 0.0905}, 1e6); // 1 cm into the base
+  try {
+    (void)build(doc);
+    ADD_FAILURE() << "overlapping bodies were accepted";
+  } catch (const InputError& e) {
+    EXPECT_HAS(e.what(), "starts inside body");
+  }
+}
+
+} // namespace
+} // namespace framesim::scene
