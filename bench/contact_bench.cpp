@@ -1,7 +1,7 @@
 // The Contact issue's cost target: the drop scene with about 2,000 collision points and 10 affine frames per body,
 // one step with contact against the same step without it. Two worlds of two bodies each (a 0.2 × 0.2 × 0.04 m base
-// on the ground and a 0.1 m cube resting on it, voxel 1 cm, boundary points with subdivision 2, elastons): "contact"
-// steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every line
+// on the ground and a 0.1 m cube resting on it, voxel 1 cm, voxel-boundary corner points (1,724 in all), elastons):
+// "contact" steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every line
 // search); "free" steps the same bodies with no contact at all, falling. Reported per step and, through the
 // counters, per Newton iteration (contact steps take more iterations than free fall).
 //
@@ -48,7 +48,7 @@ std::unique_ptr<Model> build(bool contact) {
   if (contact)
     doc["contact"] = {{"friction", 0.5},
                       {"dhat", 2e-4},
-                      {"points", {{"source", "boundary"}, {"subdivision", 2}}},
+                      {"points", {{"source", "boundary"}, {"subdivision", 1}}},
                       {"obstacles", {{{"type", "plane"}, {"name", "ground"}, {"normal", {0, 0, 1}}}}}};
   else
     doc["contact"] = {{"between_bodies", false}};

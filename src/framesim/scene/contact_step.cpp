@@ -9,6 +9,13 @@
 
 namespace framesim::scene {
 
+double max_motion(const kinematics::LinearMap& map, const Eigen::VectorXd& dq) {
+  double largest = 0.0;
+  for (const Eigen::Vector3d& d : map.points(dq)) // x is linear in q: the points of dq are the displacements
+    largest = std::max(largest, d.norm());
+  return largest;
+}
+
 solve::SolveReport solve_with_contact(const energy::ReducedObjective& objective, const ContactSolveHooks& hooks,
                                       double from_time, double to_time, const Eigen::VectorXd& q_previous, bool capped,
                                       const solve::NewtonOptions& options, solve::LinearSolver& solver,
@@ -39,6 +46,17 @@ solve::SolveReport solve_with_contact(const energy::ReducedObjective& objective,
     q_reduced = q_n;
     if (admissible(q_n))
       q_reduced.noalias() += objective.max_step(q_n, towards) * towards;
+  }
+  solve::NewtonOptions newton_options = options;
+  if (hooks.point_motion && hooks.dhat > 0.0) {
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(objective.size());
+    const Eigen::VectorXd offset = objective.to_full(zero);
+    const auto previous = options.step_converged;
+    newton_options.step_converged = [&hooks, &objective, offset, previous](const Eigen::VectorXd& dq) {
+      // The full step: zero at the fixed DOFs.
+      const Eigen::VectorXd full_dq = objective.to_full(dq) - offset;
+      return (previous && previous(dq)) || hooks.point_motion(full_dq) <= CONVERGED_MOTION * hooks.dhat;
+    };
   }
   constexpr int MAX_SUBSTEPS = 64;
   double reached = from_time;
@@ -71,7 +89,7 @@ solve::SolveReport solve_with_contact(const energy::ReducedObjective& objective,
     }
     previous_solution = q_reduced;
     q_reduced = start;
-    report = solve::newton(objective, q_reduced, options, &solver, &workspace);
+    report = solve::newton(objective, q_reduced, newton_options, &solver, &workspace);
     if (next == to_time || !(report.converged() || (capped && report.status == solve::SolveStatus::MAX_ITERATIONS)))
       return report;
     previous_time = reached;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "framesim/energy/reduced_objective.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/solve/linear_solver.hpp"
 #include "framesim/solve/newton.hpp"
 
@@ -20,7 +21,16 @@ struct ContactSolveHooks {
   /// collision detection); empty: no bodies to pass through.
   std::function<double(const Eigen::VectorXd& q, const Eigen::VectorXd& dq)> move_bound;
   double dhat = 0.0; ///< the barrier's reach, metres
+  /// The largest displacement of any collision point for a step dq of the full DOFs (metres): Newton has converged
+  /// once its step moves no point by more than CONVERGED_MOTION × d̂. Empty: only the solver's own criteria.
+  std::function<double(const Eigen::VectorXd& dq)> point_motion;
 };
+
+/// Newton's step criterion with contact: no collision point moves by more than this fraction of d̂.
+inline constexpr double CONVERGED_MOTION = 1e-3;
+
+/// The largest displacement (metres) of the points of `map` for a step `dq` of its DOFs (x is linear in q).
+[[nodiscard]] double max_motion(const kinematics::LinearMap& map, const Eigen::VectorXd& dq);
 
 /// Newton on `objective` (the reduced objective of one body or of several stacked, whose fixed values are this
 /// step's) from `q_reduced` (updated in place) for the step from `from_time` to `to_time`, with the contact of

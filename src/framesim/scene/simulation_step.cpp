@@ -56,6 +56,7 @@ solve::SolveReport Simulation::solve_step(double time, const solve::NewtonOption
   hooks.set_time = [this](double t) { m_contact->set_time(t); };
   hooks.min_obstacle_distance = [this](const Eigen::VectorXd& q) { return m_contact->min_distance(q); };
   hooks.dhat = m_contact->parameters().dhat;
+  hooks.point_motion = [this](const Eigen::VectorXd& dq) { return max_motion(m_contact->points().map, dq); };
   const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
   return solve_with_contact(*m_reduced, hooks, m_time, time, m_q, capped, options, m_solver, m_newton, q_reduced,
                             substeps);

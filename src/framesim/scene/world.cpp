@@ -167,6 +167,17 @@ WorldStepReport World::step() {
   }
   if (!std::isfinite(hooks.dhat))
     hooks.dhat = 0.0;
+  hooks.point_motion = [this](const Eigen::VectorXd& dq) {
+    double largest = 0.0;
+    for (std::size_t b = 0; b < m_bodies.size(); ++b) {
+      const Eigen::VectorXd segment = dq.segment(m_offsets[b], m_bodies[b]->dof_count());
+      if (const contact::ObstacleContactEnergy* c = m_bodies[b]->contact())
+        largest = std::max(largest, max_motion(c->points().map, segment));
+      if (m_body_contact)
+        largest = std::max(largest, max_motion(m_body_contact->surfaces()[b].points.map, segment));
+    }
+    return largest;
+  };
   const AnalysisSpec& analysis = m_world->bodies.front().simulation.analysis;
   const bool capped = analysis.accept_iteration_cap;
   report.solve = solve_with_contact(*m_reduced, hooks, from, report.time, q_previous, capped, options, m_solver,

@@ -242,7 +242,8 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     }
     // The full Newton step estimates the distance to the solution: once it is below the tolerance the iterate is
     // converged even when the line search shortened it (at round-off level the energy barely changes).
-    if (dq.norm() <= options.step_tolerance * std::max(1.0, q.norm())) {
+    if (dq.norm() <= options.step_tolerance * std::max(1.0, q.norm()) ||
+        (options.step_converged && options.step_converged(dq))) {
       report.status = SolveStatus::CONVERGED_STEP;
       return report;
     }

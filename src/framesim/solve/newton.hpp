@@ -1,6 +1,7 @@
 #pragma once
 /// Newton's method with backtracking line search on an Objective (static equilibrium, implicit steps).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,11 @@ struct NewtonOptions {
   /// LinearSolver::set_lagged_factorization: on systems of 1,000+ unknowns, CG preconditioned by the last
   /// factorisation instead of a factorisation per iteration (refreshed when CG slows down).
   bool lagged_factorization = true;
+  /// An extra step criterion (empty: none): converged (CONVERGED_STEP) once the full Newton step Δq satisfies it,
+  /// e.g. contact's "no collision point moves by more than a fraction of d̂" (IPC's displacement criterion), where
+  /// projected barrier Hessians converge linearly and the relative step_tolerance would take hundreds of
+  /// iterations for sub-micrometre motions.
+  std::function<bool(const Eigen::VectorXd& dq)> step_converged;
 };
 
 enum class SolveStatus {
