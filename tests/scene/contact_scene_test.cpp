@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation.hpp"
 #include "scene/scene_test_util.hpp"
+#include "support/paths.hpp"
 
 namespace framesim::scene {
 namespace {
@@ -193,6 +195,49 @@ TEST(ContactScene, AKinematicSphereIsFollowedInSubStepsAndItsReactionGrowsWithDe
     previous = force;
   }
   EXPECT_GT(substeps, 1);
+}
+
+TEST(ContactScene, AMeshObstacleHoldsTheBlockLikeTheAnalyticBox) {
+  // A 0.3 × 0.3 × 0.1 m slab written as an OBJ and read as a mesh obstacle (its signed distance grid), against the
+  // same slab as an analytic box: the block rests on both at the same height.
+  const auto dir = testing::fresh_temp_dir();
+  {
+    std::ofstream obj(dir / "slab.obj");
+    const double lo[3] = {-0.1, -0.1, -0.1}, hi[3] = {0.2, 0.2, 0.0};
+    for (int k = 0; k < 8; ++k)
+      obj << "v " << ((k & 1) ? hi[0] : lo[0]) << ' ' << ((k & 2) ? hi[1] : lo[1]) << ' ' << ((k & 4) ? hi[2] : lo[2])
+          << '\n';
+    // Outward counter-clockwise faces of the cube with vertex k = x + 2y + 4z (1-based in OBJ).
+    obj << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\n"
+           "f 2 8 6\n";
+  }
+  double rest_height[2] = {0.0, 0.0};
+  for (int mesh = 0; mesh < 2; ++mesh) {
+    nlohmann::json doc = block_scene(0.002, {0, 0, -9.81}, 0.5, 40, 0.005);
+    doc["analysis"]["damping"] = {{"mass", 20.0}};
+    if (mesh == 1)
+      doc["contact"]["obstacles"][0] = {
+          {"type", "mesh"}, {"name", "slab"}, {"file", (dir / "slab.obj").string()}, {"cell", 0.01}};
+    else
+      doc["contact"]["obstacles"][0] = {
+          {"type", "box"}, {"name", "slab"}, {"centre", {0.05, 0.05, -0.05}}, {"size", {0.3, 0.3, 0.1}}};
+    const auto b = build(doc);
+    Simulation sim(b->scene, b->pre);
+    for (int s = 0; s < 40; ++s) {
+      const StepReport r = sim.step();
+      ASSERT_TRUE(r.ok()) << (mesh ? "mesh" : "box") << " step " << r.step << ": " << r.solve.summary();
+      ASSERT_GT(r.min_contact_distance, 0.0);
+    }
+    const std::vector<Eigen::Vector3d> x = sim.contact()->points().map.points(sim.q());
+    double lowest = 1.0;
+    for (const Eigen::Vector3d& p : x)
+      lowest = std::min(lowest, p.z());
+    rest_height[mesh] = lowest;
+    EXPECT_GT(lowest, 0.0);
+    EXPECT_LT(lowest, 1e-3); // on the slab's top, within d̂
+  }
+  // The grid's tricubic interpolant of the flat top is exact (a linear field), so both rest alike.
+  EXPECT_NEAR(rest_height[1], rest_height[0], 2e-5);
 }
 
 TEST(ContactScene, BadContactInputIsReportedByKey) {
