@@ -48,6 +48,8 @@ nlohmann::json body_contact_json(const scene::World& world) {
     }
     if (between)
       j["body_contact_force"] = vector_json(between->totals[b]);
+    if (world.body_friction() != nullptr)
+      j["body_friction_force"] = vector_json(world.body_friction()->totals(world.q())[b]);
     bodies[world.scene().body_names[b]] = j;
   }
   return bodies;

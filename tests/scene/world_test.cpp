@@ -13,6 +13,7 @@
 #include "framesim/scene/world.hpp"
 #include "framesim/scene/world_scene.hpp"
 #include "scene/scene_test_util.hpp"
+#include "support/finite_difference.hpp"
 
 namespace framesim::scene {
 namespace {
@@ -103,6 +104,36 @@ TEST(World, ACubeDroppedOnABlockNeverEntersItAndComesToRestOnIt) {
   EXPECT_NEAR(between.totals[0].z(), -cube, 0.02 * cube);
   EXPECT_NEAR(world.body(0).contact_forces().total_normal.z(), cube + base, 0.02 * (cube + base));
   EXPECT_LT(world.body(1).kinetic_energy(), 1e-4);
+}
+
+TEST(World, FrictionBetweenBodiesMatchesFiniteDifferencesAndStopsTheCube) {
+  const auto b = build(two_blocks(40));
+  World& world = *b->world;
+  ASSERT_NE(world.body_friction(), nullptr);
+  for (int s = 0; s < 40; ++s)
+    ASSERT_TRUE(world.step().ok());
+  const contact::BodyFrictionEnergy& friction = *world.body_friction();
+  ASSERT_GT(friction.lagged_pairs(), 10u);
+  // The cube has stopped on the base: with friction nothing keeps sliding (frictionless, the sideways push of the
+  // landing keeps it going at 1.5 cm/s: kinetic energy 2.5e-5 J).
+  EXPECT_LT(world.body(1).kinetic_energy(), 1e-7);
+  // Derivatives at a state slid sideways by a few ε_u (both branches of f₀ among the pairs). h = 1e-8 on DOFs of
+  // order 0.1 and energies of 1e-7 J: round-off about 1e-8 relative, truncation 1e-16.
+  Eigen::VectorXd q = world.q();
+  const Eigen::Index cube = world.dof_offset(1);
+  for (int frame = 0; frame < 4; ++frame)
+    q[cube + 12 * frame] += 3e-6 * (1 + frame);
+  const auto value = [&](const Eigen::VectorXd& x) { return friction.value(x); };
+  const auto gradient = [&](const Eigen::VectorXd& x) { return friction.gradient(x); };
+  const Eigen::VectorXd g = friction.gradient(q);
+  ASSERT_GT(g.norm(), 0.0);
+  EXPECT_LT(testing::relative_error(g, testing::finite_difference_gradient(value, q, 1e-8)), 1e-5);
+  const Eigen::MatrixXd H = Eigen::MatrixXd(friction.hessian(q));
+  EXPECT_LT(testing::relative_error(H, testing::finite_difference_jacobian(gradient, q, 1e-8)), 1e-4);
+  // Action and reaction: the friction forces on the two bodies cancel.
+  const std::vector<Eigen::Vector3d> totals = friction.totals(q);
+  EXPECT_LT((totals[0] + totals[1]).norm(), 1e-9 * totals[1].norm() + 1e-15);
+  EXPECT_GT(totals[1].norm(), 0.0);
 }
 
 TEST(World, BadWorldFilesAreReportedByKey) {

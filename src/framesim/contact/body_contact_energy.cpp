@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -558,6 +559,40 @@ double BodyContactEnergy::min_distance(const Eigen::VectorXd& q, double range) c
       }
   }
   return closest;
+}
+
+std::vector<BodyContactEnergy::ActivePair> BodyContactEnergy::active_pairs(const Eigen::VectorXd& q) const {
+  const Positions x = positions(q);
+  std::vector<ActivePair> out;
+  for (const Candidate& c : close_pairs(x, m_parameters.dhat)) {
+    if (!(c.distance > 0.0))
+      continue;
+    const auto v = vertices(x, c);
+    ActivePair a;
+    a.point_body = c.point_body;
+    a.point = c.point;
+    a.triangle_body = c.triangle_body;
+    a.triangle = c.triangle;
+    a.distance = c.distance;
+    a.normal_force =
+        -m_parameters.stiffness *
+        m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)] *
+        barrier_first_derivative(c.distance, m_parameters.dhat);
+    const PointTriangleDistance d = point_triangle_distance(*v[0], *v[1], *v[2], *v[3], false);
+    const Eigen::Vector3d g = d.gradient.head<3>(); // ∂d/∂x_p: the unit direction from the closest point
+    if (g.norm() > 0.0)
+      a.normal = g.normalized();
+    // Barycentric coordinates of the closest point y = x_p − d n on the triangle (least squares in its plane).
+    const Eigen::Vector3d y = *v[0] - c.distance * a.normal;
+    Eigen::Matrix<double, 3, 2> E;
+    E.col(0) = *v[2] - *v[1];
+    E.col(1) = *v[3] - *v[1];
+    const Eigen::Vector2d st = E.colPivHouseholderQr().solve(y - *v[1]);
+    a.barycentric = Eigen::Vector3d(1.0 - st.x() - st.y(), st.x(), st.y()).cwiseMax(0.0);
+    a.barycentric /= a.barycentric.sum();
+    out.push_back(a);
+  }
+  return out;
 }
 
 } // namespace framesim::contact

@@ -84,6 +84,21 @@ public:
   /// The forces at `q` (Σ totals = 0: action and reaction).
   [[nodiscard]] Forces forces(const Eigen::VectorXd& q) const;
 
+  /// A point–triangle pair within d̂ at a state, with what lagged friction needs of it.
+  struct ActivePair {
+    std::int32_t point_body = 0, point = 0, triangle_body = 0, triangle = 0;
+    double distance = 0.0;                                 ///< metres
+    double normal_force = 0.0;                             ///< λ = −κ a_p b'(d), N
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     ///< unit, from the triangle's closest point to the point
+    Eigen::Vector3d barycentric = Eigen::Vector3d::Zero(); ///< of the closest point on the triangle (Σ = 1)
+  };
+  /// Every pair closer than d̂ at `q` (finite), in a deterministic order.
+  [[nodiscard]] std::vector<ActivePair> active_pairs(const Eigen::VectorXd& q) const;
+  /// The block pattern of hessian_pattern() and the stacked frame index of each body's frame 0 (for terms that
+  /// share the pattern: BodyFrictionEnergy).
+  [[nodiscard]] const energy::BlockPattern& block_pattern() const { return m_pattern; }
+  [[nodiscard]] const std::vector<std::int32_t>& frame_offsets() const { return m_frame_offsets; }
+
   [[nodiscard]] const std::vector<ContactSurface>& surfaces() const { return m_surfaces; }
   [[nodiscard]] const std::vector<std::pair<int, int>>& pairs() const { return m_pairs; }
   [[nodiscard]] const ContactParameters& parameters() const { return m_parameters; }

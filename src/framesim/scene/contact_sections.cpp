@@ -160,7 +160,8 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
     return spec;
   spec.where = node->where();
   if (world)
-    node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing", "between_bodies"});
+    node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing", "between_bodies",
+                      "body_friction"});
   else
     node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing"});
   spec.between_bodies = world && node->boolean_or("between_bodies", true);
@@ -171,6 +172,11 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
   if (const auto mu = node->find("friction")) {
     spec.friction = mu->number();
     mu->require(spec.friction >= 0.0 && std::isfinite(spec.friction), "friction coefficient must be >= 0");
+  }
+  if (const auto mu = node->find("body_friction")) {
+    const double v = mu->number();
+    mu->require(v >= 0.0 && std::isfinite(v), "friction coefficient must be >= 0");
+    spec.body_friction = v;
   }
   if (const auto e = node->find("friction_smoothing"))
     spec.friction_smoothing = positive(*e, "friction_smoothing must be > 0 m (the slip per step below which "

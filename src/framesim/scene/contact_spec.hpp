@@ -47,12 +47,13 @@ struct CollisionPointsSpec {
 struct ContactSpec {
   std::vector<ObstacleSpec> obstacles;
   CollisionPointsSpec points;
-  double dhat = 0.0;               ///< metres > 0; 0: 1e-3 × the object's bounding-box diagonal
-  double stiffness = 0.0;          ///< κ, Pa/m > 0; 0: 0.1 × mean Young's modulus / d̂
-  double friction = 0.0;           ///< μ >= 0 of obstacles that give none
-  double friction_smoothing = 0.0; ///< ε_u, metres > 0; 0: 1e-2 × d̂
-  std::string where;               ///< "scene.json: /contact"
-  bool between_bodies = false;     ///< world files: the bodies collide with each other (default there: true)
+  double dhat = 0.0;                   ///< metres > 0; 0: 1e-3 × the object's bounding-box diagonal
+  double stiffness = 0.0;              ///< κ, Pa/m > 0; 0: 0.1 × mean Young's modulus / d̂
+  double friction = 0.0;               ///< μ >= 0 of obstacles that give none
+  double friction_smoothing = 0.0;     ///< ε_u, metres > 0; 0: 1e-2 × d̂
+  std::string where;                   ///< "scene.json: /contact"
+  bool between_bodies = false;         ///< world files: the bodies collide with each other (default there: true)
+  std::optional<double> body_friction; ///< world files: μ between bodies (default: `friction`)
   [[nodiscard]] bool enabled() const { return !obstacles.empty(); }
 };
 

@@ -109,6 +109,12 @@ World::World(const WorldScene& world, const std::vector<const Precomputation*>& 
                                    "another body's surface); separate them",
                                    world.file.string()));
     m_total->add(m_body_contact);
+    const double mu = world.contact.body_friction.value_or(world.contact.friction);
+    if (mu > 0.0) {
+      m_body_friction =
+          std::make_shared<contact::BodyFrictionEnergy>(*m_body_contact, mu, parameters.friction_smoothing);
+      m_total->add(m_body_friction);
+    }
     logger().info("body contact: {} bodies, {} collision points, dhat {:.3g} m, stiffness {:.3g} Pa/m", m_bodies.size(),
                   points, parameters.dhat, parameters.stiffness);
   }
@@ -140,6 +146,8 @@ WorldStepReport World::step() {
   report.time = report.bodies.front().time;
   const double from = time();
   const Eigen::VectorXd q_previous = q();
+  if (m_body_friction)
+    m_body_friction->lag(q_previous); // lagged once per step at the accepted state, as the obstacles' friction
   m_reduced->set_full_values(q_start);
   Eigen::VectorXd q_reduced = m_reduced->to_reduced(q_start);
   ContactSolveHooks hooks;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "framesim/contact/body_contact_energy.hpp"
+#include "framesim/contact/body_friction_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/scene/precompute.hpp"
@@ -53,6 +54,8 @@ public:
   [[nodiscard]] Simulation& body(std::size_t b) { return *m_bodies.at(b); }
   /// The body–body contact (null with fewer than two bodies or "between_bodies": false).
   [[nodiscard]] const contact::BodyContactEnergy* body_contact() const { return m_body_contact.get(); }
+  /// The lagged friction between bodies (null when /contact/body_friction, default /contact/friction, is 0).
+  [[nodiscard]] const contact::BodyFrictionEnergy* body_friction() const { return m_body_friction.get(); }
   /// The stacked DOFs of all bodies (body b's at dof_offset(b)).
   [[nodiscard]] Eigen::VectorXd q() const;
   [[nodiscard]] Eigen::Index dof_offset(std::size_t b) const { return m_offsets.at(b); }
@@ -66,6 +69,7 @@ private:
   std::vector<Eigen::Index> m_offsets;
   Eigen::Index m_total_dofs = 0;
   std::shared_ptr<contact::BodyContactEnergy> m_body_contact;
+  std::shared_ptr<contact::BodyFrictionEnergy> m_body_friction; ///< null when μ between bodies is 0
   std::shared_ptr<energy::TotalEnergy> m_total;
   std::unique_ptr<energy::ReducedObjective> m_reduced;
   std::vector<std::uint8_t> m_fixed;

@@ -1,0 +1,178 @@
+#include "framesim/contact/body_friction_energy.hpp"
+
+#include <algorithm>
+
+#include "framesim/contact/friction_smoothing.hpp"
+#include "framesim/core/error.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+
+namespace framesim::contact {
+
+BodyFrictionEnergy::BodyFrictionEnergy(const BodyContactEnergy& contact, double friction, double epsilon)
+    : m_contact(&contact), m_friction(friction), m_epsilon(epsilon) {
+  FRAMESIM_CHECK(friction >= 0.0 && epsilon > 0.0, "body friction μ {} and ε {}", friction, epsilon);
+  m_positions = contact.block_pattern().assembled_positions();
+}
+
+std::vector<std::vector<Eigen::Vector3d>> BodyFrictionEnergy::positions(const Eigen::VectorXd& q) const {
+  const auto& surfaces = m_contact->surfaces();
+  std::vector<std::vector<Eigen::Vector3d>> x(surfaces.size());
+  for (std::size_t b = 0; b < surfaces.size(); ++b) {
+    const kinematics::LinearMap& map = surfaces[b].points.map;
+    x[b] = map.points(Eigen::VectorXd(q.segment(surfaces[b].dof_offset, map.dof_count())));
+  }
+  return x;
+}
+
+Eigen::Vector3d BodyFrictionEnergy::sliding(const Lagged& l, const std::vector<std::vector<Eigen::Vector3d>>& x) const {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (int c = 0; c < 4; ++c)
+    s += l.gamma[static_cast<std::size_t>(c)] *
+         x[static_cast<std::size_t>(l.corners[static_cast<std::size_t>(c)].first)]
+          [static_cast<std::size_t>(l.corners[static_cast<std::size_t>(c)].second)];
+  return l.P * (s - l.reference);
+}
+
+void BodyFrictionEnergy::lag(const Eigen::VectorXd& q) {
+  m_lagged.clear();
+  if (m_friction == 0.0)
+    return;
+  const auto x = positions(q);
+  const auto& surfaces = m_contact->surfaces();
+  for (const BodyContactEnergy::ActivePair& a : m_contact->active_pairs(q)) {
+    Lagged l;
+    const auto& t = surfaces[static_cast<std::size_t>(a.triangle_body)].triangles[static_cast<std::size_t>(a.triangle)];
+    l.corners = {{{a.point_body, a.point}, {a.triangle_body, t[0]}, {a.triangle_body, t[1]}, {a.triangle_body, t[2]}}};
+    l.gamma = {1.0, -a.barycentric.x(), -a.barycentric.y(), -a.barycentric.z()};
+    l.mu_lambda = m_friction * a.normal_force;
+    l.P = Eigen::Matrix3d::Identity() - a.normal * a.normal.transpose();
+    l.reference.setZero();
+    for (int c = 0; c < 4; ++c)
+      l.reference += l.gamma[static_cast<std::size_t>(c)] *
+                     x[static_cast<std::size_t>(l.corners[static_cast<std::size_t>(c)].first)]
+                      [static_cast<std::size_t>(l.corners[static_cast<std::size_t>(c)].second)];
+    m_lagged.push_back(l);
+  }
+}
+
+double BodyFrictionEnergy::value(const Eigen::VectorXd& q) const {
+  if (m_lagged.empty())
+    return 0.0;
+  const auto x = positions(q);
+  double sum = 0.0;
+  for (const Lagged& l : m_lagged)
+    sum += l.mu_lambda * friction_f0(sliding(l, x).norm(), m_epsilon);
+  return sum;
+}
+
+Eigen::VectorXd BodyFrictionEnergy::gradient(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(dof_count());
+  add_gradient(q, 1.0, g);
+  return g;
+}
+
+void BodyFrictionEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
+  if (m_lagged.empty())
+    return;
+  const auto x = positions(q);
+  const auto& surfaces = m_contact->surfaces();
+  for (const Lagged& l : m_lagged) {
+    const Eigen::Vector3d u = sliding(l, x);
+    const Eigen::Vector3d f = weight * l.mu_lambda * friction_f1_over_y(u.norm(), m_epsilon) * (l.P * u);
+    for (int c = 0; c < 4; ++c) {
+      const auto [body, point] = l.corners[static_cast<std::size_t>(c)];
+      const ContactSurface& s = surfaces[static_cast<std::size_t>(body)];
+      auto segment = g.segment(s.dof_offset, s.points.map.dof_count());
+      s.points.map.add_point_transpose_times(static_cast<std::size_t>(point), l.gamma[static_cast<std::size_t>(c)] * f,
+                                             segment);
+    }
+  }
+}
+
+std::vector<Eigen::Vector3d> BodyFrictionEnergy::totals(const Eigen::VectorXd& q) const {
+  std::vector<Eigen::Vector3d> out(m_contact->surfaces().size(), Eigen::Vector3d::Zero());
+  if (m_lagged.empty())
+    return out;
+  const auto x = positions(q);
+  for (const Lagged& l : m_lagged) {
+    const Eigen::Vector3d u = sliding(l, x);
+    const Eigen::Vector3d f = -l.mu_lambda * friction_f1_over_y(u.norm(), m_epsilon) * (l.P * u);
+    for (int c = 0; c < 4; ++c)
+      out[static_cast<std::size_t>(l.corners[static_cast<std::size_t>(c)].first)] +=
+          l.gamma[static_cast<std::size_t>(c)] * f;
+  }
+  return out;
+}
+
+Eigen::SparseMatrix<double> BodyFrictionEnergy::hessian_pattern() const {
+  return m_contact->hessian_pattern();
+}
+
+Eigen::SparseMatrix<double> BodyFrictionEnergy::hessian(const Eigen::VectorXd& q) const {
+  Eigen::SparseMatrix<double> H = hessian_pattern();
+  std::vector<std::int32_t> identity(static_cast<std::size_t>(H.nonZeros()));
+  for (std::size_t i = 0; i < identity.size(); ++i)
+    identity[i] = static_cast<std::int32_t>(i);
+  add_hessian_values(q, solve::Tangent::CONFIGURED, 1.0, identity, std::span<double>(H.valuePtr(), identity.size()));
+  return H;
+}
+
+void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent /*tangent*/, double weight,
+                                            std::span<const std::int32_t> slots, std::span<double> values) const {
+  FRAMESIM_CHECK(slots.size() == m_positions.size(), "{} slots for a friction pattern of {} entries", slots.size(),
+                 m_positions.size());
+  if (m_lagged.empty())
+    return;
+  const auto x = positions(q);
+  const auto& surfaces = m_contact->surfaces();
+  const energy::BlockPattern& pattern = m_contact->block_pattern();
+  const int n = pattern.block_size();
+  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  m_blocks.assign(pattern.value_count(), 0.0);
+  // Per pair: the 3 × n Jacobian of Γ X with respect to each frame moving one of its four points, then
+  // J_fᵀ H_u J_g into block (f, g).
+  using Column = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kinematics::MAX_FRAME_DOFS>;
+  std::vector<std::int32_t> frames;
+  std::vector<Column> columns;
+  for (const Lagged& l : m_lagged) {
+    const Eigen::Vector3d u = sliding(l, x);
+    const double y = u.norm();
+    Eigen::Matrix3d H = l.mu_lambda * friction_f1_over_y(y, m_epsilon) * l.P;
+    if (y > 0.0)
+      H += l.mu_lambda * friction_f2_over_y3(y, m_epsilon) * u * u.transpose();
+    const Eigen::Matrix3d K = l.P * H * l.P; // u = P Γ X: the chain through P
+    frames.clear();
+    columns.clear();
+    for (int c = 0; c < 4; ++c) {
+      const auto [body, point] = l.corners[static_cast<std::size_t>(c)];
+      const kinematics::LinearMap& map = surfaces[static_cast<std::size_t>(body)].points.map;
+      for (int s = 0; s < map.influence_count(static_cast<std::size_t>(point)); ++s) {
+        const std::int32_t frame =
+            m_contact->frame_offsets()[static_cast<std::size_t>(body)] + map.frame(static_cast<std::size_t>(point), s);
+        const auto it = std::find(frames.begin(), frames.end(), frame);
+        const auto column = static_cast<std::size_t>(it - frames.begin());
+        if (it == frames.end()) {
+          frames.push_back(frame);
+          columns.push_back(Column::Zero(3, n));
+        }
+        columns[column] += l.gamma[static_cast<std::size_t>(c)] * map.point_block(static_cast<std::size_t>(point), s);
+      }
+    }
+    for (std::size_t b = 0; b < frames.size(); ++b) {
+      const Column KJb = K * columns[b];
+      for (std::size_t a = 0; a < frames.size(); ++a) {
+        const std::int64_t block = pattern.block(frames[a], frames[b]);
+        FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frames[a], frames[b]);
+        Eigen::Map<Eigen::MatrixXd> target(m_blocks.data() + static_cast<std::size_t>(block) * n2, n, n);
+        target.noalias() += columns[a].transpose() * KJb;
+      }
+    }
+  }
+  for (std::size_t v = 0; v < m_blocks.size(); ++v) {
+    const std::int32_t slot = slots[static_cast<std::size_t>(m_positions[v])];
+    if (slot >= 0 && m_blocks[v] != 0.0)
+      values[static_cast<std::size_t>(slot)] += weight * m_blocks[v];
+  }
+}
+
+} // namespace framesim::contact
