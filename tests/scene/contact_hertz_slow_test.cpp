@@ -78,8 +78,9 @@ TEST(ContactHertz, TheReferenceFemFollowsHertzAndTheFrameModelIsReported) {
       EXPECT_GT(f, fem[static_cast<std::size_t>(s - 1)].second);
       EXPECT_GT(g, frames[static_cast<std::size_t>(s - 1)].second);
     }
-    if (depth >= 2e-4)
+    if (depth >= 2e-4) {
       EXPECT_NEAR(f / h, 1.0, 0.2) << "FEM at depth " << depth;
+    }
   }
 }
 
