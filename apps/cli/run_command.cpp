@@ -1,4 +1,6 @@
 #include "run_command.hpp"
+
+#include "json_output.hpp"
 #include "run_world.hpp"
 
 #include <algorithm>
@@ -25,11 +27,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// JSON number, or null for a non-finite value (JSON has no NaN).
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
 nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
   return {{"step", r.step},
           {"time", r.time},
@@ -48,10 +45,6 @@ nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
           {"output_seconds", output_seconds}};
 }
 
-nlohmann::json vector_json(const Eigen::Vector3d& v) {
-  return {number(v.x()), number(v.y()), number(v.z())};
-}
-
 /// The contact forces at the simulation's state: totals on the body, per obstacle, the closest distance.
 nlohmann::json contact_json(const scene::Simulation& simulation) {
   const contact::ContactForces f = simulation.contact_forces();
@@ -67,13 +60,6 @@ nlohmann::json contact_json(const scene::Simulation& simulation) {
           {"active_points", f.active},
           {"min_distance", number(closest)},
           {"force_on_obstacles", obstacles}};
-}
-
-void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", path.string()));
 }
 
 } // namespace

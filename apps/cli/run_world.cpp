@@ -18,19 +18,12 @@
 #include "framesim/scene/scene_overrides.hpp"
 #include "framesim/scene/world.hpp"
 #include "framesim/scene/world_scene.hpp"
+#include "json_output.hpp"
 #include "run_command.hpp"
 
 namespace framesim::cli {
 
 namespace {
-
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json vector_json(const Eigen::Vector3d& v) {
-  return {number(v.x()), number(v.y()), number(v.z())};
-}
 
 /// Per body: the contact forces on it (obstacles and the other bodies) at the world's state.
 nlohmann::json body_contact_json(const scene::World& world) {
@@ -168,11 +161,7 @@ int run_world(const RunArguments& arguments) {
                      {"min_body_distance", number(min_body_distance)},
                      {"min_obstacle_distance", number(min_obstacle_distance)}};
   stats["final_contact"] = body_contact_json(world);
-  const std::filesystem::path path = arguments.output / "stats.json";
-  std::ofstream out(path);
-  out << stats.dump(2) << '\n';
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", path.string()));
+  write_json(arguments.output / "stats.json", stats);
   if (exit_code == 0)
     logger().info("{} bodies, {} steps, {} Newton iterations, {:.3g} s solving; results in {}", world.body_count(),
                   world.step_index(), newton_iterations, solve_seconds, arguments.output.string());

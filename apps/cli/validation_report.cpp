@@ -17,18 +17,11 @@
 #include "framesim/io/vti_writer.hpp"
 #include "framesim/quadrature/sample_mode.hpp"
 #include "framesim/shape/shape_function_options.hpp"
+#include "json_output.hpp"
 
 namespace framesim::cli {
 
 namespace {
-
-nlohmann::json number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-nlohmann::json vec(const Eigen::Vector3d& v) {
-  return {number(v.x()), number(v.y()), number(v.z())};
-}
 
 void write_text(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
@@ -72,7 +65,7 @@ std::string voxel_size_text(const Eigen::Vector3d& h) {
 
 /// The voxel size for validation.json: a number when the voxels are cubes, else [hx, hy, hz].
 nlohmann::json voxel_size_json(const Eigen::Vector3d& h) {
-  return h.x() == h.y() && h.y() == h.z() ? number(h.x()) : vec(h);
+  return h.x() == h.y() && h.y() == h.z() ? number(h.x()) : vector_json(h);
 }
 
 /// The tip probe's relative error, NaN without probes.
@@ -254,8 +247,9 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
       row["energy_error"] = number(c.energy_error());
       nlohmann::json probes = nlohmann::json::object();
       for (const scene::ProbeComparison& p : c.probes)
-        probes[p.name] = {
-            {"frames", vec(p.model)}, {"fem", vec(p.reference)}, {"relative_error", number(p.relative_error())}};
+        probes[p.name] = {{"frames", vector_json(p.model)},
+                          {"fem", vector_json(p.reference)},
+                          {"relative_error", number(p.relative_error())}};
       row["probes"] = probes;
     }
     runs.push_back(row);
@@ -292,8 +286,9 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
       row["energy_error"] = number(c.energy_error());
       nlohmann::json probes = nlohmann::json::object();
       for (const scene::ProbeComparison& p : c.probes)
-        probes[p.name] = {
-            {"coarse", vec(p.model)}, {"fem", vec(p.reference)}, {"relative_error", number(p.relative_error())}};
+        probes[p.name] = {{"coarse", vector_json(p.model)},
+                          {"fem", vector_json(p.reference)},
+                          {"relative_error", number(p.relative_error())}};
       row["probes"] = probes;
     }
     resolutions.push_back(row);

@@ -13,37 +13,17 @@
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation.hpp"
+#include "scene/contact_test_scenes.hpp"
 
 namespace framesim::scene {
 namespace {
 
-constexpr double E = 1e5, NU = 0.3, RADIUS = 0.1, GAP = 1e-4, DEPTH = 1e-3;
-
-nlohmann::json pressed_block(const std::string& model, int steps) {
-  const double voxel = 0.005, top = 0.05;
-  return {
-      {"grid", {{"voxel_size", voxel}, {"bounds", {{"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, top}}}}}},
-      {"materials", {{{"name", "gel"}, {"E", E}, {"nu", NU}, {"rho", 1000}}}},
-      {"shapes", {{{"type", "box"}, {"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, top}}, {"material", "gel"}}}},
-      {"frames", {{"count", 40}}},
-      {"model", {{"kind", model}, {"frame_type", "quadratic"}}},
-      {"boundary_conditions",
-       {{{"type", "clamp"}, {"region", {{"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, voxel}}}}}}},
-      {"contact",
-       {{"dhat", 5e-5},
-        {"obstacles",
-         {{{"type", "sphere"},
-           {"name", "indenter"},
-           {"centre", {0, 0, top + RADIUS + GAP}},
-           {"radius", RADIUS},
-           {"motion", {{"translation", {0, 0, -(DEPTH + GAP)}}, {"ramp", 1.0}}}}}}}},
-      {"analysis", {{"type", "static"}, {"steps", steps}, {"time_step", 1.0 / steps}}},
-  };
-}
+constexpr double E = testing::PRESS_E, NU = testing::PRESS_NU, RADIUS = testing::PRESS_RADIUS, GAP = testing::PRESS_GAP,
+                 DEPTH = 1e-3;
 
 /// (indentation δ, reaction force F) at every load step.
 std::vector<std::pair<double, double>> press(const std::string& model, int steps) {
-  const Scene scene = parse_scene(pressed_block(model, steps).dump(), "hertz.json");
+  const Scene scene = parse_scene(testing::pressed_block(0.005, 40, model, DEPTH, steps).dump(), "hertz.json");
   const Precomputation pre = precompute(scene, model == "frames");
   Simulation sim(scene, pre);
   std::vector<std::pair<double, double>> curve;

@@ -15,6 +15,7 @@
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/scene.hpp"
 #include "framesim/scene/simulation.hpp"
+#include "scene/contact_test_scenes.hpp"
 #include "scene/scene_test_util.hpp"
 #include "support/paths.hpp"
 
@@ -153,35 +154,10 @@ TEST(ContactScene, ABlockOnASlopeSticksBelowTheFrictionAngleAndSlidesAboveIt) {
   std::printf("slope 0.4: %.3g m; slope 0.6: %.5g m against Coulomb's %.5g m\n", stuck, sliding, 0.5 * a * T * T);
 }
 
-/// A 0.1 × 0.1 × 0.05 m gel block (E = 100 kPa) clamped at its bottom and a rigid sphere of radius 0.1 m starting
-/// 0.1 mm above its top, pressed down by `depth` + 0.1 mm over `steps` static load steps.
-nlohmann::json pressed_block(double voxel, int frames, const std::string& model, double depth, int steps) {
-  const double top = 0.05;
-  nlohmann::json doc = {
-      {"grid", {{"voxel_size", voxel}, {"bounds", {{"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, top}}}}}},
-      {"materials", {{{"name", "gel"}, {"E", 1e5}, {"nu", 0.3}, {"rho", 1000}}}},
-      {"shapes", {{{"type", "box"}, {"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, top}}, {"material", "gel"}}}},
-      {"frames", {{"count", frames}}},
-      {"model", {{"kind", model}, {"frame_type", "quadratic"}}},
-      {"boundary_conditions",
-       {{{"type", "clamp"}, {"region", {{"min", {-0.05, -0.05, 0}}, {"max", {0.05, 0.05, voxel}}}}}}},
-      {"contact",
-       {{"dhat", 5e-5},
-        {"obstacles",
-         {{{"type", "sphere"},
-           {"name", "indenter"},
-           {"centre", {0, 0, top + 0.1 + 1e-4}},
-           {"radius", 0.1},
-           {"motion", {{"translation", {0, 0, -(depth + 1e-4)}}, {"ramp", 1.0}}}}}}}},
-      {"analysis", {{"type", "static"}, {"steps", steps}, {"time_step", 1.0 / steps}}},
-  };
-  return doc;
-}
-
 TEST(ContactScene, AKinematicSphereIsFollowedInSubStepsAndItsReactionGrowsWithDepth) {
   // 0.5 mm per load step, ten times the barrier's reach d̂: the sphere would jump into the block, so each step
   // follows its motion in sub-steps.
-  const auto b = build(pressed_block(0.01, 10, "frames", 2e-3, 4));
+  const auto b = build(testing::pressed_block(0.01, 10, "frames", 2e-3, 4));
   Simulation sim(b->scene, b->pre);
   double previous = 0.0;
   int substeps = 0;

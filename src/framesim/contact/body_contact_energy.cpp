@@ -16,6 +16,7 @@
 #include "framesim/contact/box_hash_grid.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/point_triangle_distance.hpp"
+#include "framesim/contact/project_psd_block.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
@@ -28,16 +29,6 @@ using Vector12 = Eigen::Matrix<double, 12, 1>;
 using Positions = std::vector<std::vector<Eigen::Vector3d>>;
 
 constexpr std::size_t GRAIN = 64; ///< points per TBB task
-
-/// The nearest PSD matrix of a symmetric 12×12 (negative eigenvalues clamped to 0).
-Matrix12 project_psd12(const Matrix12& K) {
-  const Matrix12 S = 0.5 * (K + K.transpose());
-  Eigen::SelfAdjointEigenSolver<Matrix12> eigen(S);
-  const Vector12 lambda = eigen.eigenvalues();
-  if (lambda.minCoeff() >= 0.0)
-    return S;
-  return eigen.eigenvectors() * lambda.cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
-}
 
 /// The points of every (point body, triangle body) pair flattened into one index range for parallel loops.
 class PointTasks {
@@ -387,7 +378,7 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
           m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
       const Matrix12 exact = weight * (barrier_second_derivative(d.value, dhat) * d.gradient * d.gradient.transpose() +
                                        barrier_first_derivative(d.value, dhat) * d.hessian);
-      K[k] = project ? project_psd12(exact) : Matrix12(0.5 * (exact + exact.transpose()));
+      K[k] = project ? project_psd_block<12>(exact) : Matrix12(0.5 * (exact + exact.transpose()));
     }
   });
   // Serial scatter over the (few) active pairs: J_pair = [J_p; J_a; J_b; J_c], one 12×n column block per frame

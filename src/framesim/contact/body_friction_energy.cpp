@@ -4,6 +4,7 @@
 
 #include "framesim/contact/friction_smoothing.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/energy/hessian_from_values.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
 namespace framesim::contact {
@@ -109,12 +110,7 @@ Eigen::SparseMatrix<double> BodyFrictionEnergy::hessian_pattern() const {
 }
 
 Eigen::SparseMatrix<double> BodyFrictionEnergy::hessian(const Eigen::VectorXd& q) const {
-  Eigen::SparseMatrix<double> H = hessian_pattern();
-  std::vector<std::int32_t> identity(static_cast<std::size_t>(H.nonZeros()));
-  for (std::size_t i = 0; i < identity.size(); ++i)
-    identity[i] = static_cast<std::int32_t>(i);
-  add_hessian_values(q, solve::Tangent::CONFIGURED, 1.0, identity, std::span<double>(H.valuePtr(), identity.size()));
-  return H;
+  return energy::hessian_from_values(*this, q);
 }
 
 void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent /*tangent*/, double weight,

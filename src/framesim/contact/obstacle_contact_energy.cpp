@@ -5,7 +5,6 @@
 #include <limits>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -13,25 +12,12 @@
 #include "framesim/contact/barrier.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/friction_smoothing.hpp"
+#include "framesim/contact/project_psd_block.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/energy/hessian_from_values.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
 namespace framesim::contact {
-
-namespace {
-
-/// The nearest PSD matrix of a symmetric 3×3 (negative eigenvalues clamped to 0).
-Eigen::Matrix3d project_psd3(const Eigen::Matrix3d& K) {
-  const Eigen::Matrix3d S = 0.5 * (K + K.transpose());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
-  eigen.computeDirect(S);
-  const Eigen::Vector3d lambda = eigen.eigenvalues();
-  if (lambda.minCoeff() >= 0.0)
-    return S;
-  return eigen.eigenvectors() * lambda.cwiseMax(0.0).asDiagonal() * eigen.eigenvectors().transpose();
-}
-
-} // namespace
 
 ObstacleContactEnergy::ObstacleContactEnergy(CollisionPoints points, std::vector<ObstacleContact> obstacles,
                                              ContactParameters parameters)
@@ -123,7 +109,7 @@ double ObstacleContactEnergy::point_terms(std::size_t p, const Eigen::Vector3d& 
         *force_gradient += weight * b1 * d.gradient;
       if (K != nullptr) {
         const double b2 = barrier_second_derivative(d.value, dhat);
-        *K += project_psd3(weight * (b2 * d.gradient * d.gradient.transpose() + b1 * d.hessian));
+        *K += project_psd_block<3>(weight * (b2 * d.gradient * d.gradient.transpose() + b1 * d.hessian));
       }
     }
   }
@@ -197,12 +183,7 @@ Eigen::SparseMatrix<double> ObstacleContactEnergy::hessian_pattern() const {
 }
 
 Eigen::SparseMatrix<double> ObstacleContactEnergy::hessian(const Eigen::VectorXd& q) const {
-  Eigen::SparseMatrix<double> H = hessian_pattern();
-  std::vector<std::int32_t> identity(static_cast<std::size_t>(H.nonZeros()));
-  for (std::size_t i = 0; i < identity.size(); ++i)
-    identity[i] = static_cast<std::int32_t>(i);
-  add_hessian_values(q, solve::Tangent::CONFIGURED, 1.0, identity, std::span<double>(H.valuePtr(), identity.size()));
-  return H;
+  return energy::hessian_from_values(*this, q);
 }
 
 void ObstacleContactEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent /*tangent*/, double weight,
