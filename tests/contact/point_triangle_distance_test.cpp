@@ -112,8 +112,14 @@ Eigen::Vector3d point_in_region(const std::array<Eigen::Vector3d, 3>& t, R regio
 }
 
 Vector12 stack(const Eigen::Vector3d& p, const std::array<Eigen::Vector3d, 3>& t) {
+  // Coordinate by coordinate: GCC 12 at -O3 -march=x86-64-v3 warns (-Warray-bounds, a false positive) on the
+  // 4-wide packet loads the comma initialiser makes from 3-vectors.
   Vector12 y;
-  y << p, t[0], t[1], t[2];
+  for (int i = 0; i < 3; ++i) {
+    y[i] = p[i];
+    for (int k = 0; k < 3; ++k)
+      y[3 + 3 * k + i] = t[static_cast<std::size_t>(k)][i];
+  }
   return y;
 }
 
