@@ -246,7 +246,45 @@ std::array<const Eigen::Vector3d*, 4> BodyContactEnergy::vertices(const Position
           &x[tb][static_cast<std::size_t>(triangle[1])], &x[tb][static_cast<std::size_t>(triangle[2])]};
 }
 
+double BodyContactEnergy::displacement_since_reference(const Positions& x) const {
+  double moved = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t p = 0; p < x[i].size(); ++p)
+      moved = std::max(moved, (x[i][p] - m_neighbourhood.reference[i][p]).squaredNorm());
+  return std::sqrt(moved);
+}
+
 std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const Positions& x, double range) const {
+  const double dhat = m_parameters.dhat;
+  if (!(range <= dhat))
+    return broad_phase_pairs(x, range);
+  const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
+  Neighbourhood& near = m_neighbourhood;
+  const double moved = near.valid ? displacement_since_reference(x) : 0.0;
+  std::vector<Candidate> pairs;
+  if (!near.valid || !(moved < near.margin)) {
+    // The margin follows the motion that outdated the list (the first list gets d̂), within [d̂, 10 d̂]: a wider
+    // list lasts longer but holds more pairs to filter.
+    near.margin = std::clamp(moved, dhat, 10.0 * dhat);
+    near.reference = x;
+    near.candidates = broad_phase_pairs(x, dhat + 2.0 * near.margin);
+    near.valid = true;
+    pairs = near.candidates; // distances at x already
+  } else {
+    pairs = near.candidates;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const auto v = vertices(x, pairs[k]);
+        pairs[k].distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]);
+      }
+    });
+  }
+  std::erase_if(pairs, [&](const Candidate& c) { return !(c.distance < range); });
+  return pairs;
+}
+
+std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(const Positions& x,
+                                                                               double range) const {
   const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, x, nullptr, range);
   tbb::enumerable_thread_specific<std::vector<Candidate>> found;
   const auto point_box = [&](int body, std::size_t p) {
@@ -381,51 +419,35 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
       K[k] = project ? project_psd_block<12>(exact) : Matrix12(0.5 * (exact + exact.transpose()));
     }
   });
-  // Serial scatter over the (few) active pairs: J_pair = [J_p; J_a; J_b; J_c], one 12×n column block per frame
-  // moving any of the four points (a frame may move several of them), then J_fᵀ K J_g into block (f, g).
-  const int n = m_frame_dofs;
-  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
-  using Column = Eigen::Matrix<double, 12, Eigen::Dynamic, 0, 12, kinematics::MAX_FRAME_DOFS>;
-  std::vector<std::int32_t> frames;
-  std::vector<Column> columns;
+  // Serial: the 16 point–point 3×3 blocks of every pair into K J rows, then Jᵀ (K J) once per (point, frame).
+  PointHessianAssembler& assembler = this->assembler();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (K[k].isZero(0.0))
       continue;
     const Candidate& c = pairs[k];
-    const auto tb = static_cast<std::size_t>(c.triangle_body);
-    const auto& triangle = m_surfaces[tb].triangles[static_cast<std::size_t>(c.triangle)];
-    const std::array<std::pair<std::size_t, std::size_t>, 4> corners{
-        {{static_cast<std::size_t>(c.point_body), static_cast<std::size_t>(c.point)},
-         {tb, static_cast<std::size_t>(triangle[0])},
-         {tb, static_cast<std::size_t>(triangle[1])},
-         {tb, static_cast<std::size_t>(triangle[2])}}};
-    frames.clear();
-    columns.clear();
-    for (std::size_t corner = 0; corner < 4; ++corner) {
-      const auto [body, point] = corners[corner];
-      const kinematics::LinearMap& map = m_surfaces[body].points.map;
-      for (int s = 0; s < map.influence_count(point); ++s) {
-        const std::int32_t frame = m_frame_offsets[body] + map.frame(point, s);
-        const auto it = std::find(frames.begin(), frames.end(), frame);
-        std::size_t column = static_cast<std::size_t>(it - frames.begin());
-        if (it == frames.end()) {
-          frames.push_back(frame);
-          columns.push_back(Column::Zero(12, n));
-        }
-        columns[column].middleRows<3>(static_cast<Eigen::Index>(3 * corner)) += map.point_block(point, s);
-      }
-    }
-    for (std::size_t b = 0; b < frames.size(); ++b) {
-      const Column KJb = K[k].lazyProduct(columns[b]); // small: no GEMM blocking
-      for (std::size_t a = 0; a < frames.size(); ++a) {
-        const std::int64_t block = m_pattern.block(frames[a], frames[b]);
-        FRAMESIM_DCHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frames[a], frames[b]);
-        Eigen::Map<Eigen::MatrixXd> target(m_blocks.data() + static_cast<std::size_t>(block) * n2, n, n);
-        target.noalias() += columns[a].transpose().lazyProduct(KJb);
-      }
-    }
+    const auto& triangle = m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
+    const std::array<std::pair<int, std::size_t>, 4> corners{{{c.point_body, static_cast<std::size_t>(c.point)},
+                                                               {c.triangle_body, static_cast<std::size_t>(triangle[0])},
+                                                               {c.triangle_body, static_cast<std::size_t>(triangle[1])},
+                                                               {c.triangle_body, static_cast<std::size_t>(triangle[2])}}};
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        assembler.add(corners[static_cast<std::size_t>(a)].first, corners[static_cast<std::size_t>(a)].second,
+                      corners[static_cast<std::size_t>(b)].first, corners[static_cast<std::size_t>(b)].second,
+                      K[k].block<3, 3>(3 * a, 3 * b));
   }
+  assembler.add_to(m_pattern, m_blocks);
   return true;
+}
+
+PointHessianAssembler& BodyContactEnergy::assembler() const {
+  std::vector<const kinematics::LinearMap*> maps;
+  for (const ContactSurface& s : m_surfaces)
+    maps.push_back(&s.points.map);
+  if (m_assembler.maps() != maps)
+    m_assembler = PointHessianAssembler(std::move(maps), m_frame_offsets);
+  m_assembler.clear();
+  return m_assembler;
 }
 
 Eigen::SparseMatrix<double> BodyContactEnergy::hessian_pattern() const {
@@ -470,6 +492,31 @@ double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::Vector
     return 0.0; // no step along a broken direction
   const Positions x = positions(q);
   const Positions dx = positions(dq);
+  {
+    // Within the neighbourhood's margin every pair that comes closer than d̂ along the sweep is a candidate (a pair
+    // that stays farther never reaches its floor min(CCD_SEPARATION · d₀, d̂)).
+    const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
+    if (m_neighbourhood.valid) {
+      double sweep = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        for (std::size_t p = 0; p < x[i].size(); ++p)
+          sweep = std::max(sweep, (x[i][p] - m_neighbourhood.reference[i][p]).norm() + dx[i][p].norm());
+      if (sweep < m_neighbourhood.margin) {
+        const std::vector<Candidate>& candidates = m_neighbourhood.candidates;
+        tbb::enumerable_thread_specific<double> alpha(1.0);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), GRAIN), [&](const auto& r) {
+          double& local = alpha.local();
+          for (std::size_t k = r.begin(); k != r.end(); ++k)
+            local = std::min(local, pair_advancement(vertices(x, candidates[k]), vertices(dx, candidates[k]), 0.0,
+                                                     1.0, m_parameters.dhat));
+        });
+        double result = 1.0;
+        for (const double a : alpha)
+          result = std::min(result, a);
+        return result;
+      }
+    }
+  }
   // Swept boxes much longer than the triangles would make the grid's cells huge and the broad phase quadratic, so
   // the step is cut into K sub-steps whose sweeps are about four triangle boxes long (K <= MAX_INTERVALS: a
   // measured balance between the cells a sweep spans and the grids built), taken in order: the first sub-step in

@@ -2,6 +2,7 @@
 /// Contact between the surfaces of different bodies: IPC's point–triangle barrier.
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <span>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "framesim/contact/contact_surface.hpp"
 #include "framesim/contact/obstacle_contact_energy.hpp"
+#include "framesim/contact/point_hessian_assembler.hpp"
 #include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
 
@@ -94,6 +96,9 @@ public:
   };
   /// Every pair closer than d̂ at `q` (finite), in a deterministic order.
   [[nodiscard]] std::vector<ActivePair> active_pairs(const Eigen::VectorXd& q) const;
+  /// A cleared assembler of point–point Hessian blocks into this term's frame numbering (workspace, not
+  /// thread-safe; for terms that share the pattern: BodyFrictionEnergy).
+  [[nodiscard]] PointHessianAssembler& assembler() const;
   /// The block pattern of hessian_pattern() and the stacked frame index of each body's frame 0 (for terms that
   /// share the pattern: BodyFrictionEnergy).
   [[nodiscard]] const energy::BlockPattern& block_pattern() const { return m_pattern; }
@@ -116,8 +121,13 @@ private:
 
   [[nodiscard]] Positions positions(const Eigen::VectorXd& q) const;
   /// The point–triangle pairs closer than `range` (finite, > 0), sorted (point body, point, triangle body,
-  /// triangle) so that sums over them are deterministic.
+  /// triangle) so that sums over them are deterministic: from the neighbourhood (below) when it covers `range`
+  /// at `x`, else by a fresh broad phase.
   [[nodiscard]] std::vector<Candidate> close_pairs(const Positions& x, double range) const;
+  /// The same by a fresh broad phase (hash grid over the triangles' boxes inflated by `range`).
+  [[nodiscard]] std::vector<Candidate> broad_phase_pairs(const Positions& x, double range) const;
+  /// Largest displacement of any collision point between the neighbourhood's reference positions and `x`.
+  [[nodiscard]] double displacement_since_reference(const Positions& x) const;
   /// The vertices of a pair: x_p, x_a, x_b, x_c.
   [[nodiscard]] std::array<const Eigen::Vector3d*, 4> vertices(const Positions& x, const Candidate& c) const;
   /// ∂E/∂[x_p, x_a, x_b, x_c] of each close pair (12 each), in close_pairs() order.
@@ -138,6 +148,20 @@ private:
   energy::BlockPattern m_pattern;
   std::vector<std::int32_t> m_positions; ///< block value → index in the assembled pattern
   mutable std::vector<double> m_blocks;  ///< workspace: block values
+  mutable PointHessianAssembler m_assembler; ///< workspace of hessian_blocks() and assembler()
+
+  /// A Verlet list: the pairs closer than d̂ + 2·margin at the reference positions. While no collision point has
+  /// moved by `margin` or more since, every pair closer than d̂ is among them (d changes by at most the point's
+  /// plus the fastest vertex's displacement), so evaluations (value, gradient, Hessian, line-search trials and
+  /// step bounds within the margin) filter this list instead of rebuilding the hash grid.
+  struct Neighbourhood {
+    bool valid = false;
+    Positions reference;
+    double margin = 0.0; ///< metres
+    std::vector<Candidate> candidates;
+  };
+  mutable std::mutex m_neighbourhood_mutex;
+  mutable Neighbourhood m_neighbourhood;
 };
 
 } // namespace framesim::contact

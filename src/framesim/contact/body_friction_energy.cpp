@@ -120,16 +120,10 @@ void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tan
   if (m_lagged.empty())
     return;
   const auto x = positions(q);
-  const auto& surfaces = m_contact->surfaces();
   const energy::BlockPattern& pattern = m_contact->block_pattern();
-  const int n = pattern.block_size();
-  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   m_blocks.assign(pattern.value_count(), 0.0);
-  // Per pair: the 3 × n Jacobian of Γ X with respect to each frame moving one of its four points, then
-  // J_fᵀ H_u J_g into block (f, g).
-  using Column = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kinematics::MAX_FRAME_DOFS>;
-  std::vector<std::int32_t> frames;
-  std::vector<Column> columns;
+  // Per pair the point–point blocks γ_a γ_b K of Γᵀ K Γ, then Jᵀ (K J) once per (point, frame).
+  PointHessianAssembler& assembler = m_contact->assembler();
   for (const Lagged& l : m_lagged) {
     const Eigen::Vector3d u = sliding(l, x);
     const double y = u.norm();
@@ -137,33 +131,12 @@ void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tan
     if (y > 0.0)
       H += l.mu_lambda * friction_f2_over_y3(y, m_epsilon) * u * u.transpose();
     const Eigen::Matrix3d K = l.P * H * l.P; // u = P Γ X: the chain through P
-    frames.clear();
-    columns.clear();
-    for (int c = 0; c < 4; ++c) {
-      const auto [body, point] = l.corners[static_cast<std::size_t>(c)];
-      const kinematics::LinearMap& map = surfaces[static_cast<std::size_t>(body)].points.map;
-      for (int s = 0; s < map.influence_count(static_cast<std::size_t>(point)); ++s) {
-        const std::int32_t frame =
-            m_contact->frame_offsets()[static_cast<std::size_t>(body)] + map.frame(static_cast<std::size_t>(point), s);
-        const auto it = std::find(frames.begin(), frames.end(), frame);
-        const auto column = static_cast<std::size_t>(it - frames.begin());
-        if (it == frames.end()) {
-          frames.push_back(frame);
-          columns.push_back(Column::Zero(3, n));
-        }
-        columns[column] += l.gamma[static_cast<std::size_t>(c)] * map.point_block(static_cast<std::size_t>(point), s);
-      }
-    }
-    for (std::size_t b = 0; b < frames.size(); ++b) {
-      const Column KJb = K * columns[b];
-      for (std::size_t a = 0; a < frames.size(); ++a) {
-        const std::int64_t block = pattern.block(frames[a], frames[b]);
-        FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frames[a], frames[b]);
-        Eigen::Map<Eigen::MatrixXd> target(m_blocks.data() + static_cast<std::size_t>(block) * n2, n, n);
-        target.noalias() += columns[a].transpose() * KJb;
-      }
-    }
+    for (std::size_t a = 0; a < 4; ++a)
+      for (std::size_t b = 0; b < 4; ++b)
+        assembler.add(l.corners[a].first, static_cast<std::size_t>(l.corners[a].second), l.corners[b].first,
+                      static_cast<std::size_t>(l.corners[b].second), l.gamma[a] * l.gamma[b] * K);
   }
+  assembler.add_to(pattern, m_blocks);
   for (std::size_t v = 0; v < m_blocks.size(); ++v) {
     const std::int32_t slot = slots[static_cast<std::size_t>(m_positions[v])];
     if (slot >= 0 && m_blocks[v] != 0.0)

@@ -1,0 +1,115 @@
+#include "framesim/contact/point_hessian_assembler.hpp"
+
+#include <algorithm>
+
+#include "framesim/core/error.hpp"
+
+namespace framesim::contact {
+
+PointHessianAssembler::PointHessianAssembler(std::vector<const kinematics::LinearMap*> maps,
+                                             std::vector<std::int32_t> frame_offsets)
+    : m_maps(std::move(maps)), m_frame_offsets(std::move(frame_offsets)) {
+  FRAMESIM_CHECK(m_maps.size() == m_frame_offsets.size(), "{} point maps for {} frame offsets", m_maps.size(),
+                 m_frame_offsets.size());
+  for (std::size_t b = 0; b < m_maps.size(); ++b) {
+    FRAMESIM_CHECK(m_maps[b] != nullptr, "point map of body {} is missing", b);
+    FRAMESIM_CHECK(m_maps[b]->frame_type() == m_maps.front()->frame_type(),
+                   "body {} has another frame type than body 0", b);
+    m_point_offsets.push_back(m_point_offsets.back() + m_maps[b]->point_count());
+  }
+  if (!m_maps.empty()) {
+    m_monomials = kinematics::monomial_count(m_maps.front()->frame_type());
+    m_frame_dofs = kinematics::dof_count(m_maps.front()->frame_type());
+  }
+  m_row.assign(m_point_offsets.back(), -1);
+}
+
+void PointHessianAssembler::clear() {
+  for (const std::size_t point : m_used)
+    m_row[point] = -1;
+  for (std::size_t r = 0; r < m_used.size(); ++r)
+    m_entries[r].clear();
+  m_used.clear();
+  m_used_points.clear();
+  m_values.clear();
+}
+
+std::size_t PointHessianAssembler::row_of(int body, std::size_t point) {
+  FRAMESIM_DCHECK(body >= 0 && static_cast<std::size_t>(body) < m_maps.size(), "body {} out of range", body);
+  const std::size_t global = m_point_offsets[static_cast<std::size_t>(body)] + point;
+  FRAMESIM_DCHECK(global < m_point_offsets[static_cast<std::size_t>(body) + 1], "point {} of body {} out of range",
+                  point, body);
+  if (m_row[global] < 0) {
+    m_row[global] = static_cast<std::int32_t>(m_used.size());
+    m_used.push_back(global);
+    m_used_points.emplace_back(body, point);
+    if (m_entries.size() < m_used.size())
+      m_entries.emplace_back();
+  }
+  return static_cast<std::size_t>(m_row[global]);
+}
+
+void PointHessianAssembler::add(int body_a, std::size_t point_a, int body_b, std::size_t point_b,
+                                const Eigen::Matrix3d& K) {
+  const std::size_t row = row_of(body_a, point_a);
+  const kinematics::LinearMap& map = *m_maps[static_cast<std::size_t>(body_b)];
+  const int M = m_monomials;
+  const auto n3 = static_cast<std::size_t>(3 * m_frame_dofs);
+  std::vector<Entry>& entries = m_entries[row];
+  for (int t = 0; t < map.influence_count(point_b); ++t) {
+    const std::int32_t frame = m_frame_offsets[static_cast<std::size_t>(body_b)] + map.frame(point_b, t);
+    auto it = std::find_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.frame == frame; });
+    if (it == entries.end()) {
+      entries.push_back({frame, m_values.size()});
+      m_values.resize(m_values.size() + n3, 0.0);
+      it = entries.end() - 1;
+    }
+    // (K J_b)(r, DOF of D_g(s, m)) = K(r, s) φ_m: DOF s for m = 0 (translation), 3 + M s + m − 1 for Q(s, m − 1).
+    const double* phi = map.point_coefficients(point_b, t);
+    double* values = m_values.data() + it->values; // 3 × n, column-major
+    for (int s = 0; s < 3; ++s)
+      for (int m = 0; m <= M; ++m) {
+        const int dof = m == 0 ? s : 3 + M * s + m - 1;
+        double* column = values + 3 * dof;
+        const double w = phi[m];
+        for (int r = 0; r < 3; ++r)
+          column[r] += K(r, s) * w;
+      }
+  }
+}
+
+void PointHessianAssembler::add_to(const energy::BlockPattern& pattern, std::span<double> blocks) const {
+  const int n = m_frame_dofs;
+  FRAMESIM_CHECK(m_used.empty() || pattern.block_size() == n, "pattern blocks of {} DOFs for frames of {}",
+                 pattern.block_size(), n);
+  FRAMESIM_CHECK(blocks.size() == pattern.value_count(), "{} block values for a pattern of {}", blocks.size(),
+                 pattern.value_count());
+  const int M = m_monomials;
+  const auto n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  for (std::size_t row = 0; row < m_used.size(); ++row) {
+    const auto [body, point] = m_used_points[row];
+    const kinematics::LinearMap& map = *m_maps[static_cast<std::size_t>(body)];
+    for (int s = 0; s < map.influence_count(point); ++s) {
+      const std::int32_t frame = m_frame_offsets[static_cast<std::size_t>(body)] + map.frame(point, s);
+      const double* phi = map.point_coefficients(point, s);
+      for (const Entry& e : m_entries[row]) {
+        const std::int64_t block = pattern.block(frame, e.frame);
+        FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frame, e.frame);
+        double* target = blocks.data() + static_cast<std::size_t>(block) * n2; // n × n, column-major
+        const double* values = m_values.data() + e.values;
+        // (J_aᵀ K J)(DOF of D_f(r, i), c) = φ_i (K J)(r, c).
+        for (int c = 0; c < n; ++c) {
+          double* column = target + static_cast<std::size_t>(c) * static_cast<std::size_t>(n);
+          const double* kj = values + 3 * c;
+          for (int r = 0; r < 3; ++r) {
+            column[r] += phi[0] * kj[r];
+            for (int i = 1; i <= M; ++i)
+              column[3 + M * r + i - 1] += phi[i] * kj[r];
+          }
+        }
+      }
+    }
+  }
+}
+
+} // namespace framesim::contact
