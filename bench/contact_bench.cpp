@@ -84,6 +84,8 @@ void run(benchmark::State& state, bool contact) {
     for (const auto& s : c->surfaces())
       points += s.points.size();
   state.counters["collision_points"] = static_cast<double>(points);
+  if (const auto* c = m->world->body_contact())
+    state.counters["body_pairs"] = static_cast<double>(c->active_pairs(m->world->q()).size());
   state.counters["newton_per_step"] = static_cast<double>(iterations) / std::max(1, steps);
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
   state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);

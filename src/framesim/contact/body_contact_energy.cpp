@@ -30,6 +30,48 @@ using Positions = std::vector<std::vector<Eigen::Vector3d>>;
 
 constexpr std::size_t GRAIN = 64; ///< points per TBB task
 
+/// The corners of [x_p, x_a, x_b, x_c] the distance of `region` depends on (the others' rows of its derivatives are
+/// zero): all four on the face, the point and two vertices on an edge, the point and one vertex at a vertex.
+struct Corners {
+  std::array<int, 4> index{};
+  int count = 0;
+};
+Corners region_corners(PointTriangleRegion region) {
+  switch (region) {
+  case PointTriangleRegion::EDGE_AB:
+    return {{0, 1, 2, 0}, 3};
+  case PointTriangleRegion::EDGE_BC:
+    return {{0, 2, 3, 0}, 3};
+  case PointTriangleRegion::EDGE_CA:
+    return {{0, 3, 1, 0}, 3};
+  case PointTriangleRegion::VERTEX_A:
+    return {{0, 1, 0, 0}, 2};
+  case PointTriangleRegion::VERTEX_B:
+    return {{0, 2, 0, 0}, 2};
+  case PointTriangleRegion::VERTEX_C:
+    return {{0, 3, 0, 0}, 2};
+  case PointTriangleRegion::FACE:
+  default:
+    return {{0, 1, 2, 3}, 4};
+  }
+}
+
+/// The PSD projection of the pair block K (12×12) restricted to the corners `c` (K is zero outside them, so the
+/// projection of the whole block equals that of the 3·count square sub-block: 6×6 at a vertex, 9×9 on an edge).
+template <int N>
+void project_corners(Matrix12& K, const Corners& c) {
+  Eigen::Matrix<double, N, N> sub;
+  for (int a = 0; a < N / 3; ++a)
+    for (int b = 0; b < N / 3; ++b)
+      sub.template block<3, 3>(3 * a, 3 * b) = K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)],
+                                                             3 * c.index[static_cast<std::size_t>(b)]);
+  sub = project_psd_block<N>(sub);
+  for (int a = 0; a < N / 3; ++a)
+    for (int b = 0; b < N / 3; ++b)
+      K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)], 3 * c.index[static_cast<std::size_t>(b)]) =
+          sub.template block<3, 3>(3 * a, 3 * b);
+}
+
 /// The points of every (point body, triangle body) pair flattened into one index range for parallel loops.
 class PointTasks {
 public:
@@ -404,6 +446,7 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
     return false;
   const double dhat = m_parameters.dhat;
   std::vector<Matrix12> K(pairs.size(), Matrix12::Zero());
+  std::vector<Corners> corners(pairs.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 16), [&](const auto& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
       const Candidate& c = pairs[k];
@@ -416,25 +459,39 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
           m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
       const Matrix12 exact = weight * (barrier_second_derivative(d.value, dhat) * d.gradient * d.gradient.transpose() +
                                        barrier_first_derivative(d.value, dhat) * d.hessian);
-      K[k] = project ? project_psd_block<12>(exact) : Matrix12(0.5 * (exact + exact.transpose()));
+      corners[k] = region_corners(d.region);
+      K[k] = 0.5 * (exact + exact.transpose());
+      if (!project)
+        continue;
+      if (corners[k].count == 2)
+        project_corners<6>(K[k], corners[k]);
+      else if (corners[k].count == 3)
+        project_corners<9>(K[k], corners[k]);
+      else
+        K[k] = project_psd_block<12>(K[k]);
     }
   });
-  // Serial: the 16 point–point 3×3 blocks of every pair into K J rows, then Jᵀ (K J) once per (point, frame).
+  // Serial: the point–point 3×3 blocks of every pair (between the corners its region involves) into K J rows, then
+  // Jᵀ (K J) once per (point, frame).
   PointHessianAssembler& assembler = this->assembler();
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     if (K[k].isZero(0.0))
       continue;
     const Candidate& c = pairs[k];
-    const auto& triangle = m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
-    const std::array<std::pair<int, std::size_t>, 4> corners{{{c.point_body, static_cast<std::size_t>(c.point)},
-                                                               {c.triangle_body, static_cast<std::size_t>(triangle[0])},
-                                                               {c.triangle_body, static_cast<std::size_t>(triangle[1])},
-                                                               {c.triangle_body, static_cast<std::size_t>(triangle[2])}}};
-    for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b)
-        assembler.add(corners[static_cast<std::size_t>(a)].first, corners[static_cast<std::size_t>(a)].second,
-                      corners[static_cast<std::size_t>(b)].first, corners[static_cast<std::size_t>(b)].second,
-                      K[k].block<3, 3>(3 * a, 3 * b));
+    const auto& triangle =
+        m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
+    const std::array<std::pair<int, std::size_t>, 4> points{{{c.point_body, static_cast<std::size_t>(c.point)},
+                                                              {c.triangle_body, static_cast<std::size_t>(triangle[0])},
+                                                              {c.triangle_body, static_cast<std::size_t>(triangle[1])},
+                                                              {c.triangle_body, static_cast<std::size_t>(triangle[2])}}};
+    const Corners& used = corners[k];
+    for (int i = 0; i < used.count; ++i)
+      for (int j = 0; j < used.count; ++j) {
+        const auto a = static_cast<std::size_t>(used.index[static_cast<std::size_t>(i)]);
+        const auto b = static_cast<std::size_t>(used.index[static_cast<std::size_t>(j)]);
+        assembler.add(points[a].first, points[a].second, points[b].first, points[b].second,
+                      K[k].block<3, 3>(static_cast<Eigen::Index>(3 * a), static_cast<Eigen::Index>(3 * b)));
+      }
   }
   assembler.add_to(m_pattern, m_blocks);
   return true;
@@ -627,7 +684,17 @@ std::vector<BodyContactEnergy::ActivePair> BodyContactEnergy::active_pairs(const
     E.col(1) = *v[3] - *v[1];
     const Eigen::Vector2d st = E.colPivHouseholderQr().solve(y - *v[1]);
     a.barycentric = Eigen::Vector3d(1.0 - st.x() - st.y(), st.x(), st.y()).cwiseMax(0.0);
-    a.barycentric /= a.barycentric.sum();
+    // Exactly zero on the vertices the region leaves out (an edge's third vertex, a vertex's other two), so terms
+    // built on the pair skip them.
+    const Corners used = region_corners(d.region);
+    Eigen::Vector3d kept = Eigen::Vector3d::Zero();
+    for (int i = 1; i < used.count; ++i) {
+      const int vertex = used.index[static_cast<std::size_t>(i)] - 1;
+      kept[vertex] = a.barycentric[vertex];
+    }
+    a.barycentric = kept.sum() > 0.0 ? Eigen::Vector3d(kept / kept.sum()) : kept;
+    if (!(kept.sum() > 0.0))
+      a.barycentric[used.index[1] - 1] = 1.0;
     out.push_back(a);
   }
   return out;

@@ -27,9 +27,11 @@ namespace framesim::contact {
 ///
 /// Gradient: per active pair the 12 derivatives κ a_p b'(d) ∇d over [x_p, x_a, x_b, x_c], mapped by the points'
 /// Jacobians. Hessian: per active pair J_pairᵀ K J_pair with K = κ a_p (b'' ∇d ∇dᵀ + b' ∇²d), 12×12, projected to
-/// PSD (b' < 0 makes the ∇²d part indefinite), so Newton's direction is a descent one. Pairs are found by a
-/// uniform hash grid over the triangles' boxes inflated by d̂ (BoxHashGrid), rebuilt from the current positions at
-/// every call: near-linear in #points + #triangles. max_step() is the continuous collision bound of the line
+/// PSD (b' < 0 makes the ∇²d part indefinite) on the corners its closest region involves (6×6 at a vertex, 9×9 on
+/// an edge), so Newton's direction is a descent one; the point–point blocks are assembled as Jᵀ (K J)
+/// (PointHessianAssembler). Pairs are found by a uniform hash grid over the triangles' boxes inflated by d̂
+/// (BoxHashGrid), near-linear in #points + #triangles, kept as a Verlet list while the points move less than its
+/// margin. max_step() is the continuous collision bound of the line
 /// search (conservative advancement on every pair whose swept boxes come within d̂), so no iterate moves a point
 /// through a triangle.
 class BodyContactEnergy final : public energy::EnergyTerm {
@@ -92,7 +94,8 @@ public:
     double distance = 0.0;                                 ///< metres
     double normal_force = 0.0;                             ///< λ = −κ a_p b'(d), N
     Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     ///< unit, from the triangle's closest point to the point
-    Eigen::Vector3d barycentric = Eigen::Vector3d::Zero(); ///< of the closest point on the triangle (Σ = 1)
+    /// Of the closest point on the triangle (Σ = 1), exactly zero on the vertices the closest region leaves out.
+    Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
   };
   /// Every pair closer than d̂ at `q` (finite), in a deterministic order.
   [[nodiscard]] std::vector<ActivePair> active_pairs(const Eigen::VectorXd& q) const;

@@ -133,7 +133,8 @@ void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tan
     const Eigen::Matrix3d K = l.P * H * l.P; // u = P Γ X: the chain through P
     for (std::size_t a = 0; a < 4; ++a)
       for (std::size_t b = 0; b < 4; ++b)
-        assembler.add(l.corners[a].first, static_cast<std::size_t>(l.corners[a].second), l.corners[b].first,
+        if (l.gamma[a] != 0.0 && l.gamma[b] != 0.0) // a vertex the pair's region leaves out
+          assembler.add(l.corners[a].first, static_cast<std::size_t>(l.corners[a].second), l.corners[b].first,
                       static_cast<std::size_t>(l.corners[b].second), l.gamma[a] * l.gamma[b] * K);
   }
   assembler.add_to(pattern, m_blocks);
