@@ -56,18 +56,30 @@ Corners region_corners(PointTriangleRegion region) {
   }
 }
 
-/// The PSD projection of the pair block K (12×12) restricted to the corners `c` (K is zero outside them, so the
-/// projection of the whole block equals that of the 3·count square sub-block: 6×6 at a vertex, 9×9 on an edge).
-template <int N>
+/// The PSD projection of the pair block K (12×12) restricted to the C corners `c` (K is zero outside them). The
+/// distance does not change when all its points translate together, so K annihilates the common translations
+/// 1_C ⊗ u: with Q = H ⊗ I₃, H a C × (C − 1) orthonormal basis of 1_C's complement (Helmert's contrasts),
+/// K = Q (Qᵀ K Q) Qᵀ and its projection is Q (Qᵀ K Q)₊ Qᵀ, an eigenproblem of 3(C − 1): 3×3 at a vertex (closed
+/// form), 6×6 on an edge, 9×9 on the face instead of 6, 9 and 12.
+template <int C>
 void project_corners(Matrix12& K, const Corners& c) {
+  constexpr int N = 3 * C;
+  constexpr int R = 3 * (C - 1);
   Eigen::Matrix<double, N, N> sub;
-  for (int a = 0; a < N / 3; ++a)
-    for (int b = 0; b < N / 3; ++b)
+  for (int a = 0; a < C; ++a)
+    for (int b = 0; b < C; ++b)
       sub.template block<3, 3>(3 * a, 3 * b) = K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)],
                                                              3 * c.index[static_cast<std::size_t>(b)]);
-  sub = project_psd_block<N>(sub);
-  for (int a = 0; a < N / 3; ++a)
-    for (int b = 0; b < N / 3; ++b)
+  Eigen::Matrix<double, N, R> Q = Eigen::Matrix<double, N, R>::Zero();
+  for (int j = 1; j < C; ++j) {
+    const double scale = 1.0 / std::sqrt(static_cast<double>(j * (j + 1)));
+    for (int i = 0; i <= j; ++i)
+      Q.template block<3, 3>(3 * i, 3 * (j - 1)) = Eigen::Matrix3d::Identity() * (i < j ? scale : -j * scale);
+  }
+  const Eigen::Matrix<double, R, R> reduced = Q.transpose() * sub * Q;
+  sub = Q * project_psd_block<R>(reduced) * Q.transpose();
+  for (int a = 0; a < C; ++a)
+    for (int b = 0; b < C; ++b)
       K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)], 3 * c.index[static_cast<std::size_t>(b)]) =
           sub.template block<3, 3>(3 * a, 3 * b);
 }
@@ -317,7 +329,7 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const P
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
         const auto v = vertices(x, pairs[k]);
-        pairs[k].distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]);
+        pairs[k].distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3], &pairs[k].region);
       }
     });
   }
@@ -337,7 +349,7 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(c
                    [&](std::int32_t point_body, std::int32_t point, std::int32_t triangle_body, std::int32_t triangle) {
                      Candidate c{point_body, point, triangle_body, triangle, 0.0};
                      const auto v = vertices(x, c);
-                     c.distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]);
+                     c.distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3], &c.region);
                      if (c.distance < range)
                        found.local().push_back(c);
                    });
@@ -351,16 +363,64 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(c
   return pairs;
 }
 
+std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::merged(std::vector<Candidate> pairs) const {
+  // The closest feature as (kind, index, index): 0 a vertex, 1 an edge (sorted vertices), 2 the triangle's face.
+  const auto feature = [&](const Candidate& c) {
+    const auto& t = m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
+    const auto edge = [](std::int32_t u, std::int32_t v) { return std::make_tuple(1, std::min(u, v), std::max(u, v)); };
+    switch (c.region) {
+    case PointTriangleRegion::VERTEX_A:
+      return std::make_tuple(0, t[0], 0);
+    case PointTriangleRegion::VERTEX_B:
+      return std::make_tuple(0, t[1], 0);
+    case PointTriangleRegion::VERTEX_C:
+      return std::make_tuple(0, t[2], 0);
+    case PointTriangleRegion::EDGE_AB:
+      return edge(t[0], t[1]);
+    case PointTriangleRegion::EDGE_BC:
+      return edge(t[1], t[2]);
+    case PointTriangleRegion::EDGE_CA:
+      return edge(t[2], t[0]);
+    case PointTriangleRegion::FACE:
+    default:
+      return std::make_tuple(2, c.triangle, 0);
+    }
+  };
+  std::vector<Candidate> out;
+  out.reserve(pairs.size());
+  std::vector<std::pair<std::tuple<int, std::int32_t, std::int32_t>, std::size_t>> run;
+  for (std::size_t begin = 0; begin < pairs.size();) {
+    std::size_t end = begin + 1;
+    while (end < pairs.size() && pairs[end].point_body == pairs[begin].point_body &&
+           pairs[end].point == pairs[begin].point && pairs[end].triangle_body == pairs[begin].triangle_body)
+      ++end;
+    run.clear();
+    for (std::size_t k = begin; k < end; ++k)
+      run.emplace_back(feature(pairs[k]), k);
+    std::sort(run.begin(), run.end()); // by feature, then by triangle (pairs are sorted by triangle)
+    for (std::size_t r = 0; r < run.size(); ++r) {
+      if (r > 0 && run[r].first == run[r - 1].first && pairs[run[r].second].distance > 0.0) {
+        ++out.back().multiplicity;
+        continue;
+      }
+      out.push_back(pairs[run[r].second]);
+    }
+    begin = end;
+  }
+  return out;
+}
+
 double BodyContactEnergy::value(const Eigen::VectorXd& q) const {
   if (!q.allFinite())
     return std::numeric_limits<double>::quiet_NaN(); // as the other terms: the solver reports it
   const Positions x = positions(q);
   const double dhat = m_parameters.dhat;
   double sum = 0.0;
-  for (const Candidate& c : close_pairs(x, dhat)) {
+  for (const Candidate& c : merged(close_pairs(x, dhat))) {
     if (!(c.distance > 0.0))
       return std::numeric_limits<double>::infinity();
-    sum += m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)] *
+    sum += c.multiplicity *
+           m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)] *
            barrier(c.distance, dhat);
   }
   return m_parameters.stiffness * sum;
@@ -378,7 +438,7 @@ std::vector<Eigen::Matrix<double, 12, 1>> BodyContactEnergy::pair_gradients(cons
       const auto v = vertices(x, c);
       const PointTriangleDistance d = point_triangle_distance(*v[0], *v[1], *v[2], *v[3], false);
       const double weight =
-          m_parameters.stiffness *
+          c.multiplicity * m_parameters.stiffness *
           m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
       g[k] = weight * barrier_first_derivative(d.value, dhat) * d.gradient;
     }
@@ -394,7 +454,7 @@ Eigen::VectorXd BodyContactEnergy::gradient(const Eigen::VectorXd& q) const {
 
 BodyContactEnergy::Forces BodyContactEnergy::forces(const Eigen::VectorXd& q) const {
   const Positions x = positions(q);
-  const std::vector<Candidate> pairs = close_pairs(x, m_parameters.dhat);
+  const std::vector<Candidate> pairs = merged(close_pairs(x, m_parameters.dhat));
   const std::vector<Vector12> g = pair_gradients(x, pairs);
   Forces out;
   out.on_points.resize(m_surfaces.size());
@@ -404,7 +464,7 @@ BodyContactEnergy::Forces BodyContactEnergy::forces(const Eigen::VectorXd& q) co
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const Candidate& c = pairs[k];
     if (c.distance > 0.0)
-      ++out.active;
+      out.active += c.multiplicity;
     const auto pb = static_cast<std::size_t>(c.point_body);
     const auto tb = static_cast<std::size_t>(c.triangle_body);
     const auto& triangle = m_surfaces[tb].triangles[static_cast<std::size_t>(c.triangle)];
@@ -440,7 +500,7 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
     return true;
   }
   const Positions x = positions(q);
-  const std::vector<Candidate> pairs = close_pairs(x, m_parameters.dhat);
+  const std::vector<Candidate> pairs = merged(close_pairs(x, m_parameters.dhat));
   m_blocks.assign(m_pattern.value_count(), 0.0);
   if (pairs.empty())
     return false;
@@ -455,7 +515,7 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
       const auto v = vertices(x, c);
       const PointTriangleDistance d = point_triangle_distance(*v[0], *v[1], *v[2], *v[3], true);
       const double weight =
-          m_parameters.stiffness *
+          c.multiplicity * m_parameters.stiffness *
           m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)];
       const Matrix12 exact = weight * (barrier_second_derivative(d.value, dhat) * d.gradient * d.gradient.transpose() +
                                        barrier_first_derivative(d.value, dhat) * d.hessian);
@@ -464,11 +524,11 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
       if (!project)
         continue;
       if (corners[k].count == 2)
-        project_corners<6>(K[k], corners[k]);
+        project_corners<2>(K[k], corners[k]);
       else if (corners[k].count == 3)
-        project_corners<9>(K[k], corners[k]);
+        project_corners<3>(K[k], corners[k]);
       else
-        K[k] = project_psd_block<12>(K[k]);
+        project_corners<4>(K[k], corners[k]);
     }
   });
   // Serial: the point–point 3×3 blocks of every pair (between the corners its region involves) into K J rows, then

@@ -13,6 +13,7 @@
 #include "framesim/contact/contact_surface.hpp"
 #include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/contact/point_hessian_assembler.hpp"
+#include "framesim/contact/point_triangle_distance.hpp"
 #include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
 
@@ -119,6 +120,10 @@ private:
     std::int32_t triangle_body = 0;
     std::int32_t triangle = 0;
     double distance = 0.0; ///< metres
+    PointTriangleRegion region = PointTriangleRegion::FACE; ///< of the closest point
+    /// How many pairs of the point share this one's closest feature (merged(): a vertex or an edge shared by several
+    /// triangles); their distances are one function of the same coordinates, so one evaluation serves all.
+    std::int32_t multiplicity = 1;
   };
   using Positions = std::vector<std::vector<Eigen::Vector3d>>; ///< #bodies × #points, metres
 
@@ -127,6 +132,10 @@ private:
   /// triangle) so that sums over them are deterministic: from the neighbourhood (below) when it covers `range`
   /// at `x`, else by a fresh broad phase.
   [[nodiscard]] std::vector<Candidate> close_pairs(const Positions& x, double range) const;
+  /// `pairs` (close_pairs() order) with the pairs of one point whose closest features coincide (the same vertex
+  /// or edge of the other surface, reached through different triangles) merged into one of that multiplicity, the
+  /// one of the lowest triangle index kept. The energy still counts every pair.
+  [[nodiscard]] std::vector<Candidate> merged(std::vector<Candidate> pairs) const;
   /// The same by a fresh broad phase (hash grid over the triangles' boxes inflated by `range`).
   [[nodiscard]] std::vector<Candidate> broad_phase_pairs(const Positions& x, double range) const;
   /// Largest displacement of any collision point between the neighbourhood's reference positions and `x`.

@@ -1,6 +1,8 @@
 #include "framesim/contact/body_friction_energy.hpp"
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 
 #include "framesim/contact/friction_smoothing.hpp"
 #include "framesim/core/error.hpp"
@@ -40,12 +42,26 @@ void BodyFrictionEnergy::lag(const Eigen::VectorXd& q) {
     return;
   const auto x = positions(q);
   const auto& surfaces = m_contact->surfaces();
+  // Pairs of one point whose closest points are the same vertex or edge of the other surface (through different
+  // triangles) slide alike: one lagged pair carries their summed normal force.
+  using Key = std::tuple<std::int32_t, std::int32_t, std::int32_t, std::array<std::int32_t, 3>>;
+  std::map<Key, std::size_t> merged;
   for (const BodyContactEnergy::ActivePair& a : m_contact->active_pairs(q)) {
     Lagged l;
     const auto& t = surfaces[static_cast<std::size_t>(a.triangle_body)].triangles[static_cast<std::size_t>(a.triangle)];
     l.corners = {{{a.point_body, a.point}, {a.triangle_body, t[0]}, {a.triangle_body, t[1]}, {a.triangle_body, t[2]}}};
     l.gamma = {1.0, -a.barycentric.x(), -a.barycentric.y(), -a.barycentric.z()};
     l.mu_lambda = m_friction * a.normal_force;
+    Key key{a.point_body, a.point, a.triangle_body, {-1, -1, -1}};
+    for (std::size_t v = 0; v < 3; ++v)
+      if (l.gamma[v + 1] != 0.0)
+        std::get<3>(key)[v] = t[v];
+    std::sort(std::get<3>(key).begin(), std::get<3>(key).end());
+    if (const auto it = merged.find(key); it != merged.end()) {
+      m_lagged[it->second].mu_lambda += l.mu_lambda;
+      continue;
+    }
+    merged.emplace(key, m_lagged.size());
     l.P = Eigen::Matrix3d::Identity() - a.normal * a.normal.transpose();
     l.reference.setZero();
     for (int c = 0; c < 4; ++c)

@@ -2,9 +2,45 @@
 
 #include <algorithm>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "framesim/core/error.hpp"
+#include "framesim/kinematics/monomial_basis.hpp"
 
 namespace framesim::contact {
+
+namespace {
+
+/// (K J_b)(r, DOF of D_g(s, m)) += K(r, s) φ_m into a 3 × n column-major block: DOF s for m = 0 (translation),
+/// 3 + M s + m − 1 for Q(s, m − 1) (kinematics/jacobian_blocks.hpp).
+template <int M>
+void add_row_block(const Eigen::Matrix3d& K, const double* phi, double* values) {
+  for (int s = 0; s < 3; ++s)
+    for (int m = 0; m <= M; ++m) {
+      const int dof = m == 0 ? s : 3 + M * s + m - 1;
+      double* column = values + 3 * dof;
+      for (int r = 0; r < 3; ++r)
+        column[r] += K(r, s) * phi[m];
+    }
+}
+
+/// (J_aᵀ K J)(DOF of D_f(r, i), c) += φ_i (K J)(r, c) into an n × n column-major block.
+template <int M>
+void add_frame_block(const double* phi, const double* kj_block, double* target) {
+  constexpr int n = 3 * (1 + M);
+  for (int c = 0; c < n; ++c) {
+    double* column = target + c * n;
+    const double* kj = kj_block + 3 * c;
+    for (int r = 0; r < 3; ++r) {
+      column[r] += phi[0] * kj[r];
+      for (int i = 1; i <= M; ++i)
+        column[3 + M * r + i - 1] += phi[i] * kj[r];
+    }
+  }
+}
+
+} // namespace
 
 PointHessianAssembler::PointHessianAssembler(std::vector<const kinematics::LinearMap*> maps,
                                              std::vector<std::int32_t> frame_offsets)
@@ -53,7 +89,6 @@ void PointHessianAssembler::add(int body_a, std::size_t point_a, int body_b, std
                                 const Eigen::Matrix3d& K) {
   const std::size_t row = row_of(body_a, point_a);
   const kinematics::LinearMap& map = *m_maps[static_cast<std::size_t>(body_b)];
-  const int M = m_monomials;
   const auto n3 = static_cast<std::size_t>(3 * m_frame_dofs);
   std::vector<Entry>& entries = m_entries[row];
   for (int t = 0; t < map.influence_count(point_b); ++t) {
@@ -64,17 +99,11 @@ void PointHessianAssembler::add(int body_a, std::size_t point_a, int body_b, std
       m_values.resize(m_values.size() + n3, 0.0);
       it = entries.end() - 1;
     }
-    // (K J_b)(r, DOF of D_g(s, m)) = K(r, s) φ_m: DOF s for m = 0 (translation), 3 + M s + m − 1 for Q(s, m − 1).
     const double* phi = map.point_coefficients(point_b, t);
-    double* values = m_values.data() + it->values; // 3 × n, column-major
-    for (int s = 0; s < 3; ++s)
-      for (int m = 0; m <= M; ++m) {
-        const int dof = m == 0 ? s : 3 + M * s + m - 1;
-        double* column = values + 3 * dof;
-        const double w = phi[m];
-        for (int r = 0; r < 3; ++r)
-          column[r] += K(r, s) * w;
-      }
+    double* values = m_values.data() + it->values;
+    kinematics::with_basis(map.frame_type(), [&]<class Basis>(Basis) {
+      add_row_block<Basis::MONOMIALS>(K, phi, values);
+    });
   }
 }
 
@@ -84,32 +113,35 @@ void PointHessianAssembler::add_to(const energy::BlockPattern& pattern, std::spa
                  pattern.block_size(), n);
   FRAMESIM_CHECK(blocks.size() == pattern.value_count(), "{} block values for a pattern of {}", blocks.size(),
                  pattern.value_count());
-  const int M = m_monomials;
   const auto n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
-  for (std::size_t row = 0; row < m_used.size(); ++row) {
-    const auto [body, point] = m_used_points[row];
-    const kinematics::LinearMap& map = *m_maps[static_cast<std::size_t>(body)];
-    for (int s = 0; s < map.influence_count(point); ++s) {
-      const std::int32_t frame = m_frame_offsets[static_cast<std::size_t>(body)] + map.frame(point, s);
-      const double* phi = map.point_coefficients(point, s);
-      for (const Entry& e : m_entries[row]) {
-        const std::int64_t block = pattern.block(frame, e.frame);
-        FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frame, e.frame);
-        double* target = blocks.data() + static_cast<std::size_t>(block) * n2; // n × n, column-major
-        const double* values = m_values.data() + e.values;
-        // (J_aᵀ K J)(DOF of D_f(r, i), c) = φ_i (K J)(r, c).
-        for (int c = 0; c < n; ++c) {
-          double* column = target + static_cast<std::size_t>(c) * static_cast<std::size_t>(n);
-          const double* kj = values + 3 * c;
-          for (int r = 0; r < 3; ++r) {
-            column[r] += phi[0] * kj[r];
-            for (int i = 1; i <= M; ++i)
-              column[3 + M * r + i - 1] += phi[i] * kj[r];
-          }
+  // In parallel over the column frame g: each task writes only blocks (·, g), in a fixed order (deterministic).
+  m_by_frame.resize(static_cast<std::size_t>(pattern.frame_count()));
+  for (auto& list : m_by_frame)
+    list.clear();
+  for (std::size_t row = 0; row < m_used.size(); ++row)
+    for (const Entry& e : m_entries[row]) {
+      FRAMESIM_CHECK(e.frame >= 0 && e.frame < pattern.frame_count(), "frame {} outside a pattern of {}", e.frame,
+                     pattern.frame_count());
+      m_by_frame[static_cast<std::size_t>(e.frame)].emplace_back(row, e.values);
+    }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m_by_frame.size(), 1), [&](const auto& range) {
+    for (std::size_t g = range.begin(); g != range.end(); ++g)
+      for (const auto& [row, offset] : m_by_frame[g]) {
+        const auto [body, point] = m_used_points[row];
+        const kinematics::LinearMap& map = *m_maps[static_cast<std::size_t>(body)];
+        const double* values = m_values.data() + offset;
+        for (int s = 0; s < map.influence_count(point); ++s) {
+          const std::int32_t frame = m_frame_offsets[static_cast<std::size_t>(body)] + map.frame(point, s);
+          const std::int64_t block = pattern.block(frame, static_cast<std::int32_t>(g));
+          FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frame, g);
+          double* target = blocks.data() + static_cast<std::size_t>(block) * n2;
+          const double* phi = map.point_coefficients(point, s);
+          kinematics::with_basis(map.frame_type(), [&]<class Basis>(Basis) {
+            add_frame_block<Basis::MONOMIALS>(phi, values, target);
+          });
         }
       }
-    }
-  }
+  });
 }
 
 } // namespace framesim::contact

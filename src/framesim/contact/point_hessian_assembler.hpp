@@ -31,7 +31,8 @@ public:
 
   /// Forgets every added block (keeps the workspace).
   void clear();
-  /// H += J_aᵀ K J_b, a = point `point_a` of body `body_a`, b likewise; K 3×3 (N/m). Not thread-safe.
+  /// H += J_aᵀ K J_b, a = point `point_a` of body `body_a`, b likewise; K 3×3 (N/m). Not thread-safe (nor is
+  /// add_to(): one assembler per thread).
   void add(int body_a, std::size_t point_a, int body_b, std::size_t point_b, const Eigen::Matrix3d& K);
   /// Adds H's block (f, g) to `blocks` at pattern.block(f, g) (layout of energy::BlockPattern), for every frame pair
   /// H couples; each must be in the pattern (InternalError otherwise). `blocks`: pattern.value_count() doubles.
@@ -59,6 +60,8 @@ private:
   std::vector<std::pair<int, std::size_t>> m_used_points; ///< (body, point) of each row
   std::vector<std::vector<Entry>> m_entries;   ///< per row, its frames (grows; rows past m_used.size() are spare)
   std::vector<double> m_values;                ///< 3n doubles per entry
+  /// add_to()'s workspace: per stacked frame g, the (row, value offset) of the entries of g.
+  mutable std::vector<std::vector<std::pair<std::size_t, std::size_t>>> m_by_frame;
 };
 
 } // namespace framesim::contact

@@ -269,8 +269,10 @@ PointTriangleDistance point_triangle_distance(const Eigen::Vector3d& p, const Ei
 }
 
 double point_triangle_distance_value(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                     const Eigen::Vector3d& c) {
+                                     const Eigen::Vector3d& c, PointTriangleRegion* region_out) {
   const Region region = classify(p, a, b, c);
+  if (region_out != nullptr)
+    *region_out = region.region;
   const std::array<const Eigen::Vector3d*, 4> x{&p, &a, &b, &c};
   std::array<Vec3<double>, 4> v{};
   for (int k = 0; k < region.count; ++k)

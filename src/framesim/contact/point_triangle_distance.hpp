@@ -37,8 +37,9 @@ struct PointTriangleDistance {
                                                             bool with_hessian = true);
 
 /// The value of point_triangle_distance() only (metres), same region formulas, no derivatives: the fast path of
-/// broad phases and continuous collision detection.
+/// broad phases and continuous collision detection. `region`, when given, receives the region.
 [[nodiscard]] double point_triangle_distance_value(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c);
+                                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                                                   PointTriangleRegion* region = nullptr);
 
 } // namespace framesim::contact
