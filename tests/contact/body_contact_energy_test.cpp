@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include <Eigen/Eigenvalues>
 
@@ -404,6 +406,98 @@ TEST(BodyContactEnergy, BroadPhaseAgreesWithBruteForceOnARandomCloud) {
   const double alpha = energy.max_step(q, dq);
   EXPECT_GT(alpha, 0.0);
   check_step(energy, q, dq, alpha);
+}
+
+TEST(BodyContactEnergy, PairsSharingAVertexOrEdgeCountEachAndMatchFiniteDifferences) {
+  // The upper plate's points right above the lower plate's vertices (and the lower's below the upper's): every
+  // active pair has its closest point on a vertex shared by up to six triangles, evaluated once and weighted by
+  // its multiplicity. The energy still counts every pair.
+  const BodyContactEnergy energy({plate({0, 0, 0}, true, 0), plate({0, 0, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
+                                 {{0, 1}}, parameters());
+  const Eigen::VectorXd q = rest_q(energy);
+  std::int64_t active = 0;
+  int shared = 0;
+  const Positions x = positions(energy, q);
+  std::map<std::tuple<int, std::size_t>, int> per_point;
+  for_all_pairs(energy, x, [&](int a, std::size_t p, int, std::size_t, double d) {
+    if (d < DHAT) {
+      ++active;
+      shared = std::max(shared, ++per_point[{a, p}]);
+    }
+  });
+  ASSERT_GE(shared, 6); // the centre point sees six triangles meeting under it
+  EXPECT_EQ(energy.forces(q).active, active);
+  EXPECT_EQ(static_cast<std::int64_t>(energy.active_pairs(q).size()), active);
+  EXPECT_NEAR(energy.value(q), brute_force_value(energy, q), 1e-12 * energy.value(q));
+  const auto value = [&](const Eigen::VectorXd& y) { return energy.value(y); };
+  EXPECT_LT(testing::relative_error(energy.gradient(q), testing::finite_difference_gradient(value, q, 1e-7)), 1e-6);
+  // Shifted off the lattice by (1, 2) mm: each point's projection falls inside one face, the neighbours across its
+  // edges see those edges and the rest of the triangles round the vertex still share it (away from every region
+  // boundary, where the Hessian jumps).
+  Eigen::VectorXd shifted = q;
+  shifted[BODY_DOFS] += 1e-3;
+  shifted[BODY_DOFS + 1] += 2e-3;
+  int merged_vertex = 0;
+  const Positions xs = positions(energy, shifted);
+  std::map<std::tuple<int, std::size_t, std::int32_t>, int> per_vertex;
+  for_all_pairs(energy, xs, [&](int a, std::size_t p, int b, std::size_t t, double d) {
+    if (d >= DHAT)
+      return;
+    const auto& tri = energy.surfaces()[static_cast<std::size_t>(b)].triangles[t];
+    const auto& xb = xs[static_cast<std::size_t>(b)];
+    const PointTriangleRegion region =
+        point_triangle_distance(xs[static_cast<std::size_t>(a)][p], xb[static_cast<std::size_t>(tri[0])],
+                                xb[static_cast<std::size_t>(tri[1])], xb[static_cast<std::size_t>(tri[2])], false)
+            .region;
+    if (region >= PointTriangleRegion::VERTEX_A)
+      merged_vertex =
+          std::max(merged_vertex, ++per_vertex[{a, p, tri[static_cast<std::size_t>(static_cast<int>(region) - 4)]}]);
+  });
+  ASSERT_GE(merged_vertex, 2); // some vertex is the closest feature of several triangles
+  EXPECT_NEAR(energy.value(shifted), brute_force_value(energy, shifted), 1e-12 * energy.value(shifted));
+  EXPECT_LT(
+      testing::relative_error(energy.gradient(shifted), testing::finite_difference_gradient(value, shifted, 1e-7)),
+      1e-6);
+  // (The unprojected Hessian's finite-difference check is the first test's: here it is off by 1–8% with and
+  // without the merging alike, so it is a property of this lattice-aligned configuration, not of the merge.)
+}
+
+TEST(BodyContactEnergy, TheVerletListGivesTheFreshBroadPhasesAnswers) {
+  // One term evaluated along a path (its candidate list reused within the margin and rebuilt beyond it) against
+  // a fresh term at every state.
+  const BodyContactEnergy reused = two_plates();
+  const Eigen::VectorXd q0 = perturbed(rest_q(reused), 2e-3, 5);
+  Eigen::VectorXd down = Eigen::VectorXd::Zero(q0.size());
+  down[BODY_DOFS + 2] = down[BODY_DOFS + 12 + 2] = -1.0;
+  const std::vector<Eigen::VectorXd> path{q0, q0 + 0.01 * down, q0 + 0.02 * down, perturbed(q0, 0.3, 6),
+                                          q0, q0 - 0.2 * down};
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    SCOPED_TRACE(k);
+    const BodyContactEnergy fresh = two_plates();
+    const Eigen::VectorXd& q = path[k];
+    EXPECT_EQ(reused.value(q), fresh.value(q));
+    EXPECT_EQ(reused.forces(q).active, fresh.forces(q).active);
+    EXPECT_LE((reused.gradient(q) - fresh.gradient(q)).norm(), 1e-14 * (1.0 + fresh.gradient(q).norm()));
+    EXPECT_EQ(reused.min_distance(q), fresh.min_distance(q));
+  }
+}
+
+TEST(BodyContactEnergy, TheStepBoundWithinTheVerletMarginKeepsTheFloor) {
+  // The upper plate 5 cm above the lower, d̂ = 0.1: a 6 cm step down (within the list's margin of d̂) would cross
+  // it. The bound from the reused candidate list keeps every pair above its floor, as the fresh broad phase does.
+  const BodyContactEnergy reused({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)},
+                                 2 * BODY_DOFS, {{0, 1}}, parameters());
+  const Eigen::VectorXd q = rest_q(reused);
+  (void)reused.value(q); // builds the list at q
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(q.size());
+  dq[BODY_DOFS + 2] = dq[BODY_DOFS + 12 + 2] = -0.06;
+  const double alpha = reused.max_step(q, dq);
+  ASSERT_GT(alpha, 0.0);
+  ASSERT_LT(alpha, 1.0);
+  EXPECT_LT(check_step(reused, q, dq, alpha), CCD_SEPARATION * 1.01); // tight: some pair reaches its floor
+  const BodyContactEnergy fresh({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
+                                {{0, 1}}, parameters());
+  EXPECT_NEAR(alpha, fresh.max_step(q, dq), 1e-3 * alpha);
 }
 
 TEST(BodyContactEnergy, RejectsBadInput) {

@@ -68,8 +68,8 @@ void project_corners(Matrix12& K, const Corners& c) {
   Eigen::Matrix<double, N, N> sub;
   for (int a = 0; a < C; ++a)
     for (int b = 0; b < C; ++b)
-      sub.template block<3, 3>(3 * a, 3 * b) = K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)],
-                                                             3 * c.index[static_cast<std::size_t>(b)]);
+      sub.template block<3, 3>(3 * a, 3 * b) =
+          K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)], 3 * c.index[static_cast<std::size_t>(b)]);
   Eigen::Matrix<double, N, R> Q = Eigen::Matrix<double, N, R>::Zero();
   for (int j = 1; j < C; ++j) {
     const double scale = 1.0 / std::sqrt(static_cast<double>(j * (j + 1)));
@@ -337,8 +337,7 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const P
   return pairs;
 }
 
-std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(const Positions& x,
-                                                                               double range) const {
+std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(const Positions& x, double range) const {
   const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, x, nullptr, range);
   tbb::enumerable_thread_specific<std::vector<Candidate>> found;
   const auto point_box = [&](int body, std::size_t p) {
@@ -366,7 +365,8 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(c
 std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::merged(std::vector<Candidate> pairs) const {
   // The closest feature as (kind, index, index): 0 a vertex, 1 an edge (sorted vertices), 2 the triangle's face.
   const auto feature = [&](const Candidate& c) {
-    const auto& t = m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
+    const auto& t =
+        m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
     const auto edge = [](std::int32_t u, std::int32_t v) { return std::make_tuple(1, std::min(u, v), std::max(u, v)); };
     switch (c.region) {
     case PointTriangleRegion::VERTEX_A:
@@ -541,9 +541,9 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
     const auto& triangle =
         m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
     const std::array<std::pair<int, std::size_t>, 4> points{{{c.point_body, static_cast<std::size_t>(c.point)},
-                                                              {c.triangle_body, static_cast<std::size_t>(triangle[0])},
-                                                              {c.triangle_body, static_cast<std::size_t>(triangle[1])},
-                                                              {c.triangle_body, static_cast<std::size_t>(triangle[2])}}};
+                                                             {c.triangle_body, static_cast<std::size_t>(triangle[0])},
+                                                             {c.triangle_body, static_cast<std::size_t>(triangle[1])},
+                                                             {c.triangle_body, static_cast<std::size_t>(triangle[2])}}};
     const Corners& used = corners[k];
     for (int i = 0; i < used.count; ++i)
       for (int j = 0; j < used.count; ++j) {
@@ -624,8 +624,8 @@ double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::Vector
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), GRAIN), [&](const auto& r) {
           double& local = alpha.local();
           for (std::size_t k = r.begin(); k != r.end(); ++k)
-            local = std::min(local, pair_advancement(vertices(x, candidates[k]), vertices(dx, candidates[k]), 0.0,
-                                                     1.0, m_parameters.dhat));
+            local = std::min(local, pair_advancement(vertices(x, candidates[k]), vertices(dx, candidates[k]), 0.0, 1.0,
+                                                     m_parameters.dhat));
         });
         double result = 1.0;
         for (const double a : alpha)

@@ -92,9 +92,9 @@ public:
   /// A point–triangle pair within d̂ at a state, with what lagged friction needs of it.
   struct ActivePair {
     std::int32_t point_body = 0, point = 0, triangle_body = 0, triangle = 0;
-    double distance = 0.0;                                 ///< metres
-    double normal_force = 0.0;                             ///< λ = −κ a_p b'(d), N
-    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     ///< unit, from the triangle's closest point to the point
+    double distance = 0.0;                             ///< metres
+    double normal_force = 0.0;                         ///< λ = −κ a_p b'(d), N
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< unit, from the triangle's closest point to the point
     /// Of the closest point on the triangle (Σ = 1), exactly zero on the vertices the closest region leaves out.
     Eigen::Vector3d barycentric = Eigen::Vector3d::Zero();
   };
@@ -119,7 +119,7 @@ private:
     std::int32_t point = 0;
     std::int32_t triangle_body = 0;
     std::int32_t triangle = 0;
-    double distance = 0.0; ///< metres
+    double distance = 0.0;                                  ///< metres
     PointTriangleRegion region = PointTriangleRegion::FACE; ///< of the closest point
     /// How many pairs of the point share this one's closest feature (merged(): a vertex or an edge shared by several
     /// triangles); their distances are one function of the same coordinates, so one evaluation serves all.
@@ -158,8 +158,8 @@ private:
   int m_frame_dofs = 0;                      ///< n, DOFs per frame
   std::vector<std::int32_t> m_frame_offsets; ///< #bodies, global index of each body's frame 0
   energy::BlockPattern m_pattern;
-  std::vector<std::int32_t> m_positions; ///< block value → index in the assembled pattern
-  mutable std::vector<double> m_blocks;  ///< workspace: block values
+  std::vector<std::int32_t> m_positions;     ///< block value → index in the assembled pattern
+  mutable std::vector<double> m_blocks;      ///< workspace: block values
   mutable PointHessianAssembler m_assembler; ///< workspace of hessian_blocks() and assembler()
 
   /// A Verlet list: the pairs closer than d̂ + 2·margin at the reference positions. While no collision point has

@@ -151,7 +151,7 @@ void BodyFrictionEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tan
       for (std::size_t b = 0; b < 4; ++b)
         if (l.gamma[a] != 0.0 && l.gamma[b] != 0.0) // a vertex the pair's region leaves out
           assembler.add(l.corners[a].first, static_cast<std::size_t>(l.corners[a].second), l.corners[b].first,
-                      static_cast<std::size_t>(l.corners[b].second), l.gamma[a] * l.gamma[b] * K);
+                        static_cast<std::size_t>(l.corners[b].second), l.gamma[a] * l.gamma[b] * K);
   }
   assembler.add_to(pattern, m_blocks);
   for (std::size_t v = 0; v < m_blocks.size(); ++v) {

@@ -101,9 +101,8 @@ void PointHessianAssembler::add(int body_a, std::size_t point_a, int body_b, std
     }
     const double* phi = map.point_coefficients(point_b, t);
     double* values = m_values.data() + it->values;
-    kinematics::with_basis(map.frame_type(), [&]<class Basis>(Basis) {
-      add_row_block<Basis::MONOMIALS>(K, phi, values);
-    });
+    kinematics::with_basis(map.frame_type(),
+                           [&]<class Basis>(Basis) { add_row_block<Basis::MONOMIALS>(K, phi, values); });
   }
 }
 
@@ -136,9 +135,8 @@ void PointHessianAssembler::add_to(const energy::BlockPattern& pattern, std::spa
           FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frame, g);
           double* target = blocks.data() + static_cast<std::size_t>(block) * n2;
           const double* phi = map.point_coefficients(point, s);
-          kinematics::with_basis(map.frame_type(), [&]<class Basis>(Basis) {
-            add_frame_block<Basis::MONOMIALS>(phi, values, target);
-          });
+          kinematics::with_basis(map.frame_type(),
+                                 [&]<class Basis>(Basis) { add_frame_block<Basis::MONOMIALS>(phi, values, target); });
         }
       }
   });
