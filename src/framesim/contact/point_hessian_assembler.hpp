@@ -31,37 +31,47 @@ public:
 
   /// Forgets every added block (keeps the workspace).
   void clear();
-  /// H += J_aᵀ K J_b, a = point `point_a` of body `body_a`, b likewise; K 3×3 (N/m). Not thread-safe (nor is
-  /// add_to(): one assembler per thread).
+  /// H += J_aᵀ K J_b, a = point `point_a` of body `body_a`, b likewise; K 3×3 (N/m). Recorded; the products are
+  /// formed by add_to(). Not thread-safe (one assembler per thread).
   void add(int body_a, std::size_t point_a, int body_b, std::size_t point_b, const Eigen::Matrix3d& K);
   /// Adds H's block (f, g) to `blocks` at pattern.block(f, g) (layout of energy::BlockPattern), for every frame pair
   /// H couples; each must be in the pattern (InternalError otherwise). `blocks`: pattern.value_count() doubles.
-  void add_to(const energy::BlockPattern& pattern, std::span<double> blocks) const;
+  /// Parallel (TBB) over rows, then over column frames, each summing in a fixed order: deterministic.
+  void add_to(const energy::BlockPattern& pattern, std::span<double> blocks);
   /// The maps it was built for (a copy of its owner rebuilds it when these moved).
   [[nodiscard]] const std::vector<const kinematics::LinearMap*>& maps() const { return m_maps; }
   /// True when nothing was added since the last clear().
   [[nodiscard]] bool empty() const { return m_used.empty(); }
 
 private:
-  /// One row block of K J: point `row`'s 3 rows against the n DOFs of stacked frame `frame`.
+  /// One add(): point b's frames into row `row` (point a).
+  struct Contribution {
+    std::size_t row = 0;
+    int body = 0;
+    std::size_t point = 0;
+    Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
+  };
+  /// One row block of K J: the row point's 3 rows against the n DOFs of stacked frame `frame`.
   struct Entry {
     std::int32_t frame = 0;
-    std::size_t values = 0; ///< offset of its 3 × n values (column-major) in m_values
+    std::size_t values = 0; ///< offset of its 3 × n values (column-major) in the row's m_values
   };
   [[nodiscard]] std::size_t row_of(int body, std::size_t point);
 
   std::vector<const kinematics::LinearMap*> m_maps;
   std::vector<std::int32_t> m_frame_offsets;
-  std::vector<std::size_t> m_point_offsets{0};            ///< #bodies + 1: global index of each body's point 0
-  int m_monomials = 0;                                    ///< M of the frame type
-  int m_frame_dofs = 0;                                   ///< n = 3 (1 + M)
-  std::vector<std::int32_t> m_row;                        ///< per global point: its row, −1 when unused
-  std::vector<std::size_t> m_used;                        ///< global point of each row
+  std::vector<std::size_t> m_point_offsets{0}; ///< #bodies + 1: global index of each body's point 0
+  int m_monomials = 0;                         ///< M of the frame type
+  int m_frame_dofs = 0;                        ///< n = 3 (1 + M)
+  std::vector<std::int32_t> m_row;             ///< per global point: its row, −1 when unused
+  std::vector<std::size_t> m_used;             ///< global point of each row
   std::vector<std::pair<int, std::size_t>> m_used_points; ///< (body, point) of each row
-  std::vector<std::vector<Entry>> m_entries; ///< per row, its frames (grows; rows past m_used.size() are spare)
-  std::vector<double> m_values;              ///< 3n doubles per entry
-  /// add_to()'s workspace: per stacked frame g, the (row, value offset) of the entries of g.
-  mutable std::vector<std::vector<std::pair<std::size_t, std::size_t>>> m_by_frame;
+  std::vector<Contribution> m_contributions;
+  // add_to()'s workspace (kept across calls).
+  std::vector<std::size_t> m_row_start, m_order;  ///< contributions grouped by row
+  std::vector<std::vector<Entry>> m_entries;      ///< per row, its frames
+  std::vector<std::vector<double>> m_values;      ///< per row, 3n doubles per entry
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> m_by_frame; ///< per frame g: (row, value offset)
 };
 
 } // namespace framesim::contact
