@@ -1,8 +1,9 @@
 // The Contact issue's cost target: the drop scene with about 2,000 collision points and 10 affine frames per body,
-// one step with contact against the same step without it. Two worlds of two bodies each (a 0.2 × 0.2 × 0.04 m base
-// on the ground and a 0.1 m cube resting on it, voxel 1 cm, voxel-boundary corner points (1,724 in all), elastons):
-// "contact" steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every line
-// search); "free" steps the same bodies with no contact at all, falling. Reported per step and, through the
+// one step with contact against the same step without it. "Step": two bodies (a 0.2 × 0.2 × 0.04 m base on the
+// ground and a 0.1 m cube resting on it, voxel 1 cm, voxel-boundary corner points (1,724 in all), elastons);
+// "WithContact" steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every
+// line search), "WithoutContact" the same bodies with no contact at all, falling. "Drop": one 0.24 × 0.24 × 0.1 m
+// block (2,114 collision points) at rest on the ground, against the same block falling freely. Reported per step and, through the
 // counters, per Newton iteration (contact steps take more iterations than free fall).
 //
 //   build/bench/contact_bench --benchmark_min_time=2
@@ -38,12 +39,19 @@ struct Model {
   std::unique_ptr<framesim::scene::World> world;
 };
 
-std::unique_ptr<Model> build(bool contact) {
+/// `stack`: the base and the cube (body–body and ground contact); else one 0.24 × 0.24 × 0.1 m block on the
+/// ground (the drop scene, 2,114 collision points).
+std::unique_ptr<Model> build(bool contact, bool stack) {
   framesim::logger().set_level(spdlog::level::warn);
+  nlohmann::json bodies = nlohmann::json::array();
+  if (stack) {
+    bodies.push_back(box_body("base", {0, 0, 0.0005}, {0.2, 0.2, 0.0405}, 1e5));
+    bodies.push_back(box_body("cube", {0.05, 0.05, 0.0415}, {0.15, 0.15, 0.1415}, 1e6));
+  } else {
+    bodies.push_back(box_body("block", {0, 0, 0.0005}, {0.24, 0.24, 0.1005}, 1e5));
+  }
   nlohmann::json doc = {
-      {"bodies",
-       {box_body("base", {0, 0, 0.0005}, {0.2, 0.2, 0.0405}, 1e5),
-        box_body("cube", {0.05, 0.05, 0.0415}, {0.15, 0.15, 0.1415}, 1e6)}},
+      {"bodies", bodies},
       {"analysis", {{"type", "dynamic"}, {"steps", 1}, {"time_step", 0.005}, {"damping", {{"mass", 5.0}}}}}};
   if (contact)
     doc["contact"] = {{"friction", 0.5},
@@ -66,11 +74,11 @@ std::unique_ptr<Model> build(bool contact) {
   return m;
 }
 
-void run(benchmark::State& state, bool contact) {
-  static std::unique_ptr<Model> models[2];
-  auto& m = models[contact ? 1 : 0];
+void run(benchmark::State& state, bool contact, bool stack = true) {
+  static std::unique_ptr<Model> models[4];
+  auto& m = models[(contact ? 1 : 0) + (stack ? 2 : 0)];
   if (!m)
-    m = build(contact);
+    m = build(contact, stack);
   int iterations = 0, steps = 0;
   for (auto _ : state) {
     const framesim::scene::WorldStepReport r = m->world->step();
@@ -80,9 +88,9 @@ void run(benchmark::State& state, bool contact) {
     ++steps;
   }
   std::size_t points = 0;
-  if (const auto* c = m->world->body_contact())
-    for (const auto& s : c->surfaces())
-      points += s.points.size();
+  for (std::size_t b = 0; b < m->world->body_count(); ++b)
+    if (const auto* c = m->world->body(b).contact())
+      points += c->points().size();
   state.counters["collision_points"] = static_cast<double>(points);
   if (const auto* c = m->world->body_contact())
     state.counters["body_pairs"] = static_cast<double>(c->active_pairs(m->world->q()).size());
@@ -98,8 +106,17 @@ void BM_StepWithoutContact(benchmark::State& state) {
   run(state, false);
 }
 
+void BM_DropWithContact(benchmark::State& state) {
+  run(state, true, false);
+}
+void BM_DropWithoutContact(benchmark::State& state) {
+  run(state, false, false);
+}
+
 BENCHMARK(BM_StepWithoutContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StepWithContact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DropWithoutContact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DropWithContact)->Unit(benchmark::kMillisecond);
 
 } // namespace
 
