@@ -3,8 +3,8 @@
 // ground and a 0.1 m cube resting on it, voxel 1 cm, voxel-boundary corner points (1,724 in all), elastons);
 // "WithContact" steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every
 // line search), "WithoutContact" the same bodies with no contact at all, falling. "Drop": one 0.24 × 0.24 × 0.1 m
-// block (2,114 collision points) at rest on the ground, against the same block falling freely. Reported per step and, through the
-// counters, per Newton iteration (contact steps take more iterations than free fall).
+// block (2,114 collision points) at rest on the ground, against the same block falling freely. Reported per step and,
+// through the counters, per Newton iteration (contact steps take more iterations than free fall).
 //
 //   build/bench/contact_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>

@@ -165,7 +165,8 @@ void PointHessianAssembler::add_to(const energy::BlockPattern& pattern, std::spa
           FRAMESIM_CHECK(block >= 0, "frames {} and {} are not coupled in the contact pattern", frame, g);
           double* target = blocks.data() + static_cast<std::size_t>(block) * n2;
           const double* phi = map.point_coefficients(point, s);
-          kinematics::with_basis(type, [&]<class Basis>(Basis) { add_frame_block<Basis::MONOMIALS>(phi, values, target); });
+          kinematics::with_basis(type,
+                                 [&]<class Basis>(Basis) { add_frame_block<Basis::MONOMIALS>(phi, values, target); });
         }
       }
   });

@@ -60,17 +60,17 @@ private:
 
   std::vector<const kinematics::LinearMap*> m_maps;
   std::vector<std::int32_t> m_frame_offsets;
-  std::vector<std::size_t> m_point_offsets{0}; ///< #bodies + 1: global index of each body's point 0
-  int m_monomials = 0;                         ///< M of the frame type
-  int m_frame_dofs = 0;                        ///< n = 3 (1 + M)
-  std::vector<std::int32_t> m_row;             ///< per global point: its row, −1 when unused
-  std::vector<std::size_t> m_used;             ///< global point of each row
+  std::vector<std::size_t> m_point_offsets{0};            ///< #bodies + 1: global index of each body's point 0
+  int m_monomials = 0;                                    ///< M of the frame type
+  int m_frame_dofs = 0;                                   ///< n = 3 (1 + M)
+  std::vector<std::int32_t> m_row;                        ///< per global point: its row, −1 when unused
+  std::vector<std::size_t> m_used;                        ///< global point of each row
   std::vector<std::pair<int, std::size_t>> m_used_points; ///< (body, point) of each row
   std::vector<Contribution> m_contributions;
   // add_to()'s workspace (kept across calls).
-  std::vector<std::size_t> m_row_start, m_order;  ///< contributions grouped by row
-  std::vector<std::vector<Entry>> m_entries;      ///< per row, its frames
-  std::vector<std::vector<double>> m_values;      ///< per row, 3n doubles per entry
+  std::vector<std::size_t> m_row_start, m_order;                            ///< contributions grouped by row
+  std::vector<std::vector<Entry>> m_entries;                                ///< per row, its frames
+  std::vector<std::vector<double>> m_values;                                ///< per row, 3n doubles per entry
   std::vector<std::vector<std::pair<std::size_t, std::size_t>>> m_by_frame; ///< per frame g: (row, value offset)
 };
 

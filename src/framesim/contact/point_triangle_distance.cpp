@@ -7,122 +7,18 @@
 
 #include <Eigen/Geometry>
 
+#include "framesim/contact/distance_duals.hpp"
+
 namespace framesim::contact {
 
 namespace {
 
-/// A small hand-written forward-mode dual number over N variables: value, gradient and (when SECOND) Hessian,
-/// propagated exactly through +, −, ×, ÷. Chosen over Eigen's nested AutoDiffScalar because the region formulas
-/// need only these four operations, fixed-size storage keeps everything on the stack, and each region
-/// differentiates only the coordinates it depends on (N = 6, 9 or 12).
-template <int N, bool SECOND>
-struct Dual {
-  struct NoHessian {};
-  double v = 0.0;
-  Eigen::Matrix<double, N, 1> g;
-  std::conditional_t<SECOND, Eigen::Matrix<double, N, N>, NoHessian> h; ///< absent for first order
-
-  /// The i-th independent variable, at value `value`.
-  static Dual variable(double value, int i) {
-    Dual d;
-    d.v = value;
-    d.g.setZero();
-    d.g[i] = 1.0;
-    if constexpr (SECOND)
-      d.h.setZero();
-    return d;
-  }
-};
-
-template <int N, bool S>
-Dual<N, S> operator-(const Dual<N, S>& x, const Dual<N, S>& y) {
-  Dual<N, S> r;
-  r.v = x.v - y.v;
-  r.g = x.g - y.g;
-  if constexpr (S)
-    r.h = x.h - y.h;
-  return r;
-}
-
-template <int N, bool S>
-Dual<N, S> operator+(const Dual<N, S>& x, const Dual<N, S>& y) {
-  Dual<N, S> r;
-  r.v = x.v + y.v;
-  r.g = x.g + y.g;
-  if constexpr (S)
-    r.h = x.h + y.h;
-  return r;
-}
-
-template <int N, bool S>
-Dual<N, S> operator*(const Dual<N, S>& x, const Dual<N, S>& y) {
-  Dual<N, S> r;
-  r.v = x.v * y.v;
-  r.g = x.v * y.g + y.v * x.g;
-  if constexpr (S)
-    r.h = x.v * y.h + y.v * x.h + x.g * y.g.transpose() + y.g * x.g.transpose();
-  return r;
-}
-
-/// x / y = x · (1 / y), with (1/y)' = −y'/y², (1/y)'' = −y''/y² + 2 y' y'ᵀ / y³.
-template <int N, bool S>
-Dual<N, S> operator/(const Dual<N, S>& x, const Dual<N, S>& y) {
-  Dual<N, S> inverse;
-  const double iy = 1.0 / y.v;
-  inverse.v = iy;
-  inverse.g = -iy * iy * y.g;
-  if constexpr (S)
-    inverse.h = -iy * iy * y.h + 2.0 * iy * iy * iy * y.g * y.g.transpose();
-  return x * inverse;
-}
-
-/// A 3-vector of any scalar with the few operations the region formulas need.
-template <class T>
-struct Vec3 {
-  T x, y, z;
-};
-
-template <class T>
-Vec3<T> operator-(const Vec3<T>& u, const Vec3<T>& w) {
-  return {u.x - w.x, u.y - w.y, u.z - w.z};
-}
-
-template <class T>
-T dot(const Vec3<T>& u, const Vec3<T>& w) {
-  return u.x * w.x + u.y * w.y + u.z * w.z;
-}
-
-template <class T>
-Vec3<T> cross(const Vec3<T>& u, const Vec3<T>& w) {
-  return {u.y * w.z - u.z * w.y, u.z * w.x - u.x * w.z, u.x * w.y - u.y * w.x};
-}
-
-/// |p − a|², m².
-template <class T>
-T point_point_squared(const Vec3<T>& p, const Vec3<T>& a) {
-  const Vec3<T> e = p - a;
-  return dot(e, e);
-}
-
-/// Squared distance from p to the line through a and b: |(b − a) × (p − a)|² / |b − a|², m² (a != b).
-template <class T>
-T point_line_squared(const Vec3<T>& p, const Vec3<T>& a, const Vec3<T>& b) {
-  const Vec3<T> e = b - a;
-  const Vec3<T> n = cross(e, p - a);
-  return dot(n, n) / dot(e, e);
-}
-
-/// Squared distance from p to the plane of (a, b, c): ((p − a) · n)² / |n|², n = (b − a) × (c − a), m².
-template <class T>
-T point_plane_squared(const Vec3<T>& p, const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& c) {
-  const Vec3<T> n = cross(b - a, c - a);
-  const T s = dot(n, p - a);
-  return s * s / dot(n, n);
-}
-
-Vec3<double> vec(const Eigen::Vector3d& x) {
-  return {x.x(), x.y(), x.z()};
-}
+using detail::Dual;
+using detail::point_line_squared;
+using detail::point_plane_squared;
+using detail::point_point_squared;
+using detail::vec;
+using detail::Vec3;
 
 /// The region formula of a classified configuration: which coordinates (0 p, 1 a, 2 b, 3 c) it depends on, in
 /// the order its formula takes them.
