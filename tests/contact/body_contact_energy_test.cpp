@@ -14,6 +14,7 @@
 #include "framesim/contact/barrier.hpp"
 #include "framesim/contact/body_contact_energy.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
+#include "framesim/contact/edge_edge_distance.hpp"
 #include "framesim/contact/point_triangle_distance.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
@@ -132,11 +133,65 @@ void for_all_pairs(const BodyContactEnergy& energy, const Positions& x, const F&
     }
 }
 
+/// The unique edges of a surface's triangles.
+std::vector<std::array<std::int32_t, 2>> edges_of(const ContactSurface& s) {
+  std::vector<std::array<std::int32_t, 2>> edges;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k)
+      edges.push_back({std::min(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)]),
+                       std::max(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)])});
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+/// Calls f(body a, edge a, body b, edge b, distance, [a0, a1, b0, b1] indices) for every edge pair of every
+/// colliding body pair (a < b).
+template <class F>
+void for_all_edge_pairs(const BodyContactEnergy& energy, const Positions& x, const F& f) {
+  for (const auto& [i, j] : energy.pairs()) {
+    const auto ei = edges_of(energy.surfaces()[static_cast<std::size_t>(i)]);
+    const auto ej = edges_of(energy.surfaces()[static_cast<std::size_t>(j)]);
+    const auto& xi = x[static_cast<std::size_t>(i)];
+    const auto& xj = x[static_cast<std::size_t>(j)];
+    for (const auto& a : ei)
+      for (const auto& b : ej)
+        f(i, a, j, b,
+          edge_edge_distance_value(xi[static_cast<std::size_t>(a[0])], xi[static_cast<std::size_t>(a[1])],
+                                   xj[static_cast<std::size_t>(b[0])], xj[static_cast<std::size_t>(b[1])]));
+  }
+}
+
+/// The energy summed pair by pair over every point–triangle and edge–edge pair, the edges' mollifier written out.
 double brute_force_value(const BodyContactEnergy& energy, const Eigen::VectorXd& q) {
   double sum = 0.0;
   const double dhat = energy.parameters().dhat;
-  for_all_pairs(energy, positions(energy, q), [&](int a, std::size_t p, int, std::size_t, double d) {
+  const Positions x = positions(energy, q);
+  for_all_pairs(energy, x, [&](int a, std::size_t p, int, std::size_t, double d) {
     sum += energy.surfaces()[static_cast<std::size_t>(a)].points.areas[p] * barrier(d, dhat);
+  });
+  for_all_edge_pairs(energy, x, [&](int i, const auto& a, int j, const auto& b, double d) {
+    if (d >= dhat)
+      return;
+    const ContactSurface& si = energy.surfaces()[static_cast<std::size_t>(i)];
+    const ContactSurface& sj = energy.surfaces()[static_cast<std::size_t>(j)];
+    const auto rest = [](const ContactSurface& s, const std::array<std::int32_t, 2>& e) {
+      return (s.points.map.rest_position(static_cast<std::size_t>(e[1])) -
+              s.points.map.rest_position(static_cast<std::size_t>(e[0])))
+          .squaredNorm();
+    };
+    const auto now = [&](int body, const std::array<std::int32_t, 2>& e) {
+      const auto& y = x[static_cast<std::size_t>(body)];
+      return Eigen::Vector3d(y[static_cast<std::size_t>(e[1])] - y[static_cast<std::size_t>(e[0])]);
+    };
+    const double c = now(i, a).cross(now(j, b)).squaredNorm();
+    const double epsilon = 1e-3 * rest(si, a) * rest(sj, b);
+    const double m = c < epsilon ? (2.0 - c / epsilon) * c / epsilon : 1.0;
+    const double w = 0.25 * (si.points.areas[static_cast<std::size_t>(a[0])] +
+                             si.points.areas[static_cast<std::size_t>(a[1])] +
+                             sj.points.areas[static_cast<std::size_t>(b[0])] +
+                             sj.points.areas[static_cast<std::size_t>(b[1])]);
+    sum += w * m * barrier(d, dhat);
   });
   return energy.parameters().stiffness * sum;
 }
@@ -170,6 +225,7 @@ TEST(BodyContactEnergy, GradientAndExactHessianMatchFiniteDifferences) {
   EXPECT_GT(kinds[2], 0);
   EXPECT_TRUE(directions[0] && directions[1]);
   EXPECT_EQ(energy.forces(q).active, active);
+  EXPECT_GT(energy.forces(q).active_edges, 0); // crossing edges (parallel ones are mollified away)
   EXPECT_NEAR(energy.value(q), brute_force_value(energy, q), 1e-12 * energy.value(q));
   // h = 1e-7 on energies of order 0.1 J, DOFs of order 1 and distances >= 0.04: truncation ~(h/d)² ~1e-11,
   // round-off ~1e-16/1e-7 = 1e-9 relative.
@@ -394,6 +450,15 @@ TEST(BodyContactEnergy, BroadPhaseAgreesWithBruteForceOnARandomCloud) {
       ++active;
     }
   });
+  std::int64_t active_edges = 0;
+  for_all_edge_pairs(energy, x, [&](int, const auto&, int, const auto&, double d) {
+    closest = std::min(closest, d);
+    if (d < DHAT) {
+      closest_within = std::min(closest_within, d);
+      ++active_edges;
+    }
+  });
+  EXPECT_EQ(energy.forces(q).active_edges, active_edges);
   ASSERT_GT(active, 50);
   ASSERT_GT(closest, 0.0);
   EXPECT_EQ(energy.forces(q).active, active);
@@ -498,6 +563,86 @@ TEST(BodyContactEnergy, TheStepBoundWithinTheVerletMarginKeepsTheFloor) {
   const BodyContactEnergy fresh({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
                                 {{0, 1}}, parameters());
   EXPECT_NEAR(alpha, fresh.max_step(q, dq), 1e-3 * alpha);
+}
+
+/// Two blades that only their edges can bring together: body 0 a triangle in the plane y = 0 with its top edge along
+/// x at z = 0, body 1 a triangle in the plane x = 0 with its bottom edge along y at height `gap`. Every point is at
+/// least 0.5 m from the other's triangle.
+BodyContactEnergy crossing_blades(double gap, double dhat) {
+  return BodyContactEnergy({make_surface({{-1, 0, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 1, 2}}, 0),
+                            make_surface({{0, -1, gap}, {0, 1, gap}, {0, 0.2, 1 + gap}}, {{0, 1, 2}}, BODY_DOFS)},
+                           2 * BODY_DOFS, {{0, 1}}, parameters(dhat));
+}
+
+/// The distance between the two blades' crossing edges at q.
+double blade_edge_distance(const BodyContactEnergy& energy, const Eigen::VectorXd& q) {
+  const Positions x = positions(energy, q);
+  return edge_edge_distance_value(x[0][0], x[0][1], x[1][0], x[1][1]);
+}
+
+TEST(BodyContactEnergy, EdgesCannotCrossEachOther) {
+  constexpr double dhat = 1e-2;
+  Eigen::VectorXd down = Eigen::VectorXd::Zero(2 * BODY_DOFS);
+  down[BODY_DOFS + 2] = down[BODY_DOFS + 12 + 2] = -1.0; // body 1 down, both frames
+  {
+    // A long step through (fresh broad phase over swept edge boxes): stopped at the floor, 10% of 5 cm.
+    const BodyContactEnergy energy = crossing_blades(0.05, dhat);
+    const Eigen::VectorXd q = rest_q(energy);
+    EXPECT_EQ(energy.forces(q).active, 0);
+    EXPECT_EQ(energy.forces(q).active_edges, 0);
+    const double alpha = energy.max_step(q, 0.5 * down);
+    ASSERT_LT(alpha, 0.1);
+    const double d = blade_edge_distance(energy, q + alpha * 0.5 * down);
+    EXPECT_GE(d, CCD_SEPARATION * 0.05 * (1 - 1e-9));
+    EXPECT_LT(d, CCD_SEPARATION * 0.05 * 1.01);
+  }
+  {
+    // Within d̂ (8 mm apart): the edge pair is active and pushes the blades apart, action = reaction; a 9.9 mm step
+    // through, within the Verlet list's margin, stops at 10% of the gap.
+    const BodyContactEnergy energy = crossing_blades(0.008, dhat);
+    const Eigen::VectorXd q = rest_q(energy);
+    const BodyContactEnergy::Forces f = energy.forces(q);
+    EXPECT_EQ(f.active, 0);
+    EXPECT_EQ(f.active_edges, 1);
+    EXPECT_GT(f.totals[1].z(), 0.0);
+    EXPECT_LT((f.totals[0] + f.totals[1]).norm(), 1e-12 * f.totals[1].norm());
+    EXPECT_NEAR(energy.value(q), brute_force_value(energy, q), 1e-12 * energy.value(q));
+    const double alpha = energy.max_step(q, 0.0099 * down);
+    ASSERT_LT(alpha, 1.0);
+    const double d = blade_edge_distance(energy, q + alpha * 0.0099 * down);
+    EXPECT_GE(d, CCD_SEPARATION * 0.008 * (1 - 1e-9));
+    EXPECT_LT(d, CCD_SEPARATION * 0.008 * 1.01);
+    // The edges touching: infinite energy.
+    EXPECT_EQ(energy.value(q + 0.008 * down), std::numeric_limits<double>::infinity());
+    EXPECT_NEAR(energy.min_distance(q), 0.008, 1e-15);
+  }
+}
+
+TEST(BodyContactEnergy, NearlyParallelEdgesAreMollified) {
+  // Body 1's bottom edge 5 mm above body 0's top edge, turned from crossing it towards parallel to it: the energy
+  // matches the pair-by-pair sum with the mollifier written out, the gradient matches finite differences inside the
+  // mollified range (|e × f|² < ε×) and nothing is infinite or NaN, down to exactly parallel.
+  constexpr double dhat = 1e-2;
+  for (const double angle : {1.0, 0.1, 0.01, 0.001, 0.0}) {
+    SCOPED_TRACE(angle);
+    const Eigen::Vector3d e(std::cos(angle), std::sin(angle), 0.0);
+    const BodyContactEnergy energy(
+        {make_surface({{-1, 0, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 1, 2}}, 0),
+         make_surface({Eigen::Vector3d(0, 0, 0.005) - 0.3 * e, Eigen::Vector3d(0, 0, 0.005) + 0.3 * e, {0, 0.2, 1}},
+                      {{0, 1, 2}}, BODY_DOFS)},
+        2 * BODY_DOFS, {{0, 1}}, parameters(dhat));
+    const Eigen::VectorXd q = rest_q(energy);
+    const double E = energy.value(q);
+    ASSERT_TRUE(std::isfinite(E));
+    EXPECT_NEAR(E, brute_force_value(energy, q), 1e-12 * E);
+    const Eigen::VectorXd g = energy.gradient(q);
+    EXPECT_TRUE(g.allFinite());
+    EXPECT_TRUE(Eigen::MatrixXd(energy.hessian(q)).allFinite());
+    if (angle > 0.0 && angle <= 0.01) {
+      const auto value = [&](const Eigen::VectorXd& y) { return energy.value(y); };
+      EXPECT_LT(testing::relative_error(g, testing::finite_difference_gradient(value, q, 1e-8)), 1e-5);
+    }
+  }
 }
 
 TEST(BodyContactEnergy, RejectsBadInput) {

@@ -15,6 +15,7 @@
 #include "framesim/contact/barrier.hpp"
 #include "framesim/contact/box_hash_grid.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
+#include "framesim/contact/edge_edge_distance.hpp"
 #include "framesim/contact/point_triangle_distance.hpp"
 #include "framesim/contact/project_psd_block.hpp"
 #include "framesim/core/error.hpp"
@@ -151,22 +152,18 @@ void visit_candidates(const std::vector<ContactSurface>& surfaces, const std::ve
   });
 }
 
-/// Conservative advancement of one point–triangle pair on the linear trajectories x + α dx over [α₀, α₁]: the
-/// first α there where d reaches its floor min(CCD_SEPARATION · d(0), d̂) (within 1e-3 of the clearance above it,
-/// capped at 10 d̂), α₁ when it does not. Each advance is the clearance left over the motion bound |dp| + max_i |dv_i|
-/// (d is 1-Lipschitz in the point and in each vertex, and a triangle point moves at most as fast as its fastest
-/// vertex), so d stays above the floor. Capping the floor at d̂ makes the answer independent of the sub-steps: a pair
-/// that is no candidate in a sub-step stays farther than d̂ in it. 0 when the pair starts on the triangle.
-double pair_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
-                        double alpha_begin, double alpha_end, double dhat) {
-  const auto distance = [&](double alpha) {
-    return point_triangle_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
-                                         *x[3] + alpha * *dx[3]);
-  };
+/// Conservative advancement of one pair on the linear trajectories x + α dx over [α₀, α₁]: the first α there
+/// where its distance(α) reaches the floor min(CCD_SEPARATION · d(0), d̂) (within 1e-3 of the clearance above it,
+/// capped at 10 d̂), α₁ when it does not. Each advance is the clearance left over `bound`, a bound on |∂d/∂α| (for
+/// a point and a triangle |dp| + max_i |dv_i|: d is 1-Lipschitz in the point and in each vertex, and a triangle
+/// point moves at most as fast as its fastest vertex; for two edges max |da_i| + max |db_j|), so d stays above the
+/// floor. Capping the floor at d̂ makes the answer independent of the sub-steps: a pair that is no candidate in a
+/// sub-step stays farther than d̂ in it. 0 when the pair starts in contact.
+template <class Distance>
+double advancement(const Distance& distance, double bound, double alpha_begin, double alpha_end, double dhat) {
   const double d0 = distance(0.0);
   if (!(d0 > 0.0))
     return 0.0;
-  const double bound = dx[0]->norm() + std::max({dx[1]->norm(), dx[2]->norm(), dx[3]->norm()});
   if (bound == 0.0)
     return alpha_end;
   // floor = CCD_SEPARATION · min(d₀, 10 d̂) = min(CCD_SEPARATION · d₀, d̂); the tolerance scales with it.
@@ -185,6 +182,28 @@ double pair_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const st
     clearance = distance(alpha) - floor;
   }
   return alpha; // at the floor: this is the step bound
+}
+
+/// advancement() of a point–triangle pair [x_p, x_a, x_b, x_c].
+double pair_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
+                        double alpha_begin, double alpha_end, double dhat) {
+  const auto distance = [&](double alpha) {
+    return point_triangle_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
+                                         *x[3] + alpha * *dx[3]);
+  };
+  const double bound = dx[0]->norm() + std::max({dx[1]->norm(), dx[2]->norm(), dx[3]->norm()});
+  return advancement(distance, bound, alpha_begin, alpha_end, dhat);
+}
+
+/// advancement() of an edge pair [a0, a1, b0, b1].
+double edge_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
+                        double alpha_begin, double alpha_end, double dhat) {
+  const auto distance = [&](double alpha) {
+    return edge_edge_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
+                                    *x[3] + alpha * *dx[3]);
+  };
+  const double bound = std::max(dx[0]->norm(), dx[1]->norm()) + std::max(dx[2]->norm(), dx[3]->norm());
+  return advancement(distance, bound, alpha_begin, alpha_end, dhat);
 }
 
 } // namespace
@@ -234,6 +253,24 @@ BodyContactEnergy::BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen
   for (const auto& [i, j] : m_pairs) {
     m_ordered_pairs.emplace_back(i, j);
     m_ordered_pairs.emplace_back(j, i);
+  }
+  for (const ContactSurface& surface : m_surfaces) {
+    std::vector<std::array<std::int32_t, 2>> edges;
+    for (const auto& t : surface.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::int32_t u = t[static_cast<std::size_t>(k)], v = t[static_cast<std::size_t>((k + 1) % 3)];
+        if (u != v)
+          edges.push_back({std::min(u, v), std::max(u, v)});
+      }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::vector<double> rest;
+    for (const auto& e : edges)
+      rest.push_back((surface.points.map.rest_position(static_cast<std::size_t>(e[1])) -
+                      surface.points.map.rest_position(static_cast<std::size_t>(e[0])))
+                         .squaredNorm());
+    m_edges.push_back(std::move(edges));
+    m_edge_rest_squared.push_back(std::move(rest));
   }
 
   // The pattern: within each colliding body the frames sharing a point or a triangle; across each pair all frames
@@ -313,27 +350,50 @@ std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const P
   if (!(range <= dhat))
     return broad_phase_pairs(x, range);
   const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
-  Neighbourhood& near = m_neighbourhood;
-  const double moved = near.valid ? displacement_since_reference(x) : 0.0;
-  std::vector<Candidate> pairs;
-  if (!near.valid || !(moved < near.margin)) {
-    // The margin follows the motion that outdated the list (the first list gets d̂), within [d̂, 10 d̂]: a wider
-    // list lasts longer but holds more pairs to filter.
-    near.margin = std::clamp(moved, dhat, 10.0 * dhat);
-    near.reference = x;
-    near.candidates = broad_phase_pairs(x, dhat + 2.0 * near.margin);
-    near.valid = true;
-    pairs = near.candidates; // distances at x already
-  } else {
-    pairs = near.candidates;
+  const bool rebuilt = update_neighbourhood(x);
+  std::vector<Candidate> pairs = m_neighbourhood.candidates;
+  if (!rebuilt)
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k) {
         const auto v = vertices(x, pairs[k]);
         pairs[k].distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3], &pairs[k].region);
       }
     });
-  }
   std::erase_if(pairs, [&](const Candidate& c) { return !(c.distance < range); });
+  return pairs;
+}
+
+bool BodyContactEnergy::update_neighbourhood(const Positions& x) const {
+  const double dhat = m_parameters.dhat;
+  Neighbourhood& near = m_neighbourhood;
+  const double moved = near.valid ? displacement_since_reference(x) : 0.0;
+  if (near.valid && moved < near.margin)
+    return false;
+  // The margin follows the motion that outdated the list (the first list gets d̂), within [d̂, 10 d̂]: a wider
+  // list lasts longer but holds more pairs to filter.
+  near.margin = std::clamp(moved, dhat, 10.0 * dhat);
+  near.reference = x;
+  near.candidates = broad_phase_pairs(x, dhat + 2.0 * near.margin);
+  near.edge_candidates = broad_phase_edge_pairs(x, dhat + 2.0 * near.margin);
+  near.valid = true;
+  return true;
+}
+
+std::vector<BodyContactEnergy::EdgeCandidate> BodyContactEnergy::close_edge_pairs(const Positions& x,
+                                                                                  double range) const {
+  if (!(range <= m_parameters.dhat))
+    return broad_phase_edge_pairs(x, range);
+  const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
+  const bool rebuilt = update_neighbourhood(x);
+  std::vector<EdgeCandidate> pairs = m_neighbourhood.edge_candidates;
+  if (!rebuilt)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const auto v = edge_vertices(x, pairs[k]);
+        pairs[k].distance = edge_edge_distance_value(*v[0], *v[1], *v[2], *v[3]);
+      }
+    });
+  std::erase_if(pairs, [&](const EdgeCandidate& c) { return !(c.distance < range); });
   return pairs;
 }
 
@@ -423,7 +483,13 @@ double BodyContactEnergy::value(const Eigen::VectorXd& q) const {
            m_surfaces[static_cast<std::size_t>(c.point_body)].points.areas[static_cast<std::size_t>(c.point)] *
            barrier(c.distance, dhat);
   }
-  return m_parameters.stiffness * sum;
+  double edges = 0.0;
+  for (const EdgeCandidate& c : close_edge_pairs(x, dhat)) {
+    if (!(c.distance > 0.0))
+      return std::numeric_limits<double>::infinity();
+    edges += edge_terms(x, c, 0).value;
+  }
+  return m_parameters.stiffness * sum + edges;
 }
 
 std::vector<Eigen::Matrix<double, 12, 1>> BodyContactEnergy::pair_gradients(const Positions& x,
@@ -472,6 +538,27 @@ BodyContactEnergy::Forces BodyContactEnergy::forces(const Eigen::VectorXd& q) co
     for (int v = 0; v < 3; ++v)
       out.on_points[tb][static_cast<std::size_t>(triangle[static_cast<std::size_t>(v)])] -= g[k].segment<3>(3 + 3 * v);
   }
+  const std::vector<EdgeCandidate> edges = close_edge_pairs(x, m_parameters.dhat);
+  std::vector<Vector12> ge(edges.size(), Vector12::Zero());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), GRAIN), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k)
+      if (edges[k].distance > 0.0)
+        ge[k] = edge_terms(x, edges[k], 1).gradient;
+  });
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const EdgeCandidate& c = edges[k];
+    if (c.distance > 0.0)
+      ++out.active_edges;
+    const auto& ea = m_edges[static_cast<std::size_t>(c.body_a)][static_cast<std::size_t>(c.edge_a)];
+    const auto& eb = m_edges[static_cast<std::size_t>(c.body_b)][static_cast<std::size_t>(c.edge_b)];
+    const std::array<std::pair<std::size_t, std::size_t>, 4> ends{
+        {{static_cast<std::size_t>(c.body_a), static_cast<std::size_t>(ea[0])},
+         {static_cast<std::size_t>(c.body_a), static_cast<std::size_t>(ea[1])},
+         {static_cast<std::size_t>(c.body_b), static_cast<std::size_t>(eb[0])},
+         {static_cast<std::size_t>(c.body_b), static_cast<std::size_t>(eb[1])}}};
+    for (std::size_t v = 0; v < 4; ++v)
+      out.on_points[ends[v].first][ends[v].second] -= ge[k].segment<3>(static_cast<Eigen::Index>(3 * v));
+  }
   for (std::size_t i = 0; i < m_surfaces.size(); ++i)
     for (const Eigen::Vector3d& f : out.on_points[i])
       out.totals[i] += f;
@@ -501,8 +588,9 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
   }
   const Positions x = positions(q);
   const std::vector<Candidate> pairs = merged(close_pairs(x, m_parameters.dhat));
+  const std::vector<EdgeCandidate> edges = close_edge_pairs(x, m_parameters.dhat);
   m_blocks.assign(m_pattern.value_count(), 0.0);
-  if (pairs.empty())
+  if (pairs.empty() && edges.empty())
     return false;
   const double dhat = m_parameters.dhat;
   std::vector<Matrix12> K(pairs.size(), Matrix12::Zero());
@@ -531,6 +619,17 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
         project_corners<4>(K[k], corners[k]);
     }
   });
+  std::vector<Matrix12> KE(edges.size(), Matrix12::Zero());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), 16), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      if (!(edges[k].distance > 0.0))
+        continue;
+      const Matrix12 exact = edge_terms(x, edges[k], 2).hessian;
+      KE[k] = 0.5 * (exact + exact.transpose());
+      if (project)
+        project_corners<4>(KE[k], Corners{{0, 1, 2, 3}, 4});
+    }
+  });
   // Serial: the point–point 3×3 blocks of every pair (between the corners its region involves) into K J rows, then
   // Jᵀ (K J) once per (point, frame).
   PointHessianAssembler& assembler = this->assembler();
@@ -552,6 +651,21 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
         assembler.add(points[a].first, points[a].second, points[b].first, points[b].second,
                       K[k].block<3, 3>(static_cast<Eigen::Index>(3 * a), static_cast<Eigen::Index>(3 * b)));
       }
+  }
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    if (KE[k].isZero(0.0))
+      continue;
+    const EdgeCandidate& c = edges[k];
+    const auto& ea = m_edges[static_cast<std::size_t>(c.body_a)][static_cast<std::size_t>(c.edge_a)];
+    const auto& eb = m_edges[static_cast<std::size_t>(c.body_b)][static_cast<std::size_t>(c.edge_b)];
+    const std::array<std::pair<int, std::size_t>, 4> ends{{{c.body_a, static_cast<std::size_t>(ea[0])},
+                                                           {c.body_a, static_cast<std::size_t>(ea[1])},
+                                                           {c.body_b, static_cast<std::size_t>(eb[0])},
+                                                           {c.body_b, static_cast<std::size_t>(eb[1])}}};
+    for (std::size_t a = 0; a < 4; ++a)
+      for (std::size_t b = 0; b < 4; ++b)
+        assembler.add(ends[a].first, ends[a].second, ends[b].first, ends[b].second,
+                      KE[k].block<3, 3>(static_cast<Eigen::Index>(3 * a), static_cast<Eigen::Index>(3 * b)));
   }
   assembler.add_to(m_pattern, m_blocks);
   return true;
@@ -627,6 +741,13 @@ double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::Vector
             local = std::min(local, pair_advancement(vertices(x, candidates[k]), vertices(dx, candidates[k]), 0.0, 1.0,
                                                      m_parameters.dhat));
         });
+        const std::vector<EdgeCandidate>& edges = m_neighbourhood.edge_candidates;
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), GRAIN), [&](const auto& r) {
+          double& local = alpha.local();
+          for (std::size_t k = r.begin(); k != r.end(); ++k)
+            local = std::min(local, edge_advancement(edge_vertices(x, edges[k]), edge_vertices(dx, edges[k]), 0.0, 1.0,
+                                                     m_parameters.dhat));
+        });
         double result = 1.0;
         for (const double a : alpha)
           result = std::min(result, a);
@@ -685,6 +806,14 @@ double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::Vector
             local = std::min(
                 local, pair_advancement(vertices(x, c), vertices(dx, c), alpha_begin, alpha_end, m_parameters.dhat));
         });
+    const std::vector<EdgeCandidate> edges = broad_phase_edge_pairs(y, m_parameters.dhat, &step);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), GRAIN), [&](const auto& r) {
+      double& local = alpha.local();
+      for (std::size_t e = r.begin(); e != r.end(); ++e)
+        if (local > alpha_begin)
+          local = std::min(local, edge_advancement(edge_vertices(x, edges[e]), edge_vertices(dx, edges[e]),
+                                                   alpha_begin, alpha_end, m_parameters.dhat));
+    });
     double result = alpha_end;
     for (const double a : alpha)
       result = std::min(result, a);
@@ -701,6 +830,8 @@ double BodyContactEnergy::min_distance(const Eigen::VectorXd& q, double range) c
   if (std::isfinite(range)) {
     for (const Candidate& c : close_pairs(x, range))
       closest = std::min(closest, c.distance);
+    for (const EdgeCandidate& c : close_edge_pairs(x, range))
+      closest = std::min(closest, c.distance);
     return closest;
   }
   // Every pair: no broad phase can bound an infinite range.
@@ -713,6 +844,13 @@ double BodyContactEnergy::min_distance(const Eigen::VectorXd& q, double range) c
         closest = std::min(closest, point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]));
       }
   }
+  for (const auto& [i, j] : m_pairs)
+    for (std::size_t a = 0; a < m_edges[static_cast<std::size_t>(i)].size(); ++a)
+      for (std::size_t b = 0; b < m_edges[static_cast<std::size_t>(j)].size(); ++b) {
+        const auto v =
+            edge_vertices(x, EdgeCandidate{i, static_cast<std::int32_t>(a), j, static_cast<std::int32_t>(b), 0.0});
+        closest = std::min(closest, edge_edge_distance_value(*v[0], *v[1], *v[2], *v[3]));
+      }
   return closest;
 }
 

@@ -19,22 +19,26 @@
 
 namespace framesim::contact {
 
-/// E(q) = κ Σ_{(A,B) ∈ pairs} [ Σ_{p ∈ A} Σ_{t ∈ B} a_p b(d(x_p, t)) + Σ_{p ∈ B} Σ_{t ∈ A} a_p b(d(x_p, t)) ]: the
-/// IPC barrier (contact/barrier.hpp; Li et al. 2020, eq. 6) on the unsigned distance d (point_triangle_distance())
+/// E(q) = κ Σ_{(A,B) ∈ pairs} [ Σ_{p ∈ A} Σ_{t ∈ B} a_p b(d(x_p, t)) + Σ_{p ∈ B} Σ_{t ∈ A} a_p b(d(x_p, t)) ]
+///        + κ Σ_{(A,B)} Σ_{e ∈ A} Σ_{f ∈ B} w_ef m(c_ef) b(d(e, f)):
+/// the IPC barrier (contact/barrier.hpp; Li et al. 2020, eq. 6) on the unsigned distance d (point_triangle_distance())
 /// from each collision point x_p of one body to each surface triangle t of the other, weighted by the point's area
-/// a_p as in ObstacleContactEnergy; only pairs closer than d̂ contribute. q is the stacked DOF vector of all bodies
-/// (total_dofs entries), body i's DOFs at surfaces[i].dof_offset. Edge–edge contact is not modelled: a point
-/// sampling that is dense compared with the triangles keeps edges from crossing.
+/// a_p as in ObstacleContactEnergy, and on the distance between each edge e of one surface and each edge f of the
+/// other (edge_edge_distance()), weighted by the mean area w_ef of the four endpoints and IPC's parallel-edge
+/// mollifier m(c) = (2 − c/ε×) c/ε× for c = |e × f|² < ε× = 10⁻³ |e|²|f|² at rest (1 above), without which d has a
+/// kink where edges turn parallel; only pairs closer than d̂ contribute. The edge term keeps edges from crossing
+/// between collision points. q is the stacked DOF vector of all bodies (total_dofs entries), body i's DOFs at
+/// surfaces[i].dof_offset.
 ///
-/// Gradient: per active pair the 12 derivatives κ a_p b'(d) ∇d over [x_p, x_a, x_b, x_c], mapped by the points'
-/// Jacobians. Hessian: per active pair J_pairᵀ K J_pair with K = κ a_p (b'' ∇d ∇dᵀ + b' ∇²d), 12×12, projected to
-/// PSD (b' < 0 makes the ∇²d part indefinite) on the corners its closest region involves (6×6 at a vertex, 9×9 on
-/// an edge), so Newton's direction is a descent one; the point–point blocks are assembled as Jᵀ (K J)
-/// (PointHessianAssembler). Pairs are found by a uniform hash grid over the triangles' boxes inflated by d̂
-/// (BoxHashGrid), near-linear in #points + #triangles, kept as a Verlet list while the points move less than its
-/// margin. max_step() is the continuous collision bound of the line
-/// search (conservative advancement on every pair whose swept boxes come within d̂), so no iterate moves a point
-/// through a triangle.
+/// Gradient: per active pair the 12 derivatives over [x_p, x_a, x_b, x_c] (or [e₀, e₁, f₀, f₁]), mapped by the
+/// points' Jacobians. Hessian: per active pair J_pairᵀ K J_pair with K = κ a_p (b'' ∇d ∇dᵀ + b' ∇²d) (and the
+/// mollifier's product rule for edges), 12×12, projected to PSD (b' < 0 makes the ∇²d part indefinite) in the
+/// subspace orthogonal to common translations of the corners its closest region involves, so Newton's direction is
+/// a descent one; the point–point blocks are assembled as Jᵀ (K J) (PointHessianAssembler). Pairs are found by
+/// uniform hash grids over the triangles' and edges' boxes inflated by d̂ (BoxHashGrid), near-linear in #points +
+/// #triangles + #edges, kept as a Verlet list while the points move less than its margin. max_step() is the
+/// continuous collision bound of the line search (conservative advancement on every pair whose swept boxes come
+/// within d̂), so no iterate moves a point through a triangle or an edge through an edge.
 class BodyContactEnergy final : public energy::EnergyTerm {
 public:
   /// `surfaces`: the bodies, all with the same frame type, areas matching points, triangle indices in range, DOF
@@ -85,6 +89,7 @@ public:
     std::vector<std::vector<Eigen::Vector3d>> on_points;
     std::vector<Eigen::Vector3d> totals; ///< #bodies, N: the sum over the body's points
     std::int64_t active = 0;             ///< point–triangle pairs closer than d̂
+    std::int64_t active_edges = 0;       ///< edge–edge pairs closer than d̂
   };
   /// The forces at `q` (Σ totals = 0: action and reaction).
   [[nodiscard]] Forces forces(const Eigen::VectorXd& q) const;
@@ -126,6 +131,17 @@ private:
     std::int32_t multiplicity = 1;
   };
   using Positions = std::vector<std::vector<Eigen::Vector3d>>; ///< #bodies × #points, metres
+  /// An edge of one body's surface close to an edge of another's (body_a < body_b).
+  struct EdgeCandidate {
+    std::int32_t body_a = 0, edge_a = 0, body_b = 0, edge_b = 0;
+    double distance = 0.0; ///< metres
+  };
+  /// κ w m(c) b(d) of an edge pair and its derivatives over [a0, a1, b0, b1] (edge_terms()).
+  struct EdgeTerms {
+    double value = 0.0;
+    Eigen::Matrix<double, 12, 1> gradient = Eigen::Matrix<double, 12, 1>::Zero();
+    Eigen::Matrix<double, 12, 12> hessian = Eigen::Matrix<double, 12, 12>::Zero();
+  };
 
   [[nodiscard]] Positions positions(const Eigen::VectorXd& q) const;
   /// The point–triangle pairs closer than `range` (finite, > 0), sorted (point body, point, triangle body,
@@ -138,6 +154,18 @@ private:
   [[nodiscard]] std::vector<Candidate> merged(std::vector<Candidate> pairs) const;
   /// The same by a fresh broad phase (hash grid over the triangles' boxes inflated by `range`).
   [[nodiscard]] std::vector<Candidate> broad_phase_pairs(const Positions& x, double range) const;
+  /// Rebuilds the neighbourhood at `x` when it is invalid or outdated (caller holds the mutex); true when rebuilt
+  /// (the candidates' distances are then those at `x`).
+  bool update_neighbourhood(const Positions& x) const;
+  /// Edge pairs closer than `range`, sorted; from the neighbourhood when `range` <= d̂.
+  [[nodiscard]] std::vector<EdgeCandidate> close_edge_pairs(const Positions& x, double range) const;
+  /// The same by a fresh broad phase over the edges' boxes (swept by `dx` when given) inflated by `range`.
+  [[nodiscard]] std::vector<EdgeCandidate> broad_phase_edge_pairs(const Positions& x, double range,
+                                                                  const Positions* dx = nullptr) const;
+  /// The endpoints of an edge pair: a0, a1, b0, b1.
+  [[nodiscard]] std::array<const Eigen::Vector3d*, 4> edge_vertices(const Positions& x, const EdgeCandidate& c) const;
+  /// The barrier of one edge pair (mollified for near-parallel edges), with its derivatives to `order` (0..2).
+  [[nodiscard]] EdgeTerms edge_terms(const Positions& x, const EdgeCandidate& c, int order) const;
   /// Largest displacement of any collision point between the neighbourhood's reference positions and `x`.
   [[nodiscard]] double displacement_since_reference(const Positions& x) const;
   /// The vertices of a pair: x_p, x_a, x_b, x_c.
@@ -153,6 +181,8 @@ private:
   std::vector<ContactSurface> m_surfaces;
   Eigen::Index m_total_dofs = 0;
   std::vector<std::pair<int, int>> m_pairs;         ///< sorted (i < j), unique
+  std::vector<std::vector<std::array<std::int32_t, 2>>> m_edges; ///< per body, its triangles' edges (sorted, unique)
+  std::vector<std::vector<double>> m_edge_rest_squared;          ///< per body and edge, |e|² at rest, m²
   std::vector<std::pair<int, int>> m_ordered_pairs; ///< (point body, triangle body), both directions of m_pairs
   ContactParameters m_parameters;
   int m_frame_dofs = 0;                      ///< n, DOFs per frame
@@ -171,6 +201,7 @@ private:
     Positions reference;
     double margin = 0.0; ///< metres
     std::vector<Candidate> candidates;
+    std::vector<EdgeCandidate> edge_candidates;
   };
   mutable std::mutex m_neighbourhood_mutex;
   mutable Neighbourhood m_neighbourhood;
