@@ -85,7 +85,7 @@ ContactParameters parameters(double dhat = DHAT) {
 /// the lower plate's faces, near its edges and beyond its corner (all three kinds of regions, both ways).
 BodyContactEnergy two_plates() {
   return BodyContactEnergy({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
-                           {{0, 1}}, parameters());
+                           {{0, 1}}, parameters(), true);
 }
 
 Eigen::VectorXd rest_q(const BodyContactEnergy& energy) {
@@ -187,10 +187,9 @@ double brute_force_value(const BodyContactEnergy& energy, const Eigen::VectorXd&
     const double c = now(i, a).cross(now(j, b)).squaredNorm();
     const double epsilon = 1e-3 * rest(si, a) * rest(sj, b);
     const double m = c < epsilon ? (2.0 - c / epsilon) * c / epsilon : 1.0;
-    const double w = 0.25 * (si.points.areas[static_cast<std::size_t>(a[0])] +
-                             si.points.areas[static_cast<std::size_t>(a[1])] +
-                             sj.points.areas[static_cast<std::size_t>(b[0])] +
-                             sj.points.areas[static_cast<std::size_t>(b[1])]);
+    const double w =
+        0.25 * (si.points.areas[static_cast<std::size_t>(a[0])] + si.points.areas[static_cast<std::size_t>(a[1])] +
+                sj.points.areas[static_cast<std::size_t>(b[0])] + sj.points.areas[static_cast<std::size_t>(b[1])]);
     sum += w * m * barrier(d, dhat);
   });
   return energy.parameters().stiffness * sum;
@@ -226,6 +225,13 @@ TEST(BodyContactEnergy, GradientAndExactHessianMatchFiniteDifferences) {
   EXPECT_TRUE(directions[0] && directions[1]);
   EXPECT_EQ(energy.forces(q).active, active);
   EXPECT_GT(energy.forces(q).active_edges, 0); // crossing edges (parallel ones are mollified away)
+  // Without the edge term (the default) the same plates have point–triangle pairs only.
+  const BodyContactEnergy points_only({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)},
+                                      2 * BODY_DOFS, {{0, 1}}, parameters());
+  EXPECT_FALSE(points_only.edge_edge());
+  EXPECT_EQ(points_only.forces(q).active_edges, 0);
+  EXPECT_EQ(points_only.forces(q).active, active);
+  EXPECT_LT(points_only.value(q), energy.value(q));
   EXPECT_NEAR(energy.value(q), brute_force_value(energy, q), 1e-12 * energy.value(q));
   // h = 1e-7 on energies of order 0.1 J, DOFs of order 1 and distances >= 0.04: truncation ~(h/d)² ~1e-11,
   // round-off ~1e-16/1e-7 = 1e-9 relative.
@@ -276,7 +282,7 @@ TEST(BodyContactEnergy, PatternCouplesOnlyFramesThatShareAPointTriangleOrPair) {
   // Three bodies, pairs (0, 1) only: body 2 is not coupled to anything (only its diagonal blocks).
   const BodyContactEnergy energy(
       {plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS), plate({5, 5, 5}, true, 2 * BODY_DOFS)},
-      3 * BODY_DOFS, {{1, 0}, {0, 1}}, parameters());
+      3 * BODY_DOFS, {{1, 0}, {0, 1}}, parameters(), true);
   EXPECT_EQ(energy.pairs().size(), 1u);
   const Eigen::SparseMatrix<double> pattern = energy.hessian_pattern();
   EXPECT_EQ(pattern.nonZeros(), 48 * 48 + 2 * 12 * 12);
@@ -288,7 +294,7 @@ TEST(BodyContactEnergy, APointAboveAFaceHasTheExactHessianAndAStiffNormal) {
   const BodyContactEnergy energy(
       {make_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}}, 0),
        make_surface({{0.25, 0.25, 0.04}, {0.25, 3.0, 0.5}, {3.0, 0.25, 0.5}}, {}, BODY_DOFS)},
-      2 * BODY_DOFS, {{0, 1}}, parameters());
+      2 * BODY_DOFS, {{0, 1}}, parameters(), true);
   const Eigen::VectorXd q = rest_q(energy);
   ASSERT_EQ(energy.forces(q).active, 1);
   const auto gradient = [&](const Eigen::VectorXd& y) { return energy.gradient(y); };
@@ -366,7 +372,7 @@ TEST(BodyContactEnergy, ThinTrianglesAreNotTunnelled) {
   // long, so the step is broad-phased in 16 sub-steps.
   const BodyContactEnergy energy({make_surface({{0.5, 0, 0}, {0.5, 1e-3, 0}, {0.5, 0, 1e-3}}, {{0, 1, 2}}, 0),
                                   make_surface({{0.45, 2e-4, 2e-4}}, {}, BODY_DOFS)},
-                                 2 * BODY_DOFS, {{0, 1}}, parameters(1e-3));
+                                 2 * BODY_DOFS, {{0, 1}}, parameters(1e-3), true);
   const Eigen::VectorXd q = rest_q(energy);
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(q.size());
   dq[BODY_DOFS] = dq[BODY_DOFS + 12] = 1.0; // body 1 along +x by 1 m
@@ -386,7 +392,7 @@ TEST(BodyContactEnergy, ThinTrianglesAreNotTunnelled) {
 TEST(BodyContactEnergy, APointOnATriangleHasInfiniteEnergy) {
   const BodyContactEnergy energy(
       {plate({0, 0, 0}, true, 0), make_surface({{0.3, 0.2, 0}, {0.3, 0.2, 0.5}}, {}, BODY_DOFS)}, 2 * BODY_DOFS,
-      {{0, 1}}, parameters());
+      {{0, 1}}, parameters(), true);
   const Eigen::VectorXd q = rest_q(energy);
   EXPECT_EQ(energy.value(q), std::numeric_limits<double>::infinity());
   EXPECT_EQ(energy.min_distance(q), 0.0);
@@ -437,7 +443,7 @@ TEST(BodyContactEnergy, BroadPhaseAgreesWithBruteForceOnARandomCloud) {
     return make_surface(rest, triangles, offset);
   };
   const BodyContactEnergy energy({cloud({0, 0, 0}, 0), cloud({0.25, 0, 0}, BODY_DOFS)}, 2 * BODY_DOFS, {{0, 1}},
-                                 parameters());
+                                 parameters(), true);
   const Eigen::VectorXd q = perturbed(rest_q(energy), 1e-3, seed);
   const Positions x = positions(energy, q);
   double closest = std::numeric_limits<double>::infinity();
@@ -478,7 +484,7 @@ TEST(BodyContactEnergy, PairsSharingAVertexOrEdgeCountEachAndMatchFiniteDifferen
   // active pair has its closest point on a vertex shared by up to six triangles, evaluated once and weighted by
   // its multiplicity. The energy still counts every pair.
   const BodyContactEnergy energy({plate({0, 0, 0}, true, 0), plate({0, 0, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
-                                 {{0, 1}}, parameters());
+                                 {{0, 1}}, parameters(), true);
   const Eigen::VectorXd q = rest_q(energy);
   std::int64_t active = 0;
   int shared = 0;
@@ -551,7 +557,7 @@ TEST(BodyContactEnergy, TheStepBoundWithinTheVerletMarginKeepsTheFloor) {
   // The upper plate 5 cm above the lower, d̂ = 0.1: a 6 cm step down (within the list's margin of d̂) would cross
   // it. The bound from the reused candidate list keeps every pair above its floor, as the fresh broad phase does.
   const BodyContactEnergy reused({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)},
-                                 2 * BODY_DOFS, {{0, 1}}, parameters());
+                                 2 * BODY_DOFS, {{0, 1}}, parameters(), true);
   const Eigen::VectorXd q = rest_q(reused);
   (void)reused.value(q); // builds the list at q
   Eigen::VectorXd dq = Eigen::VectorXd::Zero(q.size());
@@ -561,7 +567,7 @@ TEST(BodyContactEnergy, TheStepBoundWithinTheVerletMarginKeepsTheFloor) {
   ASSERT_LT(alpha, 1.0);
   EXPECT_LT(check_step(reused, q, dq, alpha), CCD_SEPARATION * 1.01); // tight: some pair reaches its floor
   const BodyContactEnergy fresh({plate({0, 0, 0}, true, 0), plate({0.04, 0.06, 0.05}, false, BODY_DOFS)}, 2 * BODY_DOFS,
-                                {{0, 1}}, parameters());
+                                {{0, 1}}, parameters(), true);
   EXPECT_NEAR(alpha, fresh.max_step(q, dq), 1e-3 * alpha);
 }
 
@@ -571,7 +577,7 @@ TEST(BodyContactEnergy, TheStepBoundWithinTheVerletMarginKeepsTheFloor) {
 BodyContactEnergy crossing_blades(double gap, double dhat) {
   return BodyContactEnergy({make_surface({{-1, 0, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 1, 2}}, 0),
                             make_surface({{0, -1, gap}, {0, 1, gap}, {0, 0.2, 1 + gap}}, {{0, 1, 2}}, BODY_DOFS)},
-                           2 * BODY_DOFS, {{0, 1}}, parameters(dhat));
+                           2 * BODY_DOFS, {{0, 1}}, parameters(dhat), true);
 }
 
 /// The distance between the two blades' crossing edges at q.
@@ -630,7 +636,7 @@ TEST(BodyContactEnergy, NearlyParallelEdgesAreMollified) {
         {make_surface({{-1, 0, 0}, {1, 0, 0}, {0, 0, -1}}, {{0, 1, 2}}, 0),
          make_surface({Eigen::Vector3d(0, 0, 0.005) - 0.3 * e, Eigen::Vector3d(0, 0, 0.005) + 0.3 * e, {0, 0.2, 1}},
                       {{0, 1, 2}}, BODY_DOFS)},
-        2 * BODY_DOFS, {{0, 1}}, parameters(dhat));
+        2 * BODY_DOFS, {{0, 1}}, parameters(dhat), true);
     const Eigen::VectorXd q = rest_q(energy);
     const double E = energy.value(q);
     ASSERT_TRUE(std::isfinite(E));

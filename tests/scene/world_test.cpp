@@ -165,6 +165,19 @@ TEST(World, BadWorldFilesAreReportedByKey) {
   doc = two_blocks(1);
   doc["contact"]["between_bodies"] = "yes";
   EXPECT_HAS(error(doc), "/contact/between_bodies");
+  doc = two_blocks(1);
+  doc["contact"]["edge_edge"] = 3;
+  EXPECT_HAS(error(doc), "/contact/edge_edge");
+}
+
+TEST(World, TheEdgeEdgeBarrierIsOffUnlessAsked) {
+  EXPECT_FALSE(build(two_blocks(1))->world->body_contact()->edge_edge());
+  nlohmann::json doc = two_blocks(1);
+  doc["contact"]["edge_edge"] = true;
+  doc["contact"]["body_friction"] = 0.3; // world-only keys beside the obstacles
+  const auto b = build(doc);
+  ASSERT_TRUE(b->world->body_contact()->edge_edge());
+  EXPECT_TRUE(b->world->step().ok()); // apart: nothing active yet
 }
 
 TEST(World, BodiesStartingInsideEachOtherAreAnInputError) {

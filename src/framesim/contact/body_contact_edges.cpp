@@ -25,7 +25,7 @@ constexpr double EPSILON_CROSS = 1e-3;
 } // namespace
 
 std::array<const Eigen::Vector3d*, 4> BodyContactEnergy::edge_vertices(const Positions& x,
-                                                                      const EdgeCandidate& c) const {
+                                                                       const EdgeCandidate& c) const {
   const auto ba = static_cast<std::size_t>(c.body_a);
   const auto bb = static_cast<std::size_t>(c.body_b);
   const auto& ea = m_edges[ba][static_cast<std::size_t>(c.edge_a)];
@@ -112,9 +112,8 @@ BodyContactEnergy::EdgeTerms BodyContactEnergy::edge_terms(const Positions& x, c
                                       D::variable(v[static_cast<std::size_t>(k)]->z(), 3 * k + 2)};
   const detail::Vec3<D> n = detail::cross(y[1] - y[0], y[3] - y[2]);
   const D cross = detail::dot(n, n);
-  const double epsilon =
-      EPSILON_CROSS * m_edge_rest_squared[ba][static_cast<std::size_t>(c.edge_a)] *
-      m_edge_rest_squared[bb][static_cast<std::size_t>(c.edge_b)];
+  const double epsilon = EPSILON_CROSS * m_edge_rest_squared[ba][static_cast<std::size_t>(c.edge_a)] *
+                         m_edge_rest_squared[bb][static_cast<std::size_t>(c.edge_b)];
   double m = 1.0, m1 = 0.0, m2 = 0.0; // m, dm/dc, d²m/dc²
   if (epsilon > 0.0 && cross.v < epsilon) {
     const double r = cross.v / epsilon;

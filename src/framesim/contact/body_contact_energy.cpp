@@ -209,8 +209,10 @@ double edge_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const st
 } // namespace
 
 BodyContactEnergy::BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen::Index total_dofs,
-                                     std::vector<std::pair<int, int>> pairs, ContactParameters parameters)
+                                     std::vector<std::pair<int, int>> pairs, ContactParameters parameters,
+                                     bool edge_edge)
     : m_surfaces(std::move(surfaces)), m_total_dofs(total_dofs), m_parameters(parameters) {
+  m_edge_edge = edge_edge;
   FRAMESIM_CHECK(parameters.dhat > 0.0 && parameters.stiffness > 0.0, "contact parameters d̂ {}, κ {} must be > 0",
                  parameters.dhat, parameters.stiffness);
   FRAMESIM_CHECK(total_dofs >= 0, "total_dofs {}", total_dofs);
@@ -256,6 +258,11 @@ BodyContactEnergy::BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen
   }
   for (const ContactSurface& surface : m_surfaces) {
     std::vector<std::array<std::int32_t, 2>> edges;
+    if (!m_edge_edge) { // no edges: every edge loop is empty
+      m_edges.emplace_back();
+      m_edge_rest_squared.emplace_back();
+      continue;
+    }
     for (const auto& t : surface.triangles)
       for (int k = 0; k < 3; ++k) {
         const std::int32_t u = t[static_cast<std::size_t>(k)], v = t[static_cast<std::size_t>((k + 1) % 3)];
@@ -811,8 +818,8 @@ double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::Vector
       double& local = alpha.local();
       for (std::size_t e = r.begin(); e != r.end(); ++e)
         if (local > alpha_begin)
-          local = std::min(local, edge_advancement(edge_vertices(x, edges[e]), edge_vertices(dx, edges[e]),
-                                                   alpha_begin, alpha_end, m_parameters.dhat));
+          local = std::min(local, edge_advancement(edge_vertices(x, edges[e]), edge_vertices(dx, edges[e]), alpha_begin,
+                                                   alpha_end, m_parameters.dhat));
     });
     double result = alpha_end;
     for (const double a : alpha)

@@ -46,8 +46,10 @@ public:
   /// frames. `pairs`: unordered body index pairs that collide (i != j; duplicates merged). `parameters`: d̂ and κ
   /// > 0 are used, friction_smoothing is unused for now. Violations throw InternalError (the scene layer validates
   /// user values).
+  /// `edge_edge`: include the edge–edge barrier (off: point–triangle only). It is off by default because Newton
+  /// stalls with it on face-to-face voxel surfaces (parallel lattices): see docs/design/011-contact.md.
   BodyContactEnergy(std::vector<ContactSurface> surfaces, Eigen::Index total_dofs,
-                    std::vector<std::pair<int, int>> pairs, ContactParameters parameters);
+                    std::vector<std::pair<int, int>> pairs, ContactParameters parameters, bool edge_edge = false);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_total_dofs; }
   /// E(q), joules; +inf when a point is on a triangle of the other body (d = 0). Non-finite q gives NaN here, NaN
@@ -116,6 +118,7 @@ public:
   [[nodiscard]] const std::vector<ContactSurface>& surfaces() const { return m_surfaces; }
   [[nodiscard]] const std::vector<std::pair<int, int>>& pairs() const { return m_pairs; }
   [[nodiscard]] const ContactParameters& parameters() const { return m_parameters; }
+  [[nodiscard]] bool edge_edge() const { return m_edge_edge; }
 
 private:
   /// A point of one body close to a triangle of another.
@@ -180,8 +183,10 @@ private:
 
   std::vector<ContactSurface> m_surfaces;
   Eigen::Index m_total_dofs = 0;
-  std::vector<std::pair<int, int>> m_pairs;         ///< sorted (i < j), unique
-  std::vector<std::vector<std::array<std::int32_t, 2>>> m_edges; ///< per body, its triangles' edges (sorted, unique)
+  std::vector<std::pair<int, int>> m_pairs; ///< sorted (i < j), unique
+  bool m_edge_edge = false;
+  std::vector<std::vector<std::array<std::int32_t, 2>>> m_edges; ///< per body, its triangles' edges (sorted, unique;
+                                                                 ///< empty without the edge–edge term)
   std::vector<std::vector<double>> m_edge_rest_squared;          ///< per body and edge, |e|² at rest, m²
   std::vector<std::pair<int, int>> m_ordered_pairs; ///< (point body, triangle body), both directions of m_pairs
   ContactParameters m_parameters;

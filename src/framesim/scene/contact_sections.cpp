@@ -161,10 +161,11 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
   spec.where = node->where();
   if (world)
     node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing", "between_bodies",
-                      "body_friction"});
+                      "body_friction", "edge_edge"});
   else
     node->allow_keys({"obstacles", "points", "dhat", "stiffness", "friction", "friction_smoothing"});
   spec.between_bodies = world && node->boolean_or("between_bodies", true);
+  spec.edge_edge = world && node->boolean_or("edge_edge", false);
   if (const auto d = node->find("dhat"))
     spec.dhat = positive(*d, "dhat must be > 0 m (the distance below which the barrier acts)");
   if (const auto k = node->find("stiffness"))

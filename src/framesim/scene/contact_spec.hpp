@@ -54,6 +54,7 @@ struct ContactSpec {
   std::string where;                   ///< "scene.json: /contact"
   bool between_bodies = false;         ///< world files: the bodies collide with each other (default there: true)
   std::optional<double> body_friction; ///< world files: μ between bodies (default: `friction`)
+  bool edge_edge = false;              ///< world files: the edge–edge barrier between bodies too (default off)
   [[nodiscard]] bool enabled() const { return !obstacles.empty(); }
 };
 

@@ -103,7 +103,8 @@ World::World(const WorldScene& world, const std::vector<const Precomputation*>& 
     std::size_t points = 0;
     for (const auto& s : surfaces)
       points += s.points.size();
-    m_body_contact = std::make_shared<contact::BodyContactEnergy>(std::move(surfaces), m_total_dofs, pairs, parameters);
+    m_body_contact = std::make_shared<contact::BodyContactEnergy>(std::move(surfaces), m_total_dofs, pairs, parameters,
+                                                                  world.contact.edge_edge);
     if (!(m_body_contact->min_distance(q, parameters.dhat) > 0.0))
       throw InputError(fmt::format("{}: /bodies: two bodies start touching (a collision point at distance 0 from "
                                    "another body's surface); separate them",

@@ -82,7 +82,8 @@ WorldScene parse_world(const std::string& text, const std::filesystem::path& fil
     body.erase("contact");
     if (!world.contact.obstacles.empty()) {
       nlohmann::json c = document["contact"];
-      c.erase("between_bodies");
+      for (const char* world_only : {"between_bodies", "body_friction", "edge_edge"})
+        c.erase(world_only); // keys of the world's body–body contact, not of each body's obstacle contact
       // Mesh obstacles are relative to the world file, whatever directory the body is read from.
       for (nlohmann::json& o : c["obstacles"])
         if (o.contains("file") && o["file"].is_string())
