@@ -1,6 +1,9 @@
 #pragma once
 /// The second-order forward-mode dual numbers and squared-distance formulas shared by the contact distances
 /// (point–triangle, edge–edge): internal to contact/, not an API.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -127,6 +130,74 @@ T line_line_squared(const Vec3<T>& a0, const Vec3<T>& a1, const Vec3<T>& b0, con
 
 inline Vec3<double> vec(const Eigen::Vector3d& x) {
   return {x.x(), x.y(), x.z()};
+}
+
+/// d = √D of a region formula and its derivatives with respect to 12 coordinates (four points x[0..3]): `squared`
+/// is a generic callable taking a std::array<Vec3<T>, 4> of any scalar T, of which it reads the first K entries,
+/// the points x[which[0..K−1]]; D is differentiated exactly over those 3K coordinates (dual numbers), then
+/// ∇d = ∇D / 2d, ∇²d = ∇²D / 2d − ∇D ∇Dᵀ / 4d³, scattered to the 12 coordinates. At D = 0 the value is 0 and the
+/// derivatives stay zero (d is not differentiable there). `gradient` and `hessian` must come in zero.
+template <int K, bool SECOND, class Squared>
+void differentiate_distance(const std::array<int, 4>& which, const std::array<const Eigen::Vector3d*, 4>& x,
+                            const Squared& squared, double& value, Eigen::Matrix<double, 12, 1>& gradient,
+                            Eigen::Matrix<double, 12, 12>& hessian) {
+  using D = Dual<3 * K, SECOND>;
+  std::array<Vec3<D>, 4> v{};
+  for (int k = 0; k < K; ++k) {
+    const Eigen::Vector3d& y = *x[static_cast<std::size_t>(which[static_cast<std::size_t>(k)])];
+    v[static_cast<std::size_t>(k)] = {D::variable(y.x(), 3 * k), D::variable(y.y(), 3 * k + 1),
+                                      D::variable(y.z(), 3 * k + 2)};
+  }
+  const D D2 = squared(v);
+  if (!(D2.v > 0.0)) {
+    value = 0.0;
+    return;
+  }
+  const double d = std::sqrt(D2.v);
+  value = d;
+  const Eigen::Matrix<double, 3 * K, 1> g = D2.g / (2.0 * d);
+  Eigen::Matrix<double, 3 * K, 3 * K> h;
+  if constexpr (SECOND)
+    h = D2.h / (2.0 * d) - D2.g * D2.g.transpose() / (4.0 * d * d * d);
+  for (int k = 0; k < K; ++k) {
+    const int row = 3 * which[static_cast<std::size_t>(k)];
+    gradient.template segment<3>(row) = g.template segment<3>(3 * k);
+    if constexpr (SECOND)
+      for (int l = 0; l < K; ++l)
+        hessian.template block<3, 3>(row, 3 * which[static_cast<std::size_t>(l)]) =
+            h.template block<3, 3>(3 * k, 3 * l);
+  }
+}
+
+/// differentiate_distance() for a region of `count` (2, 3 or 4) points, first or second order.
+template <class Squared>
+void differentiate_distance(int count, bool with_hessian, const std::array<int, 4>& which,
+                            const std::array<const Eigen::Vector3d*, 4>& x, const Squared& squared, double& value,
+                            Eigen::Matrix<double, 12, 1>& gradient, Eigen::Matrix<double, 12, 12>& hessian) {
+  switch (count) {
+  case 2:
+    with_hessian ? differentiate_distance<2, true>(which, x, squared, value, gradient, hessian)
+                 : differentiate_distance<2, false>(which, x, squared, value, gradient, hessian);
+    break;
+  case 3:
+    with_hessian ? differentiate_distance<3, true>(which, x, squared, value, gradient, hessian)
+                 : differentiate_distance<3, false>(which, x, squared, value, gradient, hessian);
+    break;
+  default:
+    with_hessian ? differentiate_distance<4, true>(which, x, squared, value, gradient, hessian)
+                 : differentiate_distance<4, false>(which, x, squared, value, gradient, hessian);
+    break;
+  }
+}
+
+/// The value √D only, of the same region formula.
+template <class Squared>
+double distance_value(int count, const std::array<int, 4>& which, const std::array<const Eigen::Vector3d*, 4>& x,
+                      const Squared& squared) {
+  std::array<Vec3<double>, 4> v{};
+  for (int k = 0; k < count; ++k)
+    v[static_cast<std::size_t>(k)] = vec(*x[static_cast<std::size_t>(which[static_cast<std::size_t>(k)])]);
+  return std::sqrt(std::max(0.0, squared(v)));
 }
 
 } // namespace framesim::contact::detail

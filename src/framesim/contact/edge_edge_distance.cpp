@@ -10,8 +10,6 @@ namespace framesim::contact {
 
 namespace {
 
-using detail::Dual;
-using detail::vec;
 using detail::Vec3;
 
 /// A classified configuration: the coordinates (0 a0, 1 a1, 2 b0, 3 b1) its formula takes, in order.
@@ -78,37 +76,6 @@ T region_squared(const Region& region, const std::array<Vec3<T>, 4>& x) {
   return detail::line_line_squared(x[0], x[1], x[2], x[3]);
 }
 
-/// Differentiates the region's D over its K used points and scatters d's derivatives into the 12 coordinates.
-template <int K, bool SECOND>
-void differentiate(const Region& region, const std::array<const Eigen::Vector3d*, 4>& x, EdgeEdgeDistance& out) {
-  using D = Dual<3 * K, SECOND>;
-  std::array<Vec3<D>, 4> v{};
-  for (int k = 0; k < K; ++k) {
-    const Eigen::Vector3d& y = *x[static_cast<std::size_t>(region.which[static_cast<std::size_t>(k)])];
-    v[static_cast<std::size_t>(k)] = {D::variable(y.x(), 3 * k), D::variable(y.y(), 3 * k + 1),
-                                      D::variable(y.z(), 3 * k + 2)};
-  }
-  const D squared = region_squared(region, v);
-  if (!(squared.v > 0.0)) {
-    out.value = 0.0; // not differentiable where the segments touch: gradient and Hessian stay zero
-    return;
-  }
-  const double d = std::sqrt(squared.v);
-  out.value = d;
-  const Eigen::Matrix<double, 3 * K, 1> g = squared.g / (2.0 * d);
-  Eigen::Matrix<double, 3 * K, 3 * K> h;
-  if constexpr (SECOND)
-    h = squared.h / (2.0 * d) - squared.g * squared.g.transpose() / (4.0 * d * d * d);
-  for (int k = 0; k < K; ++k) {
-    const int row = 3 * region.which[static_cast<std::size_t>(k)];
-    out.gradient.segment<3>(row) += g.template segment<3>(3 * k);
-    if constexpr (SECOND)
-      for (int l = 0; l < K; ++l)
-        out.hessian.block<3, 3>(row, 3 * region.which[static_cast<std::size_t>(l)]) +=
-            h.template block<3, 3>(3 * k, 3 * l);
-  }
-}
-
 } // namespace
 
 EdgeEdgeDistance edge_edge_distance(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
@@ -117,17 +84,9 @@ EdgeEdgeDistance edge_edge_distance(const Eigen::Vector3d& a0, const Eigen::Vect
   const std::array<const Eigen::Vector3d*, 4> x{&a0, &a1, &b0, &b1};
   EdgeEdgeDistance out;
   out.region = region.region;
-  switch (region.count) {
-  case 2:
-    with_hessian ? differentiate<2, true>(region, x, out) : differentiate<2, false>(region, x, out);
-    break;
-  case 3:
-    with_hessian ? differentiate<3, true>(region, x, out) : differentiate<3, false>(region, x, out);
-    break;
-  default:
-    with_hessian ? differentiate<4, true>(region, x, out) : differentiate<4, false>(region, x, out);
-    break;
-  }
+  detail::differentiate_distance(
+      region.count, with_hessian, region.which, x, [&](const auto& v) { return region_squared(region, v); }, out.value,
+      out.gradient, out.hessian);
   return out;
 }
 
@@ -137,10 +96,8 @@ double edge_edge_distance_value(const Eigen::Vector3d& a0, const Eigen::Vector3d
   if (region_out != nullptr)
     *region_out = region.region;
   const std::array<const Eigen::Vector3d*, 4> x{&a0, &a1, &b0, &b1};
-  std::array<Vec3<double>, 4> v{};
-  for (int k = 0; k < region.count; ++k)
-    v[static_cast<std::size_t>(k)] = vec(*x[static_cast<std::size_t>(region.which[static_cast<std::size_t>(k)])]);
-  return std::sqrt(std::max(0.0, region_squared(region, v)));
+  return detail::distance_value(region.count, region.which, x,
+                                [&](const auto& v) { return region_squared(region, v); });
 }
 
 } // namespace framesim::contact

@@ -13,7 +13,6 @@ namespace framesim::contact {
 
 namespace {
 
-using detail::Dual;
 using detail::point_line_squared;
 using detail::point_plane_squared;
 using detail::point_point_squared;
@@ -110,38 +109,6 @@ T region_squared(const Region& region, const std::array<Vec3<T>, 4>& x) {
   return point_plane_squared(x[0], x[1], x[2], x[3]);
 }
 
-/// Differentiates the region's D over its K used points (N = 3K variables) and scatters d's derivatives into the
-/// 12 coordinates.
-template <int K, bool SECOND>
-void differentiate(const Region& region, const std::array<const Eigen::Vector3d*, 4>& x, PointTriangleDistance& out) {
-  using D = Dual<3 * K, SECOND>;
-  std::array<Vec3<D>, 4> v{};
-  for (int k = 0; k < K; ++k) {
-    const Eigen::Vector3d& y = *x[static_cast<std::size_t>(region.which[static_cast<std::size_t>(k)])];
-    v[static_cast<std::size_t>(k)] = {D::variable(y.x(), 3 * k), D::variable(y.y(), 3 * k + 1),
-                                      D::variable(y.z(), 3 * k + 2)};
-  }
-  const D squared = region_squared(region, v);
-  if (!(squared.v > 0.0)) {
-    out.value = 0.0; // d is not differentiable on the triangle: gradient and Hessian stay zero
-    return;
-  }
-  const double d = std::sqrt(squared.v);
-  out.value = d;
-  const Eigen::Matrix<double, 3 * K, 1> g = squared.g / (2.0 * d);
-  Eigen::Matrix<double, 3 * K, 3 * K> h;
-  if constexpr (SECOND)
-    h = squared.h / (2.0 * d) - squared.g * squared.g.transpose() / (4.0 * d * d * d);
-  for (int k = 0; k < K; ++k) {
-    const int row = 3 * region.which[static_cast<std::size_t>(k)];
-    out.gradient.segment<3>(row) = g.template segment<3>(3 * k);
-    if constexpr (SECOND)
-      for (int l = 0; l < K; ++l)
-        out.hessian.block<3, 3>(row, 3 * region.which[static_cast<std::size_t>(l)]) =
-            h.template block<3, 3>(3 * k, 3 * l);
-  }
-}
-
 } // namespace
 
 PointTriangleDistance point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
@@ -150,17 +117,9 @@ PointTriangleDistance point_triangle_distance(const Eigen::Vector3d& p, const Ei
   const std::array<const Eigen::Vector3d*, 4> x{&p, &a, &b, &c};
   PointTriangleDistance out;
   out.region = region.region;
-  switch (region.count) {
-  case 2:
-    with_hessian ? differentiate<2, true>(region, x, out) : differentiate<2, false>(region, x, out);
-    break;
-  case 3:
-    with_hessian ? differentiate<3, true>(region, x, out) : differentiate<3, false>(region, x, out);
-    break;
-  default:
-    with_hessian ? differentiate<4, true>(region, x, out) : differentiate<4, false>(region, x, out);
-    break;
-  }
+  detail::differentiate_distance(
+      region.count, with_hessian, region.which, x, [&](const auto& v) { return region_squared(region, v); }, out.value,
+      out.gradient, out.hessian);
   return out;
 }
 
@@ -170,10 +129,8 @@ double point_triangle_distance_value(const Eigen::Vector3d& p, const Eigen::Vect
   if (region_out != nullptr)
     *region_out = region.region;
   const std::array<const Eigen::Vector3d*, 4> x{&p, &a, &b, &c};
-  std::array<Vec3<double>, 4> v{};
-  for (int k = 0; k < region.count; ++k)
-    v[static_cast<std::size_t>(k)] = vec(*x[static_cast<std::size_t>(region.which[static_cast<std::size_t>(k)])]);
-  return std::sqrt(std::max(0.0, region_squared(region, v)));
+  return detail::distance_value(region.count, region.which, x,
+                                [&](const auto& v) { return region_squared(region, v); });
 }
 
 } // namespace framesim::contact
