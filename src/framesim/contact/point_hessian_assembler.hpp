@@ -16,9 +16,10 @@ namespace framesim::contact {
 /// Accumulates H = Σ J_aᵀ K_ab J_b over point pairs (a, b), points of several bodies whose frames sit in one stacked
 /// frame numbering (body i's frame f is frame_offsets[i] + f), and adds H's frame blocks to a BlockPattern's values.
 ///
-/// Two stages, H = Jᵀ (K J): add() forms the rows of K J, one 3 × n block per (point a, frame g of b), with the
-/// Kronecker structure of the point Jacobian (∂x/∂q_g = [φ₀ I₃ | I₃ ⊗ φ₁..ᴹᵀ], kinematics/jacobian_blocks.hpp),
-/// 9(1+M) multiply-adds per frame of b; add_to() multiplies each row by J_aᵀ once, 3n(1+M) per (row, frame of a).
+/// Two stages, H = Jᵀ (K J), both run by add_to() (add() only records): first the rows of K J, one 3 × n block per
+/// (point a, frame g of b), with the Kronecker structure of the point Jacobian (∂x/∂q_g = [φ₀ I₃ | I₃ ⊗ φ₁..ᴹᵀ],
+/// kinematics/jacobian_blocks.hpp), 9(1+M) multiply-adds per frame of b; then each row times J_aᵀ once, 3n(1+M)
+/// per (row, frame of a).
 /// A point close to many triangles therefore costs its frames once, not once per pair: the cost is linear in the
 /// number of point pairs plus the number of (point, frame) rows, where forming J_pairᵀ K J_pair per pair costs
 /// (frames of the pair)² dense n×12·12×n products.
