@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include "framesim/contact/barrier.hpp"
+#include "framesim/contact/body_contact_broad_phase.hpp"
 #include "framesim/contact/box_hash_grid.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/edge_edge_distance.hpp"
@@ -29,7 +30,9 @@ using Matrix12 = Eigen::Matrix<double, 12, 12>;
 using Vector12 = Eigen::Matrix<double, 12, 1>;
 using Positions = std::vector<std::vector<Eigen::Vector3d>>;
 
-constexpr std::size_t GRAIN = 64; ///< points per TBB task
+using detail::GRAIN;
+using detail::triangle_grids;
+using detail::visit_candidates;
 
 /// The corners of [x_p, x_a, x_b, x_c] the distance of `region` depends on (the others' rows of its derivatives are
 /// zero): all four on the face, the point and two vertices on an edge, the point and one vertex at a vertex.
@@ -83,127 +86,6 @@ void project_corners(Matrix12& K, const Corners& c) {
     for (int b = 0; b < C; ++b)
       K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)], 3 * c.index[static_cast<std::size_t>(b)]) =
           sub.template block<3, 3>(3 * a, 3 * b);
-}
-
-/// The points of every (point body, triangle body) pair flattened into one index range for parallel loops.
-class PointTasks {
-public:
-  PointTasks(const std::vector<ContactSurface>& surfaces, const std::vector<std::pair<int, int>>& ordered) {
-    for (const auto& [point_body, triangle_body] : ordered)
-      m_start.push_back(m_start.back() + surfaces[static_cast<std::size_t>(point_body)].points.size());
-  }
-  [[nodiscard]] std::size_t size() const { return m_start.back(); }
-  /// (ordered pair, point) of task g.
-  [[nodiscard]] std::pair<std::size_t, std::size_t> locate(std::size_t g) const {
-    const auto it = std::upper_bound(m_start.begin(), m_start.end(), g) - 1;
-    return {static_cast<std::size_t>(it - m_start.begin()), g - *it};
-  }
-
-private:
-  std::vector<std::size_t> m_start{0};
-};
-
-/// Per body that holds triangles of some pair, the grid of its triangles' boxes: the box of the vertices at x (and
-/// at x + dx when `dx` is given: the swept box of a linear motion), inflated by `inflation` metres.
-std::vector<BoxHashGrid> triangle_grids(const std::vector<ContactSurface>& surfaces,
-                                        const std::vector<std::pair<int, int>>& ordered, const Positions& x,
-                                        const Positions* dx, double inflation) {
-  std::vector<BoxHashGrid> grids(surfaces.size());
-  std::vector<bool> needed(surfaces.size(), false);
-  for (const auto& [point_body, triangle_body] : ordered)
-    needed[static_cast<std::size_t>(triangle_body)] = true;
-  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(inflation);
-  for (std::size_t body = 0; body < surfaces.size(); ++body) {
-    if (!needed[body])
-      continue;
-    std::vector<Eigen::AlignedBox3d> boxes;
-    boxes.reserve(surfaces[body].triangles.size());
-    for (const auto& triangle : surfaces[body].triangles) {
-      Eigen::AlignedBox3d box;
-      for (const std::int32_t v : triangle) {
-        const Eigen::Vector3d& y = x[body][static_cast<std::size_t>(v)];
-        box.extend(y);
-        if (dx != nullptr)
-          box.extend(Eigen::Vector3d(y + (*dx)[body][static_cast<std::size_t>(v)]));
-      }
-      boxes.emplace_back(box.min() - pad, box.max() + pad);
-    }
-    grids[body] = BoxHashGrid(std::move(boxes), inflation);
-  }
-  return grids;
-}
-
-/// Calls visit(point_body, point, triangle_body, triangle) in parallel (visit must be thread-safe) for every point
-/// of every ordered pair whose box `point_box(point_body, point)` meets a triangle box of the other body's grid.
-template <class PointBox, class Visit>
-void visit_candidates(const std::vector<ContactSurface>& surfaces, const std::vector<std::pair<int, int>>& ordered,
-                      const std::vector<BoxHashGrid>& grids, const PointBox& point_box, const Visit& visit) {
-  const PointTasks tasks(surfaces, ordered);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tasks.size(), GRAIN), [&](const auto& range) {
-    std::vector<std::int32_t> found;
-    for (std::size_t g = range.begin(); g != range.end(); ++g) {
-      const auto [o, p] = tasks.locate(g);
-      const auto [point_body, triangle_body] = ordered[o];
-      found.clear();
-      grids[static_cast<std::size_t>(triangle_body)].query(point_box(point_body, p), found);
-      for (const std::int32_t t : found)
-        visit(point_body, static_cast<std::int32_t>(p), triangle_body, t);
-    }
-  });
-}
-
-/// Conservative advancement of one pair on the linear trajectories x + α dx over [α₀, α₁]: the first α there
-/// where its distance(α) reaches the floor min(CCD_SEPARATION · d(0), d̂) (within 1e-3 of the clearance above it,
-/// capped at 10 d̂), α₁ when it does not. Each advance is the clearance left over `bound`, a bound on |∂d/∂α| (for
-/// a point and a triangle |dp| + max_i |dv_i|: d is 1-Lipschitz in the point and in each vertex, and a triangle
-/// point moves at most as fast as its fastest vertex; for two edges max |da_i| + max |db_j|), so d stays above the
-/// floor. Capping the floor at d̂ makes the answer independent of the sub-steps: a pair that is no candidate in a
-/// sub-step stays farther than d̂ in it. 0 when the pair starts in contact.
-template <class Distance>
-double advancement(const Distance& distance, double bound, double alpha_begin, double alpha_end, double dhat) {
-  const double d0 = distance(0.0);
-  if (!(d0 > 0.0))
-    return 0.0;
-  if (bound == 0.0)
-    return alpha_end;
-  // floor = CCD_SEPARATION · min(d₀, 10 d̂) = min(CCD_SEPARATION · d₀, d̂); the tolerance scales with it.
-  const double reference = std::min(d0, dhat / CCD_SEPARATION);
-  const double floor = CCD_SEPARATION * reference;
-  const double tolerance = 1e-3 * (reference - floor);
-  // It converges geometrically towards the first time the floor is reached (or passes α₁ when it is not).
-  constexpr int MAX_ADVANCES = 100;
-  double alpha = alpha_begin;
-  double clearance = alpha_begin == 0.0 ? d0 - floor : distance(alpha_begin) - floor;
-  for (int i = 0; i < MAX_ADVANCES && clearance > tolerance; ++i) {
-    const double advance = clearance / bound;
-    if (alpha + advance >= alpha_end)
-      return alpha_end;
-    alpha += advance;
-    clearance = distance(alpha) - floor;
-  }
-  return alpha; // at the floor: this is the step bound
-}
-
-/// advancement() of a point–triangle pair [x_p, x_a, x_b, x_c].
-double pair_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
-                        double alpha_begin, double alpha_end, double dhat) {
-  const auto distance = [&](double alpha) {
-    return point_triangle_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
-                                         *x[3] + alpha * *dx[3]);
-  };
-  const double bound = dx[0]->norm() + std::max({dx[1]->norm(), dx[2]->norm(), dx[3]->norm()});
-  return advancement(distance, bound, alpha_begin, alpha_end, dhat);
-}
-
-/// advancement() of an edge pair [a0, a1, b0, b1].
-double edge_advancement(const std::array<const Eigen::Vector3d*, 4>& x, const std::array<const Eigen::Vector3d*, 4>& dx,
-                        double alpha_begin, double alpha_end, double dhat) {
-  const auto distance = [&](double alpha) {
-    return edge_edge_distance_value(*x[0] + alpha * *dx[0], *x[1] + alpha * *dx[1], *x[2] + alpha * *dx[2],
-                                    *x[3] + alpha * *dx[3]);
-  };
-  const double bound = std::max(dx[0]->norm(), dx[1]->norm()) + std::max(dx[2]->norm(), dx[3]->norm());
-  return advancement(distance, bound, alpha_begin, alpha_end, dhat);
 }
 
 } // namespace
@@ -721,144 +603,6 @@ void BodyContactEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tang
     if (slot >= 0 && m_blocks[v] != 0.0)
       values[static_cast<std::size_t>(slot)] += weight * m_blocks[v];
   }
-}
-
-double BodyContactEnergy::max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const {
-  if (m_ordered_pairs.empty())
-    return 1.0;
-  if (!q.allFinite() || !dq.allFinite())
-    return 0.0; // no step along a broken direction
-  const Positions x = positions(q);
-  const Positions dx = positions(dq);
-  {
-    // Within the neighbourhood's margin every pair that comes closer than d̂ along the sweep is a candidate (a pair
-    // that stays farther never reaches its floor min(CCD_SEPARATION · d₀, d̂)).
-    const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
-    if (m_neighbourhood.valid) {
-      double sweep = 0.0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        for (std::size_t p = 0; p < x[i].size(); ++p)
-          sweep = std::max(sweep, (x[i][p] - m_neighbourhood.reference[i][p]).norm() + dx[i][p].norm());
-      if (sweep < m_neighbourhood.margin) {
-        const std::vector<Candidate>& candidates = m_neighbourhood.candidates;
-        tbb::enumerable_thread_specific<double> alpha(1.0);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), GRAIN), [&](const auto& r) {
-          double& local = alpha.local();
-          for (std::size_t k = r.begin(); k != r.end(); ++k)
-            local = std::min(local, pair_advancement(vertices(x, candidates[k]), vertices(dx, candidates[k]), 0.0, 1.0,
-                                                     m_parameters.dhat));
-        });
-        const std::vector<EdgeCandidate>& edges = m_neighbourhood.edge_candidates;
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), GRAIN), [&](const auto& r) {
-          double& local = alpha.local();
-          for (std::size_t k = r.begin(); k != r.end(); ++k)
-            local = std::min(local, edge_advancement(edge_vertices(x, edges[k]), edge_vertices(dx, edges[k]), 0.0, 1.0,
-                                                     m_parameters.dhat));
-        });
-        double result = 1.0;
-        for (const double a : alpha)
-          result = std::min(result, a);
-        return result;
-      }
-    }
-  }
-  // Swept boxes much longer than the triangles would make the grid's cells huge and the broad phase quadratic, so
-  // the step is cut into K sub-steps whose sweeps are about four triangle boxes long (K <= MAX_INTERVALS: a
-  // measured balance between the cells a sweep spans and the grids built), taken in order: the first sub-step in
-  // which some pair reaches its floor holds the bound, later ones are never built.
-  constexpr int MAX_INTERVALS = 16;
-  double longest = 0.0;
-  double extent = 0.0;
-  std::size_t triangles = 0;
-  for (const auto& [point_body, triangle_body] : m_ordered_pairs) {
-    for (const Eigen::Vector3d& d : dx[static_cast<std::size_t>(point_body)])
-      longest = std::max(longest, d.norm());
-    for (const auto& triangle : m_surfaces[static_cast<std::size_t>(triangle_body)].triangles) {
-      Eigen::AlignedBox3d box;
-      for (const std::int32_t v : triangle)
-        box.extend(x[static_cast<std::size_t>(triangle_body)][static_cast<std::size_t>(v)]);
-      extent += box.sizes().maxCoeff() + 2.0 * m_parameters.dhat;
-      ++triangles;
-    }
-  }
-  if (triangles == 0 || longest == 0.0)
-    return 1.0;
-  extent /= static_cast<double>(triangles);
-  const int intervals = static_cast<int>(std::clamp(std::ceil(longest / (4.0 * extent)), 1.0, double{MAX_INTERVALS}));
-  Positions y = x;
-  Positions step = dx;
-  for (std::vector<Eigen::Vector3d>& body : step)
-    for (Eigen::Vector3d& d : body)
-      d /= intervals;
-  for (int k = 0; k < intervals; ++k) {
-    const double alpha_begin = static_cast<double>(k) / intervals;
-    const double alpha_end = k + 1 == intervals ? 1.0 : static_cast<double>(k + 1) / intervals;
-    for (std::size_t i = 0; i < y.size(); ++i)
-      for (std::size_t p = 0; p < y[i].size(); ++p)
-        y[i][p] = x[i][p] + alpha_begin * dx[i][p];
-    const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, y, &step, m_parameters.dhat);
-    tbb::enumerable_thread_specific<double> alpha(alpha_end);
-    const auto point_box = [&](int body, std::size_t p) {
-      const Eigen::Vector3d& start = y[static_cast<std::size_t>(body)][p];
-      Eigen::AlignedBox3d box(start, start);
-      box.extend(Eigen::Vector3d(start + step[static_cast<std::size_t>(body)][p]));
-      return box;
-    };
-    visit_candidates(
-        m_surfaces, m_ordered_pairs, grids, point_box,
-        [&](std::int32_t point_body, std::int32_t point, std::int32_t triangle_body, std::int32_t triangle) {
-          const Candidate c{point_body, point, triangle_body, triangle, 0.0};
-          double& local = alpha.local();
-          if (local > alpha_begin) // else this sub-step already holds the bound (no pair gives less)
-            local = std::min(
-                local, pair_advancement(vertices(x, c), vertices(dx, c), alpha_begin, alpha_end, m_parameters.dhat));
-        });
-    const std::vector<EdgeCandidate> edges = broad_phase_edge_pairs(y, m_parameters.dhat, &step);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, edges.size(), GRAIN), [&](const auto& r) {
-      double& local = alpha.local();
-      for (std::size_t e = r.begin(); e != r.end(); ++e)
-        if (local > alpha_begin)
-          local = std::min(local, edge_advancement(edge_vertices(x, edges[e]), edge_vertices(dx, edges[e]), alpha_begin,
-                                                   alpha_end, m_parameters.dhat));
-    });
-    double result = alpha_end;
-    for (const double a : alpha)
-      result = std::min(result, a);
-    if (result < alpha_end)
-      return result;
-  }
-  return 1.0;
-}
-
-double BodyContactEnergy::min_distance(const Eigen::VectorXd& q, double range) const {
-  FRAMESIM_CHECK(range > 0.0, "min_distance range {} must be > 0", range);
-  const Positions x = positions(q);
-  double closest = std::numeric_limits<double>::infinity();
-  if (std::isfinite(range)) {
-    for (const Candidate& c : close_pairs(x, range))
-      closest = std::min(closest, c.distance);
-    for (const EdgeCandidate& c : close_edge_pairs(x, range))
-      closest = std::min(closest, c.distance);
-    return closest;
-  }
-  // Every pair: no broad phase can bound an infinite range.
-  for (const auto& [point_body, triangle_body] : m_ordered_pairs) {
-    const ContactSurface& triangles = m_surfaces[static_cast<std::size_t>(triangle_body)];
-    for (std::size_t p = 0; p < x[static_cast<std::size_t>(point_body)].size(); ++p)
-      for (std::size_t t = 0; t < triangles.triangles.size(); ++t) {
-        const Candidate c{point_body, static_cast<std::int32_t>(p), triangle_body, static_cast<std::int32_t>(t), 0.0};
-        const auto v = vertices(x, c);
-        closest = std::min(closest, point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3]));
-      }
-  }
-  for (const auto& [i, j] : m_pairs)
-    for (std::size_t a = 0; a < m_edges[static_cast<std::size_t>(i)].size(); ++a)
-      for (std::size_t b = 0; b < m_edges[static_cast<std::size_t>(j)].size(); ++b) {
-        const auto v =
-            edge_vertices(x, EdgeCandidate{i, static_cast<std::int32_t>(a), j, static_cast<std::int32_t>(b), 0.0});
-        closest = std::min(closest, edge_edge_distance_value(*v[0], *v[1], *v[2], *v[3]));
-      }
-  return closest;
 }
 
 std::vector<BodyContactEnergy::ActivePair> BodyContactEnergy::active_pairs(const Eigen::VectorXd& q) const {
