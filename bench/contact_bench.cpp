@@ -2,19 +2,24 @@
 // one step with contact against the same step without it. "Step": two bodies (a 0.2 × 0.2 × 0.04 m base on the
 // ground and a 0.1 m cube resting on it, voxel 1 cm, voxel-boundary corner points (1,724 in all), elastons);
 // "WithContact" steps the stack at rest (every step: obstacle contact of both bodies, body–body contact, CCD in every
-// line search), "WithoutContact" the same bodies with no contact at all, falling. "Drop": one 0.24 × 0.24 × 0.1 m
-// block (2,114 collision points) at rest on the ground, against the same block falling freely. Reported per step and,
-// through the counters, per Newton iteration (contact steps take more iterations than free fall).
+// line search), "WithoutContact" the same bodies with no contact at all, falling (undamped, so that every step
+// takes a Newton iteration, as the resting ones do). "Drop": one 0.24 × 0.24 × 0.1 m block (2,114 collision points)
+// at rest on the ground, against the same block falling freely. Reported per step and, through the counters, per
+// Newton iteration. "DropTerm": the settled drop block's elastic term and its contact term (ground barrier and
+// friction) alone at the same state, one value, gradient or Hessian-values call each, at alternating states q and
+// q + δ so that no term answers from a cache: what contact adds to each evaluation of the objective.
 //
 //   build/bench/contact_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <numeric>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/log.hpp"
+#include "framesim/energy/elastic_energy.hpp"
 #include "framesim/scene/precompute.hpp"
 #include "framesim/scene/world.hpp"
 #include "framesim/scene/world_scene.hpp"
@@ -50,9 +55,11 @@ std::unique_ptr<Model> build(bool contact, bool stack) {
   } else {
     bodies.push_back(box_body("block", {0, 0, 0.0005}, {0.24, 0.24, 0.1005}, 1e5));
   }
-  nlohmann::json doc = {
-      {"bodies", bodies},
-      {"analysis", {{"type", "dynamic"}, {"steps", 1}, {"time_step", 0.005}, {"damping", {{"mass", 5.0}}}}}};
+  nlohmann::json doc = {{"bodies", bodies}, {"analysis", {{"type", "dynamic"}, {"steps", 1}, {"time_step", 0.005}}}};
+  // Mass damping settles the contact scenes. The free ones go without: damped, they reach terminal velocity, where
+  // the start x̃ = q + h v is already the solution and steps take no Newton iteration at all.
+  if (contact)
+    doc["analysis"]["damping"] = {{"mass", 5.0}};
   if (contact)
     doc["contact"] = {{"friction", 0.5},
                       {"dhat", 2e-4},
@@ -113,6 +120,62 @@ void BM_DropWithoutContact(benchmark::State& state) {
   run(state, false, false);
 }
 
+enum class Call { VALUE, GRADIENT, HESSIAN };
+
+/// One call on the settled drop block's elastic term (`contact` false) or contact term.
+void term_call(benchmark::State& state, bool contact, Call call) {
+  static std::unique_ptr<Model> model;
+  if (!model)
+    model = build(true, false);
+  const framesim::scene::Simulation& body = model->world->body(0);
+  const framesim::energy::EnergyTerm* term = &body.elastic();
+  if (contact)
+    term = body.contact();
+  const Eigen::VectorXd states[2] = {body.q(), body.q() + Eigen::VectorXd::Constant(body.q().size(), 1e-12)};
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(body.q().size());
+  int which = 0;
+  const Eigen::SparseMatrix<double> pattern = term->hessian_pattern();
+  std::vector<std::int32_t> slots(static_cast<std::size_t>(pattern.nonZeros()));
+  std::iota(slots.begin(), slots.end(), 0);
+  std::vector<double> values(slots.size());
+  for (auto _ : state) {
+    const Eigen::VectorXd& q = states[which];
+    which = 1 - which;
+    switch (call) {
+    case Call::VALUE:
+      benchmark::DoNotOptimize(term->value(q));
+      break;
+    case Call::GRADIENT:
+      term->add_gradient(q, 1.0, g);
+      break;
+    case Call::HESSIAN:
+      term->add_hessian_values(q, framesim::solve::Tangent::CONFIGURED, 1.0, slots, values);
+      break;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["hessian_entries"] = static_cast<double>(slots.size());
+}
+
+void BM_DropTermElasticValue(benchmark::State& state) {
+  term_call(state, false, Call::VALUE);
+}
+void BM_DropTermContactValue(benchmark::State& state) {
+  term_call(state, true, Call::VALUE);
+}
+void BM_DropTermElasticGradient(benchmark::State& state) {
+  term_call(state, false, Call::GRADIENT);
+}
+void BM_DropTermContactGradient(benchmark::State& state) {
+  term_call(state, true, Call::GRADIENT);
+}
+void BM_DropTermElasticHessian(benchmark::State& state) {
+  term_call(state, false, Call::HESSIAN);
+}
+void BM_DropTermContactHessian(benchmark::State& state) {
+  term_call(state, true, Call::HESSIAN);
+}
+
 BENCHMARK(BM_StepWithoutContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StepWithContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DropWithoutContact)->Unit(benchmark::kMillisecond);
@@ -121,3 +184,9 @@ BENCHMARK(BM_DropWithContact)->Unit(benchmark::kMillisecond);
 } // namespace
 
 BENCHMARK_MAIN();
+BENCHMARK(BM_DropTermElasticValue)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DropTermContactValue)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DropTermElasticGradient)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DropTermContactGradient)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DropTermElasticHessian)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DropTermContactHessian)->Unit(benchmark::kMicrosecond);

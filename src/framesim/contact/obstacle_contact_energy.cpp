@@ -37,14 +37,6 @@ ObstacleContactEnergy::ObstacleContactEnergy(CollisionPoints points, std::vector
       for (int b = a; b < map.influence_count(p); ++b)
         pairs.emplace_back(map.frame(p, a), map.frame(p, b));
   m_pattern = energy::BlockPattern(map.frame_count(), n, pairs);
-  m_pair_start.assign(1, 0);
-  for (std::size_t p = 0; p < map.point_count(); ++p) {
-    const int k = map.influence_count(p);
-    for (int a = 0; a < k; ++a)
-      for (int b = 0; b < k; ++b)
-        m_pair_blocks.push_back(m_pattern.block(map.frame(p, a), map.frame(p, b)));
-    m_pair_start.push_back(m_pair_blocks.size());
-  }
   m_positions = m_pattern.assembled_positions();
   m_lagged_start.assign(map.point_count() + 1, 0);
 }
@@ -192,32 +184,25 @@ void ObstacleContactEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::
                  m_positions.size());
   const kinematics::LinearMap& map = m_points.map;
   const std::vector<Eigen::Vector3d> x = map.points(q);
-  const int n = kinematics::dof_count(map.frame_type());
-  const std::size_t n2 = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
-  m_blocks.assign(m_pattern.value_count(), 0.0);
-  bool any = false;
-  // Only points within d̂ of an obstacle (or with friction) contribute: a serial loop over few points.
-  for (std::size_t p = 0; p < x.size(); ++p) {
-    Eigen::Vector3d f;
-    Eigen::Matrix3d K;
-    point_terms(p, x[p], &f, &K, nullptr);
-    if (K.isZero(0.0))
-      continue;
-    any = true;
-    const int k = map.influence_count(p);
-    for (int b = 0; b < k; ++b) {
-      const kinematics::PointBlock Jb = map.point_block(p, b);
-      const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kinematics::MAX_FRAME_DOFS> KJb = K * Jb;
-      for (int a = 0; a < k; ++a) {
-        const kinematics::PointBlock Ja = map.point_block(p, a);
-        const std::int64_t block = m_pair_blocks[m_pair_start[p] + static_cast<std::size_t>(a * k + b)];
-        Eigen::Map<Eigen::MatrixXd> target(m_blocks.data() + static_cast<std::size_t>(block) * n2, n, n);
-        target.noalias() += Ja.transpose() * KJb;
-      }
+  m_point_K.resize(x.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t p = r.begin(); p != r.end(); ++p) {
+      Eigen::Vector3d f;
+      point_terms(p, x[p], &f, &m_point_K[p], nullptr);
     }
-  }
-  if (!any)
+  });
+  // Only points within d̂ of an obstacle (or with friction) contribute; Jᵀ K J through the Kronecker structure of
+  // the point Jacobian (PointHessianAssembler), not dense n × 3 · 3 × n products per frame pair.
+  if (m_assembler.maps().size() != 1 || m_assembler.maps().front() != &map)
+    m_assembler = PointHessianAssembler({&map}, {0});
+  m_assembler.clear();
+  for (std::size_t p = 0; p < x.size(); ++p)
+    if (!m_point_K[p].isZero(0.0))
+      m_assembler.add(0, p, 0, p, m_point_K[p]);
+  if (m_assembler.empty())
     return;
+  m_blocks.assign(m_pattern.value_count(), 0.0);
+  m_assembler.add_to(m_pattern, m_blocks);
   for (std::size_t v = 0; v < m_blocks.size(); ++v) {
     const std::int32_t slot = slots[static_cast<std::size_t>(m_positions[v])];
     if (slot >= 0 && m_blocks[v] != 0.0)

@@ -10,6 +10,7 @@
 
 #include "framesim/contact/collision_points.hpp"
 #include "framesim/contact/obstacle.hpp"
+#include "framesim/contact/point_hessian_assembler.hpp"
 #include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
 
@@ -109,10 +110,11 @@ private:
   std::vector<Lagged> m_lagged;            ///< sorted by point
   std::vector<std::size_t> m_lagged_start; ///< #points + 1: first m_lagged entry of each point
   energy::BlockPattern m_pattern;
-  std::vector<std::int64_t> m_pair_blocks; ///< per point, k² block indices (row slot a, column slot b at a·k + b)
-  std::vector<std::size_t> m_pair_start;   ///< #points + 1
-  std::vector<std::int32_t> m_positions;   ///< block value → index in the assembled pattern
-  mutable std::vector<double> m_blocks;    ///< workspace: block values
+  std::vector<std::int32_t> m_positions; ///< block value → index in the assembled pattern
+  // add_hessian_values' workspace.
+  mutable std::vector<double> m_blocks;           ///< block values
+  mutable std::vector<Eigen::Matrix3d> m_point_K; ///< per point, ∂²E/∂x²
+  mutable PointHessianAssembler m_assembler;      ///< Jᵀ K J per point (rebuilt when m_points moved)
 };
 
 } // namespace framesim::contact
