@@ -17,6 +17,7 @@ option(FRAMESIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FRAMESIM_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(FRAMESIM_BUILD_APPS "Build the command-line tool" ON)
 option(FRAMESIM_BUILD_VIEWER "Build the interactive viewer framesim-view (GLFW, OpenGL 3.3, Dear ImGui)" ON)
+option(FRAMESIM_BUILD_PYTHON "Build the Python module framesim (pybind11, against Debian's /usr/bin/python3)" ON)
 
 set(FRAMESIM_SIMD "auto" CACHE STRING
     "Compile for x86-64-v3 (AVX2, FMA): auto (when the compiler and the machine building it support it), on, off")
@@ -45,6 +46,14 @@ if(FRAMESIM_SANITIZE)
   target_link_options(framesim_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(FRAMESIM_BUILD_PYTHON)
+  if(NOT FRAMESIM_BUILD_APPS)
+    message(FATAL_ERROR "FRAMESIM_BUILD_PYTHON needs FRAMESIM_BUILD_APPS (the module runs the CLI's commands)")
+  endif()
+  # The extension module links the static libraries: they must be position independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 file(GLOB_RECURSE FRAMESIM_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/framesim/*.cpp")
 add_library(framesim ${FRAMESIM_SOURCES})
 add_library(framesim::framesim ALIAS framesim)
@@ -64,6 +73,10 @@ endif()
 if(FRAMESIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(FRAMESIM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(FRAMESIM_BUILD_BENCH)

@@ -55,8 +55,10 @@ const JsonNode* optional_section(const std::optional<JsonNode>& node) {
 }
 
 /// parse_scene on an already parsed document.
+/// `given`: a material image built in memory (parse_scene_with_material) instead of one from the document.
 Scene parse_document(nlohmann::json document, const std::filesystem::path& file_for_messages,
-                     const std::optional<std::filesystem::path>& directory = std::nullopt) {
+                     const std::optional<std::filesystem::path>& directory = std::nullopt,
+                     std::shared_ptr<const material::MaterialImage> given = nullptr) {
   const std::string file = file_for_messages.string();
   Scene scene;
   scene.file = file_for_messages;
@@ -72,7 +74,17 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
 
   // Materials first (shapes name them), then shapes (a grid without bounds covers them), then the grid.
   // A volume image (/material_image) brings its own grid; shapes, if given, are painted over it.
-  if (const auto image = root.find("material_image")) {
+  if (given) {
+    for (const char* key : {"grid", "material_image"})
+      if (root.has(key))
+        root.at(key).fail("the material image is given (arrays), with its grid: remove this section");
+    if (root.has("materials") || root.has("shapes"))
+      scene.materials = read_materials(root.at("materials"));
+    scene.volume = std::move(given);
+    scene.grid = scene.volume->grid;
+    if (const auto shapes = root.find("shapes"))
+      scene.shapes = read_shapes(*shapes, scene.materials, scene.directory);
+  } else if (const auto image = root.find("material_image")) {
     if (root.has("grid"))
       root.fail("\"grid\" goes with \"shapes\"; a \"material_image\" brings its own grid (origin, spacing, size)");
     if (root.has("materials") || image->has("labels") || root.has("shapes"))
@@ -157,6 +169,16 @@ std::string read_scene_file(const std::filesystem::path& path) {
 
 nlohmann::json parse_scene_text(const std::string& text, const std::string& file) {
   return parse_scene_json(text, file);
+}
+
+Scene parse_scene_with_material(nlohmann::json document, std::shared_ptr<const material::MaterialImage> material,
+                                const std::filesystem::path& file_for_messages,
+                                const std::filesystem::path& directory) {
+  FRAMESIM_CHECK(material != nullptr, "parse_scene_with_material without a material image");
+  if (!document.is_object())
+    throw InputError(
+        fmt::format("{}: the scene must be a JSON object, got {}", file_for_messages.string(), document.type_name()));
+  return parse_document(std::move(document), file_for_messages, directory, std::move(material));
 }
 
 Scene parse_scene(const std::string& text, const std::filesystem::path& file_for_messages) {

@@ -86,6 +86,13 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& file_for
 /// messages).
 Scene parse_scene_document(nlohmann::json document, const std::filesystem::path& file_for_messages,
                            const std::filesystem::path& directory);
+/// parse_scene_document for a scene whose material image is built in memory (the Python module's scene from NumPy
+/// arrays) instead of from "grid" + "shapes" or "material_image": `document` holds the other sections (frames,
+/// shape functions, model, samples, loads, boundary conditions, analysis, ...); "materials" with "shapes", if
+/// present, are painted over the image as over a "material_image". @throws InputError naming `file_for_messages`
+/// for a document that is not an object or has "grid" or "material_image", and as parse_scene.
+Scene parse_scene_with_material(nlohmann::json document, std::shared_ptr<const material::MaterialImage> material,
+                                const std::filesystem::path& file_for_messages, const std::filesystem::path& directory);
 /// The text of the scene file at `path`; InputError naming it when it cannot be read.
 std::string read_scene_file(const std::filesystem::path& path);
 /// `text` as JSON; InputError "<file>:<line>:<column>: malformed JSON: ..." otherwise.

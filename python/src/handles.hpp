@@ -1,0 +1,33 @@
+#pragma once
+/// What the Python objects hold: shared ownership of the C++ values, so that a Simulation keeps its scene and
+/// precomputation alive however the Python names are dropped.
+#include <memory>
+
+#include <pybind11/pybind11.h>
+
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
+#include "framesim/scene/simulation.hpp"
+
+namespace framesim::python {
+
+namespace py = pybind11;
+
+/// framesim.Simulation: the C++ Simulation with the scene and precomputation it points to.
+struct SimulationHandle {
+  std::shared_ptr<const scene::Scene> scene;
+  std::shared_ptr<const scene::Precomputation> pre;
+  std::unique_ptr<scene::Simulation> simulation;
+
+  SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p)
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_unique<scene::Simulation>(*scene, *pre)) {}
+  scene::Simulation& operator*() const { return *simulation; }
+  scene::Simulation* operator->() const { return simulation.get(); }
+};
+
+void bind_scene(py::module_& m);
+void bind_simulation(py::module_& m);
+void bind_outputs(py::module_& m);
+void bind_commands(py::module_& m);
+
+} // namespace framesim::python
