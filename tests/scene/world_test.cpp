@@ -136,6 +136,57 @@ TEST(World, FrictionBetweenBodiesMatchesFiniteDifferencesAndStopsTheCube) {
   EXPECT_GT(totals[1].norm(), 0.0);
 }
 
+TEST(World, FrictionIsGivenPerPairOfBodies) {
+  // The pair listed frictionless: the cube keeps sliding on the base after landing (the ground's μ = 0.5 stays).
+  nlohmann::json doc = two_blocks(40);
+  doc["contact"]["body_friction"] = {{{"bodies", {"cube", "base"}}, {"friction", 0.0}}};
+  const auto frictionless = build(doc);
+  EXPECT_EQ(frictionless->world->body_friction(), nullptr);
+  for (int s = 0; s < 40; ++s)
+    ASSERT_TRUE(frictionless->world->step().ok());
+  EXPECT_GT(frictionless->world->body(1).kinetic_energy(), 1e-6);
+  // Listed with μ = 0.8 while the default (/contact/friction) is 0: that pair rubs with 0.8.
+  doc["contact"]["friction"] = 0.0;
+  doc["contact"]["body_friction"] = {{{"bodies", {"base", "cube"}}, {"friction", 0.8}}};
+  const auto rough = build(doc);
+  ASSERT_NE(rough->world->body_friction(), nullptr);
+  EXPECT_EQ(rough->world->body_friction()->friction(0, 1), 0.8);
+  EXPECT_EQ(rough->world->body_friction()->friction(1, 0), 0.8);
+  EXPECT_EQ(rough->world->body_friction()->friction(1, 1), 0.0);
+  for (int s = 0; s < 40; ++s)
+    ASSERT_TRUE(rough->world->step().ok());
+  EXPECT_GT(rough->world->body_friction()->lagged_pairs(), 10u);
+  EXPECT_LT(rough->world->body(1).kinetic_energy(), 1e-7);
+}
+
+TEST(World, BodyPairFrictionErrorsNameTheEntry) {
+  const auto error = [](const nlohmann::json& list) {
+    nlohmann::json doc = two_blocks(1);
+    doc["contact"]["body_friction"] = list;
+    try {
+      (void)build(doc);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error({{{"bodies", {"cube", "lid"}}, {"friction", 0.3}}})
+                .find("/contact/body_friction/0: no body is named \"lid\" (bodies: base, cube)"),
+            std::string::npos)
+      << error({{{"bodies", {"cube", "lid"}}, {"friction", 0.3}}});
+  const std::string twice =
+      error({{{"bodies", {"cube", "base"}}, {"friction", 0.3}}, {{"bodies", {"base", "cube"}}, {"friction", 0.4}}});
+  EXPECT_NE(twice.find("/contact/body_friction/1: the pair \"base\", \"cube\" is already given at"), std::string::npos)
+      << twice;
+  EXPECT_NE(error({{{"bodies", {"cube", "cube"}}, {"friction", 0.3}}}).find("name two different bodies"),
+            std::string::npos);
+  EXPECT_NE(error({{{"bodies", {"cube"}}, {"friction", 0.3}}}).find("expected the names of two bodies"),
+            std::string::npos);
+  EXPECT_NE(error({{{"bodies", {"cube", "base"}}, {"friction", -1}}}).find("friction coefficient must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(error({{{"bodies", {"cube", "base"}}, {"mu", 0.3}}}).find("unknown key"), std::string::npos);
+}
+
 TEST(World, BadWorldFilesAreReportedByKey) {
   using testing::scene_error;
   const auto error = [](const nlohmann::json& doc) -> std::string {

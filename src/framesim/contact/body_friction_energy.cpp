@@ -12,8 +12,20 @@
 namespace framesim::contact {
 
 BodyFrictionEnergy::BodyFrictionEnergy(const BodyContactEnergy& contact, double friction, double epsilon)
-    : m_contact(&contact), m_friction(friction), m_epsilon(epsilon) {
-  FRAMESIM_CHECK(friction >= 0.0 && epsilon > 0.0, "body friction μ {} and ε {}", friction, epsilon);
+    : BodyFrictionEnergy(contact, std::vector<double>(contact.surfaces().size() * contact.surfaces().size(), friction),
+                         epsilon) {}
+
+BodyFrictionEnergy::BodyFrictionEnergy(const BodyContactEnergy& contact, std::vector<double> friction, double epsilon)
+    : m_contact(&contact), m_bodies(contact.surfaces().size()), m_friction(std::move(friction)), m_epsilon(epsilon) {
+  FRAMESIM_CHECK(m_friction.size() == m_bodies * m_bodies, "{} friction coefficients for {} bodies", m_friction.size(),
+                 m_bodies);
+  FRAMESIM_CHECK(epsilon > 0.0, "body friction ε {}", epsilon);
+  for (std::size_t a = 0; a < m_bodies; ++a)
+    for (std::size_t b = 0; b < m_bodies; ++b)
+      FRAMESIM_CHECK(m_friction[a * m_bodies + b] >= 0.0 &&
+                         m_friction[a * m_bodies + b] == m_friction[b * m_bodies + a],
+                     "body friction μ between bodies {} and {}: {} (and {} the other way)", a, b,
+                     m_friction[a * m_bodies + b], m_friction[b * m_bodies + a]);
   m_positions = contact.block_pattern().assembled_positions();
 }
 
@@ -38,7 +50,7 @@ Eigen::Vector3d BodyFrictionEnergy::sliding(const Lagged& l, const std::vector<s
 
 void BodyFrictionEnergy::lag(const Eigen::VectorXd& q) {
   m_lagged.clear();
-  if (m_friction == 0.0)
+  if (std::all_of(m_friction.begin(), m_friction.end(), [](double mu) { return mu == 0.0; }))
     return;
   const auto x = positions(q);
   const auto& surfaces = m_contact->surfaces();
@@ -51,7 +63,10 @@ void BodyFrictionEnergy::lag(const Eigen::VectorXd& q) {
     const auto& t = surfaces[static_cast<std::size_t>(a.triangle_body)].triangles[static_cast<std::size_t>(a.triangle)];
     l.corners = {{{a.point_body, a.point}, {a.triangle_body, t[0]}, {a.triangle_body, t[1]}, {a.triangle_body, t[2]}}};
     l.gamma = {1.0, -a.barycentric.x(), -a.barycentric.y(), -a.barycentric.z()};
-    l.mu_lambda = m_friction * a.normal_force;
+    const double mu = friction(a.point_body, a.triangle_body);
+    if (mu == 0.0)
+      continue;
+    l.mu_lambda = mu * a.normal_force;
     Key key{a.point_body, a.point, a.triangle_body, {-1, -1, -1}};
     for (std::size_t v = 0; v < 3; ++v)
       if (l.gamma[v + 1] != 0.0)

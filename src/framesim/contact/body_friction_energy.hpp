@@ -22,8 +22,15 @@ namespace framesim::contact {
 /// contact's Hessian pattern. `contact` must outlive this term.
 class BodyFrictionEnergy final : public energy::EnergyTerm {
 public:
-  /// `friction`: μ >= 0; `epsilon`: ε_u > 0, metres.
+  /// `friction`: μ >= 0 between every pair of bodies; `epsilon`: ε_u > 0, metres.
   BodyFrictionEnergy(const BodyContactEnergy& contact, double friction, double epsilon);
+  /// μ per pair of bodies: `friction` is #bodies × #bodies, row-major, symmetric, every entry >= 0 (the diagonal is
+  /// not used: a body does not touch itself).
+  BodyFrictionEnergy(const BodyContactEnergy& contact, std::vector<double> friction, double epsilon);
+  /// μ between bodies `a` and `b`.
+  [[nodiscard]] double friction(int a, int b) const {
+    return m_friction[static_cast<std::size_t>(a) * m_bodies + static_cast<std::size_t>(b)];
+  }
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_contact->dof_count(); }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
@@ -55,7 +62,8 @@ private:
   [[nodiscard]] Eigen::Vector3d sliding(const Lagged& l, const std::vector<std::vector<Eigen::Vector3d>>& x) const;
 
   const BodyContactEnergy* m_contact;
-  double m_friction = 0.0;
+  std::size_t m_bodies = 0;
+  std::vector<double> m_friction; ///< #bodies², μ per (point body, triangle body)
   double m_epsilon = 0.0;
   std::vector<Lagged> m_lagged;
   std::vector<std::int32_t> m_positions; ///< block value → index in the assembled pattern

@@ -175,9 +175,25 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
     mu->require(spec.friction >= 0.0 && std::isfinite(spec.friction), "friction coefficient must be >= 0");
   }
   if (const auto mu = node->find("body_friction")) {
-    const double v = mu->number();
-    mu->require(v >= 0.0 && std::isfinite(v), "friction coefficient must be >= 0");
-    spec.body_friction = v;
+    if (mu->json().is_array()) {
+      // [{"bodies": ["a", "b"], "friction": μ}, ...]: the pairs listed; body names are checked by the World.
+      for (const JsonNode& item : mu->elements()) {
+        item.allow_keys({"bodies", "friction"});
+        const std::vector<JsonNode> names = item.at("bodies").elements();
+        if (names.size() != 2)
+          item.at("bodies").fail_value("expected the names of two bodies, [\"a\", \"b\"]");
+        BodyPairFriction pair{names[0].string(), names[1].string(), item.at("friction").number(), item.where()};
+        item.at("friction")
+            .require(pair.friction >= 0.0 && std::isfinite(pair.friction), "friction coefficient must be >= 0");
+        if (pair.first == pair.second)
+          item.at("bodies").fail_value("a body does not rub on itself: name two different bodies");
+        spec.body_pair_friction.push_back(std::move(pair));
+      }
+    } else {
+      const double v = mu->number();
+      mu->require(v >= 0.0 && std::isfinite(v), "friction coefficient must be >= 0");
+      spec.body_friction = v;
+    }
   }
   if (const auto e = node->find("friction_smoothing"))
     spec.friction_smoothing = positive(*e, "friction_smoothing must be > 0 m (the slip per step below which "

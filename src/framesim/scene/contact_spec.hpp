@@ -43,6 +43,13 @@ struct CollisionPointsSpec {
   std::string mesh;    ///< MESH: the output mesh's name ("" = the first one)
 };
 
+/// One entry of a world file's /contact/body_friction list: μ between two named bodies.
+struct BodyPairFriction {
+  std::string first, second; ///< body names
+  double friction = 0.0;     ///< μ >= 0
+  std::string where;         ///< "world.json: /contact/body_friction/0"
+};
+
 /// /contact. Defaults of 0 are "automatic": derived from the scene scale by scene/contact_model.cpp.
 struct ContactSpec {
   std::vector<ObstacleSpec> obstacles;
@@ -54,7 +61,10 @@ struct ContactSpec {
   std::string where;                   ///< "scene.json: /contact"
   bool between_bodies = false;         ///< world files: the bodies collide with each other (default there: true)
   std::optional<double> body_friction; ///< world files: μ between bodies (default: `friction`)
-  bool edge_edge = false;              ///< world files: the edge–edge barrier between bodies too (default off)
+  /// World files: μ of the listed pairs of bodies (/contact/body_friction as a list); the other pairs take
+  /// `friction`.
+  std::vector<BodyPairFriction> body_pair_friction;
+  bool edge_edge = false; ///< world files: the edge–edge barrier between bodies too (default off)
   [[nodiscard]] bool enabled() const { return !obstacles.empty(); }
 };
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
@@ -41,6 +42,33 @@ bool strictly_inside(const material::MaterialImage& material, const Eigen::Vecto
           return false;
       }
   return true;
+}
+
+/// μ between every pair of bodies (#bodies², row-major): /contact/body_friction when it is a number (else
+/// /contact/friction), then the pairs its list names. InputError for an unknown body name or a pair listed twice.
+std::vector<double> body_friction_coefficients(const WorldScene& world) {
+  const std::size_t n = world.body_names.size();
+  std::vector<double> mu(n * n, world.contact.body_friction.value_or(world.contact.friction));
+  for (std::size_t b = 0; b < n; ++b)
+    mu[b * n + b] = 0.0;               // a body does not rub on itself
+  std::vector<std::string> set(n * n); // where each pair was set
+  const auto index_of = [&](const std::string& name, const std::string& where) {
+    const auto it = std::find(world.body_names.begin(), world.body_names.end(), name);
+    if (it == world.body_names.end())
+      throw InputError(
+          fmt::format("{}: no body is named \"{}\" (bodies: {})", where, name, fmt::join(world.body_names, ", ")));
+    return static_cast<std::size_t>(it - world.body_names.begin());
+  };
+  for (const BodyPairFriction& pair : world.contact.body_pair_friction) {
+    const std::size_t a = index_of(pair.first, pair.where);
+    const std::size_t b = index_of(pair.second, pair.where);
+    if (!set[a * n + b].empty())
+      throw InputError(fmt::format("{}: the pair \"{}\", \"{}\" is already given at {}", pair.where, pair.first,
+                                   pair.second, set[a * n + b]));
+    set[a * n + b] = set[b * n + a] = pair.where;
+    mu[a * n + b] = mu[b * n + a] = pair.friction;
+  }
+  return mu;
 }
 
 } // namespace
@@ -110,8 +138,8 @@ World::World(const WorldScene& world, const std::vector<const Precomputation*>& 
                                    "another body's surface); separate them",
                                    world.file.string()));
     m_total->add(m_body_contact);
-    const double mu = world.contact.body_friction.value_or(world.contact.friction);
-    if (mu > 0.0) {
+    const std::vector<double> mu = body_friction_coefficients(world);
+    if (std::any_of(mu.begin(), mu.end(), [](double m) { return m > 0.0; })) {
       m_body_friction =
           std::make_shared<contact::BodyFrictionEnergy>(*m_body_contact, mu, parameters.friction_smoothing);
       m_total->add(m_body_friction);
