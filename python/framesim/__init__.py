@@ -34,9 +34,13 @@ from ._framesim import (  # noqa: F401  (re-exported)
     SolveReport,
     StepReport,
     VoxelGrid,
+    World,
+    WorldScene,
+    WorldStepReport,
     compare_models,
     frame_dof_count,
     load_scene,
+    load_world,
     precompute,
     set_log_level,
     set_threads,
@@ -46,9 +50,9 @@ __version__ = _framesim.__version__
 
 __all__ = [
     "EmbeddedMesh", "InputError", "InternalError", "LiveSettings", "MaterialImage", "PointMap", "Precomputation",
-    "ResultWriter", "Scene", "Simulation", "SolveReport", "SolverError", "StepReport", "VoxelGrid", "compare_models",
-    "frame_dof_count", "load_scene", "parse_scene", "precompute", "run", "scene_from_arrays", "set_log_level",
-    "set_threads", "validate", "weights",
+    "ResultWriter", "Scene", "Simulation", "SolveReport", "SolverError", "StepReport", "VoxelGrid", "World",
+    "WorldScene", "WorldStepReport", "compare_models", "frame_dof_count", "load_scene", "load_world", "parse_scene",
+    "parse_world", "precompute", "run", "scene_from_arrays", "set_log_level", "set_threads", "validate", "weights",
 ]
 
 # Quiet by default in scripts and notebooks; set_log_level("info") shows the stages' progress.
@@ -117,76 +121,132 @@ def scene_from_arrays(E, nu=0.3, rho=1000.0, inside=None, labels=None, label_nam
                                         _to_json(sections or {}, "sections"), str(file), directory)
 
 
-class Simulation(_framesim.Simulation):
-    """The simulated model of a scene (C++ framesim::scene::Simulation): samples, energy terms, constraints, the
-    state (q, velocity, time) and the Newton solver. Simulation(scene) precomputes the scene; pass a
-    Precomputation to share one between several simulations."""
+# The compiled Simulation is framesim.Simulation itself (so that a World's bodies are Simulations too); what is
+# plain Python is attached to it here.
+Simulation = _framesim.Simulation
 
-    def run(self, steps=None):
-        """Takes `steps` steps (default: the rest of the scene's analysis) and returns their StepReports. Raises
-        SolverError (with the failed report) when a step is not accepted; the state is then the last accepted one."""
-        if steps is None:
-            steps = max(0, self.scene.steps - self.step_index)
-        if steps < 0:
-            raise ValueError(f"run: steps must be >= 0, got {steps}")
-        reports = []
-        for _ in range(int(steps)):
-            r = self.step()
-            if not r.ok():
-                raise SolverError(f"step {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
-            reports.append(r)
-        return reports
 
-    def solve_static(self):
-        """Runs the remaining load steps of a static analysis (all of them from the start) and returns the last
-        StepReport: the equilibrium under the full loads. Raises SolverError when a step fails, ValueError for a
-        dynamic analysis."""
-        if self.scene.analysis != "static":
-            raise ValueError(f"solve_static: the scene's analysis is {self.scene.analysis}; use step() or run()")
-        reports = self.run()
-        if not reports:
-            raise ValueError(f"solve_static: all {self.scene.steps} load steps are already done (reset() to start over)")
-        return reports[-1]
+def _simulation_method(function):
+    """Attaches `_sim_NAME` to Simulation as NAME (module-level names stay private)."""
+    name = function.__name__.removeprefix("_sim_")
+    function.__name__ = function.__qualname__ = name
+    setattr(Simulation, name, function)
+    return function
 
-    def point_map(self, points):
-        """A PointMap of material points at rest positions `points` ((m, 3), metres): their positions,
-        displacements, deformation gradients, stresses and weights for any state. Raises InputError naming the
-        point for one more than a voxel outside the object."""
-        return _framesim._point_map(self, points)
 
-    def positions(self, points, q=None):
-        """(m, 3) deformed positions of the material points at rest positions `points` (current state, or `q`)."""
-        return self.point_map(points).positions(q)
+@_simulation_method
+def _sim_run(self, steps=None):
+    """Takes `steps` steps (default: the rest of the scene's analysis) and returns their StepReports. Raises
+    SolverError (with the failed report) when a step is not accepted; the state is then the last accepted one."""
+    if steps is None:
+        steps = max(0, self.scene.steps - self.step_index)
+    if steps < 0:
+        raise ValueError(f"run: steps must be >= 0, got {steps}")
+    reports = []
+    for _ in range(int(steps)):
+        r = self.step()
+        if not r.ok():
+            raise SolverError(f"step {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
+        reports.append(r)
+    return reports
 
-    def displacements(self, points, q=None):
-        """(m, 3) displacements of the material points at rest positions `points`."""
-        return self.point_map(points).displacements(q)
 
-    def weights_at(self, points):
-        """scipy.sparse.csr_array (m, frames): the shape functions at rest positions `points`."""
-        return self.point_map(points).weights()
+@_simulation_method
+def _sim_solve_static(self):
+    """Runs the remaining load steps of a static analysis (all of them from the start) and returns the last
+    StepReport: the equilibrium under the full loads. Raises SolverError when a step fails, ValueError for a
+    dynamic analysis."""
+    if self.scene.analysis != "static":
+        raise ValueError(f"solve_static: the scene's analysis is {self.scene.analysis}; use step() or run()")
+    reports = self.run()
+    if not reports:
+        raise ValueError(f"solve_static: all {self.scene.steps} load steps are already done (reset() to start over)")
+    return reports[-1]
 
-    def samples(self):
-        """The integration samples as a dict of arrays: positions (s, 3), volumes, E, nu, rho, voxel_counts."""
-        return _framesim._samples(self)
 
-    def sample_stresses(self, q=None):
-        """(Cauchy stress (s, 3, 3), von Mises (s,)) at the integration samples, Pa."""
-        return _framesim._sample_stresses(self, q)
+@_simulation_method
+def _sim_point_map(self, points):
+    """A PointMap of material points at rest positions `points` ((m, 3), metres): their positions,
+    displacements, deformation gradients, stresses and weights for any state. Raises InputError naming the
+    point for one more than a voxel outside the object."""
+    return _framesim._point_map(self, points)
 
-    def voxel_displacements(self):
-        """(voxels, u, volumes): every inside voxel's linear index (x fastest), its centre's displacement (n, 3)
-        and volume, as framesim validate compares them."""
-        return _framesim._voxel_displacements(self)
 
-    def embed_mesh(self, vertices, triangles, name="mesh"):
-        """An EmbeddedMesh of rest `vertices` ((v, 3), metres) and `triangles` ((t, 3) vertex indices) carried by
-        the frames; positions() gives its deformed vertices (positions(q) for other DOFs)."""
-        return _framesim._embed_mesh(self, vertices, triangles, str(name))
+@_simulation_method
+def _sim_positions(self, points, q=None):
+    """(m, 3) deformed positions of the material points at rest positions `points` (current state, or `q`)."""
+    return self.point_map(points).positions(q)
 
-    def output_meshes(self):
-        """The scene's /output/meshes (and mesh shapes' embedded meshes) as EmbeddedMesh objects."""
-        return _framesim._output_meshes(self)
+
+@_simulation_method
+def _sim_displacements(self, points, q=None):
+    """(m, 3) displacements of the material points at rest positions `points`."""
+    return self.point_map(points).displacements(q)
+
+
+@_simulation_method
+def _sim_weights_at(self, points):
+    """scipy.sparse.csr_array (m, frames): the shape functions at rest positions `points`."""
+    return self.point_map(points).weights()
+
+
+@_simulation_method
+def _sim_samples(self):
+    """The integration samples as a dict of arrays: positions (s, 3), volumes, E, nu, rho, voxel_counts."""
+    return _framesim._samples(self)
+
+
+@_simulation_method
+def _sim_sample_stresses(self, q=None):
+    """(Cauchy stress (s, 3, 3), von Mises (s,)) at the integration samples, Pa."""
+    return _framesim._sample_stresses(self, q)
+
+
+@_simulation_method
+def _sim_voxel_displacements(self):
+    """(voxels, u, volumes): every inside voxel's linear index (x fastest), its centre's displacement (n, 3)
+    and volume, as framesim validate compares them."""
+    return _framesim._voxel_displacements(self)
+
+
+@_simulation_method
+def _sim_embed_mesh(self, vertices, triangles, name="mesh"):
+    """An EmbeddedMesh of rest `vertices` ((v, 3), metres) and `triangles` ((t, 3) vertex indices) carried by
+    the frames; positions() gives its deformed vertices (positions(q) for other DOFs)."""
+    return _framesim._embed_mesh(self, vertices, triangles, str(name))
+
+
+@_simulation_method
+def _sim_output_meshes(self):
+    """The scene's /output/meshes (and mesh shapes' embedded meshes) as EmbeddedMesh objects."""
+    return _framesim._output_meshes(self)
+
+
+def _world_run(self, steps=None):
+    """Takes `steps` steps of every body together (default: the rest of the world's analysis) and returns their
+    WorldStepReports; raises SolverError (with the failed report) when a step is not accepted."""
+    if steps is None:
+        steps = max(0, self.scene.steps - self.step_index)
+    if steps < 0:
+        raise ValueError(f"run: steps must be >= 0, got {steps}")
+    reports = []
+    for _ in range(int(steps)):
+        r = self.step()
+        if not r.ok():
+            raise SolverError(f"world step {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
+        reports.append(r)
+    return reports
+
+
+World.run = _world_run
+
+
+def parse_world(world, file="<dict>"):
+    """A WorldScene from a dict (or JSON text) in the world-file format; relative body files and meshes are
+    resolved against the current directory."""
+    if not isinstance(world, (dict, str)):
+        raise ValueError(f"parse_world: expected a dict or JSON text, got {type(world).__name__}")
+    return _framesim._parse_world_text(_to_json(world, "world"), str(file))
 
 
 def _read_json(path):

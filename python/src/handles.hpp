@@ -13,14 +13,19 @@ namespace framesim::python {
 
 namespace py = pybind11;
 
-/// framesim.Simulation: the C++ Simulation with the scene and precomputation it points to.
+/// framesim.Simulation: the C++ Simulation with the scene and precomputation it points to. Either its own (built
+/// from a scene) or one body of a World (`world` keeps the World alive; stepping goes through the World).
 struct SimulationHandle {
   std::shared_ptr<const scene::Scene> scene;
   std::shared_ptr<const scene::Precomputation> pre;
-  std::unique_ptr<scene::Simulation> simulation;
+  std::shared_ptr<scene::Simulation> simulation;
+  std::shared_ptr<const void> world; ///< the World this body belongs to (null for a simulation of its own)
 
   SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p)
-      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_unique<scene::Simulation>(*scene, *pre)) {}
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<scene::Simulation>(*scene, *pre)) {}
+  SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p,
+                   std::shared_ptr<scene::Simulation> body, std::shared_ptr<const void> owner)
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::move(body)), world(std::move(owner)) {}
   scene::Simulation& operator*() const { return *simulation; }
   scene::Simulation* operator->() const { return simulation.get(); }
 };
@@ -29,5 +34,6 @@ void bind_scene(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_outputs(py::module_& m);
 void bind_commands(py::module_& m);
+void bind_world(py::module_& m);
 
 } // namespace framesim::python

@@ -66,4 +66,5 @@ PYBIND11_MODULE(_framesim, m) {
   framesim::python::bind_simulation(m);
   framesim::python::bind_outputs(m);
   framesim::python::bind_commands(m);
+  framesim::python::bind_world(m);
 }

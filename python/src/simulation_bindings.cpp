@@ -111,6 +111,8 @@ void bind_simulation(py::module_& m) {
       .def(
           "step",
           [](SimulationHandle& h) {
+            if (h.world)
+              throw py::value_error("step: this body belongs to a World; step the world (World.step)");
             py::gil_scoped_release release;
             return h->step();
           },
@@ -161,6 +163,9 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("dof_count", [](const SimulationHandle& h) { return h->dof_count(); })
       .def_property_readonly("free_dof_count", [](const SimulationHandle& h) { return h->free_dof_count(); })
       .def_property_readonly("is_fem", [](const SimulationHandle& h) { return h->is_fem(); })
+      .def_property_readonly(
+          "in_world", [](const SimulationHandle& h) { return h.world != nullptr; },
+          "Whether this is a body of a World (stepped by World.step).")
       .def_property_readonly(
           "fixed_dofs",
           [](const SimulationHandle& h) {
