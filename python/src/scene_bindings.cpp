@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,12 +22,26 @@ namespace framesim::python {
 
 namespace {
 
+/// `value` as one number when it is a Python number or a NumPy scalar (0-d array) of a numeric dtype.
+std::optional<double> scalar_of(const py::handle& value) {
+  if (py::isinstance<py::bool_>(value))
+    return std::nullopt;
+  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))
+    return value.cast<double>();
+  if (py::isinstance<py::array>(value) || py::hasattr(value, "dtype")) {
+    const py::array a = py::array::ensure(value);
+    if (a && a.ndim() == 0 && (a.dtype().kind() == 'f' || a.dtype().kind() == 'i' || a.dtype().kind() == 'u'))
+      return DoubleArray::ensure(a).data()[0];
+  }
+  return std::nullopt;
+}
+
 /// The per-voxel values (x fastest) of an (nx, ny, nz) array indexed [i, j, k], or of a scalar; ValueError
 /// naming `what` for another shape.
 std::vector<double> voxel_values(const py::handle& value, const Eigen::Vector3i& dims, const std::string& what) {
   const auto n = static_cast<std::size_t>(dims.prod());
-  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value))
-    return std::vector<double>(n, value.cast<double>());
+  if (const std::optional<double> v = scalar_of(value))
+    return std::vector<double>(n, *v);
   const py::array raw = py::array::ensure(value);
   if (!raw || (raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u' &&
                raw.dtype().kind() != 'b'))
@@ -42,8 +57,8 @@ std::vector<double> voxel_values(const py::handle& value, const Eigen::Vector3i&
 }
 
 Eigen::Vector3d vector3(const py::handle& value, const std::string& what, bool scalar_allowed) {
-  if (scalar_allowed && (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)))
-    return Eigen::Vector3d::Constant(value.cast<double>());
+  if (const std::optional<double> v = scalar_of(value); scalar_allowed && v)
+    return Eigen::Vector3d::Constant(*v);
   const std::vector<Eigen::Vector3d> p = points_from(value, what);
   if (p.size() != 1)
     throw py::value_error(fmt::format("{}: expected 3 numbers{}", what, scalar_allowed ? " or one" : ""));
@@ -85,16 +100,18 @@ std::shared_ptr<scene::Scene> scene_from_arrays(const py::handle& E, const py::h
       }
     }
   }
-  const bool nu_scalar = py::isinstance<py::float_>(nu) || py::isinstance<py::int_>(nu);
-  const bool rho_scalar = py::isinstance<py::float_>(rho) || py::isinstance<py::int_>(rho);
+  const std::optional<double> nu_value = scalar_of(nu);
+  const std::optional<double> rho_value = scalar_of(rho);
+  const bool nu_scalar = nu_value.has_value();
+  const bool rho_scalar = rho_value.has_value();
   std::optional<io::ScalarImage> nu_image, rho_image;
   if (!nu_scalar)
     nu_image = io::ScalarImage{grid, voxel_values(nu, grid.dims, "nu")};
   if (!rho_scalar)
     rho_image = io::ScalarImage{grid, voxel_values(rho, grid.dims, "rho")};
-  material::MaterialImage image = material::material_from_fields(
-      youngs, nu_image ? &*nu_image : nullptr, rho_image ? &*rho_image : nullptr, nu_scalar ? nu.cast<double>() : 0.3,
-      rho_scalar ? rho.cast<double>() : 1000.0, file);
+  material::MaterialImage image =
+      material::material_from_fields(youngs, nu_image ? &*nu_image : nullptr, rho_image ? &*rho_image : nullptr,
+                                     nu_value.value_or(0.3), rho_value.value_or(1000.0), file);
   if (!labels.is_none()) {
     // Material regions: samples and weight fits do not straddle a label change (material/material_image.hpp).
     const std::vector<double> values = voxel_values(labels, grid.dims, "labels");

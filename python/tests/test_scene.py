@@ -150,6 +150,12 @@ def test_scene_from_arrays_takes_fortran_and_c_order_alike_and_indexes_x_first()
     assert not c_order.material.inside[0].any() and c_order.material.inside[1:].all()
     np.testing.assert_allclose(c_order.material.nu[1:], 0.3)
     np.testing.assert_allclose(c_order.material.rho[1:], 1000.0)
+    # NumPy scalars are numbers too.
+    scalars = framesim.precompute(framesim.scene_from_arrays(E, nu=np.float32(0.25), rho=np.int64(900),
+                                                             voxel_size=np.float32(0.01), sections=sections), False)
+    np.testing.assert_allclose(scalars.material.nu[1:], 0.25)
+    np.testing.assert_allclose(scalars.material.rho[1:], 900.0)
+    np.testing.assert_allclose(scalars.material.grid.spacing, 0.01, rtol=1e-7)
 
 
 def test_scene_from_arrays_errors_name_the_argument_and_the_shape():
