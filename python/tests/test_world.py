@@ -91,3 +91,11 @@ def test_world_errors():
     assert not apart.has_body_contact
     with pytest.raises(ValueError, match="do not collide"):
         apart.body_contact_forces()
+
+
+def test_run_takes_world_files(tmp_path):
+    from conftest import EXAMPLES
+
+    stats = framesim.run(EXAMPLES / "two_blocks.json", tmp_path / "w", steps=2)
+    assert len(stats["steps"]) == 2 and len(stats["bodies"]) == 2
+    assert (tmp_path / "w" / "cube" / "surface.pvd").exists() and (tmp_path / "w" / "base" / "surface.pvd").exists()
