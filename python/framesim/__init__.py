@@ -111,7 +111,8 @@ def scene_from_arrays(E, nu=0.3, rho=1000.0, inside=None, labels=None, label_nam
         whole object is one region ("volume"), right for continuously varying material. label_names name them.
     voxel_size: edge length in metres (a number, or 3 numbers per axis); origin: the grid's lower corner.
     sections: the scene's other sections as a dict (frames, shape_functions, model, samples, elasticity, loads,
-        boundary_conditions, analysis, solver, output, contact; no "grid", "shapes" or "material_image").
+        boundary_conditions, analysis, solver, output, contact; no "grid" or "material_image"; "materials" with
+        "shapes", if given, are painted over the arrays).
     Voxel (i, j, k) spans origin + [i, i+1] · voxel_size along x, and so on (the grid of docs/scene-format.md).
     """
     if voxel_size is None:
