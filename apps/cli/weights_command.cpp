@@ -71,9 +71,18 @@ void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_c
 
 void run_weights(const WeightsArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
-  const int axis = parse_axis(arguments.slice_axis);
+  (void)parse_axis(arguments.slice_axis); // before the precomputation: a bad axis fails at once
   const scene::Scene scene = scene::load_scene(arguments.scene);
   const scene::Precomputation pre = scene::precompute(scene);
+  write_weights(scene, pre, arguments, start);
+}
+
+void write_weights(const scene::Scene& scene, const scene::Precomputation& pre, const WeightsArguments& arguments,
+                   std::chrono::steady_clock::time_point start) {
+  const int axis = parse_axis(arguments.slice_axis);
+  if (pre.placement.frames.empty())
+    throw InputError(fmt::format("{}: the precomputation has no frames (precompute(frames=False)); nothing to write",
+                                 scene.file.string()));
   const auto& material = pre.material;
   const auto& grid = material.grid;
   const auto& sf = pre.shape_functions;

@@ -1,7 +1,11 @@
 #pragma once
 /// `framesim weights scene.json -o DIR`: the Foundation precomputation and its outputs.
+#include <chrono>
 #include <filesystem>
 #include <string>
+
+#include "framesim/scene/precompute.hpp"
+#include "framesim/scene/scene.hpp"
 
 namespace CLI {
 class App;
@@ -20,6 +24,13 @@ struct WeightsArguments {
 
 /// Registers the `weights` subcommand on `app`; the callback runs it and stores its exit code in `exit_code`.
 void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_code);
+
+/// Writes every output of run_weights() for `scene` and its precomputation `pre` into `arguments.output`
+/// (`arguments.scene` is not read: the Python module writes scenes built in memory); `start` is when the
+/// precomputation began (stats.json's total time). Throws InputError for a bad slice or frame, or when `pre` has
+/// no frames.
+void write_weights(const scene::Scene& scene, const scene::Precomputation& pre, const WeightsArguments& arguments,
+                   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
 
 /// Runs the precomputation of `arguments.scene` and writes every output into `arguments.output`.
 /// Throws InputError on bad input.

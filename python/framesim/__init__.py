@@ -53,6 +53,7 @@ __all__ = [
     "ResultWriter", "Scene", "Simulation", "SolveReport", "SolverError", "StepReport", "VoxelGrid", "World",
     "WorldScene", "WorldStepReport", "compare_models", "frame_dof_count", "load_scene", "load_world", "parse_scene",
     "parse_world", "precompute", "run", "scene_from_arrays", "set_log_level", "set_threads", "validate", "weights",
+    "write_weights",
 ]
 
 # Quiet by default in scripts and notebooks; set_log_level("info") shows the stages' progress.
@@ -293,3 +294,13 @@ def weights(scene, output, slice_axis="z", slice_index=-1, frame=0):
     if slice_axis not in ("x", "y", "z"):
         raise ValueError(f"weights: slice_axis must be 'x', 'y' or 'z', got {slice_axis!r}")
     _framesim._weights(_os.fspath(scene), _os.fspath(output), slice_axis, int(slice_index), int(frame))
+
+
+def write_weights(scene, pre, output, slice_axis="z", slice_index=-1, frame=0):
+    """The files of `framesim weights` (material.vti, weights.vti, frames.vtu, PNG slices, stats.json) for a scene
+    and its Precomputation already in memory, e.g. a scene from scene_from_arrays."""
+    if slice_axis not in ("x", "y", "z"):
+        raise ValueError(f"write_weights: slice_axis must be 'x', 'y' or 'z', got {slice_axis!r}")
+    if int(frame) < 0:
+        raise ValueError(f"write_weights: frame must be >= 0, got {frame}")
+    _framesim._write_weights(scene, pre, _os.fspath(output), slice_axis, int(slice_index), int(frame))

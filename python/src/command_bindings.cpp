@@ -66,6 +66,20 @@ void bind_commands(py::module_& m) {
         cli::run_weights(a);
       },
       py::arg("scene"), py::arg("output"), py::arg("slice_axis"), py::arg("slice_index"), py::arg("frame"));
+  m.def(
+      "_write_weights",
+      [](const std::shared_ptr<scene::Scene>& scene, const std::shared_ptr<scene::Precomputation>& pre,
+         const std::filesystem::path& output, const std::string& slice_axis, int slice_index, int frame) {
+        cli::WeightsArguments a;
+        a.output = output;
+        a.slice_axis = slice_axis;
+        a.slice_index = slice_index;
+        a.frame = frame;
+        py::gil_scoped_release release;
+        cli::write_weights(*scene, *pre, a);
+      },
+      py::arg("scene"), py::arg("pre"), py::arg("output"), py::arg("slice_axis"), py::arg("slice_index"),
+      py::arg("frame"));
 }
 
 } // namespace framesim::python

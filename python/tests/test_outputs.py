@@ -147,6 +147,26 @@ def test_weights_writes_the_precomputation_files(tmp_path):
         framesim.weights(scene, tmp_path / "w", slice_axis="w")
 
 
+def test_write_weights_writes_a_scene_built_in_memory(tmp_path):
+    E = np.full((10, 4, 3), 1e5)
+    E[5:, :, :] = 1e7
+    scene = framesim.scene_from_arrays(E, labels=(E > 1e6).astype(int), voxel_size=0.01,
+                                       sections={"frames": {"count": 3}})
+    pre = framesim.precompute(scene)
+    framesim.write_weights(scene, pre, tmp_path / "mem", slice_axis="z", frame=2)
+    for name in ("material.vti", "weights.vti", "frames.vtu", "slice_weight_frame2.png", "stats.json"):
+        assert (tmp_path / "mem" / name).exists(), name
+    stats = json.loads((tmp_path / "mem" / "stats.json").read_text())
+    assert stats["frames"]["total"] == 3
+    assert set(stats["frames"]["per_material"]) <= {"label_0", "label_1"}
+    with pytest.raises(framesim.InputError, match="--frame 5"):
+        framesim.write_weights(scene, pre, tmp_path / "bad", frame=5)
+    with pytest.raises(framesim.InputError, match="no frames"):
+        framesim.write_weights(scene, framesim.precompute(scene, frames=False), tmp_path / "none")
+    with pytest.raises(ValueError, match="slice_axis"):
+        framesim.write_weights(scene, pre, tmp_path / "bad", slice_axis="q")
+
+
 def test_module_level_settings():
     assert framesim.frame_dof_count("affine") == 12
     assert framesim.frame_dof_count("quadratic") == 30
