@@ -136,21 +136,27 @@ def _simulation_method(function):
     return function
 
 
-@_simulation_method
-def _sim_run(self, steps=None):
-    """Takes `steps` steps (default: the rest of the scene's analysis) and returns their StepReports. Raises
-    SolverError (with the failed report) when a step is not accepted; the state is then the last accepted one."""
+def _run_steps(model, steps, what):
+    """`steps` steps of a Simulation or World (default: the rest of its analysis), their reports; SolverError at
+    the first step that is not accepted."""
     if steps is None:
-        steps = max(0, self.scene.steps - self.step_index)
+        steps = max(0, model.scene.steps - model.step_index)
     if steps < 0:
         raise ValueError(f"run: steps must be >= 0, got {steps}")
     reports = []
     for _ in range(int(steps)):
-        r = self.step()
+        r = model.step()
         if not r.ok():
-            raise SolverError(f"step {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
+            raise SolverError(f"{what} {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
         reports.append(r)
     return reports
+
+
+@_simulation_method
+def _sim_run(self, steps=None):
+    """Takes `steps` steps (default: the rest of the scene's analysis) and returns their StepReports. Raises
+    SolverError (with the failed report) when a step is not accepted; the state is then the last accepted one."""
+    return _run_steps(self, steps, "step")
 
 
 @_simulation_method
@@ -227,17 +233,7 @@ def _sim_output_meshes(self):
 def _world_run(self, steps=None):
     """Takes `steps` steps of every body together (default: the rest of the world's analysis) and returns their
     WorldStepReports; raises SolverError (with the failed report) when a step is not accepted."""
-    if steps is None:
-        steps = max(0, self.scene.steps - self.step_index)
-    if steps < 0:
-        raise ValueError(f"run: steps must be >= 0, got {steps}")
-    reports = []
-    for _ in range(int(steps)):
-        r = self.step()
-        if not r.ok():
-            raise SolverError(f"world step {r.step} (t = {r.time:g}) failed: {r.solve.summary()}", r)
-        reports.append(r)
-    return reports
+    return _run_steps(self, steps, "world step")
 
 
 World.run = _world_run
