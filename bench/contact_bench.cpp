@@ -157,36 +157,17 @@ void term_call(benchmark::State& state, bool contact, Call call) {
   state.counters["hessian_entries"] = static_cast<double>(slots.size());
 }
 
-void BM_DropTermElasticValue(benchmark::State& state) {
-  term_call(state, false, Call::VALUE);
-}
-void BM_DropTermContactValue(benchmark::State& state) {
-  term_call(state, true, Call::VALUE);
-}
-void BM_DropTermElasticGradient(benchmark::State& state) {
-  term_call(state, false, Call::GRADIENT);
-}
-void BM_DropTermContactGradient(benchmark::State& state) {
-  term_call(state, true, Call::GRADIENT);
-}
-void BM_DropTermElasticHessian(benchmark::State& state) {
-  term_call(state, false, Call::HESSIAN);
-}
-void BM_DropTermContactHessian(benchmark::State& state) {
-  term_call(state, true, Call::HESSIAN);
-}
-
 BENCHMARK(BM_StepWithoutContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StepWithContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DropWithoutContact)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DropWithContact)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(term_call, DropTermElasticValue, false, Call::VALUE)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(term_call, DropTermContactValue, true, Call::VALUE)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(term_call, DropTermElasticGradient, false, Call::GRADIENT)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(term_call, DropTermContactGradient, true, Call::GRADIENT)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(term_call, DropTermElasticHessian, false, Call::HESSIAN)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(term_call, DropTermContactHessian, true, Call::HESSIAN)->Unit(benchmark::kMicrosecond);
 
 } // namespace
 
 BENCHMARK_MAIN();
-BENCHMARK(BM_DropTermElasticValue)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DropTermContactValue)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DropTermElasticGradient)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DropTermContactGradient)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DropTermElasticHessian)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DropTermContactHessian)->Unit(benchmark::kMicrosecond);

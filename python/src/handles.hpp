@@ -13,6 +13,8 @@ namespace framesim::python {
 
 namespace py = pybind11;
 
+struct SampleMap; // output_bindings.cpp: the samples' map and laws, for their stresses
+
 /// framesim.Simulation: the C++ Simulation with the scene and precomputation it points to. Either its own (built
 /// from a scene) or one body of a World (`world` keeps the World alive; stepping goes through the World).
 struct SimulationHandle {
@@ -20,6 +22,8 @@ struct SimulationHandle {
   std::shared_ptr<const scene::Precomputation> pre;
   std::shared_ptr<scene::Simulation> simulation;
   std::shared_ptr<const void> world; ///< the World this body belongs to (null for a simulation of its own)
+  /// Built on the first sample_stresses() call (the samples never change).
+  mutable std::shared_ptr<const SampleMap> sample_map;
 
   SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p)
       : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<scene::Simulation>(*scene, *pre)) {}

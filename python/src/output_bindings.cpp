@@ -56,6 +56,27 @@ std::int64_t material_voxel(const material::MaterialImage& material, const Eigen
   return best;
 }
 
+} // namespace
+
+/// The integration samples as material points (their volume-averaged E and ν), as the result writer's samples.
+struct SampleMap {
+  kinematics::LinearMap map;
+  std::vector<constitutive::ConstitutiveLaw> laws;
+
+  explicit SampleMap(const scene::Simulation& s) {
+    std::vector<kinematics::PointInfluences> points;
+    for (const quadrature::Sample& sample : s.samples().samples) {
+      points.push_back({sample.position, sample.influences});
+      laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(s.spec().elasticity.law, sample.youngs_modulus,
+                                                                        sample.poisson_ratio));
+    }
+    map = kinematics::LinearMap(s.frame_type(), s.frame_rest_positions(), points,
+                                kinematics::MapOrder::DEFORMATION_GRADIENT);
+  }
+};
+
+namespace {
+
 /// framesim.EmbeddedMesh: the C++ EmbeddedMesh with the simulation whose DOFs it reads.
 struct MeshHandle {
   std::shared_ptr<SimulationHandle> owner;
@@ -269,18 +290,10 @@ void bind_outputs(py::module_& m) {
   m.def(
       "_sample_stresses",
       [](const std::shared_ptr<SimulationHandle>& h, const py::handle& q) {
-        const scene::Simulation& s = **h;
-        std::vector<kinematics::PointInfluences> points;
-        std::vector<constitutive::ConstitutiveLaw> laws;
-        for (const quadrature::Sample& sample : s.samples().samples) {
-          points.push_back({sample.position, sample.influences});
-          laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(
-              s.spec().elasticity.law, sample.youngs_modulus, sample.poisson_ratio));
-        }
-        const kinematics::LinearMap map(s.frame_type(), s.frame_rest_positions(), points,
-                                        kinematics::MapOrder::DEFORMATION_GRADIENT);
-        const std::vector<Eigen::Matrix3d> F = map.deformation_gradients(state_or(*h, q));
-        return py::make_tuple(cauchy_stresses(F, laws), von_mises_of(F, laws));
+        if (!h->sample_map)
+          h->sample_map = std::make_shared<const SampleMap>(**h);
+        const std::vector<Eigen::Matrix3d> F = h->sample_map->map.deformation_gradients(state_or(*h, q));
+        return py::make_tuple(cauchy_stresses(F, h->sample_map->laws), von_mises_of(F, h->sample_map->laws));
       },
       py::arg("simulation"), py::arg("q"));
   m.def(

@@ -25,10 +25,9 @@ py::ssize_t frame_dofs(const scene::Simulation& s) {
   return kinematics::dof_count(s.frame_type());
 }
 
-/// The simulation's DOF vector `v` as a read-only (frames, DOFs per frame) view owned by `self`.
+/// The simulation's DOF vector `v` (q or q̇, both sized dof_count()) as a read-only (frames, DOFs per frame) view
+/// owned by `self`.
 py::array_t<double> dof_view(const Eigen::VectorXd& v, const scene::Simulation& s, py::handle self) {
-  if (v.size() != s.dof_count()) // static analyses keep no velocity
-    return py::array_t<double>(std::vector<py::ssize_t>{frame_count(s), frame_dofs(s)});
   return view(v.data(), {frame_count(s), frame_dofs(s)}, self);
 }
 

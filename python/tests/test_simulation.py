@@ -144,6 +144,10 @@ def test_a_uniform_affine_state_is_reproduced_exactly_with_its_stress(bar_sim):
     n = len(bar_sim.samples()["volumes"])
     assert sample_sigma.shape == (n, 3, 3) and sample_vm.shape == (n,)
     np.testing.assert_allclose(sample_sigma, np.broadcast_to(sigma, (n, 3, 3)), rtol=1e-9, atol=1e-8)
+    bar_sim.q = bar_sim.rest_q  # the samples' map is kept between calls, their state is not
+    rest_sigma, rest_vm = bar_sim.sample_stresses()
+    np.testing.assert_allclose(rest_sigma, 0.0, atol=1e-9)
+    np.testing.assert_allclose(bar_sim.sample_stresses(q)[0], sample_sigma, rtol=0, atol=0)
 
 
 def test_shape_and_dtype_mistakes_raise_value_error_with_the_expected_shape(bar_sim):

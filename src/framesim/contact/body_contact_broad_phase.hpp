@@ -37,6 +37,20 @@ private:
   std::vector<std::size_t> m_start{0};
 };
 
+/// The box of body `body`'s vertices `vertices` at x (and at x + dx when `dx` is given: the swept box of a linear
+/// motion), not inflated.
+template <class Vertices>
+Eigen::AlignedBox3d vertex_box(const Positions& x, const Positions* dx, std::size_t body, const Vertices& vertices) {
+  Eigen::AlignedBox3d box;
+  for (const std::int32_t v : vertices) {
+    const Eigen::Vector3d& y = x[body][static_cast<std::size_t>(v)];
+    box.extend(y);
+    if (dx != nullptr)
+      box.extend(Eigen::Vector3d(y + (*dx)[body][static_cast<std::size_t>(v)]));
+  }
+  return box;
+}
+
 /// Per body that holds triangles of some pair, the grid of its triangles' boxes: the box of the vertices at x (and
 /// at x + dx when `dx` is given: the swept box of a linear motion), inflated by `inflation` metres.
 inline std::vector<BoxHashGrid> triangle_grids(const std::vector<ContactSurface>& surfaces,
@@ -53,13 +67,7 @@ inline std::vector<BoxHashGrid> triangle_grids(const std::vector<ContactSurface>
     std::vector<Eigen::AlignedBox3d> boxes;
     boxes.reserve(surfaces[body].triangles.size());
     for (const auto& triangle : surfaces[body].triangles) {
-      Eigen::AlignedBox3d box;
-      for (const std::int32_t v : triangle) {
-        const Eigen::Vector3d& y = x[body][static_cast<std::size_t>(v)];
-        box.extend(y);
-        if (dx != nullptr)
-          box.extend(Eigen::Vector3d(y + (*dx)[body][static_cast<std::size_t>(v)]));
-      }
+      const Eigen::AlignedBox3d box = vertex_box(x, dx, body, triangle);
       boxes.emplace_back(box.min() - pad, box.max() + pad);
     }
     grids[body] = BoxHashGrid(std::move(boxes), inflation);

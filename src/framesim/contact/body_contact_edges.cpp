@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "framesim/contact/barrier.hpp"
+#include "framesim/contact/body_contact_broad_phase.hpp"
 #include "framesim/contact/body_contact_energy.hpp"
 #include "framesim/contact/box_hash_grid.hpp"
 #include "framesim/contact/distance_duals.hpp"
@@ -39,14 +40,7 @@ BodyContactEnergy::broad_phase_edge_pairs(const Positions& x, double range, cons
   std::vector<EdgeCandidate> pairs;
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(range);
   const auto edge_box = [&](std::size_t body, const std::array<std::int32_t, 2>& e) {
-    Eigen::AlignedBox3d box;
-    for (const std::int32_t v : e) {
-      const Eigen::Vector3d& y = x[body][static_cast<std::size_t>(v)];
-      box.extend(y);
-      if (dx != nullptr)
-        box.extend(Eigen::Vector3d(y + (*dx)[body][static_cast<std::size_t>(v)]));
-    }
-    return box;
+    return detail::vertex_box(x, dx, body, e);
   };
   for (const auto& [i, j] : m_pairs) {
     const auto bi = static_cast<std::size_t>(i);

@@ -186,10 +186,8 @@ void ObstacleContactEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::
   const std::vector<Eigen::Vector3d> x = map.points(q);
   m_point_K.resize(x.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
-      Eigen::Vector3d f;
-      point_terms(p, x[p], &f, &m_point_K[p], nullptr);
-    }
+    for (std::size_t p = r.begin(); p != r.end(); ++p)
+      point_terms(p, x[p], nullptr, &m_point_K[p], nullptr);
   });
   // Only points within d̂ of an obstacle (or with friction) contribute; Jᵀ K J through the Kronecker structure of
   // the point Jacobian (PointHessianAssembler), not dense n × 3 · 3 × n products per frame pair.

@@ -97,8 +97,8 @@ private:
     Eigen::Vector3d lagged_point = Eigen::Vector3d::Zero(); ///< x_p at the lag
     Eigen::Vector3d reference = Eigen::Vector3d::Zero();    ///< x̄: lagged_point carried to time()
   };
-  /// Per point: ∂E/∂x (3) and, when `K` is non-null, ∂²E/∂x² (3×3, PSD-projected); returns E. Uses the friction
-  /// pairs of the point, [begin, end) of m_lagged.
+  /// Per point: ∂E/∂x (3) when `force_gradient` is non-null and, when `K` is, ∂²E/∂x² (3×3, PSD-projected); returns E.
+  /// Uses the friction pairs of the point, [begin, end) of m_lagged.
   double point_terms(std::size_t p, const Eigen::Vector3d& x, Eigen::Vector3d* force_gradient, Eigen::Matrix3d* K,
                      double* barrier_part) const;
 

@@ -74,22 +74,18 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
 
   // Materials first (shapes name them), then shapes (a grid without bounds covers them), then the grid.
   // A volume image (/material_image) brings its own grid; shapes, if given, are painted over it.
-  if (given) {
-    for (const char* key : {"grid", "material_image"})
-      if (root.has(key))
-        root.at(key).fail("the material image is given (arrays), with its grid: remove this section");
-    if (root.has("materials") || root.has("shapes"))
-      scene.materials = read_materials(root.at("materials"));
-    scene.volume = std::move(given);
-    scene.grid = scene.volume->grid;
-    if (const auto shapes = root.find("shapes"))
-      scene.shapes = read_shapes(*shapes, scene.materials, scene.directory);
-  } else if (const auto image = root.find("material_image")) {
+  const auto image = root.find("material_image");
+  if (given || image) {
+    // The material image is given in memory or read from /material_image; either brings its own grid.
+    if (given)
+      for (const char* key : {"grid", "material_image"})
+        if (root.has(key))
+          root.at(key).fail("the material image is given (arrays), with its grid: remove this section");
     if (root.has("grid"))
       root.fail("\"grid\" goes with \"shapes\"; a \"material_image\" brings its own grid (origin, spacing, size)");
-    if (root.has("materials") || image->has("labels") || root.has("shapes"))
+    if (root.has("materials") || root.has("shapes") || (image && image->has("labels")))
       scene.materials = read_materials(root.at("materials"));
-    scene.volume = read_material_image(*image, scene.materials, scene.directory);
+    scene.volume = given ? std::move(given) : read_material_image(*image, scene.materials, scene.directory);
     scene.grid = scene.volume->grid;
     if (const auto shapes = root.find("shapes"))
       scene.shapes = read_shapes(*shapes, scene.materials, scene.directory);
