@@ -23,8 +23,8 @@
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/sampling/frame_placement.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/placement/frame_placement.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
 
 namespace {
@@ -111,7 +111,7 @@ Result run_config(const Config& c) {
   const auto t0 = std::chrono::steady_clock::now();
   const int nx = static_cast<int>(std::lround(LENGTH / c.h)) + 1;
   const int ny = static_cast<int>(std::lround(WIDTH / c.h));
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {nx, ny, ny};
   grid.spacing = Eigen::Vector3d::Constant(c.h);
   grid.origin = Eigen::Vector3d(-c.h, -0.5 * WIDTH, -0.5 * WIDTH);
@@ -124,19 +124,19 @@ Result run_config(const Config& c) {
     m.density[u] = 1000.0;
     m.label[u] = 0;
   }
-  sampling::FrameSource root;
-  root.kind = sampling::FrameSource::Kind::REGION;
+  placement::FrameSource root;
+  root.kind = placement::FrameSource::Kind::REGION;
   root.box = Eigen::AlignedBox3d(Eigen::Vector3d(-c.h, -1.0, -1.0), Eigen::Vector3d(0.0, 1.0, 1.0));
   root.name = "root";
-  sampling::PlacementOptions placement;
+  placement::PlacementOptions placement;
   placement.count = c.frames - 1;
   placement.metric = c.metric;
-  const sampling::FramePlacement frames = sampling::place_frames(m, std::span(&root, 1), placement);
-  shape::ShapeFunctionOptions sfo;
+  const placement::FramePlacement frames = placement::place_frames(m, std::span(&root, 1), placement);
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.influences = c.influences;
   sfo.metric = c.metric;
   sfo.hessians = c.hessians;
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames.frames, sfo);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames.frames, sfo);
   quadrature::SampleOptions so;
   so.mode = c.mode;
   so.fit_order = c.fit_order;

@@ -20,9 +20,10 @@
 
 #include "framesim/core/log.hpp"
 #include "framesim/energy/elastic_energy.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/world.hpp"
-#include "framesim/scene/world_scene.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/simulation/world.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
@@ -39,9 +40,9 @@ nlohmann::json box_body(const std::string& name, const std::vector<double>& min,
 }
 
 struct Model {
-  framesim::scene::WorldScene scene;
-  std::vector<std::unique_ptr<framesim::scene::Precomputation>> pre;
-  std::unique_ptr<framesim::scene::World> world;
+  framesim::scenefile::WorldScene scene;
+  std::vector<std::unique_ptr<framesim::model::Precomputation>> pre;
+  std::unique_ptr<framesim::simulation::World> world;
 };
 
 /// `stack`: the base and the cube (body–body and ground contact); else one 0.24 × 0.24 × 0.1 m block on the
@@ -68,13 +69,13 @@ std::unique_ptr<Model> build(bool contact, bool stack) {
   else
     doc["contact"] = {{"between_bodies", false}};
   auto m = std::make_unique<Model>();
-  m->scene = framesim::scene::parse_world(doc.dump(), "contact_bench.json");
-  std::vector<const framesim::scene::Precomputation*> pointers;
+  m->scene = framesim::scenefile::parse_world(doc.dump(), "contact_bench.json");
+  std::vector<const framesim::model::Precomputation*> pointers;
   for (const auto& body : m->scene.bodies) {
-    m->pre.push_back(std::make_unique<framesim::scene::Precomputation>(framesim::scene::precompute(body)));
+    m->pre.push_back(std::make_unique<framesim::model::Precomputation>(framesim::pipeline::precompute(body)));
     pointers.push_back(m->pre.back().get());
   }
-  m->world = std::make_unique<framesim::scene::World>(m->scene, pointers);
+  m->world = std::make_unique<framesim::simulation::World>(m->scene, pointers);
   if (contact)
     for (int s = 0; s < 60; ++s) // settle: the stack at rest
       (void)m->world->step();
@@ -88,7 +89,7 @@ void run(benchmark::State& state, bool contact, bool stack = true) {
     m = build(contact, stack);
   int iterations = 0, steps = 0;
   for (auto _ : state) {
-    const framesim::scene::WorldStepReport r = m->world->step();
+    const framesim::simulation::WorldStepReport r = m->world->step();
     if (!r.ok())
       state.SkipWithError("step failed");
     iterations += r.solve.iterations;
@@ -127,7 +128,7 @@ void term_call(benchmark::State& state, bool contact, Call call) {
   static std::unique_ptr<Model> model;
   if (!model)
     model = build(true, false);
-  const framesim::scene::Simulation& body = model->world->body(0);
+  const framesim::simulation::Simulation& body = model->world->body(0);
   const framesim::energy::EnergyTerm* term = &body.elastic();
   if (contact)
     term = body.contact();

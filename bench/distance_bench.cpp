@@ -4,7 +4,7 @@
 
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator.hpp"
-#include "framesim/sampling/frame_placement.hpp"
+#include "framesim/placement/frame_placement.hpp"
 
 namespace {
 
@@ -12,7 +12,7 @@ using namespace framesim;
 
 /// An n³ block of unit-size voxels; the half x >= n/2 is 100 times softer.
 material::MaterialImage block(int n) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = Eigen::Vector3i::Constant(n);
   grid.spacing = Eigen::Vector3d::Constant(1.0 / n);
   material::MaterialImage m = material::MaterialImage::empty(grid);
@@ -54,11 +54,11 @@ void BM_fast_marching_compliance(benchmark::State& state) {
 void BM_place_frames(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const material::MaterialImage m = block(n);
-  sampling::PlacementOptions options;
+  placement::PlacementOptions options;
   options.count = static_cast<int>(state.range(1));
   int iterations = 0;
   for (auto _ : state) {
-    const sampling::FramePlacement placement = sampling::place_frames(m, {}, options);
+    const placement::FramePlacement placement = placement::place_frames(m, {}, options);
     iterations = placement.lloyd_iterations;
     benchmark::DoNotOptimize(placement.frames.data());
   }

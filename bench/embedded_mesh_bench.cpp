@@ -3,28 +3,29 @@
 /// block of 1 cm voxels with 20 quadratic frames (the default frame type) and a clamped end.
 #include <benchmark/benchmark.h>
 
-#include "framesim/image/mesh_primitives.hpp"
-#include "framesim/scene/embedded_mesh.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
+#include "framesim/geometry/mesh_primitives.hpp"
+#include "framesim/output/embedded_mesh.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
 using namespace framesim;
 
-using image::box_surface;
+using geometry::box_surface;
 
 struct Block {
-  scene::Scene scene = scene::parse_scene(R"({
+  scenefile::Scene scene = scenefile::parse_scene(R"({
       "grid": {"voxel_size": 0.01, "bounds": {"min": [0, 0, 0], "max": [0.4, 0.2, 0.2]}},
       "materials": [{"name": "gel", "E": 1e5, "nu": 0.3}],
       "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.2, 0.2], "material": "gel"}],
       "frames": {"count": 20},
       "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.01, 0.2, 0.2]}}]})",
                                           "embedded_mesh_bench.json");
-  scene::Precomputation pre = scene::precompute(scene);
-  scene::Simulation simulation{scene, pre};
-  image::TriangleMesh mesh = box_surface({0.0, 0.0, 0.0}, {0.4, 0.2, 0.2}, 128); // 99,846 vertices
+  model::Precomputation pre = pipeline::precompute(scene);
+  simulation::Simulation simulation{scene, pre};
+  geometry::TriangleMesh mesh = box_surface({0.0, 0.0, 0.0}, {0.4, 0.2, 0.2}, 128); // 99,846 vertices
 };
 
 Block& block() {
@@ -35,7 +36,7 @@ Block& block() {
 void BM_EmbeddedMeshWeights(benchmark::State& state) {
   Block& b = block();
   for (auto _ : state) {
-    scene::EmbeddedMesh mesh(b.simulation, b.mesh, "skin", "bench");
+    output::EmbeddedMesh mesh(b.simulation, b.mesh, "skin", "bench");
     benchmark::DoNotOptimize(mesh.outside_vertices());
   }
   state.counters["vertices"] = static_cast<double>(b.mesh.vertex_count());
@@ -44,7 +45,7 @@ BENCHMARK(BM_EmbeddedMeshWeights)->Unit(benchmark::kMillisecond);
 
 void BM_EmbeddedMeshSkinning(benchmark::State& state) {
   Block& b = block();
-  const scene::EmbeddedMesh mesh(b.simulation, b.mesh, "skin", "bench");
+  const output::EmbeddedMesh mesh(b.simulation, b.mesh, "skin", "bench");
   Eigen::VectorXd q = b.simulation.q();
   q += 1e-3 * Eigen::VectorXd::Random(q.size());
   for (auto _ : state) {

@@ -15,17 +15,18 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/log.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/linear_solver.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
 struct Model {
-  framesim::scene::Scene scene;
-  framesim::scene::Precomputation pre;
-  std::unique_ptr<framesim::scene::Simulation> sim;
+  framesim::scenefile::Scene scene;
+  framesim::model::Precomputation pre;
+  std::unique_ptr<framesim::simulation::Simulation> sim;
 };
 
 /// `quadratic`: 0 = affine frames (12 DOFs), 1 = quadratic frames (30 DOFs, the scene default).
@@ -47,9 +48,9 @@ Model& model(int frames, int samples, int quadratic) {
     doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
     doc["model"] = {{"frame_type", quadratic != 0 ? "quadratic" : "affine"}};
     slot = std::make_unique<Model>();
-    slot->scene = framesim::scene::parse_scene(doc.dump(), "implicit_step_bench.json");
-    slot->pre = framesim::scene::precompute(slot->scene);
-    slot->sim = std::make_unique<framesim::scene::Simulation>(slot->scene, slot->pre);
+    slot->scene = framesim::scenefile::parse_scene(doc.dump(), "implicit_step_bench.json");
+    slot->pre = framesim::pipeline::precompute(slot->scene);
+    slot->sim = std::make_unique<framesim::simulation::Simulation>(slot->scene, slot->pre);
     for (int s = 0; s < 3; ++s)
       (void)slot->sim->step(); // a deformed, moving state
   }

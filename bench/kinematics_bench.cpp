@@ -38,7 +38,7 @@ Setup setup(int count) {
     p.rest_position = {u(rng), u(rng), u(rng)};
     std::shuffle(ids.begin(), ids.end(), rng);
     for (int k = 0; k < INFLUENCES; ++k) {
-      shape::Influence inf;
+      shape_functions::Influence inf;
       inf.frame = ids[static_cast<std::size_t>(k)];
       inf.weight = 1.0 / INFLUENCES;
       inf.gradient = {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};

@@ -6,15 +6,15 @@
 
 #include <benchmark/benchmark.h>
 
-#include "framesim/image/mesh_voxelizer.hpp"
+#include "framesim/geometry/mesh_voxelizer.hpp"
 
 namespace {
 
 using namespace framesim;
 
 /// Torus around z (major 0.3, minor 0.12) with nu × nv quads split in two: 2·nu·nv triangles, outward.
-image::TriangleMesh torus(int nu, int nv) {
-  image::TriangleMesh m;
+geometry::TriangleMesh torus(int nu, int nv) {
+  geometry::TriangleMesh m;
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const double u = 2.0 * std::numbers::pi * i / nu;
@@ -33,8 +33,8 @@ image::TriangleMesh torus(int nu, int nv) {
 
 /// UV sphere of radius 0.4 with `rings` latitude bands and `sectors` longitudes (2·sectors·(rings − 1)
 /// triangles), outward; `skip_cap` drops the triangles of the top band (an open mesh).
-image::TriangleMesh uv_sphere(int rings, int sectors, bool skip_cap = false) {
-  image::TriangleMesh m;
+geometry::TriangleMesh uv_sphere(int rings, int sectors, bool skip_cap = false) {
+  geometry::TriangleMesh m;
   m.vertices.emplace_back(0.0, 0.0, 0.4);
   for (int r = 1; r < rings; ++r)
     for (int s = 0; s < sectors; ++s) {
@@ -59,20 +59,20 @@ image::TriangleMesh uv_sphere(int rings, int sectors, bool skip_cap = false) {
   return m;
 }
 
-image::VoxelGrid grid_of(int n) {
-  image::VoxelGrid grid;
+geometry::VoxelGrid grid_of(int n) {
+  geometry::VoxelGrid grid;
   grid.dims = Eigen::Vector3i::Constant(n);
   grid.spacing = Eigen::Vector3d::Constant(1.0 / n);
   grid.origin = Eigen::Vector3d::Constant(-0.5);
   return grid;
 }
 
-void voxelize(benchmark::State& state, const image::TriangleMesh& mesh, image::MeshVoxelizeMethod method) {
-  const image::VoxelGrid grid = grid_of(static_cast<int>(state.range(0)));
-  image::MeshVoxelizeOptions options;
+void voxelize(benchmark::State& state, const geometry::TriangleMesh& mesh, geometry::MeshVoxelizeMethod method) {
+  const geometry::VoxelGrid grid = grid_of(static_cast<int>(state.range(0)));
+  geometry::MeshVoxelizeOptions options;
   options.method = method;
   for (auto _ : state) {
-    auto mask = image::voxelize_mesh(mesh, grid, options);
+    auto mask = geometry::voxelize_mesh(mesh, grid, options);
     benchmark::DoNotOptimize(mask.data());
   }
   state.counters["triangles"] = static_cast<double>(mesh.triangle_count());
@@ -81,16 +81,16 @@ void voxelize(benchmark::State& state, const image::TriangleMesh& mesh, image::M
 }
 
 void BM_voxelize_torus_parity(benchmark::State& state) {
-  static const image::TriangleMesh mesh = torus(320, 160); // 102 400 triangles
-  voxelize(state, mesh, image::MeshVoxelizeMethod::AUTO);
+  static const geometry::TriangleMesh mesh = torus(320, 160); // 102 400 triangles
+  voxelize(state, mesh, geometry::MeshVoxelizeMethod::AUTO);
 }
 void BM_voxelize_sphere_parity(benchmark::State& state) {
-  static const image::TriangleMesh mesh = uv_sphere(160, 320); // 101 760 triangles
-  voxelize(state, mesh, image::MeshVoxelizeMethod::AUTO);
+  static const geometry::TriangleMesh mesh = uv_sphere(160, 320); // 101 760 triangles
+  voxelize(state, mesh, geometry::MeshVoxelizeMethod::AUTO);
 }
 void BM_voxelize_open_sphere_winding(benchmark::State& state) {
-  static const image::TriangleMesh mesh = uv_sphere(160, 320, true); // open at the north pole
-  voxelize(state, mesh, image::MeshVoxelizeMethod::AUTO);
+  static const geometry::TriangleMesh mesh = uv_sphere(160, 320, true); // open at the north pole
+  voxelize(state, mesh, geometry::MeshVoxelizeMethod::AUTO);
 }
 
 } // namespace

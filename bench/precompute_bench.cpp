@@ -8,13 +8,14 @@
 #include <chrono>
 
 #include "framesim/core/log.hpp"
-#include "framesim/sampling/frame_placement.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/placement/frame_placement.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
 framesim::material::MaterialImage cube(int n, double soft_E, double stiff_E) {
-  framesim::image::VoxelGrid grid;
+  framesim::geometry::VoxelGrid grid;
   grid.dims = {n, n, n};
   grid.spacing = Eigen::Vector3d::Constant(1.0 / n);
   auto m = framesim::material::MaterialImage::empty(grid);
@@ -35,15 +36,15 @@ void precompute(benchmark::State& state, double soft_E, double stiff_E) {
   const int n = static_cast<int>(state.range(0));
   const int frames = static_cast<int>(state.range(1));
   const auto material = cube(n, soft_E, stiff_E);
-  framesim::sampling::PlacementOptions placement;
+  framesim::placement::PlacementOptions placement;
   placement.count = frames;
   double placement_s = 0.0, weights_s = 0.0;
   int lloyd = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto placed = framesim::sampling::place_frames(material, {}, placement);
+    const auto placed = framesim::placement::place_frames(material, {}, placement);
     const auto t1 = std::chrono::steady_clock::now();
-    const auto sf = framesim::shape::build_shape_functions(material, placed.frames, {});
+    const auto sf = framesim::shape_functions::build_shape_functions(material, placed.frames, {});
     const auto t2 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(sf.weights.data());
     placement_s += std::chrono::duration<double>(t1 - t0).count();

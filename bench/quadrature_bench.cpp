@@ -6,14 +6,14 @@
 
 #include "framesim/core/log.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/sampling/frame_placement.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/placement/frame_placement.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 
 namespace {
 
 struct Setup {
   framesim::material::MaterialImage material;
-  framesim::shape::ShapeFunctions sf;
+  framesim::shape_functions::ShapeFunctions sf;
   int regions = 0;
 };
 
@@ -22,7 +22,7 @@ const Setup& setup() {
     framesim::logger().set_level(spdlog::level::warn);
     constexpr int n = 64;
     Setup out;
-    framesim::image::VoxelGrid grid;
+    framesim::geometry::VoxelGrid grid;
     grid.dims = {n, n, n};
     grid.spacing = Eigen::Vector3d::Constant(1.0 / n);
     out.material = framesim::material::MaterialImage::empty(grid);
@@ -35,12 +35,12 @@ const Setup& setup() {
       out.material.density[u] = 1000.0;
       out.material.label[u] = soft ? 0 : 1;
     }
-    framesim::sampling::PlacementOptions placement;
+    framesim::placement::PlacementOptions placement;
     placement.count = 50;
-    const auto placed = framesim::sampling::place_frames(out.material, {}, placement);
-    framesim::shape::ShapeFunctionOptions options;
+    const auto placed = framesim::placement::place_frames(out.material, {}, placement);
+    framesim::shape_functions::ShapeFunctionOptions options;
     options.hessians = true;
-    out.sf = framesim::shape::build_shape_functions(out.material, placed.frames, options);
+    out.sf = framesim::shape_functions::build_shape_functions(out.material, placed.frames, options);
     framesim::quadrature::SampleOptions region;
     region.mode = framesim::quadrature::SampleMode::REGION;
     out.regions = framesim::quadrature::build_samples(out.material, out.sf, region).region_count;

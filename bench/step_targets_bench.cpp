@@ -27,17 +27,18 @@
 
 #include "framesim/core/log.hpp"
 #include "framesim/energy/reduced_objective.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/blas_threads.hpp"
 #include "framesim/solve/linear_solver.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
-using framesim::scene::Precomputation;
-using framesim::scene::Scene;
-using framesim::scene::Simulation;
+using framesim::model::Precomputation;
+using framesim::scenefile::Scene;
+using framesim::simulation::Simulation;
 
 struct Model {
   Scene scene;
@@ -80,8 +81,8 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
     const double voxel = frames >= 1000 || samples > 4000 ? 0.008 : 0.01;
     slot = std::make_unique<Model>();
     slot->scene =
-        framesim::scene::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
-    slot->pre = framesim::scene::precompute(slot->scene);
+        framesim::scenefile::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
+    slot->pre = framesim::pipeline::precompute(slot->scene);
     slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
     for (int s = 0; s < 3; ++s)
       (void)slot->sim->step(); // a deformed, moving state
@@ -106,7 +107,7 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene
   m.scene.simulation.solver.gradient_tolerance = tolerance;
   m.scene.simulation.analysis.start =
-      iterations == 1 ? framesim::scene::AnalysisSpec::Start::PREVIOUS : framesim::scene::AnalysisSpec::Start::INERTIAL;
+      iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
   m.scene.simulation.analysis.accept_iteration_cap = iterations == 1;
   int newton = 0;
   int steps = 0;
@@ -308,9 +309,9 @@ void BM_large_precompute_128_100f(benchmark::State& state) {
     "frames": {"count": 100}, "samples": {"mode": "elaston", "target": 2000},
     "analysis": {"type": "dynamic", "steps": 1, "time_step": 0.01}
   })");
-  const Scene scene = framesim::scene::parse_scene(doc.dump(), "precompute_128.json");
+  const Scene scene = framesim::scenefile::parse_scene(doc.dump(), "precompute_128.json");
   for (auto _ : state) {
-    const Precomputation pre = framesim::scene::precompute(scene);
+    const Precomputation pre = framesim::pipeline::precompute(scene);
     const Simulation sim(scene, pre);
     benchmark::DoNotOptimize(sim.q().data());
   }

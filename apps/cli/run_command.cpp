@@ -13,11 +13,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/scene/energy_placement.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/result_writer.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/output/result_writer.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::cli {
 
@@ -27,7 +28,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
+nlohmann::json step_json(const simulation::StepReport& r, double output_seconds) {
   return {{"step", r.step},
           {"time", r.time},
           {"accepted", r.accepted},
@@ -46,7 +47,7 @@ nlohmann::json step_json(const scene::StepReport& r, double output_seconds) {
 }
 
 /// The contact forces at the simulation's state: totals on the body, per obstacle, the closest distance.
-nlohmann::json contact_json(const scene::Simulation& simulation) {
+nlohmann::json contact_json(const simulation::Simulation& simulation) {
   const contact::ContactForces f = simulation.contact_forces();
   nlohmann::json obstacles = nlohmann::json::object();
   const auto& specs = simulation.spec().contact.obstacles;
@@ -82,19 +83,19 @@ int run_simulation(const RunArguments& arguments) {
   std::vector<std::string> overrides = arguments.overrides;
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
-  const scene::Scene scene = scene::load_scene(arguments.scene, overrides);
-  const bool fem = scene.simulation.model.kind == scene::ModelSpec::Kind::FEM;
-  const scene::Precomputation pre = scene::precompute_for_run(scene);
-  scene::Simulation simulation(scene, pre);
-  scene::ResultWriter writer(simulation, arguments.output);
-  const scene::SimulationSpec& spec = scene.simulation;
+  const scenefile::Scene scene = scenefile::load_scene(arguments.scene, overrides);
+  const bool fem = scene.simulation.model.kind == scenefile::ModelSpec::Kind::FEM;
+  const model::Precomputation pre = pipeline::precompute(scene);
+  simulation::Simulation simulation(scene, pre);
+  output::ResultWriter writer(simulation, arguments.output);
+  const scenefile::SimulationSpec& spec = scene.simulation;
 
   nlohmann::json stats;
   stats["scene"] = scene.file.string();
   stats["name"] = scene.name;
-  stats["analysis"] = spec.analysis.kind == scene::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
+  stats["analysis"] = spec.analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
   stats["time_step"] = spec.analysis.time_step;
-  stats["model"] = std::string(scene::model_kind_name(spec.model.kind));
+  stats["model"] = std::string(scenefile::model_kind_name(spec.model.kind));
   stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.frame_type()));
   if (fem) {
     stats["elements"] = simulation.mesh().elements.size();
@@ -128,7 +129,7 @@ int run_simulation(const RunArguments& arguments) {
   {
     Progress progress("simulation steps", static_cast<std::size_t>(steps));
     for (int s = 0; s < steps; ++s) {
-      const scene::StepReport report = simulation.step();
+      const simulation::StepReport report = simulation.step();
       newton_iterations += report.solve.iterations;
       solve_seconds += report.seconds;
       double step_output = 0.0;

@@ -13,11 +13,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/scene/energy_placement.hpp"
-#include "framesim/scene/result_writer.hpp"
-#include "framesim/scene/scene_overrides.hpp"
-#include "framesim/scene/world.hpp"
-#include "framesim/scene/world_scene.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/output/result_writer.hpp"
+#include "framesim/scenefile/scene_overrides.hpp"
+#include "framesim/simulation/world.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "json_output.hpp"
 #include "run_command.hpp"
 
@@ -26,13 +27,13 @@ namespace framesim::cli {
 namespace {
 
 /// Per body: the contact forces on it (obstacles and the other bodies) at the world's state.
-nlohmann::json body_contact_json(const scene::World& world) {
+nlohmann::json body_contact_json(const simulation::World& world) {
   nlohmann::json bodies = nlohmann::json::object();
   std::optional<contact::BodyContactEnergy::Forces> between;
   if (world.body_contact() != nullptr)
     between = world.body_contact()->forces(world.q());
   for (std::size_t b = 0; b < world.body_count(); ++b) {
-    const scene::Simulation& body = world.body(b);
+    const simulation::Simulation& body = world.body(b);
     nlohmann::json j = nlohmann::json::object();
     if (body.contact() != nullptr) {
       const contact::ContactForces f = body.contact_forces();
@@ -51,44 +52,44 @@ nlohmann::json body_contact_json(const scene::World& world) {
 } // namespace
 
 bool is_world_file(const std::filesystem::path& path) {
-  const nlohmann::json document = scene::parse_scene_text(scene::read_scene_file(path), path.string());
-  return scene::is_world_document(document);
+  const nlohmann::json document = scenefile::parse_scene_text(scenefile::read_scene_file(path), path.string());
+  return scenefile::is_world_document(document);
 }
 
 int run_world(const RunArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::json document = scene::parse_scene_text(scene::read_scene_file(arguments.scene), arguments.scene.string());
+  nlohmann::json document = scenefile::parse_scene_text(scenefile::read_scene_file(arguments.scene), arguments.scene.string());
   std::vector<std::string> overrides = arguments.overrides;
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
   for (const std::string& assignment : overrides)
     try {
-      scene::apply_override(document, assignment);
+      scenefile::apply_override(document, assignment);
     } catch (const InputError& e) {
       throw InputError(fmt::format("{}: {}", arguments.scene.string(), e.what()));
     }
-  const scene::WorldScene world_scene = scene::parse_world(document.dump(2), arguments.scene);
-  std::vector<std::unique_ptr<scene::Precomputation>> pre;
-  std::vector<const scene::Precomputation*> pointers;
+  const scenefile::WorldScene world_scene = scenefile::parse_world(document.dump(2), arguments.scene);
+  std::vector<std::unique_ptr<model::Precomputation>> pre;
+  std::vector<const model::Precomputation*> pointers;
   for (std::size_t b = 0; b < world_scene.bodies.size(); ++b) {
     logger().info("body \"{}\"", world_scene.body_names[b]);
-    pre.push_back(std::make_unique<scene::Precomputation>(scene::precompute_for_run(world_scene.bodies[b])));
+    pre.push_back(std::make_unique<model::Precomputation>(pipeline::precompute(world_scene.bodies[b])));
     pointers.push_back(pre.back().get());
   }
-  scene::World world(world_scene, pointers);
-  std::vector<std::unique_ptr<scene::ResultWriter>> writers;
+  simulation::World world(world_scene, pointers);
+  std::vector<std::unique_ptr<output::ResultWriter>> writers;
   for (std::size_t b = 0; b < world.body_count(); ++b)
     writers.push_back(
-        std::make_unique<scene::ResultWriter>(world.body(b), arguments.output / world_scene.body_names[b]));
+        std::make_unique<output::ResultWriter>(world.body(b), arguments.output / world_scene.body_names[b]));
 
   nlohmann::json stats;
   stats["scene"] = world_scene.file.string();
   stats["name"] = world_scene.name;
-  stats["analysis"] = world_scene.analysis.kind == scene::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
+  stats["analysis"] = world_scene.analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
   stats["time_step"] = world_scene.analysis.time_step;
   nlohmann::json bodies = nlohmann::json::array();
   for (std::size_t b = 0; b < world.body_count(); ++b) {
-    const scene::Simulation& body = world.body(b);
+    const simulation::Simulation& body = world.body(b);
     bodies.push_back(
         {{"name", world_scene.body_names[b]},
          {"frames", body.frame_rest_positions().size()},
@@ -116,7 +117,7 @@ int run_world(const RunArguments& arguments) {
   {
     Progress progress("simulation steps", static_cast<std::size_t>(steps));
     for (int s = 0; s < steps; ++s) {
-      const scene::WorldStepReport report = world.step();
+      const simulation::WorldStepReport report = world.step();
       newton_iterations += report.solve.iterations;
       solve_seconds += report.seconds;
       nlohmann::json step = {{"step", report.step},
@@ -129,7 +130,7 @@ int run_world(const RunArguments& arguments) {
                              {"min_body_distance", number(report.min_body_distance)},
                              {"body_contact_energy", number(report.body_contact_energy)}};
       double kinetic = 0.0, elastic = 0.0;
-      for (const scene::StepReport& b : report.bodies) {
+      for (const simulation::StepReport& b : report.bodies) {
         kinetic += b.kinetic_energy;
         elastic += b.elastic_energy;
         min_obstacle_distance = std::min(min_obstacle_distance, b.min_contact_distance);

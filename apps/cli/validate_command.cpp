@@ -14,11 +14,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/scene/energy_placement.hpp"
-#include "framesim/scene/model_comparison.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/validation/model_comparison.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "run_command.hpp"
 #include "validation_report.hpp"
 
@@ -105,7 +106,7 @@ bool run_to_end(ModelRun& run) {
   const int steps = run.scene->simulation.analysis.steps;
   Progress progress(run.label + " steps", static_cast<std::size_t>(steps));
   for (int s = 0; s < steps; ++s) {
-    const scene::StepReport report = run.simulation->step();
+    const simulation::StepReport report = run.simulation->step();
     run.newton_iterations += report.solve.iterations;
     run.solve_seconds += report.seconds;
     if (!report.ok()) {
@@ -173,16 +174,16 @@ ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std
   run.label = std::move(label);
   run.overrides = overrides;
   const auto start = std::chrono::steady_clock::now();
-  run.scene = std::make_unique<scene::Scene>(scene::load_scene(arguments.scene, overrides));
-  const bool is_fem = run.scene->simulation.model.kind == scene::ModelSpec::Kind::FEM;
+  run.scene = std::make_unique<scenefile::Scene>(scenefile::load_scene(arguments.scene, overrides));
+  const bool is_fem = run.scene->simulation.model.kind == scenefile::ModelSpec::Kind::FEM;
   if (!fem && is_fem)
     throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));
-  run.pre = std::make_unique<scene::Precomputation>(scene::precompute_for_run(*run.scene));
+  run.pre = std::make_unique<model::Precomputation>(pipeline::precompute(*run.scene));
   run.precompute_seconds = seconds_since(start);
   const auto build = std::chrono::steady_clock::now();
-  run.simulation = std::make_unique<scene::Simulation>(*run.scene, *run.pre);
+  run.simulation = std::make_unique<simulation::Simulation>(*run.scene, *run.pre);
   run.build_seconds = seconds_since(build);
   const std::optional<std::filesystem::path> cache =
       fem && arguments.fem_cache ? std::optional(cache_file(arguments, overrides)) : std::nullopt;
@@ -279,7 +280,7 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
     series_values.emplace_back("", "");
 
   // Bad input first, before the (longer) FEM solve: the scene must describe the frame model.
-  if (scene::load_scene(arguments.scene, arguments.overrides).simulation.model.kind == scene::ModelSpec::Kind::FEM)
+  if (scenefile::load_scene(arguments.scene, arguments.overrides).simulation.model.kind == scenefile::ModelSpec::Kind::FEM)
     throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));
@@ -289,7 +290,7 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
   fem_overrides.push_back(fmt::format("model.gauss_points={}", arguments.fem_gauss_points));
   fem_overrides.insert(fem_overrides.end(), arguments.fem_overrides.begin(), arguments.fem_overrides.end());
   for (const CoarseFem& c : coarse) // unknown keys and bad values before the solves
-    naming_coarse(c, [&] { return scene::load_scene(arguments.scene, coarse_overrides(fem_overrides, c)); });
+    naming_coarse(c, [&] { return scenefile::load_scene(arguments.scene, coarse_overrides(fem_overrides, c)); });
   logger().info("validate {}: the reference FEM", arguments.scene.string());
   ModelRun fem = build_and_run(arguments, fem_overrides, true, "FEM");
   if (!fem.ok) {

@@ -16,7 +16,7 @@
 #include "framesim/io/slice_image.hpp"
 #include "framesim/io/vti_writer.hpp"
 #include "framesim/quadrature/sample_mode.hpp"
-#include "framesim/shape/shape_function_options.hpp"
+#include "framesim/shape_functions/shape_function_options.hpp"
 #include "json_output.hpp"
 
 namespace framesim::cli {
@@ -31,7 +31,7 @@ void write_text(const std::filesystem::path& path, const std::string& text) {
 }
 
 /// The probe whose error the tables call "tip": the one named "tip", else the first; -1 without probes.
-int tip_probe(const scene::ModelComparison& c) {
+int tip_probe(const validation::ModelComparison& c) {
   for (std::size_t i = 0; i < c.probes.size(); ++i)
     if (c.probes[i].name == "tip")
       return static_cast<int>(i);
@@ -69,7 +69,7 @@ nlohmann::json voxel_size_json(const Eigen::Vector3d& h) {
 }
 
 /// The tip probe's relative error, NaN without probes.
-double tip_error(const scene::ModelComparison& c) {
+double tip_error(const validation::ModelComparison& c) {
   const int t = tip_probe(c);
   return t >= 0 ? c.probes[static_cast<std::size_t>(t)].relative_error() : std::numeric_limits<double>::quiet_NaN();
 }
@@ -129,7 +129,7 @@ void ValidationReport::add(ModelRun run) {
   row.overrides = run.overrides;
   row.ok = run.ok;
   row.failure = run.failure;
-  const scene::Simulation& sim = *run.simulation;
+  const simulation::Simulation& sim = *run.simulation;
   row.frames = sim.frame_rest_positions().size();
   row.samples = sim.samples().size();
   row.integration_points = sim.elastic().map().point_count();
@@ -141,12 +141,12 @@ void ValidationReport::add(ModelRun run) {
   row.build_seconds = run.build_seconds;
   row.solve_seconds = run.solve_seconds;
   row.frame_type = std::string(kinematics::frame_type_name(sim.frame_type()));
-  row.shape_functions = fmt::format("{}/{}", shape::to_string(run.scene->shape_functions.kind),
+  row.shape_functions = fmt::format("{}/{}", shape_functions::to_string(run.scene->shape_functions.kind),
                                     distance::to_string(run.scene->shape_functions.metric));
   row.sample_mode = std::string(quadrature::to_string(sim.samples().mode));
   if (run.ok) {
-    row.comparison = scene::compare_models(sim, *m_fem.simulation);
-    const scene::ModelComparison& c = *row.comparison;
+    row.comparison = validation::compare_models(sim, *m_fem.simulation);
+    const validation::ModelComparison& c = *row.comparison;
     const int tip = tip_probe(c);
     logger().info("{}: L2 error {}, max {}, tip {}, energy {} ({} frames, {} samples)", row.label, percent(c.l2_error),
                   percent(c.max_error),
@@ -162,7 +162,7 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   row.overrides = std::move(overrides);
   row.ok = run.ok;
   row.failure = run.failure;
-  const scene::Simulation& sim = *run.simulation;
+  const simulation::Simulation& sim = *run.simulation;
   row.voxel_size = run.pre->material.grid.spacing;
   row.subdivision = run.scene->simulation.model.subdivision;
   row.elements = sim.mesh().elements.size();
@@ -176,8 +176,8 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   row.build_seconds = run.build_seconds;
   row.solve_seconds = run.solve_seconds;
   if (run.ok) {
-    row.comparison = scene::compare_models_across_grids(sim, *m_fem.simulation);
-    const scene::ModelComparison& c = *row.comparison;
+    row.comparison = validation::compare_models_across_grids(sim, *m_fem.simulation);
+    const validation::ModelComparison& c = *row.comparison;
     logger().info("FEM {} (voxel {}, {} DOFs): L2 error {}, max {}, tip {}, energy {}", row.label,
                   voxel_size_text(row.voxel_size), row.dofs, percent(c.l2_error), percent(c.max_error),
                   percent(tip_error(c)), percent(c.energy_error()));
@@ -191,8 +191,8 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
   j["overrides"] = m_arguments->overrides;
   j["sweep"] = m_arguments->sweep ? nlohmann::json(*m_arguments->sweep) : nlohmann::json(nullptr);
   j["series"] = m_arguments->series ? nlohmann::json(*m_arguments->series) : nlohmann::json(nullptr);
-  const scene::Simulation& fem = *m_fem.simulation;
-  const scene::ModelSpec& model = m_fem.scene->simulation.model;
+  const simulation::Simulation& fem = *m_fem.simulation;
+  const scenefile::ModelSpec& model = m_fem.scene->simulation.model;
   j["fem"] = {{"ok", m_fem.ok},
               {"failure", m_fem.failure},
               {"element", "hex20 (20-node serendipity)"},
@@ -236,7 +236,7 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
                           {"fem_step_time_ratio", number(step_seconds(m_fem.solve_seconds, m_fem.steps) /
                                                          step_seconds(r.solve_seconds, r.steps))}};
     if (r.comparison) {
-      const scene::ModelComparison& c = *r.comparison;
+      const validation::ModelComparison& c = *r.comparison;
       const int tip = tip_probe(c);
       row["l2_error"] = number(c.l2_error);
       row["max_error"] = number(c.max_error);
@@ -246,7 +246,7 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
       row["elastic_energy_fem"] = number(c.energy_reference);
       row["energy_error"] = number(c.energy_error());
       nlohmann::json probes = nlohmann::json::object();
-      for (const scene::ProbeComparison& p : c.probes)
+      for (const validation::ProbeComparison& p : c.probes)
         probes[p.name] = {{"frames", vector_json(p.model)},
                           {"fem", vector_json(p.reference)},
                           {"relative_error", number(p.relative_error())}};
@@ -278,14 +278,14 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
                           {"step_seconds", number(step)},
                           {"fem_step_time_ratio", number(fem_step / step)}};
     if (r.comparison) {
-      const scene::ModelComparison& c = *r.comparison;
+      const validation::ModelComparison& c = *r.comparison;
       row["l2_error"] = number(c.l2_error);
       row["max_error"] = number(c.max_error);
       row["tip_error"] = number(tip_error(c));
       row["elastic_energy"] = number(c.energy_model);
       row["energy_error"] = number(c.energy_error());
       nlohmann::json probes = nlohmann::json::object();
-      for (const scene::ProbeComparison& p : c.probes)
+      for (const validation::ProbeComparison& p : c.probes)
         probes[p.name] = {{"coarse", vector_json(p.model)},
                           {"fem", vector_json(p.reference)},
                           {"relative_error", number(p.relative_error())}};
@@ -364,14 +364,14 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
 
 void ValidationReport::write_plots(const std::filesystem::path& directory) const {
   const material::MaterialImage& material = m_fem.pre->material;
-  const scene::Simulation& fem = *m_fem.simulation;
+  const simulation::Simulation& fem = *m_fem.simulation;
   const Row* last = nullptr;
   for (const Row& r : m_rows)
     if (r.comparison)
       last = &r;
   if (last == nullptr)
     return;
-  const scene::ModelComparison& reference = *last->comparison;
+  const validation::ModelComparison& reference = *last->comparison;
   const std::vector<Eigen::Vector3d>& u_fem = reference.reference.u;
 
   // Centre line: the displacement component largest along it, FEM and (up to 8) frame runs.

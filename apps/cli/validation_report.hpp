@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framesim/scene/model_comparison.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/validation/model_comparison.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "validate_command.hpp"
 
 namespace framesim::cli {
@@ -22,9 +22,9 @@ struct ModelRun {
   std::vector<std::string> overrides; ///< the --set values it was built with
   std::string series;                 ///< --series value ("" without)
   std::string sweep;                  ///< --sweep value ("" without)
-  std::unique_ptr<scene::Scene> scene;
-  std::unique_ptr<scene::Precomputation> pre;
-  std::unique_ptr<scene::Simulation> simulation;
+  std::unique_ptr<scenefile::Scene> scene;
+  std::unique_ptr<model::Precomputation> pre;
+  std::unique_ptr<simulation::Simulation> simulation;
   double precompute_seconds = 0.0; ///< scene parsing + material + frames + shape functions
   double build_seconds = 0.0;      ///< samples / mesh, energy terms, constraints
   double solve_seconds = 0.0;      ///< all steps
@@ -43,7 +43,7 @@ public:
   void add(ModelRun run);
 
   /// Compares the coarser FEM `run` (a --fem-coarse value: `label`, and `overrides` its own KEY=VALUE) with the FEM
-  /// on the FEM's voxel centres (scene::compare_models_across_grids) when it succeeded, and keeps the numbers;
+  /// on the FEM's voxel centres (validation::compare_models_across_grids) when it succeeded, and keeps the numbers;
   /// releases the run's simulation. Throws InputError when the FEM's voxels are not covered by the coarse FEM's
   /// object.
   void add_fem_resolution(ModelRun run, std::string label, std::vector<std::string> overrides);
@@ -64,7 +64,7 @@ private:
     int steps = 0, newton_iterations = 0;
     double precompute_seconds = 0.0, build_seconds = 0.0, solve_seconds = 0.0;
     std::string frame_type, shape_functions, sample_mode;
-    std::optional<scene::ModelComparison> comparison;
+    std::optional<validation::ModelComparison> comparison;
   };
   /// A coarser FEM (--fem-coarse) against the FEM.
   struct FemRow {
@@ -78,7 +78,7 @@ private:
     long dofs = 0, free_dofs = 0;
     int steps = 0, newton_iterations = 0;
     double precompute_seconds = 0.0, build_seconds = 0.0, solve_seconds = 0.0;
-    std::optional<scene::ModelComparison> comparison;
+    std::optional<validation::ModelComparison> comparison;
   };
   [[nodiscard]] nlohmann::json json(double wall_seconds) const;
   void write_tables(const std::filesystem::path& directory) const;

@@ -17,7 +17,8 @@
 #include "framesim/io/slice_image.hpp"
 #include "framesim/io/vti_writer.hpp"
 #include "framesim/io/vtu_writer.hpp"
-#include "framesim/scene/precompute.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "weights_statistics.hpp"
 
 namespace framesim::cli {
@@ -72,12 +73,12 @@ void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_c
 void run_weights(const WeightsArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
   (void)parse_axis(arguments.slice_axis); // before the precomputation: a bad axis fails at once
-  const scene::Scene scene = scene::load_scene(arguments.scene);
-  const scene::Precomputation pre = scene::precompute(scene);
+  const scenefile::Scene scene = scenefile::load_scene(arguments.scene);
+  const model::Precomputation pre = pipeline::precompute(scene);
   write_weights(scene, pre, arguments, start);
 }
 
-void write_weights(const scene::Scene& scene, const scene::Precomputation& pre, const WeightsArguments& arguments,
+void write_weights(const scenefile::Scene& scene, const model::Precomputation& pre, const WeightsArguments& arguments,
                    std::chrono::steady_clock::time_point start) {
   const int axis = parse_axis(arguments.slice_axis);
   if (pre.placement.frames.empty())
@@ -264,7 +265,7 @@ void write_weights(const scene::Scene& scene, const scene::Precomputation& pre, 
                           {"cell_volume_m3", cell_volume[f]}});
   j["frames"]["list"] = frame_list;
   j["shape_functions"] = to_json(stats);
-  j["shape_functions"]["type"] = shape::to_string(sf.kind);
+  j["shape_functions"]["type"] = shape_functions::to_string(sf.kind);
   j["shape_functions"]["metric"] = distance::to_string(scene.shape_functions.metric);
   j["shape_functions"]["influences"] = sf.influences;
   nlohmann::json timings = nlohmann::json::object();

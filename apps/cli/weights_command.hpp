@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <string>
 
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
 
 namespace CLI {
 class App;
@@ -29,7 +29,7 @@ void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_c
 /// (`arguments.scene` is not read: the Python module writes scenes built in memory); `start` is when the
 /// precomputation began (stats.json's total time). Throws InputError for a bad slice or frame, or when `pre` has
 /// no frames.
-void write_weights(const scene::Scene& scene, const scene::Precomputation& pre, const WeightsArguments& arguments,
+void write_weights(const scenefile::Scene& scene, const model::Precomputation& pre, const WeightsArguments& arguments,
                    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
 
 /// Runs the precomputation of `arguments.scene` and writes every output into `arguments.output`.

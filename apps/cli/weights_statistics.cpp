@@ -5,7 +5,7 @@
 
 namespace framesim::cli {
 
-WeightStatistics weight_statistics(const material::MaterialImage& material, const shape::ShapeFunctions& sf) {
+WeightStatistics weight_statistics(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf) {
   WeightStatistics s;
   std::int64_t inside = 0, total_influences = 0;
   for (std::int64_t v = 0; v < material.grid.voxel_count(); ++v) {

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/material/material_image.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::cli {
 
@@ -16,7 +16,7 @@ struct WeightStatistics {
   bool all_finite = true;           ///< no NaN or inf in weights and gradients
 };
 
-WeightStatistics weight_statistics(const material::MaterialImage& material, const shape::ShapeFunctions& sf);
+WeightStatistics weight_statistics(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf);
 nlohmann::json to_json(const WeightStatistics& stats);
 
 } // namespace framesim::cli

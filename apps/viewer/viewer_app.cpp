@@ -31,12 +31,12 @@
 #include "core/view_surface.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/image/mesh_topology.hpp"
+#include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/io/colormap.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/kinematics/frame_type.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
 #include "scene_renderer.hpp"
 #include "viewer_options.hpp"
 #include "viewer_panel.hpp"
@@ -91,11 +91,11 @@ std::vector<Eigen::Vector3f> colours_of(ColourField field, const std::vector<dou
 
 /// The frames' axes (t + A e_k · length, red / green / blue), for affine and quadratic frames.
 /// The wireframe of every contact obstacle at `time` (planes as a patch of half-size `extent`), in slate blue.
-void obstacle_edges(const scene::Simulation& sim, double time, double extent, Lines& lines) {
+void obstacle_edges(const simulation::Simulation& sim, double time, double extent, Lines& lines) {
   if (sim.contact() == nullptr)
     return;
   for (const contact::ObstacleContact& o : sim.contact()->obstacles()) {
-    const image::TriangleMesh mesh = o.obstacle->surface(time, extent);
+    const geometry::TriangleMesh mesh = o.obstacle->surface(time, extent);
     for (const auto& t : mesh.triangles)
       for (int e = 0; e < 3; ++e) {
         lines.points.push_back(mesh.vertices[static_cast<std::size_t>(t[e])].cast<float>());
@@ -105,7 +105,7 @@ void obstacle_edges(const scene::Simulation& sim, double time, double extent, Li
   }
 }
 
-void frame_axes(const scene::Simulation& sim, const Eigen::VectorXd& q, float length, Lines& lines) {
+void frame_axes(const simulation::Simulation& sim, const Eigen::VectorXd& q, float length, Lines& lines) {
   const kinematics::FrameType type = sim.frame_type();
   const int M = kinematics::monomial_count(type);
   if (M == 0)
@@ -171,7 +171,7 @@ private:
   OrbitCamera m_camera;
   PanelState m_panel;
   LegendRange m_range;
-  image::TriangleMesh m_shown; ///< the surface as drawn: the model's triangles on the snapshot's positions
+  geometry::TriangleMesh m_shown; ///< the surface as drawn: the model's triangles on the snapshot's positions
   Grab m_grab;
   bool m_orbiting = false, m_panning = false;
   Eigen::Vector2d m_last_mouse = Eigen::Vector2d::Zero();
@@ -245,7 +245,7 @@ void Viewer::install(std::unique_ptr<ViewModel> model) {
   if (m_installed) {
     m_model->sim->set_live_settings(m_panel.live);
   } else if (m_options.newton_iterations >= 0) {
-    scene::LiveSettings live = m_model->sim->live_settings();
+    simulation::LiveSettings live = m_model->sim->live_settings();
     live.newton_iterations = m_options.newton_iterations;
     m_model->sim->set_live_settings(live);
   }
@@ -276,7 +276,7 @@ void Viewer::update_geometry(const WorkerSnapshot& snapshot, bool force) {
   if (force || snapshot.version != m_shown_version || display_changed) {
     m_shown.vertices = m.surface->positions(snapshot.q);
     const std::vector<double> values = m.surface->field(m_panel.colour, snapshot.q, m_panel.frame);
-    m_renderer->set_surface(m_shown.vertices, image::vertex_normals(m_shown),
+    m_renderer->set_surface(m_shown.vertices, geometry::vertex_normals(m_shown),
                             colours_of(m_panel.colour, values, m_range));
   }
   Lines lines;

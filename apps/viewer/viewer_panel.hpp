@@ -4,13 +4,13 @@
 
 #include "core/simulation_worker.hpp"
 #include "core/view_surface.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
 
 /// What the panel edits (the window applies it).
 struct PanelState {
-  scene::LiveSettings live;
+  simulation::LiveSettings live;
   double drag_stiffness = 1.0; ///< N/m
   ColourField colour = ColourField::NONE;
   int frame = 0;       ///< frame of FRAME_WEIGHT

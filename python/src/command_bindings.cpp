@@ -68,7 +68,7 @@ void bind_commands(py::module_& m) {
       py::arg("scene"), py::arg("output"), py::arg("slice_axis"), py::arg("slice_index"), py::arg("frame"));
   m.def(
       "_write_weights",
-      [](const std::shared_ptr<scene::Scene>& scene, const std::shared_ptr<scene::Precomputation>& pre,
+      [](const std::shared_ptr<scenefile::Scene>& scene, const std::shared_ptr<model::Precomputation>& pre,
          const std::filesystem::path& output, const std::string& slice_axis, int slice_index, int frame) {
         cli::WeightsArguments a;
         a.output = output;

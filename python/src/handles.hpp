@@ -5,9 +5,9 @@
 
 #include <pybind11/pybind11.h>
 
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 
 namespace framesim::python {
 
@@ -18,20 +18,20 @@ struct SampleMap; // output_bindings.cpp: the samples' map and laws, for their s
 /// framesim.Simulation: the C++ Simulation with the scene and precomputation it points to. Either its own (built
 /// from a scene) or one body of a World (`world` keeps the World alive; stepping goes through the World).
 struct SimulationHandle {
-  std::shared_ptr<const scene::Scene> scene;
-  std::shared_ptr<const scene::Precomputation> pre;
-  std::shared_ptr<scene::Simulation> simulation;
+  std::shared_ptr<const scenefile::Scene> scene;
+  std::shared_ptr<const model::Precomputation> pre;
+  std::shared_ptr<simulation::Simulation> simulation;
   std::shared_ptr<const void> world; ///< the World this body belongs to (null for a simulation of its own)
   /// Built on the first sample_stresses() call (the samples never change).
   mutable std::shared_ptr<const SampleMap> sample_map;
 
-  SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p)
-      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<scene::Simulation>(*scene, *pre)) {}
-  SimulationHandle(std::shared_ptr<const scene::Scene> s, std::shared_ptr<const scene::Precomputation> p,
-                   std::shared_ptr<scene::Simulation> body, std::shared_ptr<const void> owner)
+  SimulationHandle(std::shared_ptr<const scenefile::Scene> s, std::shared_ptr<const model::Precomputation> p)
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<simulation::Simulation>(*scene, *pre)) {}
+  SimulationHandle(std::shared_ptr<const scenefile::Scene> s, std::shared_ptr<const model::Precomputation> p,
+                   std::shared_ptr<simulation::Simulation> body, std::shared_ptr<const void> owner)
       : scene(std::move(s)), pre(std::move(p)), simulation(std::move(body)), world(std::move(owner)) {}
-  scene::Simulation& operator*() const { return *simulation; }
-  scene::Simulation* operator->() const { return simulation.get(); }
+  simulation::Simulation& operator*() const { return *simulation; }
+  simulation::Simulation* operator->() const { return simulation.get(); }
 };
 
 void bind_scene(py::module_& m);

@@ -13,9 +13,9 @@
 #include "framesim/constitutive/stress_measures.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/scene/embedded_mesh.hpp"
-#include "framesim/scene/model_comparison.hpp"
-#include "framesim/scene/result_writer.hpp"
+#include "framesim/output/embedded_mesh.hpp"
+#include "framesim/validation/model_comparison.hpp"
+#include "framesim/output/result_writer.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
@@ -34,7 +34,7 @@ struct PointMap {
 /// The material voxel a rest point belongs to: the inside voxel containing it, else the inside voxel among its
 /// 26 neighbours with the nearest centre (points up to one voxel outside, as Simulation::point_influences).
 std::int64_t material_voxel(const material::MaterialImage& material, const Eigen::Vector3d& p) {
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   const Eigen::Vector3i ijk = grid.voxel_of(p);
   std::int64_t best = -1;
   double best_distance = 0.0;
@@ -63,7 +63,7 @@ struct SampleMap {
   kinematics::LinearMap map;
   std::vector<constitutive::ConstitutiveLaw> laws;
 
-  explicit SampleMap(const scene::Simulation& s) {
+  explicit SampleMap(const simulation::Simulation& s) {
     std::vector<kinematics::PointInfluences> points;
     for (const quadrature::Sample& sample : s.samples().samples) {
       points.push_back({sample.position, sample.influences});
@@ -80,14 +80,14 @@ namespace {
 /// framesim.EmbeddedMesh: the C++ EmbeddedMesh with the simulation whose DOFs it reads.
 struct MeshHandle {
   std::shared_ptr<SimulationHandle> owner;
-  std::shared_ptr<scene::EmbeddedMesh> mesh;
+  std::shared_ptr<output::EmbeddedMesh> mesh;
 };
 
 std::shared_ptr<PointMap> make_point_map(const std::shared_ptr<SimulationHandle>& h,
                                          const std::vector<Eigen::Vector3d>& rest, const std::string& what) {
   auto pm = std::make_shared<PointMap>();
   pm->owner = h;
-  const scene::Simulation& s = **h;
+  const simulation::Simulation& s = **h;
   pm->points.resize(rest.size());
   {
     py::gil_scoped_release release;
@@ -131,14 +131,14 @@ py::object weights_of(const std::vector<kinematics::PointInfluences>& points, Ei
   Eigen::SparseMatrix<double, Eigen::RowMajor> W(static_cast<Eigen::Index>(points.size()), frames);
   std::vector<Eigen::Triplet<double>> entries;
   for (std::size_t i = 0; i < points.size(); ++i)
-    for (const shape::Influence& inf : points[i].influences)
+    for (const shape_functions::Influence& inf : points[i].influences)
       if (inf.frame >= 0)
         entries.emplace_back(static_cast<int>(i), inf.frame, inf.weight);
   W.setFromTriplets(entries.begin(), entries.end());
   return csr_array(W);
 }
 
-py::dict comparison_dict(const scene::ModelComparison& c, const image::VoxelGrid& grid) {
+py::dict comparison_dict(const validation::ModelComparison& c, const geometry::VoxelGrid& grid) {
   py::dict d;
   d["l2_error"] = c.l2_error;
   d["max_error"] = c.max_error;
@@ -147,7 +147,7 @@ py::dict comparison_dict(const scene::ModelComparison& c, const image::VoxelGrid
   d["energy_reference"] = c.energy_reference;
   d["energy_error"] = c.energy_error();
   py::list probes;
-  for (const scene::ProbeComparison& p : c.probes) {
+  for (const validation::ProbeComparison& p : c.probes) {
     py::dict e;
     e["name"] = p.name;
     e["model"] = points_array({&p.model, 1}).attr("reshape")(3);
@@ -242,18 +242,18 @@ void bind_outputs(py::module_& m) {
           },
           py::arg("q") = py::none(), "(vertices, 3) deformed positions for DOFs q (the current state when None).");
 
-  py::class_<scene::ResultWriter, std::shared_ptr<scene::ResultWriter>>(
+  py::class_<output::ResultWriter, std::shared_ptr<output::ResultWriter>>(
       m, "ResultWriter",
       "The files `framesim run` writes (ParaView series of surface, frames, samples, meshes; probes.csv) for a "
       "simulation's current state at each write().")
       .def(py::init([](const std::shared_ptr<SimulationHandle>& h, const std::filesystem::path& directory) {
              // The writer keeps a reference to the simulation: the Python object keeps the handle alive.
-             return std::make_shared<scene::ResultWriter>(**h, directory);
+             return std::make_shared<output::ResultWriter>(**h, directory);
            }),
            py::arg("simulation"), py::arg("directory"), py::keep_alive<1, 2>())
-      .def("write", &scene::ResultWriter::write, py::call_guard<py::gil_scoped_release>())
-      .def("write_picture", &scene::ResultWriter::write_picture, py::arg("file"))
-      .def("probe_displacements", [](const scene::ResultWriter& w) { return points_array(w.probe_displacements()); });
+      .def("write", &output::ResultWriter::write, py::call_guard<py::gil_scoped_release>())
+      .def("write_picture", &output::ResultWriter::write_picture, py::arg("file"))
+      .def("probe_displacements", [](const output::ResultWriter& w) { return points_array(w.probe_displacements()); });
 
   m.def(
       "_point_map",
@@ -300,7 +300,7 @@ void bind_outputs(py::module_& m) {
       "_embed_mesh",
       [](const std::shared_ptr<SimulationHandle>& h, const py::handle& vertices, const py::handle& triangles,
          const std::string& name) {
-        image::TriangleMesh mesh;
+        geometry::TriangleMesh mesh;
         mesh.vertices = points_from(vertices, "vertices");
         const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast> t =
             py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(triangles);
@@ -320,23 +320,23 @@ void bind_outputs(py::module_& m) {
         }
         py::gil_scoped_release release;
         return std::make_shared<MeshHandle>(
-            MeshHandle{h, std::make_shared<scene::EmbeddedMesh>(**h, std::move(mesh), name, name)});
+            MeshHandle{h, std::make_shared<output::EmbeddedMesh>(**h, std::move(mesh), name, name)});
       },
       py::arg("simulation"), py::arg("vertices"), py::arg("triangles"), py::arg("name"));
   m.def(
       "_output_meshes",
       [](const std::shared_ptr<SimulationHandle>& h) {
         std::vector<std::shared_ptr<MeshHandle>> out;
-        for (const scene::OutputMeshSpec& spec : (*h)->spec().output.meshes)
+        for (const scenefile::OutputMeshSpec& spec : (*h)->spec().output.meshes)
           out.push_back(std::make_shared<MeshHandle>(
-              MeshHandle{h, std::make_shared<scene::EmbeddedMesh>(**h, *spec.mesh, spec.name, spec.where)}));
+              MeshHandle{h, std::make_shared<output::EmbeddedMesh>(**h, *spec.mesh, spec.name, spec.where)}));
         return out;
       },
       py::arg("simulation"));
   m.def(
       "_voxel_displacements",
       [](const std::shared_ptr<SimulationHandle>& h) {
-        const scene::VoxelDisplacements u = scene::voxel_displacements(**h);
+        const validation::VoxelDisplacements u = validation::voxel_displacements(**h);
         const auto n = static_cast<py::ssize_t>(u.voxels.size());
         return py::make_tuple(py::array_t<std::int64_t>(n, u.voxels.data()), points_array(u.u),
                               py::array_t<double>(n, u.volumes.data()));
@@ -348,8 +348,8 @@ void bind_outputs(py::module_& m) {
         const bool same = model->pre->material.grid.dims == reference->pre->material.grid.dims &&
                           model->pre->material.grid.spacing == reference->pre->material.grid.spacing &&
                           model->pre->material.grid.origin == reference->pre->material.grid.origin;
-        const scene::ModelComparison c = same ? scene::compare_models(**model, **reference)
-                                              : scene::compare_models_across_grids(**model, **reference);
+        const validation::ModelComparison c = same ? validation::compare_models(**model, **reference)
+                                              : validation::compare_models_across_grids(**model, **reference);
         return comparison_dict(c, reference->pre->material.grid);
       },
       py::arg("model"), py::arg("reference"),

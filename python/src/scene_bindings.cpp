@@ -15,7 +15,8 @@
 #include "framesim/io/scalar_image.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/material/volume_material.hpp"
-#include "framesim/scene/energy_placement.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
@@ -66,7 +67,7 @@ Eigen::Vector3d vector3(const py::handle& value, const std::string& what, bool s
 }
 
 /// framesim.scene_from_arrays (the Python layer turns `sections` into JSON text).
-std::shared_ptr<scene::Scene> scene_from_arrays(const py::handle& E, const py::handle& nu, const py::handle& rho,
+std::shared_ptr<scenefile::Scene> scene_from_arrays(const py::handle& E, const py::handle& nu, const py::handle& rho,
                                                 const py::handle& inside, const py::handle& labels,
                                                 const std::vector<std::string>& label_names,
                                                 const py::handle& voxel_size, const py::handle& origin,
@@ -77,7 +78,7 @@ std::shared_ptr<scene::Scene> scene_from_arrays(const py::handle& E, const py::h
     throw py::value_error(
         fmt::format("E: expected a 3-D array of shape (nx, ny, nz), got {}",
                     e_array ? shape_of(e_array) : std::string(py::str(py::type::handle_of(E).attr("__name__")))));
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = Eigen::Vector3i(static_cast<int>(e_array.shape(0)), static_cast<int>(e_array.shape(1)),
                               static_cast<int>(e_array.shape(2)));
   if (grid.dims.minCoeff() < 1)
@@ -138,9 +139,9 @@ std::shared_ptr<scene::Scene> scene_from_arrays(const py::handle& E, const py::h
     throw py::value_error("label_names: given without labels");
   }
   auto material = std::make_shared<const material::MaterialImage>(std::move(image));
-  nlohmann::json document = scene::parse_scene_text(sections, file);
-  return std::make_shared<scene::Scene>(
-      scene::parse_scene_with_material(std::move(document), std::move(material), file, directory));
+  nlohmann::json document = scenefile::parse_scene_text(sections, file);
+  return std::make_shared<scenefile::Scene>(
+      scenefile::parse_scene_with_material(std::move(document), std::move(material), file, directory));
 }
 
 py::object json_to_python(const nlohmann::json& value) {
@@ -150,64 +151,64 @@ py::object json_to_python(const nlohmann::json& value) {
 } // namespace
 
 void bind_scene(py::module_& m) {
-  py::class_<image::VoxelGrid>(m, "VoxelGrid", "A regular grid of voxels (metres); linear index i + nx (j + ny k).")
+  py::class_<geometry::VoxelGrid>(m, "VoxelGrid", "A regular grid of voxels (metres); linear index i + nx (j + ny k).")
       .def_property_readonly(
-          "dims", [](const image::VoxelGrid& g) { return py::make_tuple(g.dims.x(), g.dims.y(), g.dims.z()); },
+          "dims", [](const geometry::VoxelGrid& g) { return py::make_tuple(g.dims.x(), g.dims.y(), g.dims.z()); },
           "(nx, ny, nz)")
       .def_property_readonly(
           "spacing",
-          [](const image::VoxelGrid& g) {
+          [](const geometry::VoxelGrid& g) {
             return points_array({&g.spacing, 1}).attr("reshape")(3);
           },
           "voxel size per axis, metres")
       .def_property_readonly(
           "origin",
-          [](const image::VoxelGrid& g) {
+          [](const geometry::VoxelGrid& g) {
             return points_array({&g.origin, 1}).attr("reshape")(3);
           },
           "lower corner, metres")
-      .def_property_readonly("voxel_count", &image::VoxelGrid::voxel_count)
-      .def_property_readonly("voxel_volume", &image::VoxelGrid::voxel_volume, "m³")
+      .def_property_readonly("voxel_count", &geometry::VoxelGrid::voxel_count)
+      .def_property_readonly("voxel_volume", &geometry::VoxelGrid::voxel_volume, "m³")
       .def(
           "centres",
-          [](const image::VoxelGrid& g) {
+          [](const geometry::VoxelGrid& g) {
             std::vector<Eigen::Vector3d> c(static_cast<std::size_t>(g.voxel_count()));
             for (std::int64_t v = 0; v < g.voxel_count(); ++v)
               c[static_cast<std::size_t>(v)] = g.centre(v);
             return points_array(c);
           },
           "Voxel centres as a (voxel_count, 3) array in linear index order (x fastest).")
-      .def("__repr__", [](const image::VoxelGrid& g) {
+      .def("__repr__", [](const geometry::VoxelGrid& g) {
         return fmt::format("VoxelGrid(dims=({}, {}, {}), spacing=({:g}, {:g}, {:g}), origin=({:g}, {:g}, {:g}))",
                            g.dims.x(), g.dims.y(), g.dims.z(), g.spacing.x(), g.spacing.y(), g.spacing.z(),
                            g.origin.x(), g.origin.y(), g.origin.z());
       });
 
-  py::class_<scene::Scene, std::shared_ptr<scene::Scene>>(m, "Scene",
+  py::class_<scenefile::Scene, std::shared_ptr<scenefile::Scene>>(m, "Scene",
                                                           "A parsed, validated scene (docs/scene-format.md).")
-      .def_property_readonly("name", [](const scene::Scene& s) { return s.name; })
-      .def_property_readonly("file", [](const scene::Scene& s) { return s.file.string(); })
-      .def_property_readonly("directory", [](const scene::Scene& s) { return s.directory.string(); })
-      .def_property_readonly("grid", [](const scene::Scene& s) { return s.grid; })
+      .def_property_readonly("name", [](const scenefile::Scene& s) { return s.name; })
+      .def_property_readonly("file", [](const scenefile::Scene& s) { return s.file.string(); })
+      .def_property_readonly("directory", [](const scenefile::Scene& s) { return s.directory.string(); })
+      .def_property_readonly("grid", [](const scenefile::Scene& s) { return s.grid; })
       .def_property_readonly(
-          "document", [](const scene::Scene& s) { return json_to_python(s.raw); },
+          "document", [](const scenefile::Scene& s) { return json_to_python(s.raw); },
           "The scene document as a dict (a copy; edit it and parse it again to change the scene).")
       .def_property_readonly(
-          "model", [](const scene::Scene& s) { return std::string(scene::model_kind_name(s.simulation.model.kind)); })
+          "model", [](const scenefile::Scene& s) { return std::string(scenefile::model_kind_name(s.simulation.model.kind)); })
       .def_property_readonly(
           "frame_type",
-          [](const scene::Scene& s) { return std::string(kinematics::frame_type_name(s.simulation.model.frame_type)); })
+          [](const scenefile::Scene& s) { return std::string(kinematics::frame_type_name(s.simulation.model.frame_type)); })
       .def_property_readonly("analysis",
-                             [](const scene::Scene& s) {
-                               const scene::AnalysisSpec& a = s.simulation.analysis;
-                               return a.kind == scene::AnalysisSpec::Kind::STATIC ? "static" : "dynamic";
+                             [](const scenefile::Scene& s) {
+                               const scenefile::AnalysisSpec& a = s.simulation.analysis;
+                               return a.kind == scenefile::AnalysisSpec::Kind::STATIC ? "static" : "dynamic";
                              })
-      .def_property_readonly("steps", [](const scene::Scene& s) { return s.simulation.analysis.steps; })
-      .def_property_readonly("time_step", [](const scene::Scene& s) { return s.simulation.analysis.time_step; })
-      .def("__repr__", [](const scene::Scene& s) {
+      .def_property_readonly("steps", [](const scenefile::Scene& s) { return s.simulation.analysis.steps; })
+      .def_property_readonly("time_step", [](const scenefile::Scene& s) { return s.simulation.analysis.time_step; })
+      .def("__repr__", [](const scenefile::Scene& s) {
         return fmt::format("<framesim.Scene '{}' ({}, {} analysis, {} steps)>", s.name,
-                           scene::model_kind_name(s.simulation.model.kind),
-                           s.simulation.analysis.kind == scene::AnalysisSpec::Kind::STATIC ? "static" : "dynamic",
+                           scenefile::model_kind_name(s.simulation.model.kind),
+                           s.simulation.analysis.kind == scenefile::AnalysisSpec::Kind::STATIC ? "static" : "dynamic",
                            s.simulation.analysis.steps);
       });
 
@@ -215,15 +216,15 @@ void bind_scene(py::module_& m) {
       "load_scene",
       [](const std::filesystem::path& path, const std::vector<std::string>& overrides) {
         py::gil_scoped_release release;
-        return std::make_shared<scene::Scene>(scene::load_scene(path, overrides));
+        return std::make_shared<scenefile::Scene>(scenefile::load_scene(path, overrides));
       },
       py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
       "Reads a scene file; `overrides` are 'key.path=value' strings as for framesim run --set.");
   m.def(
       "_parse_scene_text",
       [](const std::string& text, const std::string& file, const std::filesystem::path& directory) {
-        return std::make_shared<scene::Scene>(
-            scene::parse_scene_document(scene::parse_scene_text(text, file), file, directory));
+        return std::make_shared<scenefile::Scene>(
+            scenefile::parse_scene_document(scenefile::parse_scene_text(text, file), file, directory));
       },
       py::arg("text"), py::arg("file"), py::arg("directory"));
   m.def("_scene_from_arrays", &scene_from_arrays, py::arg("E"), py::arg("nu"), py::arg("rho"), py::arg("inside"),
@@ -271,36 +272,36 @@ void bind_scene(py::module_& m) {
       .def_property_readonly("label_names", [](const material::MaterialImage& i) { return i.label_names; })
       .def_property_readonly("inside_count", &material::MaterialImage::inside_count);
 
-  py::class_<scene::Precomputation, std::shared_ptr<scene::Precomputation>>(
+  py::class_<model::Precomputation, std::shared_ptr<model::Precomputation>>(
       m, "Precomputation", "Material image, frame placement and shape functions of a scene (framesim.precompute).")
       .def_property_readonly("material",
-                             [](const std::shared_ptr<scene::Precomputation>& p) {
+                             [](const std::shared_ptr<model::Precomputation>& p) {
                                // Aliasing: the image lives as long as the precomputation.
                                return std::shared_ptr<material::MaterialImage>(p, &p->material);
                              })
-      .def_property_readonly("frame_count", [](const scene::Precomputation& p) { return p.placement.frames.size(); })
+      .def_property_readonly("frame_count", [](const model::Precomputation& p) { return p.placement.frames.size(); })
       .def_property_readonly(
           "frame_positions",
-          [](const scene::Precomputation& p) {
+          [](const model::Precomputation& p) {
             std::vector<Eigen::Vector3d> c;
-            for (const sampling::Frame& f : p.placement.frames)
+            for (const placement::Frame& f : p.placement.frames)
               c.push_back(f.rest_position);
             return points_array(c);
           },
           "(n, 3) rest positions of the frames, metres (user frames first)")
       .def_property_readonly("frame_names",
-                             [](const scene::Precomputation& p) {
+                             [](const model::Precomputation& p) {
                                std::vector<std::string> names;
-                               for (const sampling::Frame& f : p.placement.frames)
+                               for (const placement::Frame& f : p.placement.frames)
                                  names.push_back(f.name);
                                return names;
                              })
       .def_property_readonly("lloyd_iterations",
-                             [](const scene::Precomputation& p) { return p.placement.lloyd_iterations; })
+                             [](const model::Precomputation& p) { return p.placement.lloyd_iterations; })
       .def(
           "weights",
-          [](const scene::Precomputation& p) {
-            const shape::ShapeFunctions& sf = p.shape_functions;
+          [](const model::Precomputation& p) {
+            const shape_functions::ShapeFunctions& sf = p.shape_functions;
             const std::int64_t voxels = sf.grid.voxel_count();
             Eigen::SparseMatrix<double, Eigen::RowMajor> W(voxels,
                                                            static_cast<Eigen::Index>(p.placement.frames.size()));
@@ -316,27 +317,27 @@ void bind_scene(py::module_& m) {
       .def_property_readonly(
           "voronoi",
           [](py::object self) {
-            const auto& p = self.cast<const scene::Precomputation&>();
+            const auto& p = self.cast<const model::Precomputation&>();
             if (p.voronoi.label.size() != static_cast<std::size_t>(p.material.grid.voxel_count()))
               return py::object(py::none()); // precompute(frames=False)
             return py::object(voxel_view(p.voronoi.label, p.material.grid.dims, self));
           },
           "(nx, ny, nz) Voronoi cell (frame index) of each voxel in the shape-function metric, -1 outside")
-      .def_property_readonly("timings", [](const scene::Precomputation& p) {
+      .def_property_readonly("timings", [](const model::Precomputation& p) {
         py::dict d;
-        for (const scene::StageTiming& t : p.timings)
+        for (const model::StageTiming& t : p.timings)
           d[py::str(t.stage)] = t.seconds;
         return d;
       });
 
   m.def(
       "precompute",
-      [](const std::shared_ptr<scene::Scene>& s, bool frames) {
+      [](const std::shared_ptr<scenefile::Scene>& s, bool frames) {
         py::gil_scoped_release release;
         // As framesim run and validate do: the scene's placement (error insertion, strain-energy density), and
         // the material image only for the FEM.
-        return std::make_shared<scene::Precomputation>(frames ? scene::precompute_for_run(*s)
-                                                              : scene::precompute(*s, false));
+        return std::make_shared<model::Precomputation>(frames ? pipeline::precompute(*s)
+                                                              : pipeline::precompute(*s, false));
       },
       py::arg("scene"), py::arg("frames") = true,
       "Material image, frame placement and shape functions of `scene`, as framesim run computes them (Lloyd "

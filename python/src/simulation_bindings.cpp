@@ -10,28 +10,29 @@
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
-#include "framesim/scene/energy_placement.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
 
 namespace {
 
-py::ssize_t frame_count(const scene::Simulation& s) {
+py::ssize_t frame_count(const simulation::Simulation& s) {
   return static_cast<py::ssize_t>(s.dof_count() / kinematics::dof_count(s.frame_type()));
 }
 
-py::ssize_t frame_dofs(const scene::Simulation& s) {
+py::ssize_t frame_dofs(const simulation::Simulation& s) {
   return kinematics::dof_count(s.frame_type());
 }
 
 /// The simulation's DOF vector `v` (q or q̇, both sized dof_count()) as a read-only (frames, DOFs per frame) view
 /// owned by `self`.
-py::array_t<double> dof_view(const Eigen::VectorXd& v, const scene::Simulation& s, py::handle self) {
+py::array_t<double> dof_view(const Eigen::VectorXd& v, const simulation::Simulation& s, py::handle self) {
   return view(v.data(), {frame_count(s), frame_dofs(s)}, self);
 }
 
-Eigen::VectorXd dofs_from(const py::handle& value, const scene::Simulation& s, const char* what) {
+Eigen::VectorXd dofs_from(const py::handle& value, const simulation::Simulation& s, const char* what) {
   return matrix_from(value, frame_count(s), frame_dofs(s), what);
 }
 
@@ -57,31 +58,31 @@ void bind_simulation(py::module_& m) {
       .def("summary", &solve::SolveReport::summary)
       .def("__repr__", [](const solve::SolveReport& r) { return "<framesim.SolveReport " + r.summary() + ">"; });
 
-  py::class_<scene::StepReport>(m, "StepReport", "What one step did (Simulation.step).")
-      .def_readonly("step", &scene::StepReport::step)
-      .def_readonly("time", &scene::StepReport::time)
-      .def_readonly("solve", &scene::StepReport::solve)
-      .def_readonly("seconds", &scene::StepReport::seconds)
-      .def_readonly("elastic_energy", &scene::StepReport::elastic_energy)
-      .def_readonly("kinetic_energy", &scene::StepReport::kinetic_energy)
-      .def_readonly("contact_energy", &scene::StepReport::contact_energy)
-      .def_readonly("min_contact_distance", &scene::StepReport::min_contact_distance)
-      .def_readonly("contact_substeps", &scene::StepReport::contact_substeps)
-      .def_readonly("accepted", &scene::StepReport::accepted)
-      .def("ok", &scene::StepReport::ok)
-      .def("__repr__", [](const scene::StepReport& r) {
+  py::class_<simulation::StepReport>(m, "StepReport", "What one step did (Simulation.step).")
+      .def_readonly("step", &simulation::StepReport::step)
+      .def_readonly("time", &simulation::StepReport::time)
+      .def_readonly("solve", &simulation::StepReport::solve)
+      .def_readonly("seconds", &simulation::StepReport::seconds)
+      .def_readonly("elastic_energy", &simulation::StepReport::elastic_energy)
+      .def_readonly("kinetic_energy", &simulation::StepReport::kinetic_energy)
+      .def_readonly("contact_energy", &simulation::StepReport::contact_energy)
+      .def_readonly("min_contact_distance", &simulation::StepReport::min_contact_distance)
+      .def_readonly("contact_substeps", &simulation::StepReport::contact_substeps)
+      .def_readonly("accepted", &simulation::StepReport::accepted)
+      .def("ok", &simulation::StepReport::ok)
+      .def("__repr__", [](const simulation::StepReport& r) {
         return fmt::format("<framesim.StepReport step {} t={:g} {}: {}>", r.step, r.time,
                            r.accepted ? "accepted" : "rejected", r.solve.summary());
       });
 
-  py::class_<scene::LiveSettings>(m, "LiveSettings", "What an interactive session changes between steps.")
+  py::class_<simulation::LiveSettings>(m, "LiveSettings", "What an interactive session changes between steps.")
       .def(py::init<>())
-      .def_readwrite("time_step", &scene::LiveSettings::time_step)
-      .def_readwrite("mass_damping", &scene::LiveSettings::mass_damping)
-      .def_readwrite("gravity_scale", &scene::LiveSettings::gravity_scale)
-      .def_readwrite("stiffness_scale", &scene::LiveSettings::stiffness_scale)
-      .def_readwrite("newton_iterations", &scene::LiveSettings::newton_iterations)
-      .def("__repr__", [](const scene::LiveSettings& l) {
+      .def_readwrite("time_step", &simulation::LiveSettings::time_step)
+      .def_readwrite("mass_damping", &simulation::LiveSettings::mass_damping)
+      .def_readwrite("gravity_scale", &simulation::LiveSettings::gravity_scale)
+      .def_readwrite("stiffness_scale", &simulation::LiveSettings::stiffness_scale)
+      .def_readwrite("newton_iterations", &simulation::LiveSettings::newton_iterations)
+      .def("__repr__", [](const simulation::LiveSettings& l) {
         return fmt::format("LiveSettings(time_step={:g}, mass_damping={:g}, gravity_scale={:g}, stiffness_scale={:g}, "
                            "newton_iterations={})",
                            l.time_step, l.mass_damping, l.gravity_scale, l.stiffness_scale, l.newton_iterations);
@@ -90,23 +91,23 @@ void bind_simulation(py::module_& m) {
   py::class_<SimulationHandle, std::shared_ptr<SimulationHandle>>(
       m, "Simulation",
       "The simulated model of a scene: samples, energy terms, constraints, state and solver (C++ "
-      "framesim::scene::Simulation).")
-      .def(py::init([](std::shared_ptr<scene::Scene> s, std::shared_ptr<scene::Precomputation> p) {
+      "framesim::simulation::Simulation).")
+      .def(py::init([](std::shared_ptr<scenefile::Scene> s, std::shared_ptr<model::Precomputation> p) {
              if (!s)
                throw py::value_error("Simulation: scene is None");
              py::gil_scoped_release release;
              if (!p)
-               p = std::make_shared<scene::Precomputation>(scene::precompute_for_run(*s));
+               p = std::make_shared<model::Precomputation>(pipeline::precompute(*s));
              return std::make_shared<SimulationHandle>(std::move(s), std::move(p));
            }),
            py::arg("scene"), py::arg("pre") = nullptr,
            "Builds the model of `scene` from its precomputation `pre` (framesim.precompute(scene), as framesim run "
            "does it, when None).")
       .def_property_readonly("scene",
-                             [](const SimulationHandle& h) { return std::const_pointer_cast<scene::Scene>(h.scene); })
+                             [](const SimulationHandle& h) { return std::const_pointer_cast<scenefile::Scene>(h.scene); })
       .def_property_readonly(
           "precomputation",
-          [](const SimulationHandle& h) { return std::const_pointer_cast<scene::Precomputation>(h.pre); })
+          [](const SimulationHandle& h) { return std::const_pointer_cast<model::Precomputation>(h.pre); })
       .def(
           "step",
           [](SimulationHandle& h) {
@@ -136,7 +137,7 @@ void bind_simulation(py::module_& m) {
             return dof_view(h->velocity(), *h, self);
           },
           [](SimulationHandle& h, const py::handle& value) {
-            if (h.scene->simulation.analysis.kind == scene::AnalysisSpec::Kind::STATIC)
+            if (h.scene->simulation.analysis.kind == scenefile::AnalysisSpec::Kind::STATIC)
               throw py::value_error("velocity: a static analysis has no velocity");
             h->set_state(h->q(), dofs_from(value, *h, "velocity"));
           },
@@ -195,7 +196,7 @@ void bind_simulation(py::module_& m) {
       .def("max_penalty_violation", [](const SimulationHandle& h) { return h->max_penalty_violation(); })
       .def_property(
           "live_settings", [](const SimulationHandle& h) { return h->live_settings(); },
-          [](SimulationHandle& h, const scene::LiveSettings& l) { h->set_live_settings(l); },
+          [](SimulationHandle& h, const simulation::LiveSettings& l) { h->set_live_settings(l); },
           "A copy of the live settings; assign a changed copy to apply it from the next step.")
       .def(
           "add_drag_spring",

@@ -1,4 +1,4 @@
-// World files: several bodies stepped together in one solve, with contact between them (framesim::scene::World).
+// World files: several bodies stepped together in one solve, with contact between them (framesim::simulation::World).
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,9 +9,10 @@
 
 #include "arrays.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/scene/energy_placement.hpp"
-#include "framesim/scene/world.hpp"
-#include "framesim/scene/world_scene.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/simulation/world.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
@@ -20,38 +21,38 @@ namespace {
 
 /// framesim.World: the C++ World with its world scene and the bodies' precomputations.
 struct WorldHandle {
-  std::shared_ptr<const scene::WorldScene> scene;
-  std::vector<std::shared_ptr<const scene::Precomputation>> pre;
-  std::unique_ptr<scene::World> world;
+  std::shared_ptr<const scenefile::WorldScene> scene;
+  std::vector<std::shared_ptr<const model::Precomputation>> pre;
+  std::unique_ptr<simulation::World> world;
 };
 
 /// Body `b` of `w` as a framesim.Simulation sharing the World's lifetime.
 std::shared_ptr<SimulationHandle> body_of(const std::shared_ptr<WorldHandle>& w, std::size_t b) {
   if (b >= w->world->body_count())
     throw py::index_error(fmt::format("body {}: the world has {} bodies", b, w->world->body_count()));
-  return std::make_shared<SimulationHandle>(std::shared_ptr<const scene::Scene>(w->scene, &w->scene->bodies[b]),
-                                            w->pre[b], std::shared_ptr<scene::Simulation>(w, &w->world->body(b)), w);
+  return std::make_shared<SimulationHandle>(std::shared_ptr<const scenefile::Scene>(w->scene, &w->scene->bodies[b]),
+                                            w->pre[b], std::shared_ptr<simulation::Simulation>(w, &w->world->body(b)), w);
 }
 
 } // namespace
 
 void bind_world(py::module_& m) {
-  py::class_<scene::WorldScene, std::shared_ptr<scene::WorldScene>>(
+  py::class_<scenefile::WorldScene, std::shared_ptr<scenefile::WorldScene>>(
       m, "WorldScene", "A parsed world file: several bodies, each a Scene, with the contact between them.")
-      .def_property_readonly("name", [](const scene::WorldScene& w) { return w.name; })
-      .def_property_readonly("file", [](const scene::WorldScene& w) { return w.file.string(); })
-      .def_property_readonly("body_names", [](const scene::WorldScene& w) { return w.body_names; })
+      .def_property_readonly("name", [](const scenefile::WorldScene& w) { return w.name; })
+      .def_property_readonly("file", [](const scenefile::WorldScene& w) { return w.file.string(); })
+      .def_property_readonly("body_names", [](const scenefile::WorldScene& w) { return w.body_names; })
       .def_property_readonly("bodies",
-                             [](const std::shared_ptr<scene::WorldScene>& w) {
-                               std::vector<std::shared_ptr<scene::Scene>> out;
-                               for (scene::Scene& s : w->bodies)
+                             [](const std::shared_ptr<scenefile::WorldScene>& w) {
+                               std::vector<std::shared_ptr<scenefile::Scene>> out;
+                               for (scenefile::Scene& s : w->bodies)
                                  out.emplace_back(w,
                                                   &s); // aliasing: each body's scene lives as long as the world scene
                                return out;
                              })
-      .def_property_readonly("steps", [](const scene::WorldScene& w) { return w.analysis.steps; })
-      .def_property_readonly("time_step", [](const scene::WorldScene& w) { return w.analysis.time_step; })
-      .def("__repr__", [](const scene::WorldScene& w) {
+      .def_property_readonly("steps", [](const scenefile::WorldScene& w) { return w.analysis.steps; })
+      .def_property_readonly("time_step", [](const scenefile::WorldScene& w) { return w.analysis.time_step; })
+      .def("__repr__", [](const scenefile::WorldScene& w) {
         return fmt::format("<framesim.WorldScene '{}': {} bodies ({})>", w.name, w.bodies.size(),
                            fmt::join(w.body_names, ", "));
       });
@@ -60,28 +61,28 @@ void bind_world(py::module_& m) {
       "load_world",
       [](const std::filesystem::path& path) {
         py::gil_scoped_release release;
-        return std::make_shared<scene::WorldScene>(scene::load_world(path));
+        return std::make_shared<scenefile::WorldScene>(scenefile::load_world(path));
       },
       py::arg("path"), "Reads a world file (docs/scene-format.md \"World files\").");
   m.def(
       "_parse_world_text",
       [](const std::string& text, const std::string& file) {
-        return std::make_shared<scene::WorldScene>(scene::parse_world(text, file));
+        return std::make_shared<scenefile::WorldScene>(scenefile::parse_world(text, file));
       },
       py::arg("text"), py::arg("file"));
 
-  py::class_<scene::WorldStepReport>(m, "WorldStepReport", "What one step of a World did.")
-      .def_readonly("step", &scene::WorldStepReport::step)
-      .def_readonly("time", &scene::WorldStepReport::time)
-      .def_readonly("solve", &scene::WorldStepReport::solve)
-      .def_readonly("accepted", &scene::WorldStepReport::accepted)
-      .def_readonly("contact_substeps", &scene::WorldStepReport::contact_substeps)
-      .def_readonly("seconds", &scene::WorldStepReport::seconds)
-      .def_readonly("bodies", &scene::WorldStepReport::bodies)
-      .def_readonly("min_body_distance", &scene::WorldStepReport::min_body_distance)
-      .def_readonly("body_contact_energy", &scene::WorldStepReport::body_contact_energy)
-      .def("ok", &scene::WorldStepReport::ok)
-      .def("__repr__", [](const scene::WorldStepReport& r) {
+  py::class_<simulation::WorldStepReport>(m, "WorldStepReport", "What one step of a World did.")
+      .def_readonly("step", &simulation::WorldStepReport::step)
+      .def_readonly("time", &simulation::WorldStepReport::time)
+      .def_readonly("solve", &simulation::WorldStepReport::solve)
+      .def_readonly("accepted", &simulation::WorldStepReport::accepted)
+      .def_readonly("contact_substeps", &simulation::WorldStepReport::contact_substeps)
+      .def_readonly("seconds", &simulation::WorldStepReport::seconds)
+      .def_readonly("bodies", &simulation::WorldStepReport::bodies)
+      .def_readonly("min_body_distance", &simulation::WorldStepReport::min_body_distance)
+      .def_readonly("body_contact_energy", &simulation::WorldStepReport::body_contact_energy)
+      .def("ok", &simulation::WorldStepReport::ok)
+      .def("__repr__", [](const simulation::WorldStepReport& r) {
         return fmt::format("<framesim.WorldStepReport step {} t={:g} {}: {}>", r.step, r.time,
                            r.accepted ? "accepted" : "rejected", r.solve.summary());
       });
@@ -89,19 +90,19 @@ void bind_world(py::module_& m) {
   py::class_<WorldHandle, std::shared_ptr<WorldHandle>>(
       m, "World",
       "Several bodies stepped together: one Newton solve on their stacked DOFs, with the barrier and friction "
-      "between their surfaces (C++ framesim::scene::World).")
-      .def(py::init([](std::shared_ptr<scene::WorldScene> s) {
+      "between their surfaces (C++ framesim::simulation::World).")
+      .def(py::init([](std::shared_ptr<scenefile::WorldScene> s) {
              if (!s)
                throw py::value_error("World: world scene is None");
              auto w = std::make_shared<WorldHandle>();
              w->scene = s;
              py::gil_scoped_release release;
-             std::vector<const scene::Precomputation*> pointers;
-             for (const scene::Scene& body : s->bodies) {
-               w->pre.push_back(std::make_shared<const scene::Precomputation>(scene::precompute_for_run(body)));
+             std::vector<const model::Precomputation*> pointers;
+             for (const scenefile::Scene& body : s->bodies) {
+               w->pre.push_back(std::make_shared<const model::Precomputation>(pipeline::precompute(body)));
                pointers.push_back(w->pre.back().get());
              }
-             w->world = std::make_unique<scene::World>(*s, pointers);
+             w->world = std::make_unique<simulation::World>(*s, pointers);
              return w;
            }),
            py::arg("world"), "Precomputes every body (as framesim run does) and builds the joint model.")
@@ -113,7 +114,7 @@ void bind_world(py::module_& m) {
           },
           "One implicit Euler step of every body together; the state is unchanged when the report is not ok().")
       .def_property_readonly("scene",
-                             [](const WorldHandle& w) { return std::const_pointer_cast<scene::WorldScene>(w.scene); })
+                             [](const WorldHandle& w) { return std::const_pointer_cast<scenefile::WorldScene>(w.scene); })
       .def_property_readonly("body_count", [](const WorldHandle& w) { return w.world->body_count(); })
       .def_property_readonly("body_names", [](const WorldHandle& w) { return w.scene->body_names; })
       .def("body", &body_of, py::arg("index"),

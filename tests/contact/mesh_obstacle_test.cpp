@@ -19,8 +19,8 @@
 #include "framesim/contact/mesh_obstacle.hpp"
 #include "framesim/contact/obstacle.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/image/mesh_primitives.hpp"
-#include "framesim/image/winding_number.hpp"
+#include "framesim/geometry/mesh_primitives.hpp"
+#include "framesim/geometry/winding_number.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim::contact {
@@ -58,7 +58,7 @@ double triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, con
   return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
 }
 
-double brute_force_distance(const image::TriangleMesh& mesh, const Eigen::Vector3d& p) {
+double brute_force_distance(const geometry::TriangleMesh& mesh, const Eigen::Vector3d& p) {
   double d = std::numeric_limits<double>::infinity();
   for (const auto& t : mesh.triangles)
     d = std::min(d, triangle_distance(p, mesh.vertices[static_cast<std::size_t>(t[0])],
@@ -92,14 +92,14 @@ void expect_input_error(const std::function<void()>& f, const std::string& text)
 
 /// Largest distance from the sphere of `radius` about the origin to `mesh` (vertices on the sphere): the faceting
 /// error r − min over triangles of the distance from the centre to the triangle.
-double faceting_error(const image::TriangleMesh& mesh, double radius) {
+double faceting_error(const geometry::TriangleMesh& mesh, double radius) {
   return radius - brute_force_distance(mesh, Eigen::Vector3d::Zero());
 }
 
 // ---------------------------------------------------------------------------------------------------------------
 
 TEST(MeshObstacle, GridCoversThePaddedBounds) {
-  const image::TriangleMesh mesh = image::box_surface(Eigen::Vector3d(-0.5, -0.2, 0), Eigen::Vector3d(0.5, 0.2, 1), 1);
+  const geometry::TriangleMesh mesh = geometry::box_surface(Eigen::Vector3d(-0.5, -0.2, 0), Eigen::Vector3d(0.5, 0.2, 1), 1);
   const MeshObstacle obstacle(mesh, 0.1);
   EXPECT_EQ(obstacle.kind(), ObstacleKind::MESH);
   EXPECT_DOUBLE_EQ(obstacle.cell(), 0.1);
@@ -111,14 +111,14 @@ TEST(MeshObstacle, GridCoversThePaddedBounds) {
   EXPECT_TRUE(((hi - Eigen::Vector3d(0.5, 0.2, 1)).array() >= 0.4 - 1e-12).all()) << hi.transpose();
   const MeshObstacle padded(mesh, 0.1, 0.35);
   EXPECT_EQ(padded.node_counts(), Eigen::Vector3i(18, 12, 18));
-  const image::TriangleMesh surface = obstacle.rest_surface(1.0);
+  const geometry::TriangleMesh surface = obstacle.rest_surface(1.0);
   EXPECT_EQ(surface.vertices, mesh.vertices);
   EXPECT_EQ(surface.triangles, mesh.triangles);
 }
 
 TEST(MeshObstacle, NodeValuesAreExactDistancesWithWindingNumberSigns) {
   // A non-convex closed mesh (the sign carried along rows must cross several regions) against brute force.
-  const image::TriangleMesh torus = image::torus(0.5, 0.2, 12, 6);
+  const geometry::TriangleMesh torus = geometry::torus(0.5, 0.2, 12, 6);
   const MeshObstacle obstacle(torus, 0.1, 0.3);
   int inside = 0;
   for_each_node(obstacle, [&](const Eigen::Vector3i& index) {
@@ -127,7 +127,7 @@ TEST(MeshObstacle, NodeValuesAreExactDistancesWithWindingNumberSigns) {
     const double value = obstacle.node_value(index);
     ASSERT_NEAR(std::abs(value), d, 1e-12) << "node " << index.transpose();
     if (d > 1e-9) {
-      ASSERT_EQ(value < 0.0, image::winding_number(torus, p) >= 0.5) << "node " << index.transpose();
+      ASSERT_EQ(value < 0.0, geometry::winding_number(torus, p) >= 0.5) << "node " << index.transpose();
     }
     inside += value < 0.0 ? 1 : 0;
     // The interpolant passes through the nodes.
@@ -139,13 +139,13 @@ TEST(MeshObstacle, NodeValuesAreExactDistancesWithWindingNumberSigns) {
 TEST(MeshObstacle, OpenMeshSignFollowsTheWindingNumber) {
   // A box without its top: no carried signs, every node asks the winding number (w ≈ 5/6 at the centre, falling
   // to ½ across the opening).
-  image::TriangleMesh open = image::box_surface(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5), 2);
+  geometry::TriangleMesh open = geometry::box_surface(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5), 2);
   open.triangles.resize(open.triangles.size() - open.triangles.size() / 6); // the +z face's triangles come last
-  ASSERT_GT(image::winding_number(open, Eigen::Vector3d::Zero()), 0.7);
+  ASSERT_GT(geometry::winding_number(open, Eigen::Vector3d::Zero()), 0.7);
   const MeshObstacle obstacle(open, 0.1);
   for_each_node(obstacle, [&](const Eigen::Vector3i& index) {
     const Eigen::Vector3d p = node_position(obstacle, index);
-    const double w = image::winding_number(open, p);
+    const double w = geometry::winding_number(open, p);
     if (std::abs(w - 0.5) > 0.05 && std::abs(obstacle.node_value(index)) > 1e-9) {
       ASSERT_EQ(obstacle.node_value(index) < 0.0, w >= 0.5) << "node " << index.transpose() << " w " << w;
     }
@@ -157,7 +157,7 @@ TEST(MeshObstacle, OpenMeshSignFollowsTheWindingNumber) {
 TEST(MeshObstacle, BoxMeshMatchesTheAnalyticBox) {
   const Eigen::Vector3d h(0.4, 0.3, 0.25);
   const BoxObstacle box(Eigen::Vector3d::Zero(), h);
-  const MeshObstacle obstacle(image::box_surface(-h, h, 3), 0.05);
+  const MeshObstacle obstacle(geometry::box_surface(-h, h, 3), 0.05);
   // The mesh is the box exactly, so the nodes carry the exact box SDF (up to round-off).
   for_each_node(obstacle, [&](const Eigen::Vector3i& index) {
     ASSERT_NEAR(obstacle.node_value(index), box.rest_distance(node_position(obstacle, index)).value, 1e-12);
@@ -205,7 +205,7 @@ TEST(MeshObstacle, BoxMeshMatchesTheAnalyticBox) {
 
 TEST(MeshObstacle, SphereMeshMatchesTheAnalyticSphereNearTheSurface) {
   const double r = 0.5;
-  const image::TriangleMesh mesh = image::icosphere(r, 3);
+  const geometry::TriangleMesh mesh = geometry::icosphere(r, 3);
   const SphereObstacle sphere(Eigen::Vector3d::Zero(), r);
   const MeshObstacle obstacle(mesh, 0.04);
   // Two error sources. Faceting: the mesh lies between the sphere and the sphere shrunk by `facets` (the largest
@@ -238,7 +238,7 @@ TEST(MeshObstacle, SphereMeshMatchesTheAnalyticSphereNearTheSurface) {
 }
 
 TEST(MeshObstacle, GradientAndHessianAreTheInterpolantsDerivatives) {
-  const image::TriangleMesh mesh = image::icosphere(0.5, 2);
+  const geometry::TriangleMesh mesh = geometry::icosphere(0.5, 2);
   const MeshObstacle obstacle(mesh, 0.06);
   const Eigen::Vector3d lo = obstacle.origin();
   const Eigen::Vector3d hi = lo + obstacle.cell() * (obstacle.node_counts() - Eigen::Vector3i::Ones()).cast<double>();
@@ -297,7 +297,7 @@ TEST(MeshObstacle, GradientAndHessianAreTheInterpolantsDerivatives) {
 }
 
 TEST(MeshObstacle, GradientIsContinuousAcrossCellFaces) {
-  const image::TriangleMesh mesh = image::icosphere(0.5, 2);
+  const geometry::TriangleMesh mesh = geometry::icosphere(0.5, 2);
   const MeshObstacle obstacle(mesh, 0.06);
   const Eigen::Vector3i n = obstacle.node_counts();
   // Across a face x = node plane the value and the gradient are continuous (C¹); only the Hessian may jump. With
@@ -322,7 +322,7 @@ TEST(MeshObstacle, GradientIsContinuousAcrossCellFaces) {
 }
 
 TEST(MeshObstacle, ExtensionOutsideTheGrid) {
-  const image::TriangleMesh mesh = image::icosphere(0.5, 2);
+  const geometry::TriangleMesh mesh = geometry::icosphere(0.5, 2);
   const MeshObstacle obstacle(mesh, 0.1);
   const Eigen::Vector3d lo = obstacle.origin();
   const Eigen::Vector3d hi = lo + obstacle.cell() * (obstacle.node_counts() - Eigen::Vector3i::Ones()).cast<double>();
@@ -341,7 +341,7 @@ TEST(MeshObstacle, ExtensionOutsideTheGrid) {
 }
 
 TEST(MeshObstacle, MovesWithItsMotion) {
-  MeshObstacle obstacle(image::icosphere(0.5, 2), 0.08);
+  MeshObstacle obstacle(geometry::icosphere(0.5, 2), 0.08);
   RigidMotion motion;
   motion.translation = Eigen::Vector3d(0.3, 0, -0.1);
   motion.axis = Eigen::Vector3d(0, 1, 1);
@@ -357,14 +357,14 @@ TEST(MeshObstacle, MovesWithItsMotion) {
     EXPECT_NEAR(moving.value, rest.value, 1e-12);
     EXPECT_LT((moving.gradient - motion.rotation(0.7) * rest.gradient).norm(), 1e-12);
   }
-  const image::TriangleMesh moved = obstacle.surface(2.0, 1.0);
+  const geometry::TriangleMesh moved = obstacle.surface(2.0, 1.0);
   EXPECT_LT((moved.vertices[0] - motion.apply(obstacle.rest_surface(1.0).vertices[0], 2.0)).norm(), 1e-14);
 }
 
 TEST(MeshObstacle, InvalidInputThrowsInputError) {
-  const image::TriangleMesh sphere = image::icosphere(1.0, 1);
-  expect_input_error([] { MeshObstacle(image::TriangleMesh{}, 0.1); }, "0 triangles");
-  image::TriangleMesh points_only;
+  const geometry::TriangleMesh sphere = geometry::icosphere(1.0, 1);
+  expect_input_error([] { MeshObstacle(geometry::TriangleMesh{}, 0.1); }, "0 triangles");
+  geometry::TriangleMesh points_only;
   points_only.vertices = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX()};
   expect_input_error([&] { MeshObstacle(points_only, 0.1); }, "0 triangles and 2 vertices");
   expect_input_error([&] { MeshObstacle(sphere, 0.0); }, "cell size 0 must be > 0");
@@ -372,10 +372,10 @@ TEST(MeshObstacle, InvalidInputThrowsInputError) {
   expect_input_error([&] { MeshObstacle(sphere, std::numeric_limits<double>::quiet_NaN()); }, "cell size");
   expect_input_error([&] { MeshObstacle(sphere, 0.1, 0.2); }, "padding 0.2 must be >= 3 cells");
   expect_input_error([&] { MeshObstacle(sphere, 1e-3); }, "exceeds the limit of 2^27");
-  image::TriangleMesh bad_index = sphere;
+  geometry::TriangleMesh bad_index = sphere;
   bad_index.triangles[3][1] = 1000;
   expect_input_error([&] { MeshObstacle(bad_index, 0.1); }, "triangle 3 has vertex index 1000");
-  image::TriangleMesh bad_vertex = sphere;
+  geometry::TriangleMesh bad_vertex = sphere;
   bad_vertex.vertices[2].x() = std::numeric_limits<double>::infinity();
   expect_input_error([&] { MeshObstacle(bad_vertex, 0.1); }, "vertex 2");
 }

@@ -19,7 +19,7 @@
 #include "framesim/contact/obstacle.hpp"
 #include "framesim/contact/signed_distance.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/image/mesh_topology.hpp"
+#include "framesim/geometry/mesh_topology.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim::contact {
@@ -77,9 +77,9 @@ void expect_input_error(const std::function<void()>& f, const std::string& text)
 /// The surface mesh is closed, outward (positive volume close to `volume`, within `relative` for faceting), and its
 /// vertices lie on the zero level set.
 void expect_surface(const Obstacle& obstacle, double volume, double relative) {
-  const image::TriangleMesh mesh = obstacle.rest_surface(1.0);
+  const geometry::TriangleMesh mesh = obstacle.rest_surface(1.0);
   ASSERT_GT(mesh.triangle_count(), 0u);
-  EXPECT_NEAR(image::signed_volume(mesh), volume, relative * volume);
+  EXPECT_NEAR(geometry::signed_volume(mesh), volume, relative * volume);
   for (const Eigen::Vector3d& v : mesh.vertices)
     EXPECT_NEAR(obstacle.rest_distance(v).value, 0.0, 1e-12) << v.transpose();
 }
@@ -113,7 +113,7 @@ TEST(Obstacle, PlaneValuesAndSurface) {
   expect_derivatives_match([&](const Eigen::Vector3d& x) { return tilted.rest_distance(x); },
                            Eigen::Vector3d(0.3, 0.2, -0.1));
 
-  const image::TriangleMesh patch = tilted.rest_surface(2.5);
+  const geometry::TriangleMesh patch = tilted.rest_surface(2.5);
   ASSERT_EQ(patch.triangle_count(), 2u);
   for (const Eigen::Vector3d& v : patch.vertices) {
     EXPECT_NEAR(tilted.rest_distance(v).value, 0.0, 1e-14);
@@ -371,8 +371,8 @@ TEST(Obstacle, MovingObstacleDistanceIsRestDistanceOfInverseMovedPoint) {
         EXPECT_LT((obstacle->displacement(x, t, t1) - (m.apply(p, t1) - m.apply(p, t))).norm(), 1e-13);
       }
       // The surface moves with the motion, vertex by vertex.
-      const image::TriangleMesh rest = obstacle->rest_surface(1.0);
-      const image::TriangleMesh moved = obstacle->surface(1.1, 1.0);
+      const geometry::TriangleMesh rest = obstacle->rest_surface(1.0);
+      const geometry::TriangleMesh moved = obstacle->surface(1.1, 1.0);
       ASSERT_EQ(moved.vertex_count(), rest.vertex_count());
       EXPECT_EQ(moved.triangles, rest.triangles);
       for (std::size_t v = 0; v < rest.vertex_count(); ++v)

@@ -27,7 +27,7 @@ double worst_chamfer_ratio(int n) {
 }
 
 TEST(DistanceDijkstra, EuclideanBlockIsWithinTheChamferBoundOfStraightLines) {
-  const image::VoxelGrid grid = grid_of({31, 31, 31}, Eigen::Vector3d::Constant(0.02));
+  const geometry::VoxelGrid grid = grid_of({31, 31, 31}, Eigen::Vector3d::Constant(0.02));
   const material::MaterialImage m = homogeneous_block(grid);
   const Seed seed{grid.index({15, 15, 15}), 0.0, 0};
   const DistanceField field = geodesic_distance(m, std::span(&seed, 1), Method::DIJKSTRA);
@@ -55,7 +55,7 @@ TEST(DistanceDijkstra, EuclideanBlockIsWithinTheChamferBoundOfStraightLines) {
 }
 
 TEST(DistanceDijkstra, AnisotropicSpacingIsHonoured) {
-  const image::VoxelGrid grid = grid_of({9, 9, 9}, {0.01, 0.03, 0.02});
+  const geometry::VoxelGrid grid = grid_of({9, 9, 9}, {0.01, 0.03, 0.02});
   const material::MaterialImage m = homogeneous_block(grid);
   const Seed seed{grid.index({4, 4, 4}), 0.0, 0};
   const DistanceField field = geodesic_distance(m, std::span(&seed, 1), Method::DIJKSTRA);

@@ -45,7 +45,7 @@ TEST(DistanceEikonalUpdate, DropsANeighbourThatIsNotUpwind) {
 /// Largest relative error |d − r| / r of fast marching from the centre voxel of an n³ unit cube, over voxels at
 /// least 0.25 m from it (the point source's own first-order error dominates closer in).
 double fast_marching_error(int n) {
-  const image::VoxelGrid grid = grid_of(Eigen::Vector3i::Constant(n), Eigen::Vector3d::Constant(1.0 / n));
+  const geometry::VoxelGrid grid = grid_of(Eigen::Vector3i::Constant(n), Eigen::Vector3d::Constant(1.0 / n));
   const material::MaterialImage m = homogeneous_block(grid);
   const Seed seed{grid.index(Eigen::Vector3i::Constant(n / 2)), 0.0, 0};
   const DistanceField field = geodesic_distance(m, std::span(&seed, 1), Method::FAST_MARCHING);
@@ -76,7 +76,7 @@ TEST(DistanceFastMarching, EuclideanErrorIsBoundedAndFallsAsTheGridRefines) {
 
 TEST(DistanceFastMarching, IsExactAlongAxesForAPlaneSource) {
   // A face seed gives a plane wave: exact d = x in any spacing.
-  const image::VoxelGrid grid = grid_of({12, 5, 4}, {0.01, 0.02, 0.03});
+  const geometry::VoxelGrid grid = grid_of({12, 5, 4}, {0.01, 0.02, 0.03});
   const material::MaterialImage m = homogeneous_block(grid);
   std::vector<Seed> seeds;
   for (int k = 0; k < 4; ++k)

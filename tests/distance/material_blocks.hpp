@@ -7,8 +7,8 @@
 namespace framesim::testing {
 
 /// A grid of `dims` voxels of size `spacing` (metres) at the origin.
-inline image::VoxelGrid grid_of(const Eigen::Vector3i& dims, const Eigen::Vector3d& spacing = Eigen::Vector3d::Ones()) {
-  image::VoxelGrid grid;
+inline geometry::VoxelGrid grid_of(const Eigen::Vector3i& dims, const Eigen::Vector3d& spacing = Eigen::Vector3d::Ones()) {
+  geometry::VoxelGrid grid;
   grid.dims = dims;
   grid.spacing = spacing;
   return grid;
@@ -16,7 +16,7 @@ inline image::VoxelGrid grid_of(const Eigen::Vector3i& dims, const Eigen::Vector
 
 /// A material image on `grid` where voxel (i, j, k) is inside with Young's modulus E(i, j, k) pascals when
 /// E > 0 and outside when E(i, j, k) == 0. Inside voxels get ν = 0.3, ρ = 1000 kg/m³, label 0.
-inline material::MaterialImage material_of(const image::VoxelGrid& grid,
+inline material::MaterialImage material_of(const geometry::VoxelGrid& grid,
                                            const std::function<double(const Eigen::Vector3i&)>& youngs_modulus) {
   material::MaterialImage m = material::MaterialImage::empty(grid);
   m.label_names = {"material"};
@@ -35,7 +35,7 @@ inline material::MaterialImage material_of(const image::VoxelGrid& grid,
 }
 
 /// A homogeneous block filling the whole grid.
-inline material::MaterialImage homogeneous_block(const image::VoxelGrid& grid, double youngs_modulus = 1e6) {
+inline material::MaterialImage homogeneous_block(const geometry::VoxelGrid& grid, double youngs_modulus = 1e6) {
   return material_of(grid, [=](const Eigen::Vector3i&) { return youngs_modulus; });
 }
 

@@ -44,7 +44,7 @@ TEST_P(PropagatorMethods, BarComplianceFromAFaceIsTheAnalyticIntegral) {
   // Anisotropic spacing: only h_x enters the distance along the bar.
   const Eigen::Vector3d spacing(0.01, 0.004, 0.007);
   for (const int cross : {1, 2}) {
-    const image::VoxelGrid grid = grid_of({60, cross, cross}, spacing);
+    const geometry::VoxelGrid grid = grid_of({60, cross, cross}, spacing);
     const material::MaterialImage m =
         material_of(grid, [](const Eigen::Vector3i& c) { return bar_modulus(c.x() + 0.5); });
     std::vector<Seed> seeds;
@@ -63,7 +63,7 @@ TEST_P(PropagatorMethods, BarComplianceFromAFaceIsTheAnalyticIntegral) {
 }
 
 TEST_P(PropagatorMethods, VoronoiLabelsFollowTheNearerSeed) {
-  const image::VoxelGrid grid = grid_of({24, 12, 10}, {0.01, 0.012, 0.009});
+  const geometry::VoxelGrid grid = grid_of({24, 12, 10}, {0.01, 0.012, 0.009});
   // Two materials so the cells are not simply the bisector plane.
   const material::MaterialImage m = material_of(grid, [](const Eigen::Vector3i& c) { return c.x() < 10 ? 1e6 : 2e5; });
   const Slowness s = slowness(m, Metric::COMPLIANCE);
@@ -96,7 +96,7 @@ TEST_P(PropagatorMethods, VoronoiLabelsFollowTheNearerSeed) {
 }
 
 TEST_P(PropagatorMethods, MaxDistanceLeavesFarVoxelsUnreached) {
-  const image::VoxelGrid grid = grid_of({20, 20, 20}, Eigen::Vector3d::Constant(0.1));
+  const geometry::VoxelGrid grid = grid_of({20, 20, 20}, Eigen::Vector3d::Constant(0.1));
   const material::MaterialImage m = homogeneous_block(grid);
   const Slowness s = slowness(m, Metric::EUCLIDEAN);
   const Seed seed{grid.index({10, 10, 10}), 0.0, 3};
@@ -121,7 +121,7 @@ TEST_P(PropagatorMethods, MaxDistanceLeavesFarVoxelsUnreached) {
 }
 
 TEST_P(PropagatorMethods, RunAfterRunEqualsAFreshPropagator) {
-  const image::VoxelGrid grid = grid_of({16, 14, 12}, {0.01, 0.02, 0.015});
+  const geometry::VoxelGrid grid = grid_of({16, 14, 12}, {0.01, 0.02, 0.015});
   const material::MaterialImage m = material_of(grid, [](const Eigen::Vector3i& c) { return c.y() < 7 ? 1e5 : 3e6; });
   const Slowness s = slowness(m, Metric::COMPLIANCE);
   Propagator reused(grid, s.values, GetParam());
@@ -139,7 +139,7 @@ TEST_P(PropagatorMethods, RunAfterRunEqualsAFreshPropagator) {
 }
 
 TEST_P(PropagatorMethods, ExtendEqualsAFreshRunWithAllSeeds) {
-  const image::VoxelGrid grid = grid_of({18, 16, 14}, {0.01, 0.011, 0.013});
+  const geometry::VoxelGrid grid = grid_of({18, 16, 14}, {0.01, 0.011, 0.013});
   const material::MaterialImage m =
       material_of(grid, [](const Eigen::Vector3i& c) { return c.x() + c.z() < 14 ? 1e6 : 5e4; });
   const Slowness s = slowness(m, Metric::COMPLIANCE);
@@ -174,7 +174,7 @@ TEST_P(PropagatorMethods, ExtendEqualsAFreshRunWithAllSeeds) {
 
 TEST_P(PropagatorMethods, PathsGoAroundAGapAndNeverEnterOutsideVoxels) {
   // A U-shaped plate: a slot x in [12, 18), y in [0, 22) is cut out of a 30x30x3 block.
-  const image::VoxelGrid grid = grid_of({30, 30, 3}, Eigen::Vector3d::Constant(0.01));
+  const geometry::VoxelGrid grid = grid_of({30, 30, 3}, Eigen::Vector3d::Constant(0.01));
   auto in_slot = [](const Eigen::Vector3i& c) { return c.x() >= 12 && c.x() < 18 && c.y() < 22; };
   const material::MaterialImage m = material_of(grid, [&](const Eigen::Vector3i& c) { return in_slot(c) ? 0.0 : 1e6; });
   const Seed seed{grid.index({5, 2, 1}), 0.0, 0};
@@ -204,7 +204,7 @@ TEST_P(PropagatorMethods, PathsGoAroundAGapAndNeverEnterOutsideVoxels) {
 }
 
 TEST_P(PropagatorMethods, SeedsOnOutsideVoxelsAreIgnored) {
-  const image::VoxelGrid grid = grid_of({8, 8, 8});
+  const geometry::VoxelGrid grid = grid_of({8, 8, 8});
   const material::MaterialImage m = material_of(grid, [](const Eigen::Vector3i& c) { return c.x() < 4 ? 1.0 : 0.0; });
   const Slowness s = slowness(m, Metric::EUCLIDEAN);
   const Seed inside{grid.index({1, 1, 1}), 0.0, 0};
@@ -220,7 +220,7 @@ TEST_P(PropagatorMethods, SeedsOnOutsideVoxelsAreIgnored) {
 }
 
 TEST_P(PropagatorMethods, SmallestSeedDistanceWinsOnASharedVoxel) {
-  const image::VoxelGrid grid = grid_of({5, 1, 1});
+  const geometry::VoxelGrid grid = grid_of({5, 1, 1});
   const material::MaterialImage m = homogeneous_block(grid);
   const Slowness s = slowness(m, Metric::EUCLIDEAN);
   const std::vector<Seed> seeds{{2, 3.0, 0}, {2, 1.0, 1}, {2, 2.0, 2}};

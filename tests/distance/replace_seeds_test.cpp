@@ -12,7 +12,7 @@ using framesim::testing::grid_of;
 using framesim::testing::material_of;
 
 TEST(PropagatorReplaceSeeds, EqualsAFreshRunWithTheNewSeedSet) {
-  const image::VoxelGrid grid = grid_of({20, 18, 16}, {0.01, 0.012, 0.011});
+  const geometry::VoxelGrid grid = grid_of({20, 18, 16}, {0.01, 0.012, 0.011});
   // Two materials and a hole, so cells and paths are irregular.
   const material::MaterialImage m = material_of(grid, [](const Eigen::Vector3i& c) {
     if (c.x() > 8 && c.x() < 12 && c.y() < 12)
@@ -48,7 +48,7 @@ TEST(PropagatorReplaceSeeds, EqualsAFreshRunWithTheNewSeedSet) {
 }
 
 TEST(PropagatorReplaceSeeds, RefusesFastMarching) {
-  const image::VoxelGrid grid = grid_of({4, 4, 4});
+  const geometry::VoxelGrid grid = grid_of({4, 4, 4});
   const material::MaterialImage m = material_of(grid, [](const Eigen::Vector3i&) { return 1.0; });
   const Slowness s = slowness(m, Metric::EUCLIDEAN);
   Propagator p(grid, s.values, Method::FAST_MARCHING);

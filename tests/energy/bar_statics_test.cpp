@@ -20,9 +20,9 @@
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -85,10 +85,10 @@ BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double ri
   material::MaterialImage m = testing::bar(NX, 1, 1, H, segment_E, segment_label);
   for (double& nu : m.poisson_ratio)
     nu = 0.0;
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, NX - 1)};
-  shape::ShapeFunctionOptions shape_options;
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, NX - 1)};
+  shape_functions::ShapeFunctionOptions shape_options;
   shape_options.rigid_regions = rigid_regions;
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, shape_options);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, shape_options);
   quadrature::SampleOptions sample_options;
   sample_options.mode = mode;
   sample_options.gradients = gradients;

@@ -18,8 +18,8 @@
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/sampling/frame_placement.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/placement/frame_placement.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
 
 namespace framesim {
@@ -43,7 +43,7 @@ struct Tip {
 Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integration,
                kinematics::FrameType type = kinematics::FrameType::AFFINE) {
   const int nx = static_cast<int>(std::lround(LENGTH / H)) + 1, ny = static_cast<int>(std::lround(WIDTH / H));
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {nx, ny, ny};
   grid.spacing = Eigen::Vector3d::Constant(H);
   grid.origin = Eigen::Vector3d(-H, -0.5 * WIDTH, -0.5 * WIDTH);
@@ -55,13 +55,13 @@ Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integra
     m.density[v] = 1000.0;
     m.label[v] = 0;
   }
-  sampling::FrameSource root;
-  root.kind = sampling::FrameSource::Kind::REGION;
+  placement::FrameSource root;
+  root.kind = placement::FrameSource::Kind::REGION;
   root.box = Eigen::AlignedBox3d(Eigen::Vector3d(-H, -1.0, -1.0), Eigen::Vector3d(0.0, 1.0, 1.0));
-  sampling::PlacementOptions placement;
+  placement::PlacementOptions placement;
   placement.count = frame_count - 1;
-  const sampling::FramePlacement frames = sampling::place_frames(m, std::span(&root, 1), placement);
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames.frames, {});
+  const placement::FramePlacement frames = placement::place_frames(m, std::span(&root, 1), placement);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames.frames, {});
   quadrature::SampleOptions so;
   so.mode = mode;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, so);
@@ -99,7 +99,7 @@ Tip cantilever(int frame_count, quadrature::SampleMode mode, bool moment_integra
 
 TEST(EnergyCantilever, QuadraticFramesWithVoxelSamplesMatchTimoshenko) {
   // The default configuration (docs/design/004-locking-study.md, 2026-12-16): quadratic frames, Voronoi weights in
-  // which the clamp's region frame reaches two voxels into the beam (shape::region_transition_weights), voxel
+  // which the clamp's region frame reaches two voxels into the beam (shape_functions::region_transition_weights), voxel
   // samples with smoothed gradients and one point each. Measured MEASURED.
   EXPECT_NEAR(timoshenko(), 1.28e-3, 1e-9);
   const double reference = timoshenko(LENGTH - 0.5 * H);

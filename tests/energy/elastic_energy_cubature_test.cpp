@@ -15,9 +15,9 @@
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim {
@@ -176,13 +176,13 @@ TEST(EnergyCubature, PiecewiseStiffBarMatchesTheContinuum) {
   material::MaterialImage m = testing::bar(NX, 1, 1, H, E_of, label_of);
   for (double& nu : m.poisson_ratio)
     nu = 0.0;
-  std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, NX - 1)};
-  for (sampling::Frame& f : frames)
-    f.source = sampling::FrameSource::Kind::REGION;
-  shape::ShapeFunctionOptions sfo;
+  std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, NX - 1)};
+  for (placement::Frame& f : frames)
+    f.source = placement::FrameSource::Kind::REGION;
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.hessians = true;
   sfo.rigid_regions = true;
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, sfo);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, sfo);
   double compliance = 0.0; // ∫ dx/E between the inner faces of the two end columns
   for (int j = 1; j + 1 < NX; ++j)
     compliance += H / E_of(j);

@@ -335,7 +335,7 @@ struct SumProblem {
     kinematics::PointInfluences point;
     point.rest_position = Eigen::Vector3d(0.3 + 0.1 * static_cast<double>(pair), 0.6, 0.45);
     for (const std::int32_t f : {uncoupled[pair].first, uncoupled[pair].second}) {
-      shape::Influence inf;
+      shape_functions::Influence inf;
       inf.frame = f;
       inf.weight = 0.5;
       point.influences.push_back(inf);

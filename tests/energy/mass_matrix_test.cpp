@@ -8,8 +8,8 @@
 
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/mass_points.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim {
@@ -19,14 +19,14 @@ using kinematics::FrameType;
 
 struct MassScene {
   testing::RandomScene scene;
-  shape::ShapeFunctions sf;
+  shape_functions::ShapeFunctions sf;
   energy::MassPoints points;
 };
 
 MassScene mass_scene(std::uint64_t seed) {
   MassScene s;
   s.scene = testing::random_scene(seed, 10, 5);
-  s.sf = shape::build_shape_functions(s.scene.material, s.scene.frames, {});
+  s.sf = shape_functions::build_shape_functions(s.scene.material, s.scene.frames, {});
   s.points = energy::mass_points(s.scene.material, s.sf);
   return s;
 }

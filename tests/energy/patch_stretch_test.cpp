@@ -20,8 +20,8 @@
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/sampling/frame_placement.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/placement/frame_placement.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
 
 namespace framesim {
@@ -43,7 +43,7 @@ struct PatchResult {
 ///                     true: both region frames follow the global affine stretch u = ε (x − X0) e_x (t and A)
 PatchResult patch(int automatic_frames, quadrature::SampleMode mode, quadrature::GradientMode gradients,
                   bool affine_ends = false) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {NX, NY, NZ};
   grid.spacing = Eigen::Vector3d::Constant(H);
   material::MaterialImage m = material::MaterialImage::empty(grid);
@@ -54,15 +54,15 @@ PatchResult patch(int automatic_frames, quadrature::SampleMode mode, quadrature:
     m.density[v] = 1000.0;
     m.label[v] = 0;
   }
-  std::vector<sampling::FrameSource> user(2);
+  std::vector<placement::FrameSource> user(2);
   for (auto& u : user)
-    u.kind = sampling::FrameSource::Kind::REGION;
+    u.kind = placement::FrameSource::Kind::REGION;
   user[0].box = Eigen::AlignedBox3d(Eigen::Vector3d(-1.0, -1.0, -1.0), Eigen::Vector3d(X0, 1.0, 1.0));
   user[1].box = Eigen::AlignedBox3d(Eigen::Vector3d(X1, -1.0, -1.0), Eigen::Vector3d(1.0, 1.0, 1.0));
-  sampling::PlacementOptions placement;
+  placement::PlacementOptions placement;
   placement.count = automatic_frames;
-  const sampling::FramePlacement frames = sampling::place_frames(m, user, placement);
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames.frames, {});
+  const placement::FramePlacement frames = placement::place_frames(m, user, placement);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames.frames, {});
   quadrature::SampleOptions so;
   so.mode = mode;
   so.gradients = gradients;

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "fem/fem_cantilever.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim {
 namespace {
@@ -28,9 +29,9 @@ TEST(FemCalculix, CantileverAgreesWithCalculixC3D20) {
   for (const double nu : {0.0, 0.3}) {
     nlohmann::json doc = testing::cantilever_scene(0.1, nu);
     doc["model"] = {{"kind", "fem"}, {"subdivision", 1}, {"gauss_points", 3}};
-    const scene::Scene scene = scene::parse_scene(doc.dump(), "fem_calculix.json");
-    const scene::Precomputation pre = scene::precompute(scene, /*frames=*/false);
-    scene::Simulation sim(scene, pre);
+    const scenefile::Scene scene = scenefile::parse_scene(doc.dump(), "fem_calculix.json");
+    const model::Precomputation pre = pipeline::precompute(scene, /*frames=*/false);
+    simulation::Simulation sim(scene, pre);
     const Eigen::VectorXd rest = sim.q();
     // Nodal loads: −∂(load potential)/∂x at rest (the loads are linear, so this is the load vector).
     const Eigen::VectorXd f = -(sim.total_energy().gradient(rest) - sim.elastic().gradient(rest));

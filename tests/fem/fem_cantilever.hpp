@@ -5,9 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::testing {
 
@@ -55,17 +56,17 @@ struct CantileverResult {
 inline CantileverResult solve_fem_cantilever(double voxel, int subdivision, double nu, int gauss = 3) {
   nlohmann::json doc = cantilever_scene(voxel, nu);
   doc["model"] = {{"kind", "fem"}, {"subdivision", subdivision}, {"gauss_points", gauss}};
-  const scene::Scene scene = scene::parse_scene(doc.dump(), "fem_cantilever.json");
-  const scene::Precomputation pre = scene::precompute(scene, /*frames=*/false);
-  scene::Simulation sim(scene, pre);
-  const scene::StepReport report = sim.step();
+  const scenefile::Scene scene = scenefile::parse_scene(doc.dump(), "fem_cantilever.json");
+  const model::Precomputation pre = pipeline::precompute(scene, /*frames=*/false);
+  simulation::Simulation sim(scene, pre);
+  const simulation::StepReport report = sim.step();
   CantileverResult r;
   r.converged = report.ok();
   r.dofs = static_cast<long>(sim.dof_count());
   const kinematics::PointInfluences tip =
       sim.point_influences(Eigen::Vector3d(CANTILEVER_LENGTH, CANTILEVER_SIDE / 2, CANTILEVER_SIDE / 2), "tip");
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
-  for (const shape::Influence& i : tip.influences)
+  for (const shape_functions::Influence& i : tip.influences)
     x += i.weight * sim.q().segment<3>(3 * static_cast<Eigen::Index>(i.frame));
   r.tip_deflection = -(x - tip.rest_position).z();
   r.timoshenko = timoshenko_tip_deflection(nu);

@@ -19,7 +19,7 @@ using fem::HEX20_NODES;
 material::MaterialImage image_of(const Eigen::Vector3i& dims, const std::function<bool(int, int, int)>& inside,
                                  const Eigen::Vector3d& h = Eigen::Vector3d(0.1, 0.2, 0.15),
                                  const Eigen::Vector3d& o = Eigen::Vector3d(-0.3, 0.5, 1.0)) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = dims;
   grid.spacing = h;
   grid.origin = o;
@@ -44,14 +44,14 @@ material::MaterialImage l_shape() {
 }
 
 // Σ_a N_a x_a and Σ_a x_a ∇N_aᵀ for the influences of a point.
-void expect_linear_precision(const fem::HexMesh& mesh, const std::vector<shape::Influence>& influences,
+void expect_linear_precision(const fem::HexMesh& mesh, const std::vector<shape_functions::Influence>& influences,
                              const Eigen::Vector3d& position) {
   ASSERT_EQ(influences.size(), static_cast<std::size_t>(HEX20_NODES));
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   Eigen::Matrix3d grad_x = Eigen::Matrix3d::Zero();
   double sum_n = 0.0;
   Eigen::Vector3d sum_grad = Eigen::Vector3d::Zero();
-  for (const shape::Influence& f : influences) {
+  for (const shape_functions::Influence& f : influences) {
     const Eigen::Vector3d& node = mesh.nodes[static_cast<std::size_t>(f.frame)];
     x += f.weight * node;
     grad_x += node * f.gradient.transpose();
@@ -140,8 +140,8 @@ TEST(FemDiscretization, MassPointsIntegrateTheMass) {
 Eigen::MatrixXd element_mass_matrix(const fem::HexMesh& mesh, const energy::MassPoints& points) {
   Eigen::MatrixXd mass = Eigen::MatrixXd::Zero(mesh.node_count(), mesh.node_count());
   for (std::size_t i = 0; i < points.size(); ++i)
-    for (const shape::Influence& a : points.points[i].influences)
-      for (const shape::Influence& b : points.points[i].influences)
+    for (const shape_functions::Influence& a : points.points[i].influences)
+      for (const shape_functions::Influence& b : points.points[i].influences)
         mass(a.frame, b.frame) += points.masses[i] * a.weight * b.weight;
   return mass;
 }
@@ -183,7 +183,7 @@ TEST(FemDiscretization, PointInfluencesAtLocatedPoints) {
 Eigen::VectorXd unit_traction_loads(const fem::HexMesh& mesh, const fem::FacePoints& faces) {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(mesh.node_count());
   for (std::size_t g = 0; g < faces.points.size(); ++g)
-    for (const shape::Influence& a : faces.points[g].influences)
+    for (const shape_functions::Influence& a : faces.points[g].influences)
       f[a.frame] += faces.areas[g] * a.weight;
   return f;
 }

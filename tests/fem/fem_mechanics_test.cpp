@@ -16,11 +16,12 @@
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/newton.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/pipeline/precompute.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim {
@@ -178,14 +179,14 @@ nlohmann::json fem_block_scene() {
 }
 
 struct Built {
-  scene::Scene scene;
-  scene::Precomputation pre;
+  scenefile::Scene scene;
+  model::Precomputation pre;
 };
 
 std::unique_ptr<Built> build(const nlohmann::json& doc) {
   auto b = std::make_unique<Built>();
-  b->scene = scene::parse_scene(doc.dump(), "fem_test.json");
-  b->pre = scene::precompute(b->scene, /*frames=*/false);
+  b->scene = scenefile::parse_scene(doc.dump(), "fem_test.json");
+  b->pre = pipeline::precompute(b->scene, /*frames=*/false);
   return b;
 }
 
@@ -202,12 +203,12 @@ TEST(FemScene, RigidMotionOfBothEndsIsReproducedExactly) {
   doc["boundary_conditions"] = {left, right};
   doc["analysis"] = {{"steps", 3}};
   const auto b = build(doc);
-  scene::Simulation sim(b->scene, b->pre);
+  simulation::Simulation sim(b->scene, b->pre);
   ASSERT_TRUE(sim.is_fem());
   EXPECT_EQ(sim.frame_type(), NODE);
   for (int s = 0; s < 3; ++s)
     ASSERT_TRUE(sim.step().ok());
-  const scene::BoundaryConditionSpec& bc = b->scene.simulation.boundary_conditions[0];
+  const scenefile::BoundaryConditionSpec& bc = b->scene.simulation.boundary_conditions[0];
   double worst = 0.0;
   const auto x = sim.q();
   for (std::size_t a = 0; a < sim.frame_rest_positions().size(); ++a)
@@ -224,14 +225,14 @@ TEST(FemScene, GravityOnAClampedBlockBalancesTheReaction) {
   doc["loads"] = {{{"type", "gravity"}, {"acceleration", {0.0, 0.0, -9.81}}}};
   doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", {{"min", {0, 0, 0}}, {"max", {0.05, 0.1, 0.1}}}}}};
   const auto b = build(doc);
-  scene::Simulation sim(b->scene, b->pre);
+  simulation::Simulation sim(b->scene, b->pre);
   const Eigen::VectorXd rest = sim.q();
   const Eigen::VectorXd g = sim.total_energy().gradient(rest) - sim.elastic().gradient(rest);
   double fz = 0.0;
   for (Eigen::Index a = 0; a < g.size() / 3; ++a)
     fz -= g[3 * a + 2];
   EXPECT_NEAR(fz, -9.81 * 1000.0 * 0.4 * 0.1 * 0.1, 1e-9);
-  const scene::StepReport report = sim.step();
+  const simulation::StepReport report = sim.step();
   ASSERT_TRUE(report.ok()) << report.solve.summary();
   EXPECT_LT(sim.q()[3 * 0 + 2], 1e-12); // something sagged and nothing went up at a clamped node
 }
@@ -249,7 +250,7 @@ TEST(FemScene, TractionOnAFlatRegionAtAnInexactCoordinateLoadsTheFace) {
                "traction": [0, 0, -40]}]
   })");
   const auto b = build(doc);
-  scene::Simulation sim(b->scene, b->pre);
+  simulation::Simulation sim(b->scene, b->pre);
   const Eigen::VectorXd rest = sim.q();
   const Eigen::VectorXd g = sim.total_energy().gradient(rest) - sim.elastic().gradient(rest);
   double fz = 0.0;
@@ -263,7 +264,7 @@ TEST(FemScene, LumpedMassIsRejectedWithTheKey) {
   doc["analysis"] = {{"type", "dynamic"}, {"time_step", 0.01}, {"mass", "lumped"}};
   const auto b = build(doc);
   try {
-    scene::Simulation sim(b->scene, b->pre);
+    simulation::Simulation sim(b->scene, b->pre);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/analysis/mass"), std::string::npos) << e.what();
@@ -273,9 +274,9 @@ TEST(FemScene, LumpedMassIsRejectedWithTheKey) {
 TEST(FemScene, SubdivisionKeyNeedsTheFemKind) {
   nlohmann::json doc = fem_block_scene();
   doc["model"] = {{"subdivision", 2}};
-  EXPECT_THROW(scene::parse_scene(doc.dump(), "fem_test.json"), InputError);
+  EXPECT_THROW(scenefile::parse_scene(doc.dump(), "fem_test.json"), InputError);
   doc["model"] = {{"kind", "fem"}, {"subdivision", 5}};
-  EXPECT_THROW(scene::parse_scene(doc.dump(), "fem_test.json"), InputError);
+  EXPECT_THROW(scenefile::parse_scene(doc.dump(), "fem_test.json"), InputError);
 }
 
 } // namespace

@@ -18,7 +18,7 @@ using fem::HEX20_NODES;
 material::MaterialImage image_of(const Eigen::Vector3i& dims, const std::function<bool(int, int, int)>& inside,
                                  const Eigen::Vector3d& h = Eigen::Vector3d(0.1, 0.2, 0.15),
                                  const Eigen::Vector3d& o = Eigen::Vector3d(-0.3, 0.5, 1.0)) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = dims;
   grid.spacing = h;
   grid.origin = o;

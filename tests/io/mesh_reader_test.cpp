@@ -12,9 +12,9 @@
 #include <string>
 
 #include "framesim/core/error.hpp"
-#include "framesim/image/mesh_topology.hpp"
+#include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/io/mesh_reader.hpp"
-#include "image/mesh_test_shapes.hpp"
+#include "geometry/mesh_test_shapes.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::io {
@@ -37,7 +37,7 @@ void expect_input_error(const std::filesystem::path& path, const std::string& wh
 
 /// Same triangles corner by corner (assimp keeps the triangle order and each triangle's corner order; it may
 /// renumber the vertices). `tolerance` absolute, metres.
-void expect_same_triangles(const image::TriangleMesh& a, const image::TriangleMesh& b, double tolerance) {
+void expect_same_triangles(const geometry::TriangleMesh& a, const geometry::TriangleMesh& b, double tolerance) {
   ASSERT_EQ(a.triangle_count(), b.triangle_count());
   double worst = 0.0;
   for (std::size_t t = 0; t < a.triangle_count(); ++t)
@@ -51,24 +51,24 @@ void expect_same_triangles(const image::TriangleMesh& a, const image::TriangleMe
 
 TEST(MeshReader, ObjRoundTripKeepsTrianglesAndTopology) {
   const auto dir = fresh_temp_dir();
-  const image::TriangleMesh torus = image::testing::torus(1.5, 0.4, 24, 12, {0.1, -0.2, 0.3});
+  const geometry::TriangleMesh torus = geometry::testing::torus(1.5, 0.4, 24, 12, {0.1, -0.2, 0.3});
   write_obj(torus, dir / "torus.obj");
-  const image::TriangleMesh back = read_mesh(dir / "torus.obj");
+  const geometry::TriangleMesh back = read_mesh(dir / "torus.obj");
   // assimp stores float: the round trip is exact to float precision (|x| < 2: 2^-23·2 ≈ 2.4e-7).
   expect_same_triangles(torus, back, 2.5e-7);
   EXPECT_EQ(back.vertex_count(), torus.vertex_count()); // JoinIdenticalVertices keeps the sharing
-  EXPECT_TRUE(image::analyse_topology(back).oriented());
+  EXPECT_TRUE(geometry::analyse_topology(back).oriented());
 
-  write_obj(torus, dir / "torus_normals.OBJ", image::vertex_normals(torus));
+  write_obj(torus, dir / "torus_normals.OBJ", geometry::vertex_normals(torus));
   expect_same_triangles(torus, read_mesh(dir / "torus_normals.OBJ"), 2.5e-7);
 }
 
 TEST(MeshReader, BinaryStlRoundTripIsFloatExactAndWeldsToTheClosedMesh) {
   const auto dir = fresh_temp_dir();
-  const image::TriangleMesh sphere = image::testing::icosphere(0.7, 2, {1.0, 2.0, 3.0});
+  const geometry::TriangleMesh sphere = geometry::testing::icosphere(0.7, 2, {1.0, 2.0, 3.0});
   write_stl(sphere, dir / "sphere.stl");
   EXPECT_EQ(std::filesystem::file_size(dir / "sphere.stl"), 84 + 50 * sphere.triangle_count());
-  const image::TriangleMesh back = read_mesh(dir / "sphere.stl");
+  const geometry::TriangleMesh back = read_mesh(dir / "sphere.stl");
   ASSERT_EQ(back.triangle_count(), sphere.triangle_count());
   for (std::size_t t = 0; t < back.triangle_count(); ++t)
     for (std::size_t k = 0; k < 3; ++k) {
@@ -80,28 +80,28 @@ TEST(MeshReader, BinaryStlRoundTripIsFloatExactAndWeldsToTheClosedMesh) {
         EXPECT_LE(std::abs(got[d] - exact[d]), 0x1p-24 * std::abs(exact[d])) << "triangle " << t << " corner " << k;
       }
     }
-  EXPECT_TRUE(image::analyse_topology(image::weld_vertices(back, 0.0)).oriented());
+  EXPECT_TRUE(geometry::analyse_topology(geometry::weld_vertices(back, 0.0)).oriented());
 }
 
 TEST(MeshReader, AsciiStlAndPlyAndQuadsAreRead) {
   const auto dir = fresh_temp_dir();
   const std::string facet = "facet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
                             "endfacet\n";
-  const image::TriangleMesh stl = read_mesh(write_file(dir / "one.stl", "solid one\n" + facet + "endsolid one\n"));
+  const geometry::TriangleMesh stl = read_mesh(write_file(dir / "one.stl", "solid one\n" + facet + "endsolid one\n"));
   EXPECT_EQ(stl.triangle_count(), 1U);
 
   const std::string ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
                           "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
                           "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  const image::TriangleMesh tet = read_mesh(write_file(dir / "tet.ply", ply));
+  const geometry::TriangleMesh tet = read_mesh(write_file(dir / "tet.ply", ply));
   EXPECT_EQ(tet.triangle_count(), 4U);
-  EXPECT_NEAR(std::abs(image::signed_volume(tet)), 1.0 / 6.0, 1e-7);
+  EXPECT_NEAR(std::abs(geometry::signed_volume(tet)), 1.0 / 6.0, 1e-7);
 
   // A quad is triangulated; a line element next to it is ignored.
-  const image::TriangleMesh quad =
+  const geometry::TriangleMesh quad =
       read_mesh(write_file(dir / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nl 1 3\n"));
   EXPECT_EQ(quad.triangle_count(), 2U);
-  EXPECT_NEAR(image::surface_area(quad), 1.0, 1e-7);
+  EXPECT_NEAR(geometry::surface_area(quad), 1.0, 1e-7);
 }
 
 TEST(MeshReader, MalformedFilesFailWithTheirName) {
@@ -125,7 +125,7 @@ TEST(MeshReader, MalformedFilesFailWithTheirName) {
                      "\"end_header\"");
 
   // Truncated binary STL: a valid file cut in the middle of its second triangle, and one cut in the header.
-  const image::TriangleMesh c = image::testing::cube({0, 0, 0}, {1, 1, 1});
+  const geometry::TriangleMesh c = geometry::testing::cube({0, 0, 0}, {1, 1, 1});
   write_stl(c, dir / "whole.stl");
   std::ifstream in(dir / "whole.stl", std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -155,7 +155,7 @@ TEST(MeshReader, BinaryPlyInBothByteOrders) {
     ply += '\x04'; // one quad
     for (const std::int32_t i : {0, 1, 2, 3})
       put(&i, 4);
-    const image::TriangleMesh quad = read_mesh(write_file(dir / (big ? "big.ply" : "little.ply"), ply));
+    const geometry::TriangleMesh quad = read_mesh(write_file(dir / (big ? "big.ply" : "little.ply"), ply));
     ASSERT_EQ(quad.vertex_count(), 4u) << big;
     ASSERT_EQ(quad.triangle_count(), 2u) << big; // the quad as a fan
     EXPECT_EQ(quad.vertices[3], Eigen::Vector3d(0, 1, 0.5)) << big;
@@ -167,7 +167,7 @@ TEST(MeshReader, BinaryPlyInBothByteOrders) {
 
 TEST(MeshReader, UnwritablePathsFailWithTheirName) {
   const auto dir = fresh_temp_dir();
-  const image::TriangleMesh c = image::testing::cube({0, 0, 0}, {1, 1, 1});
+  const geometry::TriangleMesh c = geometry::testing::cube({0, 0, 0}, {1, 1, 1});
   for (const auto& path : {dir / "no" / "such" / "dir.obj", dir / "no" / "such" / "dir.stl"}) {
     try {
       if (path.extension() == ".obj")

@@ -22,15 +22,15 @@ using framesim::testing::fresh_temp_dir;
 using framesim::testing::source_dir;
 using framesim::testing::write_file;
 
-image::VoxelGrid anisotropic_grid() {
-  image::VoxelGrid grid;
+geometry::VoxelGrid anisotropic_grid() {
+  geometry::VoxelGrid grid;
   grid.dims = {7, 5, 3};
   grid.spacing = {0.1, 0.0123456789, 3.3e-3};
   grid.origin = {-0.7, 0.1 + 0.2, 1.0 / 3.0}; // 0.1 + 0.2 != 0.3: non-representable on purpose
   return grid;
 }
 
-void expect_grid_bit_equal(const image::VoxelGrid& a, const image::VoxelGrid& b) {
+void expect_grid_bit_equal(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
   EXPECT_EQ(a.dims, b.dims);
   EXPECT_EQ(std::memcmp(a.spacing.data(), b.spacing.data(), sizeof(double) * 3), 0)
       << a.spacing.transpose() << " vs " << b.spacing.transpose();
@@ -38,7 +38,7 @@ void expect_grid_bit_equal(const image::VoxelGrid& a, const image::VoxelGrid& b)
       << a.origin.transpose() << " vs " << b.origin.transpose();
 }
 
-void expect_grid_near(const image::VoxelGrid& a, const image::VoxelGrid& b) {
+void expect_grid_near(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
   EXPECT_EQ(a.dims, b.dims);
   // Offsets go through decimal text and ± ½ spacing: a few ulps of the coordinates.
   EXPECT_LT((a.spacing - b.spacing).cwiseAbs().maxCoeff(), 1e-14)
@@ -202,7 +202,7 @@ struct Reoriented {
   std::string raw;
 };
 
-Reoriented reoriented(const image::VoxelGrid& grid, std::array<int, 3> axis, std::array<bool, 3> flipped) {
+Reoriented reoriented(const geometry::VoxelGrid& grid, std::array<int, 3> axis, std::array<bool, 3> flipped) {
   std::array<int, 3> file_dims{};
   for (std::size_t a = 0; a < 3; ++a)
     file_dims[a] = grid.dims[axis[a]];

@@ -16,8 +16,8 @@ namespace {
 using framesim::testing::fresh_temp_dir;
 using framesim::testing::write_file;
 
-image::VoxelGrid anisotropic_grid() {
-  image::VoxelGrid grid;
+geometry::VoxelGrid anisotropic_grid() {
+  geometry::VoxelGrid grid;
   grid.dims = {7, 5, 3};
   grid.spacing = {0.1, 0.0123456789, 3.3e-3};
   grid.origin = {-0.7, 0.1 + 0.2, 1.0 / 3.0}; // 0.1 + 0.2 != 0.3: non-representable on purpose
@@ -47,7 +47,7 @@ void expect_bytes_equal(const std::vector<T>& a, const std::vector<T>& b, const 
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(T)), 0) << what;
 }
 
-void expect_grid_bit_equal(const image::VoxelGrid& a, const image::VoxelGrid& b) {
+void expect_grid_bit_equal(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
   EXPECT_EQ(a.dims, b.dims);
   EXPECT_EQ(std::memcmp(a.spacing.data(), b.spacing.data(), sizeof(double) * 3), 0)
       << a.spacing.transpose() << " vs " << b.spacing.transpose();

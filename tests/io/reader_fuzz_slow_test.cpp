@@ -87,7 +87,7 @@ void fuzz(const std::filesystem::path& original, const std::string& name, int co
 }
 
 void read_finite_mesh(const std::filesystem::path& path) {
-  const image::TriangleMesh mesh = read_mesh(path);
+  const geometry::TriangleMesh mesh = read_mesh(path);
   for (const Eigen::Vector3d& v : mesh.vertices)
     if (!v.allFinite())
       throw std::runtime_error("non-finite vertex accepted");

@@ -15,7 +15,7 @@ namespace framesim::io {
 namespace {
 
 struct Field {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   std::vector<double> values;
   std::vector<std::uint8_t> inside;
 };

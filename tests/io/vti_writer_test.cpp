@@ -17,7 +17,7 @@ using framesim::testing::fresh_temp_dir;
 TEST(VtiWriter, VtkReadsGridAndAllArrayTypes) {
   if (!framesim::testing::python_vtk_available())
     GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {4, 3, 2};
   grid.spacing = {0.1, 0.25, 1.0 / 3.0};
   grid.origin = {-1.5, 0.1 + 0.2, 2e-3};
@@ -67,7 +67,7 @@ TEST(VtiWriter, VtkReadsGridAndAllArrayTypes) {
 TEST(VtiWriter, NoArraysIsStillValid) {
   if (!framesim::testing::python_vtk_available())
     GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {1, 1, 1};
   const auto dir = fresh_temp_dir();
   write_vti(grid, {}, dir / "empty.vti");
@@ -77,7 +77,7 @@ TEST(VtiWriter, NoArraysIsStillValid) {
 }
 
 TEST(VtiWriter, WrongArraySizeIsAProgrammerError) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {2, 2, 2};
   const std::vector<double> too_short(7);
   const std::vector<DataArray> arrays = {DataArray::scalars<double>("x", too_short)};
@@ -85,7 +85,7 @@ TEST(VtiWriter, WrongArraySizeIsAProgrammerError) {
 }
 
 TEST(VtiWriter, UnwritablePathThrowsInputErrorNamingIt) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {1, 1, 1};
   const auto path = fresh_temp_dir() / "missing_dir" / "x.vti";
   try {

@@ -130,7 +130,7 @@ TEST(JacobianBlocks, AffinePointBlockIsWeightTimesIdentityAndOffsets) {
   const LinearMap map(FrameType::AFFINE, frames, points, MapOrder::POINT);
   for (std::size_t p = 0; p < points.size(); ++p)
     for (int s = 0; s < map.influence_count(p); ++s) {
-      const shape::Influence& inf = points[p].influences[static_cast<std::size_t>(s)];
+      const shape_functions::Influence& inf = points[p].influences[static_cast<std::size_t>(s)];
       const Eigen::Vector3d wu = inf.weight * (points[p].rest_position - frames[static_cast<std::size_t>(inf.frame)]);
       Eigen::Matrix<double, 3, 12> expected = Eigen::Matrix<double, 3, 12>::Zero();
       expected.leftCols<3>() = inf.weight * Eigen::Matrix3d::Identity(); // w I₃

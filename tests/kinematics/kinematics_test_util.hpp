@@ -45,7 +45,7 @@ inline std::vector<Eigen::Vector3d> random_frames(std::mt19937_64& rng, int coun
 
 /// Random points in the unit cube, each influenced by `influences` distinct random frames with positive
 /// weights summing to 1 and gradients and Hessians summing to 0 (Σw = 1, Σ∇w = 0, Σ∇²w = 0), as
-/// shape::ShapeFunctions guarantees; the values themselves are arbitrary, which the identities must not need.
+/// shape_functions::ShapeFunctions guarantees; the values themselves are arbitrary, which the identities must not need.
 inline std::vector<kinematics::PointInfluences> random_points(std::mt19937_64& rng, int count, int frame_count,
                                                               int influences) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -60,7 +60,7 @@ inline std::vector<kinematics::PointInfluences> random_points(std::mt19937_64& r
     Eigen::Vector3d gradient_sum = Eigen::Vector3d::Zero();
     Eigen::Matrix3d hessian_sum = Eigen::Matrix3d::Zero();
     for (int s = 0; s < influences; ++s) {
-      shape::Influence inf;
+      shape_functions::Influence inf;
       inf.frame = all[static_cast<std::size_t>(s)];
       inf.weight = 0.1 + u(rng);
       inf.gradient = {n(rng), n(rng), n(rng)};
@@ -81,13 +81,13 @@ inline std::vector<kinematics::PointInfluences> random_points(std::mt19937_64& r
 
 /// Normalised Gaussian (Shepard-like) weights w_i = g_i / Σ_j g_j, g_i = exp(−|p − c_i|² / (2σ²)), with exact
 /// gradients and Hessians by the quotient rule: a smooth partition of unity to check ∇F against FD in p.
-inline std::vector<shape::Influence> gaussian_shepard(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& c,
+inline std::vector<shape_functions::Influence> gaussian_shepard(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& c,
                                                       double sigma) {
   const double s2 = sigma * sigma;
   double S = 0.0;
   Eigen::Vector3d dS = Eigen::Vector3d::Zero();
   Eigen::Matrix3d ddS = Eigen::Matrix3d::Zero();
-  std::vector<shape::Influence> raw(c.size());
+  std::vector<shape_functions::Influence> raw(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) {
     const Eigen::Vector3d d = p - c[i];
     const double g = std::exp(-d.squaredNorm() / (2 * s2));
@@ -99,7 +99,7 @@ inline std::vector<shape::Influence> gaussian_shepard(const Eigen::Vector3d& p, 
     dS += raw[i].gradient;
     ddS += raw[i].hessian;
   }
-  std::vector<shape::Influence> out = raw;
+  std::vector<shape_functions::Influence> out = raw;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const double w = raw[i].weight / S;
     const Eigen::Vector3d dw = (raw[i].gradient - w * dS) / S;
@@ -163,7 +163,7 @@ inline ReferenceKinematics reference_kinematics(kinematics::FrameType type, cons
   const int n = kinematics::dof_count(type);
   const int m = kinematics::monomial_count(type);
   ReferenceKinematics out;
-  for (const shape::Influence& inf : point.influences) {
+  for (const shape_functions::Influence& inf : point.influences) {
     const auto qi = q.segment(static_cast<Eigen::Index>(inf.frame) * n, n);
     const Eigen::Vector3d t = qi.head<3>();
     Eigen::MatrixXd Q(3, m);

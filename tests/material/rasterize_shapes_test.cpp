@@ -9,7 +9,7 @@
 #include "framesim/material/rasterize_shapes.hpp"
 
 namespace fm = framesim::material;
-using framesim::image::VoxelGrid;
+using framesim::geometry::VoxelGrid;
 
 namespace {
 

@@ -5,8 +5,8 @@
 
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/cubature_selection.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -16,10 +16,10 @@ TEST(CubatureSelection, DenseFramesTakeTheCubatureSparseFramesOnePoint) {
   // part, 3 columns apart (cells of ~48 voxels).
   const material::MaterialImage m = testing::bar(
       40, 4, 4, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
-  std::vector<sampling::Frame> frames = {testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(5, 2, 2)))};
+  std::vector<placement::Frame> frames = {testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(5, 2, 2)))};
   for (const int i : {24, 27, 30, 33, 36, 39})
     frames.push_back(testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(i, 2, 2))));
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, {});
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions voxel;
   voxel.mode = quadrature::SampleMode::VOXEL;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, voxel);
@@ -44,9 +44,9 @@ TEST(CubatureSelection, DenseFramesTakeTheCubatureSparseFramesOnePoint) {
 TEST(CubatureSelection, RegionSamplesAlwaysTakeTheCubature) {
   const material::MaterialImage m = testing::bar(
       20, 3, 3, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
-  const std::vector<sampling::Frame> frames = {testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(2, 1, 1))),
+  const std::vector<placement::Frame> frames = {testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(2, 1, 1))),
                                                testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(17, 1, 1)))};
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, {});
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions region;
   region.mode = quadrature::SampleMode::REGION;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, region);

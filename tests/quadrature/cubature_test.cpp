@@ -8,8 +8,8 @@
 
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/cubature.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -18,15 +18,15 @@ using quadrature::SampleMode;
 
 struct Scene {
   testing::RandomScene scene;
-  shape::ShapeFunctions sf;
+  shape_functions::ShapeFunctions sf;
 };
 
 Scene scene(std::uint64_t seed) {
   Scene s;
   s.scene = testing::random_scene(seed);
-  shape::ShapeFunctionOptions o;
+  shape_functions::ShapeFunctionOptions o;
   o.hessians = true;
-  s.sf = shape::build_shape_functions(s.scene.material, s.scene.frames, o);
+  s.sf = shape_functions::build_shape_functions(s.scene.material, s.scene.frames, o);
   return s;
 }
 
@@ -121,7 +121,7 @@ TEST(QuadratureCubature, IntegratesQuadraticPolynomialsExactlyAsTheVoxelSum) {
     SCOPED_TRACE(::testing::Message() << "seed " << seed);
     const Scene s = scene(seed);
     const Quadratic f = random_quadratic(seed);
-    const image::VoxelGrid& grid = s.scene.material.grid;
+    const geometry::VoxelGrid& grid = s.scene.material.grid;
     double exact = 0.0, scale = 0.0;
     for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
       if (s.scene.material.inside[static_cast<std::size_t>(v)]) {
@@ -155,8 +155,8 @@ TEST(QuadratureCubature, ShiftedWeightsKeepThePartitionOfUnityAndMatchTheFittedP
       Eigen::Vector3d grad = Eigen::Vector3d::Zero();
       const Eigen::Vector3d d = p.position - sample.position;
       for (std::size_t i = 0; i < p.influences.size(); ++i) {
-        const shape::Influence& a = sample.influences[i];
-        const shape::Influence& b = p.influences[i];
+        const shape_functions::Influence& a = sample.influences[i];
+        const shape_functions::Influence& b = p.influences[i];
         EXPECT_EQ(a.frame, b.frame);
         EXPECT_NEAR(b.weight, a.weight + a.gradient.dot(d) + 0.5 * d.dot(a.hessian * d), 1e-14);
         EXPECT_LT((b.gradient - a.gradient - a.hessian * d).norm(), 1e-12 * (1.0 + a.gradient.norm()));

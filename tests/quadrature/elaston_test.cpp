@@ -6,9 +6,9 @@
 
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/region_bisector.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "quadrature/sample_checks.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -17,15 +17,15 @@ using quadrature::SampleMode;
 
 struct Scene {
   testing::RandomScene scene;
-  shape::ShapeFunctions sf;
+  shape_functions::ShapeFunctions sf;
 };
 
 Scene scene(std::uint64_t seed) {
   Scene s;
   s.scene = testing::random_scene(seed);
-  shape::ShapeFunctionOptions o;
+  shape_functions::ShapeFunctionOptions o;
   o.hessians = true;
-  s.sf = shape::build_shape_functions(s.scene.material, s.scene.frames, o);
+  s.sf = shape_functions::build_shape_functions(s.scene.material, s.scene.frames, o);
   return s;
 }
 
@@ -91,10 +91,10 @@ TEST(ElastonSplit, AffineWeightsAreNeverSplit) {
   // Euclidean weights on a bar with end frames are affine in x: every region is exact, elastons = regions.
   const auto m = testing::bar(
       30, 2, 2, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 29)};
-  shape::ShapeFunctionOptions sfo;
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 29)};
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.metric = distance::Metric::EUCLIDEAN;
-  const auto sf = shape::build_shape_functions(m, frames, sfo);
+  const auto sf = shape_functions::build_shape_functions(m, frames, sfo);
   quadrature::SampleOptions o;
   o.mode = SampleMode::ELASTON;
   o.target_count = 20;
@@ -108,9 +108,9 @@ TEST(ElastonSplit, KinkedWeightsOnABarSplitIntoIntervals) {
   // 1D every half is an interval.
   const auto m = testing::bar(
       40, 1, 1, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 13),
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 13),
                                                testing::column_frame(m, 39)};
-  const auto sf = shape::build_shape_functions(m, frames, {});
+  const auto sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions o;
   o.mode = SampleMode::ELASTON;
   o.target_count = 0;
@@ -129,7 +129,7 @@ TEST(ElastonSplit, KinkedWeightsOnABarSplitIntoIntervals) {
 }
 
 TEST(RegionBisector, HalvesPartitionTheRegion) {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {8, 6, 5};
   grid.spacing = Eigen::Vector3d::Constant(0.01);
   std::vector<std::int64_t> region;
@@ -163,7 +163,7 @@ TEST(RegionBisector, HalvesPartitionTheRegion) {
 TEST(RegionBisector, GeodesicHalvesOfAUShapeFollowTheShape) {
   // A U: two prongs joined at the bottom. Euclidean halves may cut across the gap; geodesic halves are
   // connected through the region and each half is 26-connected.
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {9, 12, 1};
   grid.spacing = Eigen::Vector3d::Constant(0.01);
   std::vector<std::int64_t> region;

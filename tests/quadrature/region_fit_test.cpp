@@ -9,9 +9,9 @@
 #include "framesim/quadrature/region_fit.hpp"
 #include "framesim/quadrature/region_sample.hpp"
 #include "framesim/quadrature/voxel_sample.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "quadrature/sample_checks.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -41,16 +41,16 @@ double compliance_from_face(int i) {
   return c;
 }
 
-const shape::Influence& influence_of(const quadrature::Sample& s, std::int32_t frame) {
+const shape_functions::Influence& influence_of(const quadrature::Sample& s, std::int32_t frame) {
   const auto it = std::find_if(s.influences.begin(), s.influences.end(),
-                               [frame](const shape::Influence& f) { return f.frame == frame; });
+                               [frame](const shape_functions::Influence& f) { return f.frame == frame; });
   EXPECT_NE(it, s.influences.end()) << "frame " << frame << " missing";
   return *it;
 }
 
 struct Bar {
   material::MaterialImage material;
-  shape::ShapeFunctions sf;
+  shape_functions::ShapeFunctions sf;
 };
 
 Bar bar(distance::Metric metric, bool piecewise) {
@@ -58,12 +58,12 @@ Bar bar(distance::Metric metric, bool piecewise) {
   b.material = testing::bar(
       NX, 2, 2, H, [piecewise](int i) { return piecewise ? segment_E(i) : 1e6; },
       [piecewise](int i) { return piecewise ? segment_label(i) : 0; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(b.material, 0),
+  const std::vector<placement::Frame> frames = {testing::column_frame(b.material, 0),
                                                testing::column_frame(b.material, NX - 1)};
-  shape::ShapeFunctionOptions o;
+  shape_functions::ShapeFunctionOptions o;
   o.metric = metric;
   o.hessians = true;
-  b.sf = shape::build_shape_functions(b.material, frames, o);
+  b.sf = shape_functions::build_shape_functions(b.material, frames, o);
   return b;
 }
 
@@ -87,8 +87,8 @@ TEST_P(RegionFitOrder, EuclideanBarWeightsAreFittedExactly) {
     }
     ++two_frame;
     EXPECT_EQ(s.voxel_count, (NX - 2) * 4);
-    const shape::Influence& right = influence_of(s, 1);
-    const shape::Influence& left = influence_of(s, 0);
+    const shape_functions::Influence& right = influence_of(s, 1);
+    const shape_functions::Influence& left = influence_of(s, 0);
     EXPECT_NEAR(right.weight, (s.position.x() - x0) / length, 1e-10);
     EXPECT_NEAR(left.weight, 1.0 - (s.position.x() - x0) / length, 1e-10);
     EXPECT_NEAR((right.gradient - Eigen::Vector3d(1.0 / length, 0, 0)).norm(), 0.0, 1e-10);
@@ -132,7 +132,7 @@ TEST_P(RegionFitOrder, ThreeSegmentBarGivesOneSamplePerSegmentWithSlopeInverseTo
       mean += compliance_from_face(i) / total;
     mean /= (last - first + 1);
     const double slope = (1e7 / E) / total; // ∝ 1/E
-    const shape::Influence& right = influence_of(s, 1);
+    const shape_functions::Influence& right = influence_of(s, 1);
     EXPECT_NEAR(right.weight, mean, 1e-10) << "segment " << s.label;
     EXPECT_NEAR(right.gradient.x(), slope, 1e-10 * std::max(1.0, slope)) << "segment " << s.label;
     EXPECT_NEAR(right.gradient.y(), 0.0, 1e-10);
@@ -177,12 +177,12 @@ TEST(RegionFit, FitAcrossMaterialsGetsTheWrongAverageSlope) {
 TEST(RegionFit, QuadraticWeightsGiveExactValueGradientAndHessian) {
   // Two frames on a 5×6×7 block with w1 a full quadratic in space: the order-2 fit recovers it at the centroid,
   // the order-1 fit recovers its affine part (whose value at the centroid is the mean of w1).
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {5, 6, 7};
   grid.spacing = {0.01, 0.02, 0.015};
   grid.origin = {0.1, -0.2, 0.3};
   auto sf =
-      shape::allocate_shape_functions(grid, shape::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
+      shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
   const Eigen::Vector3d c = 0.5 * (grid.origin + grid.upper());
   const Eigen::Vector3d g(2.0, -1.0, 0.5);
   Eigen::Matrix3d Hq;
@@ -225,9 +225,9 @@ TEST(RegionFit, QuadraticWeightsGiveExactValueGradientAndHessian) {
 
 TEST(RegionFit, SingleVoxelRegionEqualsTheVoxelSample) {
   const testing::RandomScene scene = testing::random_scene(5);
-  shape::ShapeFunctionOptions sfo;
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.hessians = true;
-  const auto sf = shape::build_shape_functions(scene.material, scene.frames, sfo);
+  const auto sf = shape_functions::build_shape_functions(scene.material, scene.frames, sfo);
   for (std::int64_t v = 0; v < scene.material.grid.voxel_count(); v += 37) {
     if (!scene.material.inside[static_cast<std::size_t>(v)])
       continue;
@@ -250,11 +250,11 @@ TEST(RegionFit, SingleVoxelRegionEqualsTheVoxelSample) {
 
 TEST(RegionFit, PlateTakesTheStoredGradientAcrossItsThickness) {
   // A one-voxel-thick plate does not determine ∂w/∂z: the fit keeps the voxels' mean stored z-gradient there.
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {4, 4, 1};
   grid.spacing = Eigen::Vector3d::Constant(0.01);
   auto sf =
-      shape::allocate_shape_functions(grid, shape::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
+      shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
   std::vector<std::int64_t> voxels;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {

@@ -39,7 +39,7 @@ inline void expect_partition(const material::MaterialImage& m, const quadrature:
 /// Σ V_s = inside volume; the moments, moved to the object's centroid and summed, equal the voxels' exact ones;
 /// the same for the E-weighted moments.
 inline void expect_exact_moments(const material::MaterialImage& m, const quadrature::Samples& samples) {
-  const image::VoxelGrid& grid = m.grid;
+  const geometry::VoxelGrid& grid = m.grid;
   const double vv = grid.voxel_volume();
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double E_volume = 0.0;
@@ -89,7 +89,7 @@ inline void expect_partition_of_unity(const quadrature::Samples& samples) {
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     double H_scale = 0.0;
-    for (const shape::Influence& f : s.influences) {
+    for (const shape_functions::Influence& f : s.influences) {
       EXPECT_GE(f.weight, 0.0) << "sample " << i;
       w += f.weight;
       g += f.gradient;

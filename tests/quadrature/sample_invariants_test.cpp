@@ -9,9 +9,9 @@
 #include "framesim/core/error.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/region_sample.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "quadrature/sample_checks.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -25,9 +25,9 @@ TEST_P(SampleInvariants, PartitionMomentsMaterialAndPartitionOfUnity) {
   const auto [mode, seed, order, connected] = GetParam();
   SCOPED_TRACE(::testing::Message() << "seed " << seed);
   const testing::RandomScene scene = testing::random_scene(static_cast<std::uint64_t>(seed));
-  shape::ShapeFunctionOptions sfo;
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.hessians = true;
-  const auto sf = shape::build_shape_functions(scene.material, scene.frames, sfo);
+  const auto sf = shape_functions::build_shape_functions(scene.material, scene.frames, sfo);
   quadrature::SampleOptions o;
   o.mode = mode;
   o.fit_order = order;
@@ -68,11 +68,11 @@ INSTANTIATE_TEST_SUITE_P(Sample, SampleInvariants,
 TEST(SampleInvariants, DisconnectedGroupsSplitIntoComponents) {
   // Two disjoint bars (columns 0-2 and 6-9 of a 10-voxel line) with the same two frames and linear weights:
   // one influence set and label, two components.
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   grid.dims = {10, 1, 1};
   grid.spacing = Eigen::Vector3d::Constant(0.01);
   auto m = material::MaterialImage::empty(grid);
-  auto sf = shape::allocate_shape_functions(grid, shape::ShapeFunctionKind::VORONOI, 2, false,
+  auto sf = shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false,
                                             {grid.centre(std::int64_t{0}), grid.centre(std::int64_t{9})});
   for (std::int64_t v = 0; v < 10; ++v) {
     if (v >= 3 && v <= 5)
@@ -122,8 +122,8 @@ TEST(RegionSample, GradedModulusIsVolumeAveragedWithExactStiffnessMoments) {
   // E-weighted moments carry the gradient of E exactly: ∫E (x − x_s) dV = Σ E_i (x_i − x_s) V.
   const auto m = testing::bar(
       12, 2, 1, 0.01, [](int i) { return 1e5 * (1.0 + i); }, [](int) { return 0; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 11)};
-  const auto sf = shape::build_shape_functions(m, frames, {});
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 11)};
+  const auto sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions o;
   o.mode = SampleMode::REGION;
   const quadrature::Samples samples = quadrature::build_samples(m, sf, o);
@@ -148,8 +148,8 @@ TEST(RegionSample, GradedModulusIsVolumeAveragedWithExactStiffnessMoments) {
 TEST(RegionSample, MixedLabelsAreRejected) {
   const auto m = testing::bar(
       4, 1, 1, 0.01, [](int) { return 1e5; }, [](int i) { return i < 2 ? 0 : 1; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 3)};
-  const auto sf = shape::build_shape_functions(m, frames, {});
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 3)};
+  const auto sf = shape_functions::build_shape_functions(m, frames, {});
   const std::int64_t voxels[] = {1, 2};
   EXPECT_THROW(quadrature::region_sample(m, sf, voxels, 1), InternalError);
 }

@@ -6,8 +6,8 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -62,8 +62,8 @@ TEST(SampleOptions, BadValuesThrowInputErrorNamingTheKey) {
 TEST(SampleOptions, BuildSamplesRejectsNegativeTarget) {
   const auto m = testing::bar(
       6, 1, 1, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 5)};
-  const auto sf = shape::build_shape_functions(m, frames, {});
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 5)};
+  const auto sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions o;
   o.mode = SampleMode::ELASTON;
   o.target_count = -5;

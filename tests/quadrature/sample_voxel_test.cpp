@@ -2,18 +2,18 @@
 #include <gtest/gtest.h>
 
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
 #include "quadrature/sample_checks.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
 
 TEST(SampleVoxel, EachSampleIsItsVoxel) {
   const testing::RandomScene scene = testing::random_scene(11);
-  shape::ShapeFunctionOptions sfo;
+  shape_functions::ShapeFunctionOptions sfo;
   sfo.hessians = true;
-  const auto sf = shape::build_shape_functions(scene.material, scene.frames, sfo);
+  const auto sf = shape_functions::build_shape_functions(scene.material, scene.frames, sfo);
   // The voxel's own fitted data; the default smoothed ∇w is tests/quadrature/smoothed_gradient_test.cpp's.
   quadrature::SampleOptions options;
   options.gradients = quadrature::GradientMode::FITTED;
@@ -47,7 +47,7 @@ TEST(SampleVoxel, EachSampleIsItsVoxel) {
     EXPECT_DOUBLE_EQ(s.youngs_modulus_moments.second(2, 2), s.youngs_modulus * s.moments.second(2, 2));
     ASSERT_EQ(static_cast<int>(s.influences.size()), sf.count(v));
     for (int k = 0; k < sf.count(v); ++k) {
-      const shape::Influence& f = s.influences[static_cast<std::size_t>(k)];
+      const shape_functions::Influence& f = s.influences[static_cast<std::size_t>(k)];
       const std::size_t slot = sf.slot(v, k);
       EXPECT_EQ(f.frame, sf.frames[slot]);
       EXPECT_EQ(f.weight, sf.weights[slot]);

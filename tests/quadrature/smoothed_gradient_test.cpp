@@ -8,8 +8,8 @@
 
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/region_sample.hpp"
-#include "framesim/shape/build_shape_functions.hpp"
-#include "shape/shape_test_scenes.hpp"
+#include "framesim/shape_functions/build_shape_functions.hpp"
+#include "shape_functions/shape_test_scenes.hpp"
 
 namespace framesim {
 namespace {
@@ -17,11 +17,11 @@ namespace {
 /// The random heterogeneous scene plus one REGION frame on the inside voxels of column x = 0 (a rigid body).
 testing::RandomScene scene_with_region(std::uint64_t seed) {
   testing::RandomScene s = testing::random_scene(seed);
-  const image::VoxelGrid& grid = s.material.grid;
-  std::erase_if(s.frames, [&](const sampling::Frame& f) { return grid.coords(f.seed_voxels.front()).x() == 0; });
-  sampling::Frame region;
+  const geometry::VoxelGrid& grid = s.material.grid;
+  std::erase_if(s.frames, [&](const placement::Frame& f) { return grid.coords(f.seed_voxels.front()).x() == 0; });
+  placement::Frame region;
   region.user = true;
-  region.source = sampling::FrameSource::Kind::REGION;
+  region.source = placement::FrameSource::Kind::REGION;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
     if (s.material.inside[static_cast<std::size_t>(v)] && grid.coords(v).x() == 0) {
@@ -36,9 +36,9 @@ testing::RandomScene scene_with_region(std::uint64_t seed) {
 /// ∮_∂Ω w_i n dA per frame from the object's boundary faces alone (each inside voxel's faces towards an outside
 /// voxel or the grid border), with the face value w_a + ∇w_a·(½h n) of the voxel's fitted gradient.
 std::map<std::int32_t, Eigen::Vector3d> boundary_integral(const material::MaterialImage& m,
-                                                          const shape::ShapeFunctions& sf, bool extrapolate) {
+                                                          const shape_functions::ShapeFunctions& sf, bool extrapolate) {
   std::map<std::int32_t, Eigen::Vector3d> out;
-  const image::VoxelGrid& grid = m.grid;
+  const geometry::VoxelGrid& grid = m.grid;
   const Eigen::Vector3d h = grid.spacing;
   for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
     if (!m.inside[static_cast<std::size_t>(v)])
@@ -72,9 +72,9 @@ TEST_P(SmoothedGradients, IntegrationConstraintAndPartitionOfUnity) {
   const auto [seed, c] = GetParam();
   SCOPED_TRACE("seed " + std::to_string(seed));
   const testing::RandomScene scene = scene_with_region(static_cast<std::uint64_t>(seed));
-  shape::ShapeFunctionOptions shape_options;
+  shape_functions::ShapeFunctionOptions shape_options;
   shape_options.hessians = true;
-  const shape::ShapeFunctions sf = shape::build_shape_functions(scene.material, scene.frames, shape_options);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
   ASSERT_FALSE(sf.rigid_owner.empty());
   quadrature::SampleOptions options;
   options.mode = c.mode;
@@ -89,7 +89,7 @@ TEST_P(SmoothedGradients, IntegrationConstraintAndPartitionOfUnity) {
     Eigen::Vector3d partition = Eigen::Vector3d::Zero();
     double weight_sum = 0.0, gradient_size = 0.0;
     for (std::size_t a = 0; a < s.influences.size(); ++a) {
-      const shape::Influence& f = s.influences[a];
+      const shape_functions::Influence& f = s.influences[a];
       auto [it, added] = volume_sum.try_emplace(f.frame, Eigen::Vector3d::Zero());
       it->second += s.volume * f.gradient;
       scale += s.volume * f.gradient.norm();
@@ -143,8 +143,8 @@ TEST(SmoothedGradients, ExactInAPiecewiseStiffBar) {
   // slope in voxel v is (1/E_v)/C''. The compliance-weighted face values are the exact w at the faces, so the
   // smoothed gradient of every voxel (and the mean slope of every region: one per segment) is exact.
   const material::MaterialImage m = testing::bar(BAR_NX, 1, 1, BAR_H, bar_E, bar_label);
-  const std::vector<sampling::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, BAR_NX - 1)};
-  const shape::ShapeFunctions sf = shape::build_shape_functions(m, frames, {});
+  const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, BAR_NX - 1)};
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   double inner = 0.0;
   for (int j = 1; j < BAR_NX - 1; ++j)
     inner += BAR_H / bar_E(j);
@@ -156,14 +156,14 @@ TEST(SmoothedGradients, ExactInAPiecewiseStiffBar) {
       const int column = m.grid.coords(s.voxel).x();
       if (column == 0 || column == BAR_NX - 1) {
         EXPECT_EQ(s.rigid_frame, column == 0 ? 0 : 1);
-        for (const shape::Influence& f : s.influences)
+        for (const shape_functions::Influence& f : s.influences)
           EXPECT_EQ(f.gradient, Eigen::Vector3d::Zero());
         continue;
       }
       EXPECT_EQ(s.rigid_frame, -1);
       const double slope = 1.0 / (bar_E(column) * inner);
       ASSERT_EQ(s.influences.size(), 2u);
-      for (const shape::Influence& f : s.influences) {
+      for (const shape_functions::Influence& f : s.influences) {
         const double expected = f.frame == 1 ? slope : -slope;
         EXPECT_NEAR(f.gradient.x(), expected, 1e-12 * slope) << to_string(mode) << " column " << column;
         EXPECT_EQ(f.gradient.tail<2>(), Eigen::Vector2d::Zero()) << to_string(mode) << " column " << column;
@@ -174,9 +174,9 @@ TEST(SmoothedGradients, ExactInAPiecewiseStiffBar) {
 
 TEST(SmoothedGradients, FittedOptionKeepsTheFits) {
   const testing::RandomScene scene = scene_with_region(5);
-  shape::ShapeFunctionOptions shape_options;
+  shape_functions::ShapeFunctionOptions shape_options;
   shape_options.hessians = true;
-  const shape::ShapeFunctions sf = shape::build_shape_functions(scene.material, scene.frames, shape_options);
+  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
   for (const auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION}) {
     quadrature::SampleOptions options;
     options.mode = mode;
@@ -184,11 +184,11 @@ TEST(SmoothedGradients, FittedOptionKeepsTheFits) {
     const quadrature::Samples samples = quadrature::build_samples(scene.material, sf, options);
     for (std::size_t s = 0; s < samples.size(); ++s) {
       const std::vector<std::int64_t> voxels = samples.voxels_of(static_cast<std::int32_t>(s));
-      const std::vector<shape::Influence> expected =
+      const std::vector<shape_functions::Influence> expected =
           mode == quadrature::SampleMode::VOXEL
               ? sf.at(voxels.front())
               : quadrature::region_sample(scene.material, sf, voxels, options.fit_order).influences;
-      const std::vector<shape::Influence>& got = samples.samples[s].influences;
+      const std::vector<shape_functions::Influence>& got = samples.samples[s].influences;
       ASSERT_EQ(got.size(), expected.size());
       for (std::size_t a = 0; a < got.size(); ++a) {
         EXPECT_EQ(got[a].frame, expected[a].frame);

@@ -18,7 +18,7 @@ constexpr int MAX_CATCH_UP = 4;
 
 } // namespace
 
-SimulationWorker::SimulationWorker(scene::Simulation& simulation, bool threaded)
+SimulationWorker::SimulationWorker(simulation::Simulation& simulation, bool threaded)
     : m_sim(&simulation), m_threaded(threaded), m_pacer(simulation.live_settings().time_step) {
   publish();
   if (m_threaded)
@@ -51,7 +51,7 @@ void SimulationWorker::set_playing(bool playing) {
     if (playing)
       m_snapshot.error.clear();
   }
-  post([this, playing](scene::Simulation&) {
+  post([this, playing](simulation::Simulation&) {
     if (playing)
       m_error.clear();
     m_pacer.reset();
@@ -68,15 +68,15 @@ void SimulationWorker::single_step() {
 
 void SimulationWorker::reset() {
   set_playing(false);
-  post([this](scene::Simulation& sim) {
+  post([this](simulation::Simulation& sim) {
     sim.reset();
     m_error.clear();
     m_has_report = false;
   });
 }
 
-void SimulationWorker::set_live_settings(const scene::LiveSettings& settings) {
-  post([this, settings](scene::Simulation& sim) {
+void SimulationWorker::set_live_settings(const simulation::LiveSettings& settings) {
+  post([this, settings](simulation::Simulation& sim) {
     try {
       sim.set_live_settings(settings);
       m_pacer.set_time_step(settings.time_step);
@@ -87,7 +87,7 @@ void SimulationWorker::set_live_settings(const scene::LiveSettings& settings) {
 }
 
 void SimulationWorker::grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness) {
-  post([this, point, target, stiffness](scene::Simulation& sim) {
+  post([this, point, target, stiffness](simulation::Simulation& sim) {
     try {
       sim.grab(point, target, stiffness);
     } catch (const InputError& e) {
@@ -97,11 +97,11 @@ void SimulationWorker::grab(const Eigen::Vector3d& point, const Eigen::Vector3d&
 }
 
 void SimulationWorker::move_grab(const Eigen::Vector3d& target) {
-  post([target](scene::Simulation& sim) { sim.move_grab(target); });
+  post([target](simulation::Simulation& sim) { sim.move_grab(target); });
 }
 
 void SimulationWorker::set_grab_stiffness(double stiffness) {
-  post([this, stiffness](scene::Simulation& sim) {
+  post([this, stiffness](simulation::Simulation& sim) {
     try {
       sim.set_grab_stiffness(stiffness);
     } catch (const InputError& e) {
@@ -111,7 +111,7 @@ void SimulationWorker::set_grab_stiffness(double stiffness) {
 }
 
 void SimulationWorker::release() {
-  post([](scene::Simulation& sim) { sim.release(); });
+  post([](simulation::Simulation& sim) { sim.release(); });
 }
 
 bool SimulationWorker::drain() {
@@ -126,7 +126,7 @@ bool SimulationWorker::drain() {
 }
 
 bool SimulationWorker::step_once(double now) {
-  const scene::StepReport report = m_sim->step();
+  const simulation::StepReport report = m_sim->step();
   m_last = report;
   m_has_report = true;
   m_rate.tick(now);
@@ -221,7 +221,7 @@ void SimulationWorker::flush() {
   }
   std::promise<void> done;
   std::future<void> applied = done.get_future();
-  post([&done](scene::Simulation&) { done.set_value(); });
+  post([&done](simulation::Simulation&) { done.set_value(); });
   applied.wait();
 }
 

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/real_time_pacer.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
 
@@ -20,7 +20,7 @@ struct WorkerSnapshot {
   Eigen::VectorXd q;             ///< stacked frame DOFs
   int step = 0;                  ///< steps taken since the start (or the last reset)
   double time = 0.0;             ///< simulated time, s
-  scene::StepReport last;        ///< the last step's report
+  simulation::StepReport last;        ///< the last step's report
   bool has_report = false;       ///< a step has been taken
   double steps_per_second = 0.0; ///< over the last second of wall time
   double speed = 1.0;            ///< simulated seconds per wall second (1: real time)
@@ -34,7 +34,7 @@ class SimulationWorker {
 public:
   /// `simulation` must outlive the worker and is only touched by it from now on. `threaded`: step on a worker
   /// thread paced to wall time; otherwise only advance() steps, on the caller's thread.
-  SimulationWorker(scene::Simulation& simulation, bool threaded);
+  SimulationWorker(simulation::Simulation& simulation, bool threaded);
   ~SimulationWorker();
   SimulationWorker(const SimulationWorker&) = delete;
   SimulationWorker& operator=(const SimulationWorker&) = delete;
@@ -45,7 +45,7 @@ public:
   /// Back to the start state (Simulation::reset) and paused.
   void reset();
   /// Live settings from the next step (an InputError is reported in the snapshot's error, settings unchanged).
-  void set_live_settings(const scene::LiveSettings& settings);
+  void set_live_settings(const simulation::LiveSettings& settings);
   /// The drag spring: grab the material point at rest position `point`, pull it towards `target` (metres).
   void grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
   void move_grab(const Eigen::Vector3d& target);
@@ -61,7 +61,7 @@ public:
   [[nodiscard]] WorkerSnapshot snapshot() const;
 
 private:
-  using Command = std::function<void(scene::Simulation&)>;
+  using Command = std::function<void(simulation::Simulation&)>;
   void post(Command command);
   void run();
   /// Applies the queued commands (worker thread, or advance()); returns whether there were any.
@@ -70,7 +70,7 @@ private:
   bool step_once(double now);
   void publish();
 
-  scene::Simulation* m_sim;
+  simulation::Simulation* m_sim;
   bool m_threaded;
   mutable std::mutex m_mutex;
   std::condition_variable m_wake;
@@ -82,7 +82,7 @@ private:
   RealTimePacer m_pacer;
   RateCounter m_rate;
   std::string m_error; ///< worker side, copied into the snapshot
-  scene::StepReport m_last;
+  simulation::StepReport m_last;
   bool m_has_report = false;
   std::thread m_thread;
 };

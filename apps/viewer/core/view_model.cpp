@@ -5,15 +5,16 @@
 #include <set>
 
 #include <fmt/format.h>
+#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::viewer {
 
 std::unique_ptr<ViewModel> build_view_model(const std::filesystem::path& path,
                                             const std::vector<std::string>& overrides) {
   auto m = std::make_unique<ViewModel>();
-  m->scene = scene::load_scene(path, overrides);
-  m->pre = scene::precompute(m->scene);
-  m->sim = std::make_unique<scene::Simulation>(m->scene, m->pre);
+  m->scene = scenefile::load_scene(path, overrides);
+  m->pre = pipeline::precompute(m->scene);
+  m->sim = std::make_unique<simulation::Simulation>(m->scene, m->pre);
   m->surface = std::make_unique<ViewSurface>(*m->sim);
   std::vector<kinematics::PointInfluences> points;
   for (const quadrature::Sample& s : m->sim->samples().samples)

@@ -13,23 +13,23 @@
 
 #include "core/view_surface.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
 
 /// Not movable (the simulation points into the scene and the precomputation): held by unique_ptr.
 struct ViewModel {
-  scene::Scene scene;
-  scene::Precomputation pre;
-  std::unique_ptr<scene::Simulation> sim;
+  scenefile::Scene scene;
+  model::Precomputation pre;
+  std::unique_ptr<simulation::Simulation> sim;
   std::unique_ptr<ViewSurface> surface;
   kinematics::LinearMap sample_map;        ///< POINT map of the integration samples (the samples overlay)
   std::vector<Eigen::Vector3f> rest_edges; ///< pairs of points: the rest surface's edges (the rest-shape overlay)
 };
 
-/// Loads `path` with `overrides` (scene::load_scene), precomputes and builds everything. Throws InputError.
+/// Loads `path` with `overrides` (scenefile::load_scene), precomputes and builds everything. Throws InputError.
 std::unique_ptr<ViewModel> build_view_model(const std::filesystem::path& path,
                                             const std::vector<std::string>& overrides);
 

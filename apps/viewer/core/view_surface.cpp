@@ -6,7 +6,7 @@
 
 #include "framesim/constitutive/stress_measures.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/image/boundary_surface.hpp"
+#include "framesim/geometry/boundary_surface.hpp"
 
 namespace framesim::viewer {
 
@@ -34,7 +34,7 @@ namespace {
 
 /// The inside voxel holding `p`, else the nearest inside voxel centre among the 27 around it, else −1.
 std::int64_t voxel_near(const material::MaterialImage& material, const Eigen::Vector3d& p) {
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   const Eigen::Vector3i ijk = grid.voxel_of(p);
   if (grid.contains(ijk) && material.inside[static_cast<std::size_t>(grid.index(ijk))] != 0)
     return grid.index(ijk);
@@ -57,12 +57,12 @@ std::int64_t voxel_near(const material::MaterialImage& material, const Eigen::Ve
 
 } // namespace
 
-ViewSurface::ViewSurface(const scene::Simulation& simulation)
+ViewSurface::ViewSurface(const simulation::Simulation& simulation)
     : m_sim(&simulation), m_frame_count(static_cast<int>(simulation.frame_rest_positions().size())) {
-  const scene::Precomputation& pre = simulation.precomputation();
+  const model::Precomputation& pre = simulation.precomputation();
   const auto& meshes = simulation.spec().output.meshes;
   if (!meshes.empty() && !simulation.is_fem()) {
-    const scene::OutputMeshSpec& mesh = meshes.front();
+    const scenefile::OutputMeshSpec& mesh = meshes.front();
     m_source = "mesh '" + mesh.name + "'";
     m_rest = mesh.mesh->vertices;
     m_triangles = mesh.mesh->triangles;
@@ -70,7 +70,7 @@ ViewSurface::ViewSurface(const scene::Simulation& simulation)
       m_vertex_voxel.push_back(voxel_near(pre.material, v));
   } else {
     m_source = "voxel boundary";
-    const image::BoundarySurface surface = image::boundary_surface(pre.material.grid, pre.material.inside);
+    const geometry::BoundarySurface surface = geometry::boundary_surface(pre.material.grid, pre.material.inside);
     if (surface.size() == 0)
       throw InputError("the scene has no inside voxels: nothing to show");
     m_rest = surface.vertices;
@@ -131,7 +131,7 @@ std::vector<Eigen::Vector3d> ViewSurface::positions(const Eigen::VectorXd& q) co
 std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd& q, int frame) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> out(m_rest.size(), 0.0);
-  const scene::Precomputation& pre = m_sim->precomputation();
+  const model::Precomputation& pre = m_sim->precomputation();
   switch (field) {
   case ColourField::NONE:
     break;
@@ -149,7 +149,7 @@ std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd&
   }
   case ColourField::FRAME_WEIGHT:
     for (std::size_t v = 0; v < out.size(); ++v)
-      for (const shape::Influence& influence : m_influences[v].influences)
+      for (const shape_functions::Influence& influence : m_influences[v].influences)
         if (influence.frame == frame)
           out[v] += influence.weight;
     break;

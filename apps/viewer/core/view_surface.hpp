@@ -12,7 +12,7 @@
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/kinematics/point_influences.hpp"
-#include "framesim/scene/simulation.hpp"
+#include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
 
@@ -36,7 +36,7 @@ class ViewSurface {
 public:
   /// Evaluates the influences at every vertex (InputError from the simulation for a mesh vertex far outside the
   /// material). `simulation` must outlive the surface. FEM models show the voxel boundary.
-  explicit ViewSurface(const scene::Simulation& simulation);
+  explicit ViewSurface(const simulation::Simulation& simulation);
 
   /// "voxel boundary" or "mesh '<name>'".
   [[nodiscard]] const std::string& source() const { return m_source; }
@@ -52,7 +52,7 @@ public:
   [[nodiscard]] int frame_count() const { return m_frame_count; }
 
 private:
-  const scene::Simulation* m_sim;
+  const simulation::Simulation* m_sim;
   std::string m_source;
   std::vector<Eigen::Vector3d> m_rest;
   std::vector<std::array<std::int32_t, 3>> m_triangles;

@@ -15,8 +15,8 @@
 #include <tbb/parallel_for.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/image/mesh_topology.hpp"
-#include "framesim/image/winding_number.hpp"
+#include "framesim/geometry/mesh_topology.hpp"
+#include "framesim/geometry/winding_number.hpp"
 
 namespace framesim::contact {
 namespace {
@@ -78,7 +78,7 @@ double point_triangle_distance2(const Eigen::Vector3d& p, const Corners& t) {
 /// Bounding-volume hierarchy over triangles for nearest-triangle queries (branch and bound on box distances).
 class TriangleTree {
 public:
-  explicit TriangleTree(const image::TriangleMesh& mesh) {
+  explicit TriangleTree(const geometry::TriangleMesh& mesh) {
     m_corners.reserve(mesh.triangles.size());
     for (const auto& t : mesh.triangles)
       m_corners.push_back({mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
@@ -235,7 +235,7 @@ std::string vector_text(const Eigen::Vector3d& v) {
   return fmt::format("({}, {}, {})", v.x(), v.y(), v.z());
 }
 
-void validate_mesh(const image::TriangleMesh& mesh) {
+void validate_mesh(const geometry::TriangleMesh& mesh) {
   if (mesh.triangles.empty())
     throw InputError(fmt::format("mesh obstacle: the mesh has {} triangles and {} vertices; it needs at least one "
                                  "triangle (a closed surface)",
@@ -254,7 +254,7 @@ void validate_mesh(const image::TriangleMesh& mesh) {
 
 } // namespace
 
-MeshObstacle::MeshObstacle(const image::TriangleMesh& mesh, double cell, double padding) : m_mesh(mesh), m_cell(cell) {
+MeshObstacle::MeshObstacle(const geometry::TriangleMesh& mesh, double cell, double padding) : m_mesh(mesh), m_cell(cell) {
   validate_mesh(mesh);
   if (!std::isfinite(cell) || !(cell > 0.0))
     throw InputError(fmt::format("mesh obstacle: cell size {} must be > 0 (and finite)", cell));
@@ -282,7 +282,7 @@ MeshObstacle::MeshObstacle(const image::TriangleMesh& mesh, double cell, double 
   m_origin = bounds.center() - 0.5 * cell * (counts - Eigen::Vector3d::Ones());
 
   const TriangleTree tree(mesh);
-  const image::WindingNumberTree winding(mesh);
+  const geometry::WindingNumberTree winding(mesh);
   // On a closed mesh the winding number is constant off the surface, so the sign carries along a grid row between
   // two nodes when the segment joining them cannot meet the surface: when one node's nearest triangle is farther
   // than the segment's length (its empty ball contains the segment). Only the nodes next to the surface and the
@@ -290,7 +290,7 @@ MeshObstacle::MeshObstacle(const image::TriangleMesh& mesh, double cell, double 
   // (w ≈ ½ across a hole) or of one whose neighbouring triangles disagree on orientation varies in free space, so
   // there every node gets its own.
   const double weld_tolerance = 1e-9 * bounds.diagonal().norm();
-  const bool closed = image::analyse_topology(image::weld_vertices(mesh, weld_tolerance)).oriented();
+  const bool closed = geometry::analyse_topology(geometry::weld_vertices(mesh, weld_tolerance)).oriented();
   const double carry_distance = (1.0 + 1e-6) * cell;
   const auto nx = static_cast<std::size_t>(m_counts.x());
   const auto ny = static_cast<std::size_t>(m_counts.y());
@@ -399,7 +399,7 @@ SignedDistance MeshObstacle::rest_distance(const Eigen::Vector3d& x) const {
   return sd;
 }
 
-image::TriangleMesh MeshObstacle::rest_surface(double /*extent*/) const {
+geometry::TriangleMesh MeshObstacle::rest_surface(double /*extent*/) const {
   return m_mesh;
 }
 

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "framesim/contact/obstacle.hpp"
-#include "framesim/image/triangle_mesh.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 
 namespace framesim::contact {
 
@@ -14,7 +14,7 @@ namespace framesim::contact {
 ///
 /// Nodes lie on a regular grid of spacing `cell` covering the mesh bounds padded by `padding` on every side (the
 /// grid is centred on the mesh bounds). A node's value is the exact unsigned distance to the nearest triangle,
-/// negative where the generalised winding number (image::WindingNumberTree, Jacobson et al. 2013) is >= ½.
+/// negative where the generalised winding number (geometry::WindingNumberTree, Jacobson et al. 2013) is >= ½.
 ///
 /// Inside the grid the SDF is the tensor-product Catmull–Rom interpolant of the node values (C¹, exact at the
 /// nodes, reproduces quadratics; on the outermost cells the missing node is extrapolated linearly), with the
@@ -29,12 +29,12 @@ public:
   /// inside the grid; negative: the default 4·cell). Cost: O(#nodes · log #triangles), in parallel (oneTBB).
   /// Throws framesim::InputError for a mesh without triangles, bad vertex indices or non-finite vertices,
   /// cell <= 0, padding in [0, 3·cell), or a grid of more than 2^27 nodes.
-  MeshObstacle(const image::TriangleMesh& mesh, double cell, double padding = -1.0);
+  MeshObstacle(const geometry::TriangleMesh& mesh, double cell, double padding = -1.0);
 
   [[nodiscard]] ObstacleKind kind() const override { return ObstacleKind::MESH; }
   [[nodiscard]] SignedDistance rest_distance(const Eigen::Vector3d& x) const override;
   /// The input mesh (`extent` is ignored).
-  [[nodiscard]] image::TriangleMesh rest_surface(double extent) const override;
+  [[nodiscard]] geometry::TriangleMesh rest_surface(double extent) const override;
 
   /// Grid spacing, metres.
   [[nodiscard]] double cell() const { return m_cell; }
@@ -49,7 +49,7 @@ private:
   /// The interpolant and its derivatives at grid point y (metres), y inside the grid box.
   [[nodiscard]] SignedDistance interpolate(const Eigen::Vector3d& y) const;
 
-  image::TriangleMesh m_mesh = {};
+  geometry::TriangleMesh m_mesh = {};
   std::vector<double> m_values = {}; ///< node values, x fastest: (i, j, k) at i + n_x (j + n_y k)
   Eigen::Vector3d m_origin = Eigen::Vector3d::Zero();
   Eigen::Vector3i m_counts = Eigen::Vector3i::Zero();

@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/image/mesh_primitives.hpp"
+#include "framesim/geometry/mesh_primitives.hpp"
 
 namespace framesim::contact {
 namespace {
@@ -49,7 +49,7 @@ SignedDistance ball_distance(const Eigen::Vector3d& q, double radius, const Eige
 }
 
 /// The mesh with every vertex mapped to rotation·v + translation (orientation is kept: det rotation = +1).
-image::TriangleMesh moved(image::TriangleMesh mesh, const Eigen::Matrix3d& rotation,
+geometry::TriangleMesh moved(geometry::TriangleMesh mesh, const Eigen::Matrix3d& rotation,
                           const Eigen::Vector3d& translation) {
   for (Eigen::Vector3d& v : mesh.vertices)
     v = rotation * v + translation;
@@ -94,8 +94,8 @@ SignedDistance Obstacle::distance(const Eigen::Vector3d& x, double time) const {
   return sd;
 }
 
-image::TriangleMesh Obstacle::surface(double time, double extent) const {
-  image::TriangleMesh mesh = rest_surface(extent);
+geometry::TriangleMesh Obstacle::surface(double time, double extent) const {
+  geometry::TriangleMesh mesh = rest_surface(extent);
   if (m_motion.is_static())
     return mesh;
   return moved(std::move(mesh), m_motion.rotation(time), m_motion.translation_at(time));
@@ -128,12 +128,12 @@ SignedDistance PlaneObstacle::rest_distance(const Eigen::Vector3d& x) const {
   return sd;
 }
 
-image::TriangleMesh PlaneObstacle::rest_surface(double extent) const {
+geometry::TriangleMesh PlaneObstacle::rest_surface(double extent) const {
   FRAMESIM_CHECK(extent > 0.0 && std::isfinite(extent), "plane surface needs a finite extent > 0, got {}", extent);
   // t1 × t2 = n, so (−−, +−, ++, −+) runs counter-clockwise seen from the normal's side.
   const Eigen::Vector3d t1 = m_normal.unitOrthogonal();
   const Eigen::Vector3d t2 = m_normal.cross(t1);
-  image::TriangleMesh mesh;
+  geometry::TriangleMesh mesh;
   mesh.vertices = {m_point - extent * (t1 + t2), m_point + extent * (t1 - t2), m_point + extent * (t1 + t2),
                    m_point - extent * (t1 - t2)};
   mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
@@ -152,8 +152,8 @@ SignedDistance SphereObstacle::rest_distance(const Eigen::Vector3d& x) const {
   return ball_distance(x - m_centre, m_radius, Eigen::Vector3d::UnitX());
 }
 
-image::TriangleMesh SphereObstacle::rest_surface(double /*extent*/) const {
-  return image::icosphere(m_radius, 3, m_centre);
+geometry::TriangleMesh SphereObstacle::rest_surface(double /*extent*/) const {
+  return geometry::icosphere(m_radius, 3, m_centre);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -206,8 +206,8 @@ SignedDistance BoxObstacle::rest_distance(const Eigen::Vector3d& x) const {
   return sd;
 }
 
-image::TriangleMesh BoxObstacle::rest_surface(double /*extent*/) const {
-  return moved(image::box_surface(-m_half_extents, m_half_extents, 1), m_rotation, m_centre);
+geometry::TriangleMesh BoxObstacle::rest_surface(double /*extent*/) const {
+  return moved(geometry::box_surface(-m_half_extents, m_half_extents, 1), m_rotation, m_centre);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -234,7 +234,7 @@ SignedDistance CapsuleObstacle::rest_distance(const Eigen::Vector3d& x) const {
   return sd;
 }
 
-image::TriangleMesh CapsuleObstacle::rest_surface(double /*extent*/) const {
+geometry::TriangleMesh CapsuleObstacle::rest_surface(double /*extent*/) const {
   constexpr int AROUND = 32;
   constexpr int CAP_RINGS = 8; // rings per cap, the equator included
   const Eigen::Vector3d ab = m_b - m_a;
@@ -253,7 +253,7 @@ image::TriangleMesh CapsuleObstacle::rest_surface(double /*extent*/) const {
     const double alpha = k * step;
     rings.emplace_back(length + m_radius * std::sin(alpha), m_radius * std::cos(alpha));
   }
-  image::TriangleMesh mesh;
+  geometry::TriangleMesh mesh;
   mesh.vertices.push_back(m_a - m_radius * t);
   for (const auto& [height, rho] : rings)
     for (int j = 0; j < AROUND; ++j) {

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "framesim/contact/signed_distance.hpp"
-#include "framesim/image/triangle_mesh.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 
 namespace framesim::contact {
 
@@ -31,7 +31,7 @@ public:
   /// A triangle mesh of the surface at rest, counter-clockwise seen from outside (normals point out of the
   /// solid), for output. Planes give a square patch of half-size `extent` metres centred at their point; the other
   /// shapes ignore `extent`.
-  [[nodiscard]] virtual image::TriangleMesh rest_surface(double extent) const = 0;
+  [[nodiscard]] virtual geometry::TriangleMesh rest_surface(double extent) const = 0;
 
   /// Sets the prescribed motion. Throws framesim::InputError when it is not valid (RigidMotion::validate()).
   void set_motion(const RigidMotion& motion);
@@ -43,7 +43,7 @@ public:
   [[nodiscard]] SignedDistance distance(const Eigen::Vector3d& x, double time) const;
 
   /// rest_surface(extent) moved to time `time` (seconds).
-  [[nodiscard]] image::TriangleMesh surface(double time, double extent) const;
+  [[nodiscard]] geometry::TriangleMesh surface(double time, double extent) const;
 
   /// Displacement (metres) over [t0, t1] (seconds) of the obstacle's material point that is at world position `x`
   /// (metres) at time t0: apply(p, t1) − x with p = R(t0)ᵀ(x − c(t0)) its rest position. This is the obstacle's
@@ -72,7 +72,7 @@ public:
   [[nodiscard]] ObstacleKind kind() const override { return ObstacleKind::PLANE; }
   [[nodiscard]] SignedDistance rest_distance(const Eigen::Vector3d& x) const override;
   /// Two triangles covering the square of half-size `extent` (metres, > 0: FRAMESIM_CHECK) centred at point().
-  [[nodiscard]] image::TriangleMesh rest_surface(double extent) const override;
+  [[nodiscard]] geometry::TriangleMesh rest_surface(double extent) const override;
 
   [[nodiscard]] const Eigen::Vector3d& point() const { return m_point; }
   [[nodiscard]] const Eigen::Vector3d& normal() const { return m_normal; }
@@ -92,7 +92,7 @@ public:
   [[nodiscard]] ObstacleKind kind() const override { return ObstacleKind::SPHERE; }
   [[nodiscard]] SignedDistance rest_distance(const Eigen::Vector3d& x) const override;
   /// An icosphere (1,280 triangles) with its vertices on the sphere.
-  [[nodiscard]] image::TriangleMesh rest_surface(double extent) const override;
+  [[nodiscard]] geometry::TriangleMesh rest_surface(double extent) const override;
 
   [[nodiscard]] const Eigen::Vector3d& centre() const { return m_centre; }
   [[nodiscard]] double radius() const { return m_radius; }
@@ -117,7 +117,7 @@ public:
   [[nodiscard]] ObstacleKind kind() const override { return ObstacleKind::BOX; }
   [[nodiscard]] SignedDistance rest_distance(const Eigen::Vector3d& x) const override;
   /// The 12 triangles of the box's faces (each face with its own four vertices).
-  [[nodiscard]] image::TriangleMesh rest_surface(double extent) const override;
+  [[nodiscard]] geometry::TriangleMesh rest_surface(double extent) const override;
 
   [[nodiscard]] const Eigen::Vector3d& centre() const { return m_centre; }
   [[nodiscard]] const Eigen::Vector3d& half_extents() const { return m_half_extents; }
@@ -142,7 +142,7 @@ public:
   [[nodiscard]] ObstacleKind kind() const override { return ObstacleKind::CAPSULE; }
   [[nodiscard]] SignedDistance rest_distance(const Eigen::Vector3d& x) const override;
   /// A cylinder with two hemispherical caps (32 segments around, 8 rings per cap), its vertices on the surface.
-  [[nodiscard]] image::TriangleMesh rest_surface(double extent) const override;
+  [[nodiscard]] geometry::TriangleMesh rest_surface(double extent) const override;
 
   [[nodiscard]] const Eigen::Vector3d& a() const { return m_a; }
   [[nodiscard]] const Eigen::Vector3d& b() const { return m_b; }

@@ -16,7 +16,7 @@ struct Step {
   double half_length;
 };
 
-std::array<Step, 26> neighbour_steps(const image::VoxelGrid& grid) {
+std::array<Step, 26> neighbour_steps(const geometry::VoxelGrid& grid) {
   std::array<Step, 26> steps{};
   const std::int64_t nx = grid.dims.x();
   const std::int64_t nxy = nx * grid.dims.y();

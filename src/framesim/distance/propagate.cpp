@@ -2,7 +2,7 @@
 
 namespace framesim::distance {
 
-DistanceField propagate(const image::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
+DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
                         Method method, double max_distance) {
   Propagator propagator(grid, slowness, method);
   propagator.run(seeds, max_distance);

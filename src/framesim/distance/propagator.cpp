@@ -8,7 +8,7 @@
 
 namespace framesim::distance {
 
-Propagator::Propagator(const image::VoxelGrid& grid, std::span<const double> slowness, Method method)
+Propagator::Propagator(const geometry::VoxelGrid& grid, std::span<const double> slowness, Method method)
     : m_grid(grid), m_slowness(slowness), m_method(method) {
   const auto n = static_cast<std::size_t>(grid.voxel_count());
   FRAMESIM_CHECK(slowness.size() == n, "slowness has {} values for a grid of {} voxels", slowness.size(), n);

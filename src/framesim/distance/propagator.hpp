@@ -7,7 +7,7 @@
 
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/radix_heap.hpp"
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 
 namespace framesim::distance {
 
@@ -31,7 +31,7 @@ public:
   /// @param grid      the voxel grid
   /// @param slowness  #voxels slowness values (Slowness::values); 0 marks an outside voxel; must outlive this
   /// @param method    Dijkstra (26-neighbour) or fast marching (6-neighbour)
-  Propagator(const image::VoxelGrid& grid, std::span<const double> slowness, Method method);
+  Propagator(const geometry::VoxelGrid& grid, std::span<const double> slowness, Method method);
 
   /// Clears the previous result (touched voxels only), then propagates from `seeds`.
   /// Voxels farther than `max_distance` are left unreached (distance = INFINITE_DISTANCE, label = -1).
@@ -59,7 +59,7 @@ public:
   [[nodiscard]] const std::vector<double>& distances() const { return m_distance; }
   [[nodiscard]] const std::vector<std::int32_t>& labels() const { return m_label; }
 
-  [[nodiscard]] const image::VoxelGrid& grid() const { return m_grid; }
+  [[nodiscard]] const geometry::VoxelGrid& grid() const { return m_grid; }
   [[nodiscard]] Method method() const { return m_method; }
 
 private:
@@ -68,7 +68,7 @@ private:
   void march_dijkstra(double max_distance);      // dijkstra.cpp
   void march_fast_marching(double max_distance); // fast_marching.cpp
 
-  image::VoxelGrid m_grid;
+  geometry::VoxelGrid m_grid;
   std::span<const double> m_slowness;
   Method m_method;
   std::vector<double> m_distance;
@@ -86,7 +86,7 @@ struct DistanceField {
 };
 
 /// One-shot multi-source propagation (see Propagator::run).
-DistanceField propagate(const image::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
+DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
                         Method method, double max_distance = INFINITE_DISTANCE);
 
 /// Compliance distance d_c(x) = min over seeds of ∫ E_ref / E |dx| (Faure et al. 2011, §4), with Voronoi labels.

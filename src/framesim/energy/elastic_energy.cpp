@@ -77,7 +77,7 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
     const double stiffening = sample.rigid_frame >= 0 && E_s > 0.0
                                   ? std::max(E_s, options.rigid_stiffening * std::min(E_s, stiffest)) / E_s
                                   : 1.0;
-    const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape::Influence>& influences, double E, double nu,
+    const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape_functions::Influence>& influences, double E, double nu,
                          double V) {
       points.push_back({p, influences});
       m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, stiffening * E, nu));

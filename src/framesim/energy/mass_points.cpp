@@ -4,7 +4,7 @@
 
 namespace framesim::energy {
 
-MassPoints mass_points(const material::MaterialImage& material, const shape::ShapeFunctions& sf) {
+MassPoints mass_points(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf) {
   FRAMESIM_CHECK(material.grid.dims == sf.grid.dims && material.grid.spacing == sf.grid.spacing &&
                      material.grid.origin == sf.grid.origin,
                  "material and shape functions have different grids");

@@ -5,7 +5,7 @@
 
 #include "framesim/kinematics/point_influences.hpp"
 #include "framesim/material/material_image.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::energy {
 
@@ -27,6 +27,6 @@ struct MassPoints {
 
 /// The inside voxels of `material` with the voxel-wise shape functions `sf` (same grid, checked), in increasing
 /// voxel order. Precondition (checked): every inside voxel has at least one influence.
-MassPoints mass_points(const material::MaterialImage& material, const shape::ShapeFunctions& sf);
+MassPoints mass_points(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf);
 
 } // namespace framesim::energy

@@ -1,5 +1,5 @@
 #pragma once
-/// One body's objective placed in the stacked DOF vector of several bodies (scene::World).
+/// One body's objective placed in the stacked DOF vector of several bodies (simulation::World).
 #include <cstdint>
 #include <span>
 

@@ -16,7 +16,7 @@ namespace {
 struct ElementEvaluation {
   Eigen::Vector3d position;
   double det_jacobian = 0.0;
-  std::vector<shape::Influence> influences;
+  std::vector<shape_functions::Influence> influences;
 };
 
 ElementEvaluation evaluate_element(const HexMesh& mesh, std::int32_t e, const Eigen::Vector3d& xi) {
@@ -39,7 +39,7 @@ ElementEvaluation evaluate_element(const HexMesh& mesh, std::int32_t e, const Ei
   const Eigen::Matrix<double, HEX20_NODES, 3> gradients = dn * jacobian.inverse();
   out.influences.resize(HEX20_NODES);
   for (int a = 0; a < HEX20_NODES; ++a) {
-    shape::Influence& f = out.influences[static_cast<std::size_t>(a)];
+    shape_functions::Influence& f = out.influences[static_cast<std::size_t>(a)];
     f.frame = element[static_cast<std::size_t>(a)];
     f.weight = n[a];
     f.gradient = gradients.row(a).transpose();
@@ -55,7 +55,7 @@ void check_same_grid(const HexMesh& mesh, const material::MaterialImage& materia
 
 } // namespace
 
-std::vector<shape::Influence> fem_point_influences(const HexMesh& mesh, const ElementPoint& point) {
+std::vector<shape_functions::Influence> fem_point_influences(const HexMesh& mesh, const ElementPoint& point) {
   FRAMESIM_CHECK(point.element >= 0 && point.element < mesh.element_count(), "element {} out of range [0, {})",
                  point.element, mesh.element_count());
   return evaluate_element(mesh, point.element, point.xi).influences;
@@ -129,7 +129,7 @@ FacePoints boundary_face_points(const HexMesh& mesh, const material::MaterialIma
   FRAMESIM_CHECK(axis >= 0 && axis < 3, "axis {} is not 0, 1 or 2", axis);
   FRAMESIM_CHECK(sign == 1 || sign == -1, "sign {} is not +1 or -1", sign);
   const QuadGaussRule rule = quad_gauss_rule(gauss_points);
-  const image::VoxelGrid& grid = mesh.grid;
+  const geometry::VoxelGrid& grid = mesh.grid;
   const int s = mesh.subdivision;
   const int t1 = (axis + 1) % 3; // the face's tangential axes
   const int t2 = (axis + 2) % 3;

@@ -14,14 +14,14 @@
 #include "framesim/kinematics/point_influences.hpp"
 #include "framesim/material/material_image.hpp"
 #include "framesim/quadrature/samples.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::fem {
 
 /// The 20 influences of the nodes of `point.element` at natural coordinates `point.xi`, in the element's C3D20
 /// node order: weight N_a(ξ), gradient ∇N_a = J⁻ᵀ ∂N_a/∂ξ (1/m, J = ∂x/∂ξ), hessian zero. Σ N_a = 1, Σ ∇N_a = 0,
 /// Σ_a N_a x_a = x(ξ) and Σ_a x_a ∇N_aᵀ = I. Precondition: the element index is valid.
-std::vector<shape::Influence> fem_point_influences(const HexMesh& mesh, const ElementPoint& point);
+std::vector<shape_functions::Influence> fem_point_influences(const HexMesh& mesh, const ElementPoint& point);
 
 /// One integration sample per Gauss point of every element: n³ per element (n = `gauss_points`, 1..4), element by
 /// element, in hex_gauss_rule order.

@@ -12,7 +12,7 @@ namespace framesim::fem {
 HexMesh build_hex_mesh(const material::MaterialImage& material, int subdivision) {
   if (subdivision < 1 || subdivision > 4)
     throw InputError(fmt::format("model.subdivision = {}: allowed are 1 to 4 elements per voxel edge", subdivision));
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   const std::int64_t inside = material.inside_count();
   if (inside == 0)
     throw InputError("the material image has no inside voxel: there is nothing to mesh");
@@ -91,7 +91,7 @@ ElementPoint element_point(const HexMesh& mesh, std::int32_t e, const Eigen::Vec
 } // namespace
 
 std::optional<ElementPoint> locate(const HexMesh& mesh, const Eigen::Vector3d& p) {
-  const image::VoxelGrid& grid = mesh.grid;
+  const geometry::VoxelGrid& grid = mesh.grid;
   const int s = mesh.subdivision;
   const Eigen::Vector3d local = (p - grid.origin).cwiseQuotient(grid.spacing);
   // Beyond one voxel outside the grid no inside centre is within reach (also keeps the int conversion defined).

@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "framesim/fem/hex20_element.hpp"
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/material/material_image.hpp"
 
 namespace framesim::fem {
@@ -22,7 +22,7 @@ namespace framesim::fem {
 /// Nodes are numbered in order of first appearance in that element order (element by element, local node 0..19),
 /// which is deterministic.
 struct HexMesh {
-  image::VoxelGrid grid;                                       ///< the material image's grid
+  geometry::VoxelGrid grid;                                       ///< the material image's grid
   int subdivision = 1;                                         ///< s, elements per voxel edge, 1..4
   Eigen::Vector3d element_size = Eigen::Vector3d::Ones();      ///< edge lengths of every element, grid.spacing / s, m
   std::vector<Eigen::Vector3d> nodes;                          ///< #nodes rest positions, metres

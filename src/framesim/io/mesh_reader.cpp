@@ -89,7 +89,7 @@ void check_text_coordinates(const std::filesystem::path& path, const std::string
   }
 }
 
-void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, image::TriangleMesh& out) {
+void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent, geometry::TriangleMesh& out) {
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
@@ -134,7 +134,7 @@ void check_written(std::ofstream& out, const std::filesystem::path& path) {
     fail(path, "write failed (disk full or I/O error)");
 }
 
-void check_indices(const image::TriangleMesh& mesh) {
+void check_indices(const geometry::TriangleMesh& mesh) {
   const auto n = static_cast<std::int64_t>(mesh.vertices.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (std::int32_t v : mesh.triangles[t])
@@ -143,7 +143,7 @@ void check_indices(const image::TriangleMesh& mesh) {
 
 } // namespace
 
-image::TriangleMesh read_mesh(const std::filesystem::path& path) {
+geometry::TriangleMesh read_mesh(const std::filesystem::path& path) {
   const std::string ext = lower_extension(path);
   if (ext != ".obj" && ext != ".stl" && ext != ".ply")
     fail(path, fmt::format("unknown mesh extension '{}' (expected .obj, .stl or .ply)", ext));
@@ -180,7 +180,7 @@ image::TriangleMesh read_mesh(const std::filesystem::path& path) {
       message.pop_back();
     fail(path, fmt::format("assimp cannot read it: {}", message.empty() ? "(no message)" : message));
   }
-  image::TriangleMesh mesh;
+  geometry::TriangleMesh mesh;
   if (scene->mRootNode != nullptr) {
     try {
       append_node(*scene, *scene->mRootNode, aiMatrix4x4(), mesh);
@@ -197,7 +197,7 @@ image::TriangleMesh read_mesh(const std::filesystem::path& path) {
   return mesh;
 }
 
-void write_obj(const image::TriangleMesh& mesh, const std::filesystem::path& path,
+void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& path,
                std::span<const Eigen::Vector3d> normals) {
   FRAMESIM_CHECK(normals.empty() || normals.size() == mesh.vertices.size(), "write_obj: {} normals for {} vertices",
                  normals.size(), mesh.vertices.size());
@@ -220,7 +220,7 @@ void write_obj(const image::TriangleMesh& mesh, const std::filesystem::path& pat
   check_written(out, path);
 }
 
-void write_stl(const image::TriangleMesh& mesh, const std::filesystem::path& path) {
+void write_stl(const geometry::TriangleMesh& mesh, const std::filesystem::path& path) {
   check_indices(mesh);
   FRAMESIM_CHECK(mesh.triangles.size() <= UINT32_MAX, "write_stl: {} triangles do not fit a binary STL",
                  mesh.triangles.size());

@@ -1,12 +1,12 @@
 #pragma once
-/// Surface mesh files (OBJ, STL, PLY) as image::TriangleMesh, for meshes used as material geometry (the Geometry
+/// Surface mesh files (OBJ, STL, PLY) as geometry::TriangleMesh, for meshes used as material geometry (the Geometry
 /// issue). Coordinates are taken as metres; a scene scales or places a mesh with image/mesh_transform.hpp.
 #include <filesystem>
 #include <span>
 
 #include <Eigen/Core>
 
-#include "framesim/image/triangle_mesh.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 
 namespace framesim::io {
 
@@ -20,19 +20,19 @@ namespace framesim::io {
 ///         .ply (any case), empty file, truncated binary STL, assimp's parse error (its message is quoted), no
 ///         triangles (only points or lines), a non-finite vertex coordinate (naming the vertex), a triangle
 ///         index out of range.
-[[nodiscard]] image::TriangleMesh read_mesh(const std::filesystem::path& path);
+[[nodiscard]] geometry::TriangleMesh read_mesh(const std::filesystem::path& path);
 
 /// Writes `mesh` as a plain-text Wavefront OBJ ("v x y z" with 17 significant digits, so the round trip is exact,
 /// and 1-based "f" lines), with "vn" vertex normals and "f a//a ..." faces when `normals` is not empty.
 /// Precondition (FRAMESIM_CHECK): normals is empty or has one entry per vertex; valid triangle indices.
 /// @throws InputError naming `path` when the file cannot be written.
-void write_obj(const image::TriangleMesh& mesh, const std::filesystem::path& path,
+void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& path,
                std::span<const Eigen::Vector3d> normals = {});
 
 /// Writes `mesh` as a binary STL (80-byte header, little-endian uint32 triangle count, per triangle the unit
 /// normal and three corners as float32 and a zero uint16). Coordinates are rounded to float.
 /// Precondition (FRAMESIM_CHECK): valid triangle indices.
 /// @throws InputError naming `path` when the file cannot be written.
-void write_stl(const image::TriangleMesh& mesh, const std::filesystem::path& path);
+void write_stl(const geometry::TriangleMesh& mesh, const std::filesystem::path& path);
 
 } // namespace framesim::io

@@ -319,7 +319,7 @@ const ElementType& element_type(const Entry& e, const std::filesystem::path& pat
 
 /// The grid and how file axis a maps onto it: grid axis `axis[a]`, reversed when `flipped[a]`.
 struct Geometry {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   std::array<int, 3> axis = {0, 1, 2};
   std::array<bool, 3> flipped = {false, false, false};
   std::array<std::int64_t, 3> file_dims = {0, 0, 0};
@@ -509,7 +509,7 @@ std::string image_bytes(const Header& h, std::size_t expected, const std::filesy
 // ---------------------------------------------------------------------------------------------- writing
 
 template <class T>
-void write_image(const image::VoxelGrid& grid, std::span<const T> values, const char* type,
+void write_image(const geometry::VoxelGrid& grid, std::span<const T> values, const char* type,
                  const std::filesystem::path& path) {
   FRAMESIM_CHECK((grid.dims.array() > 0).all(), "grid dims must be positive, got {} {} {}", grid.dims.x(),
                  grid.dims.y(), grid.dims.z());
@@ -600,16 +600,16 @@ ScalarImage read_metaimage(const std::filesystem::path& path, double unit) {
   return out;
 }
 
-void write_metaimage(const image::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path) {
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path) {
   write_image(grid, values, "MET_DOUBLE", path);
 }
 
-void write_metaimage(const image::VoxelGrid& grid, std::span<const std::int32_t> values,
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const std::int32_t> values,
                      const std::filesystem::path& path) {
   write_image(grid, values, "MET_INT", path);
 }
 
-void write_metaimage(const image::VoxelGrid& grid, std::span<const std::uint8_t> values,
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const std::uint8_t> values,
                      const std::filesystem::path& path) {
   write_image(grid, values, "MET_UCHAR", path);
 }

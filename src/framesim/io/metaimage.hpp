@@ -26,7 +26,7 @@
 #include <filesystem>
 #include <span>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/io/scalar_image.hpp"
 
 namespace framesim::io {
@@ -46,14 +46,14 @@ namespace framesim::io {
 /// `path` ending in .mha gives one file; any other extension (normally .mhd) gives the header at `path` and
 /// the data next to it, with the extension replaced by .raw. Lengths are written in metres, in host byte order.
 /// @throws InputError when a file cannot be written.
-void write_metaimage(const image::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path);
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path);
 
 /// Writes a labelled volume: one int32 per voxel of `grid`, as a MetaImage of MET_INT (see above).
-void write_metaimage(const image::VoxelGrid& grid, std::span<const std::int32_t> values,
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const std::int32_t> values,
                      const std::filesystem::path& path);
 
 /// Writes one byte per voxel of `grid` (a mask or uint8 labels), as a MetaImage of MET_UCHAR (see above).
-void write_metaimage(const image::VoxelGrid& grid, std::span<const std::uint8_t> values,
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const std::uint8_t> values,
                      const std::filesystem::path& path);
 
 } // namespace framesim::io

@@ -95,7 +95,7 @@ void add_key(Nrrd& nrrd, const std::filesystem::path& path, const char* key, con
 /// Wraps `data` (axis sizes `sizes`, fastest first; the last three are x, y, z) and sets framesim's geometry.
 /// `list_axis_label`, when given, makes axis 0 a non-spatial "list" axis.
 std::unique_ptr<Nrrd, NrrdNix> wrap(void* data, int type, const std::vector<std::size_t>& sizes,
-                                    const image::VoxelGrid& grid, const char* list_axis_label,
+                                    const geometry::VoxelGrid& grid, const char* list_axis_label,
                                     const std::filesystem::path& path) {
   std::unique_ptr<Nrrd, NrrdNix> nrrd(nrrdNew());
   FRAMESIM_CHECK(nrrd != nullptr, "nrrdNew failed");
@@ -142,7 +142,7 @@ void save(const Nrrd& nrrd, const std::filesystem::path& path) {
     fail(path, "cannot write: " + biff_message());
 }
 
-void check_grid(const image::VoxelGrid& grid, std::size_t count) {
+void check_grid(const geometry::VoxelGrid& grid, std::size_t count) {
   FRAMESIM_CHECK((grid.dims.array() > 0).all(), "grid dims must be positive, got {} {} {}", grid.dims.x(),
                  grid.dims.y(), grid.dims.z());
   FRAMESIM_CHECK(static_cast<std::int64_t>(count) == grid.voxel_count(), "{} values for a grid of {} voxels", count,
@@ -150,7 +150,7 @@ void check_grid(const image::VoxelGrid& grid, std::size_t count) {
 }
 
 template <class T>
-void write_scalar(const image::VoxelGrid& grid, std::span<const T> values, int type,
+void write_scalar(const geometry::VoxelGrid& grid, std::span<const T> values, int type,
                   const std::filesystem::path& path) {
   check_grid(grid, values.size());
   std::vector<T> copy(values.begin(), values.end()); // teem wants a mutable pointer
@@ -196,7 +196,7 @@ double unit_scale(const char* units, const std::filesystem::path& path) {
 
 /// The grid of the three spatial axes first..first+2 and, per axis, whether the file stores it reversed.
 struct GridGeometry {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   std::array<bool, 3> flipped{};
 };
 
@@ -384,17 +384,17 @@ material::MaterialImage read_material_nrrd(const std::filesystem::path& path) {
   return m;
 }
 
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const double> values,
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const double> values,
                        const std::filesystem::path& path) {
   write_scalar(grid, values, nrrdTypeDouble, path);
 }
 
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::int32_t> values,
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const std::int32_t> values,
                        const std::filesystem::path& path) {
   write_scalar(grid, values, nrrdTypeInt, path);
 }
 
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::uint8_t> values,
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const std::uint8_t> values,
                        const std::filesystem::path& path) {
   write_scalar(grid, values, nrrdTypeUChar, path);
 }

@@ -27,7 +27,7 @@
 #include <filesystem>
 #include <span>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/io/scalar_image.hpp"
 #include "framesim/material/material_image.hpp"
 
@@ -46,14 +46,14 @@ void write_material_nrrd(const material::MaterialImage& image, const std::filesy
 
 /// Writes one value per voxel of `grid` (grid.voxel_count() values, x fastest) as a 3D NRRD of doubles.
 /// @throws InputError when the file cannot be written.
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path);
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path);
 
 /// Writes a labelled volume: one int32 per voxel of `grid` (e.g. material labels), as a 3D NRRD of int32.
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::int32_t> values,
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const std::int32_t> values,
                        const std::filesystem::path& path);
 
 /// Writes one byte per voxel of `grid` (e.g. a mask or uint8 labels), as a 3D NRRD of uint8.
-void write_scalar_nrrd(const image::VoxelGrid& grid, std::span<const std::uint8_t> values,
+void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const std::uint8_t> values,
                        const std::filesystem::path& path);
 
 /// Reads a 3D scalar NRRD of any scalar type (or 4D with a first axis of size 1) and converts its values to

@@ -161,7 +161,7 @@ private:
 
 } // namespace
 
-image::TriangleMesh read_ply(const std::filesystem::path& path) {
+geometry::TriangleMesh read_ply(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     fail(path, "cannot open for reading");
@@ -247,7 +247,7 @@ image::TriangleMesh read_ply(const std::filesystem::path& path) {
     fail(path, "the PLY header has no \"format\" line");
 
   Data data(path, std::move(bytes), at, *format);
-  image::TriangleMesh mesh;
+  geometry::TriangleMesh mesh;
   bool have_vertices = false, have_faces = false;
   for (const Element& e : elements) {
     // Every item takes at least one byte (binary) or two (ASCII "0 "): a count beyond that is a lie.

@@ -7,7 +7,7 @@
 /// parsed first, every count is bounded by the file size, every index checked.
 #include <filesystem>
 
-#include "framesim/image/triangle_mesh.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 
 namespace framesim::io {
 
@@ -19,6 +19,6 @@ namespace framesim::io {
 ///         unknown format, unknown types, no "end_header", no vertex x/y/z, no face index list), data shorter
 ///         than the header announces, a non-number in ASCII data, a non-finite coordinate (naming the vertex), an
 ///         index out of range (naming the face), or no triangles.
-[[nodiscard]] image::TriangleMesh read_ply(const std::filesystem::path& path);
+[[nodiscard]] geometry::TriangleMesh read_ply(const std::filesystem::path& path);
 
 } // namespace framesim::io

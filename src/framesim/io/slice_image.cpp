@@ -114,7 +114,7 @@ Eigen::Vector2i SliceImage::pixel_of(const Eigen::Vector3d& p) const {
   return {to_int(pu), to_int(slice_height - pv)};
 }
 
-SliceImage render_slice(const image::VoxelGrid& grid, std::span<const double> values,
+SliceImage render_slice(const geometry::VoxelGrid& grid, std::span<const double> values,
                         std::span<const std::uint8_t> inside, const SliceOptions& options) {
   FRAMESIM_CHECK(static_cast<std::int64_t>(values.size()) == grid.voxel_count(), "{} values for {} voxels",
                  values.size(), grid.voxel_count());

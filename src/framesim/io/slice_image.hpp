@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/io/raster_image.hpp"
 #include "framesim/io/rgb.hpp"
 
@@ -53,7 +53,7 @@ struct SliceImage {
   int slice_height = 0; ///< dims[v] · block_v
   double min = 0.0;     ///< colour range used (not set for CATEGORICAL)
   double max = 1.0;
-  image::VoxelGrid grid; ///< the grid rendered
+  geometry::VoxelGrid grid; ///< the grid rendered
 
   /// Pixel (x right, y down) where point `p` (metres) projects, possibly outside the slice area.
   [[nodiscard]] Eigen::Vector2i pixel_of(const Eigen::Vector3d& p) const;
@@ -73,7 +73,7 @@ struct SliceImage {
 /// @param inside  grid.voxel_count() flags (1 inside), or empty for "all inside"
 /// @throws InputError for an axis not in 0..2, an index outside [0, dims[axis]), a LOG range with min <= 0 or
 ///         a range with min > max.
-[[nodiscard]] SliceImage render_slice(const image::VoxelGrid& grid, std::span<const double> values,
+[[nodiscard]] SliceImage render_slice(const geometry::VoxelGrid& grid, std::span<const double> values,
                                       std::span<const std::uint8_t> inside, const SliceOptions& options);
 
 } // namespace framesim::io

@@ -25,7 +25,7 @@ namespace framesim::io {
 void write_vtu(std::span<const Eigen::Vector3d> points, std::span<const DataArray> point_data,
                const std::filesystem::path& path);
 
-/// Writes a quad surface mesh (e.g. image::BoundarySurface, deformed) as a .vtu file with VTK_QUAD cells.
+/// Writes a quad surface mesh (e.g. geometry::BoundarySurface, deformed) as a .vtu file with VTK_QUAD cells.
 ///
 /// @param points      #points vertex positions, metres
 /// @param quads       #quads vertex indices into `points`

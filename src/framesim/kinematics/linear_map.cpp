@@ -36,7 +36,7 @@ LinearMap::LinearMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest
   for (std::size_t p = 0; p < points.size(); ++p) {
     m_rest_positions.push_back(points[p].rest_position);
     const std::size_t first = m_frames.size();
-    for (const shape::Influence& influence : points[p].influences) {
+    for (const shape_functions::Influence& influence : points[p].influences) {
       if (influence.frame < 0)
         continue;
       FRAMESIM_CHECK(influence.frame < m_frame_count, "point {} is influenced by frame {}, but there are {} frames", p,
@@ -60,7 +60,7 @@ LinearMap::LinearMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const auto& range) {
       for (std::size_t p = range.begin(); p != range.end(); ++p) {
         std::size_t slot = m_offsets[p];
-        for (const shape::Influence& influence : points[p].influences) {
+        for (const shape_functions::Influence& influence : points[p].influences) {
           if (influence.frame < 0)
             continue;
           const Eigen::Vector3d u = points[p].rest_position - frame_rest_positions[influence.frame];

@@ -2,7 +2,7 @@
 /// Per (point, frame) kernel: the constant coefficients that make x, F and ∇F linear in the frame matrix.
 #include <Eigen/Core>
 
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::kinematics {
 
@@ -27,7 +27,7 @@ struct LocalCoefficients {
 /// Row 0 of G is ∇wᵀ; rows 1.. are m ∇wᵀ + w ∂m/∂u. Block k of H (columns 3k..3k+2) is ∂G/∂p_k:
 /// row 0 ∂_k∇wᵀ; rows 1.. ∂_k m ∇wᵀ + m ∂_k∇wᵀ + ∂_k w ∂m/∂u + w ∂_k(∂m/∂u). ∇²w must be symmetric.
 template <class Basis>
-LocalCoefficients<Basis::MONOMIALS> local_coefficients(const shape::Influence& influence, const Eigen::Vector3d& u) {
+LocalCoefficients<Basis::MONOMIALS> local_coefficients(const shape_functions::Influence& influence, const Eigen::Vector3d& u) {
   constexpr int M = Basis::MONOMIALS;
   const double w = influence.weight;
   const Eigen::RowVector3d dw = influence.gradient.transpose();

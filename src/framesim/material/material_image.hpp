@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 
 namespace framesim::material {
 
@@ -15,7 +15,7 @@ namespace framesim::material {
 /// Two neighbouring voxels with different labels may have a jump in E: stages that fit or average
 /// (weight gradients, integration regions) must not straddle a label change.
 struct MaterialImage {
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   std::vector<double> youngs_modulus;   ///< E, pascals, > 0 inside
   std::vector<double> poisson_ratio;    ///< ν, dimensionless, 0 <= ν < 0.5 inside
   std::vector<double> density;          ///< ρ, kg/m³, > 0 inside
@@ -24,7 +24,7 @@ struct MaterialImage {
   std::vector<std::string> label_names; ///< name of each label (the scene material names)
 
   /// An all-outside image of the given grid.
-  static MaterialImage empty(const image::VoxelGrid& grid) {
+  static MaterialImage empty(const geometry::VoxelGrid& grid) {
     MaterialImage m;
     m.grid = grid;
     const auto n = static_cast<std::size_t>(grid.voxel_count());

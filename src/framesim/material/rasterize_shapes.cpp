@@ -20,7 +20,7 @@ std::string vec3(const Eigen::Vector3d& v) {
 }
 
 /// Index range [lo, hi) of the voxels along axis k whose centres may lie in [box_min, box_max].
-void centre_range(const image::VoxelGrid& grid, const Eigen::AlignedBox3d& box, int k, int& lo, int& hi) {
+void centre_range(const geometry::VoxelGrid& grid, const Eigen::AlignedBox3d& box, int k, int& lo, int& hi) {
   // Centre c_i = origin + (i + ½)·h lies in [a, b] for i in [(a − origin)/h − ½, (b − origin)/h − ½].
   const double h = grid.spacing[k];
   const double a = std::floor((box.min()[k] - grid.origin[k]) / h - 0.5);
@@ -39,7 +39,7 @@ void check_value(double value, bool ok, const MaterialShape& shape, std::string_
 
 /// Pass 1: owner[v] = index of the last shape containing the centre of v, or -1. Each shape visits only the voxels
 /// of its bounding box, so the cost is the sum of the shapes' bounding-box volumes, not voxels × shapes.
-std::vector<std::int32_t> shape_owners(const image::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
+std::vector<std::int32_t> shape_owners(const geometry::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
   const auto n = static_cast<std::size_t>(grid.voxel_count());
   std::vector<std::int32_t> owner(n, -1);
   for (std::size_t s = 0; s < shapes.size(); ++s) {
@@ -51,10 +51,10 @@ std::vector<std::int32_t> shape_owners(const image::VoxelGrid& grid, std::span<c
       centre_range(grid, box, k, lo[k], hi[k]);
     if (const auto* mesh = std::get_if<MeshSolid>(&shape.variant())) {
       // A mesh is voxelised on the whole grid at once (ray parity or winding number), not point by point.
-      image::MeshVoxelizeOptions options;
+      geometry::MeshVoxelizeOptions options;
       options.method = mesh->method;
-      image::MeshVoxelizeReport report;
-      const std::vector<std::uint8_t> mask = image::voxelize_mesh(*mesh->mesh, grid, options, &report);
+      geometry::MeshVoxelizeReport report;
+      const std::vector<std::uint8_t> mask = geometry::voxelize_mesh(*mesh->mesh, grid, options, &report);
       logger().info("{}: {}: {}; {} voxels inside", shapes[s].where, mesh->file, report.summary(),
                     report.inside_voxels);
       for (std::size_t v = 0; v < n; ++v)
@@ -78,7 +78,7 @@ std::vector<std::int32_t> shape_owners(const image::VoxelGrid& grid, std::span<c
 std::int64_t paint_owned(MaterialImage& image, const std::vector<std::int32_t>& owner,
                          std::span<const Material> materials, std::span<const MaterialShape> shapes,
                          std::int32_t label_offset) {
-  const image::VoxelGrid& grid = image.grid;
+  const geometry::VoxelGrid& grid = image.grid;
   std::int64_t painted = 0;
   for (std::size_t v = 0; v < owner.size(); ++v) {
     if (owner[v] < 0)
@@ -104,7 +104,7 @@ std::int64_t paint_owned(MaterialImage& image, const std::vector<std::int32_t>& 
 }
 
 /// The shapes and the grid, for "no voxel inside" messages.
-std::string shapes_and_grid(const image::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
+std::string shapes_and_grid(const geometry::VoxelGrid& grid, std::span<const MaterialShape> shapes) {
   std::string list;
   for (const auto& s : shapes) {
     const Eigen::AlignedBox3d box = s.shape.bounding_box();
@@ -125,7 +125,7 @@ void check_material_indices(std::span<const Material> materials, std::span<const
 
 } // namespace
 
-MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
+MaterialImage rasterize_shapes(const geometry::VoxelGrid& grid, std::span<const Material> materials,
                                std::span<const MaterialShape> shapes) {
   check_material_indices(materials, shapes);
   MaterialImage image = MaterialImage::empty(grid);

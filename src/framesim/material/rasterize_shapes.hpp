@@ -2,7 +2,7 @@
 /// Material image from scene shapes (the scene path of the material stage).
 #include <span>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/material/material.hpp"
 #include "framesim/material/material_image.hpp"
 #include "framesim/material/material_shape.hpp"
@@ -21,7 +21,7 @@ namespace framesim::material {
 ///         is out of range (E > 0, 0 <= ν < 0.5, ρ > 0, all finite), and when no voxel centre lies inside any
 ///         shape (empty image).
 /// Precondition (FRAMESIM_CHECK): every material index is valid.
-MaterialImage rasterize_shapes(const image::VoxelGrid& grid, std::span<const Material> materials,
+MaterialImage rasterize_shapes(const geometry::VoxelGrid& grid, std::span<const Material> materials,
                                std::span<const MaterialShape> shapes);
 
 /// Paints `shapes` over an existing material image (the scene path of a /material_image with /shapes: an implant

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "framesim/image/winding_number.hpp"
+#include "framesim/geometry/winding_number.hpp"
 
 namespace framesim::material {
 
@@ -31,7 +31,7 @@ bool Shape::contains(const Eigen::Vector3d& p) const {
               return false;
             return (p - (s.a + t * axis)).squaredNorm() <= s.radius * s.radius;
           },
-          [&](const MeshSolid& s) { return image::winding_number(*s.mesh, p) >= 0.5; },
+          [&](const MeshSolid& s) { return geometry::winding_number(*s.mesh, p) >= 0.5; },
       },
       m_shape);
 }

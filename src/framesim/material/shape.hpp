@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "framesim/image/mesh_voxelizer.hpp"
-#include "framesim/image/triangle_mesh.hpp"
+#include "framesim/geometry/mesh_voxelizer.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 
 namespace framesim::material {
 
@@ -37,8 +37,8 @@ struct Cylinder {
 /// by ray parity, meshes with holes or self-intersections by the generalised winding number
 /// (image/mesh_voxelizer.hpp); `mesh` is shared, so copying the shape does not copy the triangles.
 struct MeshSolid {
-  std::shared_ptr<const image::TriangleMesh> mesh;
-  image::MeshVoxelizeMethod method = image::MeshVoxelizeMethod::AUTO;
+  std::shared_ptr<const geometry::TriangleMesh> mesh;
+  geometry::MeshVoxelizeMethod method = geometry::MeshVoxelizeMethod::AUTO;
   std::string file; ///< the mesh file, for messages
 };
 

@@ -16,12 +16,12 @@ namespace {
 /// would otherwise produce thousands); the rest are counted.
 constexpr std::size_t MAX_LISTED_LABELS = 100;
 
-std::string voxel_name(const image::VoxelGrid& grid, std::size_t v) {
+std::string voxel_name(const geometry::VoxelGrid& grid, std::size_t v) {
   const Eigen::Vector3i ijk = grid.coords(static_cast<std::int64_t>(v));
   return fmt::format("voxel ({}, {}, {})", ijk.x(), ijk.y(), ijk.z());
 }
 
-std::string describe(const image::VoxelGrid& g) {
+std::string describe(const geometry::VoxelGrid& g) {
   return fmt::format("dims {} {} {}, spacing {} {} {} m, origin {} {} {} m", g.dims.x(), g.dims.y(), g.dims.z(),
                      g.spacing.x(), g.spacing.y(), g.spacing.z(), g.origin.x(), g.origin.y(), g.origin.z());
 }
@@ -43,7 +43,7 @@ void check_material(const Material& m, std::size_t index, std::string_view where
     bad(fmt::format("density must be finite and > 0, got {} kg/m^3", m.density));
 }
 
-bool same_grid(const image::VoxelGrid& a, const image::VoxelGrid& b) {
+bool same_grid(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
   if (a.dims != b.dims)
     return false;
   // Two files written by different tools may round the first voxel's centre differently.

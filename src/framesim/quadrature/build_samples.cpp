@@ -16,7 +16,7 @@ namespace framesim::quadrature {
 
 namespace {
 
-void voxel_samples(const material::MaterialImage& material, const shape::ShapeFunctions& sf, Samples& out) {
+void voxel_samples(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, Samples& out) {
   std::vector<std::int64_t> inside;
   for (std::int64_t v = 0; v < material.grid.voxel_count(); ++v)
     if (material.inside[static_cast<std::size_t>(v)]) {
@@ -37,7 +37,7 @@ bool splittable(const Sample& s, const SampleOptions& options) {
 }
 
 // Bisects the worst regions until the target count (Faure et al. 2011, §5; ElastonSampler in SOFA).
-void split_regions(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+void split_regions(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                    const SampleOptions& options, std::vector<std::vector<std::int64_t>>& regions, Samples& out) {
   // Max-heap on the error, lowest index first on ties. Errors of a region never change once fitted, and a split
   // region's entry is popped before it is replaced, so no entry goes stale.
@@ -72,7 +72,7 @@ void split_regions(const material::MaterialImage& material, const shape::ShapeFu
 
 // What every mode does last: the smoothed gradients (after any bisection, on the final partition) and the rigid
 // samples.
-void finish(const material::MaterialImage& material, const shape::ShapeFunctions& sf, const SampleOptions& options,
+void finish(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, const SampleOptions& options,
             Samples& out) {
   if (options.gradients == GradientMode::SMOOTHED)
     smooth_gradients(material, sf, options.boundary_extrapolation, out);
@@ -81,7 +81,7 @@ void finish(const material::MaterialImage& material, const shape::ShapeFunctions
 
 } // namespace
 
-Samples build_samples(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+Samples build_samples(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                       const SampleOptions& options) {
   validate(options);
   FRAMESIM_CHECK(material.grid.dims == sf.grid.dims && material.grid.spacing == sf.grid.spacing,

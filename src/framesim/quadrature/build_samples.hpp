@@ -3,7 +3,7 @@
 #include "framesim/material/material_image.hpp"
 #include "framesim/quadrature/sample_options.hpp"
 #include "framesim/quadrature/samples.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -23,7 +23,7 @@ namespace framesim::quadrature {
 /// moments in every mode.
 /// Throws InputError (naming options.where) for invalid options; preconditions (checked): material and sf share
 /// the grid, and every inside voxel has at least one influence.
-Samples build_samples(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+Samples build_samples(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                       const SampleOptions& options);
 
 } // namespace framesim::quadrature

@@ -11,10 +11,10 @@ namespace framesim::quadrature {
 
 namespace {
 
-std::vector<shape::Influence> shifted_influences(const std::vector<shape::Influence>& influences,
+std::vector<shape_functions::Influence> shifted_influences(const std::vector<shape_functions::Influence>& influences,
                                                  const Eigen::Vector3d& delta) {
-  std::vector<shape::Influence> out = influences;
-  for (shape::Influence& i : out) {
+  std::vector<shape_functions::Influence> out = influences;
+  for (shape_functions::Influence& i : out) {
     const Eigen::Vector3d hd = i.hessian * delta;
     i.weight += i.gradient.dot(delta) + 0.5 * delta.dot(hd);
     i.gradient += hd;

@@ -15,7 +15,7 @@ struct CubaturePoint {
   double youngs_modulus = 0.0;                        ///< E_j, pascals
   double poisson_ratio = 0.0;                         ///< ν_j = the sample's ν
   /// The sample's influences shifted to p_j: w + ∇w·δ + ½δᵀ∇²wδ, ∇w + ∇²wδ, ∇²w (same frames, same order).
-  std::vector<shape::Influence> influences;
+  std::vector<shape_functions::Influence> influences;
 };
 
 /// The cubature of a sample from its exact volume moments (DESIGN.md §3 "Integration points";

@@ -2,7 +2,7 @@
 
 namespace framesim::quadrature {
 
-std::vector<std::uint8_t> cubature_samples(std::span<const Sample> samples, const shape::ShapeFunctions& sf,
+std::vector<std::uint8_t> cubature_samples(std::span<const Sample> samples, const shape_functions::ShapeFunctions& sf,
                                            std::int64_t min_cell_voxels) {
   std::vector<std::int64_t> cell(static_cast<std::size_t>(sf.frame_count()), 0);
   for (std::int64_t v = 0; v < sf.grid.voxel_count(); ++v) {

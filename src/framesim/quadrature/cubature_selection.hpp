@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "framesim/quadrature/sample.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -19,7 +19,7 @@ inline constexpr std::int64_t ONE_POINT_MIN_CELL_VOXELS = 64;
 /// always take the cubature (one point per region is unstable with quadratic frames); a voxel sample takes it
 /// when its frame's cell has fewer than `min_cell_voxels` voxels (frames dense relative to the voxels, where one
 /// point per voxel under-integrates and the model turns soft).
-std::vector<std::uint8_t> cubature_samples(std::span<const Sample> samples, const shape::ShapeFunctions& sf,
+std::vector<std::uint8_t> cubature_samples(std::span<const Sample> samples, const shape_functions::ShapeFunctions& sf,
                                            std::int64_t min_cell_voxels = ONE_POINT_MIN_CELL_VOXELS);
 
 } // namespace framesim::quadrature

@@ -8,7 +8,7 @@ namespace framesim::quadrature {
 
 namespace {
 
-Eigen::Vector3d centroid_of(const image::VoxelGrid& grid, std::span<const std::int64_t> voxels,
+Eigen::Vector3d centroid_of(const geometry::VoxelGrid& grid, std::span<const std::int64_t> voxels,
                             std::span<const std::uint8_t> side, std::uint8_t which) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   std::size_t count = 0;
@@ -21,7 +21,7 @@ Eigen::Vector3d centroid_of(const image::VoxelGrid& grid, std::span<const std::i
 }
 
 // The voxel of the selected part nearest to `point` (lowest index on ties).
-std::int64_t nearest_to(const image::VoxelGrid& grid, std::span<const std::int64_t> voxels,
+std::int64_t nearest_to(const geometry::VoxelGrid& grid, std::span<const std::int64_t> voxels,
                         std::span<const std::uint8_t> side, std::uint8_t which, const Eigen::Vector3d& point) {
   std::int64_t best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -39,7 +39,7 @@ std::int64_t nearest_to(const image::VoxelGrid& grid, std::span<const std::int64
 
 } // namespace
 
-RegionBisector::RegionBisector(const image::VoxelGrid& grid, bool geodesic)
+RegionBisector::RegionBisector(const geometry::VoxelGrid& grid, bool geodesic)
     : m_grid(grid), m_geodesic(geodesic), m_slowness(static_cast<std::size_t>(grid.voxel_count()), 0.0),
       m_propagator(m_grid, m_slowness, distance::Method::DIJKSTRA) {}
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "framesim/distance/propagator.hpp"
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 
 namespace framesim::quadrature {
 
@@ -22,7 +22,7 @@ class RegionBisector {
 public:
   /// @param geodesic  true: Voronoi halves by geodesic distance inside the region (26-neighbour Dijkstra; voxels
   ///                  the region does not connect to a seed fall back to Euclidean); false: Euclidean distance
-  explicit RegionBisector(const image::VoxelGrid& grid, bool geodesic = true);
+  explicit RegionBisector(const geometry::VoxelGrid& grid, bool geodesic = true);
   RegionBisector(const RegionBisector&) = delete;
   RegionBisector& operator=(const RegionBisector&) = delete;
 
@@ -36,7 +36,7 @@ private:
   // Assigns each voxel of `voxels` to seed 0 or 1 (into m_side, parallel to voxels).
   void assign(std::span<const std::int64_t> voxels, std::int64_t seed0, std::int64_t seed1);
 
-  image::VoxelGrid m_grid;
+  geometry::VoxelGrid m_grid;
   bool m_geodesic;
   std::vector<double> m_slowness; // 1 on the region being split, 0 elsewhere (restored after each split)
   distance::Propagator m_propagator;

@@ -7,7 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "framesim/core/error.hpp"
-#include "framesim/shape/normalization.hpp"
+#include "framesim/shape_functions/normalization.hpp"
 
 namespace framesim::quadrature {
 
@@ -61,11 +61,11 @@ bool quadratic_fit(const Eigen::MatrixXd& X, const Eigen::MatrixXd& W, Eigen::Ma
 
 } // namespace
 
-RegionFit fit_region(const shape::ShapeFunctions& sf, std::span<const std::int64_t> voxels,
+RegionFit fit_region(const shape_functions::ShapeFunctions& sf, std::span<const std::int64_t> voxels,
                      const Eigen::Vector3d& centroid, int max_order) {
   FRAMESIM_CHECK(!voxels.empty(), "fit_region: empty region");
   FRAMESIM_CHECK(max_order == 1 || max_order == 2, "fit_region: max_order = {}", max_order);
-  const image::VoxelGrid& grid = sf.grid;
+  const geometry::VoxelGrid& grid = sf.grid;
   const Eigen::Vector3d h = grid.spacing;
   const auto n = static_cast<Eigen::Index>(voxels.size());
 
@@ -137,7 +137,7 @@ RegionFit fit_region(const shape::ShapeFunctions& sf, std::span<const std::int64
   if (max_order == 2 && spanned == 3 && quadratic_fit(X, W, C)) {
     fit.order = 2;
     for (Eigen::Index c = 0; c < f_count; ++c) {
-      shape::Influence& f = fit.influences[static_cast<std::size_t>(c)];
+      shape_functions::Influence& f = fit.influences[static_cast<std::size_t>(c)];
       f.frame = frames[static_cast<std::size_t>(c)];
       f.weight = C(0, c);
       f.gradient = S_inv * C.block<3, 1>(1, c);
@@ -148,7 +148,7 @@ RegionFit fit_region(const shape::ShapeFunctions& sf, std::span<const std::int64
   } else {
     fit.order = spanned > 0 ? 1 : 0;
     for (Eigen::Index c = 0; c < f_count; ++c) {
-      shape::Influence& f = fit.influences[static_cast<std::size_t>(c)];
+      shape_functions::Influence& f = fit.influences[static_cast<std::size_t>(c)];
       f.frame = frames[static_cast<std::size_t>(c)];
       f.weight = mean_weight[c];
       f.gradient = S_inv * (slope.col(c) + unspanned * (S * mean_gradient.col(c)));
@@ -157,14 +157,14 @@ RegionFit fit_region(const shape::ShapeFunctions& sf, std::span<const std::int64
   }
 
   double sum = 0.0;
-  for (const shape::Influence& f : fit.influences)
+  for (const shape_functions::Influence& f : fit.influences)
     sum += f.weight;
   FRAMESIM_CHECK(sum > 0.0, "fit_region: fitted weights sum to {}", sum);
-  for (shape::Influence& f : fit.influences)
+  for (shape_functions::Influence& f : fit.influences)
     f.weight /= sum;
-  shape::enforce_derivative_partition(fit.influences, true);
+  shape_functions::enforce_derivative_partition(fit.influences, true);
   std::stable_sort(fit.influences.begin(), fit.influences.end(),
-                   [](const shape::Influence& a, const shape::Influence& b) { return a.weight > b.weight; });
+                   [](const shape_functions::Influence& a, const shape_functions::Influence& b) { return a.weight > b.weight; });
   return fit;
 }
 

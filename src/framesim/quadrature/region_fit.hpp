@@ -6,13 +6,13 @@
 
 #include <Eigen/Core>
 
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
 /// The fitted influences of a region at its centroid, and how linear the weights are over it.
 struct RegionFit {
-  std::vector<shape::Influence> influences; ///< frames of the region by decreasing weight: w, ∇w (1/m), ∇²w (1/m²)
+  std::vector<shape_functions::Influence> influences; ///< frames of the region by decreasing weight: w, ∇w (1/m), ∇²w (1/m²)
   double linear_error = 0.0;                ///< Σ_frames Σ_voxels r²·V_voxel of the affine fit, m³
   int order = 0;                            ///< 2 quadratic, 1 affine, 0 no direction spanned (see fit_region)
 };
@@ -32,7 +32,7 @@ struct RegionFit {
 /// @param voxels    #region voxel indices, non-empty, each influenced by at least one frame
 /// @param centroid  the mean of the voxel centres, metres
 /// @param max_order 1 or 2
-RegionFit fit_region(const shape::ShapeFunctions& sf, std::span<const std::int64_t> voxels,
+RegionFit fit_region(const shape_functions::ShapeFunctions& sf, std::span<const std::int64_t> voxels,
                      const Eigen::Vector3d& centroid, int max_order);
 
 } // namespace framesim::quadrature

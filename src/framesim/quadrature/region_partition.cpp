@@ -19,7 +19,7 @@ struct KeyHash {
 };
 
 // Group id per voxel (-1 outside): equal label, rigid owner and influence set.
-std::vector<std::int32_t> group_ids(const material::MaterialImage& material, const shape::ShapeFunctions& sf) {
+std::vector<std::int32_t> group_ids(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf) {
   const std::int64_t n = material.grid.voxel_count();
   std::vector<std::int32_t> group(static_cast<std::size_t>(n), -1);
   std::unordered_map<std::vector<std::int32_t>, std::int32_t, KeyHash> ids;
@@ -42,9 +42,9 @@ std::vector<std::int32_t> group_ids(const material::MaterialImage& material, con
 
 } // namespace
 
-RegionPartition partition_regions(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+RegionPartition partition_regions(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                                   bool split_disconnected) {
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   FRAMESIM_CHECK(grid.dims == sf.grid.dims, "partition_regions: material and shape functions differ in grid");
   const std::vector<std::int32_t> group = group_ids(material, sf);
   const std::int64_t n = grid.voxel_count();

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "framesim/material/material_image.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -21,7 +21,7 @@ struct RegionPartition {
 /// `split_disconnected`, each group is further split into its 26-connected components, so no region joins
 /// disjoint pieces of the object. Regions are numbered by their lowest voxel index: deterministic.
 /// Precondition: material and sf share the grid.
-RegionPartition partition_regions(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+RegionPartition partition_regions(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                                   bool split_disconnected);
 
 } // namespace framesim::quadrature

@@ -7,10 +7,10 @@
 
 namespace framesim::quadrature {
 
-Sample region_sample(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+Sample region_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                      std::span<const std::int64_t> voxels, int fit_order) {
   FRAMESIM_CHECK(!voxels.empty(), "region_sample: empty region");
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   const double voxel_volume = grid.voxel_volume();
   const auto n = static_cast<double>(voxels.size());
   Sample s;

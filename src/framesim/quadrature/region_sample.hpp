@@ -5,7 +5,7 @@
 
 #include "framesim/material/material_image.hpp"
 #include "framesim/quadrature/sample.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -17,7 +17,7 @@ namespace framesim::quadrature {
 /// Preconditions (checked): `voxels` non-empty, all inside and of one material label (a sample never averages
 /// across a material interface); material and sf share the grid.
 /// @param fit_order 1 or 2 (SampleOptions::fit_order)
-Sample region_sample(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+Sample region_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                      std::span<const std::int64_t> voxels, int fit_order);
 
 } // namespace framesim::quadrature

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "framesim/quadrature/moments.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -30,7 +30,7 @@ struct Sample {
   /// Frames influencing the sample, by decreasing weight: w, ∇w (1/m) and ∇²w (1/m², zero when not available)
   /// at p_s. Σw = 1, Σ∇w = 0, Σ∇²w = 0. With SampleOptions::gradients = SMOOTHED, ∇w is the smoothed gradient
   /// (smoothed_gradients.hpp) and the list also holds the frames seen only on the sample's faces (w = 0 at p_s).
-  std::vector<shape::Influence> influences;
+  std::vector<shape_functions::Influence> influences;
   std::int64_t voxel = -1;      ///< the sample's voxel nearest to p_s (lowest index on ties)
   std::int64_t voxel_count = 0; ///< number of voxels integrated
   /// Linear-fit error Σ_frames Σ_voxels r²·V_voxel (m³), r = w − (best affine fit of w over the sample); 0 for a

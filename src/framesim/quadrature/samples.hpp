@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "framesim/image/voxel_grid.hpp"
+#include "framesim/geometry/voxel_grid.hpp"
 #include "framesim/quadrature/sample.hpp"
 #include "framesim/quadrature/sample_mode.hpp"
 
@@ -13,7 +13,7 @@ namespace framesim::quadrature {
 /// sample, outside voxels to none.
 struct Samples {
   SampleMode mode = SampleMode::VOXEL;
-  image::VoxelGrid grid;
+  geometry::VoxelGrid grid;
   std::vector<Sample> samples;
   std::vector<std::int32_t> voxel_sample; ///< #voxels: index of the sample holding each voxel, -1 outside
   int region_count = 0;                   ///< samples of the REGION partition before any ELASTON bisection (VOXEL: all)

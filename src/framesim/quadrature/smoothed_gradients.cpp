@@ -33,7 +33,7 @@ SampleVoxels sample_voxels(const Samples& samples) {
   return out;
 }
 
-double slowness(const material::MaterialImage& material, const shape::ShapeFunctions& sf, std::int64_t v) {
+double slowness(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, std::int64_t v) {
   return sf.rigid_owner_of(v) >= 0 ? 0.0 : 1.0 / material.youngs_modulus[static_cast<std::size_t>(v)];
 }
 
@@ -55,7 +55,7 @@ struct FaceSums {
 
 } // namespace
 
-std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                                             std::int64_t a, std::int64_t b) {
   const double sa = slowness(material, sf, a);
   const double sb = slowness(material, sf, b);
@@ -66,9 +66,9 @@ std::pair<double, double> face_coefficients(const material::MaterialImage& mater
   return {sb / (sa + sb), sa / (sa + sb)};
 }
 
-void smooth_gradients(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+void smooth_gradients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                       bool boundary_extrapolation, Samples& samples) {
-  const image::VoxelGrid& grid = material.grid;
+  const geometry::VoxelGrid& grid = material.grid;
   FRAMESIM_CHECK(grid.dims == sf.grid.dims && grid.spacing == sf.grid.spacing,
                  "smooth_gradients: the material image and the shape functions are on different grids");
   FRAMESIM_CHECK(samples.voxel_sample.size() == static_cast<std::size_t>(grid.voxel_count()),
@@ -91,7 +91,7 @@ void smooth_gradients(const material::MaterialImage& material, const shape::Shap
           if (owner >= 0 && std::all_of(lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s]),
                                         lists.voxels.begin() + static_cast<std::ptrdiff_t>(lists.offsets[s + 1]),
                                         [&](std::int64_t v) { return sf.rigid_owner_of(v) == owner; })) {
-            for (shape::Influence& f : sample.influences)
+            for (shape_functions::Influence& f : sample.influences)
               f.gradient.setZero();
             continue;
           }
@@ -133,16 +133,16 @@ void smooth_gradients(const material::MaterialImage& material, const shape::Shap
               }
           }
           const double inv_volume = 1.0 / sample.volume;
-          for (shape::Influence& f : sample.influences)
+          for (shape_functions::Influence& f : sample.influences)
             f.gradient.setZero();
           for (std::size_t i = 0; i < faces.frames.size(); ++i) {
             const Eigen::Vector3d g = inv_volume * faces.sums[i];
             auto it = std::find_if(sample.influences.begin(), sample.influences.end(),
-                                   [&](const shape::Influence& f) { return f.frame == faces.frames[i]; });
+                                   [&](const shape_functions::Influence& f) { return f.frame == faces.frames[i]; });
             if (it != sample.influences.end()) {
               it->gradient = g;
             } else if (!g.isZero(0.0)) {
-              shape::Influence f;
+              shape_functions::Influence f;
               f.frame = faces.frames[i];
               f.weight = 0.0;
               f.gradient = g;
@@ -150,12 +150,12 @@ void smooth_gradients(const material::MaterialImage& material, const shape::Shap
             }
           }
           std::stable_sort(sample.influences.begin(), sample.influences.end(),
-                           [](const shape::Influence& x, const shape::Influence& y) { return x.weight > y.weight; });
+                           [](const shape_functions::Influence& x, const shape_functions::Influence& y) { return x.weight > y.weight; });
         }
       });
 }
 
-void mark_rigid_samples(const shape::ShapeFunctions& sf, Samples& samples) {
+void mark_rigid_samples(const shape_functions::ShapeFunctions& sf, Samples& samples) {
   for (Sample& s : samples.samples)
     s.rigid_frame = -2; // not yet seen
   for (std::size_t v = 0; v < samples.voxel_sample.size(); ++v) {

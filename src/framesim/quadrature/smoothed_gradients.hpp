@@ -5,7 +5,7 @@
 
 #include "framesim/material/material_image.hpp"
 #include "framesim/quadrature/samples.hpp"
-#include "framesim/shape/shape_functions.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
 
@@ -14,7 +14,7 @@ namespace framesim::quadrature {
 /// (ShapeFunctions::rigid_owner), so a face of a rigid voxel takes the rigid voxel's value; ½(w_a + w_b) when both
 /// are rigid. Exact where w is linear in the compliance (1D). Symmetric in a and b.
 /// @return the coefficients (α_a, α_b) of w_f = α_a w_a + α_b w_b, α_a + α_b = 1
-std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                                             std::int64_t a, std::int64_t b);
 
 /// Replaces the ∇w of every sample of `samples` by its smoothed gradient (docs/derivations/quadrature.md
@@ -28,10 +28,10 @@ std::pair<double, double> face_coefficients(const material::MaterialImage& mater
 /// ∇²w = 0; the list stays sorted by decreasing weight (stable). w and ∇²w are left as they are.
 /// Cost O(#voxels · 6 · k).
 /// Preconditions: samples.voxel_sample partitions the inside voxels; material and sf share the grid.
-void smooth_gradients(const material::MaterialImage& material, const shape::ShapeFunctions& sf,
+void smooth_gradients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
                       bool boundary_extrapolation, Samples& samples);
 
 /// Sets Sample::rigid_frame of every sample: the rigid region frame owning all its voxels, -1 otherwise.
-void mark_rigid_samples(const shape::ShapeFunctions& sf, Samples& samples);
+void mark_rigid_samples(const shape_functions::ShapeFunctions& sf, Samples& samples);
 
 } // namespace framesim::quadrature

@@ -12,20 +12,21 @@
 #include "core/view_model.hpp"
 #include "core/view_surface.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/image/mesh_topology.hpp"
+#include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
-#include "framesim/scene/precompute.hpp"
-#include "framesim/scene/scene.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::viewer {
 namespace {
 
 struct Built {
-  scene::Scene scene;
-  scene::Precomputation pre;
-  std::unique_ptr<scene::Simulation> sim;
+  scenefile::Scene scene;
+  model::Precomputation pre;
+  std::unique_ptr<simulation::Simulation> sim;
 };
 
 /// A 0.4 × 0.1 × 0.1 m block (voxel 0.025 m) of E = 1e5 Pa, ν = 0.3, `law`, 4 automatic frames, clamped at x = 0,
@@ -42,9 +43,9 @@ std::unique_ptr<Built> block(const std::string& law) {
   })");
   doc["elasticity"] = {{"law", law}};
   auto b = std::make_unique<Built>();
-  b->scene = scene::parse_scene(doc.dump(), "view_surface_test.json");
-  b->pre = scene::precompute(b->scene);
-  b->sim = std::make_unique<scene::Simulation>(b->scene, b->pre);
+  b->scene = scenefile::parse_scene(doc.dump(), "view_surface_test.json");
+  b->pre = pipeline::precompute(b->scene);
+  b->sim = std::make_unique<simulation::Simulation>(b->scene, b->pre);
   return b;
 }
 
@@ -58,7 +59,7 @@ TEST(ViewSurface, VoxelBoundaryAtRestWithOutwardNormalsAndExactFields) {
   const std::vector<Eigen::Vector3d> x = surface.positions(rest);
   ASSERT_EQ(x.size(), surface.vertex_count());
   const Eigen::Vector3d centre(0.2, 0.05, 0.05);
-  const std::vector<Eigen::Vector3d> n = image::vertex_normals({x, surface.triangles()});
+  const std::vector<Eigen::Vector3d> n = geometry::vertex_normals({x, surface.triangles()});
   for (std::size_t v = 0; v < x.size(); ++v) {
     EXPECT_LT((x[v] - surface.rest_positions()[v]).norm(), 1e-12) << "vertex " << v;
     EXPECT_NEAR(n[v].norm(), 1.0, 1e-12);
@@ -119,7 +120,7 @@ TEST(SimulationWorker, HeadlessStepsAreTheSimulationsSteps) {
   EXPECT_TRUE(snap.error.empty());
 
   // Commands are applied before the next steps: a bad setting is reported, not thrown.
-  scene::LiveSettings bad = a->sim->live_settings();
+  simulation::LiveSettings bad = a->sim->live_settings();
   bad.time_step = -1.0;
   worker.set_live_settings(bad);
   worker.advance(0);
@@ -180,7 +181,7 @@ TEST(ViewModel, RebuildTakesTheRequestedFramesAndShapeFunctionsAndReportsProgres
   const auto rebuilt = build_view_model(path, rebuild_overrides(*model, {}, 8, "hat"));
   set_logger(nullptr);
   EXPECT_EQ(rebuilt->sim->frame_rest_positions().size(), 8U) << "8 frames in all, the clamp's included";
-  EXPECT_EQ(rebuilt->scene.shape_functions.kind, shape::ShapeFunctionKind::HAT);
+  EXPECT_EQ(rebuilt->scene.shape_functions.kind, shape_functions::ShapeFunctionKind::HAT);
   EXPECT_FALSE(sink->last().first.empty()) << "the rebuild logged its stages";
   EXPECT_THROW((void)build_view_model(path, rebuild_overrides(*model, {}, 8, "cubic")), InputError);
 }

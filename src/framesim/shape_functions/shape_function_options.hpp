@@ -1,0 +1,37 @@
+#pragma once
+/// Options of the shape-function stage.
+#include <string_view>
+
+#include "framesim/distance/metric.hpp"
+
+namespace framesim::shape_functions {
+
+enum class ShapeFunctionKind {
+  VORONOI, ///< distance-ratio Voronoi interpolation (Faure et al. 2011, §4.2); material-aware under COMPLIANCE
+  SHEPARD, ///< inverse Euclidean distance power, w_i ∝ 1/|x - c_i|^power
+  HAT,     ///< compact (1 - (d/R)²)³ on Euclidean distance
+};
+
+struct ShapeFunctionOptions {
+  ShapeFunctionKind kind = ShapeFunctionKind::VORONOI;
+  int influences = 4;                                     ///< k, number of largest weights kept per point (>= 1)
+  distance::Metric metric = distance::Metric::COMPLIANCE; ///< metric of the Voronoi weights
+  distance::Method distance_method = distance::Method::DIJKSTRA;
+  double shepard_power = 2.0; ///< SHEPARD exponent (> 0)
+  double hat_radius = 0.0;    ///< HAT support radius R, metres; 0 = automatic
+  bool hessians = false;      ///< also fit ∇²w per voxel (needed by elastons)
+  /// Region-sourced frames (placement::Frame::source == REGION, e.g. a clamped face) move their seed voxels as a
+  /// rigid body: zero compliance inside the region before the VORONOI distances, so the weights are measured
+  /// from the region's boundary faces; fits skip region voxels and give them ∇w = 0 (rigid_regions.hpp). Off:
+  /// the region's voxels keep their material's compliance (half a voxel beyond each face counts).
+  bool rigid_regions = true;
+  /// VORONOI with rigid regions and at least one point-sourced frame: region frames reach only this many voxel
+  /// sizes beyond their region (region_transition.hpp); the free frames span the material up to the region's
+  /// faces. 0: the plain Voronoi weights, where a region frame competes with the point frames as one seed.
+  double region_transition = 2.0;
+};
+
+std::string_view to_string(ShapeFunctionKind kind);
+bool parse_shape_function_kind(std::string_view name, ShapeFunctionKind& out);
+
+} // namespace framesim::shape_functions
