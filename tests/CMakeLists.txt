@@ -22,11 +22,11 @@ endforeach()
 add_library(framesim_test_support STATIC ${FRAMESIM_SUPPORT_SOURCES})
 target_include_directories(framesim_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(framesim_test_support PUBLIC framesim::framesim GTest::gtest PRIVATE framesim_options)
-target_compile_definitions(framesim_test_support PUBLIC
-  FRAMESIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FRAMESIM_PYTHON="/usr/bin/python3"
-  $<$<TARGET_EXISTS:framesim_cli>:FRAMESIM_CLI="$<TARGET_FILE:framesim_cli>">
-  $<$<TARGET_EXISTS:framesim_view>:FRAMESIM_VIEW="$<TARGET_FILE:framesim_view>">)
+target_compile_definitions(framesim_test_support PUBLIC FRAMESIM_PYTHON="/usr/bin/python3")
+# The paths of this checkout and build are seen by support/paths.cpp alone, so that the other test objects do not
+# depend on where the tree lives (a second checkout compiles them to the same objects, which ccache can share).
+set_source_files_properties(support/paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FRAMESIM_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";$<$<TARGET_EXISTS:framesim_cli>:FRAMESIM_CLI=\"$<TARGET_FILE:framesim_cli>\">;$<$<TARGET_EXISTS:framesim_view>:FRAMESIM_VIEW=\"$<TARGET_FILE:framesim_view>\">")
 
 function(framesim_add_test_executable name label)
   add_executable(${name} ${ARGN})

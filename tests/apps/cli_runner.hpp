@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/paths.hpp"
+
 namespace framesim::testing {
 
 struct CliRun {
@@ -31,9 +33,9 @@ inline CliRun run_command(const std::string& command) {
   return r;
 }
 
-/// Runs `framesim <arguments>` (FRAMESIM_CLI) and returns its exit status and output.
+/// Runs `framesim <arguments>` (this build's tool, cli_path()) and returns its exit status and output.
 inline CliRun run_cli(const std::string& arguments) {
-  return run_command(std::string(FRAMESIM_CLI) + " " + arguments + " 2>&1");
+  return run_command(cli_path() + " " + arguments + " 2>&1");
 }
 
 inline nlohmann::json read_json(const std::filesystem::path& path) {

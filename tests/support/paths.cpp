@@ -10,6 +10,22 @@ std::filesystem::path source_dir() {
   return FRAMESIM_SOURCE_DIR;
 }
 
+std::string cli_path() {
+#ifdef FRAMESIM_CLI
+  return FRAMESIM_CLI;
+#else
+  return {};
+#endif
+}
+
+std::string viewer_path() {
+#ifdef FRAMESIM_VIEW
+  return FRAMESIM_VIEW;
+#else
+  return {};
+#endif
+}
+
 std::filesystem::path fresh_temp_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "framesim";

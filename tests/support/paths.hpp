@@ -7,6 +7,10 @@ namespace framesim::testing {
 
 /// The repository root (examples/, docs/ live there).
 std::filesystem::path source_dir();
+/// The framesim command-line tool of this build (empty when the build has no apps).
+std::string cli_path();
+/// The viewer framesim-view of this build (empty when the build has no viewer).
+std::string viewer_path();
 
 /// A new empty directory under the system temp dir, named after the running test; removed by the caller or left
 /// for inspection on failure.

@@ -33,7 +33,7 @@ ViewRun run_view(const std::string& arguments, bool display = true) {
   // checking; its window-free core is leak-checked in-process by the other tests (core/).
   const std::string no_leak_check = "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" ";
   const std::string command =
-      no_leak_check + (display ? xvfb : std::string()) + FRAMESIM_VIEW + " " + arguments + " 2>&1";
+      no_leak_check + (display ? xvfb : std::string()) + testing::viewer_path() + " " + arguments + " 2>&1";
   return testing::run_command(command);
 }
 
