@@ -14,12 +14,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/pipeline/energy_placement.hpp"
-#include "framesim/validation/model_comparison.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
+#include "framesim/validation/model_comparison.hpp"
 #include "run_command.hpp"
 #include "validation_report.hpp"
 
@@ -223,7 +223,7 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
 void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "validate", "Compare the frame model of a scene with the reference hexahedral FEM on the same voxels (errors, "
-                  "costs, plots); optionally sweep a scene value, and compare coarser FEMs with the FEM");
+                  "costs, plot data); optionally sweep a scene value, and compare coarser FEMs with the FEM");
   cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
   cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
   cmd->add_option("--set", arguments.overrides, "override a scene value for both models, e.g. --set frames.count=20");
@@ -280,7 +280,8 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
     series_values.emplace_back("", "");
 
   // Bad input first, before the (longer) FEM solve: the scene must describe the frame model.
-  if (scenefile::load_scene(arguments.scene, arguments.overrides).simulation.model.kind == scenefile::ModelSpec::Kind::FEM)
+  if (scenefile::load_scene(arguments.scene, arguments.overrides).simulation.model.kind ==
+      scenefile::ModelSpec::Kind::FEM)
     throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));

@@ -35,9 +35,9 @@ struct ValidateArguments {
 void add_validate_command(CLI::App& app, ValidateArguments& arguments, int& exit_code);
 
 /// Runs the FEM and the frame model(s) of `arguments.scene` to the end of their analyses and writes into
-/// `arguments.output`: validation.json, table.md, table.csv, centreline.png, error_slice.png and, with --sweep,
-/// error_vs_frames.png and error_vs_samples.png. Returns 0, or EXIT_SOLVER_FAILED (4) when a solve failed (the
-/// failed runs are reported, with no errors, in validation.json). Throws InputError on bad input.
+/// `arguments.output`: validation.json, table.md, table.csv, centreline.csv, error_slice.png and error.vti (the
+/// line plots are drawn from them by `python3 -m framesim.plot DIR`). Returns 0, or EXIT_SOLVER_FAILED (4) when a
+/// solve failed (the failed runs are reported, with no errors, in validation.json). Throws InputError on bad input.
 int run_validation(const ValidateArguments& arguments);
 
 } // namespace framesim::cli

@@ -1,17 +1,18 @@
-// validation.json, table.md / table.csv and the PNG plots of `framesim validate`.
+// validation.json, table.md / table.csv, centreline.csv and the error fields (error_slice.png, error.vti) of
+// `framesim validate`; its line plots are drawn from these files by python/framesim/plot.py.
 #include "validation_report.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/io/line_plot.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/slice_image.hpp"
 #include "framesim/io/vti_writer.hpp"
@@ -40,6 +41,16 @@ int tip_probe(const validation::ModelComparison& c) {
 
 double step_seconds(double solve_seconds, int steps) {
   return steps > 0 ? solve_seconds / steps : std::numeric_limits<double>::quiet_NaN();
+}
+
+constexpr const char* AXIS_NAMES = "xyz";
+
+/// A quoted CSV field (RFC 4180: quotes doubled), for labels that hold JSON values: "samples={""mode"":""voxel""}".
+std::string csv_text(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + '"';
 }
 
 /// A CSV field: the number, or empty when not finite.
@@ -74,7 +85,7 @@ double tip_error(const validation::ModelComparison& c) {
   return t >= 0 ? c.probes[static_cast<std::size_t>(t)].relative_error() : std::numeric_limits<double>::quiet_NaN();
 }
 
-/// A run label for plot legends, without the JSON punctuation the picture font lacks:
+/// A run label for the error slice's title, without the JSON punctuation the picture font lacks:
 /// samples={"mode":"elaston","target_per_frame":25} → samples: mode=elaston target_per_frame=25.
 std::string plain_label(const std::string& label) {
   std::string out;
@@ -95,7 +106,7 @@ std::string plain_label(const std::string& label) {
 }
 
 /// The inside voxels on the line through the object's centre along its longest extent: (voxels, axis).
-std::pair<std::vector<std::int64_t>, int> centre_line(const material::MaterialImage& m) {
+std::pair<std::vector<std::int64_t>, int> centre_line_voxels(const material::MaterialImage& m) {
   Eigen::Vector3i lo = m.grid.dims, hi = Eigen::Vector3i::Constant(-1);
   for (std::int64_t v = 0; v < m.grid.voxel_count(); ++v)
     if (m.inside[static_cast<std::size_t>(v)] != 0) {
@@ -185,7 +196,7 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   m_fem_rows.push_back(std::move(row));
 }
 
-nlohmann::json ValidationReport::json(double wall_seconds) const {
+nlohmann::json ValidationReport::json(double wall_seconds, const CentreLine& line) const {
   nlohmann::json j;
   j["scene"] = m_arguments->scene.string();
   j["overrides"] = m_arguments->overrides;
@@ -294,6 +305,11 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
     resolutions.push_back(row);
   }
   j["fem_resolutions"] = resolutions;
+  j["centre_line"] = line.voxels.empty() ? nlohmann::json(nullptr)
+                                         : nlohmann::json{{"file", "centreline.csv"},
+                                                          {"axis", std::string(1, AXIS_NAMES[line.axis])},
+                                                          {"component", std::string(1, AXIS_NAMES[line.component])},
+                                                          {"points", line.voxels.size()}};
   j["wall_seconds"] = wall_seconds;
   return j;
 }
@@ -325,10 +341,10 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
                       r.ok ? r.label : r.label + " (failed: " + r.failure + ")", r.frames, r.samples, r.dofs,
                       percent(l2), percent(mx), percent(tip), percent(energy),
                       g3(r.precompute_seconds + r.build_seconds), g3(step), g3(fem_step / step));
-    csv +=
-        fmt::format("\"{}\",\"{}\",\"{}\",{},{},{},{},{},{},{},{},{},{},{}\n", r.label, r.series, r.sweep, r.ok ? 1 : 0,
-                    r.frames, r.samples, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
-                    csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.label), csv_text(r.series),
+                       csv_text(r.sweep), r.ok ? 1 : 0, r.frames, r.samples, r.dofs, csv_number(l2), csv_number(mx),
+                       csv_number(tip), csv_number(energy), csv_number(r.precompute_seconds + r.build_seconds),
+                       csv_number(step), csv_number(fem_step));
   }
   if (!m_fem_rows.empty()) {
     md +=
@@ -351,7 +367,7 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
                         r.elements, r.dofs, percent(l2), percent(mx), percent(tip), percent(energy),
                         g3(r.precompute_seconds + r.build_seconds), g3(step), g3(fem_step / step));
       fem_csv +=
-          fmt::format("\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.label, r.ok ? 1 : 0,
+          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.label), r.ok ? 1 : 0,
                       csv_number(r.voxel_size.x()), csv_number(r.voxel_size.y()), csv_number(r.voxel_size.z()),
                       r.elements, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
                       csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
@@ -362,79 +378,60 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
   write_text(directory / "table.csv", csv);
 }
 
-void ValidationReport::write_plots(const std::filesystem::path& directory) const {
-  const material::MaterialImage& material = m_fem.pre->material;
-  const simulation::Simulation& fem = *m_fem.simulation;
+const ValidationReport::Row* ValidationReport::last_compared() const {
   const Row* last = nullptr;
   for (const Row& r : m_rows)
     if (r.comparison)
       last = &r;
+  return last;
+}
+
+ValidationReport::CentreLine ValidationReport::centre_line() const {
+  CentreLine out;
+  const Row* last = last_compared();
+  if (last == nullptr)
+    return out;
+  const material::MaterialImage& material = m_fem.pre->material;
+  std::tie(out.voxels, out.axis) = centre_line_voxels(material);
+  // The component the FEM moves most along the line (every compared run has the same voxels, in the same order).
+  const validation::VoxelDisplacements& fem = last->comparison->reference;
+  out.slots.assign(static_cast<std::size_t>(material.grid.voxel_count()), 0);
+  for (std::size_t i = 0; i < fem.voxels.size(); ++i)
+    out.slots[static_cast<std::size_t>(fem.voxels[i])] = i;
+  Eigen::Vector3d largest = Eigen::Vector3d::Zero();
+  for (std::int64_t v : out.voxels)
+    largest = largest.cwiseMax(fem.u[out.slots[static_cast<std::size_t>(v)]].cwiseAbs());
+  largest.maxCoeff(&out.component);
+  return out;
+}
+
+void ValidationReport::write_centre_line(const std::filesystem::path& directory, const CentreLine& line) const {
+  const Row* last = last_compared();
   if (last == nullptr)
     return;
+  const geometry::VoxelGrid& grid = m_fem.pre->material.grid;
+  std::string csv = "run,x,y,z,u_x,u_y,u_z\n";
+  const auto rows = [&](const std::string& run, const std::vector<Eigen::Vector3d>& u) {
+    for (std::int64_t v : line.voxels) {
+      const Eigen::Vector3d c = grid.centre(v), d = u[line.slots[static_cast<std::size_t>(v)]];
+      csv += fmt::format("{},{},{},{},{},{},{}\n", run, csv_number(c.x()), csv_number(c.y()), csv_number(c.z()),
+                         csv_number(d.x()), csv_number(d.y()), csv_number(d.z()));
+    }
+  };
+  rows("fem", last->comparison->reference.u);
+  for (std::size_t i = 0; i < m_rows.size(); ++i)
+    if (m_rows[i].comparison)
+      rows(std::to_string(i), m_rows[i].comparison->model.u);
+  write_text(directory / "centreline.csv", csv);
+}
+
+void ValidationReport::write_error_fields(const std::filesystem::path& directory) const {
+  const Row* last = last_compared();
+  if (last == nullptr)
+    return;
+  const material::MaterialImage& material = m_fem.pre->material;
   const validation::ModelComparison& reference = *last->comparison;
   const std::vector<Eigen::Vector3d>& u_fem = reference.reference.u;
-
-  // Centre line: the displacement component largest along it, FEM and (up to 8) frame runs.
-  const auto [line, axis] = centre_line(material);
-  std::vector<std::size_t> slot(static_cast<std::size_t>(material.grid.voxel_count()), 0);
-  for (std::size_t i = 0; i < reference.reference.voxels.size(); ++i)
-    slot[static_cast<std::size_t>(reference.reference.voxels[i])] = i;
-  int component = 2;
-  {
-    Eigen::Vector3d largest = Eigen::Vector3d::Zero();
-    for (std::int64_t v : line)
-      largest = largest.cwiseMax(u_fem[slot[static_cast<std::size_t>(v)]].cwiseAbs());
-    largest.maxCoeff(&component);
-  }
-  const auto line_series = [&](const std::vector<Eigen::Vector3d>& u, std::string label) {
-    io::PlotSeries s;
-    s.label = std::move(label);
-    for (std::int64_t v : line) {
-      s.x.push_back(material.grid.centre(v)[axis]);
-      s.y.push_back(u[slot[static_cast<std::size_t>(v)]][component]);
-    }
-    return s;
-  };
-  std::vector<io::PlotSeries> series;
-  series.push_back(line_series(u_fem, fmt::format("FEM ({} DOFs)", fem.dof_count())));
-  series.back().markers = false;
-  std::vector<const Row*> shown;
-  for (const Row& r : m_rows)
-    if (r.comparison)
-      shown.push_back(&r);
-  if (shown.size() > 8)
-    shown.erase(shown.begin(), shown.end() - 8);
-  for (const Row* r : shown) {
-    // Short legend entries: the series and sweep values only (the keys are in validation.json and the table).
-    std::string name = plain_label(r->series);
-    if (!r->sweep.empty())
-      name += (name.empty() ? "" : ", ") + plain_label(r->sweep);
-    if (name.empty())
-      name = plain_label(r->label);
-    series.push_back(line_series(r->comparison->model.u, fmt::format("{} ({} frames)", name, r->frames)));
-    series.back().dashed = true;
-  }
-  const char* names = "xyz";
-  io::PlotAxes axes;
-  axes.title = fmt::format("centre line: u_{} along {}", names[component], names[axis]);
-  axes.x_label = fmt::format("{} [m]", names[axis]);
-  axes.y_label = fmt::format("u_{} [m]", names[component]);
-  // Room for the legend: extend the range by half on the side the line ends on (the loaded end of a beam), so
-  // the corner at the line's start on that side is empty.
-  double lo = 0.0, hi = 0.0;
-  for (const io::PlotSeries& s : series)
-    for (double y : s.y) {
-      lo = std::min(lo, y);
-      hi = std::max(hi, y);
-    }
-  if (hi > lo && !series.front().y.empty()) {
-    const double end = series.front().y.back();
-    if (std::abs(end - lo) < std::abs(end - hi))
-      axes.y_min = lo - 0.6 * (hi - lo);
-    else
-      axes.y_max = hi + 0.6 * (hi - lo);
-  }
-  io::write_line_plot(directory / "centreline.png", series, axes);
 
   // Error map: the slice through the middle, normal to the axis the FEM moves least along.
   Eigen::Vector3d moved = Eigen::Vector3d::Zero();
@@ -446,12 +443,13 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
   options.axis = normal;
   options.min = 0.0;
   options.title = fmt::format("|u - u_FEM| / max |u_FEM|, {} ({} frames), slice normal to {}", plain_label(last->label),
-                              last->frames, names[normal]);
+                              last->frames, AXIS_NAMES[normal]);
   const io::SliceImage slice = io::render_slice(material.grid, reference.voxel_error, material.inside, options);
   io::write_png(slice.image, directory / "error_slice.png");
 
   // ParaView: both displacement fields and the error per voxel.
-  std::vector<Eigen::Vector3d> uf(slot.size(), Eigen::Vector3d::Zero()), ur(slot.size(), Eigen::Vector3d::Zero());
+  const std::size_t voxels = static_cast<std::size_t>(material.grid.voxel_count());
+  std::vector<Eigen::Vector3d> uf(voxels, Eigen::Vector3d::Zero()), ur(voxels, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < reference.reference.voxels.size(); ++i) {
     uf[static_cast<std::size_t>(reference.model.voxels[i])] = reference.model.u[i];
     ur[static_cast<std::size_t>(reference.reference.voxels[i])] = reference.reference.u[i];
@@ -464,51 +462,6 @@ void ValidationReport::write_plots(const std::filesystem::path& directory) const
                                             io::DataArray::scalars<double>("relative_error", error),
                                             io::DataArray::scalars<std::uint8_t>("inside", material.inside)};
   io::write_vti(material.grid, cells, directory / "error.vti");
-
-  // Sweeps: error against frames and against samples, one curve per series value (log–log).
-  if (!m_arguments->sweep)
-    return;
-  std::vector<std::string> series_names;
-  for (const Row& r : m_rows)
-    if (std::find(series_names.begin(), series_names.end(), r.series) == series_names.end())
-      series_names.push_back(r.series);
-  for (const bool by_frames : {true, false}) {
-    std::vector<io::PlotSeries> curves;
-    for (std::size_t k = 0; k < series_names.size(); ++k) {
-      const std::string& name = series_names[k];
-      io::PlotSeries l2, tip;
-      l2.label = (name.empty() ? std::string("L2") : plain_label(name) + " L2");
-      tip.label = (name.empty() ? std::string("tip") : plain_label(name) + " tip");
-      l2.colour = tip.colour = io::plot_colour(k);
-      tip.dashed = true;
-      for (const Row& r : m_rows) {
-        if (r.series != name || !r.comparison)
-          continue;
-        const double x = static_cast<double>(by_frames ? r.frames : r.samples);
-        if (r.comparison->l2_error > 0.0) {
-          l2.x.push_back(x);
-          l2.y.push_back(r.comparison->l2_error);
-        }
-        const int t = tip_probe(*r.comparison);
-        if (t >= 0 && r.comparison->probes[static_cast<std::size_t>(t)].relative_error() > 0.0) {
-          tip.x.push_back(x);
-          tip.y.push_back(r.comparison->probes[static_cast<std::size_t>(t)].relative_error());
-        }
-      }
-      if (!l2.x.empty())
-        curves.push_back(l2);
-      if (by_frames && !tip.x.empty())
-        curves.push_back(tip);
-    }
-    if (curves.empty())
-      continue;
-    io::PlotAxes sweep_axes;
-    sweep_axes.log_x = sweep_axes.log_y = true;
-    sweep_axes.title = fmt::format("error against the FEM, sweep {}", plain_label(*m_arguments->sweep));
-    sweep_axes.x_label = by_frames ? "frames" : "samples";
-    sweep_axes.y_label = "relative error";
-    io::write_line_plot(directory / (by_frames ? "error_vs_frames.png" : "error_vs_samples.png"), curves, sweep_axes);
-  }
 }
 
 void ValidationReport::write(const std::filesystem::path& directory, double wall_seconds) const {
@@ -516,13 +469,17 @@ void ValidationReport::write(const std::filesystem::path& directory, double wall
   std::filesystem::create_directories(directory, ec);
   if (ec)
     throw InputError(fmt::format("cannot create the output directory '{}': {}", directory.string(), ec.message()));
+  const CentreLine line = centre_line();
   std::ofstream out(directory / "validation.json");
-  out << json(wall_seconds).dump(2) << '\n';
+  out << json(wall_seconds, line).dump(2) << '\n';
   if (!out)
     throw InputError(fmt::format("cannot write '{}'", (directory / "validation.json").string()));
   write_tables(directory);
-  write_plots(directory);
-  logger().info("validation report in {}", directory.string());
+  write_centre_line(directory, line);
+  write_error_fields(directory);
+  logger().info("validation report in {}; plots: python3 -m framesim.plot {} (the framesim Python package, "
+                "matplotlib)",
+                directory.string(), directory.string());
 }
 
 } // namespace framesim::cli

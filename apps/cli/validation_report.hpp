@@ -1,5 +1,7 @@
 #pragma once
-/// What `framesim validate` measured and how it is written: validation.json, tables and PNG plots.
+/// What `framesim validate` measured and how it is written: validation.json, tables, the centre-line samples
+/// (centreline.csv) and the error fields (error_slice.png, error.vti). The line plots are drawn from these files
+/// by the Python module framesim.plot (python/framesim/plot.py), so the C++ side needs no plotting.
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -8,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "framesim/validation/model_comparison.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
+#include "framesim/validation/model_comparison.hpp"
 #include "validate_command.hpp"
 
 namespace framesim::cli {
@@ -48,9 +50,9 @@ public:
   /// object.
   void add_fem_resolution(ModelRun run, std::string label, std::vector<std::string> overrides);
 
-  /// Writes validation.json, table.md, table.csv, centreline.png, error_slice.png, error.vti, for sweeps
-  /// error_vs_frames.png and error_vs_samples.png and, with coarse FEMs, fem_resolutions.csv into `directory`
-  /// (created).
+  /// Writes validation.json, table.md, table.csv, centreline.csv, error_slice.png, error.vti and, with coarse
+  /// FEMs, fem_resolutions.csv into `directory` (created). Without a compared run (the FEM or every frame run
+  /// failed) only validation.json and the tables.
   void write(const std::filesystem::path& directory, double wall_seconds) const;
 
 private:
@@ -80,9 +82,23 @@ private:
     double precompute_seconds = 0.0, build_seconds = 0.0, solve_seconds = 0.0;
     std::optional<validation::ModelComparison> comparison;
   };
-  [[nodiscard]] nlohmann::json json(double wall_seconds) const;
+  /// The inside voxels on the line through the object's centre along its longest extent, in order along it.
+  struct CentreLine {
+    std::vector<std::int64_t> voxels; ///< linear voxel indices; empty without a compared run
+    int axis = 0;                     ///< the line's direction (0, 1, 2: x, y, z)
+    int component = 2;                ///< the displacement component largest along it in the FEM
+    std::vector<std::size_t> slots;   ///< voxel index → position in the comparisons' voxel lists
+  };
+  /// The last run compared with the FEM, or nullptr (the error fields show it).
+  [[nodiscard]] const Row* last_compared() const;
+  [[nodiscard]] CentreLine centre_line() const;
+  [[nodiscard]] nlohmann::json json(double wall_seconds, const CentreLine& line) const;
   void write_tables(const std::filesystem::path& directory) const;
-  void write_plots(const std::filesystem::path& directory) const;
+  /// centreline.csv: run,x,y,z,u_x,u_y,u_z (metres) for the FEM ("fem") and every compared run (its index in
+  /// validation.json's "runs"), one row per voxel centre of `line`.
+  void write_centre_line(const std::filesystem::path& directory, const CentreLine& line) const;
+  /// error_slice.png (the last compared run's error on the middle slice) and error.vti.
+  void write_error_fields(const std::filesystem::path& directory) const;
 
   const ValidateArguments* m_arguments;
   ModelRun m_fem;

@@ -93,7 +93,7 @@ def test_validate_from_python_matches_the_cli(tmp_path):
     for a, b in zip(from_python["runs"], from_cli["runs"]):
         for key in ("l2_error", "max_error", "energy_error"):
             assert a[key] == b[key], key
-    assert (tmp_path / "py" / "table.md").exists() and (tmp_path / "py" / "error_vs_frames.png").exists()
+    assert (tmp_path / "py" / "table.md").exists() and (tmp_path / "py" / "centreline.csv").exists()
 
 
 def test_validate_argument_errors(tmp_path):

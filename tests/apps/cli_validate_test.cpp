@@ -74,7 +74,7 @@ TEST_P(ReducedValidation, ErrorsMatchTheStoredValues) {
     // Relative margin, with a floor for errors that are essentially zero (the 1D bar is exact).
     EXPECT_NEAR(got, w, margin * std::abs(w) + 1e-7) << item.name << " " << key;
   }
-  for (const char* file : {"table.md", "table.csv", "centreline.png", "error_slice.png", "error.vti"})
+  for (const char* file : {"table.md", "table.csv", "centreline.csv", "error_slice.png", "error.vti"})
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
 }
 
@@ -107,8 +107,8 @@ TEST(CliValidate, SweepWritesOneRowPerValueAndTheSweepPlots) {
   EXPECT_EQ(v.at("runs")[1].at("sweep"), "{\"mode\":\"region\"}");
   EXPECT_EQ(v.at("runs")[1].at("sample_mode"), "region");
   EXPECT_EQ(v.at("runs")[3].at("series"), "corotational");
-  EXPECT_TRUE(std::filesystem::exists(out / "error_vs_frames.png"));
-  EXPECT_TRUE(std::filesystem::exists(out / "error_vs_samples.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "centreline.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / "error_vs_frames.png")); // drawn by python/framesim/plot.py
   std::ifstream csv(out / "table.csv");
   std::stringstream text;
   text << csv.rdbuf();
