@@ -18,16 +18,17 @@ in metres; run is "fem" or the run's index in "runs"). The fitted slope is the l
 log(error) against log(frames) (or samples): the observed convergence rate.
 
 The module imports nothing of the compiled framesim extension, so the file runs on its own (validation/run loads
-it by path). Rendering uses matplotlib's Agg backend (no display). Exit status: 0; 1 when matplotlib cannot be
-imported; 2 for bad input (no validation.json, a malformed file), the message naming the file, key and value.
+it by path). Figures render on matplotlib's Agg canvas (no display; no pyplot, so a caller's backend and figures
+are left alone). Exit status: 0; 1 when matplotlib cannot be imported; 2 for bad input (no validation.json, a
+malformed file), the message naming the file, key and value.
 As functions: plot(path) for either kind of directory, plot_validation(directory) for one validate directory;
 both return the files written and raise PlotError (a ValueError) for bad input.
 """
 import csv
 import json
 import math
+import re
 import sys
-import textwrap
 from pathlib import Path
 
 MAX_CENTRE_LINE_RUNS = 8  # frame runs drawn on the centre-line plot (the last ones compared)
@@ -46,16 +47,21 @@ class MatplotlibMissing(RuntimeError):
     """matplotlib cannot be imported; the message says how to install it."""
 
 
-def _pyplot():
-    """matplotlib.pyplot on the Agg backend, or MatplotlibMissing."""
+def _matplotlib():
+    """matplotlib's figure and ticker modules, or MatplotlibMissing. Figures are made without pyplot, so they
+    render with the Agg canvas and leave the caller's backend and open figures alone."""
     try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        import matplotlib.ticker  # noqa: F401  (used through plt.matplotlib.ticker)
+        import matplotlib.backends.backend_agg
+        import matplotlib.figure
+        import matplotlib.ticker
     except ImportError as e:
         raise MatplotlibMissing(f"{MATPLOTLIB_HELP} ({e})") from e
-    return plt
+    return matplotlib
+
+
+def require_matplotlib():
+    """Raises MatplotlibMissing (with how to install it) when matplotlib cannot be imported."""
+    _matplotlib()
 
 
 def plain_label(label):
@@ -87,6 +93,18 @@ def fitted_slope(xs, ys):
     if sxx == 0:
         return None
     return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx
+
+
+def _wrap(text, width):
+    """`text` in lines of at most `width` characters where it can, broken after spaces and commas (a JSON value
+    of a --sweep or --series breaks between its items)."""
+    lines = [""]
+    for piece in re.split(r"(?<=[ ,])", text):
+        if lines[-1] and len(lines[-1]) + len(piece) > width:
+            lines[-1] = lines[-1].rstrip()
+            lines.append("")
+        lines[-1] += piece
+    return "\n".join(lines)
 
 
 def _text(s):
@@ -198,8 +216,10 @@ def load_centre_line(directory, validation):
 
 # --------------------------------------------------------------------------------------------------------- figures
 
-def _figure(plt):
-    fig, ax = plt.subplots(figsize=FIGURE_SIZE, dpi=DPI)
+def _figure(mpl):
+    fig = mpl.figure.Figure(figsize=FIGURE_SIZE, dpi=DPI)
+    mpl.backends.backend_agg.FigureCanvasAgg(fig)
+    ax = fig.subplots()
     ax.grid(True, which="major", color="0.88", linewidth=0.8)
     return fig, ax
 
@@ -221,12 +241,12 @@ def _short_name(run):
     return name or plain_label(run["label"])
 
 
-def centreline_figure(validation, curves, plt=None):
+def centreline_figure(validation, curves, mpl=None):
     """The centre-line figure (matplotlib Figure) of a validation and its centreline.csv curves."""
-    plt = plt or _pyplot()
+    mpl = mpl or _matplotlib()
     line = validation["centre_line"]
     axis, component = "xyz".index(line["axis"]), 3 + "xyz".index(line["component"])
-    fig, ax = _figure(plt)
+    fig, ax = _figure(mpl)
     fem = curves["fem"]
     ax.plot([p[axis] for p in fem], [p[component] for p in fem], color="C0", linewidth=2.0,
             label=f"FEM ({int(validation['fem']['dofs'])} DOFs)")
@@ -236,6 +256,7 @@ def centreline_figure(validation, curves, plt=None):
         points = curves[k]
         ax.plot([p[axis] for p in points], [p[component] for p in points], color=f"C{(n + 1) % 10}",
                 linestyle="--", linewidth=1.2, marker=MARKERS[n % len(MARKERS)], markersize=3.5,
+                markevery=max(1, math.ceil(len(points) / 25)),
                 label=_text(f"{_short_name(run)} ({int(run['frames'])} frames)"))
     a, c = line["axis"], line["component"]
     ax.set_title(f"centre line: $u_{c}$ along ${a}$")
@@ -261,25 +282,25 @@ def _tick_text(v, _position=None):
     return f"{v:.6g}" if 1e-3 <= abs(v) < 1e5 else f"{v:.3g}"
 
 
-def _label_log_axis(plt, axis, lo, hi, values=()):
+def _label_log_axis(mpl, axis, lo, hi, values=()):
     """Readable labels on a log axis spanning less than two decades, where matplotlib labels only the decades:
     ticks at the data's own values when there are at most 12 (frame counts 5, 10, 20, 40), else 1-2-5 ticks."""
     if hi / lo >= 100:
         return
     distinct = sorted(set(values))
     ticks = distinct if 1 < len(distinct) <= 12 else _nice_log_ticks(lo, hi)
-    ticker = plt.matplotlib.ticker
+    ticker = mpl.ticker
     axis.set_major_locator(ticker.FixedLocator(ticks))
     axis.set_major_formatter(ticker.FuncFormatter(_tick_text))
     axis.set_minor_formatter(ticker.NullFormatter())
 
 
-def sweep_figure(validation, by_frames, plt=None):
+def sweep_figure(validation, by_frames, mpl=None):
     """error_vs_frames (by_frames) or error_vs_samples as a matplotlib Figure; None without a sweep or without a
     compared run with an error > 0."""
     if not validation.get("sweep"):
         return None
-    plt = plt or _pyplot()
+    mpl = mpl or _matplotlib()
     x_key = "frames" if by_frames else "samples"
     series = []
     for r in validation["runs"]:
@@ -301,32 +322,30 @@ def sweep_figure(validation, by_frames, plt=None):
             curves.append((label, xs, ys, f"C{k % 10}", dashed, marker))
     if not curves:
         return None
-    fig, ax = _figure(plt)
+    fig, ax = _figure(mpl)
     for label, xs, ys, colour, dashed, marker in curves:
         ax.plot(xs, ys, color=colour, linestyle="--" if dashed else "-", linewidth=1.5, marker=marker,
                 markersize=5, label=_text(label))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.grid(True, which="minor", color="0.95", linewidth=0.6)
-    _label_log_axis(plt, ax.xaxis, *ax.get_xlim(), [x for c in curves for x in c[1]])
-    _label_log_axis(plt, ax.yaxis, *ax.get_ylim())
+    _label_log_axis(mpl, ax.xaxis, *ax.get_xlim(), [x for c in curves for x in c[1]])
+    _label_log_axis(mpl, ax.yaxis, *ax.get_ylim())
     title = f"error against the FEM, sweep {validation['sweep']}"
     if validation.get("series"):
         title += f", series {validation['series']}"
-    ax.set_title(_text("\n".join(textwrap.wrap(title, 90))))
+    ax.set_title(_text(_wrap(title, 90)))
     ax.set_xlabel(x_key)
     ax.set_ylabel("relative error")
     _legend(ax)
     return fig
 
 
-def _save(plt, fig, path):
+def _save(fig, path):
     try:
         fig.savefig(path, dpi=DPI, bbox_inches="tight")
     except OSError as e:
         raise PlotError(f"{path}: cannot write ({e})") from e
-    finally:
-        plt.close(fig)
     return Path(path)
 
 
@@ -335,14 +354,14 @@ def plot_validation(directory):
     directory = Path(directory)
     validation = load_validation(directory)
     curves = load_centre_line(directory, validation)
-    plt = _pyplot()
+    mpl = _matplotlib()
     written = []
     if curves is not None:
-        written.append(_save(plt, centreline_figure(validation, curves, plt), directory / "centreline.png"))
+        written.append(_save(centreline_figure(validation, curves, mpl), directory / "centreline.png"))
     for by_frames, name in ((True, "error_vs_frames.png"), (False, "error_vs_samples.png")):
-        fig = sweep_figure(validation, by_frames, plt)
+        fig = sweep_figure(validation, by_frames, mpl)
         if fig is not None:
-            written.append(_save(plt, fig, directory / name))
+            written.append(_save(fig, directory / name))
     return written
 
 
@@ -380,7 +399,7 @@ def main(argv=None):
     parser.add_argument("-q", "--quiet", action="store_true", help="do not list the files written")
     args = parser.parse_args(argv)
     try:
-        _pyplot()
+        require_matplotlib()
         for d in args.directories:
             for f in plot(d):
                 if not args.quiet:

@@ -2,7 +2,6 @@
 series), the data they are drawn from, the fitted slopes, both ways of running it, and bad input."""
 import csv
 import json
-import math
 import os
 import shutil
 import struct
