@@ -1,4 +1,4 @@
-// The scenes of the Performance issue's target table, each at the thread count the target names:
+// The scenes of the step-rate target table (docs/performance.md), each at the thread count the target names:
 //
 //   scene                         law                 what                               target
 //   10 frames, 200 samples        corotational        implicit Euler step, 1 iteration   >= 2,000 steps/s, 1 thread
@@ -16,6 +16,8 @@
 //   build/bench/step_targets_bench --benchmark_filter=small     # only the 10- and 100-frame scenes
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <map>
 #include <memory>
@@ -28,11 +30,11 @@
 #include "framesim/core/log.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/blas_threads.hpp"
 #include "framesim/solve/linear_solver.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
@@ -80,8 +82,8 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
     const double length = frames >= 1000 ? 2.0 : 1.0;
     const double voxel = frames >= 1000 || samples > 4000 ? 0.008 : 0.01;
     slot = std::make_unique<Model>();
-    slot->scene =
-        framesim::scenefile::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
+    slot->scene = framesim::scenefile::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(),
+                                                   "step_targets_bench.json");
     slot->pre = framesim::pipeline::precompute(slot->scene);
     slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
     for (int s = 0; s < 3; ++s)
@@ -97,6 +99,14 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
 /// starts at q_n, /analysis/start "previous") accepted after its one iteration (/analysis/accept_iteration_cap), so
 /// each step starts where the last one ended, as in an interactive run. Every SWING steps the beam is put back to
 /// the model's start state (for every row, so that no row measures a beam another row has brought to rest).
+/// Minor page faults of the process so far (getrusage): memory the kernel had to map in, e.g. blocks that malloc
+/// took from fresh mmap()ed or re-grown heap pages.
+long minor_page_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
 void run_steps(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law,
                int iterations, double tolerance, int fixed_threads = 0) {
   const int threads = fixed_threads > 0 ? fixed_threads : static_cast<int>(state.range(0));
@@ -106,12 +116,13 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   Simulation& sim = *m.sim;
   m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene
   m.scene.simulation.solver.gradient_tolerance = tolerance;
-  m.scene.simulation.analysis.start =
-      iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
+  m.scene.simulation.analysis.start = iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS
+                                                      : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
   m.scene.simulation.analysis.accept_iteration_cap = iterations == 1;
   int newton = 0;
   int steps = 0;
   sim.set_state(m.q, m.v);
+  const long faults_before = minor_page_faults();
   for (auto _ : state) {
     if (++steps % SWING == 0)
       sim.set_state(m.q, m.v);
@@ -124,6 +135,8 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["newton_iterations"] =
       benchmark::Counter(static_cast<double>(newton), benchmark::Counter::kAvgIterations);
+  state.counters["page_faults"] =
+      benchmark::Counter(static_cast<double>(minor_page_faults() - faults_before), benchmark::Counter::kAvgIterations);
   state.counters["frames"] = static_cast<double>(sim.frame_rest_positions().size());
   state.counters["samples"] = static_cast<double>(sim.samples().size());
   state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());

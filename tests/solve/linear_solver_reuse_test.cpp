@@ -1,5 +1,5 @@
 // LinearSolver keeps its last factorisation when factorize() gets the same matrix (pattern and values, bit for bit),
-// refactorises on any change, never reuses a failed one; CHOLMOD's allocations come from the block cache.
+// refactorises on any change, never reuses a failed one; lagged factorisation solves by preconditioned CG.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include "framesim/solve/cholmod_memory.hpp"
 #include "framesim/solve/linear_solver.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
 
@@ -197,30 +196,6 @@ INSTANTIATE_TEST_SUITE_P(LinearSolverReuse, LinearSolverReuse,
                                                               LinearSolverKind::DENSE_LDLT),
                                             ::testing::Values(250, 120)),
                          param_name);
-
-TEST(LinearSolverReuseCholmodMemory, RepeatedFactorisationsReuseCachedBlocks) {
-  Eigen::SparseMatrix<double> A = random_spd(300, 13);
-  const Eigen::VectorXd b = random_vector(300, 14);
-  solve::LinearSolver solver(LinearSolverKind::SUPERNODAL_LLT);
-  const auto round = [&](int k) {
-    Eigen::SparseMatrix<double> M = A * (1.0 + 0.1 * k); // same pattern, new values: a numeric factorisation each
-    ASSERT_TRUE(solver.factorize(M));
-    Eigen::VectorXd x;
-    ASSERT_TRUE(solver.solve(b, x));
-    EXPECT_LT(relative_residual(M, x, b), 1e-10);
-  };
-  round(0);
-  round(1);
-  const solve::CholmodMemoryStats warm = solve::cholmod_memory_stats();
-  for (int k = 2; k < 6; ++k)
-    round(k);
-  const solve::CholmodMemoryStats after = solve::cholmod_memory_stats();
-  EXPECT_EQ(solver.numeric_factorizations(), 6);
-  EXPECT_GT(after.reused, warm.reused) << "no allocation was served from the cache";
-  // Once warm, the same pattern allocates nothing fresh.
-  EXPECT_EQ(after.fresh, warm.fresh);
-  EXPECT_GT(after.cached_bytes, 0u);
-}
 
 TEST(LinearSolverLagged, SlowlyChangingMatricesAreSolvedByPreconditionedCgWithoutFactorising) {
   const int n = 1500; // above LinearSolver::LAGGED_MIN_UNKNOWNS

@@ -9,7 +9,6 @@
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
-#include "framesim/solve/cholmod_memory.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
@@ -41,13 +40,7 @@ constexpr Eigen::Index DENSE_LIMIT = 200;
 
 } // namespace
 
-/// Installs the CHOLMOD block cache before the first CHOLMOD object exists (a member ahead of them in Impl).
-struct CholmodMemory {
-  CholmodMemory() { install_cholmod_block_cache(); }
-};
-
 struct LinearSolver::Impl {
-  CholmodMemory memory;
   LinearSolverKind requested;
   LinearSolverKind used = LinearSolverKind::AUTO;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;

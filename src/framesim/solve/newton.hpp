@@ -49,7 +49,7 @@ enum class SolveStatus {
 
 std::string_view to_string(SolveStatus status);
 
-/// What happened in a solve: returned instead of thrown (STYLE.md "Errors", like Eigen's info()).
+/// What happened in a solve: returned instead of thrown (a failed solve is an outcome, like Eigen's info()).
 struct SolveReport {
   SolveStatus status = SolveStatus::MAX_ITERATIONS;
   int iterations = 0;

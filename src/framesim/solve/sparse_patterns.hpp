@@ -1,6 +1,6 @@
 #pragma once
 /// Fixed sparsity patterns and scatter maps: how a Hessian is assembled straight into one compressed matrix
-/// (the Performance issue: no sparse sums, triplets or sorting in the Newton loop).
+/// (no sparse sums, triplets or sorting in the Newton loop).
 #include <cstdint>
 #include <span>
 #include <vector>
