@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "apps/beam_theory.hpp"
 #include "apps/cli_runner.hpp"
 #include "support/paths.hpp"
 
@@ -194,23 +195,39 @@ TEST(CliRun, BadInputExitsWith2NamingTheProblem) {
   }
 }
 
-TEST(CliRun, CantileverAndGradedBeamMatchTheReferenceFem) {
+TEST(CliRun, CantileverAndGradedBeamFollowTimoshenkoBeamTheory) {
   // The default configuration (quadratic frames, region-transition Voronoi weights, voxel samples with smoothed
-  // gradients) with the examples' 20 frames against the reference FEM's displacement at the `tip` probe (20-node
-  // hexahedra on the same voxels, `framesim validate`; the FEM itself is checked against Timoshenko and CalculiX
-  // in tests/fem/). Measured −1.2% (cantilever: −1.2183e-3 m against −1.2330e-3 m) and −0.9% (graded beam:
-  // −1.7742e-2 m against −1.7904e-2 m; Euler–Bernoulli with E(x) says −1.899e-2 m, 6% beyond the 3D answer).
+  // gradients) with the examples' frames against Timoshenko beam theory at the `tip` probe (apps/beam_theory.hpp:
+  // clamped at the clamp layer's inner face, the load spread over the tip voxel layer, E(x) of the scene).
+  //   cantilever (2 m × 0.4 m, ν = 0): theory 1.23324e-3 m. The reference FEM (hex20 on the same 0.05 m voxels) is
+  //     within −0.020% of it (1.23299e-3 m), so beam theory is the exact answer to 0.02% here; 20 frames give
+  //     1.2183e-3 m, −1.2%, their measured discretisation error (docs/validation.md: tip error 1.2% at 21 frames).
+  //     Tolerance 2%: that error and a margin for the frame placement on another platform.
+  //   graded beam (E from 1e4 to 1e6 Pa along 0.5 m, ν = 0.3): theory 1.8505e-2 m. Here beam theory itself is off:
+  //     the 3D FEM (hex20 on the 0.01 m voxels, 5,000 elements) gives 1.7904e-2 m, −3.2%, because E changes by a
+  //     factor e over 0.11 m, about one section depth, so plane sections do not stay plane near the soft root; the
+  //     19 + 1 frames are a further −0.9% from the FEM (1.7742e-2 m in all, −4.1%). Tolerance: below the theory,
+  //     and within 6% of it (the two measured deviations, 4.1%, and half again).
   struct Case {
     std::string example;
-    double expected;
+    double theory, below;
   };
-  for (const Case& c : {Case{"cantilever", -1.2330e-3}, Case{"graded_beam", -1.7904e-2}}) {
+  const double cantilever =
+      testing::timoshenko_deflection(1.975, 0.0, 1.95, 2.0, 1.0, 0.4, 0.0, [](double) { return 1e6; });
+  const double graded = testing::timoshenko_deflection(0.495, 0.01, 0.49, 0.5, 0.1, 0.1, 0.3, [](double s) {
+    return 1e4 * std::pow(100.0, s / 0.5); // the scene's "log" field from 1e4 at x = 0 to 1e6 at x = 0.5
+  });
+  // Simpson is exact for the homogeneous beam's cubic integrands: the closed form, 1.2332398986816e-3 m.
+  EXPECT_NEAR(cantilever, 1.2332398986816e-3, 1e-15);
+  for (const Case& c : {Case{"cantilever", cantilever, 0.02}, Case{"graded_beam", graded, 0.06}}) {
     const auto out = testing::fresh_temp_dir();
     const CliRun r =
         run_cli("run " + (testing::source_dir() / "examples" / (c.example + ".json")).string() + " -o " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    const double tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
-    EXPECT_NEAR(tip / c.expected, 1.0, 0.025) << c.example << ": tip " << tip;
+    const double tip = -read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
+    EXPECT_NEAR(tip / c.theory, 1.0, c.below) << c.example << ": tip " << tip << " m, theory " << c.theory << " m";
+    if (c.example == "graded_beam")
+      EXPECT_LT(tip, c.theory) << "the 3D beam is stiffer than beam theory near its soft root";
   }
 }
 
