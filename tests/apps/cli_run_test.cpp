@@ -210,7 +210,7 @@ TEST(CliRun, CantileverAndGradedBeamFollowTimoshenkoBeamTheory) {
   //     and within 6% of it (the two measured deviations, 4.1%, and half again).
   struct Case {
     std::string example;
-    double theory, below;
+    double theory, tolerance;
   };
   const double cantilever =
       testing::timoshenko_deflection(1.975, 0.0, 1.95, 2.0, 1.0, 0.4, 0.0, [](double) { return 1e6; });
@@ -225,7 +225,7 @@ TEST(CliRun, CantileverAndGradedBeamFollowTimoshenkoBeamTheory) {
         run_cli("run " + (testing::source_dir() / "examples" / (c.example + ".json")).string() + " -o " + out.string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const double tip = -read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
-    EXPECT_NEAR(tip / c.theory, 1.0, c.below) << c.example << ": tip " << tip << " m, theory " << c.theory << " m";
+    EXPECT_NEAR(tip / c.theory, 1.0, c.tolerance) << c.example << ": tip " << tip << " m, theory " << c.theory << " m";
     if (c.example == "graded_beam")
       EXPECT_LT(tip, c.theory) << "the 3D beam is stiffer than beam theory near its soft root";
   }
