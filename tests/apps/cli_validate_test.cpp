@@ -53,11 +53,12 @@ std::vector<ReducedItem> reduced_items() {
 
 /// A snapshot, a regression guard: the frame model's errors against the FEM have no closed form, so the reduced set's
 /// errors are those of an earlier build, and any change beyond round-off means the model or the FEM changed. Two
-/// runs of the same build differ by 3e-10 relative (l2_error of cantilever_10: the threaded assembly sums in another
-/// order); the snapshot's margin (validation/reduced_expected.json "margin") is 1e-6 relative with a floor of 1e-9
-/// for the bar's errors, which are round-off. When a change of the model is meant, regenerate the snapshot with
-/// `validation/regenerate-snapshot` (it runs `validation/run --reduced --write-expected`) and say in the commit
-/// which errors moved and why. The derived checks are in the tests below.
+/// runs of the same numerics differ by at most 2.4e-9 relative (measured on all twenty values: graded_9_linear's
+/// energy error; the threaded sums add in another order) and by 1.3e-11 absolute for the bar's errors, which are
+/// round-off. The margin (validation/reduced_expected.json "margin") is 1e-6 relative with a floor of 1e-9. When a
+/// change of the model is meant, regenerate the snapshot with `validation/regenerate-snapshot` (it runs
+/// `validation/run --reduced --write-expected`) and say in the commit which errors moved and why. The derived checks
+/// are in the tests below.
 class ReducedValidationSnapshot : public ::testing::TestWithParam<ReducedItem> {};
 
 TEST_P(ReducedValidationSnapshot, ErrorsMatchTheSnapshot) {
