@@ -13,12 +13,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/output/result_writer.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::cli {
 
@@ -96,18 +96,18 @@ int run_simulation(const RunArguments& arguments) {
   stats["analysis"] = spec.analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC ? "dynamic" : "static";
   stats["time_step"] = spec.analysis.time_step;
   stats["model"] = std::string(scenefile::model_kind_name(spec.model.kind));
-  stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.frame_type()));
+  stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.model().frame_type()));
   if (fem) {
-    stats["elements"] = simulation.mesh().elements.size();
+    stats["elements"] = simulation.model().hex_mesh()->elements.size();
     stats["subdivision"] = spec.model.subdivision;
     stats["gauss_points"] = spec.model.gauss_points;
   }
   stats["law"] = std::string(constitutive::to_string(spec.elasticity.law));
-  stats["frames"] = simulation.frame_rest_positions().size();
-  stats["samples"] = simulation.samples().size();
-  stats["sample_mode"] = std::string(quadrature::to_string(simulation.samples().mode));
+  stats["frames"] = simulation.model().rest_positions().size();
+  stats["samples"] = simulation.model().samples().size();
+  stats["sample_mode"] = std::string(quadrature::to_string(simulation.model().samples().mode));
   stats["integration_points"] = simulation.elastic().map().point_count();
-  stats["voxels"] = simulation.mass_points().size();
+  stats["voxels"] = simulation.model().mass_points().size();
   stats["dofs"] = simulation.dof_count();
   stats["free_dofs"] = simulation.free_dof_count();
   nlohmann::json timings = nlohmann::json::object();

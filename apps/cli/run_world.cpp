@@ -13,12 +13,12 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
-#include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/output/result_writer.hpp"
-#include "framesim/scenefile/scene_overrides.hpp"
-#include "framesim/simulation/world.hpp"
-#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/scene_overrides.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/simulation/world.hpp"
 #include "json_output.hpp"
 #include "run_command.hpp"
 
@@ -58,7 +58,8 @@ bool is_world_file(const std::filesystem::path& path) {
 
 int run_world(const RunArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
-  nlohmann::json document = scenefile::parse_scene_text(scenefile::read_scene_file(arguments.scene), arguments.scene.string());
+  nlohmann::json document =
+      scenefile::parse_scene_text(scenefile::read_scene_file(arguments.scene), arguments.scene.string());
   std::vector<std::string> overrides = arguments.overrides;
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
@@ -92,8 +93,8 @@ int run_world(const RunArguments& arguments) {
     const simulation::Simulation& body = world.body(b);
     bodies.push_back(
         {{"name", world_scene.body_names[b]},
-         {"frames", body.frame_rest_positions().size()},
-         {"samples", body.samples().size()},
+         {"frames", body.model().rest_positions().size()},
+         {"samples", body.model().samples().size()},
          {"dofs", body.dof_count()},
          {"obstacle_collision_points", body.contact() ? body.contact()->points().size() : 0},
          {"body_collision_points", world.body_contact() ? world.body_contact()->surfaces()[b].points.size() : 0}});

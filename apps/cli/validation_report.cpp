@@ -130,8 +130,8 @@ void ValidationReport::add(ModelRun run) {
   row.ok = run.ok;
   row.failure = run.failure;
   const simulation::Simulation& sim = *run.simulation;
-  row.frames = sim.frame_rest_positions().size();
-  row.samples = sim.samples().size();
+  row.frames = sim.model().rest_positions().size();
+  row.samples = sim.model().samples().size();
   row.integration_points = sim.elastic().map().point_count();
   row.dofs = static_cast<long>(sim.dof_count());
   row.free_dofs = static_cast<long>(sim.free_dof_count());
@@ -140,10 +140,10 @@ void ValidationReport::add(ModelRun run) {
   row.precompute_seconds = run.precompute_seconds;
   row.build_seconds = run.build_seconds;
   row.solve_seconds = run.solve_seconds;
-  row.frame_type = std::string(kinematics::frame_type_name(sim.frame_type()));
+  row.frame_type = std::string(kinematics::frame_type_name(sim.model().frame_type()));
   row.shape_functions = fmt::format("{}/{}", shape_functions::to_string(run.scene->shape_functions.kind),
                                     distance::to_string(run.scene->shape_functions.metric));
-  row.sample_mode = std::string(quadrature::to_string(sim.samples().mode));
+  row.sample_mode = std::string(quadrature::to_string(sim.model().samples().mode));
   if (run.ok) {
     row.comparison = validation::compare_models(sim, *m_fem.simulation);
     const validation::ModelComparison& c = *row.comparison;
@@ -165,9 +165,9 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   const simulation::Simulation& sim = *run.simulation;
   row.voxel_size = run.pre->material.grid.spacing;
   row.subdivision = run.scene->simulation.model.subdivision;
-  row.elements = sim.mesh().elements.size();
-  row.nodes = sim.mesh().nodes.size();
-  row.integration_points = sim.samples().size();
+  row.elements = sim.model().hex_mesh()->elements.size();
+  row.nodes = sim.model().hex_mesh()->nodes.size();
+  row.integration_points = sim.model().samples().size();
   row.dofs = static_cast<long>(sim.dof_count());
   row.free_dofs = static_cast<long>(sim.free_dof_count());
   row.steps = run.steps;
@@ -198,11 +198,11 @@ nlohmann::json ValidationReport::json(double wall_seconds) const {
               {"element", "hex20 (20-node serendipity)"},
               {"subdivision", model.subdivision},
               {"gauss_points", model.gauss_points},
-              {"elements", fem.mesh().elements.size()},
-              {"nodes", fem.mesh().nodes.size()},
+              {"elements", fem.model().hex_mesh()->elements.size()},
+              {"nodes", fem.model().hex_mesh()->nodes.size()},
               {"dofs", fem.dof_count()},
               {"free_dofs", fem.free_dof_count()},
-              {"integration_points", fem.samples().size()},
+              {"integration_points", fem.model().samples().size()},
               {"law", std::string(constitutive::to_string(m_fem.scene->simulation.elasticity.law))},
               {"precompute_seconds", m_fem.precompute_seconds},
               {"build_seconds", m_fem.build_seconds},
@@ -302,9 +302,9 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
   const double fem_step = step_seconds(m_fem.solve_seconds, m_fem.steps);
   std::string md = fmt::format(
       "FEM: {} hex20 elements (subdivision {}), {} DOFs, {} Gauss points; precompute {:.3g} s, step {:.3g} s\n\n",
-      m_fem.simulation->mesh().elements.size(), m_fem.scene->simulation.model.subdivision,
-      m_fem.simulation->dof_count(), m_fem.simulation->samples().size(), m_fem.precompute_seconds + m_fem.build_seconds,
-      fem_step);
+      m_fem.simulation->model().hex_mesh()->elements.size(), m_fem.scene->simulation.model.subdivision,
+      m_fem.simulation->dof_count(), m_fem.simulation->model().samples().size(),
+      m_fem.precompute_seconds + m_fem.build_seconds, fem_step);
   md +=
       "| run | frames | samples | DOFs | L2 error | max error | tip error | energy error | precompute [s] | step [s] | "
       "FEM step / step |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";

@@ -1,4 +1,4 @@
-# framesim-view: the interactive viewer (the Viewer issue).
+# framesim-view: the interactive viewer.
 #   core/  what the viewer computes without a window (camera, picking, scripted drags, pacing, the displayed surface
 #          and its fields, the simulation worker): a static library the unit tests link.
 #   *.cpp  the window, OpenGL renderer and Dear ImGui panel.

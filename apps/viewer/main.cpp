@@ -1,4 +1,4 @@
-// framesim-view: open a scene, see the object, grab it with the mouse and pull (the Viewer issue).
+// framesim-view: open a scene, see the object, grab it with the mouse and pull.
 #include <cstdio>
 #include <exception>
 

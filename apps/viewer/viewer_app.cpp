@@ -106,13 +106,13 @@ void obstacle_edges(const simulation::Simulation& sim, double time, double exten
 }
 
 void frame_axes(const simulation::Simulation& sim, const Eigen::VectorXd& q, float length, Lines& lines) {
-  const kinematics::FrameType type = sim.frame_type();
+  const kinematics::FrameType type = sim.model().frame_type();
   const int M = kinematics::monomial_count(type);
   if (M == 0)
     return;
   const int n = kinematics::dof_count(type);
   const Eigen::Vector3f axis_colours[3] = {{0.85F, 0.15F, 0.1F}, {0.1F, 0.6F, 0.1F}, {0.15F, 0.25F, 0.85F}};
-  for (std::size_t i = 0; i < sim.frame_rest_positions().size(); ++i) {
+  for (std::size_t i = 0; i < sim.model().rest_positions().size(); ++i) {
     const Eigen::Index o = static_cast<Eigen::Index>(i) * n;
     const Eigen::Vector3f t = q.segment<3>(o).cast<float>();
     for (int k = 0; k < 3; ++k) {
@@ -129,7 +129,7 @@ void frame_axes(const simulation::Simulation& sim, const Eigen::VectorXd& q, flo
 
 std::string describe(const ViewModel& m) {
   return fmt::format("{}: {} frames, {} samples, {} ({} triangles)", m.scene.file.filename().string(),
-                     m.sim->frame_rest_positions().size(), m.sim->samples().size(), m.surface->source(),
+                     m.sim->model().rest_positions().size(), m.sim->model().samples().size(), m.surface->source(),
                      m.surface->triangles().size());
 }
 
@@ -243,16 +243,16 @@ void Viewer::install(std::unique_ptr<ViewModel> model) {
   // Before the worker owns the simulation: the first model starts from the scene's settings (and
   // --newton-iterations), a rebuilt one keeps what the panel had.
   if (m_installed) {
-    m_model->sim->set_live_settings(m_panel.live);
+    m_model->controller->set_live_settings(m_panel.live);
   } else if (m_options.newton_iterations >= 0) {
-    simulation::LiveSettings live = m_model->sim->live_settings();
+    simulation::LiveSettings live = m_model->controller->live_settings();
     live.newton_iterations = m_options.newton_iterations;
-    m_model->sim->set_live_settings(live);
+    m_model->controller->set_live_settings(live);
   }
   m_installed = true;
-  m_panel.live = m_model->sim->live_settings();
-  m_worker = std::make_unique<SimulationWorker>(*m_model->sim, !m_options.headless());
-  m_panel.frame_count = static_cast<int>(m_model->sim->frame_rest_positions().size());
+  m_panel.live = m_model->controller->live_settings();
+  m_worker = std::make_unique<SimulationWorker>(*m_model->controller, !m_options.headless());
+  m_panel.frame_count = static_cast<int>(m_model->sim->model().rest_positions().size());
   m_panel.frame = std::clamp(m_panel.frame, 0, std::max(0, m_panel.frame_count - 1));
   m_renderer->set_triangles(m_model->surface->triangles());
   m_shown.triangles = m_model->surface->triangles();
@@ -428,7 +428,7 @@ void Viewer::save(const std::filesystem::path& file) {
 int Viewer::run() {
   if (m_options.drag) {
     const Eigen::Vector3d& p = m_options.drag->point;
-    (void)m_model->sim->point_influences(p, "--drag point"); // InputError (exit 2) when it is not in the object
+    (void)m_model->sim->model().point_influences(p, "--drag point"); // InputError (exit 2) when it is not in the object
     m_worker->grab(p, p + m_options.drag->offset, m_panel.drag_stiffness);
   }
   if (!m_options.record.empty())
@@ -462,7 +462,7 @@ int Viewer::run() {
     ImGui::NewFrame();
     handle_mouse(width, height);
     handle_keys();
-    apply(draw_panel(m_panel, static_cast<int>(m_model->sim->frame_rest_positions().size()), snapshot.playing,
+    apply(draw_panel(m_panel, static_cast<int>(m_model->sim->model().rest_positions().size()), snapshot.playing,
                      m_rebuild.valid()));
     update_geometry(snapshot, false);
     draw_legend(m_panel.colour, m_range, m_panel.frame);

@@ -7,6 +7,7 @@
 
 #include "framesim/model/precomputation.hpp"
 #include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/interactive_controller.hpp"
 #include "framesim/simulation/simulation.hpp"
 
 namespace framesim::python {
@@ -21,15 +22,21 @@ struct SimulationHandle {
   std::shared_ptr<const scenefile::Scene> scene;
   std::shared_ptr<const model::Precomputation> pre;
   std::shared_ptr<simulation::Simulation> simulation;
+  /// The live settings and the grab of `simulation` (one per simulation: a World keeps its bodies').
+  std::shared_ptr<simulation::InteractiveController> controller;
   std::shared_ptr<const void> world; ///< the World this body belongs to (null for a simulation of its own)
   /// Built on the first sample_stresses() call (the samples never change).
   mutable std::shared_ptr<const SampleMap> sample_map;
 
   SimulationHandle(std::shared_ptr<const scenefile::Scene> s, std::shared_ptr<const model::Precomputation> p)
-      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<simulation::Simulation>(*scene, *pre)) {}
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::make_shared<simulation::Simulation>(*scene, *pre)),
+        controller(std::make_shared<simulation::InteractiveController>(*simulation)) {}
   SimulationHandle(std::shared_ptr<const scenefile::Scene> s, std::shared_ptr<const model::Precomputation> p,
-                   std::shared_ptr<simulation::Simulation> body, std::shared_ptr<const void> owner)
-      : scene(std::move(s)), pre(std::move(p)), simulation(std::move(body)), world(std::move(owner)) {}
+                   std::shared_ptr<simulation::Simulation> body,
+                   std::shared_ptr<simulation::InteractiveController> body_controller,
+                   std::shared_ptr<const void> owner)
+      : scene(std::move(s)), pre(std::move(p)), simulation(std::move(body)), controller(std::move(body_controller)),
+        world(std::move(owner)) {}
   simulation::Simulation& operator*() const { return *simulation; }
   simulation::Simulation* operator->() const { return simulation.get(); }
 };

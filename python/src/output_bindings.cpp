@@ -14,8 +14,8 @@
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/output/embedded_mesh.hpp"
-#include "framesim/validation/model_comparison.hpp"
 #include "framesim/output/result_writer.hpp"
+#include "framesim/validation/model_comparison.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
@@ -65,12 +65,12 @@ struct SampleMap {
 
   explicit SampleMap(const simulation::Simulation& s) {
     std::vector<kinematics::PointInfluences> points;
-    for (const quadrature::Sample& sample : s.samples().samples) {
+    for (const quadrature::Sample& sample : s.model().samples().samples) {
       points.push_back({sample.position, sample.influences});
       laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(s.spec().elasticity.law, sample.youngs_modulus,
                                                                         sample.poisson_ratio));
     }
-    map = kinematics::LinearMap(s.frame_type(), s.frame_rest_positions(), points,
+    map = kinematics::LinearMap(s.model().frame_type(), s.model().rest_positions(), points,
                                 kinematics::MapOrder::DEFORMATION_GRADIENT);
   }
 };
@@ -92,9 +92,9 @@ std::shared_ptr<PointMap> make_point_map(const std::shared_ptr<SimulationHandle>
   {
     py::gil_scoped_release release;
     for (std::size_t i = 0; i < rest.size(); ++i)
-      pm->points[i] = s.point_influences(rest[i], fmt::format("{}[{}]", what, i));
+      pm->points[i] = s.model().point_influences(rest[i], fmt::format("{}[{}]", what, i));
   }
-  pm->map = kinematics::LinearMap(s.frame_type(), s.frame_rest_positions(), pm->points,
+  pm->map = kinematics::LinearMap(s.model().frame_type(), s.model().rest_positions(), pm->points,
                                   kinematics::MapOrder::DEFORMATION_GRADIENT);
   const material::MaterialImage& material = h->pre->material;
   for (const Eigen::Vector3d& p : rest) {
@@ -109,7 +109,7 @@ std::shared_ptr<PointMap> make_point_map(const std::shared_ptr<SimulationHandle>
 Eigen::VectorXd state_or(const SimulationHandle& h, const py::handle& q) {
   if (q.is_none())
     return h->q();
-  const auto d = kinematics::dof_count(h->frame_type());
+  const auto d = kinematics::dof_count(h->model().frame_type());
   return matrix_from(q, h->dof_count() / d, d, "q");
 }
 
@@ -264,7 +264,7 @@ void bind_outputs(py::module_& m) {
   m.def(
       "_samples",
       [](const std::shared_ptr<SimulationHandle>& h) {
-        const quadrature::Samples& samples = (*h)->samples();
+        const quadrature::Samples& samples = (*h)->model().samples();
         std::vector<Eigen::Vector3d> positions;
         std::vector<double> volumes, E, nu, rho;
         std::vector<std::int64_t> voxels;
@@ -349,7 +349,7 @@ void bind_outputs(py::module_& m) {
                           model->pre->material.grid.spacing == reference->pre->material.grid.spacing &&
                           model->pre->material.grid.origin == reference->pre->material.grid.origin;
         const validation::ModelComparison c = same ? validation::compare_models(**model, **reference)
-                                              : validation::compare_models_across_grids(**model, **reference);
+                                                   : validation::compare_models_across_grids(**model, **reference);
         return comparison_dict(c, reference->pre->material.grid);
       },
       py::arg("model"), py::arg("reference"),

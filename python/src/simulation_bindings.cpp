@@ -19,11 +19,11 @@ namespace framesim::python {
 namespace {
 
 py::ssize_t frame_count(const simulation::Simulation& s) {
-  return static_cast<py::ssize_t>(s.dof_count() / kinematics::dof_count(s.frame_type()));
+  return static_cast<py::ssize_t>(s.dof_count() / kinematics::dof_count(s.model().frame_type()));
 }
 
 py::ssize_t frame_dofs(const simulation::Simulation& s) {
-  return kinematics::dof_count(s.frame_type());
+  return kinematics::dof_count(s.model().frame_type());
 }
 
 /// The simulation's DOF vector `v` (q or q̇, both sized dof_count()) as a read-only (frames, DOFs per frame) view
@@ -103,8 +103,8 @@ void bind_simulation(py::module_& m) {
            py::arg("scene"), py::arg("pre") = nullptr,
            "Builds the model of `scene` from its precomputation `pre` (framesim.precompute(scene), as framesim run "
            "does it, when None).")
-      .def_property_readonly("scene",
-                             [](const SimulationHandle& h) { return std::const_pointer_cast<scenefile::Scene>(h.scene); })
+      .def_property_readonly(
+          "scene", [](const SimulationHandle& h) { return std::const_pointer_cast<scenefile::Scene>(h.scene); })
       .def_property_readonly(
           "precomputation",
           [](const SimulationHandle& h) { return std::const_pointer_cast<model::Precomputation>(h.pre); })
@@ -157,12 +157,12 @@ void bind_simulation(py::module_& m) {
           "Back to the rest state at time 0 (live settings and springs stay).")
       .def_property_readonly(
           "frame_type",
-          [](const SimulationHandle& h) { return std::string(kinematics::frame_type_name(h->frame_type())); })
+          [](const SimulationHandle& h) { return std::string(kinematics::frame_type_name(h->model().frame_type())); })
       .def_property_readonly("frame_count", [](const SimulationHandle& h) { return frame_count(*h); })
       .def_property_readonly("dofs_per_frame", [](const SimulationHandle& h) { return frame_dofs(*h); })
       .def_property_readonly("dof_count", [](const SimulationHandle& h) { return h->dof_count(); })
       .def_property_readonly("free_dof_count", [](const SimulationHandle& h) { return h->free_dof_count(); })
-      .def_property_readonly("is_fem", [](const SimulationHandle& h) { return h->is_fem(); })
+      .def_property_readonly("is_fem", [](const SimulationHandle& h) { return h->model().hex_mesh() != nullptr; })
       .def_property_readonly(
           "in_world", [](const SimulationHandle& h) { return h.world != nullptr; },
           "Whether this is a body of a World (stepped by World.step).")
@@ -177,11 +177,11 @@ void bind_simulation(py::module_& m) {
           },
           "(frames, DOFs per frame) mask of the fixed or prescribed DOFs.")
       .def_property_readonly("frame_rest_positions",
-                             [](const SimulationHandle& h) { return points_array(h->frame_rest_positions()); })
+                             [](const SimulationHandle& h) { return points_array(h->model().rest_positions()); })
       .def_property_readonly(
           "rest_q",
           [](const SimulationHandle& h) {
-            const Eigen::VectorXd q0 = kinematics::rest_dofs(h->frame_type(), h->frame_rest_positions());
+            const Eigen::VectorXd q0 = kinematics::rest_dofs(h->model().frame_type(), h->model().rest_positions());
             py::array_t<double> a(std::vector<py::ssize_t>{frame_count(*h), frame_dofs(*h)});
             std::copy(q0.data(), q0.data() + q0.size(), a.mutable_data());
             return a;
@@ -190,13 +190,12 @@ void bind_simulation(py::module_& m) {
       .def(
           "kinetic_energy", [](const SimulationHandle& h) { return h->kinetic_energy(); }, "½ vᵀ M v, J")
       .def(
-          "elastic_energy",
-          [](const SimulationHandle& h) { return h->live_settings().stiffness_scale * h->elastic().value(h->q()); },
+          "elastic_energy", [](const SimulationHandle& h) { return h->stiffness_scale() * h->elastic().value(h->q()); },
           "Elastic energy of the current state, J")
       .def("max_penalty_violation", [](const SimulationHandle& h) { return h->max_penalty_violation(); })
       .def_property(
-          "live_settings", [](const SimulationHandle& h) { return h->live_settings(); },
-          [](SimulationHandle& h, const simulation::LiveSettings& l) { h->set_live_settings(l); },
+          "live_settings", [](const SimulationHandle& h) { return h.controller->live_settings(); },
+          [](SimulationHandle& h, const simulation::LiveSettings& l) { h.controller->set_live_settings(l); },
           "A copy of the live settings; assign a changed copy to apply it from the next step.")
       .def(
           "add_drag_spring",
@@ -215,17 +214,20 @@ void bind_simulation(py::module_& m) {
       .def(
           "grab",
           [](SimulationHandle& h, const py::handle& point, const py::handle& target, double stiffness) {
-            h->grab(points_from(point, "point").at(0), points_from(target, "target").at(0), stiffness);
+            h.controller->grab(points_from(point, "point").at(0), points_from(target, "target").at(0), stiffness);
           },
           py::arg("point"), py::arg("target"), py::arg("stiffness"))
       .def(
           "move_grab",
-          [](SimulationHandle& h, const py::handle& target) { h->move_grab(points_from(target, "target").at(0)); },
+          [](SimulationHandle& h, const py::handle& target) {
+            h.controller->move_grab(points_from(target, "target").at(0));
+          },
           py::arg("target"))
       .def(
-          "set_grab_stiffness", [](SimulationHandle& h, double k) { h->set_grab_stiffness(k); }, py::arg("stiffness"))
-      .def("release", [](SimulationHandle& h) { h->release(); })
-      .def_property_readonly("grabbing", [](const SimulationHandle& h) { return h->grabbing(); })
+          "set_grab_stiffness", [](SimulationHandle& h, double k) { h.controller->set_grab_stiffness(k); },
+          py::arg("stiffness"))
+      .def("release", [](SimulationHandle& h) { h.controller->release(); })
+      .def_property_readonly("grabbing", [](const SimulationHandle& h) { return h.controller->grabbing(); })
       .def_property_readonly("has_contact", [](const SimulationHandle& h) { return h->contact() != nullptr; })
       .def(
           "contact_forces",
@@ -248,8 +250,8 @@ void bind_simulation(py::module_& m) {
           "'distance' (m); per obstacle 'on_obstacle'; totals and the number of active pairs.")
       .def("__repr__", [](const SimulationHandle& h) {
         return fmt::format("<framesim.Simulation '{}': {} {} frames, {} samples, step {}, t={:g}>", h.scene->name,
-                           frame_count(*h), kinematics::frame_type_name(h->frame_type()), h->samples().size(),
-                           h->step_index(), h->time());
+                           frame_count(*h), kinematics::frame_type_name(h->model().frame_type()),
+                           h->model().samples().size(), h->step_index(), h->time());
       });
 }
 

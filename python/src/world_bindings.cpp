@@ -10,9 +10,9 @@
 #include "arrays.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
-#include "framesim/simulation/world.hpp"
-#include "framesim/scenefile/world_scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/simulation/world.hpp"
 #include "handles.hpp"
 
 namespace framesim::python {
@@ -24,6 +24,8 @@ struct WorldHandle {
   std::shared_ptr<const scenefile::WorldScene> scene;
   std::vector<std::shared_ptr<const model::Precomputation>> pre;
   std::unique_ptr<simulation::World> world;
+  /// One per body, so that a body's grab outlives the Python object that made it.
+  std::vector<std::shared_ptr<simulation::InteractiveController>> controllers;
 };
 
 /// Body `b` of `w` as a framesim.Simulation sharing the World's lifetime.
@@ -31,7 +33,8 @@ std::shared_ptr<SimulationHandle> body_of(const std::shared_ptr<WorldHandle>& w,
   if (b >= w->world->body_count())
     throw py::index_error(fmt::format("body {}: the world has {} bodies", b, w->world->body_count()));
   return std::make_shared<SimulationHandle>(std::shared_ptr<const scenefile::Scene>(w->scene, &w->scene->bodies[b]),
-                                            w->pre[b], std::shared_ptr<simulation::Simulation>(w, &w->world->body(b)), w);
+                                            w->pre[b], std::shared_ptr<simulation::Simulation>(w, &w->world->body(b)),
+                                            w->controllers[b], w);
 }
 
 } // namespace
@@ -103,6 +106,8 @@ void bind_world(py::module_& m) {
                pointers.push_back(w->pre.back().get());
              }
              w->world = std::make_unique<simulation::World>(*s, pointers);
+             for (std::size_t b = 0; b < w->world->body_count(); ++b)
+               w->controllers.push_back(std::make_shared<simulation::InteractiveController>(w->world->body(b)));
              return w;
            }),
            py::arg("world"), "Precomputes every body (as framesim run does) and builds the joint model.")
@@ -113,8 +118,8 @@ void bind_world(py::module_& m) {
             return w.world->step();
           },
           "One implicit Euler step of every body together; the state is unchanged when the report is not ok().")
-      .def_property_readonly("scene",
-                             [](const WorldHandle& w) { return std::const_pointer_cast<scenefile::WorldScene>(w.scene); })
+      .def_property_readonly(
+          "scene", [](const WorldHandle& w) { return std::const_pointer_cast<scenefile::WorldScene>(w.scene); })
       .def_property_readonly("body_count", [](const WorldHandle& w) { return w.world->body_count(); })
       .def_property_readonly("body_names", [](const WorldHandle& w) { return w.scene->body_names; })
       .def("body", &body_of, py::arg("index"),

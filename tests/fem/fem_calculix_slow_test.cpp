@@ -36,7 +36,7 @@ TEST(FemCalculix, CantileverAgreesWithCalculixC3D20) {
     // Nodal loads: −∂(load potential)/∂x at rest (the loads are linear, so this is the load vector).
     const Eigen::VectorXd f = -(sim.total_energy().gradient(rest) - sim.elastic().gradient(rest));
     ASSERT_TRUE(sim.step().ok());
-    const fem::HexMesh& mesh = sim.mesh();
+    const fem::HexMesh& mesh = *sim.model().hex_mesh();
 
     const std::filesystem::path dir =
         std::filesystem::temp_directory_path() / fmt::format("framesim_ccx_{}_{}", ::getpid(), nu == 0.0 ? 0 : 3);

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::testing {
 
@@ -64,7 +64,7 @@ inline CantileverResult solve_fem_cantilever(double voxel, int subdivision, doub
   r.converged = report.ok();
   r.dofs = static_cast<long>(sim.dof_count());
   const kinematics::PointInfluences tip =
-      sim.point_influences(Eigen::Vector3d(CANTILEVER_LENGTH, CANTILEVER_SIDE / 2, CANTILEVER_SIDE / 2), "tip");
+      sim.model().point_influences(Eigen::Vector3d(CANTILEVER_LENGTH, CANTILEVER_SIDE / 2, CANTILEVER_SIDE / 2), "tip");
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   for (const shape_functions::Influence& i : tip.influences)
     x += i.weight * sim.q().segment<3>(3 * static_cast<Eigen::Index>(i.frame));

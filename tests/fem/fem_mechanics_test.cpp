@@ -17,10 +17,10 @@
 #include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/newton.hpp"
-#include "framesim/pipeline/precompute.hpp"
 #include "shape_functions/shape_test_scenes.hpp"
 #include "support/finite_difference.hpp"
 
@@ -204,17 +204,17 @@ TEST(FemScene, RigidMotionOfBothEndsIsReproducedExactly) {
   doc["analysis"] = {{"steps", 3}};
   const auto b = build(doc);
   simulation::Simulation sim(b->scene, b->pre);
-  ASSERT_TRUE(sim.is_fem());
-  EXPECT_EQ(sim.frame_type(), NODE);
+  ASSERT_NE(sim.model().hex_mesh(), nullptr);
+  EXPECT_EQ(sim.model().frame_type(), NODE);
   for (int s = 0; s < 3; ++s)
     ASSERT_TRUE(sim.step().ok());
   const scenefile::BoundaryConditionSpec& bc = b->scene.simulation.boundary_conditions[0];
   double worst = 0.0;
   const auto x = sim.q();
-  for (std::size_t a = 0; a < sim.frame_rest_positions().size(); ++a)
-    worst = std::max(
-        worst, (x.segment<3>(3 * static_cast<Eigen::Index>(a)) - bc.position(sim.frame_rest_positions()[a], sim.time()))
-                   .norm());
+  for (std::size_t a = 0; a < sim.model().rest_positions().size(); ++a)
+    worst = std::max(worst, (x.segment<3>(3 * static_cast<Eigen::Index>(a)) -
+                             bc.position(sim.model().rest_positions()[a], sim.time()))
+                                .norm());
   EXPECT_LT(worst, 1e-8);
   EXPECT_LT(sim.elastic().value(sim.q()), 1e-10);
 }

@@ -23,11 +23,12 @@ scenefile::Scene cantilever(const std::vector<std::string>& overrides) {
 using geometry::box_surface;
 
 /// DOFs moving every frame by x ↦ F x + b.
-Eigen::VectorXd affine_motion(const simulation::Simulation& simulation, const Eigen::Matrix3d& F, const Eigen::Vector3d& b) {
-  const auto positions = simulation.frame_rest_positions();
-  const int dofs = kinematics::dof_count(simulation.frame_type());
+Eigen::VectorXd affine_motion(const simulation::Simulation& simulation, const Eigen::Matrix3d& F,
+                              const Eigen::Vector3d& b) {
+  const auto positions = simulation.model().rest_positions();
+  const int dofs = kinematics::dof_count(simulation.model().frame_type());
   const int columns = dofs / 3 - 1; // 3 (affine) or 9 (quadratic) columns of Q
-  Eigen::VectorXd q = kinematics::rest_dofs(simulation.frame_type(), positions);
+  Eigen::VectorXd q = kinematics::rest_dofs(simulation.model().frame_type(), positions);
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const auto o = static_cast<Eigen::Index>(dofs * i);
     q.segment<3>(o) = F * positions[i] + b;
@@ -74,8 +75,8 @@ TEST(EmbeddedMesh, VerticesFollowTheSimulatedMaterial) {
   std::vector<kinematics::PointInfluences> centres;
   for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
     if (pre.material.inside[static_cast<std::size_t>(v)])
-      centres.push_back(simulation.voxel_influences(v));
-  const kinematics::LinearMap map(simulation.frame_type(), simulation.frame_rest_positions(), centres,
+      centres.push_back(simulation.model().voxel_influences(v));
+  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), centres,
                                   kinematics::MapOrder::POINT);
   const std::vector<Eigen::Vector3d> y = map.points(simulation.q());
   double max_tip = 0.0;

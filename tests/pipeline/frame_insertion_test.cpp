@@ -1,5 +1,5 @@
-// Error-driven frame insertion (scene/frame_insertion.hpp) and its residual indicator (scene/error_indicator.hpp):
-// "frames": {"placement": "error_insertion"}.
+// Error-driven frame insertion (pipeline/frame_insertion.hpp) and its residual indicator
+// (pipeline/error_indicator.hpp): "frames": {"placement": "error_insertion"}.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -75,8 +75,8 @@ TEST(FrameInsertion, IndicatorIsTheEquilibriumResidualOfAHomogeneousStress) {
   const double strain = 1e-3;
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
   F(0, 0) += strain;
-  const auto positions = simulation.frame_rest_positions();
-  Eigen::VectorXd q = kinematics::rest_dofs(simulation.frame_type(), positions);
+  const auto positions = simulation.model().rest_positions();
+  Eigen::VectorXd q = kinematics::rest_dofs(simulation.model().frame_type(), positions);
   for (std::size_t i = 0; i < positions.size(); ++i) {
     q.segment<3>(static_cast<Eigen::Index>(12 * i)) = F * positions[i];
     for (int r = 0; r < 3; ++r)

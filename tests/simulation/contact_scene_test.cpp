@@ -13,11 +13,12 @@
 
 #include "framesim/energy/linear_energy.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/scenefile/scene.hpp"
-#include "framesim/simulation/simulation.hpp"
 #include "framesim/pipeline/precompute.hpp"
-#include "simulation/contact_test_scenes.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/interactive_controller.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "scenefile/scene_test_util.hpp"
+#include "simulation/contact_test_scenes.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::simulation {
@@ -117,17 +118,18 @@ double slide(double slope, double mu) {
                           {"distribute", "mass"}});
   const auto b = build(doc);
   Simulation sim(b->scene, b->pre);
-  LiveSettings live = sim.live_settings();
+  InteractiveController controller(sim);
+  LiveSettings live = controller.live_settings();
   live.gravity_scale = 0.0;
   live.mass_damping = 50.0;
-  sim.set_live_settings(live);
+  controller.set_live_settings(live);
   for (int s = 0; s < 40; ++s)
     EXPECT_TRUE(sim.step().ok());
   EXPECT_LT(sim.kinetic_energy(), 1e-9);
   const double settled = mean_x_displacement(sim);
   live.gravity_scale = 1.0;
   live.mass_damping = 0.0;
-  sim.set_live_settings(live);
+  controller.set_live_settings(live);
   for (int s = 0; s < 60; ++s) {
     const StepReport r = sim.step();
     EXPECT_TRUE(r.ok()) << "step " << r.step << ": " << r.solve.summary();

@@ -12,9 +12,9 @@
 #include "framesim/energy/linear_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace framesim::simulation {
 namespace {
@@ -74,12 +74,12 @@ TEST_P(SimulationRigidMotion, OfBothEndsMovesEveryPointRigidly) {
   // Zero up to round-off of the stiffened rigid regions (E·10⁶ over 4e-4 m³ each): 1e-10 of E·V.
   EXPECT_LT(sim.elastic().value(sim.q()), 1e-10 * 1e5 * 0.4 * 0.1 * 0.1);
   const auto& bc = b->scene.simulation.boundary_conditions[0];
-  const auto x = kinematics::LinearMap(sim.frame_type(), sim.frame_rest_positions(), sim.mass_points().points,
-                                       kinematics::MapOrder::POINT)
+  const auto x = kinematics::LinearMap(sim.model().frame_type(), sim.model().rest_positions(),
+                                       sim.model().mass_points().points, kinematics::MapOrder::POINT)
                      .points(sim.q());
   double worst = 0.0;
   for (std::size_t p = 0; p < x.size(); ++p)
-    worst = std::max(worst, (x[p] - bc.position(sim.mass_points().points[p].rest_position, 3.0)).norm());
+    worst = std::max(worst, (x[p] - bc.position(sim.model().mass_points().points[p].rest_position, 3.0)).norm());
   EXPECT_LT(worst, 1e-9);
 }
 
@@ -97,8 +97,9 @@ TEST(Simulation, FixedFramesKeepTheirRestDofsAndLoadsRamp) {
   std::vector<double> tip;
   for (int s = 0; s < 4; ++s) {
     ASSERT_TRUE(sim.step().ok());
-    EXPECT_EQ(sim.q().head<12>(), kinematics::rest_dofs(sim.frame_type(), sim.frame_rest_positions()).head<12>());
-    tip.push_back(sim.q()[12 * 4 + 2] - sim.frame_rest_positions()[4].z()); // some frame's z translation
+    EXPECT_EQ(sim.q().head<12>(),
+              kinematics::rest_dofs(sim.model().frame_type(), sim.model().rest_positions()).head<12>());
+    tip.push_back(sim.q()[12 * 4 + 2] - sim.model().rest_positions()[4].z()); // some frame's z translation
   }
   // Linear law: the response is proportional to the ramp factor 1/4, 2/4, 3/4, 1.
   for (int s = 0; s < 4; ++s)
@@ -189,7 +190,7 @@ TEST(Simulation, OneCappedIterationIsExactForALinearLawFromEitherStart) {
     ASSERT_TRUE(rc.ok()) << rc.solve.summary();
   }
   EXPECT_EQ(b.step_index(), 20);
-  const double scale = (a.q() - kinematics::rest_dofs(a.frame_type(), a.frame_rest_positions())).norm();
+  const double scale = (a.q() - kinematics::rest_dofs(a.model().frame_type(), a.model().rest_positions())).norm();
   ASSERT_GT(scale, 1e-5); // it has moved
   EXPECT_LT((b.q() - a.q()).norm(), 1e-7 * scale);
   EXPECT_LT((c.q() - a.q()).norm(), 1e-7 * scale);
@@ -219,7 +220,7 @@ TEST(Simulation, CappedStepsAreRejectedUnlessAcceptedAndFollowTheConvergedMotion
   }
   EXPECT_EQ(b.step_index(), 20);
   EXPECT_DOUBLE_EQ(b.time(), a.time());
-  const Eigen::VectorXd rest = kinematics::rest_dofs(a.frame_type(), a.frame_rest_positions());
+  const Eigen::VectorXd rest = kinematics::rest_dofs(a.model().frame_type(), a.model().rest_positions());
   const double scale = (a.q() - rest).norm();
   ASSERT_GT(scale, 1e-5);
   EXPECT_GT((b.q() - a.q()).norm(), 0.0) << "a nonlinear law: one iteration is not the converged step";
@@ -271,11 +272,11 @@ TEST(Simulation, LoadsApplyTheirTotalForce) {
   const std::vector<Eigen::Vector3d> expected = {
       Eigen::Vector3d(100.0, 0.0, -50.0) * 0.01, Eigen::Vector3d(0.0, 2.0, 0.0),
       Eigen::Vector3d(0.0, 0.0, -9.81 * mass), Eigen::Vector3d(1.0, 1.0, 1.0)};
-  const int n = kinematics::dof_count(sim.frame_type());
+  const int n = kinematics::dof_count(sim.model().frame_type());
   for (std::size_t l = 0; l < expected.size(); ++l) {
     const Eigen::VectorXd f = -sim.total_energy().term(l + 1).gradient(sim.q()); // term 0 is the elastic energy
     Eigen::Vector3d total = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < sim.frame_rest_positions().size(); ++i)
+    for (std::size_t i = 0; i < sim.model().rest_positions().size(); ++i)
       total += f.segment<3>(static_cast<Eigen::Index>(i) * n);
     EXPECT_LT((total - expected[l]).norm(), 1e-12 * (1.0 + expected[l].norm()))
         << "load " << l << ": " << total.transpose();

@@ -1,4 +1,4 @@
-// The Performance issue's "no allocation inside the step loop": once warm, an implicit Euler step (Newton,
+// No allocation inside the step loop: once warm, an implicit Euler step (Newton,
 // Hessian assembly into the fixed pattern, factorisation, solve, line search) calls malloc not once. The test binary
 // counts malloc/calloc/realloc by interposing them on glibc (not under sanitizers, which own malloc).
 #include <gtest/gtest.h>
@@ -14,10 +14,10 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/blas_threads.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 #if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define FRAMESIM_COUNTS_ALLOCATIONS 1

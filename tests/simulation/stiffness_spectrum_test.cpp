@@ -1,7 +1,6 @@
-// Stability of the default discretisation (the Validation issue: "no zero-energy modes: check the stiffness
-// spectrum"). The generalised eigenproblem K x = ω² M x of the clamped cantilever (examples/cantilever.json,
-// K the elastic Hessian at rest, M the consistent mass, free DOFs only) must have no mode below the first bending
-// mode, and that mode must match beam theory.
+// Stability of the default discretisation: no zero-energy modes in the stiffness spectrum. The generalised eigenproblem
+// K x = ω² M x of the clamped cantilever (examples/cantilever.json, K the elastic Hessian at rest, M the consistent
+// mass, free DOFs only) must have no mode below the first bending mode, and that mode must match beam theory.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,9 +12,9 @@
 
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::simulation {
@@ -23,13 +22,14 @@ namespace {
 
 /// The lowest natural frequencies (Hz) of the cantilever example with `overrides`.
 std::vector<double> frequencies(const std::vector<std::string>& overrides, int count) {
-  const scenefile::Scene scene = scenefile::load_scene(testing::source_dir() / "examples" / "cantilever.json", overrides);
+  const scenefile::Scene scene =
+      scenefile::load_scene(testing::source_dir() / "examples" / "cantilever.json", overrides);
   const model::Precomputation pre = pipeline::precompute(scene);
   const Simulation sim(scene, pre);
   const Eigen::MatrixXd K(sim.elastic().hessian(sim.q()));
-  const kinematics::LinearMap map(sim.frame_type(), sim.frame_rest_positions(), sim.mass_points().points,
-                                  kinematics::MapOrder::POINT);
-  const Eigen::MatrixXd M(energy::mass_matrix(map, sim.mass_points().masses));
+  const kinematics::LinearMap map(sim.model().frame_type(), sim.model().rest_positions(),
+                                  sim.model().mass_points().points, kinematics::MapOrder::POINT);
+  const Eigen::MatrixXd M(energy::mass_matrix(map, sim.model().mass_points().masses));
   std::vector<Eigen::Index> free;
   for (std::size_t i = 0; i < sim.fixed_dofs().size(); ++i)
     if (!sim.fixed_dofs()[i])

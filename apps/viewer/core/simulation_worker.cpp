@@ -18,8 +18,9 @@ constexpr int MAX_CATCH_UP = 4;
 
 } // namespace
 
-SimulationWorker::SimulationWorker(simulation::Simulation& simulation, bool threaded)
-    : m_sim(&simulation), m_threaded(threaded), m_pacer(simulation.live_settings().time_step) {
+SimulationWorker::SimulationWorker(simulation::InteractiveController& controller, bool threaded)
+    : m_controller(&controller), m_sim(&controller.simulation()), m_threaded(threaded),
+      m_pacer(controller.simulation().time_step()) {
   publish();
   if (m_threaded)
     m_thread = std::thread([this] { run(); });
@@ -51,7 +52,7 @@ void SimulationWorker::set_playing(bool playing) {
     if (playing)
       m_snapshot.error.clear();
   }
-  post([this, playing](simulation::Simulation&) {
+  post([this, playing](simulation::InteractiveController&) {
     if (playing)
       m_error.clear();
     m_pacer.reset();
@@ -68,17 +69,17 @@ void SimulationWorker::single_step() {
 
 void SimulationWorker::reset() {
   set_playing(false);
-  post([this](simulation::Simulation& sim) {
-    sim.reset();
+  post([this](simulation::InteractiveController& controller) {
+    controller.simulation().reset();
     m_error.clear();
     m_has_report = false;
   });
 }
 
 void SimulationWorker::set_live_settings(const simulation::LiveSettings& settings) {
-  post([this, settings](simulation::Simulation& sim) {
+  post([this, settings](simulation::InteractiveController& controller) {
     try {
-      sim.set_live_settings(settings);
+      controller.set_live_settings(settings);
       m_pacer.set_time_step(settings.time_step);
     } catch (const InputError& e) {
       m_error = e.what();
@@ -87,9 +88,9 @@ void SimulationWorker::set_live_settings(const simulation::LiveSettings& setting
 }
 
 void SimulationWorker::grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness) {
-  post([this, point, target, stiffness](simulation::Simulation& sim) {
+  post([this, point, target, stiffness](simulation::InteractiveController& controller) {
     try {
-      sim.grab(point, target, stiffness);
+      controller.grab(point, target, stiffness);
     } catch (const InputError& e) {
       m_error = e.what();
     }
@@ -97,13 +98,13 @@ void SimulationWorker::grab(const Eigen::Vector3d& point, const Eigen::Vector3d&
 }
 
 void SimulationWorker::move_grab(const Eigen::Vector3d& target) {
-  post([target](simulation::Simulation& sim) { sim.move_grab(target); });
+  post([target](simulation::InteractiveController& controller) { controller.move_grab(target); });
 }
 
 void SimulationWorker::set_grab_stiffness(double stiffness) {
-  post([this, stiffness](simulation::Simulation& sim) {
+  post([this, stiffness](simulation::InteractiveController& controller) {
     try {
-      sim.set_grab_stiffness(stiffness);
+      controller.set_grab_stiffness(stiffness);
     } catch (const InputError& e) {
       m_error = e.what();
     }
@@ -111,7 +112,7 @@ void SimulationWorker::set_grab_stiffness(double stiffness) {
 }
 
 void SimulationWorker::release() {
-  post([](simulation::Simulation& sim) { sim.release(); });
+  post([](simulation::InteractiveController& controller) { controller.release(); });
 }
 
 bool SimulationWorker::drain() {
@@ -121,7 +122,7 @@ bool SimulationWorker::drain() {
     commands.swap(m_commands);
   }
   for (Command& command : commands)
-    command(*m_sim);
+    command(*m_controller);
   return !commands.empty();
 }
 
@@ -221,7 +222,7 @@ void SimulationWorker::flush() {
   }
   std::promise<void> done;
   std::future<void> applied = done.get_future();
-  post([&done](simulation::Simulation&) { done.set_value(); });
+  post([&done](simulation::InteractiveController&) { done.set_value(); });
   applied.wait();
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/real_time_pacer.hpp"
+#include "framesim/simulation/interactive_controller.hpp"
 #include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
@@ -20,7 +21,7 @@ struct WorkerSnapshot {
   Eigen::VectorXd q;             ///< stacked frame DOFs
   int step = 0;                  ///< steps taken since the start (or the last reset)
   double time = 0.0;             ///< simulated time, s
-  simulation::StepReport last;        ///< the last step's report
+  simulation::StepReport last;   ///< the last step's report
   bool has_report = false;       ///< a step has been taken
   double steps_per_second = 0.0; ///< over the last second of wall time
   double speed = 1.0;            ///< simulated seconds per wall second (1: real time)
@@ -32,9 +33,10 @@ struct WorkerSnapshot {
 
 class SimulationWorker {
 public:
-  /// `simulation` must outlive the worker and is only touched by it from now on. `threaded`: step on a worker
-  /// thread paced to wall time; otherwise only advance() steps, on the caller's thread.
-  SimulationWorker(simulation::Simulation& simulation, bool threaded);
+  /// `controller` (and its simulation) must outlive the worker and is only touched by it from now on.
+  /// `threaded`: step on a worker thread paced to wall time; otherwise only advance() steps, on the caller's
+  /// thread.
+  SimulationWorker(simulation::InteractiveController& controller, bool threaded);
   ~SimulationWorker();
   SimulationWorker(const SimulationWorker&) = delete;
   SimulationWorker& operator=(const SimulationWorker&) = delete;
@@ -44,9 +46,11 @@ public:
   void single_step();
   /// Back to the start state (Simulation::reset) and paused.
   void reset();
-  /// Live settings from the next step (an InputError is reported in the snapshot's error, settings unchanged).
+  /// Live settings from the next step (InteractiveController::set_live_settings; an InputError is reported in the
+  /// snapshot's error, settings unchanged).
   void set_live_settings(const simulation::LiveSettings& settings);
-  /// The drag spring: grab the material point at rest position `point`, pull it towards `target` (metres).
+  /// The grab (InteractiveController::grab): grab the material point at rest position `point`, pull it towards
+  /// `target` (metres).
   void grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
   void move_grab(const Eigen::Vector3d& target);
   void set_grab_stiffness(double stiffness);
@@ -61,7 +65,7 @@ public:
   [[nodiscard]] WorkerSnapshot snapshot() const;
 
 private:
-  using Command = std::function<void(simulation::Simulation&)>;
+  using Command = std::function<void(simulation::InteractiveController&)>;
   void post(Command command);
   void run();
   /// Applies the queued commands (worker thread, or advance()); returns whether there were any.
@@ -70,6 +74,7 @@ private:
   bool step_once(double now);
   void publish();
 
+  simulation::InteractiveController* m_controller;
   simulation::Simulation* m_sim;
   bool m_threaded;
   mutable std::mutex m_mutex;

@@ -4,8 +4,8 @@
 #include <cctype>
 #include <set>
 
-#include <fmt/format.h>
 #include "framesim/pipeline/precompute.hpp"
+#include <fmt/format.h>
 
 namespace framesim::viewer {
 
@@ -15,12 +15,13 @@ std::unique_ptr<ViewModel> build_view_model(const std::filesystem::path& path,
   m->scene = scenefile::load_scene(path, overrides);
   m->pre = pipeline::precompute(m->scene);
   m->sim = std::make_unique<simulation::Simulation>(m->scene, m->pre);
+  m->controller = std::make_unique<simulation::InteractiveController>(*m->sim);
   m->surface = std::make_unique<ViewSurface>(*m->sim);
   std::vector<kinematics::PointInfluences> points;
-  for (const quadrature::Sample& s : m->sim->samples().samples)
+  for (const quadrature::Sample& s : m->sim->model().samples().samples)
     points.push_back({s.position, s.influences});
-  m->sample_map =
-      kinematics::LinearMap(m->sim->frame_type(), m->sim->frame_rest_positions(), points, kinematics::MapOrder::POINT);
+  m->sample_map = kinematics::LinearMap(m->sim->model().frame_type(), m->sim->model().rest_positions(), points,
+                                        kinematics::MapOrder::POINT);
   std::set<std::pair<std::int32_t, std::int32_t>> edges;
   for (const auto& t : m->surface->triangles())
     for (int e = 0; e < 3; ++e)
@@ -35,7 +36,7 @@ std::unique_ptr<ViewModel> build_view_model(const std::filesystem::path& path,
 std::vector<std::string> rebuild_overrides(const ViewModel& model, std::vector<std::string> base, int frames,
                                            const std::string& shape_type) {
   // /frames/count counts the automatic frames only: user frames and clamps' region frames come on top.
-  const int total = static_cast<int>(model.sim->frame_rest_positions().size());
+  const int total = static_cast<int>(model.sim->model().rest_positions().size());
   const int others = total - model.scene.placement.count;
   base.push_back(fmt::format("frames.count={}", std::max(0, frames - others)));
   base.push_back("shape_functions.type=" + shape_type);

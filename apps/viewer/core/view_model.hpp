@@ -15,6 +15,7 @@
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/scenefile/scene.hpp"
+#include "framesim/simulation/interactive_controller.hpp"
 #include "framesim/simulation/simulation.hpp"
 
 namespace framesim::viewer {
@@ -24,6 +25,8 @@ struct ViewModel {
   scenefile::Scene scene;
   model::Precomputation pre;
   std::unique_ptr<simulation::Simulation> sim;
+  /// The viewer's live settings and grab on `sim`.
+  std::unique_ptr<simulation::InteractiveController> controller;
   std::unique_ptr<ViewSurface> surface;
   kinematics::LinearMap sample_map;        ///< POINT map of the integration samples (the samples overlay)
   std::vector<Eigen::Vector3f> rest_edges; ///< pairs of points: the rest surface's edges (the rest-shape overlay)

@@ -58,10 +58,11 @@ std::int64_t voxel_near(const material::MaterialImage& material, const Eigen::Ve
 } // namespace
 
 ViewSurface::ViewSurface(const simulation::Simulation& simulation)
-    : m_sim(&simulation), m_frame_count(static_cast<int>(simulation.frame_rest_positions().size())) {
+    : m_sim(&simulation), m_frame_count(static_cast<int>(simulation.model().rest_positions().size())) {
   const model::Precomputation& pre = simulation.precomputation();
   const auto& meshes = simulation.spec().output.meshes;
-  if (!meshes.empty() && !simulation.is_fem()) {
+  // An embedded mesh needs influences up to a voxel outside the object, which the voxel shape functions give.
+  if (!meshes.empty() && simulation.model().voxel_shape_functions() != nullptr) {
     const scenefile::OutputMeshSpec& mesh = meshes.front();
     m_source = "mesh '" + mesh.name + "'";
     m_rest = mesh.mesh->vertices;
@@ -89,19 +90,19 @@ ViewSurface::ViewSurface(const simulation::Simulation& simulation)
   m_influences.reserve(m_rest.size());
   for (std::size_t v = 0; v < m_rest.size(); ++v) {
     try {
-      m_influences.push_back(simulation.point_influences(m_rest[v], "surface vertex"));
+      m_influences.push_back(simulation.model().point_influences(m_rest[v], "surface vertex"));
     } catch (const InputError&) {
       if (m_vertex_voxel[v] < 0)
         throw InputError(fmt::format("{}: vertex {} at ({:g}, {:g}, {:g}) lies farther than one voxel from the "
                                      "material",
                                      m_source, v, m_rest[v].x(), m_rest[v].y(), m_rest[v].z()));
-      kinematics::PointInfluences voxel = simulation.voxel_influences(m_vertex_voxel[v]);
+      kinematics::PointInfluences voxel = simulation.model().voxel_influences(m_vertex_voxel[v]);
       voxel.rest_position = m_rest[v];
       m_influences.push_back(std::move(voxel));
     }
   }
-  const auto type = simulation.frame_type();
-  const auto frames = simulation.frame_rest_positions();
+  const auto type = simulation.model().frame_type();
+  const auto frames = simulation.model().rest_positions();
   m_vertex_map = kinematics::LinearMap(type, frames, m_influences, kinematics::MapOrder::POINT);
 
   std::map<std::int64_t, std::int32_t> slot;
@@ -114,7 +115,7 @@ ViewSurface::ViewSurface(const simulation::Simulation& simulation)
     }
     const auto [it, added] = slot.try_emplace(voxel, static_cast<std::int32_t>(voxels.size()));
     if (added) {
-      voxels.push_back(simulation.voxel_influences(voxel));
+      voxels.push_back(simulation.model().voxel_influences(voxel));
       const auto i = static_cast<std::size_t>(voxel);
       m_voxel_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(law, pre.material.youngs_modulus[i],
                                                                                 pre.material.poisson_ratio[i]));
@@ -142,7 +143,7 @@ std::vector<double> ViewSurface::field(ColourField field, const Eigen::VectorXd&
   case ColourField::VON_MISES: {
     const std::vector<double> stress =
         constitutive::von_mises_stresses(m_voxel_map.deformation_gradients(q), m_voxel_laws);
-    const double scale = m_sim->live_settings().stiffness_scale;
+    const double scale = m_sim->stiffness_scale();
     for (std::size_t v = 0; v < out.size(); ++v)
       out[v] = m_vertex_slot[v] < 0 ? nan : scale * stress[static_cast<std::size_t>(m_vertex_slot[v])];
     break;

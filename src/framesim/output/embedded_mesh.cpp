@@ -9,7 +9,8 @@
 
 namespace framesim::output {
 
-EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::TriangleMesh rest, std::string name, std::string where)
+EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::TriangleMesh rest, std::string name,
+                           std::string where)
     : m_name(std::move(name)), m_rest(std::move(rest)) {
   if (m_rest.vertices.empty() || m_rest.triangles.empty())
     throw InputError(fmt::format("{}: the mesh has {} vertices and {} triangles; an embedded mesh needs both", where,
@@ -26,7 +27,7 @@ EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::T
       if (!voxel || material.inside[static_cast<std::size_t>(*voxel)] == 0)
         outside.fetch_add(1, std::memory_order_relaxed);
       try {
-        points[v] = simulation.point_influences(p, fmt::format("{}: vertex {}", where, v));
+        points[v] = simulation.model().point_influences(p, fmt::format("{}: vertex {}", where, v));
       } catch (const InputError& e) {
         failures[v] = e.what();
       }
@@ -38,7 +39,7 @@ EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::T
                                    "vertex of the mesh)",
                                    *failures[v]));
   m_outside = outside.load();
-  m_map = kinematics::LinearMap(simulation.frame_type(), simulation.frame_rest_positions(), points,
+  m_map = kinematics::LinearMap(simulation.model().frame_type(), simulation.model().rest_positions(), points,
                                 kinematics::MapOrder::POINT);
 }
 

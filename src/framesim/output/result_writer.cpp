@@ -47,8 +47,8 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
   make_directory(m_dir);
   const model::Precomputation& pre = simulation.precomputation();
   const scenefile::SimulationSpec& spec = simulation.spec();
-  const auto type = simulation.frame_type();
-  const auto frames = simulation.frame_rest_positions();
+  const auto type = simulation.model().frame_type();
+  const auto frames = simulation.model().rest_positions();
   const auto law_of_voxel = [&](std::int64_t v) {
     const auto i = static_cast<std::size_t>(v);
     return constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, pre.material.youngs_modulus[i],
@@ -59,14 +59,14 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
     std::vector<kinematics::PointInfluences> vertices;
     vertices.reserve(m_surface.vertices.size());
     for (const Eigen::Vector3d& v : m_surface.vertices)
-      vertices.push_back(simulation.point_influences(v, "surface vertex"));
+      vertices.push_back(simulation.model().point_influences(v, "surface vertex"));
     m_vertex_map = kinematics::LinearMap(type, frames, vertices, kinematics::MapOrder::POINT);
     std::map<std::int64_t, std::int32_t> slot;
     std::vector<kinematics::PointInfluences> voxels;
     for (std::int64_t v : m_surface.quad_voxel) {
       const auto [it, added] = slot.try_emplace(v, static_cast<std::int32_t>(voxels.size()));
       if (added) {
-        voxels.push_back(simulation.voxel_influences(v));
+        voxels.push_back(simulation.model().voxel_influences(v));
         m_face_laws.push_back(law_of_voxel(v));
       }
       m_quad_slot.push_back(it->second);
@@ -75,13 +75,13 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
     make_directory(m_dir / "surface");
     m_surface_pvd = std::make_unique<io::PvdWriter>(m_dir / "surface.pvd");
   }
-  if (spec.output.frames && !simulation.is_fem()) { // FEM nodes have no frame axes
+  if (spec.output.frames && simulation.model().has_frame_axes()) { // mesh nodes have no axes
     make_directory(m_dir / "frames");
     m_frames_pvd = std::make_unique<io::PvdWriter>(m_dir / "frames.pvd");
   }
   if (spec.output.samples) {
     std::vector<kinematics::PointInfluences> points;
-    for (const quadrature::Sample& s : simulation.samples().samples) {
+    for (const quadrature::Sample& s : simulation.model().samples().samples) {
       points.push_back({s.position, s.influences});
       m_sample_laws.push_back(
           constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, s.youngs_modulus, s.poisson_ratio));
@@ -109,7 +109,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
   }
   std::vector<kinematics::PointInfluences> probes;
   for (const scenefile::ProbeSpec& probe : spec.output.probes) {
-    probes.push_back(simulation.point_influences(
+    probes.push_back(simulation.model().point_influences(
         probe.point, fmt::format("{}: probe '{}'", simulation.scene().file.string(), probe.name)));
   }
   m_probe_map = kinematics::LinearMap(type, frames, probes, kinematics::MapOrder::POINT);
@@ -230,9 +230,9 @@ void ResultWriter::write_surface(const Eigen::VectorXd& q, const std::filesystem
 }
 
 void ResultWriter::write_frames(const Eigen::VectorXd& q, const std::filesystem::path& file) {
-  const auto rest = m_sim->frame_rest_positions();
-  const int n = kinematics::dof_count(m_sim->frame_type());
-  const int M = kinematics::monomial_count(m_sim->frame_type());
+  const auto rest = m_sim->model().rest_positions();
+  const int n = kinematics::dof_count(m_sim->model().frame_type());
+  const int M = kinematics::monomial_count(m_sim->model().frame_type());
   const std::size_t count = rest.size();
   std::vector<Eigen::Vector3d> x(count), u(count);
   std::array<std::vector<Eigen::Vector3d>, 3> axes;
@@ -263,7 +263,7 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
   const std::vector<Eigen::Vector3d> u = displacements(x, m_sample_map);
   const std::vector<double> stress = von_mises(m_sample_map.deformation_gradients(q), m_sample_laws);
   const std::vector<double> energies = m_sim->elastic().sample_energies(q);
-  const auto& samples = m_sim->samples().samples;
+  const auto& samples = m_sim->model().samples().samples;
   std::vector<double> volume(samples.size()), E(samples.size()), psi(samples.size());
   for (std::size_t s = 0; s < samples.size(); ++s) {
     volume[s] = samples[s].volume;

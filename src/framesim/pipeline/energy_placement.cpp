@@ -9,8 +9,9 @@
 namespace framesim::pipeline {
 
 std::vector<double> voxel_energy_density(const simulation::Simulation& simulation) {
-  FRAMESIM_CHECK(!simulation.is_fem(), "voxel_energy_density of the FEM");
-  const quadrature::Samples& samples = simulation.samples();
+  FRAMESIM_CHECK(simulation.model().voxel_shape_functions() != nullptr,
+                 "voxel_energy_density of a model without voxel shape functions");
+  const quadrature::Samples& samples = simulation.model().samples();
   const std::vector<double> energy = simulation.elastic().sample_energies(simulation.q());
   std::vector<double> out(samples.voxel_sample.size(), 0.0);
   for (std::size_t v = 0; v < out.size(); ++v) {

@@ -25,7 +25,8 @@ void mark_point(const geometry::VoxelGrid& grid, const Eigen::Vector3d& point, s
 } // namespace
 
 std::vector<std::uint8_t> indicator_excluded_voxels(const simulation::Simulation& simulation) {
-  FRAMESIM_CHECK(!simulation.is_fem(), "indicator_excluded_voxels of the FEM");
+  FRAMESIM_CHECK(simulation.model().voxel_shape_functions() != nullptr,
+                 "indicator_excluded_voxels of a model without voxel shape functions");
   const geometry::VoxelGrid& grid = simulation.precomputation().material.grid;
   std::vector<std::uint8_t> out(static_cast<std::size_t>(grid.voxel_count()), 0);
   for (const scenefile::LoadSpec& load : simulation.spec().loads) {
@@ -45,7 +46,7 @@ std::vector<std::uint8_t> indicator_excluded_voxels(const simulation::Simulation
   for (const scenefile::BoundaryConditionSpec& bc : simulation.spec().boundary_conditions)
     if (bc.kind == scenefile::BoundaryConditionSpec::Kind::REGION)
       mark_box(grid, bc.box, out);
-  const quadrature::Samples& samples = simulation.samples();
+  const quadrature::Samples& samples = simulation.model().samples();
   for (std::size_t v = 0; v < samples.voxel_sample.size(); ++v) {
     const std::int32_t s = samples.voxel_sample[v];
     if (s >= 0 && samples.samples[static_cast<std::size_t>(s)].rigid_frame >= 0)
@@ -55,11 +56,12 @@ std::vector<std::uint8_t> indicator_excluded_voxels(const simulation::Simulation
 }
 
 std::vector<double> residual_indicator(const simulation::Simulation& simulation) {
-  FRAMESIM_CHECK(!simulation.is_fem(), "residual_indicator of the FEM");
+  FRAMESIM_CHECK(simulation.model().voxel_shape_functions() != nullptr,
+                 "residual_indicator of a model without voxel shape functions");
   const model::Precomputation& pre = simulation.precomputation();
   const material::MaterialImage& material = pre.material;
   const geometry::VoxelGrid& grid = material.grid;
-  const quadrature::Samples& samples = simulation.samples();
+  const quadrature::Samples& samples = simulation.model().samples();
   const auto n = static_cast<std::size_t>(grid.voxel_count());
   FRAMESIM_CHECK(samples.voxel_sample.size() == n, "{} voxel samples for {} voxels", samples.voxel_sample.size(), n);
 
@@ -68,7 +70,7 @@ std::vector<double> residual_indicator(const simulation::Simulation& simulation)
   points.reserve(samples.samples.size());
   for (const quadrature::Sample& s : samples.samples)
     points.push_back({s.position, s.influences});
-  const kinematics::LinearMap map(simulation.frame_type(), simulation.frame_rest_positions(), points,
+  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
                                   kinematics::MapOrder::DEFORMATION_GRADIENT);
   const std::vector<Eigen::Matrix3d> F = map.deformation_gradients(simulation.q());
   std::vector<Eigen::Matrix3d> P(F.size());

@@ -1,13 +1,13 @@
 #pragma once
 /// Error-driven frame insertion: frames added in rounds where a residual error indicator of a static solve is
-/// largest (the Validation issue's "insert frames where the error indicator is largest").
+/// largest.
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "framesim/material/material_image.hpp"
-#include "framesim/placement/frame.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/placement/frame.hpp"
 #include "framesim/scenefile/scene.hpp"
 
 namespace framesim::pipeline {

@@ -23,10 +23,10 @@ contact::CollisionPoints collision_points(const Simulation& simulation, std::vec
                                           std::vector<double> areas, const std::string& where) {
   std::vector<kinematics::PointInfluences> influences(rest.size());
   tbb::parallel_for(std::size_t{0}, rest.size(), [&](std::size_t p) {
-    influences[p] = simulation.point_influences(rest[p], fmt::format("{}: collision point {}", where, p));
+    influences[p] = simulation.model().point_influences(rest[p], fmt::format("{}: collision point {}", where, p));
   });
   contact::CollisionPoints points;
-  points.map = kinematics::LinearMap(simulation.frame_type(), simulation.frame_rest_positions(), influences,
+  points.map = kinematics::LinearMap(simulation.model().frame_type(), simulation.model().rest_positions(), influences,
                                      kinematics::MapOrder::POINT);
   points.areas = std::move(areas);
   return points;

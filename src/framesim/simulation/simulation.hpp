@@ -19,28 +19,15 @@
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
-#include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/quadrature/samples.hpp"
+#include "framesim/model/model.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/quadrature/samples.hpp"
 #include "framesim/scenefile/scene.hpp"
-#include "framesim/shape_functions/shape_function_evaluator.hpp"
 #include "framesim/solve/linear_solver.hpp"
 #include "framesim/solve/newton.hpp"
 
 namespace framesim::simulation {
-
-/// What an interactive session changes between steps (the viewer's sliders); each takes effect at the next step().
-struct LiveSettings {
-  double time_step = 1.0;       ///< h, seconds, > 0 (the scene's /analysis/time_step to start with)
-  double mass_damping = 0.0;    ///< Rayleigh α, 1/s, >= 0 (dynamic analyses)
-  double gravity_scale = 1.0;   ///< factor on every gravity load (finite; 0 switches gravity off)
-  double stiffness_scale = 1.0; ///< factor on the elastic energy and its stiffness damping, > 0
-  /// 0: each step solved as the scene says (/solver, /analysis/start and accept_iteration_cap); N in [1, 100]: the
-  /// real-time mode, at most N Newton iterations per step from q_n, accepted when the cap is reached (one
-  /// iteration: the linearly implicit Euler step).
-  int newton_iterations = 0;
-};
 
 /// What one step did.
 struct StepReport {
@@ -62,34 +49,41 @@ struct StepReport {
   bool accepted = false;
 };
 
-/// The simulated model of a scene (DESIGN.md §2, "the scene layer composes the stages"): it owns the integration
-/// samples, the energy terms (elastic, loads, inertia, damping, penalties, springs), the fixed and prescribed
-/// DOFs, the state (q, v, time) and the linear solver with its cached symbolic factorisation.
+/// The simulated model of a scene: it holds the model (model::Model: the DOF layout, samples, mass points and
+/// influences of the chosen discretisation, frames or FEM) and owns the energy terms built on it (elastic, loads,
+/// inertia, damping, penalties, springs), the fixed and prescribed DOFs, the state (q, v, time) and the linear
+/// solver with its cached symbolic factorisation. Every term is built the same way for any model.
 ///
-/// Boundary regions with scenefile::ConstraintMethod::FRAME prescribe the DOFs of the frame sourced on the region (exact:
-/// its seed voxels have weight 1): t = R(c − o) + o + s·T, A = R. PENALTY regions add a PointTargetsEnergy on the
-/// mass points in the box. A failed step (not converged, or a non-finite state) leaves the state at the
-/// previous step and reports it; it is never accepted silently.
+/// Boundary regions with scenefile::ConstraintMethod::FRAME prescribe the DOFs of the carriers
+/// model::Model::region_frames() names (the frame sourced on the region, or the FEM nodes of its voxels): t =
+/// R(c − o) + o + s·T at each carrier's rest position c, linear part R. PENALTY regions add a PointTargetsEnergy
+/// on the mass points whose voxel centre lies in the box. A failed step (not converged, or a non-finite state)
+/// leaves the state at the previous step and reports it; it is never accepted silently.
+///
+/// Stepping: step() is begin_step(), a Newton solve of reduced_objective() from the start it gives, and
+/// end_step(). simulation::World runs the same three parts for each of its bodies around one joint solve.
 class Simulation {
 public:
-  /// Builds the samples and every term from `scene.simulation` and the precomputation `pre` (which must outlive
-  /// this object). Throws InputError naming the scene key for a load or boundary region that selects no material,
-  /// an unknown frame name, or a point outside the object.
+  /// Builds the model (model::make_model) and every term from `scene.simulation` and the precomputation `pre`
+  /// (both must outlive this object). Throws InputError naming the scene key for a load or boundary region that
+  /// selects no material, an unknown frame name, or a point outside the object.
   Simulation(const scenefile::Scene& scene, const model::Precomputation& pre);
 
-  /// Takes one step: the next load step (STATIC) or implicit Euler step (DYNAMIC). Returns its report; when
-  /// !report.ok() the state is unchanged.
+  /// Takes one step: the next load step (STATIC) or implicit Euler step (DYNAMIC), i.e. begin_step(), Newton on
+  /// reduced_objective() (with the obstacle contact's sub-steps, simulation/contact_step.hpp) and end_step().
+  /// Returns its report; when !report.ok() the state is unchanged.
   StepReport step();
 
-  /// Several bodies stepped together (simulation::World) take step() apart: prepare_step() sets this step's ramps,
-  /// prescribed values, q̃ and damping centres and gives Newton's start (full DOFs, `q_start`) and options, with the
-  /// report's step and time; the caller solves reduced_objective() (stacked with the other bodies') and hands the
-  /// solution to finish_step(), which accepts it when report.solve converged (or reached the real-time cap) and it
-  /// is finite, else restores the last accepted time, and fills the report's energies.
-  StepReport prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options);
-  void finish_step(const Eigen::VectorXd& q_new, StepReport& report);
-  /// Lags the obstacle contact's friction at the current state (what step() does first; for simulation::World).
-  void lag_contact_friction();
+  /// The first part of a step: lags the obstacle contact's friction at the accepted state, sets this step's load
+  /// ramps, prescribed values, q̃ and damping centres, and gives Newton's start (full DOFs, `q_start`, whose
+  /// fixed and prescribed entries are this step's values) and options, with the report's step and time. The
+  /// caller minimises reduced_objective() (alone, or stacked with other bodies') from there and hands the full
+  /// solution to end_step().
+  StepReport begin_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options);
+  /// The last part of a step: accepts `q_new` when report.solve converged (or reached the iteration cap when the
+  /// scene or the cap set by set_newton_iteration_cap() accepts it) and is finite, else restores the last
+  /// accepted time's weights and prescribed values; fills the report's energies and contact figures.
+  void end_step(const Eigen::VectorXd& q_new, StepReport& report);
   /// The objective Newton minimises: the total energy with the fixed and prescribed DOFs eliminated.
   [[nodiscard]] const energy::ReducedObjective& reduced_objective() const { return *m_reduced; }
   /// The obstacle contact, for placing its obstacles (simulation::World); null without /contact.
@@ -97,18 +91,18 @@ public:
 
   [[nodiscard]] int step_index() const { return m_step; }
   [[nodiscard]] double time() const { return m_time; }
-  /// Stacked frame DOFs, #frames · dof_count(frame_type()).
+  /// Stacked DOFs, model().frame_count() · dof_count(model().frame_type()).
   [[nodiscard]] const Eigen::VectorXd& q() const { return m_q; }
   /// q̇ (zero for static analyses).
   [[nodiscard]] const Eigen::VectorXd& velocity() const { return m_v; }
-  /// Back to the start: rest DOFs (with the prescribed values of t = 0), zero velocity, time 0, step 0. Live
-  /// settings, springs and the grab stay as they are.
+  /// Back to the start: rest DOFs (with the prescribed values of t = 0), zero velocity, time 0, step 0. Step
+  /// parameters and added terms stay as they are.
   void reset();
   /// Replaces the state (e.g. a restart); sizes are checked.
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
-  [[nodiscard]] kinematics::FrameType frame_type() const { return m_type; }
-  [[nodiscard]] std::span<const Eigen::Vector3d> frame_rest_positions() const { return m_frame_positions; }
+  /// The discretisation: DOF layout, samples, mass points, influences of material points.
+  [[nodiscard]] const model::Model& model() const { return *m_model; }
   [[nodiscard]] Eigen::Index dof_count() const { return m_total->size(); }
   /// Number of DOFs Newton solves for (free DOFs).
   [[nodiscard]] Eigen::Index free_dof_count() const { return m_reduced->size(); }
@@ -116,27 +110,11 @@ public:
   [[nodiscard]] const std::vector<std::uint8_t>& fixed_dofs() const { return m_fixed; }
   /// Per frame: true when all its DOFs are fixed or prescribed.
   [[nodiscard]] std::vector<std::uint8_t> fixed_frames() const;
-  [[nodiscard]] const quadrature::Samples& samples() const { return m_samples; }
   [[nodiscard]] const energy::ElasticEnergy& elastic() const { return *m_elastic; }
-  [[nodiscard]] const energy::MassPoints& mass_points() const { return m_mass_points; }
   [[nodiscard]] const model::Precomputation& precomputation() const { return *m_pre; }
   [[nodiscard]] const scenefile::Scene& scene() const { return *m_scene; }
   [[nodiscard]] const scenefile::SimulationSpec& spec() const { return m_scene->simulation; }
-  /// Whether this is the reference FEM (scenefile::ModelSpec::Kind::FEM): "frames" are then the mesh nodes (FrameType::NODE)
-  /// and samples its Gauss points.
-  [[nodiscard]] bool is_fem() const { return m_scene->simulation.model.kind == scenefile::ModelSpec::Kind::FEM; }
-  /// The FEM mesh; precondition: is_fem().
-  [[nodiscard]] const fem::HexMesh& mesh() const {
-    FRAMESIM_CHECK(m_mesh != nullptr, "Simulation::mesh() of a frame model");
-    return *m_mesh;
-  }
-  /// The material point at rest position `point` with the influences that move it (frame shape functions, or the
-  /// FEM element's N and ∇N). Throws InputError naming `where` when the point lies more than one voxel outside.
-  [[nodiscard]] kinematics::PointInfluences point_influences(const Eigen::Vector3d& point,
-                                                             const std::string& where) const;
-  /// The influences at the centre of inside voxel `voxel` (the frame model's per-voxel shape functions).
-  [[nodiscard]] kinematics::PointInfluences voxel_influences(std::int64_t voxel) const;
-  /// Wall-clock time of building the samples and the terms.
+  /// Wall-clock time of building the model and the terms.
   [[nodiscard]] const std::vector<model::StageTiming>& timings() const { return m_timings; }
   /// The total energy Newton minimises (all terms, with their current weights).
   [[nodiscard]] const energy::TotalEnergy& total_energy() const { return *m_total; }
@@ -149,46 +127,52 @@ public:
   /// The contact forces at the current state (precondition: contact() is not null).
   [[nodiscard]] contact::ContactForces contact_forces() const;
 
-  /// A drag spring (the viewer's mouse): pulls the material point `point` (rest position, metres) towards
-  /// `target` with `stiffness` (N/m). Returns its index; replaces nothing. Throws InputError when `point` lies
-  /// outside the object.
+  /// A drag spring: pulls the material point `point` (rest position, metres) towards `target` with `stiffness`
+  /// (N/m). Returns its index; replaces nothing. Throws InputError when `point` lies outside the object.
   std::size_t add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
   energy::DragSpringEnergy& drag_spring(std::size_t index) { return *m_springs.at(index); }
 
-  /// The viewer's grab: one drag spring, re-used by every grab, pulls material point `point` (rest position,
-  /// metres) towards `target` with `stiffness` (N/m, >= 0). The first grab adds the spring, later ones replace its
-  /// point (the Hessian pattern changes: one symbolic analysis per grab). Throws InputError when `point` lies
-  /// outside the object or the stiffness is negative or not finite.
-  void grab(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness);
-  /// Moves the grabbed point's target (metres); does nothing unless grabbing().
-  void move_grab(const Eigen::Vector3d& target);
-  /// Sets the grab spring's stiffness (N/m, >= 0; InputError otherwise), grabbing or not.
-  void set_grab_stiffness(double stiffness);
-  /// Lets go: the spring stays in the pattern with weight 0.
-  void release();
-  [[nodiscard]] bool grabbing() const { return m_grab_term != NO_TERM && m_total->weight(m_grab_term) != 0.0; }
-  /// The grab spring (precondition: grab() was called once).
-  [[nodiscard]] const energy::DragSpringEnergy& grab_spring() const;
+  /// Adds an energy term of dof_count() DOFs with `weight` (e.g. an interactive spring) and returns its index in
+  /// total_energy(); replace_term() swaps it (the Hessian pattern is analysed again), set_term_weight() scales it
+  /// (0 switches it off and keeps the pattern).
+  std::size_t add_term(std::shared_ptr<const energy::EnergyTerm> term, double weight = 1.0);
+  void replace_term(std::size_t index, std::shared_ptr<const energy::EnergyTerm> term);
+  void set_term_weight(std::size_t index, double weight);
 
-  [[nodiscard]] const LiveSettings& live_settings() const { return m_live; }
-  /// Applies `settings` from the next step on. Throws InputError naming the value that is out of range.
-  void set_live_settings(const LiveSettings& settings);
+  /// The step parameters, each taking effect at the next step and each throwing InputError naming the value when
+  /// it is out of range (the setting is then unchanged). h, seconds, finite and > 0 (the scene's
+  /// /analysis/time_step to start with); steps after a change reach t₀ + k·h from the time t₀ reached so far.
+  void set_time_step(double h);
+  [[nodiscard]] double time_step() const { return m_time_step; }
+  /// Rayleigh α, 1/s, finite and >= 0 (dynamic analyses; the scene's /analysis/damping/mass to start with).
+  void set_mass_damping(double alpha);
+  [[nodiscard]] double mass_damping() const { return m_mass_damping_alpha; }
+  /// Factor on every gravity load, finite (0 switches gravity off).
+  void set_gravity_scale(double scale);
+  [[nodiscard]] double gravity_scale() const { return m_gravity_scale; }
+  /// Factor on the elastic energy and its stiffness damping, finite and > 0.
+  void set_stiffness_scale(double scale);
+  [[nodiscard]] double stiffness_scale() const { return m_stiffness_scale; }
+  /// 0: each step solved as the scene says (/solver, /analysis/start and accept_iteration_cap); N in [1, 100]:
+  /// at most N Newton iterations per step from q_n, accepted when the cap is reached (one iteration: the
+  /// linearly implicit Euler step).
+  void set_newton_iteration_cap(int iterations);
+  [[nodiscard]] int newton_iteration_cap() const { return m_iteration_cap; }
 
 private:
   struct Prescribed {
-    std::int32_t frame = -1;                             ///< FRAME method
-    std::vector<std::int32_t> nodes;                     ///< FRAME method of the FEM: the region's nodes
+    std::vector<std::int32_t> frames;                    ///< FRAME method: the carriers moved rigidly
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
     std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
   void build_loads();
   void build_boundary_conditions();
-  /// The map of the mass points and, for a dynamic analysis, the mass matrix (m_mass_points first).
+  /// The map of the mass points and, for a dynamic analysis, the mass matrix.
   void build_mass();
   void build_dynamics();
   /// Adds the mass-proportional damping term (α M, weight α / h).
   void add_mass_damping();
-  /// Adds the obstacle-contact term (scene/contact_model.hpp) and checks that the rest state is outside every
+  /// Adds the obstacle-contact term (simulation/contact_model.hpp) and checks that the rest state is outside every
   /// obstacle at t = 0.
   void build_contact();
   /// Newton on the reduced objective from `q_reduced` (updated) for the step to `time`, with the contact's
@@ -204,19 +188,16 @@ private:
 
   const scenefile::Scene* m_scene;
   const model::Precomputation* m_pre;
-  std::unique_ptr<shape_functions::ShapeFunctionEvaluator> m_evaluator; ///< frame models
-  std::unique_ptr<fem::HexMesh> m_mesh;                       ///< the FEM
+  std::unique_ptr<model::Model> m_model;
   kinematics::FrameType m_type;
-  std::vector<Eigen::Vector3d> m_frame_positions;
-  quadrature::Samples m_samples;
-  energy::MassPoints m_mass_points;
+  std::span<const Eigen::Vector3d> m_frame_positions; ///< the model's rest positions
   kinematics::LinearMap m_mass_map;
   std::shared_ptr<energy::ElasticEnergy> m_elastic;
   std::shared_ptr<energy::TotalEnergy> m_total;
   struct RampedLoad {
     std::size_t term = 0; ///< index in m_total
     scenefile::Ramp ramp;
-    bool gravity = false; ///< scaled by LiveSettings::gravity_scale
+    bool gravity = false; ///< scaled by gravity_scale()
   };
   std::vector<RampedLoad> m_ramped; ///< the loads
   std::vector<Prescribed> m_prescribed;
@@ -233,9 +214,11 @@ private:
   std::size_t m_damping_term = NO_TERM;
   std::size_t m_elastic_term = 0;
   std::shared_ptr<contact::ObstacleContactEnergy> m_contact; ///< /contact (null without obstacles)
-  std::shared_ptr<energy::DragSpringEnergy> m_grab;          ///< the grab spring
-  std::size_t m_grab_term = NO_TERM;
-  LiveSettings m_live;
+  double m_time_step = 1.0;
+  double m_mass_damping_alpha = 0.0;
+  double m_gravity_scale = 1.0;
+  double m_stiffness_scale = 1.0;
+  int m_iteration_cap = 0;
   /// The time and step index at the last change of h (times are t₀ + (step − step₀)·h, exact multiples of h).
   double m_time_base = 0.0;
   int m_step_base = 0;

@@ -12,7 +12,7 @@ namespace framesim::simulation {
 
 void Simulation::apply_load_weights(double time) {
   for (const RampedLoad& load : m_ramped)
-    m_total->set_weight(load.term, load.ramp.factor(time) * (load.gravity ? m_live.gravity_scale : 1.0));
+    m_total->set_weight(load.term, load.ramp.factor(time) * (load.gravity ? m_gravity_scale : 1.0));
 }
 
 void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
@@ -21,20 +21,17 @@ void Simulation::apply_time(double time, Eigen::VectorXd& q_full) {
   const int M = kinematics::monomial_count(m_type);
   for (const Prescribed& p : m_prescribed) {
     const scenefile::BoundaryConditionSpec& bc = m_scene->simulation.boundary_conditions[p.bc];
-    if (!p.nodes.empty()) {
-      for (std::int32_t node : p.nodes)
-        q_full.segment<3>(static_cast<Eigen::Index>(node) * n) =
-            bc.position(m_frame_positions[static_cast<std::size_t>(node)], time);
-    } else if (p.frame >= 0) {
-      // The frame's matrix D = [t | Q] with t = x(c) of the rigid motion and Q = [R | 0]: every seed voxel of the
-      // region (weight 1) then moves exactly rigidly.
-      const Eigen::Index offset = static_cast<Eigen::Index>(p.frame) * n;
-      const Eigen::Vector3d& c = m_frame_positions[static_cast<std::size_t>(p.frame)];
-      q_full.segment<3>(offset) = bc.position(c, time);
+    if (p.penalty == nullptr) {
+      // Each carrier's matrix D = [t | Q] with t = x(c) of the rigid motion and Q = [R | 0] (no Q for nodes):
+      // every point of the region (for a frame, its seed voxels of weight 1) then moves exactly rigidly.
       const Eigen::Matrix3d R = bc.rotation(time);
-      for (int r = 0; r < 3; ++r)
-        for (int m = 0; m < M; ++m)
-          q_full[offset + 3 + r * M + m] = m < 3 ? R(r, m) : 0.0;
+      for (std::int32_t frame : p.frames) {
+        const Eigen::Index offset = static_cast<Eigen::Index>(frame) * n;
+        q_full.segment<3>(offset) = bc.position(m_frame_positions[static_cast<std::size_t>(frame)], time);
+        for (int r = 0; r < 3; ++r)
+          for (int m = 0; m < M; ++m)
+            q_full[offset + 3 + r * M + m] = m < 3 ? R(r, m) : 0.0;
+      }
     } else {
       const kinematics::LinearMap& map = p.penalty->map();
       std::vector<Eigen::Vector3d> targets(map.point_count());
@@ -50,21 +47,22 @@ solve::SolveReport Simulation::solve_step(double time, const solve::NewtonOption
   substeps = 1;
   if (!m_contact)
     return solve::newton(*m_reduced, q_reduced, options, &m_solver, &m_newton);
-  // Friction is lagged at the last accepted state (IPC's lagged friction, one lag per step).
-  m_contact->lag_friction(m_q, m_time);
   ContactSolveHooks hooks;
   hooks.set_time = [this](double t) { m_contact->set_time(t); };
   hooks.min_obstacle_distance = [this](const Eigen::VectorXd& q) { return m_contact->min_distance(q); };
   hooks.dhat = m_contact->parameters().dhat;
   hooks.point_motion = [this](const Eigen::VectorXd& dq) { return max_motion(m_contact->points().map, dq); };
-  const bool capped = m_live.newton_iterations > 0 || m_scene->simulation.analysis.accept_iteration_cap;
+  const bool capped = m_iteration_cap > 0 || m_scene->simulation.analysis.accept_iteration_cap;
   return solve_with_contact(*m_reduced, hooks, m_time, time, m_q, capped, options, m_solver, m_newton, q_reduced,
                             substeps);
 }
 
-StepReport Simulation::prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options) {
+StepReport Simulation::begin_step(Eigen::VectorXd& q_start, solve::NewtonOptions& options) {
+  // Friction is lagged at the last accepted state (IPC's lagged friction, one lag per step).
+  if (m_contact)
+    m_contact->lag_friction(m_q, m_time);
   const scenefile::AnalysisSpec& analysis = m_scene->simulation.analysis;
-  const double h = m_live.time_step;
+  const double h = m_time_step;
   const bool dynamic = analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC;
   StepReport report;
   report.step = m_step + 1;
@@ -84,7 +82,7 @@ StepReport Simulation::prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptio
       if (m_scene->simulation.elasticity.law != constitutive::LawKind::LINEAR)
         m_damping->set_matrix(analysis.damping_stiffness * m_elastic->hessian(m_q));
     }
-    if (analysis.start == scenefile::AnalysisSpec::Start::INERTIAL && m_live.newton_iterations == 0)
+    if (analysis.start == scenefile::AnalysisSpec::Start::INERTIAL && m_iteration_cap == 0)
       q_full = x_tilde;
   } else if (m_step >= 1 && m_q_previous.size() == m_q.size()) {
     // Load steps follow a path: start Newton from the linear extrapolation of the last two equilibria (exact for
@@ -102,20 +100,21 @@ StepReport Simulation::prepare_step(Eigen::VectorXd& q_start, solve::NewtonOptio
     m_reduced->set_full_values(q_full);
   }
   options = m_scene->simulation.solver;
-  options.projected_fallback = m_scene->simulation.elasticity.project_psd == scenefile::ElasticitySpec::Projection::AUTO;
-  if (m_live.newton_iterations > 0)
-    options.max_iterations = m_live.newton_iterations;
+  options.projected_fallback =
+      m_scene->simulation.elasticity.project_psd == scenefile::ElasticitySpec::Projection::AUTO;
+  if (m_iteration_cap > 0)
+    options.max_iterations = m_iteration_cap;
   return report;
 }
 
-void Simulation::finish_step(const Eigen::VectorXd& q_new, StepReport& report) {
+void Simulation::end_step(const Eigen::VectorXd& q_new, StepReport& report) {
   const scenefile::AnalysisSpec& analysis = m_scene->simulation.analysis;
-  const bool capped = (analysis.accept_iteration_cap || m_live.newton_iterations > 0) &&
+  const bool capped = (analysis.accept_iteration_cap || m_iteration_cap > 0) &&
                       report.solve.status == solve::SolveStatus::MAX_ITERATIONS;
   report.accepted = (report.solve.converged() || capped) && q_new.allFinite();
   if (report.accepted) {
     if (analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC)
-      m_v = (q_new - m_q) / m_live.time_step;
+      m_v = (q_new - m_q) / m_time_step;
     m_q_previous = m_q;
     m_q = q_new;
     m_time = report.time;
@@ -132,26 +131,21 @@ void Simulation::finish_step(const Eigen::VectorXd& q_new, StepReport& report) {
     report.contact_energy = m_contact->barrier_energy(m_q);
     report.min_contact_distance = m_contact->min_distance(m_q);
   }
-  report.elastic_energy = m_live.stiffness_scale * m_elastic->value(m_q);
+  report.elastic_energy = m_stiffness_scale * m_elastic->value(m_q);
   report.kinetic_energy = kinetic_energy();
-}
-
-void Simulation::lag_contact_friction() {
-  if (m_contact)
-    m_contact->lag_friction(m_q, m_time);
 }
 
 StepReport Simulation::step() {
   const auto start = std::chrono::steady_clock::now();
-  // Member workspaces, so that a step allocates nothing once warm (tests/scene/step_allocation_test.cpp).
+  // Member workspaces, so that a step allocates nothing once warm (tests/simulation/step_allocation_test.cpp).
   solve::NewtonOptions options;
-  StepReport report = prepare_step(m_work.q_full, options);
+  StepReport report = begin_step(m_work.q_full, options);
   Eigen::VectorXd& q_reduced = m_work.q_reduced;
   m_reduced->to_reduced(m_work.q_full, q_reduced);
   report.solve = solve_step(report.time, options, q_reduced, report.contact_substeps);
   Eigen::VectorXd& q_new = m_work.q_new;
   m_reduced->to_full(q_reduced, q_new);
-  finish_step(q_new, report);
+  end_step(q_new, report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

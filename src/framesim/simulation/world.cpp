@@ -85,12 +85,12 @@ World::World(const scenefile::WorldScene& world, const std::vector<const model::
     m_fixed.insert(m_fixed.end(), fixed.begin(), fixed.end());
   }
   for (std::size_t b = 1; b < m_bodies.size(); ++b)
-    if (m_bodies[b]->frame_type() != m_bodies[0]->frame_type())
+    if (m_bodies[b]->model().frame_type() != m_bodies[0]->model().frame_type())
       throw InputError(fmt::format("{}: /bodies/{}/model/frame_type: every body of a world takes the same frame type "
                                    "(body \"{}\" has {}, body \"{}\" {})",
                                    world.file.string(), b, world.body_names[b],
-                                   kinematics::frame_type_name(m_bodies[b]->frame_type()), world.body_names[0],
-                                   kinematics::frame_type_name(m_bodies[0]->frame_type())));
+                                   kinematics::frame_type_name(m_bodies[b]->model().frame_type()), world.body_names[0],
+                                   kinematics::frame_type_name(m_bodies[0]->model().frame_type())));
   m_total = std::make_shared<energy::TotalEnergy>(m_total_dofs);
   for (std::size_t b = 0; b < m_bodies.size(); ++b)
     m_total->add(std::make_shared<energy::StackedTerm>(m_bodies[b]->total_energy(), m_offsets[b], m_total_dofs));
@@ -165,11 +165,10 @@ WorldStepReport World::step() {
   for (std::size_t b = 0; b < m_bodies.size(); ++b) {
     Eigen::VectorXd body_start;
     solve::NewtonOptions body_options;
-    report.bodies.push_back(m_bodies[b]->prepare_step(body_start, body_options));
+    report.bodies.push_back(m_bodies[b]->begin_step(body_start, body_options));
     q_start.segment(m_offsets[b], body_start.size()) = body_start;
     if (b == 0)
       options = body_options;
-    m_bodies[b]->lag_contact_friction();
   }
   report.step = report.bodies.front().step;
   report.time = report.bodies.front().time;
@@ -227,7 +226,7 @@ WorldStepReport World::step() {
     StepReport& body = report.bodies[b];
     body.solve = report.solve;
     body.contact_substeps = report.contact_substeps;
-    m_bodies[b]->finish_step(q_new.segment(m_offsets[b], m_bodies[b]->dof_count()), body);
+    m_bodies[b]->end_step(q_new.segment(m_offsets[b], m_bodies[b]->dof_count()), body);
     report.accepted = report.accepted && body.accepted;
   }
   for (const StepReport& body : report.bodies)

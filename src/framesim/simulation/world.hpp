@@ -1,5 +1,5 @@
 #pragma once
-/// Several bodies stepped together in one implicit solve, with contact between them (the Contact issue).
+/// Several bodies stepped together in one implicit solve, with contact between them.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -11,8 +11,8 @@
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/simulation/simulation.hpp"
 #include "framesim/scenefile/world_scene.hpp"
+#include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/linear_solver.hpp"
 #include "framesim/solve/newton.hpp"
 
@@ -34,12 +34,14 @@ struct WorldStepReport {
   [[nodiscard]] bool ok() const { return accepted; }
 };
 
-/// The bodies of a scenefile::WorldScene, each a Simulation of its own (its samples, energy terms, boundary conditions and
-/// obstacle contact), solved together: one Newton on the stacked DOFs of all bodies, E = Σ_b E_b(q_b) +
+/// The bodies of a scenefile::WorldScene, each a Simulation of its own (its samples, energy terms, boundary conditions
+/// and obstacle contact), solved together: one Newton on the stacked DOFs of all bodies, E = Σ_b E_b(q_b) +
 /// E_contact(q), each body's total energy a StackedTerm and the body–body barrier (contact::BodyContactEnergy,
-/// between the collision surfaces of every pair of bodies) a term of the stacked DOFs. Steps follow
-/// Simulation::prepare_step / finish_step per body around the joint solve (scene/contact_step.hpp: kinematic
-/// obstacles in sub-steps, continuous collision detection against obstacles and the other bodies).
+/// between the collision surfaces of every pair of bodies) a term of the stacked DOFs. A step is
+/// Simulation::begin_step for every body, one joint solve of the stacked objectives (simulation/contact_step.hpp:
+/// kinematic obstacles in sub-steps, continuous collision detection against obstacles and the other bodies), and
+/// Simulation::end_step for every body with its part of the solution: the same protocol Simulation::step() runs
+/// for one body.
 class World {
 public:
   /// `world` and `pre` (one precomputation per body, in order) must outlive this object. Throws InputError when two

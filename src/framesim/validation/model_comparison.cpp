@@ -47,9 +47,9 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
       continue;
     out.voxels.push_back(v);
     out.volumes.push_back(material.grid.voxel_volume());
-    points.push_back(simulation.voxel_influences(v));
+    points.push_back(simulation.model().voxel_influences(v));
   }
-  const kinematics::LinearMap map(simulation.frame_type(), simulation.frame_rest_positions(), points,
+  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
                                   kinematics::MapOrder::POINT);
   const std::vector<Eigen::Vector3d> x = map.points(simulation.q());
   out.u.resize(x.size());
@@ -58,24 +58,26 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
   return out;
 }
 
-Eigen::Vector3d displacement_at(const simulation::Simulation& simulation, const Eigen::Vector3d& point, const std::string& where) {
-  const std::vector<kinematics::PointInfluences> points = {simulation.point_influences(point, where)};
-  const kinematics::LinearMap map(simulation.frame_type(), simulation.frame_rest_positions(), points,
+Eigen::Vector3d displacement_at(const simulation::Simulation& simulation, const Eigen::Vector3d& point,
+                                const std::string& where) {
+  const std::vector<kinematics::PointInfluences> points = {simulation.model().point_influences(point, where)};
+  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
                                   kinematics::MapOrder::POINT);
   return map.points(simulation.q())[0] - point;
 }
 
-std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simulation, std::span<const Eigen::Vector3d> points,
+std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simulation,
+                                              std::span<const Eigen::Vector3d> points,
                                               const std::function<std::string(std::size_t)>& where) {
   std::vector<kinematics::PointInfluences> influences;
   influences.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
-    influences.push_back(simulation.point_influences(points[i], where(i)));
-  const kinematics::LinearMap map(simulation.frame_type(), simulation.frame_rest_positions(), influences,
+    influences.push_back(simulation.model().point_influences(points[i], where(i)));
+  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), influences,
                                   kinematics::MapOrder::POINT);
   const std::vector<Eigen::Vector3d> x = map.points(simulation.q());
   const std::vector<Eigen::Vector3d> x0 =
-      map.points(kinematics::rest_dofs(simulation.frame_type(), simulation.frame_rest_positions()));
+      map.points(kinematics::rest_dofs(simulation.model().frame_type(), simulation.model().rest_positions()));
   std::vector<Eigen::Vector3d> u(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
     u[i] = x[i] - x0[i];
@@ -101,7 +103,8 @@ ModelComparison compare_models(const simulation::Simulation& model, const simula
   return c;
 }
 
-ModelComparison compare_models_across_grids(const simulation::Simulation& model, const simulation::Simulation& reference) {
+ModelComparison compare_models_across_grids(const simulation::Simulation& model,
+                                            const simulation::Simulation& reference) {
   const geometry::VoxelGrid& grid = reference.precomputation().material.grid;
   ModelComparison c;
   c.reference = voxel_displacements(reference);

@@ -16,8 +16,8 @@
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/scenefile/scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/scene.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::viewer {
@@ -27,6 +27,7 @@ struct Built {
   scenefile::Scene scene;
   model::Precomputation pre;
   std::unique_ptr<simulation::Simulation> sim;
+  std::unique_ptr<simulation::InteractiveController> controller;
 };
 
 /// A 0.4 × 0.1 × 0.1 m block (voxel 0.025 m) of E = 1e5 Pa, ν = 0.3, `law`, 4 automatic frames, clamped at x = 0,
@@ -46,6 +47,7 @@ std::unique_ptr<Built> block(const std::string& law) {
   b->scene = scenefile::parse_scene(doc.dump(), "view_surface_test.json");
   b->pre = pipeline::precompute(b->scene);
   b->sim = std::make_unique<simulation::Simulation>(b->scene, b->pre);
+  b->controller = std::make_unique<simulation::InteractiveController>(*b->sim);
   return b;
 }
 
@@ -55,7 +57,7 @@ TEST(ViewSurface, VoxelBoundaryAtRestWithOutwardNormalsAndExactFields) {
   EXPECT_EQ(surface.source(), "voxel boundary");
   // 16 × 4 × 4 voxels: 2 (16·4 + 16·4 + 4·4) = 288 quads, 576 triangles.
   EXPECT_EQ(surface.triangles().size(), 576U);
-  const Eigen::VectorXd rest = kinematics::rest_dofs(b->sim->frame_type(), b->sim->frame_rest_positions());
+  const Eigen::VectorXd rest = kinematics::rest_dofs(b->sim->model().frame_type(), b->sim->model().rest_positions());
   const std::vector<Eigen::Vector3d> x = surface.positions(rest);
   ASSERT_EQ(x.size(), surface.vertex_count());
   const Eigen::Vector3d centre(0.2, 0.05, 0.05);
@@ -91,13 +93,13 @@ TEST(ViewSurface, UniformStretchGivesTheLinearVonMisesStress) {
   const auto b = block("linear");
   const ViewSurface surface(*b->sim);
   const double eps = 1e-3, E = 1e5, nu = 0.3, mu = E / (2.0 * (1.0 + nu));
-  const auto type = b->sim->frame_type();
+  const auto type = b->sim->model().frame_type();
   const int n = kinematics::dof_count(type), M = kinematics::monomial_count(type);
-  Eigen::VectorXd q = kinematics::rest_dofs(type, b->sim->frame_rest_positions());
-  for (std::size_t i = 0; i < b->sim->frame_rest_positions().size(); ++i) {
+  Eigen::VectorXd q = kinematics::rest_dofs(type, b->sim->model().rest_positions());
+  for (std::size_t i = 0; i < b->sim->model().rest_positions().size(); ++i) {
     const Eigen::Index o = static_cast<Eigen::Index>(i) * n;
-    q[o] = b->sim->frame_rest_positions()[i].x() * (1.0 + eps); // t = D c
-    q[o + 3] = 1.0 + eps;                                       // A(0, 0)
+    q[o] = b->sim->model().rest_positions()[i].x() * (1.0 + eps); // t = D c
+    q[o + 3] = 1.0 + eps;                                         // A(0, 0)
     (void)M;
   }
   for (double s : surface.field(ColourField::VON_MISES, q, 0))
@@ -109,7 +111,7 @@ TEST(ViewSurface, UniformStretchGivesTheLinearVonMisesStress) {
 
 TEST(SimulationWorker, HeadlessStepsAreTheSimulationsSteps) {
   const auto a = block("corotational"), b = block("corotational");
-  SimulationWorker worker(*a->sim, false);
+  SimulationWorker worker(*a->controller, false);
   worker.advance(5);
   for (int s = 0; s < 5; ++s)
     ASSERT_TRUE(b->sim->step().ok());
@@ -120,7 +122,7 @@ TEST(SimulationWorker, HeadlessStepsAreTheSimulationsSteps) {
   EXPECT_TRUE(snap.error.empty());
 
   // Commands are applied before the next steps: a bad setting is reported, not thrown.
-  simulation::LiveSettings bad = a->sim->live_settings();
+  simulation::LiveSettings bad = a->controller->live_settings();
   bad.time_step = -1.0;
   worker.set_live_settings(bad);
   worker.advance(0);
@@ -128,12 +130,12 @@ TEST(SimulationWorker, HeadlessStepsAreTheSimulationsSteps) {
   worker.reset();
   worker.advance(0);
   EXPECT_EQ(worker.snapshot().step, 0);
-  EXPECT_EQ(worker.snapshot().q, kinematics::rest_dofs(a->sim->frame_type(), a->sim->frame_rest_positions()));
+  EXPECT_EQ(worker.snapshot().q, kinematics::rest_dofs(a->sim->model().frame_type(), a->sim->model().rest_positions()));
 }
 
 TEST(SimulationWorker, ThreadedPlayStepsAndAppliesTheGrab) {
   const auto a = block("corotational");
-  SimulationWorker worker(*a->sim, true);
+  SimulationWorker worker(*a->controller, true);
   worker.grab(Eigen::Vector3d(0.39, 0.05, 0.05), Eigen::Vector3d(0.39, 0.05, 0.2), 1e3);
   worker.set_playing(true);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
@@ -169,9 +171,9 @@ TEST(ViewModel, RebuildTakesTheRequestedFramesAndShapeFunctionsAndReportsProgres
     "analysis": {"type": "dynamic"}
   })");
   const auto model = build_view_model(path, {});
-  ASSERT_EQ(model->sim->frame_rest_positions().size(), 5U) << "4 automatic frames and the clamp's";
+  ASSERT_EQ(model->sim->model().rest_positions().size(), 5U) << "4 automatic frames and the clamp's";
   EXPECT_EQ(model->rest_edges.size() % 2, 0U);
-  EXPECT_EQ(model->sample_map.point_count(), model->sim->samples().size());
+  EXPECT_EQ(model->sample_map.point_count(), model->sim->model().samples().size());
   EXPECT_GT(default_drag_stiffness(*model), 0.0);
 
   auto sink = std::make_shared<ProgressSink>();
@@ -180,7 +182,7 @@ TEST(ViewModel, RebuildTakesTheRequestedFramesAndShapeFunctionsAndReportsProgres
   set_logger(logger);
   const auto rebuilt = build_view_model(path, rebuild_overrides(*model, {}, 8, "hat"));
   set_logger(nullptr);
-  EXPECT_EQ(rebuilt->sim->frame_rest_positions().size(), 8U) << "8 frames in all, the clamp's included";
+  EXPECT_EQ(rebuilt->sim->model().rest_positions().size(), 8U) << "8 frames in all, the clamp's included";
   EXPECT_EQ(rebuilt->scene.shape_functions.kind, shape_functions::ShapeFunctionKind::HAT);
   EXPECT_FALSE(sink->last().first.empty()) << "the rebuild logged its stages";
   EXPECT_THROW((void)build_view_model(path, rebuild_overrides(*model, {}, 8, "cubic")), InputError);

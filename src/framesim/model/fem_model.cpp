@@ -1,0 +1,86 @@
+// The reference FEM as a model: mesh, Gauss points, element influences, node sets of regions.
+#include "framesim/model/fem_model.hpp"
+
+#include <chrono>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/fem/fem_discretization.hpp"
+
+namespace framesim::model {
+
+FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : Model(scene, pre) {
+  const scenefile::SimulationSpec& spec = scene.simulation;
+  const auto start = std::chrono::steady_clock::now();
+  if (spec.analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC &&
+      spec.analysis.mass != energy::MassLumping::CONSISTENT)
+    throw InputError(fmt::format("{}: /analysis/mass: the FEM needs \"consistent\" mass (row sums of the 20-node "
+                                 "hexahedron's mass matrix are negative at its corners, so it has no lumped form)",
+                                 scene.file.string()));
+  m_mesh = fem::build_hex_mesh(pre.material, spec.model.subdivision);
+  m_type = kinematics::FrameType::NODE;
+  m_rest_positions = m_mesh.nodes;
+  m_samples = fem::gauss_samples(m_mesh, pre.material, spec.model.gauss_points);
+  m_mass_points = fem::fem_mass_points(m_mesh, pre.material, spec.model.gauss_points);
+  m_timings.push_back({"mesh", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh.elements.size(),
+                spec.model.subdivision * spec.model.subdivision * spec.model.subdivision, m_mesh.nodes.size(),
+                m_samples.size());
+}
+
+void FemModel::configure_elastic(energy::ElasticEnergyOptions& options) const {
+  options.moment_integration = false;
+}
+
+kinematics::PointInfluences FemModel::point_influences(const Eigen::Vector3d& point, const std::string& where) const {
+  const std::optional<fem::ElementPoint> located = fem::locate(m_mesh, point);
+  if (!located)
+    throw_outside(point, where);
+  return {point, fem::fem_point_influences(m_mesh, *located)};
+}
+
+kinematics::PointInfluences FemModel::voxel_influences(std::int64_t voxel) const {
+  return point_influences(m_pre->material.grid.centre(voxel), "voxel centre");
+}
+
+FaceLoadPoints FemModel::face_load_points(int axis, int sign, const Eigen::AlignedBox3d& box) const {
+  fem::FacePoints face =
+      fem::boundary_face_points(m_mesh, m_pre->material, axis, sign, box, m_scene->simulation.model.gauss_points);
+  return {std::move(face.points), std::move(face.areas)};
+}
+
+std::vector<std::int32_t> FemModel::region_frames(const scenefile::BoundaryConditionSpec& bc) const {
+  std::vector<std::int32_t> nodes = fem::nodes_of_voxels_in(m_mesh, bc.box);
+  if (nodes.empty())
+    throw InputError(fmt::format("{}: the region holds no voxel centre of the object", bc.where));
+  return nodes;
+}
+
+std::vector<std::int32_t> FemModel::named_frames(const std::string& name, const std::string& where) const {
+  for (const placement::FrameSource& source : m_scene->user_frames) {
+    if (source.name != name)
+      continue;
+    std::vector<std::int32_t> nodes;
+    if (source.kind == placement::FrameSource::Kind::REGION) {
+      nodes = fem::nodes_of_voxels_in(m_mesh, source.box);
+    } else {
+      const std::optional<fem::ElementPoint> located = fem::locate(m_mesh, source.point);
+      if (!located)
+        throw InputError(fmt::format("{}: frame '{}' lies outside the object", where, name));
+      const Eigen::Vector3d c =
+          m_pre->material.grid.centre(m_mesh.element_voxel[static_cast<std::size_t>(located->element)]);
+      nodes = fem::nodes_of_voxels_in(m_mesh, Eigen::AlignedBox3d(c, c));
+    }
+    if (nodes.empty())
+      throw InputError(fmt::format("{}: frame '{}' holds no element of the FEM mesh", where, name));
+    return nodes;
+  }
+  throw InputError(fmt::format("{}: no user frame named '{}' (a FEM model has only the scene's user frames; "
+                               "automatic frames do not exist in it)",
+                               where, name));
+}
+
+} // namespace framesim::model

@@ -1,0 +1,37 @@
+// The model interface's shared parts and the factory that picks the discretisation.
+#include "framesim/model/model.hpp"
+
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/model/fem_model.hpp"
+#include "framesim/model/frame_model.hpp"
+
+namespace framesim::model {
+
+Eigen::Index Model::dof_count() const {
+  return static_cast<Eigen::Index>(m_rest_positions.size()) * kinematics::dof_count(m_type);
+}
+
+Eigen::VectorXd Model::rest_dofs() const {
+  return kinematics::rest_dofs(m_type, m_rest_positions);
+}
+
+std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre) {
+  switch (scene.simulation.model.kind) {
+  case scenefile::ModelSpec::Kind::FEM:
+    return std::make_unique<FemModel>(scene, pre);
+  case scenefile::ModelSpec::Kind::FRAMES:
+    return std::make_unique<FrameModel>(scene, pre);
+  }
+  throw InternalError("make_model: unknown model kind");
+}
+
+void throw_outside(const Eigen::Vector3d& point, const std::string& where) {
+  throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
+                               "any inside voxel centre)",
+                               where, point.x(), point.y(), point.z()));
+}
+
+} // namespace framesim::model

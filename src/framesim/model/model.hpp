@@ -1,0 +1,111 @@
+#pragma once
+/// The discretisation a simulation runs on: the DOF layout, the integration samples, the mass points and the
+/// influences of any material point, behind one interface for frames and for the reference FEM.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "framesim/energy/elastic_energy.hpp"
+#include "framesim/energy/mass_points.hpp"
+#include "framesim/fem/hex_mesh.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+#include "framesim/kinematics/point_influences.hpp"
+#include "framesim/model/precomputation.hpp"
+#include "framesim/quadrature/samples.hpp"
+#include "framesim/scenefile/scene.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
+
+namespace framesim::model {
+
+/// Integration points of a surface traction: a uniform traction t (Pa) on them gives the force areas[i]·t at
+/// points[i].
+struct FaceLoadPoints {
+  std::vector<kinematics::PointInfluences> points; ///< rest position and influences of each point
+  std::vector<double> areas;                       ///< m², one per point
+};
+
+/// One discretisation of the object: "frames" (the DOF carriers: skinning frames, mesh nodes, ...) of one
+/// kinematics::FrameType with their rest positions, so that every material point moves as x(p) = J(p) q with
+/// J built from its influences (kinematics::LinearMap); the integration samples of the elastic energy; the mass
+/// points of the inertia and body loads. What differs between discretisations is virtual; everything the energy
+/// terms need is expressed through influences, so that Simulation builds every term the same way for any model.
+///
+/// Models are built by make_model(); each keeps a reference to the scene and the precomputation it was built
+/// from, which must outlive it.
+class Model {
+public:
+  virtual ~Model() = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+
+  /// The frame type of every DOF carrier.
+  [[nodiscard]] kinematics::FrameType frame_type() const { return m_type; }
+  /// Rest position of each DOF carrier (a frame's centre, a node), metres.
+  [[nodiscard]] std::span<const Eigen::Vector3d> rest_positions() const { return m_rest_positions; }
+  [[nodiscard]] std::size_t frame_count() const { return m_rest_positions.size(); }
+  /// frame_count() · dof_count(frame_type()).
+  [[nodiscard]] Eigen::Index dof_count() const;
+  /// The DOFs of the rest state (kinematics::rest_dofs: every point at its rest position).
+  [[nodiscard]] Eigen::VectorXd rest_dofs() const;
+  /// The integration samples of the elastic energy.
+  [[nodiscard]] const quadrature::Samples& samples() const { return m_samples; }
+  /// The mass points (inertia, gravity, region forces, penalty regions); MassPoints::voxels says which voxel each
+  /// lies in.
+  [[nodiscard]] const energy::MassPoints& mass_points() const { return m_mass_points; }
+  /// Wall-clock time of building the model (mesh or samples).
+  [[nodiscard]] const std::vector<StageTiming>& timings() const { return m_timings; }
+  [[nodiscard]] const Precomputation& precomputation() const { return *m_pre; }
+
+  /// Completes the elastic term's options for these samples (point or moment integration, per-sample cubature);
+  /// `options` holds the scene's /elasticity choices.
+  virtual void configure_elastic(energy::ElasticEnergyOptions& options) const = 0;
+  /// The material point at rest position `point` with the influences that move it. Throws InputError naming
+  /// `where` when the point lies outside the object (more than one voxel from it for frames, outside every
+  /// element for the FEM).
+  [[nodiscard]] virtual kinematics::PointInfluences point_influences(const Eigen::Vector3d& point,
+                                                                     const std::string& where) const = 0;
+  /// The influences at the centre of inside voxel `voxel`.
+  [[nodiscard]] virtual kinematics::PointInfluences voxel_influences(std::int64_t voxel) const = 0;
+  /// The integration points of the boundary faces with outward normal `sign`·e_`axis` whose centre lies in
+  /// `box` (metres). Empty when there is none.
+  [[nodiscard]] virtual FaceLoadPoints face_load_points(int axis, int sign, const Eigen::AlignedBox3d& box) const = 0;
+  /// The DOF carriers a FRAME-method boundary region moves rigidly (each carrier's translation follows the
+  /// region's motion at its rest position, its linear part the rotation). Throws InputError naming bc.where when
+  /// the region prescribes nothing.
+  [[nodiscard]] virtual std::vector<std::int32_t> region_frames(const scenefile::BoundaryConditionSpec& bc) const = 0;
+  /// The DOF carriers that the frame named `name` of a fixed_frames condition stands for. Throws InputError
+  /// naming `where` for an unknown name or one that holds nothing.
+  [[nodiscard]] virtual std::vector<std::int32_t> named_frames(const std::string& name,
+                                                               const std::string& where) const = 0;
+  /// Whether the carriers have axes worth drawing (affine or quadratic frames; not mesh nodes).
+  [[nodiscard]] virtual bool has_frame_axes() const = 0;
+  /// The frames' shape functions per voxel (voxel_influences() reads them), or null when the model has none.
+  [[nodiscard]] virtual const shape_functions::ShapeFunctions* voxel_shape_functions() const { return nullptr; }
+  /// The hexahedral mesh of a finite-element model, or null.
+  [[nodiscard]] virtual const fem::HexMesh* hex_mesh() const { return nullptr; }
+
+protected:
+  Model(const scenefile::Scene& scene, const Precomputation& pre) : m_scene(&scene), m_pre(&pre) {}
+
+  const scenefile::Scene* m_scene;
+  const Precomputation* m_pre;
+  kinematics::FrameType m_type = kinematics::FrameType::AFFINE;
+  std::vector<Eigen::Vector3d> m_rest_positions;
+  quadrature::Samples m_samples;
+  energy::MassPoints m_mass_points;
+  std::vector<StageTiming> m_timings;
+};
+
+/// The model `scene.simulation.model` asks for, built on `pre` (both must outlive it): a FrameModel for
+/// "frames", a FemModel for "fem". Throws InputError as the models' constructors do.
+[[nodiscard]] std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre);
+
+/// The InputError of a point outside the object, naming `where`.
+[[noreturn]] void throw_outside(const Eigen::Vector3d& point, const std::string& where);
+
+} // namespace framesim::model
