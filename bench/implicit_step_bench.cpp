@@ -16,10 +16,10 @@
 
 #include "framesim/core/log.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/linear_solver.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
@@ -76,12 +76,12 @@ void BM_ImplicitNewtonIteration(benchmark::State& state) {
       state.SkipWithError("factorisation failed");
     benchmark::DoNotOptimize(dq.data());
   }
-  state.counters["frames"] = static_cast<double>(m.sim->frame_rest_positions().size());
-  state.counters["samples"] = static_cast<double>(m.sim->samples().size());
+  state.counters["frames"] = static_cast<double>(m.sim->model().rest_positions().size());
+  state.counters["samples"] = static_cast<double>(m.sim->model().samples().size());
   state.counters["integration_points"] = static_cast<double>(m.sim->elastic().map().point_count());
   state.counters["dofs"] = static_cast<double>(q.size());
   state.counters["seconds_per_sample"] =
-      benchmark::Counter(static_cast<double>(m.sim->samples().size()),
+      benchmark::Counter(static_cast<double>(m.sim->model().samples().size()),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ImplicitNewtonIteration)
