@@ -137,8 +137,8 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
       benchmark::Counter(static_cast<double>(newton), benchmark::Counter::kAvgIterations);
   state.counters["page_faults"] =
       benchmark::Counter(static_cast<double>(minor_page_faults() - faults_before), benchmark::Counter::kAvgIterations);
-  state.counters["frames"] = static_cast<double>(sim.frame_rest_positions().size());
-  state.counters["samples"] = static_cast<double>(sim.samples().size());
+  state.counters["frames"] = static_cast<double>(sim.model().rest_positions().size());
+  state.counters["samples"] = static_cast<double>(sim.model().samples().size());
   state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
   const framesim::kinematics::LinearMap& map = sim.elastic().map();
   double influences = 0.0;
