@@ -1,13 +1,13 @@
-/// Benchmarks of embedded output meshes (the Geometry issue): evaluating the frames' influences at the vertices of
+/// Benchmarks of embedded output meshes: evaluating the frames' influences at the vertices of
 /// a ~100k-vertex surface mesh (target < 1 s) and skinning it per step (target < 5 ms), on a 0.4 × 0.2 × 0.2 m
 /// block of 1 cm voxels with 20 quadratic frames (the default frame type) and a clamped end.
 #include <benchmark/benchmark.h>
 
 #include "framesim/geometry/mesh_primitives.hpp"
-#include "framesim/output/embedded_mesh.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/scenefile/scene.hpp"
+#include "framesim/output/embedded_mesh.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/scene.hpp"
 
 namespace {
 
@@ -22,7 +22,7 @@ struct Block {
       "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.2, 0.2], "material": "gel"}],
       "frames": {"count": 20},
       "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.01, 0.2, 0.2]}}]})",
-                                          "embedded_mesh_bench.json");
+                                                  "embedded_mesh_bench.json");
   model::Precomputation pre = pipeline::precompute(scene);
   simulation::Simulation simulation{scene, pre};
   geometry::TriangleMesh mesh = box_surface({0.0, 0.0, 0.0}, {0.4, 0.2, 0.2}, 128); // 99,846 vertices

@@ -1,4 +1,4 @@
-/// Benchmarks of mesh voxelisation (the Geometry issue): a ~100k-triangle closed torus and UV sphere into n³
+/// Benchmarks of mesh voxelisation: a ~100k-triangle closed torus and UV sphere into n³
 /// voxels by signed ray crossings (target: < 2 s at 128³ on 2 cores), and an open mesh (the sphere with a cap
 /// removed) by the generalised winding number tree.
 #include <cmath>

@@ -1,4 +1,4 @@
-// The scenes of the Performance issue's target table, each at the thread count the target names:
+// The scenes of the target table in docs/performance.md, each at the thread count the target names:
 //
 //   scene                         law                 what                               target
 //   10 frames, 200 samples        corotational        implicit Euler step, 1 iteration   >= 2,000 steps/s, 1 thread
@@ -28,11 +28,11 @@
 #include "framesim/core/log.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/blas_threads.hpp"
 #include "framesim/solve/linear_solver.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 
@@ -80,8 +80,8 @@ Model& model(int frames, int samples, const std::string& mode, const std::string
     const double length = frames >= 1000 ? 2.0 : 1.0;
     const double voxel = frames >= 1000 || samples > 4000 ? 0.008 : 0.01;
     slot = std::make_unique<Model>();
-    slot->scene =
-        framesim::scenefile::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(), "step_targets_bench.json");
+    slot->scene = framesim::scenefile::parse_scene(beam(frames, samples, mode, law, length, voxel).dump(),
+                                                   "step_targets_bench.json");
     slot->pre = framesim::pipeline::precompute(slot->scene);
     slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
     for (int s = 0; s < 3; ++s)
@@ -106,8 +106,8 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   Simulation& sim = *m.sim;
   m.scene.simulation.solver.max_iterations = iterations; // Simulation reads the options of its scene
   m.scene.simulation.solver.gradient_tolerance = tolerance;
-  m.scene.simulation.analysis.start =
-      iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
+  m.scene.simulation.analysis.start = iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS
+                                                      : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
   m.scene.simulation.analysis.accept_iteration_cap = iterations == 1;
   int newton = 0;
   int steps = 0;

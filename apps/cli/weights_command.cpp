@@ -12,11 +12,11 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/io/data_array.hpp"
-#include "framesim/io/nrrd.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/slice_image.hpp"
 #include "framesim/io/vti_writer.hpp"
 #include "framesim/io/vtu_writer.hpp"
+#include "framesim/material/material_nrrd.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "weights_statistics.hpp"
@@ -116,7 +116,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
         io::DataArray::scalars<std::uint8_t>("inside", material.inside),
         io::DataArray::scalars<std::int32_t>("material_label", material.label)};
     io::write_vti(grid, arrays, out("material.vti"));
-    io::write_material_nrrd(material, out("material.nrrd"));
+    material::write_material_nrrd(material, out("material.nrrd"));
     files.insert(files.end(), {"material.vti", "material.nrrd"});
   }
 

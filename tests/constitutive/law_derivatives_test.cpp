@@ -1,4 +1,5 @@
-// ψ → P → ∂P/∂F of every law against central differences (STYLE.md "Tests": one finite-difference harness).
+// ψ → P → ∂P/∂F of every law against central differences (the one finite-difference harness,
+// tests/support/finite_difference.hpp).
 #include <algorithm>
 #include <cmath>
 #include <random>

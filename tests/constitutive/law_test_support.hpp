@@ -51,7 +51,7 @@ inline Eigen::Matrix3d with_singular_values(std::mt19937_64& rng, const Eigen::V
   return random_rotation(rng) * s.asDiagonal() * random_rotation(rng).transpose();
 }
 
-/// The families of F every law is checked at (STYLE.md "Tests").
+/// The families of F every law is checked at (docs/conventions.md, "Tests").
 enum class DeformationCase { IDENTITY, RANDOM, NEAR_SINGULAR, INVERTED, LARGE_STRETCH };
 
 inline std::string to_string(DeformationCase c) {

@@ -10,7 +10,7 @@ namespace framesim::distance {
 namespace {
 
 TEST(DistanceRadixHeap, PopsInNonDecreasingOrderUnderMonotonePushes) {
-  // Seed printed for reproduction (STYLE.md: randomised tests print their seed).
+  // Seed printed for reproduction (docs/conventions.md: randomised tests print their seed).
   const std::uint64_t seed = 12345;
   std::cout << "seed " << seed << "\n";
   std::mt19937_64 rng(seed);

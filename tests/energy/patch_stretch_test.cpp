@@ -1,4 +1,4 @@
-// The linear patch test of the frame model (STYLE.md "Patch tests with exact answers"): a block 0.4 × 0.1 × 0.1 m
+// The linear patch test of the frame model (a patch test with an exact answer): a block 0.4 × 0.1 × 0.1 m
 // (voxel 0.025 m, E = 1e5 Pa, ν = 0, linear law) whose two end voxel layers are REGION user frames (rigid
 // bodies), the left one held, the right one moved by +1 cm along x, with 3 or 8 automatic frames, static. The
 // exact answer is the uniform stretch between the regions' inner faces: u_x = δ (x − x_0)/(x_1 − x_0), u_y = u_z = 0
@@ -19,8 +19,8 @@
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
-#include "framesim/quadrature/build_samples.hpp"
 #include "framesim/placement/frame_placement.hpp"
+#include "framesim/quadrature/build_samples.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
 

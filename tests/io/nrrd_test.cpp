@@ -1,5 +1,4 @@
 #include <cmath>
-#include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
@@ -8,119 +7,68 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/io/nrrd.hpp"
+#include "io/nrrd_test_util.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::io {
 namespace {
 
+using framesim::testing::anisotropic_grid;
+using framesim::testing::expect_bytes_equal;
+using framesim::testing::expect_grid_bit_equal;
+using framesim::testing::expect_throws_naming;
 using framesim::testing::fresh_temp_dir;
 using framesim::testing::write_file;
 
-geometry::VoxelGrid anisotropic_grid() {
-  geometry::VoxelGrid grid;
-  grid.dims = {7, 5, 3};
-  grid.spacing = {0.1, 0.0123456789, 3.3e-3};
-  grid.origin = {-0.7, 0.1 + 0.2, 1.0 / 3.0}; // 0.1 + 0.2 != 0.3: non-representable on purpose
-  return grid;
-}
-
-material::MaterialImage random_material(unsigned seed) {
+/// Two components per voxel with values of every magnitude and sign, and keys that need escaping.
+ComponentImage random_components(unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto m = material::MaterialImage::empty(anisotropic_grid());
-  for (std::size_t v = 0; v < m.inside.size(); ++v) {
-    if (unit(rng) < 0.3)
-      continue; // outside
-    m.inside[v] = 1;
-    m.youngs_modulus[v] = std::pow(10.0, 3.0 + 6.0 * unit(rng));
-    m.poisson_ratio[v] = 0.49 * unit(rng);
-    m.density[v] = 500.0 + 1500.0 * unit(rng);
-    m.label[v] = static_cast<std::int32_t>(rng() % 3);
-  }
-  m.label_names = {"bone", "fat \"soft\"", "muscle\\weird\nname"};
-  return m;
+  std::normal_distribution<double> normal;
+  ComponentImage image;
+  image.grid = anisotropic_grid();
+  image.components = 2;
+  image.values.resize(2 * static_cast<std::size_t>(image.grid.voxel_count()));
+  for (auto& v : image.values)
+    v = normal(rng) * std::pow(10.0, 6.0 * normal(rng));
+  image.keys = {{"first_key", "a value with spaces"}, {"second_key", "[\"json\", 1]"}};
+  return image;
 }
 
-template <class T>
-void expect_bytes_equal(const std::vector<T>& a, const std::vector<T>& b, const char* what) {
-  ASSERT_EQ(a.size(), b.size()) << what;
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(T)), 0) << what;
-}
-
-void expect_grid_bit_equal(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
-  EXPECT_EQ(a.dims, b.dims);
-  EXPECT_EQ(std::memcmp(a.spacing.data(), b.spacing.data(), sizeof(double) * 3), 0)
-      << a.spacing.transpose() << " vs " << b.spacing.transpose();
-  EXPECT_EQ(std::memcmp(a.origin.data(), b.origin.data(), sizeof(double) * 3), 0)
-      << a.origin.transpose() << " vs " << b.origin.transpose();
-}
-
-void expect_throws_naming(const std::filesystem::path& path, const std::string& fragment, auto&& read) {
-  try {
-    read(path);
-    FAIL() << "no InputError for " << path;
-  } catch (const InputError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(path.string()), std::string::npos) << what;
-    EXPECT_NE(what.find(fragment), std::string::npos) << what;
-  }
-}
-
-TEST(NrrdMaterial, RoundTripIsBitExact) {
+TEST(NrrdComponents, RoundTripIsBitExactWithKeysInOrder) {
   const unsigned seed = 20240611;
   SCOPED_TRACE("seed " + std::to_string(seed));
   const auto dir = fresh_temp_dir();
-  const auto original = random_material(seed);
-  write_material_nrrd(original, dir / "material.nrrd");
-  const auto back = read_material_nrrd(dir / "material.nrrd");
+  const auto original = random_components(seed);
+  write_component_nrrd(original, "a,b", dir / "c.nrrd");
+  const auto back = read_component_nrrd(dir / "c.nrrd", 2, "a pair field");
   expect_grid_bit_equal(original.grid, back.grid);
-  expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
-  expect_bytes_equal(original.poisson_ratio, back.poisson_ratio, "nu");
-  expect_bytes_equal(original.density, back.density, "rho");
-  expect_bytes_equal(original.inside, back.inside, "inside");
-  expect_bytes_equal(original.label, back.label, "label");
-  EXPECT_EQ(original.label_names, back.label_names);
+  EXPECT_EQ(back.components, 2U);
+  expect_bytes_equal(original.values, back.values, "values");
+  EXPECT_EQ(back.keys, original.keys); // the exact geometry keys are not among them
+  EXPECT_EQ(back.key("second_key"), original.keys[1].second);
+  EXPECT_FALSE(back.key("framesim_origin").has_value());
 }
 
-TEST(NrrdMaterial, DetachedHeaderRoundTrip) {
+TEST(NrrdComponents, ComponentAxisIsAListAxis) {
   const auto dir = fresh_temp_dir();
-  const auto original = random_material(7);
-  write_material_nrrd(original, dir / "material.nhdr");
-  const auto back = read_material_nrrd(dir / "material.nhdr");
-  expect_grid_bit_equal(original.grid, back.grid);
-  expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
-}
-
-TEST(NrrdMaterial, SpaceOriginIsFirstVoxelCentre) {
-  const auto dir = fresh_temp_dir();
-  write_material_nrrd(random_material(1), dir / "m.nrrd");
-  // Read as a plain header: the first 4 KiB hold it (the data follows a blank line).
-  std::ifstream in(dir / "m.nrrd", std::ios::binary);
+  write_component_nrrd(random_components(1), "a,b", dir / "c.nrrd");
+  std::ifstream in(dir / "c.nrrd", std::ios::binary);
   std::string header(4096, '\0');
   in.read(header.data(), static_cast<std::streamsize>(header.size()));
   header.resize(static_cast<std::size_t>(in.gcount()));
   header = header.substr(0, header.find("\n\n"));
-  EXPECT_NE(header.find("space origin: (-0.649999999"), std::string::npos) << header;
   EXPECT_NE(header.find("kinds: list space space space"), std::string::npos) << header;
+  EXPECT_NE(header.find("sizes: 2 7 5 3"), std::string::npos) << header;
 }
 
-TEST(NrrdMaterial, ScalarFileIsNotAMaterialImage) {
+TEST(NrrdComponents, WrongComponentCountIsRejected) {
   const auto dir = fresh_temp_dir();
+  write_component_nrrd(random_components(2), "a,b", dir / "c.nrrd");
+  expect_throws_naming(dir / "c.nrrd", "a triple field has 4 axes, the first of size 3",
+                       [](const auto& p) { return read_component_nrrd(p, 3, "a triple field"); });
   const auto grid = anisotropic_grid();
   write_scalar_nrrd(grid, std::vector<double>(static_cast<std::size_t>(grid.voxel_count()), 1.0), dir / "s.nrrd");
-  expect_throws_naming(dir / "s.nrrd", "4 axes", [](const auto& p) { return read_material_nrrd(p); });
-}
-
-TEST(NrrdMaterial, InvalidValuesAreRejected) {
-  const auto dir = fresh_temp_dir();
-  auto m = random_material(3);
-  for (std::size_t v = 0; v < m.inside.size(); ++v)
-    if (m.inside[v] != 0) {
-      m.youngs_modulus[v] = -1.0;
-      break;
-    }
-  write_material_nrrd(m, dir / "bad.nrrd");
-  expect_throws_naming(dir / "bad.nrrd", "Young's modulus", [](const auto& p) { return read_material_nrrd(p); });
+  expect_throws_naming(dir / "s.nrrd", "4 axes", [](const auto& p) { return read_component_nrrd(p, 2, "a pair"); });
 }
 
 TEST(NrrdScalar, RoundTripIsBitExact) {
@@ -193,7 +141,8 @@ TEST(NrrdScalar, RotatedGridIsRejected) {
 
 TEST(NrrdErrors, MissingFileNamesPath) {
   const auto dir = fresh_temp_dir();
-  expect_throws_naming(dir / "nope.nrrd", "does not exist", [](const auto& p) { return read_material_nrrd(p); });
+  expect_throws_naming(dir / "nope.nrrd", "does not exist",
+                       [](const auto& p) { return read_component_nrrd(p, 2, "a pair field"); });
   expect_throws_naming(dir / "nope.nrrd", "does not exist", [](const auto& p) { return read_scalar_nrrd(p); });
 }
 
@@ -205,13 +154,15 @@ TEST(NrrdErrors, DirectoryIsNotAFile) {
 TEST(NrrdErrors, EmptyFileNamesPathAndTeemMessage) {
   const auto dir = fresh_temp_dir();
   write_file(dir / "empty.nrrd", "");
-  expect_throws_naming(dir / "empty.nrrd", "cannot read", [](const auto& p) { return read_material_nrrd(p); });
+  expect_throws_naming(dir / "empty.nrrd", "cannot read",
+                       [](const auto& p) { return read_component_nrrd(p, 2, "a pair field"); });
 }
 
 TEST(NrrdErrors, GarbageFileNamesPath) {
   const auto dir = fresh_temp_dir();
   write_file(dir / "garbage.nrrd", std::string("\x89PNG\r\n\x1a\n garbage \x01\x02\x03", 20));
-  expect_throws_naming(dir / "garbage.nrrd", "cannot read", [](const auto& p) { return read_material_nrrd(p); });
+  expect_throws_naming(dir / "garbage.nrrd", "cannot read",
+                       [](const auto& p) { return read_component_nrrd(p, 2, "a pair field"); });
   write_file(dir / "bad_header.nrrd", "NRRD0004\ntype: double\ndimension: banana\n\n");
   expect_throws_naming(dir / "bad_header.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
 }
@@ -233,24 +184,6 @@ TEST(NrrdErrors, WrongSizesUnknownEncodingAndTypeNamePath) {
   expect_throws_naming(dir / "encoding.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
   write_file(dir / "type.nrrd", "NRRD0004\ntype: quaternion\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n.");
   expect_throws_naming(dir / "type.nrrd", "cannot read", [](const auto& p) { return read_scalar_nrrd(p); });
-}
-
-TEST(NrrdErrors, UnwritablePathNamesPath) {
-  const auto dir = fresh_temp_dir();
-  const auto path = dir / "no" / "such" / "dir" / "m.nrrd";
-  try {
-    write_material_nrrd(random_material(1), path);
-    FAIL() << "no InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
-  }
-}
-
-TEST(NrrdErrors, MalformedLabelNames) {
-  const auto dir = fresh_temp_dir();
-  write_file(dir / "m.nrrd", "NRRD0004\ntype: double\ndimension: 4\nsizes: 5 1 1 1\n"
-                             "framesim_label_names:=[1,2\nencoding: ascii\n\n1 0.3 1000 1 0\n");
-  expect_throws_naming(dir / "m.nrrd", "framesim_label_names", [](const auto& p) { return read_material_nrrd(p); });
 }
 
 } // namespace

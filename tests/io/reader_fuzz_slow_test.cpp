@@ -1,4 +1,4 @@
-// Random-mutation fuzzing of the file readers users feed their own data to (the Geometry issue): mesh files
+// Random-mutation fuzzing of the file readers users feed their own data to: mesh files
 // (OBJ, binary STL, PLY), NRRD and MetaImage volumes. Every mutant of a valid file (bytes flipped, replaced by
 // delimiters or digits, truncated, a chunk duplicated) must either read or fail with an InputError; a crash, a
 // hang, another exception or a non-finite vertex is a failure. Slow-labelled: ~3,000 reads.

@@ -1,5 +1,5 @@
-// The kinematic maps against the DESIGN.md §3 formulas and their constant Jacobian blocks against finite
-// differences in q, for both frame types, random q and random partition-of-unity weights and derivatives.
+// The kinematic maps against the formulas of docs/derivations/kinematics.md and their constant Jacobian blocks against
+// finite differences in q, for both frame types, random q and random partition-of-unity weights and derivatives.
 #include <gtest/gtest.h>
 
 #include <random>

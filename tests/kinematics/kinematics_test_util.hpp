@@ -1,7 +1,7 @@
 #pragma once
 /// Shared fixtures for the kinematics tests: random partition-of-unity influences, analytic Gaussian-Shepard
-/// weights with exact derivatives, frame DOFs of a global polynomial field, and the DESIGN.md §3 formulas
-/// written out directly (an independent reference for LinearMap).
+/// weights with exact derivatives, frame DOFs of a global polynomial field, and the formulas of
+/// docs/derivations/kinematics.md written out directly (an independent reference for LinearMap).
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
@@ -81,8 +81,8 @@ inline std::vector<kinematics::PointInfluences> random_points(std::mt19937_64& r
 
 /// Normalised Gaussian (Shepard-like) weights w_i = g_i / Σ_j g_j, g_i = exp(−|p − c_i|² / (2σ²)), with exact
 /// gradients and Hessians by the quotient rule: a smooth partition of unity to check ∇F against FD in p.
-inline std::vector<shape_functions::Influence> gaussian_shepard(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& c,
-                                                      double sigma) {
+inline std::vector<shape_functions::Influence> gaussian_shepard(const Eigen::Vector3d& p,
+                                                                const std::vector<Eigen::Vector3d>& c, double sigma) {
   const double s2 = sigma * sigma;
   double S = 0.0;
   Eigen::Vector3d dS = Eigen::Vector3d::Zero();
@@ -150,8 +150,8 @@ inline Eigen::VectorXd field_dofs(kinematics::FrameType type, const std::vector<
   return q;
 }
 
-/// DESIGN.md §3 written out per frame (no shared code with LinearMap): x, F and ∂F/∂p_k at one point, with
-/// the frame's map y_i(p) = t_i + Q_i m(p − c_i) and its spatial Jacobian Q_i ∂m/∂p.
+/// docs/derivations/kinematics.md written out per frame (no shared code with LinearMap): x, F and ∂F/∂p_k at one point,
+/// with the frame's map y_i(p) = t_i + Q_i m(p − c_i) and its spatial Jacobian Q_i ∂m/∂p.
 struct ReferenceKinematics {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   Eigen::Matrix3d F = Eigen::Matrix3d::Zero();

@@ -118,7 +118,7 @@ TEST(QuadraticPatch, GlobalQuadraticFieldIsReproducedExactly) {
   }
 }
 
-// The reason quadratic frames exist (DESIGN.md "Locking"): affine frames cannot represent a bending field,
+// The reason quadratic frames exist (docs/design/004-locking-study.md): affine frames cannot represent a bending field,
 // so with non-trivial weights they miss it, while quadratic frames reproduce it.
 TEST(QuadraticPatch, PureBendingIsExactForQuadraticFramesOnly) {
   std::mt19937_64 rng(29);

@@ -1,5 +1,6 @@
 // Region fits reproduce weights that are affine over a region exactly, and never average across materials:
-// the "1D test that catches the wrong way" (DESIGN.md §3, a fit must not straddle a material interface).
+// the "1D test that catches the wrong way" (docs/derivations/quadrature.md: a fit must not straddle a material
+// interface).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,7 +60,7 @@ Bar bar(distance::Metric metric, bool piecewise) {
       NX, 2, 2, H, [piecewise](int i) { return piecewise ? segment_E(i) : 1e6; },
       [piecewise](int i) { return piecewise ? segment_label(i) : 0; });
   const std::vector<placement::Frame> frames = {testing::column_frame(b.material, 0),
-                                               testing::column_frame(b.material, NX - 1)};
+                                                testing::column_frame(b.material, NX - 1)};
   shape_functions::ShapeFunctionOptions o;
   o.metric = metric;
   o.hessians = true;
@@ -181,8 +182,8 @@ TEST(RegionFit, QuadraticWeightsGiveExactValueGradientAndHessian) {
   grid.dims = {5, 6, 7};
   grid.spacing = {0.01, 0.02, 0.015};
   grid.origin = {0.1, -0.2, 0.3};
-  auto sf =
-      shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
+  auto sf = shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false,
+                                                      {grid.origin, grid.upper()});
   const Eigen::Vector3d c = 0.5 * (grid.origin + grid.upper());
   const Eigen::Vector3d g(2.0, -1.0, 0.5);
   Eigen::Matrix3d Hq;
@@ -253,8 +254,8 @@ TEST(RegionFit, PlateTakesTheStoredGradientAcrossItsThickness) {
   geometry::VoxelGrid grid;
   grid.dims = {4, 4, 1};
   grid.spacing = Eigen::Vector3d::Constant(0.01);
-  auto sf =
-      shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false, {grid.origin, grid.upper()});
+  auto sf = shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false,
+                                                      {grid.origin, grid.upper()});
   std::vector<std::int64_t> voxels;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {

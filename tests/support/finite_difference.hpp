@@ -1,5 +1,5 @@
 #pragma once
-/// The one finite-difference harness (STYLE.md "Tests"): central differences of a vector function.
+/// The one finite-difference harness (docs/conventions.md, "Tests"): central differences of a vector function.
 #include <functional>
 
 #include <Eigen/Core>

@@ -5,7 +5,7 @@
 
 namespace framesim::constitutive {
 
-/// Which hyperelastic energy density ψ(F) a material uses (DESIGN.md §3 "Constitutive laws").
+/// Which hyperelastic energy density ψ(F) a material uses (docs/design/003-constitutive-parameters.md).
 enum class LawKind {
   LINEAR,              ///< small-strain Hooke, ε = sym(F) − I; "linear"
   COROTATIONAL,        ///< Hooke in the rotated frame, R from the rotation-variant SVD; "corotational"

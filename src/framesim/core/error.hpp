@@ -1,7 +1,7 @@
 #pragma once
 /// Error types and always-on checks shared by every stage.
 ///
-/// Three kinds of failure (STYLE.md "Errors"): programmer errors trip FRAMESIM_CHECK, bad user input
+/// Three kinds of failure (docs/conventions.md, "Errors"): programmer errors trip FRAMESIM_CHECK, bad user input
 /// throws InputError with a message naming the file, JSON pointer or value, and numerical trouble is
 /// returned in a report by the solver that met it.
 #include <stdexcept>

@@ -2,8 +2,8 @@
 /// The one convention for flattening 3×3 matrices, shared by kinematics, constitutive laws and energies.
 ///
 /// vec(M) is ROW-MAJOR: [M00, M01, M02, M10, M11, M12, M20, M21, M22]. An affine frame's DOFs are
-/// q_i = [t (3), vec(A) (9)], so the point Jacobian block is w·[I₃ | I₃ ⊗ (p − c)ᵀ] (DESIGN.md §3), the 9×12
-/// deformation-gradient block acts on the same ordering, and ∂P/∂F is the 9×9 matrix ∂vec(P)/∂vec(F).
+/// q_i = [t (3), vec(A) (9)], so the point Jacobian block is w·[I₃ | I₃ ⊗ (p − c)ᵀ] (docs/derivations/kinematics.md),
+/// the 9×12 deformation-gradient block acts on the same ordering, and ∂P/∂F is the 9×9 matrix ∂vec(P)/∂vec(F).
 #include <Eigen/Core>
 
 namespace framesim {

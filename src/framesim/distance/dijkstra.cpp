@@ -1,4 +1,4 @@
-/// Propagator::march_dijkstra: the 26-neighbour Dijkstra propagation (DESIGN.md §3 "Compliance distance").
+/// Propagator::march_dijkstra: the 26-neighbour Dijkstra propagation (docs/derivations/compliance-distance.md).
 #include <algorithm>
 #include <array>
 

@@ -1,4 +1,5 @@
-/// Propagator::march_fast_marching: 6-neighbour first-order fast marching for |∇d| = s (DESIGN.md §3).
+/// Propagator::march_fast_marching: 6-neighbour first-order fast marching for |∇d| = s
+/// (docs/derivations/compliance-distance.md).
 #include <algorithm>
 #include <array>
 

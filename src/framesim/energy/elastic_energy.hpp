@@ -34,7 +34,7 @@ struct ElasticEnergyOptions {
   /// With moment_integration: selective reduced integration of the shear strains. Each cubature point's F keeps
   /// its diagonal and skew parts, its symmetric off-diagonal (shear) part is the sample centre's one-point F:
   /// F_j' = F_j + S(F_s − F_j), S(X) = offdiag(sym X). Normal strains (bending) are integrated by the cubature,
-  /// shear by one point per sample, against the spurious shear of blended affine frames (DESIGN.md §3
+  /// shear by one point per sample, against the spurious shear of blended affine frames (docs/derivations/quadrature.md
   /// "Locking"; measured to over-soften at 20 frames, docs/design/004-locking-study.md). Exact split for the
   /// linear law (ψ = ψ_normal + ψ_shear); for nonlinear laws a small-strain device (rigid motions still give zero
   /// energy, since then F_j = F_s). No effect without moment_integration.
@@ -52,7 +52,7 @@ struct ElasticEnergyOptions {
   double rigid_stiffening = 1e6;
 };
 
-/// E(q) = Σ_s Σ_{j in s} V_j ψ_j(F_j(q)) (DESIGN.md §3 "Energy terms"; Faure et al. 2011 eq. 6).
+/// E(q) = Σ_s Σ_{j in s} V_j ψ_j(F_j(q)) (Faure et al. 2011 eq. 6).
 ///
 /// Integration points j: one per sample (p_s, V_s; the default), or with options.moment_integration the
 /// quadrature::moment_cubature points of each sample (≤ 6, Σ V_j = V_s, same frames as the sample).

@@ -10,7 +10,7 @@
 
 namespace framesim::energy {
 
-/// One additive term E(q) of the total energy (DESIGN.md §3 "Energy terms"). Units: joules for E, the DOF units
+/// One additive term E(q) of the total energy (docs/derivations/time-stepping.md). Units: joules for E, the DOF units
 /// of kinematics::FrameType (metres for translations, dimensionless for A) for q.
 ///
 /// Contract: gradient() is ∂E/∂q (dof_count() entries); hessian() is ∂²E/∂q², dof_count() × dof_count(),

@@ -1,6 +1,6 @@
 #pragma once
 /// The frame-pair Hessian blocks of one integration point, J_aᵀ C J_b, formed from the Kronecker structure of the
-/// deformation-gradient Jacobians instead of dense 9 × 3R products (the Performance issue).
+/// deformation-gradient Jacobians instead of dense 9 × 3R products (docs/design/009-fixed-pattern-assembly.md).
 ///
 /// For frame type with R = 1 + M coefficients per output (kinematics/jacobian_blocks.hpp), ∂F(r, c)/∂q_a is
 /// G_a(0, c) at DOF r and G_a(1 + j, c) at DOF 3 + M r + j: the Jacobian block is I₃ ⊗ G_aᵀ up to the DOF order.

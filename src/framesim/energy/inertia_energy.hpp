@@ -10,7 +10,7 @@
 
 namespace framesim::energy {
 
-/// E(q) = ½ h⁻² (q − q̃)ᵀ M (q − q̃) (DESIGN.md §3; implicit Euler as a minimisation, PolyFEM's
+/// E(q) = ½ h⁻² (q − q̃)ᵀ M (q − q̃) (docs/derivations/time-stepping.md; implicit Euler as a minimisation, PolyFEM's
 /// ImplicitEuler): minimising it plus the potentials gives M (q − q̃)/h² = f(q), with q̃ = q_n + h v_n set by the
 /// integrator before each step. `mass`: mass_matrix(), symmetric PSD; `time_step`: h > 0, seconds.
 /// Gradient M (q − q̃)/h², Hessian M/h² (constant).

@@ -13,7 +13,7 @@ enum class MassLumping {
   BLOCK, ///< block-diagonal: M_ii = Σ_p m_p w_i(p) J̄_i(p)ᵀ J̄_i(p), J̄_i = J_i / w_i = [I₃ | I₃ ⊗ u_iᵀ]
 };
 
-/// Mass matrix of point masses moved by `map` (DESIGN.md §3: M_ij = Σ_voxels ρ V J_i(p)ᵀ J_j(p), J_i = ∂x(p)/∂q_i
+/// Mass matrix of point masses moved by `map` (M_ij = Σ_voxels ρ V J_i(p)ᵀ J_j(p), J_i = ∂x(p)/∂q_i
 /// = point_block). `masses`: map.point_count() masses m_p, kilograms (typically MassPoints::masses).
 /// Returns dof_count() × dof_count(), symmetric PSD, kilograms (times m² for the A DOFs); pattern: one block per
 /// frame pair sharing a point (CONSISTENT) or the diagonal blocks (BLOCK).

@@ -18,9 +18,9 @@ namespace framesim::energy {
 std::vector<std::uint8_t> fixed_frame_mask(kinematics::FrameType type, std::int32_t frame_count,
                                            std::span<const std::int32_t> fixed_frames);
 
-/// The objective restricted to the free DOFs (DESIGN.md §3 "fixed frames eliminated"): E_r(q_r) = E(P q_r + q_fixed),
-/// where the full DOFs take `full_values` at fixed entries and q_r at free ones (in increasing DOF order). Its
-/// gradient and Hessian are the free rows (and columns) of the full ones; the Hessian pattern stays fixed.
+/// The objective restricted to the free DOFs (fixed DOFs eliminated; docs/derivations/time-stepping.md): E_r(q_r) = E(P
+/// q_r + q_fixed), where the full DOFs take `full_values` at fixed entries and q_r at free ones (in increasing DOF
+/// order). Its gradient and Hessian are the free rows (and columns) of the full ones; the Hessian pattern stays fixed.
 /// hessian_into() has the full objective add its values straight into the free-DOF pattern (a scatter map from the
 /// full pattern, rebuilt when the full pattern's version changes): no full matrix is formed. `full` must outlive
 /// this object.

@@ -1,6 +1,6 @@
 #pragma once
 /// Topology and integral quantities of a triangle mesh: edge manifoldness, welding of duplicated vertices,
-/// enclosed volume, area and vertex normals (the Geometry issue; used by image/mesh_voxelizer.hpp to choose
+/// enclosed volume, area and vertex normals (used by geometry/mesh_voxelizer.hpp to choose
 /// between ray parity and the generalised winding number).
 #include <cstdint>
 #include <vector>

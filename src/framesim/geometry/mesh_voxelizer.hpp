@@ -1,5 +1,5 @@
 #pragma once
-/// Voxelisation of a triangle surface mesh: which voxel centres lie inside it (the Geometry issue; the same
+/// Voxelisation of a triangle surface mesh: which voxel centres lie inside it (the same
 /// centre rule as the analytic shapes of material/rasterize_shapes.hpp).
 #include <cstdint>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// A triangle surface mesh as a plain value: what mesh readers produce, voxelisation consumes and embedded output
-/// meshes carry (the Geometry issue).
+/// meshes carry (docs/design/008-geometry-input.md).
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -7,11 +7,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 #include <teem/air.h>
 #include <teem/biff.h>
 #include <teem/nrrd.h>
@@ -21,12 +21,8 @@
 namespace framesim::io {
 namespace {
 
-constexpr const char* KEY_FORMAT = "framesim_format";
 constexpr const char* KEY_ORIGIN = "framesim_origin";
 constexpr const char* KEY_SPACING = "framesim_spacing";
-constexpr const char* KEY_LABEL_NAMES = "framesim_label_names";
-constexpr const char* MATERIAL_FORMAT = "material-image 1";
-constexpr unsigned MATERIAL_COMPONENTS = 5;
 
 /// Owns a Nrrd whose data teem allocated (nrrdNuke frees both).
 struct NrrdNuke {
@@ -301,87 +297,57 @@ std::vector<double> values_from(const Nrrd& nrrd, const GridGeometry& g, unsigne
   return out;
 }
 
-std::vector<std::string> parse_label_names(const std::string& text, const std::filesystem::path& path) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_array())
-    fail(path, fmt::format("key {} must be a JSON array of strings, got: {}", KEY_LABEL_NAMES, text));
-  std::vector<std::string> names;
-  for (const auto& item : j) {
-    if (!item.is_string())
-      fail(path, fmt::format("key {} must be a JSON array of strings, got: {}", KEY_LABEL_NAMES, text));
-    names.push_back(item.get<std::string>());
+/// All key/value pairs of the file except framesim's exact geometry keys, in file order.
+std::vector<std::pair<std::string, std::string>> keys_of(const Nrrd& nrrd) {
+  std::vector<std::pair<std::string, std::string>> keys;
+  if (nrrd.kvpArr == nullptr)
+    return keys;
+  for (unsigned i = 0; i < nrrd.kvpArr->len; ++i) {
+    const char* key = nrrd.kvp[2 * i];
+    if (key == nullptr || std::string(key) == KEY_ORIGIN || std::string(key) == KEY_SPACING)
+      continue;
+    keys.emplace_back(key, nrrd.kvp[2 * i + 1] != nullptr ? nrrd.kvp[2 * i + 1] : "");
   }
-  return names;
+  return keys;
 }
 
 } // namespace
 
-void write_material_nrrd(const material::MaterialImage& image, const std::filesystem::path& path) {
-  const auto n = static_cast<std::size_t>(image.grid.voxel_count());
-  check_grid(image.grid, image.youngs_modulus.size());
-  FRAMESIM_CHECK(image.poisson_ratio.size() == n && image.density.size() == n && image.inside.size() == n &&
-                     image.label.size() == n,
-                 "material arrays must have {} entries", n);
-  std::vector<double> data(n * MATERIAL_COMPONENTS);
-  for (std::size_t v = 0; v < n; ++v) {
-    double* d = &data[v * MATERIAL_COMPONENTS];
-    d[0] = image.youngs_modulus[v];
-    d[1] = image.poisson_ratio[v];
-    d[2] = image.density[v];
-    d[3] = image.inside[v] != 0 ? 1.0 : 0.0;
-    d[4] = image.label[v];
-  }
-  const std::vector<std::size_t> sizes = {MATERIAL_COMPONENTS, static_cast<std::size_t>(image.grid.dims.x()),
+std::optional<std::string> ComponentImage::key(const std::string& key) const {
+  for (const auto& [k, v] : keys)
+    if (k == key)
+      return v;
+  return std::nullopt;
+}
+
+void write_component_nrrd(const ComponentImage& image, const std::string& component_names,
+                          const std::filesystem::path& path) {
+  FRAMESIM_CHECK(image.components > 0, "a component image needs at least one component");
+  FRAMESIM_CHECK(image.values.size() % image.components == 0, "{} values for {} components per voxel",
+                 image.values.size(), image.components);
+  check_grid(image.grid, image.values.size() / image.components);
+  std::vector<double> data = image.values; // teem wants a mutable pointer
+  const std::vector<std::size_t> sizes = {image.components, static_cast<std::size_t>(image.grid.dims.x()),
                                           static_cast<std::size_t>(image.grid.dims.y()),
                                           static_cast<std::size_t>(image.grid.dims.z())};
-  auto nrrd = wrap(data.data(), nrrdTypeDouble, sizes, image.grid, "E,nu,rho,inside,label", path);
-  add_key(*nrrd, path, KEY_FORMAT, MATERIAL_FORMAT);
-  add_key(*nrrd, path, KEY_LABEL_NAMES, nlohmann::json(image.label_names).dump(-1, ' ', true));
+  auto nrrd = wrap(data.data(), nrrdTypeDouble, sizes, image.grid, component_names.c_str(), path);
+  for (const auto& [key, value] : image.keys)
+    add_key(*nrrd, path, key.c_str(), value);
   save(*nrrd, path);
 }
 
-material::MaterialImage read_material_nrrd(const std::filesystem::path& path) {
+ComponentImage read_component_nrrd(const std::filesystem::path& path, unsigned components, const std::string& what) {
   const auto nrrd = load(path);
-  if (nrrd->dim != 4 || nrrd->axis[0].size != MATERIAL_COMPONENTS)
-    fail(path, fmt::format("a material image has 4 axes, the first of size {} (E, nu, rho, inside, label); this file "
-                           "has {} axes{}",
-                           MATERIAL_COMPONENTS, nrrd->dim,
+  if (nrrd->dim != 4 || nrrd->axis[0].size != components)
+    fail(path, fmt::format("{} has 4 axes, the first of size {}; this file has {} axes{}", what, components, nrrd->dim,
                            nrrd->dim > 0 ? fmt::format(", the first of size {}", nrrd->axis[0].size) : ""));
-  if (const auto format = key_value(*nrrd, KEY_FORMAT); format && *format != MATERIAL_FORMAT)
-    fail(path, fmt::format("unsupported {} \"{}\" (expected \"{}\")", KEY_FORMAT, *format, MATERIAL_FORMAT));
+  ComponentImage out;
   const GridGeometry g = grid_from(*nrrd, 1, path);
-  const std::vector<double> values = values_from(*nrrd, g, MATERIAL_COMPONENTS);
-
-  material::MaterialImage m = material::MaterialImage::empty(g.grid);
-  const auto n = static_cast<std::size_t>(g.grid.voxel_count());
-  for (std::size_t v = 0; v < n; ++v) {
-    const double* d = &values[v * MATERIAL_COMPONENTS];
-    const auto where = [&] {
-      const Eigen::Vector3i ijk = g.grid.coords(static_cast<std::int64_t>(v));
-      return fmt::format("voxel ({}, {}, {})", ijk.x(), ijk.y(), ijk.z());
-    };
-    if (d[3] != 0.0 && d[3] != 1.0)
-      fail(path, fmt::format("{}: inside must be 0 or 1, got {}", where(), d[3]));
-    if (!(d[4] == std::floor(d[4]) && d[4] >= std::numeric_limits<std::int32_t>::min() &&
-          d[4] <= std::numeric_limits<std::int32_t>::max()))
-      fail(path, fmt::format("{}: label must be an int32, got {}", where(), d[4]));
-    if (d[3] == 1.0) {
-      if (!(std::isfinite(d[0]) && d[0] > 0.0))
-        fail(path, fmt::format("{}: Young's modulus must be finite and > 0 inside, got {} Pa", where(), d[0]));
-      if (!(d[1] >= 0.0 && d[1] < 0.5))
-        fail(path, fmt::format("{}: Poisson ratio must be in [0, 0.5) inside, got {}", where(), d[1]));
-      if (!(std::isfinite(d[2]) && d[2] > 0.0))
-        fail(path, fmt::format("{}: density must be finite and > 0 inside, got {} kg/m^3", where(), d[2]));
-    }
-    m.youngs_modulus[v] = d[0];
-    m.poisson_ratio[v] = d[1];
-    m.density[v] = d[2];
-    m.inside[v] = d[3] == 1.0 ? 1 : 0;
-    m.label[v] = static_cast<std::int32_t>(d[4]);
-  }
-  if (const auto names = key_value(*nrrd, KEY_LABEL_NAMES))
-    m.label_names = parse_label_names(*names, path);
-  return m;
+  out.grid = g.grid;
+  out.components = components;
+  out.values = values_from(*nrrd, g, components);
+  out.keys = keys_of(*nrrd);
+  return out;
 }
 
 void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const double> values,

@@ -1,5 +1,5 @@
 #pragma once
-/// The kind of control frame, a run-time parameter of the kinematics (DESIGN.md §3 "Locking").
+/// The kind of control frame, a run-time parameter of the kinematics (docs/design/004-locking-study.md).
 #include <string>
 #include <string_view>
 

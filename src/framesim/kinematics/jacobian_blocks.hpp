@@ -5,7 +5,7 @@
 /// With q_i = [t (3), vec(Q) (3M), row-major], row r of D_i = [t_i | Q_i] sits at DOFs {r} ∪ {3 + M r + j}.
 /// Any output Y = D_i C (C a (1+M)×K coefficient matrix) therefore has ∂Y(r, col)/∂q_i[r] = C(0, col) and
 /// ∂Y(r, col)/∂q_i[3 + M r + j] = C(1 + j, col), zero elsewhere: the blocks are I₃ ⊗ Cᵀ up to the DOF order.
-/// Affine: ∂x/∂q_i = [w I₃ | I₃ ⊗ (w u)ᵀ] (DESIGN.md §3).
+/// Affine: ∂x/∂q_i = [w I₃ | I₃ ⊗ (w u)ᵀ] (docs/derivations/kinematics.md).
 #include <Eigen/Core>
 
 namespace framesim::kinematics {

@@ -28,7 +28,7 @@ using DeformationGradientDerivativeBlock = Eigen::Matrix<double, 27, Eigen::Dyna
 
 using SparseRowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-/// Frames → points map for AFFINE and QUADRATIC frames (DESIGN.md §3; Faure et al. 2011 eqs. 1–3):
+/// Frames → points map for AFFINE and QUADRATIC frames (docs/derivations/kinematics.md; Faure et al. 2011 eqs. 1–3):
 ///
 ///     x(p)    = Σ_i w_i [t_i + Q_i m(p − c_i)]
 ///     F(p)    = Σ_i [(t_i + Q_i m) ∇w_iᵀ + w_i Q_i ∂m/∂p]

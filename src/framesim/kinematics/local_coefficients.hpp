@@ -13,7 +13,7 @@ namespace framesim::kinematics {
 ///     ∂F/∂p_k   = Σ_i D_i H_i,k        H   = [∂G/∂p_0 | ∂G/∂p_1 | ∂G/∂p_2],       (1+M)×9, [1/m², 1/m]
 ///
 /// where D_i = [t_i | Q_i] is the frame's 3×(1+M) matrix (FrameType). With m = u (affine) these expand to
-/// DESIGN.md §3: F = Σ (t + A u) ∇wᵀ + w A and ∂F/∂p_k = Σ (t + A u) ∂_k∇wᵀ + A e_k ∇wᵀ + ∂_k w A.
+/// docs/derivations/kinematics.md: F = Σ (t + A u) ∇wᵀ + w A and ∂F/∂p_k = Σ (t + A u) ∂_k∇wᵀ + A e_k ∇wᵀ + ∂_k w A.
 /// Storing these instead of the dense 3×12 / 9×12 / 27×12 blocks is 11 times smaller; the blocks are
 /// Kronecker expansions of them (jacobian_blocks.hpp).
 template <int M>
@@ -27,7 +27,8 @@ struct LocalCoefficients {
 /// Row 0 of G is ∇wᵀ; rows 1.. are m ∇wᵀ + w ∂m/∂u. Block k of H (columns 3k..3k+2) is ∂G/∂p_k:
 /// row 0 ∂_k∇wᵀ; rows 1.. ∂_k m ∇wᵀ + m ∂_k∇wᵀ + ∂_k w ∂m/∂u + w ∂_k(∂m/∂u). ∇²w must be symmetric.
 template <class Basis>
-LocalCoefficients<Basis::MONOMIALS> local_coefficients(const shape_functions::Influence& influence, const Eigen::Vector3d& u) {
+LocalCoefficients<Basis::MONOMIALS> local_coefficients(const shape_functions::Influence& influence,
+                                                       const Eigen::Vector3d& u) {
   constexpr int M = Basis::MONOMIALS;
   const double w = influence.weight;
   const Eigen::RowVector3d dw = influence.gradient.transpose();

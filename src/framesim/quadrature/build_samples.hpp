@@ -1,5 +1,5 @@
 #pragma once
-/// The integration-point stage: shape functions + material image → samples (DESIGN.md §3 "Integration points").
+/// The integration-point stage: shape functions + material image → samples (docs/derivations/quadrature.md).
 #include "framesim/material/material_image.hpp"
 #include "framesim/quadrature/sample_options.hpp"
 #include "framesim/quadrature/samples.hpp"

@@ -18,7 +18,7 @@ struct CubaturePoint {
   std::vector<shape_functions::Influence> influences;
 };
 
-/// The cubature of a sample from its exact volume moments (DESIGN.md §3 "Integration points";
+/// The cubature of a sample from its exact volume moments (docs/derivations/quadrature.md;
 /// docs/derivations/quadrature.md "Cubature").
 ///
 /// With c = first/V (the centroid offset from p_s; zero for samples built by build_samples) and the central second

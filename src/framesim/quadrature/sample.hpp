@@ -10,7 +10,8 @@
 
 namespace framesim::quadrature {
 
-/// An integration sample s standing for a set of voxels (Faure et al. 2011, §5 "elastons"; DESIGN.md §3).
+/// An integration sample s standing for a set of voxels (Faure et al. 2011, §5 "elastons";
+/// docs/derivations/quadrature.md).
 ///
 /// The energy stage integrates a density f over the sample as ∫f dV ≈ V f(p_s) + ∇f·first + ½ ∇²f : second,
 /// with the moments about p_s. Material: every sample lies inside one material label (asserted); within a label

@@ -1,5 +1,5 @@
 #pragma once
-/// How the integration samples are formed from the voxels (DESIGN.md §3 "Integration points").
+/// How the integration samples are formed from the voxels (docs/derivations/quadrature.md).
 #include <string_view>
 
 namespace framesim::quadrature {

@@ -10,7 +10,7 @@
 
 namespace framesim::shape_functions {
 
-/// Shape functions of `frames` on the inside voxels of `material` (DESIGN.md §3 "Voronoi shape functions").
+/// Shape functions of `frames` on the inside voxels of `material` (docs/derivations/shape-functions.md).
 ///
 /// VORONOI: material-aware distance-ratio weights in options.metric (voronoi_weights()), derivatives by
 /// fit_weight_derivatives(). SHEPARD / HAT: analytic kernels of the Euclidean distance to each frame's source
