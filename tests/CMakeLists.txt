@@ -45,3 +45,8 @@ framesim_add_test_executable(framesim_tests unit ${FRAMESIM_TEST_SOURCES})
 if(FRAMESIM_SLOW_TEST_SOURCES)
   framesim_add_test_executable(framesim_slow_tests slow ${FRAMESIM_SLOW_TEST_SOURCES})
 endif()
+
+# The layout of docs/architecture.md: includes point up the layer table, files under 600 lines, no references to
+# documents outside the repository, comments that speak of the code.
+add_test(NAME Layout.Check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layout ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layout.Check PROPERTIES LABELS unit)

@@ -14,17 +14,10 @@
 namespace framesim::material {
 namespace {
 
-using framesim::testing::anisotropic_grid;
-using framesim::testing::expect_bytes_equal;
-using framesim::testing::expect_grid_bit_equal;
-using framesim::testing::expect_throws_naming;
-using framesim::testing::fresh_temp_dir;
-using framesim::testing::write_file;
-
 MaterialImage random_material(unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  auto m = MaterialImage::empty(anisotropic_grid());
+  auto m = MaterialImage::empty(testing::anisotropic_grid());
   for (std::size_t v = 0; v < m.inside.size(); ++v) {
     if (unit(rng) < 0.3)
       continue; // outside
@@ -41,30 +34,30 @@ MaterialImage random_material(unsigned seed) {
 TEST(NrrdMaterial, RoundTripIsBitExact) {
   const unsigned seed = 20240611;
   SCOPED_TRACE("seed " + std::to_string(seed));
-  const auto dir = fresh_temp_dir();
+  const auto dir = testing::fresh_temp_dir();
   const auto original = random_material(seed);
   write_material_nrrd(original, dir / "material.nrrd");
   const auto back = read_material_nrrd(dir / "material.nrrd");
-  expect_grid_bit_equal(original.grid, back.grid);
-  expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
-  expect_bytes_equal(original.poisson_ratio, back.poisson_ratio, "nu");
-  expect_bytes_equal(original.density, back.density, "rho");
-  expect_bytes_equal(original.inside, back.inside, "inside");
-  expect_bytes_equal(original.label, back.label, "label");
+  testing::expect_grid_bit_equal(original.grid, back.grid);
+  testing::expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
+  testing::expect_bytes_equal(original.poisson_ratio, back.poisson_ratio, "nu");
+  testing::expect_bytes_equal(original.density, back.density, "rho");
+  testing::expect_bytes_equal(original.inside, back.inside, "inside");
+  testing::expect_bytes_equal(original.label, back.label, "label");
   EXPECT_EQ(original.label_names, back.label_names);
 }
 
 TEST(NrrdMaterial, DetachedHeaderRoundTrip) {
-  const auto dir = fresh_temp_dir();
+  const auto dir = testing::fresh_temp_dir();
   const auto original = random_material(7);
   write_material_nrrd(original, dir / "material.nhdr");
   const auto back = read_material_nrrd(dir / "material.nhdr");
-  expect_grid_bit_equal(original.grid, back.grid);
-  expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
+  testing::expect_grid_bit_equal(original.grid, back.grid);
+  testing::expect_bytes_equal(original.youngs_modulus, back.youngs_modulus, "E");
 }
 
 TEST(NrrdMaterial, SpaceOriginIsFirstVoxelCentre) {
-  const auto dir = fresh_temp_dir();
+  const auto dir = testing::fresh_temp_dir();
   write_material_nrrd(random_material(1), dir / "m.nrrd");
   // Read as a plain header: the first 4 KiB hold it (the data follows a blank line).
   std::ifstream in(dir / "m.nrrd", std::ios::binary);
@@ -77,14 +70,14 @@ TEST(NrrdMaterial, SpaceOriginIsFirstVoxelCentre) {
 }
 
 TEST(NrrdMaterial, ScalarFileIsNotAMaterialImage) {
-  const auto dir = fresh_temp_dir();
-  const auto grid = anisotropic_grid();
+  const auto dir = testing::fresh_temp_dir();
+  const auto grid = testing::anisotropic_grid();
   io::write_scalar_nrrd(grid, std::vector<double>(static_cast<std::size_t>(grid.voxel_count()), 1.0), dir / "s.nrrd");
-  expect_throws_naming(dir / "s.nrrd", "4 axes", [](const auto& p) { return read_material_nrrd(p); });
+  testing::expect_throws_naming(dir / "s.nrrd", "4 axes", [](const auto& p) { return read_material_nrrd(p); });
 }
 
 TEST(NrrdMaterial, InvalidValuesAreRejected) {
-  const auto dir = fresh_temp_dir();
+  const auto dir = testing::fresh_temp_dir();
   auto m = random_material(3);
   for (std::size_t v = 0; v < m.inside.size(); ++v)
     if (m.inside[v] != 0) {
@@ -92,11 +85,12 @@ TEST(NrrdMaterial, InvalidValuesAreRejected) {
       break;
     }
   write_material_nrrd(m, dir / "bad.nrrd");
-  expect_throws_naming(dir / "bad.nrrd", "Young's modulus", [](const auto& p) { return read_material_nrrd(p); });
+  testing::expect_throws_naming(dir / "bad.nrrd", "Young's modulus",
+                                [](const auto& p) { return read_material_nrrd(p); });
 }
 
 TEST(NrrdMaterial, UnwritablePathNamesPath) {
-  const auto dir = fresh_temp_dir();
+  const auto dir = testing::fresh_temp_dir();
   const auto path = dir / "no" / "such" / "dir" / "m.nrrd";
   try {
     write_material_nrrd(random_material(1), path);
@@ -107,10 +101,11 @@ TEST(NrrdMaterial, UnwritablePathNamesPath) {
 }
 
 TEST(NrrdMaterial, MalformedLabelNames) {
-  const auto dir = fresh_temp_dir();
-  write_file(dir / "m.nrrd", "NRRD0004\ntype: double\ndimension: 4\nsizes: 5 1 1 1\n"
-                             "framesim_label_names:=[1,2\nencoding: ascii\n\n1 0.3 1000 1 0\n");
-  expect_throws_naming(dir / "m.nrrd", "framesim_label_names", [](const auto& p) { return read_material_nrrd(p); });
+  const auto dir = testing::fresh_temp_dir();
+  testing::write_file(dir / "m.nrrd", "NRRD0004\ntype: double\ndimension: 4\nsizes: 5 1 1 1\n"
+                                      "framesim_label_names:=[1,2\nencoding: ascii\n\n1 0.3 1000 1 0\n");
+  testing::expect_throws_naming(dir / "m.nrrd", "framesim_label_names",
+                                [](const auto& p) { return read_material_nrrd(p); });
 }
 
 } // namespace

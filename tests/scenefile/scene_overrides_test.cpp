@@ -112,6 +112,12 @@ TEST(SceneOverrides, Errors) {
              "/loads/0/type is a string (\"gravity\"), so it has no member 'x'");
 }
 
+TEST(SceneOverrides, PointersInErrorsEscapeTildeAndSlash) {
+  // RFC 6901: '~' is written ~0 and '/' ~1 inside a reference token.
+  const json doc = json::parse(R"({"a/b": {"c~d": 5}})");
+  EXPECT_HAS(override_error(doc, "a/b.c~d.e=1"), "/a~1b/c~0d is a number (5), so it has no member 'e'");
+}
+
 TEST(SceneOverrides, LoadSceneAppliesThemInOrderBeforeParsing) {
   const auto dir = framesim::testing::fresh_temp_dir();
   json j = minimal_scene();

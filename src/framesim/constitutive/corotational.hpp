@@ -24,7 +24,7 @@ struct Corotational {
   /// The exact ∂vec(P)/∂vec(F) (9×9, row-major vec), pascals, including the rotation derivative:
   /// 2μ I + λ vec(R) vec(R)ᵀ + (λ tr(S − I) − 2μ) ∂vec(R)/∂vec(F) (rotation_derivative()). Indefinite under
   /// compression; `project_psd` clamps its negative eigenvalues, in closed form (only the three twist modes can be
-  /// negative; Smith et al. 2019), equal to project_psd() up to round-off.
+  /// negative; Smith et al. 2019), equal to core::project_psd() up to round-off.
   static Matrix9d first_piola_derivative(const Eigen::Matrix3d& F, const LameParameters& lame,
                                          bool project_psd = false);
 

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "framesim/constitutive/determinant_derivatives.hpp"
-#include "framesim/constitutive/project_psd.hpp"
+#include "framesim/core/project_psd.hpp"
 
 namespace framesim::constitutive {
 
@@ -88,7 +88,7 @@ Matrix9d tangent_of(const Eigen::Matrix3d& F, const Kinematics& k, const Invaria
   H.noalias() += d.d1J * (g1 * gJ.transpose() + gJ * g1.transpose());
   H.noalias() += d.d2J * (g2 * gJ.transpose() + gJ * g2.transpose());
   H.noalias() += d.dJJ * gJ * gJ.transpose();
-  return project ? constitutive::project_psd(H) : H;
+  return project ? core::project_psd<9>(H) : H;
 }
 
 } // namespace

@@ -1,6 +1,6 @@
 #include "framesim/constitutive/st_venant_kirchhoff.hpp"
 
-#include "framesim/constitutive/project_psd.hpp"
+#include "framesim/core/project_psd.hpp"
 
 namespace framesim::constitutive {
 
@@ -29,7 +29,7 @@ Matrix9d tangent_of(const Eigen::Matrix3d& F, const Eigen::Matrix3d& S, const La
             h += lame.mu * B(i, k);
           H(3 * i + j, 3 * k + l) += h;
         }
-  return project ? constitutive::project_psd(H) : H;
+  return project ? core::project_psd<9>(H) : H;
 }
 
 } // namespace

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "framesim/constitutive/determinant_derivatives.hpp"
-#include "framesim/constitutive/project_psd.hpp"
+#include "framesim/core/project_psd.hpp"
 
 namespace framesim::constitutive {
 
@@ -29,7 +29,7 @@ Matrix9d tangent_of(const Eigen::Matrix3d& F, double I_C, double J, const Eigen:
   H.diagonal().array() += p.mu * (1.0 - inv);
   H.noalias() += (2.0 * p.mu * inv * inv) * f * f.transpose();
   H.noalias() += p.lambda * g * g.transpose();
-  return project ? constitutive::project_psd(H) : H;
+  return project ? core::project_psd<9>(H) : H;
 }
 
 } // namespace

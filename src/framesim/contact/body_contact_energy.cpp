@@ -18,8 +18,8 @@
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/edge_edge_distance.hpp"
 #include "framesim/contact/point_triangle_distance.hpp"
-#include "framesim/contact/project_psd_block.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/core/project_psd.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
 namespace framesim::contact {
@@ -31,8 +31,6 @@ using Vector12 = Eigen::Matrix<double, 12, 1>;
 using Positions = std::vector<std::vector<Eigen::Vector3d>>;
 
 using detail::GRAIN;
-using detail::triangle_grids;
-using detail::visit_candidates;
 
 /// The corners of [x_p, x_a, x_b, x_c] the distance of `region` depends on (the others' rows of its derivatives are
 /// zero): all four on the face, the point and two vertices on an edge, the point and one vertex at a vertex.
@@ -66,7 +64,7 @@ Corners region_corners(PointTriangleRegion region) {
 /// K = Q (Qᵀ K Q) Qᵀ and its projection is Q (Qᵀ K Q)₊ Qᵀ, an eigenproblem of 3(C − 1): 3×3 at a vertex (closed
 /// form), 6×6 on an edge, 9×9 on the face instead of 6, 9 and 12.
 template <int C>
-void project_corners(Matrix12& K, const Corners& c) {
+void project_psd_on_corners(Matrix12& K, const Corners& c) {
   constexpr int N = 3 * C;
   constexpr int R = 3 * (C - 1);
   Eigen::Matrix<double, N, N> sub;
@@ -81,7 +79,7 @@ void project_corners(Matrix12& K, const Corners& c) {
       Q.template block<3, 3>(3 * i, 3 * (j - 1)) = Eigen::Matrix3d::Identity() * (i < j ? scale : -j * scale);
   }
   const Eigen::Matrix<double, R, R> reduced = Q.transpose() * sub * Q;
-  sub = Q * project_psd_block<R>(reduced) * Q.transpose();
+  sub = Q * core::project_psd<R>(reduced) * Q.transpose();
   for (int a = 0; a < C; ++a)
     for (int b = 0; b < C; ++b)
       K.block<3, 3>(3 * c.index[static_cast<std::size_t>(a)], 3 * c.index[static_cast<std::size_t>(b)]) =
@@ -226,139 +224,6 @@ std::array<const Eigen::Vector3d*, 4> BodyContactEnergy::vertices(const Position
           &x[tb][static_cast<std::size_t>(triangle[1])], &x[tb][static_cast<std::size_t>(triangle[2])]};
 }
 
-double BodyContactEnergy::displacement_since_reference(const Positions& x) const {
-  double moved = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t p = 0; p < x[i].size(); ++p)
-      moved = std::max(moved, (x[i][p] - m_neighbourhood.reference[i][p]).squaredNorm());
-  return std::sqrt(moved);
-}
-
-std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::close_pairs(const Positions& x, double range) const {
-  const double dhat = m_parameters.dhat;
-  if (!(range <= dhat))
-    return broad_phase_pairs(x, range);
-  const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
-  const bool rebuilt = update_neighbourhood(x);
-  std::vector<Candidate> pairs = m_neighbourhood.candidates;
-  if (!rebuilt)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const auto v = vertices(x, pairs[k]);
-        pairs[k].distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3], &pairs[k].region);
-      }
-    });
-  std::erase_if(pairs, [&](const Candidate& c) { return !(c.distance < range); });
-  return pairs;
-}
-
-bool BodyContactEnergy::update_neighbourhood(const Positions& x) const {
-  const double dhat = m_parameters.dhat;
-  Neighbourhood& near = m_neighbourhood;
-  const double moved = near.valid ? displacement_since_reference(x) : 0.0;
-  if (near.valid && moved < near.margin)
-    return false;
-  // The margin follows the motion that outdated the list (the first list gets d̂), within [d̂, 10 d̂]: a wider
-  // list lasts longer but holds more pairs to filter.
-  near.margin = std::clamp(moved, dhat, 10.0 * dhat);
-  near.reference = x;
-  near.candidates = broad_phase_pairs(x, dhat + 2.0 * near.margin);
-  near.edge_candidates = broad_phase_edge_pairs(x, dhat + 2.0 * near.margin);
-  near.valid = true;
-  return true;
-}
-
-std::vector<BodyContactEnergy::EdgeCandidate> BodyContactEnergy::close_edge_pairs(const Positions& x,
-                                                                                  double range) const {
-  if (!(range <= m_parameters.dhat))
-    return broad_phase_edge_pairs(x, range);
-  const std::lock_guard<std::mutex> lock(m_neighbourhood_mutex);
-  const bool rebuilt = update_neighbourhood(x);
-  std::vector<EdgeCandidate> pairs = m_neighbourhood.edge_candidates;
-  if (!rebuilt)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), GRAIN), [&](const auto& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const auto v = edge_vertices(x, pairs[k]);
-        pairs[k].distance = edge_edge_distance_value(*v[0], *v[1], *v[2], *v[3]);
-      }
-    });
-  std::erase_if(pairs, [&](const EdgeCandidate& c) { return !(c.distance < range); });
-  return pairs;
-}
-
-std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::broad_phase_pairs(const Positions& x, double range) const {
-  const std::vector<BoxHashGrid> grids = triangle_grids(m_surfaces, m_ordered_pairs, x, nullptr, range);
-  tbb::enumerable_thread_specific<std::vector<Candidate>> found;
-  const auto point_box = [&](int body, std::size_t p) {
-    const Eigen::Vector3d& y = x[static_cast<std::size_t>(body)][p];
-    return Eigen::AlignedBox3d(y, y);
-  };
-  visit_candidates(m_surfaces, m_ordered_pairs, grids, point_box,
-                   [&](std::int32_t point_body, std::int32_t point, std::int32_t triangle_body, std::int32_t triangle) {
-                     Candidate c{point_body, point, triangle_body, triangle, 0.0};
-                     const auto v = vertices(x, c);
-                     c.distance = point_triangle_distance_value(*v[0], *v[1], *v[2], *v[3], &c.region);
-                     if (c.distance < range)
-                       found.local().push_back(c);
-                   });
-  std::vector<Candidate> pairs;
-  for (const std::vector<Candidate>& local : found)
-    pairs.insert(pairs.end(), local.begin(), local.end());
-  std::sort(pairs.begin(), pairs.end(), [](const Candidate& a, const Candidate& b) {
-    return std::tie(a.point_body, a.point, a.triangle_body, a.triangle) <
-           std::tie(b.point_body, b.point, b.triangle_body, b.triangle);
-  });
-  return pairs;
-}
-
-std::vector<BodyContactEnergy::Candidate> BodyContactEnergy::merged(std::vector<Candidate> pairs) const {
-  // The closest feature as (kind, index, index): 0 a vertex, 1 an edge (sorted vertices), 2 the triangle's face.
-  const auto feature = [&](const Candidate& c) {
-    const auto& t =
-        m_surfaces[static_cast<std::size_t>(c.triangle_body)].triangles[static_cast<std::size_t>(c.triangle)];
-    const auto edge = [](std::int32_t u, std::int32_t v) { return std::make_tuple(1, std::min(u, v), std::max(u, v)); };
-    switch (c.region) {
-    case PointTriangleRegion::VERTEX_A:
-      return std::make_tuple(0, t[0], 0);
-    case PointTriangleRegion::VERTEX_B:
-      return std::make_tuple(0, t[1], 0);
-    case PointTriangleRegion::VERTEX_C:
-      return std::make_tuple(0, t[2], 0);
-    case PointTriangleRegion::EDGE_AB:
-      return edge(t[0], t[1]);
-    case PointTriangleRegion::EDGE_BC:
-      return edge(t[1], t[2]);
-    case PointTriangleRegion::EDGE_CA:
-      return edge(t[2], t[0]);
-    case PointTriangleRegion::FACE:
-    default:
-      return std::make_tuple(2, c.triangle, 0);
-    }
-  };
-  std::vector<Candidate> out;
-  out.reserve(pairs.size());
-  std::vector<std::pair<std::tuple<int, std::int32_t, std::int32_t>, std::size_t>> run;
-  for (std::size_t begin = 0; begin < pairs.size();) {
-    std::size_t end = begin + 1;
-    while (end < pairs.size() && pairs[end].point_body == pairs[begin].point_body &&
-           pairs[end].point == pairs[begin].point && pairs[end].triangle_body == pairs[begin].triangle_body)
-      ++end;
-    run.clear();
-    for (std::size_t k = begin; k < end; ++k)
-      run.emplace_back(feature(pairs[k]), k);
-    std::sort(run.begin(), run.end()); // by feature, then by triangle (pairs are sorted by triangle)
-    for (std::size_t r = 0; r < run.size(); ++r) {
-      if (r > 0 && run[r].first == run[r - 1].first && pairs[run[r].second].distance > 0.0) {
-        ++out.back().multiplicity;
-        continue;
-      }
-      out.push_back(pairs[run[r].second]);
-    }
-    begin = end;
-  }
-  return out;
-}
-
 double BodyContactEnergy::value(const Eigen::VectorXd& q) const {
   if (!q.allFinite())
     return std::numeric_limits<double>::quiet_NaN(); // as the other terms: the solver reports it
@@ -501,11 +366,11 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
       if (!project)
         continue;
       if (corners[k].count == 2)
-        project_corners<2>(K[k], corners[k]);
+        project_psd_on_corners<2>(K[k], corners[k]);
       else if (corners[k].count == 3)
-        project_corners<3>(K[k], corners[k]);
+        project_psd_on_corners<3>(K[k], corners[k]);
       else
-        project_corners<4>(K[k], corners[k]);
+        project_psd_on_corners<4>(K[k], corners[k]);
     }
   });
   std::vector<Matrix12> KE(edges.size(), Matrix12::Zero());
@@ -516,7 +381,7 @@ bool BodyContactEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) c
       const Matrix12 exact = edge_terms(x, edges[k], 2).hessian;
       KE[k] = 0.5 * (exact + exact.transpose());
       if (project)
-        project_corners<4>(KE[k], Corners{{0, 1, 2, 3}, 4});
+        project_psd_on_corners<4>(KE[k], Corners{{0, 1, 2, 3}, 4});
     }
   });
   // Serial: the point–point 3×3 blocks of every pair (between the corners its region involves) into K J rows, then

@@ -12,8 +12,8 @@
 #include "framesim/contact/barrier.hpp"
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/friction_smoothing.hpp"
-#include "framesim/contact/project_psd_block.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/core/project_psd.hpp"
 #include "framesim/energy/hessian_from_values.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
@@ -101,7 +101,7 @@ double ObstacleContactEnergy::point_terms(std::size_t p, const Eigen::Vector3d& 
         *force_gradient += weight * b1 * d.gradient;
       if (K != nullptr) {
         const double b2 = barrier_second_derivative(d.value, dhat);
-        *K += project_psd_block<3>(weight * (b2 * d.gradient * d.gradient.transpose() + b1 * d.hessian));
+        *K += core::project_psd<3>(weight * (b2 * d.gradient * d.gradient.transpose() + b1 * d.hessian));
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "framesim/core/error.hpp"
+#include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator_state.hpp"
 
 namespace framesim::distance {
@@ -63,6 +64,23 @@ void Propagator::lower(std::int64_t v, double d, std::int32_t l) {
   m_distance[i] = d;
   m_label[i] = l;
   m_queue.push(d, v);
+}
+
+DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
+                        Method method, double max_distance) {
+  Propagator propagator(grid, slowness, method);
+  propagator.run(seeds, max_distance);
+  return {propagator.distances(), propagator.labels()};
+}
+
+DistanceField compliance_distance(const material::MaterialImage& material, std::span<const Seed> seeds, Method method) {
+  const Slowness s = slowness(material, Metric::COMPLIANCE);
+  return propagate(material.grid, s.values, seeds, method);
+}
+
+DistanceField geodesic_distance(const material::MaterialImage& material, std::span<const Seed> seeds, Method method) {
+  const Slowness s = slowness(material, Metric::EUCLIDEAN);
+  return propagate(material.grid, s.values, seeds, method);
 }
 
 } // namespace framesim::distance

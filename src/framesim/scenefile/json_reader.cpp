@@ -14,18 +14,9 @@ namespace framesim::scenefile {
 
 namespace {
 
-/// RFC 6901 escaping of one reference token.
-std::string escape_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~')
-      out += "~0";
-    else if (c == '/')
-      out += "~1";
-    else
-      out += c;
-  }
-  return out;
+/// "/" followed by `key` as one RFC 6901 reference token ('~' and '/' escaped by nlohmann's json_pointer).
+std::string member_pointer(std::string_view key) {
+  return (nlohmann::json::json_pointer() / std::string(key)).to_string();
 }
 
 std::string article_type(const nlohmann::json& j) {
@@ -93,12 +84,10 @@ private:
       ++m_levels.back().index;
   }
   std::string pointer() const {
-    std::string out;
-    for (const auto& level : m_levels) {
-      out.push_back('/');
-      out.append(level.array ? std::to_string(level.index) : escape_token(level.key));
-    }
-    return out;
+    nlohmann::json::json_pointer out;
+    for (const auto& level : m_levels)
+      out = level.array ? out / level.index : out / level.key;
+    return out.to_string();
   }
 
   const std::string* m_file;
@@ -147,8 +136,8 @@ void JsonNode::allow_keys(std::initializer_list<std::string_view> allowed) const
     std::string list;
     for (const auto& n : names)
       list += (list.empty() ? "" : ", ") + n;
-    throw InputError(fmt::format("{}: unknown key {}/{}{} (allowed keys: {})", *m_file, m_pointer,
-                                 escape_token(item.key()), did_you_mean(item.key(), names), list));
+    throw InputError(fmt::format("{}: unknown key {}{}{} (allowed keys: {})", *m_file, m_pointer,
+                                 member_pointer(item.key()), did_you_mean(item.key(), names), list));
   }
 }
 
@@ -169,7 +158,7 @@ std::optional<JsonNode> JsonNode::find(std::string_view key) const {
   const auto it = m_value->find(std::string(key));
   if (it == m_value->end())
     return std::nullopt;
-  return JsonNode(&*it, m_pointer + "/" + escape_token(key), m_file);
+  return JsonNode(&*it, m_pointer + member_pointer(key), m_file);
 }
 
 std::vector<JsonNode> JsonNode::elements() const {

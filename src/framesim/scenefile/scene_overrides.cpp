@@ -25,13 +25,10 @@ std::string type_name(const nlohmann::json& j) {
 
 /// The JSON pointer of the first `count` components, for messages ("/" for none).
 std::string pointer_of(const std::vector<std::string_view>& components, std::size_t count) {
-  std::string out;
-  for (std::size_t i = 0; i < count; ++i) {
-    out += '/';
-    for (const char c : components[i])
-      out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-  }
-  return out.empty() ? "/" : out;
+  nlohmann::json::json_pointer pointer; // escapes '~' and '/' as RFC 6901 asks
+  for (std::size_t i = 0; i < count; ++i)
+    pointer /= std::string(components[i]);
+  return count == 0 ? "/" : pointer.to_string();
 }
 
 } // namespace
