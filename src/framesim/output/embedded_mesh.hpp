@@ -1,5 +1,5 @@
 #pragma once
-/// A surface mesh carried by the frames (the Geometry issue's embedded output meshes): influences evaluated once
+/// A surface mesh carried by the model (an embedded output mesh, e.g. a skin at full resolution): influences evaluated once
 /// at its rest vertices, deformed positions and normals per state.
 #include <cstdint>
 #include <string>
