@@ -241,7 +241,8 @@ TEST(SceneEnumNames, RoundTrip) {
     ASSERT_TRUE(distance::parse_method(distance::to_string(m), parsed));
     EXPECT_EQ(parsed, m);
   }
-  for (auto k : {shape_functions::ShapeFunctionKind::VORONOI, shape_functions::ShapeFunctionKind::SHEPARD, shape_functions::ShapeFunctionKind::HAT}) {
+  for (auto k : {shape_functions::ShapeFunctionKind::VORONOI, shape_functions::ShapeFunctionKind::SHEPARD,
+                 shape_functions::ShapeFunctionKind::HAT, shape_functions::ShapeFunctionKind::HARMONIC}) {
     shape_functions::ShapeFunctionKind parsed{};
     ASSERT_TRUE(shape_functions::parse_shape_function_kind(shape_functions::to_string(k), parsed));
     EXPECT_EQ(parsed, k);
@@ -251,5 +252,5 @@ TEST(SceneEnumNames, RoundTrip) {
   distance::Method method{};
   EXPECT_FALSE(distance::parse_method("bfs", method));
   shape_functions::ShapeFunctionKind kind{};
-  EXPECT_FALSE(shape_functions::parse_shape_function_kind("harmonic", kind));
+  EXPECT_FALSE(shape_functions::parse_shape_function_kind("biharmonic", kind));
 }

@@ -115,7 +115,8 @@ void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
     node->fail("no frames: \"count\" is 0 and there are no \"user\" frames; a model needs at least one frame");
 }
 
-shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const placement::PlacementOptions& placement) {
+shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
+                                                           const placement::PlacementOptions& placement) {
   shape_functions::ShapeFunctionOptions options;
   options.metric = placement.metric;
   options.distance_method = placement.distance_method;
@@ -124,7 +125,7 @@ shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
   node->allow_keys(
       {"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians", "region_transition"});
   if (const auto type = node->find("type"))
-    shape_functions::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat"}), options.kind);
+    shape_functions::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat", "harmonic"}), options.kind);
   if (const auto influences = node->find("influences"))
     options.influences = static_cast<int>(influences->integer_in(1, 16));
   if (const auto metric = node->find("metric"))

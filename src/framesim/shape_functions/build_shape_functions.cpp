@@ -8,6 +8,8 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/distance/metric.hpp"
+#include "framesim/shape_functions/harmonic_region_transition.hpp"
+#include "framesim/shape_functions/harmonic_weights.hpp"
 #include "framesim/shape_functions/kernel_weights.hpp"
 #include "framesim/shape_functions/region_transition.hpp"
 #include "framesim/shape_functions/rigid_regions.hpp"
@@ -38,6 +40,14 @@ Eigen::AlignedBox3d seed_box(const geometry::VoxelGrid& grid, const placement::F
   for (std::int64_t v : frame.seed_voxels)
     box.extend(grid.centre(v));
   return box;
+}
+
+std::vector<distance::Seed> all_seeds(std::span<const placement::Frame> frames) {
+  std::vector<distance::Seed> seeds;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    for (std::int64_t v : frames[i].seed_voxels)
+      seeds.push_back({v, 0.0, static_cast<std::int32_t>(i)});
+  return seeds;
 }
 
 void kernel_shape_functions(const material::MaterialImage& material, ShapeFunctions& sf) {
@@ -86,8 +96,8 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     rigid_owners = rigid_region_owners(material.grid, frames);
     make_regions_rigid(rigid_owners, slowness.values);
   }
-  // Only the Voronoi weights treat regions as rigid bodies (interpolating, w = 1 there, ∇w = 0 by the fit).
-  if (options.kind == ShapeFunctionKind::VORONOI &&
+  // Only the voxel-sampled weights treat regions as rigid bodies (interpolating, w = 1 there, ∇w = 0 by the fit).
+  if (voxel_sampled(options.kind) &&
       std::any_of(rigid_owners.begin(), rigid_owners.end(), [](std::int32_t o) { return o >= 0; }))
     sf.rigid_owner = rigid_owners;
   distance::DistanceField cells;
@@ -103,11 +113,24 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     fit_weight_derivatives(material, sf, rigid_owners);
     fit.advance();
     fit.finish();
+  } else if (options.kind == ShapeFunctionKind::HARMONIC) {
+    bool transition = false;
+    if (!sf.rigid_owner.empty() && options.region_transition > 0.0) {
+      const double delta = options.region_transition * material.grid.spacing.minCoeff();
+      transition =
+          harmonic_region_transition_weights(material, frames, rigid_owners, delta, options.distance_method, sf);
+      if (transition)
+        logger().info("shape functions: region frames reach {:.4g} m beyond their regions", delta);
+    }
+    if (!transition)
+      harmonic_weights(material, frames, sf.rigid_owner, sf);
+    cells = distance::propagate(material.grid, slowness.values, all_seeds(frames), options.distance_method);
+    Progress fit("weight derivative fit", 1);
+    fit_weight_derivatives(material, sf, rigid_owners);
+    fit.advance();
+    fit.finish();
   } else {
-    std::vector<distance::Seed> seeds;
-    for (std::size_t i = 0; i < frames.size(); ++i)
-      for (std::int64_t v : frames[i].seed_voxels)
-        seeds.push_back({v, 0.0, static_cast<std::int32_t>(i)});
+    const std::vector<distance::Seed> seeds = all_seeds(frames);
     cells = distance::propagate(material.grid, slowness.values, seeds, options.distance_method);
     if (options.kind == ShapeFunctionKind::HAT) {
       sf.hat_radius = options.hat_radius;

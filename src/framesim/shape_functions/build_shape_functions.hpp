@@ -13,12 +13,14 @@ namespace framesim::shape_functions {
 /// Shape functions of `frames` on the inside voxels of `material` (DESIGN.md §3 "Voronoi shape functions").
 ///
 /// VORONOI: material-aware distance-ratio weights in options.metric (voronoi_weights()), derivatives by
-/// fit_weight_derivatives(). SHEPARD / HAT: analytic kernels of the Euclidean distance to each frame's source
-/// region (kernel_influences()), derivatives exact. All kinds keep the options.influences largest weights.
-/// With options.rigid_regions (the default), the seed voxels of region-sourced frames are rigid: they get
-/// RIGID_SLOWNESS_FACTOR times the smallest slowness before any distance (so VORONOI weights are linear in the
-/// compliance measured from the region's faces), the fits skip them, and there w = 1, ∇w = 0 for their frame;
-/// ShapeFunctions::rigid_owner then records which voxel belongs to which region (VORONOI only).
+/// fit_weight_derivatives(). HARMONIC: ∇·(E∇w_i) = 0 with Dirichlet sources (harmonic_weights(), or
+/// harmonic_region_transition_weights() under the region transition), derivatives fitted likewise. SHEPARD / HAT:
+/// analytic kernels of the Euclidean distance to each frame's source region (kernel_influences()), derivatives exact.
+/// All kinds keep the options.influences largest weights. With options.rigid_regions (the default), the seed voxels of
+/// region-sourced frames are rigid: they get RIGID_SLOWNESS_FACTOR times the smallest slowness before any distance (so
+/// VORONOI weights are linear in the compliance measured from the region's faces), the fits skip them, and there w = 1,
+/// ∇w = 0 for their frame; ShapeFunctions::rigid_owner then records which voxel belongs to which region (VORONOI and
+/// HARMONIC).
 /// @param voronoi  if not null, receives the Voronoi cells of the frames in options.metric (label = frame index)
 /// Throws InputError for invalid options (influences < 1, non-positive Shepard power, negative hat radius) and
 /// when part of the object is reached by no frame.

@@ -36,7 +36,7 @@ PointShapeFunctions ShapeFunctionEvaluator::evaluate(const Eigen::Vector3d& poin
   out.nearest_inside_voxel = m_nearest_inside[static_cast<std::size_t>(grid.index(clamped))];
   const bool inside = in_grid && m_material.inside[static_cast<std::size_t>(grid.index(containing))];
 
-  if (m_sf.kind != ShapeFunctionKind::VORONOI) {
+  if (!voxel_sampled(m_sf.kind)) {
     out.influences = kernel_influences(m_sf, point);
     out.location = inside ? PointLocation::INSIDE : PointLocation::NEAR_SURFACE;
     return out;

@@ -7,10 +7,16 @@
 namespace framesim::shape_functions {
 
 enum class ShapeFunctionKind {
-  VORONOI, ///< distance-ratio Voronoi interpolation (Faure et al. 2011, §4.2); material-aware under COMPLIANCE
-  SHEPARD, ///< inverse Euclidean distance power, w_i ∝ 1/|x - c_i|^power
-  HAT,     ///< compact (1 - (d/R)²)³ on Euclidean distance
+  VORONOI,  ///< distance-ratio Voronoi interpolation (Faure et al. 2011, §4.2); material-aware under COMPLIANCE
+  SHEPARD,  ///< inverse Euclidean distance power, w_i ∝ 1/|x - c_i|^power
+  HAT,      ///< compact (1 - (d/R)²)³ on Euclidean distance
+  HARMONIC, ///< ∇·(E∇w_i) = 0 with w_i = 1 on frame i's sources, 0 on the others' (harmonic_weights.hpp)
 };
+
+/// Whether the weights are sampled per voxel (fitted derivatives, trilinear evaluation) rather than analytic kernels.
+inline bool voxel_sampled(ShapeFunctionKind kind) {
+  return kind == ShapeFunctionKind::VORONOI || kind == ShapeFunctionKind::HARMONIC;
+}
 
 struct ShapeFunctionOptions {
   ShapeFunctionKind kind = ShapeFunctionKind::VORONOI;
