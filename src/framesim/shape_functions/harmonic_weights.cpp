@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -202,9 +203,20 @@ HarmonicSystem::HarmonicSystem(const material::MaterialImage& material, std::spa
   triplets = {};
   solve::install_cholmod_block_cache();
   m_llt = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
-  m_llt->compute(A);
+  m_llt->analyzePattern(A);
+  const cholmod_common& common = m_llt->cholmod();
+  logger().debug("harmonic weights: {} unknowns, Cholesky factor of {:.4g} entries ({:.3g} GiB), {:.4g} Gflop", size,
+                 common.lnz, common.lnz * 8.0 / (1024.0 * 1024.0 * 1024.0), common.fl * 1e-9);
+  // Eigen's CHOLMOD wrapper uses 32-bit indices: a factor beyond 2³¹ entries (a 128³ grid: 2.1e9) cannot be built.
+  if (common.status == CHOLMOD_TOO_LARGE || common.lnz >= static_cast<double>(std::numeric_limits<int>::max()))
+    throw InputError(fmt::format("harmonic weights: the Cholesky factor of the {} unknowns would hold {:.3g} entries "
+                                 "({:.3g} GiB), beyond the direct solver's 32-bit indices; use a coarser "
+                                 "grid.voxel_size or \"shape_functions\": {{\"type\": \"voronoi\"}}",
+                                 size, common.lnz, common.lnz * 8.0 / (1024.0 * 1024.0 * 1024.0)));
+  m_llt->factorize(A);
   FRAMESIM_CHECK(m_llt->info() == Eigen::Success,
-                 "harmonic weights: the conductance matrix of {} unknowns is not positive definite", size);
+                 "harmonic weights: CHOLMOD failed on the conductance matrix of {} unknowns (status {})", size,
+                 m_llt->cholmod().status);
   m_factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   logger().debug("harmonic weights: {} unknowns factorised in {:.3f} s", size, m_factor_seconds);
 }
