@@ -60,7 +60,8 @@ TEST_P(ShapeFunctionInvariants, PartitionOfUnityPositivityAndInterpolation) {
   options.hessians = c.hessians;
   options.distance_method = c.method;
   distance::DistanceField cells;
-  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(scene.material, scene.frames, options, &cells);
+  const shape_functions::ShapeFunctions sf =
+      shape_functions::build_shape_functions(scene.material, scene.frames, options, &cells);
   const auto& m = scene.material;
   double max_gradient = 0.0;
   for (std::size_t g = 0; g < sf.gradients.size(); ++g)
@@ -105,7 +106,7 @@ TEST_P(ShapeFunctionInvariants, PartitionOfUnityPositivityAndInterpolation) {
   for (std::size_t i = 0; i < scene.frames.size(); ++i) {
     for (std::int64_t v : scene.frames[i].seed_voxels) {
       EXPECT_NEAR(sf.weight_of(v, static_cast<std::int32_t>(i)), 1.0, 1e-12) << "frame " << i;
-      if (c.regions && c.kind == shape_functions::ShapeFunctionKind::VORONOI) {
+      if (c.regions && shape_functions::voxel_sampled(c.kind)) {
         ASSERT_EQ(sf.count(v), 1) << "frame " << i;
         EXPECT_EQ(sf.gradients[sf.slot(v, 0)], Eigen::Vector3d::Zero()) << "frame " << i;
       }
@@ -124,11 +125,17 @@ const InvariantCase CASES[] = {
     {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, false},
     {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::EUCLIDEAN, 3, true},
     {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 2, true},
-    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::FAST_MARCHING},
+    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true,
+     distance::Method::FAST_MARCHING},
     {shape_functions::ShapeFunctionKind::SHEPARD, distance::Metric::EUCLIDEAN, 4, true},
     {shape_functions::ShapeFunctionKind::HAT, distance::Metric::EUCLIDEAN, 4, true},
-    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::DIJKSTRA, true},
-    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::EUCLIDEAN, 3, false, distance::Method::FAST_MARCHING, true},
+    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::COMPLIANCE, 4, true, distance::Method::DIJKSTRA,
+     true},
+    {shape_functions::ShapeFunctionKind::VORONOI, distance::Metric::EUCLIDEAN, 3, false,
+     distance::Method::FAST_MARCHING, true},
+    {shape_functions::ShapeFunctionKind::HARMONIC, distance::Metric::COMPLIANCE, 4, true},
+    {shape_functions::ShapeFunctionKind::HARMONIC, distance::Metric::COMPLIANCE, 3, true, distance::Method::DIJKSTRA,
+     true},
 };
 
 INSTANTIATE_TEST_SUITE_P(RandomScenes, ShapeFunctionInvariants,
@@ -139,7 +146,7 @@ TEST(VoronoiBorder, OwnWeightIsAboutHalfOnTheCellBorderAndOneAtTheFrame) {
   auto m = testing::bar(
       30, 8, 6, 0.01, [](int) { return 1e5; }, [](int) { return 0; });
   const std::vector<placement::Frame> frames{testing::voxel_frame(m, m.grid.index({5, 4, 3})),
-                                            testing::voxel_frame(m, m.grid.index({24, 4, 3}))};
+                                             testing::voxel_frame(m, m.grid.index({24, 4, 3}))};
   distance::DistanceField cells;
   const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {}, &cells);
   double worst = 0.0;
