@@ -77,8 +77,8 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
     const double stiffening = sample.rigid_frame >= 0 && E_s > 0.0
                                   ? std::max(E_s, options.rigid_stiffening * std::min(E_s, stiffest)) / E_s
                                   : 1.0;
-    const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape_functions::Influence>& influences, double E, double nu,
-                         double V) {
+    const auto add = [&](const Eigen::Vector3d& p, const std::vector<shape_functions::Influence>& influences, double E,
+                         double nu, double V) {
       points.push_back({p, influences});
       m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, stiffening * E, nu));
       m_volumes.push_back(V);
@@ -107,23 +107,45 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
   }
 
   // Every point of a sample has the sample's frames in the sample's order: the pattern and the block indices are
-  // per sample, shared by its points.
+  // per sample, shared by its points. A sample with the same frames, in the same order, as the last sample that got
+  // its own block indices shares them too (m_pair_offsets[s] points at that sample's): the FEM's n³ Gauss points of
+  // an element, whose k² indices per point were most of the FEM's memory (3.2 kB per Gauss point with 20 nodes).
+  const auto same_frames = [&](std::size_t s, std::size_t t) {
+    const std::size_t i = m_point_offsets[s];
+    const std::size_t j = m_point_offsets[t];
+    const int k = m_map.influence_count(i);
+    return k == m_map.influence_count(j) && std::equal(m_map.frames(i), m_map.frames(i) + k, m_map.frames(j));
+  };
+  std::vector<std::size_t> owners; // the samples that own their block indices
+  for (std::size_t s = 0; s < samples.size(); ++s)
+    if (m_point_offsets[s + 1] > m_point_offsets[s] && (owners.empty() || !same_frames(owners.back(), s)))
+      owners.push_back(s);
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-  for (std::size_t s = 0; s < samples.size(); ++s) {
+  for (const std::size_t s : owners) {
     const std::size_t j = m_point_offsets[s];
     for (int a = 0; a < m_map.influence_count(j); ++a)
       for (int b = a + 1; b < m_map.influence_count(j); ++b)
         pairs.emplace_back(m_map.frame(j, a), m_map.frame(j, b));
   }
   m_pattern = BlockPattern(m_map.frame_count(), kinematics::dof_count(type), pairs);
+  pairs = {};
+  m_pair_offsets.assign(samples.size() + 1, 0);
+  std::size_t owner = 0; // index into owners
   for (std::size_t s = 0; s < samples.size(); ++s) {
-    const std::size_t j = m_point_offsets[s];
-    const int k = m_map.influence_count(j);
-    for (int b = 0; b < k; ++b)
-      for (int a = 0; a < k; ++a)
-        m_pair_blocks.push_back(m_pattern.block(m_map.frame(j, a), m_map.frame(j, b)));
-    m_pair_offsets.push_back(m_pair_blocks.size());
+    if (owner < owners.size() && owners[owner] == s) {
+      m_pair_offsets[s] = m_pair_blocks.size();
+      const std::size_t j = m_point_offsets[s];
+      const int k = m_map.influence_count(j);
+      for (int b = 0; b < k; ++b)
+        for (int a = 0; a < k; ++a)
+          m_pair_blocks.push_back(m_pattern.block(m_map.frame(j, a), m_map.frame(j, b)));
+      ++owner;
+    } else {
+      // No points (no blocks), or the frames of the last owner before s.
+      m_pair_offsets[s] = owner > 0 ? m_pair_offsets[owners[owner - 1]] : 0;
+    }
   }
+  m_pair_offsets[samples.size()] = m_pair_blocks.size();
   for (std::size_t j = 0; j < m_map.point_count(); ++j)
     FRAMESIM_CHECK(m_map.influence_count(j) <= MAX_INFLUENCES, "integration point {} has {} influences (at most {})", j,
                    m_map.influence_count(j), MAX_INFLUENCES);
@@ -389,6 +411,16 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
   if (!m_reduced_shear)
     m_pattern.mirror_upper(total);
   ws.constant_blocks = m_constant_tangent;
+  if (m_constant_tangent) {
+    // The constant Hessian is kept in blocks[0] and never assembled again: the other chunks' arrays and the
+    // kernels' workspaces are not needed any more (each chunk array is as large as the Hessian's values).
+    for (std::size_t c = 1; c < ws.blocks.size(); ++c)
+      ws.blocks[c] = {}; // (the vector of arrays stays: `total` refers to its first element)
+    ws.kronecker = {};
+    ws.sample_blocks = {};
+    ws.local_pairs = {};
+    ws.dense_blocks = {};
+  }
   return total;
 }
 
