@@ -21,9 +21,9 @@
 #include "framesim/core/log.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/simulation/world.hpp"
-#include "framesim/scenefile/world_scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/simulation/world.hpp"
 
 namespace {
 

@@ -8,9 +8,9 @@
 #include <chrono>
 
 #include "framesim/core/log.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/placement/frame_placement.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
-#include "framesim/pipeline/precompute.hpp"
 
 namespace {
 

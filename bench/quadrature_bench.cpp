@@ -5,8 +5,8 @@
 #include <benchmark/benchmark.h>
 
 #include "framesim/core/log.hpp"
-#include "framesim/quadrature/build_samples.hpp"
 #include "framesim/placement/frame_placement.hpp"
+#include "framesim/quadrature/build_samples.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
 
 namespace {

@@ -68,11 +68,11 @@ Eigen::Vector3d vector3(const py::handle& value, const std::string& what, bool s
 
 /// framesim.scene_from_arrays (the Python layer turns `sections` into JSON text).
 std::shared_ptr<scenefile::Scene> scene_from_arrays(const py::handle& E, const py::handle& nu, const py::handle& rho,
-                                                const py::handle& inside, const py::handle& labels,
-                                                const std::vector<std::string>& label_names,
-                                                const py::handle& voxel_size, const py::handle& origin,
-                                                const std::string& sections, const std::string& file,
-                                                const std::filesystem::path& directory) {
+                                                    const py::handle& inside, const py::handle& labels,
+                                                    const std::vector<std::string>& label_names,
+                                                    const py::handle& voxel_size, const py::handle& origin,
+                                                    const std::string& sections, const std::string& file,
+                                                    const std::filesystem::path& directory) {
   const py::array e_array = py::array::ensure(E);
   if (!e_array || e_array.ndim() != 3)
     throw py::value_error(
@@ -185,7 +185,7 @@ void bind_scene(py::module_& m) {
       });
 
   py::class_<scenefile::Scene, std::shared_ptr<scenefile::Scene>>(m, "Scene",
-                                                          "A parsed, validated scene (docs/scene-format.md).")
+                                                                  "A parsed, validated scene (docs/scene-format.md).")
       .def_property_readonly("name", [](const scenefile::Scene& s) { return s.name; })
       .def_property_readonly("file", [](const scenefile::Scene& s) { return s.file.string(); })
       .def_property_readonly("directory", [](const scenefile::Scene& s) { return s.directory.string(); })
@@ -194,10 +194,12 @@ void bind_scene(py::module_& m) {
           "document", [](const scenefile::Scene& s) { return json_to_python(s.raw); },
           "The scene document as a dict (a copy; edit it and parse it again to change the scene).")
       .def_property_readonly(
-          "model", [](const scenefile::Scene& s) { return std::string(scenefile::model_kind_name(s.simulation.model.kind)); })
-      .def_property_readonly(
-          "frame_type",
-          [](const scenefile::Scene& s) { return std::string(kinematics::frame_type_name(s.simulation.model.frame_type)); })
+          "model",
+          [](const scenefile::Scene& s) { return std::string(scenefile::model_kind_name(s.simulation.model.kind)); })
+      .def_property_readonly("frame_type",
+                             [](const scenefile::Scene& s) {
+                               return std::string(kinematics::frame_type_name(s.simulation.model.frame_type));
+                             })
       .def_property_readonly("analysis",
                              [](const scenefile::Scene& s) {
                                const scenefile::AnalysisSpec& a = s.simulation.analysis;

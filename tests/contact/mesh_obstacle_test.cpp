@@ -99,7 +99,8 @@ double faceting_error(const geometry::TriangleMesh& mesh, double radius) {
 // ---------------------------------------------------------------------------------------------------------------
 
 TEST(MeshObstacle, GridCoversThePaddedBounds) {
-  const geometry::TriangleMesh mesh = geometry::box_surface(Eigen::Vector3d(-0.5, -0.2, 0), Eigen::Vector3d(0.5, 0.2, 1), 1);
+  const geometry::TriangleMesh mesh =
+      geometry::box_surface(Eigen::Vector3d(-0.5, -0.2, 0), Eigen::Vector3d(0.5, 0.2, 1), 1);
   const MeshObstacle obstacle(mesh, 0.1);
   EXPECT_EQ(obstacle.kind(), ObstacleKind::MESH);
   EXPECT_DOUBLE_EQ(obstacle.cell(), 0.1);
@@ -139,7 +140,8 @@ TEST(MeshObstacle, NodeValuesAreExactDistancesWithWindingNumberSigns) {
 TEST(MeshObstacle, OpenMeshSignFollowsTheWindingNumber) {
   // A box without its top: no carried signs, every node asks the winding number (w ≈ 5/6 at the centre, falling
   // to ½ across the opening).
-  geometry::TriangleMesh open = geometry::box_surface(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5), 2);
+  geometry::TriangleMesh open =
+      geometry::box_surface(Eigen::Vector3d::Constant(-0.5), Eigen::Vector3d::Constant(0.5), 2);
   open.triangles.resize(open.triangles.size() - open.triangles.size() / 6); // the +z face's triangles come last
   ASSERT_GT(geometry::winding_number(open, Eigen::Vector3d::Zero()), 0.7);
   const MeshObstacle obstacle(open, 0.1);

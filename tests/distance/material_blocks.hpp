@@ -7,7 +7,8 @@
 namespace framesim::testing {
 
 /// A grid of `dims` voxels of size `spacing` (metres) at the origin.
-inline geometry::VoxelGrid grid_of(const Eigen::Vector3i& dims, const Eigen::Vector3d& spacing = Eigen::Vector3d::Ones()) {
+inline geometry::VoxelGrid grid_of(const Eigen::Vector3i& dims,
+                                   const Eigen::Vector3d& spacing = Eigen::Vector3d::Ones()) {
   geometry::VoxelGrid grid;
   grid.dims = dims;
   grid.spacing = spacing;

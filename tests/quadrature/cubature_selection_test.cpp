@@ -45,7 +45,7 @@ TEST(CubatureSelection, RegionSamplesAlwaysTakeTheCubature) {
   const material::MaterialImage m = testing::bar(
       20, 3, 3, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
   const std::vector<placement::Frame> frames = {testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(2, 1, 1))),
-                                               testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(17, 1, 1)))};
+                                                testing::voxel_frame(m, m.grid.index(Eigen::Vector3i(17, 1, 1)))};
   const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions region;
   region.mode = quadrature::SampleMode::REGION;

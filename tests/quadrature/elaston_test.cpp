@@ -109,7 +109,7 @@ TEST(ElastonSplit, KinkedWeightsOnABarSplitIntoIntervals) {
   const auto m = testing::bar(
       40, 1, 1, 0.01, [](int) { return 1e6; }, [](int) { return 0; });
   const std::vector<placement::Frame> frames = {testing::column_frame(m, 0), testing::column_frame(m, 13),
-                                               testing::column_frame(m, 39)};
+                                                testing::column_frame(m, 39)};
   const auto sf = shape_functions::build_shape_functions(m, frames, {});
   quadrature::SampleOptions o;
   o.mode = SampleMode::ELASTON;

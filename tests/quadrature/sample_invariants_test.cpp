@@ -73,7 +73,7 @@ TEST(SampleInvariants, DisconnectedGroupsSplitIntoComponents) {
   grid.spacing = Eigen::Vector3d::Constant(0.01);
   auto m = material::MaterialImage::empty(grid);
   auto sf = shape_functions::allocate_shape_functions(grid, shape_functions::ShapeFunctionKind::VORONOI, 2, false,
-                                            {grid.centre(std::int64_t{0}), grid.centre(std::int64_t{9})});
+                                                      {grid.centre(std::int64_t{0}), grid.centre(std::int64_t{9})});
   for (std::int64_t v = 0; v < 10; ++v) {
     if (v >= 3 && v <= 5)
       continue;

@@ -74,7 +74,8 @@ TEST_P(SmoothedGradients, IntegrationConstraintAndPartitionOfUnity) {
   const testing::RandomScene scene = scene_with_region(static_cast<std::uint64_t>(seed));
   shape_functions::ShapeFunctionOptions shape_options;
   shape_options.hessians = true;
-  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
+  const shape_functions::ShapeFunctions sf =
+      shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
   ASSERT_FALSE(sf.rigid_owner.empty());
   quadrature::SampleOptions options;
   options.mode = c.mode;
@@ -120,8 +121,8 @@ TEST_P(SmoothedGradients, IntegrationConstraintAndPartitionOfUnity) {
     const Eigen::Vector3d lhs = volume_sum.count(i) ? volume_sum.at(i) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d rhs = boundary.count(i) ? boundary.at(i) : Eigen::Vector3d::Zero();
     // Telescoping is exact up to the round-off of summing terms of total size `scale` (m²).
-    EXPECT_LT((lhs - rhs).norm(), 1e-12 * scale) << "frame " << i << ": Σ V ∇̃w = " << lhs.transpose()
-                                                 << ", ∮ w n dA = " << rhs.transpose();
+    EXPECT_LT((lhs - rhs).norm(), 1e-12 * scale)
+        << "frame " << i << ": Σ V ∇̃w = " << lhs.transpose() << ", ∮ w n dA = " << rhs.transpose();
   }
 }
 
@@ -133,8 +134,12 @@ INSTANTIATE_TEST_SUITE_P(Sample, SmoothedGradients,
                                                               Case{quadrature::SampleMode::VOXEL, false},
                                                               Case{quadrature::SampleMode::REGION, false})));
 
-double bar_E(int i) { return i < 7 ? 1e5 : (i < 15 ? 3e6 : 2e4); }
-int bar_label(int i) { return i < 7 ? 0 : (i < 15 ? 1 : 2); }
+double bar_E(int i) {
+  return i < 7 ? 1e5 : (i < 15 ? 3e6 : 2e4);
+}
+int bar_label(int i) {
+  return i < 7 ? 0 : (i < 15 ? 1 : 2);
+}
 constexpr int BAR_NX = 24;
 constexpr double BAR_H = 0.01;
 
@@ -176,7 +181,8 @@ TEST(SmoothedGradients, FittedOptionKeepsTheFits) {
   const testing::RandomScene scene = scene_with_region(5);
   shape_functions::ShapeFunctionOptions shape_options;
   shape_options.hessians = true;
-  const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
+  const shape_functions::ShapeFunctions sf =
+      shape_functions::build_shape_functions(scene.material, scene.frames, shape_options);
   for (const auto mode : {quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION}) {
     quadrature::SampleOptions options;
     options.mode = mode;
@@ -202,8 +208,8 @@ TEST(SmoothedGradients, FittedOptionKeepsTheFits) {
 
 TEST(SmoothedGradients, NamesRoundTrip) {
   for (const auto g : {quadrature::GradientMode::FITTED, quadrature::GradientMode::SMOOTHED}) {
-    quadrature::GradientMode out = g == quadrature::GradientMode::FITTED ? quadrature::GradientMode::SMOOTHED
-                                                                         : quadrature::GradientMode::FITTED;
+    quadrature::GradientMode out =
+        g == quadrature::GradientMode::FITTED ? quadrature::GradientMode::SMOOTHED : quadrature::GradientMode::FITTED;
     EXPECT_TRUE(quadrature::parse_gradient_mode(to_string(g), out));
     EXPECT_EQ(out, g);
   }

@@ -6,8 +6,8 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/scenefile/scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/scene.hpp"
 
 namespace framesim::scenefile {
 namespace {

@@ -7,8 +7,8 @@
 #include "framesim/core/error.hpp"
 #include "framesim/io/metaimage.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/scenefile/scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/scene.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::scenefile {

@@ -80,7 +80,8 @@ TEST_P(KernelDerivatives, GradientAndHessianMatchFiniteDifferences) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, KernelDerivatives,
-                         ::testing::Values(shape_functions::ShapeFunctionKind::SHEPARD, shape_functions::ShapeFunctionKind::HAT));
+                         ::testing::Values(shape_functions::ShapeFunctionKind::SHEPARD,
+                                           shape_functions::ShapeFunctionKind::HAT));
 
 TEST(KernelWeights, FrameRegionTakesWeightOneAndFarPointsTakeNearestFrame) {
   const shape_functions::ShapeFunctions hat = kernel_setup(shape_functions::ShapeFunctionKind::HAT);
@@ -103,7 +104,9 @@ TEST(KernelWeights, RegionDistanceDerivatives) {
        {Eigen::Vector3d(0.3, 0.05, 0.1), Eigen::Vector3d(0.3, 0.4, -0.2), Eigen::Vector3d(0.0, 0.0, 0.3)}) {
     const auto r = shape_functions::region_distance(x, box);
     auto d = [&](const Eigen::VectorXd& y) { return shape_functions::region_distance(y, box).d; };
-    auto g = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd { return shape_functions::region_distance(y, box).gradient; };
+    auto g = [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+      return shape_functions::region_distance(y, box).gradient;
+    };
     EXPECT_LT(testing::relative_error(r.gradient, testing::finite_difference_gradient(d, x)), 1e-7);
     EXPECT_LT(testing::relative_error(r.hessian, testing::finite_difference_jacobian(g, x)), 1e-6);
   }

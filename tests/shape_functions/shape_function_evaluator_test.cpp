@@ -55,8 +55,8 @@ TEST(ShapeFunctionEvaluator, ContinuousAlongAPathThroughVoxels) {
   auto m = testing::bar(
       30, 6, 5, 0.01, [](int i) { return i < 15 ? 1e4 : 1e6; }, [](int i) { return i < 15 ? 0 : 1; });
   const std::vector<placement::Frame> frames{testing::voxel_frame(m, m.grid.index({2, 3, 2})),
-                                            testing::voxel_frame(m, m.grid.index({14, 1, 1})),
-                                            testing::voxel_frame(m, m.grid.index({27, 4, 3}))};
+                                             testing::voxel_frame(m, m.grid.index({14, 1, 1})),
+                                             testing::voxel_frame(m, m.grid.index({27, 4, 3}))};
   const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   const shape_functions::ShapeFunctionEvaluator evaluator(sf, m);
   const Eigen::Vector3d a(0.006, 0.013, 0.011), b(0.294, 0.047, 0.038);
@@ -84,7 +84,7 @@ TEST(ShapeFunctionEvaluator, OutsideBehaviour) {
     }
   }
   const std::vector<placement::Frame> frames{testing::voxel_frame(m, m.grid.index({0, 1, 1})),
-                                            testing::voxel_frame(m, m.grid.index({11, 2, 2}))};
+                                             testing::voxel_frame(m, m.grid.index({11, 2, 2}))};
   const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, {});
   const shape_functions::ShapeFunctionEvaluator evaluator(sf, m);
   // Just outside the object's surface (in an outside voxel, half a voxel from inside centres).

@@ -10,9 +10,9 @@
 
 #include "framesim/geometry/winding_number.hpp"
 #include "framesim/model/precomputation.hpp"
-#include "framesim/simulation/world.hpp"
-#include "framesim/scenefile/world_scene.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "framesim/scenefile/world_scene.hpp"
+#include "framesim/simulation/world.hpp"
 #include "scenefile/scene_test_util.hpp"
 #include "support/finite_difference.hpp"
 

@@ -10,11 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/error.hpp"
-#include "framesim/validation/model_comparison.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
-#include "framesim/pipeline/precompute.hpp"
+#include "framesim/validation/model_comparison.hpp"
 #include "scenefile/scene_test_util.hpp"
 
 namespace framesim {
@@ -73,7 +73,8 @@ TEST(ModelComparison, AModelAgainstItselfHasNoError) {
   ASSERT_EQ(same.probes.size(), 1U);
   EXPECT_EQ(same.probes[0].relative_error(), 0.0);
   // The cross-grid path evaluates the model at the voxel centres anew: equal up to round-off.
-  const validation::ModelComparison across = validation::compare_models_across_grids(*fem->simulation, *fem->simulation);
+  const validation::ModelComparison across =
+      validation::compare_models_across_grids(*fem->simulation, *fem->simulation);
   EXPECT_LT(across.l2_error, 1e-12);
   EXPECT_LT(across.max_error, 1e-12);
   EXPECT_EQ(across.voxel_error.size(), same.voxel_error.size());
@@ -108,15 +109,16 @@ TEST(ModelComparison, APointJustOutsideTheObjectTakesTheNearestMaterialsDisplace
   // displacement is that of the face, u(0.4) = T/E · 0.3, without the 0.025 m between the point and the face.
   const auto fem = solve(tension_scene(0.1), "tension.json");
   const std::vector<Eigen::Vector3d> points = {{0.425, 0.1, 0.1}, {0.25, 0.1, 0.1}};
-  const std::vector<Eigen::Vector3d> u =
-      validation::displacements_at(*fem->simulation, points, [](std::size_t i) { return "point " + std::to_string(i); });
+  const std::vector<Eigen::Vector3d> u = validation::displacements_at(
+      *fem->simulation, points, [](std::size_t i) { return "point " + std::to_string(i); });
   ASSERT_EQ(u.size(), 2U);
   EXPECT_NEAR(u[0].x(), TRACTION / E * (0.4 - CLAMP_FACE), 1e-12);
   EXPECT_NEAR(u[1].x(), TRACTION / E * (0.25 - CLAMP_FACE), 1e-12);
   EXPECT_LT(u[0].tail<2>().norm(), 1e-12);
   const std::vector<Eigen::Vector3d> far = {{0.25, 0.1, 0.1}, {0.6, 0.1, 0.1}};
   try {
-    (void)validation::displacements_at(*fem->simulation, far, [](std::size_t i) { return "point " + std::to_string(i); });
+    (void)validation::displacements_at(*fem->simulation, far,
+                                       [](std::size_t i) { return "point " + std::to_string(i); });
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_HAS(e.what(), "point 1");

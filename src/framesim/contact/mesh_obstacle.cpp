@@ -254,7 +254,8 @@ void validate_mesh(const geometry::TriangleMesh& mesh) {
 
 } // namespace
 
-MeshObstacle::MeshObstacle(const geometry::TriangleMesh& mesh, double cell, double padding) : m_mesh(mesh), m_cell(cell) {
+MeshObstacle::MeshObstacle(const geometry::TriangleMesh& mesh, double cell, double padding)
+    : m_mesh(mesh), m_cell(cell) {
   validate_mesh(mesh);
   if (!std::isfinite(cell) || !(cell > 0.0))
     throw InputError(fmt::format("mesh obstacle: cell size {} must be > 0 (and finite)", cell));

@@ -50,7 +50,7 @@ SignedDistance ball_distance(const Eigen::Vector3d& q, double radius, const Eige
 
 /// The mesh with every vertex mapped to rotation·v + translation (orientation is kept: det rotation = +1).
 geometry::TriangleMesh moved(geometry::TriangleMesh mesh, const Eigen::Matrix3d& rotation,
-                          const Eigen::Vector3d& translation) {
+                             const Eigen::Vector3d& translation) {
   for (Eigen::Vector3d& v : mesh.vertices)
     v = rotation * v + translation;
   return mesh;

@@ -3,7 +3,7 @@
 ///
 /// FEM nodes play the frames of a translation-only frame type (3 DOFs per node, x(p) = Σ_a N_a(p) x_a), so a
 /// point's influences are the 20 nodes of its element: frame = node index, weight = N_a, gradient = ∇N_a (1/m),
-/// hessian = 0. The elastic, inertia and load terms then run the FEM unchanged (DESIGN.md §2 "reference FEM").
+/// hessian = 0. The elastic, inertia and load terms then run the FEM unchanged (docs/design/007-reference-fem.md).
 #include <cstdint>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The hexahedral mesh of a material image: 20-node elements on its inside voxels (DESIGN.md §3 "Reference FEM").
+/// The hexahedral mesh of a material image: 20-node elements on its inside voxels (docs/design/007-reference-fem.md).
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -22,7 +22,7 @@ namespace framesim::fem {
 /// Nodes are numbered in order of first appearance in that element order (element by element, local node 0..19),
 /// which is deterministic.
 struct HexMesh {
-  geometry::VoxelGrid grid;                                       ///< the material image's grid
+  geometry::VoxelGrid grid;                                    ///< the material image's grid
   int subdivision = 1;                                         ///< s, elements per voxel edge, 1..4
   Eigen::Vector3d element_size = Eigen::Vector3d::Ones();      ///< edge lengths of every element, grid.spacing / s, m
   std::vector<Eigen::Vector3d> nodes;                          ///< #nodes rest positions, metres

@@ -46,7 +46,8 @@ namespace framesim::io {
 /// `path` ending in .mha gives one file; any other extension (normally .mhd) gives the header at `path` and
 /// the data next to it, with the extension replaced by .raw. Lengths are written in metres, in host byte order.
 /// @throws InputError when a file cannot be written.
-void write_metaimage(const geometry::VoxelGrid& grid, std::span<const double> values, const std::filesystem::path& path);
+void write_metaimage(const geometry::VoxelGrid& grid, std::span<const double> values,
+                     const std::filesystem::path& path);
 
 /// Writes a labelled volume: one int32 per voxel of `grid`, as a MetaImage of MET_INT (see above).
 void write_metaimage(const geometry::VoxelGrid& grid, std::span<const std::int32_t> values,

@@ -7,7 +7,8 @@
 
 namespace framesim::io {
 
-void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data, const std::filesystem::path& path) {
+void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data,
+               const std::filesystem::path& path) {
   FRAMESIM_CHECK((grid.dims.array() > 0).all(), "grid dims must be positive, got {} {} {}", grid.dims.x(),
                  grid.dims.y(), grid.dims.z());
   const auto voxels = static_cast<std::size_t>(grid.voxel_count());

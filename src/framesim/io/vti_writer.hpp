@@ -20,6 +20,7 @@ namespace framesim::io {
 /// @param cell_data  arrays with grid.voxel_count() tuples each (double, float, int32 or uint8; 1..N components)
 /// @param path       output file, conventionally ending in .vti
 /// @throws InputError naming `path` when it cannot be written. NaN/inf values are written but logged as a warning.
-void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data, const std::filesystem::path& path);
+void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data,
+               const std::filesystem::path& path);
 
 } // namespace framesim::io

@@ -14,7 +14,7 @@ namespace framesim::kinematics {
 /// Entries with frame −1 (unused slots of shape_functions::ShapeFunctions) are ignored; a frame may appear only once.
 struct PointInfluences {
   Eigen::Vector3d rest_position = Eigen::Vector3d::Zero(); ///< p, metres
-  std::vector<shape_functions::Influence> influences;                ///< w_i(p), ∇w_i(p) (1/m), ∇²w_i(p) (1/m²)
+  std::vector<shape_functions::Influence> influences;      ///< w_i(p), ∇w_i(p) (1/m), ∇²w_i(p) (1/m²)
 };
 
 } // namespace framesim::kinematics

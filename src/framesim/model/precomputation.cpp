@@ -43,8 +43,9 @@ Precomputation precompute_stages(const scenefile::Scene& scene, bool frames) {
   out.shape_functions =
       shape_functions::build_shape_functions(out.material, out.placement.frames, scene.shape_functions, &out.voronoi);
   out.timings.push_back({"shape functions", clock.lap()});
-  logger().info("shape functions: {}, {} influences per voxel ({:.3f} s)", shape_functions::to_string(scene.shape_functions.kind),
-                scene.shape_functions.influences, out.timings.back().seconds);
+  logger().info("shape functions: {}, {} influences per voxel ({:.3f} s)",
+                shape_functions::to_string(scene.shape_functions.kind), scene.shape_functions.influences,
+                out.timings.back().seconds);
   return out;
 }
 

@@ -19,18 +19,18 @@ struct StageTiming {
 
 /// Everything the precomputation produced, each stage's output a plain value.
 struct Precomputation {
-  material::MaterialImage material;      ///< the rasterised material image
-  placement::FramePlacement placement;    ///< frames (user first) and the placement metric's Voronoi cells
+  material::MaterialImage material;                ///< the rasterised material image
+  placement::FramePlacement placement;             ///< frames (user first) and the placement metric's Voronoi cells
   shape_functions::ShapeFunctions shape_functions; ///< per-voxel top-k weights and derivatives
-  distance::DistanceField voronoi;       ///< Voronoi cells in the shape-function metric (label = frame index)
-  std::vector<StageTiming> timings;      ///< in pipeline order
+  distance::DistanceField voronoi;                 ///< Voronoi cells in the shape-function metric (label = frame index)
+  std::vector<StageTiming> timings;                ///< in pipeline order
 };
 
 /// The fixed stages, with the scene's frame count and no adaptive placement (pipeline::precompute() is the entry
-/// that callers use; it adds the adaptive placements on top of this). Runs material::rasterize_shapes, placement::place_frames (user frames resolved with resolve_frame_source) and
-/// shape_functions::build_shape_functions on `scene`, logging each stage. Throws InputError on bad input.
-/// With `frames` false only the material image is built (what the reference FEM needs; placement and shape
-/// functions stay empty).
+/// that callers use; it adds the adaptive placements on top of this). Runs material::rasterize_shapes,
+/// placement::place_frames (user frames resolved with resolve_frame_source) and shape_functions::build_shape_functions
+/// on `scene`, logging each stage. Throws InputError on bad input. With `frames` false only the material image is built
+/// (what the reference FEM needs; placement and shape functions stay empty).
 [[nodiscard]] Precomputation precompute_stages(const scenefile::Scene& scene, bool frames = true);
 
 } // namespace framesim::model

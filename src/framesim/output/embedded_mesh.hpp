@@ -1,6 +1,6 @@
 #pragma once
-/// A surface mesh carried by the model (an embedded output mesh, e.g. a skin at full resolution): influences evaluated once
-/// at its rest vertices, deformed positions and normals per state.
+/// A surface mesh carried by the model (an embedded output mesh, e.g. a skin at full resolution): influences evaluated
+/// once at its rest vertices, deformed positions and normals per state.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -20,7 +20,8 @@ public:
   /// nearest inside voxel, extrapolated to first order), or the FEM element containing the vertex. Throws
   /// InputError naming `where`, the vertex index and position for a vertex farther from the material, and for a
   /// mesh without vertices or triangles.
-  EmbeddedMesh(const simulation::Simulation& simulation, geometry::TriangleMesh rest, std::string name, std::string where);
+  EmbeddedMesh(const simulation::Simulation& simulation, geometry::TriangleMesh rest, std::string name,
+               std::string where);
 
   [[nodiscard]] const std::string& name() const { return m_name; }
   [[nodiscard]] const geometry::TriangleMesh& rest() const { return m_rest; }

@@ -16,8 +16,8 @@ std::string describe(const FrameSource& source) {
 }
 
 /// Inclusive voxel index range [lo, hi] covering [a, b] (metres), clamped to the grid; empty when lo > hi.
-void voxel_range(const geometry::VoxelGrid& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b, Eigen::Vector3i& lo,
-                 Eigen::Vector3i& hi) {
+void voxel_range(const geometry::VoxelGrid& grid, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                 Eigen::Vector3i& lo, Eigen::Vector3i& hi) {
   for (int axis = 0; axis < 3; ++axis) {
     const double l = std::floor((a[axis] - grid.origin[axis]) / grid.spacing[axis]);
     const double h = std::floor((b[axis] - grid.origin[axis]) / grid.spacing[axis]);

@@ -72,8 +72,8 @@ void split_regions(const material::MaterialImage& material, const shape_function
 
 // What every mode does last: the smoothed gradients (after any bisection, on the final partition) and the rigid
 // samples.
-void finish(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, const SampleOptions& options,
-            Samples& out) {
+void finish(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
+            const SampleOptions& options, Samples& out) {
   if (options.gradients == GradientMode::SMOOTHED)
     smooth_gradients(material, sf, options.boundary_extrapolation, out);
   mark_rigid_samples(sf, out);

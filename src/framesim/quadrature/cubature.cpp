@@ -12,7 +12,7 @@ namespace framesim::quadrature {
 namespace {
 
 std::vector<shape_functions::Influence> shifted_influences(const std::vector<shape_functions::Influence>& influences,
-                                                 const Eigen::Vector3d& delta) {
+                                                           const Eigen::Vector3d& delta) {
   std::vector<shape_functions::Influence> out = influences;
   for (shape_functions::Influence& i : out) {
     const Eigen::Vector3d hd = i.hessian * delta;

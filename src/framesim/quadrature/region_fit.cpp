@@ -163,8 +163,9 @@ RegionFit fit_region(const shape_functions::ShapeFunctions& sf, std::span<const 
   for (shape_functions::Influence& f : fit.influences)
     f.weight /= sum;
   shape_functions::enforce_derivative_partition(fit.influences, true);
-  std::stable_sort(fit.influences.begin(), fit.influences.end(),
-                   [](const shape_functions::Influence& a, const shape_functions::Influence& b) { return a.weight > b.weight; });
+  std::stable_sort(
+      fit.influences.begin(), fit.influences.end(),
+      [](const shape_functions::Influence& a, const shape_functions::Influence& b) { return a.weight > b.weight; });
   return fit;
 }
 

@@ -12,9 +12,10 @@ namespace framesim::quadrature {
 
 /// The fitted influences of a region at its centroid, and how linear the weights are over it.
 struct RegionFit {
-  std::vector<shape_functions::Influence> influences; ///< frames of the region by decreasing weight: w, ∇w (1/m), ∇²w (1/m²)
-  double linear_error = 0.0;                ///< Σ_frames Σ_voxels r²·V_voxel of the affine fit, m³
-  int order = 0;                            ///< 2 quadratic, 1 affine, 0 no direction spanned (see fit_region)
+  std::vector<shape_functions::Influence>
+      influences;            ///< frames of the region by decreasing weight: w, ∇w (1/m), ∇²w (1/m²)
+  double linear_error = 0.0; ///< Σ_frames Σ_voxels r²·V_voxel of the affine fit, m³
+  int order = 0;             ///< 2 quadratic, 1 affine, 0 no direction spanned (see fit_region)
 };
 
 /// Fits, for every frame listed by any voxel of `voxels`, a polynomial to its voxel-centre weights over the

@@ -19,7 +19,8 @@ struct KeyHash {
 };
 
 // Group id per voxel (-1 outside): equal label, rigid owner and influence set.
-std::vector<std::int32_t> group_ids(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf) {
+std::vector<std::int32_t> group_ids(const material::MaterialImage& material,
+                                    const shape_functions::ShapeFunctions& sf) {
   const std::int64_t n = material.grid.voxel_count();
   std::vector<std::int32_t> group(static_cast<std::size_t>(n), -1);
   std::unordered_map<std::vector<std::int32_t>, std::int32_t, KeyHash> ids;

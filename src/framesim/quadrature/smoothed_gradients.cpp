@@ -55,8 +55,8 @@ struct FaceSums {
 
 } // namespace
 
-std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
-                                            std::int64_t a, std::int64_t b) {
+std::pair<double, double> face_coefficients(const material::MaterialImage& material,
+                                            const shape_functions::ShapeFunctions& sf, std::int64_t a, std::int64_t b) {
   const double sa = slowness(material, sf, a);
   const double sb = slowness(material, sf, b);
   if (!(sa + sb > 0.0))
@@ -150,7 +150,9 @@ void smooth_gradients(const material::MaterialImage& material, const shape_funct
             }
           }
           std::stable_sort(sample.influences.begin(), sample.influences.end(),
-                           [](const shape_functions::Influence& x, const shape_functions::Influence& y) { return x.weight > y.weight; });
+                           [](const shape_functions::Influence& x, const shape_functions::Influence& y) {
+                             return x.weight > y.weight;
+                           });
         }
       });
 }

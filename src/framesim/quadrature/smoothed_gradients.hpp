@@ -14,8 +14,8 @@ namespace framesim::quadrature {
 /// (ShapeFunctions::rigid_owner), so a face of a rigid voxel takes the rigid voxel's value; ½(w_a + w_b) when both
 /// are rigid. Exact where w is linear in the compliance (1D). Symmetric in a and b.
 /// @return the coefficients (α_a, α_b) of w_f = α_a w_a + α_b w_b, α_a + α_b = 1
-std::pair<double, double> face_coefficients(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
-                                            std::int64_t a, std::int64_t b);
+std::pair<double, double> face_coefficients(const material::MaterialImage& material,
+                                            const shape_functions::ShapeFunctions& sf, std::int64_t a, std::int64_t b);
 
 /// Replaces the ∇w of every sample of `samples` by its smoothed gradient (docs/derivations/quadrature.md
 /// "Smoothed gradients"; Chen et al. 2001, eq. 22):

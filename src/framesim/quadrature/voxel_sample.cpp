@@ -4,7 +4,8 @@
 
 namespace framesim::quadrature {
 
-Sample voxel_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, std::int64_t voxel) {
+Sample voxel_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
+                    std::int64_t voxel) {
   const auto u = static_cast<std::size_t>(voxel);
   FRAMESIM_DCHECK(material.inside[u] != 0, "voxel_sample: voxel {} is outside", voxel);
   const geometry::VoxelGrid& grid = material.grid;

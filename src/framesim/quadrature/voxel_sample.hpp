@@ -12,6 +12,7 @@ namespace framesim::quadrature {
 /// moments (first 0, second diag(h²)·V/12), the voxel's material and its stored influences (w, ∇w, and ∇²w when
 /// sf.has_hessians), fit_error 0, fit_order 0.
 /// Precondition: material and sf share the grid and `voxel` is inside.
-Sample voxel_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf, std::int64_t voxel);
+Sample voxel_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
+                    std::int64_t voxel);
 
 } // namespace framesim::quadrature

@@ -176,7 +176,8 @@ ContactSpec read_contact(const JsonNode* node, const std::filesystem::path& dire
   }
   if (const auto mu = node->find("body_friction")) {
     if (mu->json().is_array()) {
-      // [{"bodies": ["a", "b"], "friction": μ}, ...]: the pairs listed; body names are checked by the simulation::World.
+      // [{"bodies": ["a", "b"], "friction": μ}, ...]: the pairs listed; body names are checked by the
+      // simulation::World.
       for (const JsonNode& item : mu->elements()) {
         item.allow_keys({"bodies", "friction"});
         const std::vector<JsonNode> names = item.at("bodies").elements();

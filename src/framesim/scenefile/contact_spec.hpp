@@ -26,10 +26,10 @@ struct ObstacleSpec {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity(); ///< BOX: orientation ("rotation": axis and angle)
   Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero(); ///< CAPSULE: axis end points, metres
   std::shared_ptr<const geometry::TriangleMesh> mesh; ///< MESH: closed surface, metres (placement applied)
-  double cell = 0.0;                               ///< MESH: signed distance grid spacing, metres (0: auto)
-  contact::RigidMotion motion;                     ///< kinematic obstacles ("motion"); static by default
-  std::optional<double> friction;                  ///< μ against the body (default /contact/friction)
-  std::string where;                               ///< "scene.json: /contact/obstacles/0"
+  double cell = 0.0;                                  ///< MESH: signed distance grid spacing, metres (0: auto)
+  contact::RigidMotion motion;                        ///< kinematic obstacles ("motion"); static by default
+  std::optional<double> friction;                     ///< μ against the body (default /contact/friction)
+  std::string where;                                  ///< "scene.json: /contact/obstacles/0"
 };
 
 /// Where the collision points of the body come from.

@@ -139,7 +139,7 @@ void read_region_condition(const JsonNode& item, const std::string& type, Bounda
 
 /// The user frame sourced on exactly `box`, or nothing.
 const placement::FrameSource* frame_on_region(const std::vector<placement::FrameSource>& frames,
-                                             const Eigen::AlignedBox3d& box) {
+                                              const Eigen::AlignedBox3d& box) {
   for (const auto& frame : frames)
     if (frame.kind == placement::FrameSource::Kind::REGION &&
         (frame.box.min() - box.min()).cwiseAbs().maxCoeff() <= SAME_REGION_TOLERANCE &&

@@ -37,7 +37,7 @@ Eigen::Affine3d read_mesh_placement(const JsonNode& node) {
 }
 
 std::shared_ptr<const geometry::TriangleMesh> read_placed_mesh(const JsonNode& node,
-                                                            const std::filesystem::path& directory) {
+                                                               const std::filesystem::path& directory) {
   const JsonNode file = node.at("file");
   const std::string name = file.string();
   file.require(!name.empty(), "mesh file must not be empty");

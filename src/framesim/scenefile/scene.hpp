@@ -36,7 +36,7 @@ struct Scene {
   std::filesystem::path directory; ///< its directory; relative paths in the scene are relative to it
   std::string name;                ///< optional top-level "name"; the file stem when absent
 
-  geometry::VoxelGrid grid;                       ///< metres
+  geometry::VoxelGrid grid;                    ///< metres
   std::vector<material::Material> materials;   ///< in file order; shapes refer to them by index
   std::vector<material::MaterialShape> shapes; ///< in file order (later shapes override earlier ones)
   /// /material_image: the material read from a volume image (then `grid` is the image's, and `shapes`, if any,

@@ -35,7 +35,8 @@ void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
                  FrameInsertionSpec& insertion);
 
 /// /shape_functions (may be absent): defaults for metric and distance come from `placement`.
-shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node, const placement::PlacementOptions& placement);
+shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
+                                                           const placement::PlacementOptions& placement);
 
 // The mechanics sections (mechanics_sections*.cpp). Each may be absent (`node` is then nullptr) and gets the
 // defaults of simulation_spec.hpp.
@@ -91,7 +92,7 @@ Eigen::Affine3d read_mesh_placement(const JsonNode& node);
 /// Reads node's "file" (relative to `directory`) with io::read_mesh and applies read_mesh_placement(node); errors
 /// name the key.
 std::shared_ptr<const geometry::TriangleMesh> read_placed_mesh(const JsonNode& node,
-                                                            const std::filesystem::path& directory);
+                                                               const std::filesystem::path& directory);
 
 /// /material_image (volume_sections.cpp): {"labels": FILE, "table": {"1": "meat", "0": null, ...}} or
 /// {"E": FILE, "nu": FILE or number, "rho": FILE or number}, with "unit" ("m", "cm", "mm", "um") for the files'

@@ -175,10 +175,10 @@ struct ProbeSpec {
 };
 /// One embedded output mesh (/output/meshes): a surface carried by the frames (scene/embedded_mesh.hpp).
 struct OutputMeshSpec {
-  std::string name;                                ///< series name: <name>.pvd, <name>/<name>_NNNNNN.vtu
+  std::string name;                                   ///< series name: <name>.pvd, <name>/<name>_NNNNNN.vtu
   std::shared_ptr<const geometry::TriangleMesh> mesh; ///< rest vertices in metres (transform applied)
-  bool obj = false;                                ///< also an OBJ sequence <name>_obj/<name>_NNNNNN.obj
-  std::string where;                               ///< "scene.json: /output/meshes/0" or the mesh shape's
+  bool obj = false;                                   ///< also an OBJ sequence <name>_obj/<name>_NNNNNN.obj
+  std::string where;                                  ///< "scene.json: /output/meshes/0" or the mesh shape's
 };
 
 struct OutputSpec {

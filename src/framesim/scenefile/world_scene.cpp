@@ -1,4 +1,5 @@
-// simulation::World files: several bodies parsed as scenes with the world's analysis, solver, contact and output cadence.
+// simulation::World files: several bodies parsed as scenes with the world's analysis, solver, contact and output
+// cadence.
 #include "framesim/scenefile/world_scene.hpp"
 
 #include <algorithm>

@@ -7,7 +7,8 @@
 
 namespace framesim::shape_functions {
 
-std::vector<std::int32_t> rigid_region_owners(const geometry::VoxelGrid& grid, std::span<const placement::Frame> frames) {
+std::vector<std::int32_t> rigid_region_owners(const geometry::VoxelGrid& grid,
+                                              std::span<const placement::Frame> frames) {
   const std::int64_t n = grid.voxel_count();
   std::vector<std::int32_t> owners(static_cast<std::size_t>(n), -1);
   for (std::size_t i = 0; i < frames.size(); ++i) {

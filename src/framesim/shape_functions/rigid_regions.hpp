@@ -17,7 +17,8 @@ inline constexpr double RIGID_SLOWNESS_FACTOR = 1e-12;
 /// (placement::Frame::source == REGION), -1 elsewhere.
 /// @return #voxels of `grid`; all -1 when no frame is region-sourced.
 /// Precondition: seed voxels are grid indices, and no voxel seeds two frames.
-std::vector<std::int32_t> rigid_region_owners(const geometry::VoxelGrid& grid, std::span<const placement::Frame> frames);
+std::vector<std::int32_t> rigid_region_owners(const geometry::VoxelGrid& grid,
+                                              std::span<const placement::Frame> frames);
 
 /// Makes the rigid regions of `owners` (from rigid_region_owners()) stiff in a distance metric: every voxel with
 /// an owner gets slowness RIGID_SLOWNESS_FACTOR · (smallest positive slowness). A propagation from a region then

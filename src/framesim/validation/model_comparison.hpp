@@ -24,7 +24,8 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
 
 /// Displacement of `simulation`'s current state at the rest point `point` (metres). Throws InputError naming
 /// `where` when the point lies outside the object.
-Eigen::Vector3d displacement_at(const simulation::Simulation& simulation, const Eigen::Vector3d& point, const std::string& where);
+Eigen::Vector3d displacement_at(const simulation::Simulation& simulation, const Eigen::Vector3d& point,
+                                const std::string& where);
 
 /// One probe's displacement in both models.
 struct ProbeComparison {
@@ -60,10 +61,12 @@ struct ModelComparison {
 ModelComparison compare_models(const simulation::Simulation& model, const simulation::Simulation& reference);
 
 /// Displacement of `simulation`'s current state at each rest point of `points` (metres), #points: x(q) − x(q0)
-/// through simulation::Simulation::point_influences, so that a point up to one voxel outside the object gets the displacement
-/// of the material it is attached to (a FEM projects it onto the nearest element; x(q0) is that projection) rather
-/// than a spurious offset. `where(i)` names point i in the InputError thrown when it lies farther outside.
-std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simulation, std::span<const Eigen::Vector3d> points,
+/// through simulation::Simulation::point_influences, so that a point up to one voxel outside the object gets the
+/// displacement of the material it is attached to (a FEM projects it onto the nearest element; x(q0) is that
+/// projection) rather than a spurious offset. `where(i)` names point i in the InputError thrown when it lies farther
+/// outside.
+std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simulation,
+                                              std::span<const Eigen::Vector3d> points,
                                               const std::function<std::string(std::size_t)>& where);
 
 /// compare_models for a `model` whose material image has a different grid than `reference`'s (e.g. a coarser FEM
@@ -73,6 +76,7 @@ std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simu
 /// `model.volumes` are the reference's). Probes are the reference's, evaluated in both models. Works for any grids,
 /// the same one included. Throws InputError naming the voxel (or probe) when a reference voxel centre lies more than
 /// one of the model's voxels outside the model's object.
-ModelComparison compare_models_across_grids(const simulation::Simulation& model, const simulation::Simulation& reference);
+ModelComparison compare_models_across_grids(const simulation::Simulation& model,
+                                            const simulation::Simulation& reference);
 
 } // namespace framesim::validation
