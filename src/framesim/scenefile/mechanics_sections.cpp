@@ -56,11 +56,9 @@ double non_negative(const JsonNode& node, std::string_view rule) {
 
 constexpr std::array<quadrature::SampleMode, 3> SAMPLE_MODES{
     quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION, quadrature::SampleMode::ELASTON};
-constexpr std::array<solve::LinearSolverKind, 5> LINEAR_SOLVERS{
+constexpr std::array<solve::LinearSolverKind, 4> LINEAR_SOLVERS{
     solve::LinearSolverKind::AUTO, solve::LinearSolverKind::SIMPLICIAL_LDLT, solve::LinearSolverKind::SUPERNODAL_LLT,
-    solve::LinearSolverKind::DENSE_LDLT, solve::LinearSolverKind::CONJUGATE_GRADIENT};
-constexpr std::array<solve::Preconditioner, 2> PRECONDITIONERS{solve::Preconditioner::INCOMPLETE_CHOLESKY,
-                                                               solve::Preconditioner::BLOCK_JACOBI};
+    solve::LinearSolverKind::DENSE_LDLT};
 
 } // namespace
 
@@ -186,7 +184,7 @@ solve::NewtonOptions read_solver(const JsonNode* node) {
   if (node == nullptr)
     return solver;
   node->allow_keys({"max_iterations", "gradient_tolerance", "step_tolerance", "linear_solver", "max_line_search_steps",
-                    "lagged_factorization", "cg_tolerance", "cg_max_iterations", "cg_preconditioner"});
+                    "lagged_factorization"});
   solver.lagged_factorization = node->boolean_or("lagged_factorization", solver.lagged_factorization);
   if (const auto iterations = node->find("max_iterations"))
     solver.max_iterations = static_cast<int>(iterations->integer_in(1, 10'000));
@@ -198,15 +196,6 @@ solve::NewtonOptions read_solver(const JsonNode* node) {
     solver.linear_solver = read_named<solve::LinearSolverKind>(*kind, LINEAR_SOLVERS);
   if (const auto steps = node->find("max_line_search_steps"))
     solver.max_line_search_steps = static_cast<int>(steps->integer_in(1, 1000));
-  if (const auto tolerance = node->find("cg_tolerance")) {
-    solver.conjugate_gradient.tolerance = tolerance->number();
-    tolerance->require(solver.conjugate_gradient.tolerance > 0.0 && solver.conjugate_gradient.tolerance < 1.0,
-                       "cg_tolerance must be in (0, 1) (relative residual)");
-  }
-  if (const auto iterations = node->find("cg_max_iterations"))
-    solver.conjugate_gradient.max_iterations = static_cast<int>(iterations->integer_in(1, 1'000'000));
-  if (const auto preconditioner = node->find("cg_preconditioner"))
-    solver.conjugate_gradient.preconditioner = read_named<solve::Preconditioner>(*preconditioner, PRECONDITIONERS);
   return solver;
 }
 

@@ -17,7 +17,6 @@
 #include "framesim/shape_functions/normalization.hpp"
 #include "framesim/shape_functions/top_k.hpp"
 #include "framesim/shape_functions/voronoi_weights.hpp"
-#include "framesim/solve/cholmod_memory.hpp"
 
 namespace framesim::shape_functions {
 
@@ -201,7 +200,6 @@ HarmonicSystem::HarmonicSystem(const material::MaterialImage& material, std::spa
   Eigen::SparseMatrix<double> A(size, size);
   A.setFromTriplets(triplets.begin(), triplets.end());
   triplets = {};
-  solve::install_cholmod_block_cache();
   m_llt = std::make_unique<Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>>>();
   m_llt->analyzePattern(A);
   const cholmod_common& common = m_llt->cholmod();

@@ -9,7 +9,6 @@
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
-#include "framesim/core/log.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
@@ -25,8 +24,6 @@ std::string_view to_string(LinearSolverKind kind) {
     return "cholmod";
   case LinearSolverKind::DENSE_LDLT:
     return "dense_ldlt";
-  case LinearSolverKind::CONJUGATE_GRADIENT:
-    return "cg";
   }
   return "?";
 }
@@ -34,7 +31,7 @@ std::string_view to_string(LinearSolverKind kind) {
 bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out) {
   static constexpr LinearSolverKind ALL_LINEAR_SOLVER_KIND[] = {
       LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT, LinearSolverKind::SUPERNODAL_LLT,
-      LinearSolverKind::DENSE_LDLT, LinearSolverKind::CONJUGATE_GRADIENT};
+      LinearSolverKind::DENSE_LDLT};
   return parse_name<LinearSolverKind>(name, ALL_LINEAR_SOLVER_KIND, out);
 }
 
@@ -49,8 +46,6 @@ struct LinearSolver::Impl {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholmod;
   Eigen::LDLT<Eigen::MatrixXd> dense;
-  ConjugateGradient cg; ///< CONJUGATE_GRADIENT
-  long cg_iterations = 0;
   Eigen::MatrixXd dense_matrix; ///< DENSE_LDLT: A as a dense matrix (kept, so no allocation per factorisation)
   Eigen::SparseMatrix<double> pattern;
   bool analysed = false;
@@ -90,12 +85,6 @@ bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
                  ? s.requested
                  : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
   s.pending = nullptr;
-  if (s.used == LinearSolverKind::CONJUGATE_GRADIENT) {
-    // No copy of A is kept (its size is what CG saves over a factor): the preconditioner is rebuilt every time.
-    ++s.numeric;
-    s.factorized = s.cg.compute(A);
-    return s.factorized;
-  }
   // The same matrix as the last successful factorisation (a linear law's constant Hessian, a repeated solve):
   // keep that factorisation. Comparing the values costs one pass, far less than factorising.
   const bool same = s.factorized && same_pattern(s.factor, A);
@@ -123,13 +112,8 @@ bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A) {
     if (!analysed || !same_pattern(pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
       if (used == LinearSolverKind::SIMPLICIAL_LDLT)
         ldlt.analyzePattern(A);
-      else {
+      else
         cholmod.analyzePattern(A);
-        const cholmod_common& c = cholmod.cholmod();
-        // CHOLMOD's default strategy tries AMD, then METIS when AMD's fill is large, and keeps the better one.
-        logger().debug("cholmod analysis: n {}, nnz(tril A) {:.4g}, nnz(L) {:.4g}, flops {:.4g}, ordering {}", A.rows(),
-                       c.anz, c.lnz, c.fl, c.method[c.selected].ordering);
-      }
       pattern = A;
       analysed = true;
       ++symbolic;
@@ -203,16 +187,6 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   Impl& s = *m_impl;
   if (!s.factorized)
     return false;
-  if (s.used == LinearSolverKind::CONJUGATE_GRADIENT) {
-    const bool ok = s.cg.solve(b, x);
-    s.cg_iterations += s.cg.iterations();
-    logger().debug("conjugate gradients: {} iterations, relative residual {:.3g}", s.cg.iterations(),
-                   s.cg.relative_residual());
-    if (!ok && !s.cg.negative_curvature())
-      logger().warn("conjugate gradients: relative residual {:.3g} after {} iterations (tolerance {:.3g})",
-                    s.cg.relative_residual(), s.cg.iterations(), s.cg.options().tolerance);
-    return ok;
-  }
   if (s.pending != nullptr) {
     const Eigen::SparseMatrix<double>& A = *s.pending;
     if (s.conjugate_gradients(b, x))
@@ -231,12 +205,6 @@ void LinearSolver::set_lagged_factorization(bool on) {
   m_impl->lagged = on;
   if (!on)
     m_impl->pending = nullptr;
-}
-void LinearSolver::set_conjugate_gradient_options(const ConjugateGradientOptions& options) {
-  m_impl->cg.set_options(options);
-}
-long LinearSolver::conjugate_gradient_iterations() const {
-  return m_impl->cg_iterations;
 }
 int LinearSolver::lagged_solves() const {
   return m_impl->lagged_solves;

@@ -6,17 +6,13 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "framesim/solve/conjugate_gradient.hpp"
-
 namespace framesim::solve {
 
 enum class LinearSolverKind {
-  AUTO,               ///< DENSE_LDLT below 200 unknowns, SUPERNODAL_LLT otherwise
-  SIMPLICIAL_LDLT,    ///< Eigen::SimplicialLDLT (AMD ordering)
-  SUPERNODAL_LLT,     ///< SuiteSparse CHOLMOD supernodal Cholesky (through Eigen's CholmodSupport)
-  DENSE_LDLT,         ///< Eigen::LDLT on the dense matrix (tiny systems)
-  CONJUGATE_GRADIENT, ///< preconditioned CG (solve/conjugate_gradient.hpp): no factor, for systems whose factor
-                      ///< does not fit in memory
+  AUTO,            ///< DENSE_LDLT below 200 unknowns, SUPERNODAL_LLT otherwise
+  SIMPLICIAL_LDLT, ///< Eigen::SimplicialLDLT (AMD ordering)
+  SUPERNODAL_LLT,  ///< SuiteSparse CHOLMOD supernodal Cholesky (through Eigen's CholmodSupport)
+  DENSE_LDLT,      ///< Eigen::LDLT on the dense matrix (tiny systems)
 };
 
 std::string_view to_string(LinearSolverKind kind);
@@ -38,9 +34,6 @@ public:
   /// equals (pattern and values, bit for bit) the matrix of the last factorisation, and that one succeeded, it is
   /// kept: a linear law's constant Hessian is factorised once.
   bool factorize(const Eigen::SparseMatrix<double>& A);
-  /// CONJUGATE_GRADIENT: factorize() builds the preconditioner and keeps a reference to A (which must outlive the
-  /// solves that follow, as Newton's workspace does); it returns false only when the preconditioner cannot be built.
-  /// solve() then returns false when CG does not reach the tolerance or meets pᵀAp <= 0.
   /// x = A⁻¹ b with the last successful factorisation. Returns false when the result is not finite.
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 
@@ -54,10 +47,6 @@ public:
   /// definite), solve() returns false at once. For Newton on slowly changing Hessians (implicit steps): one
   /// factorisation serves many iterations and steps.
   void set_lagged_factorization(bool on);
-  /// Options of CONJUGATE_GRADIENT (ignored by the other kinds).
-  void set_conjugate_gradient_options(const ConjugateGradientOptions& options);
-  /// CONJUGATE_GRADIENT: CG iterations of all solves so far.
-  [[nodiscard]] long conjugate_gradient_iterations() const;
   static constexpr Eigen::Index LAGGED_MIN_UNKNOWNS = 1000;
   static constexpr double LAGGED_TOLERANCE = 1e-10;
   static constexpr int LAGGED_MAX_ITERATIONS = 40;

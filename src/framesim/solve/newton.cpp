@@ -81,7 +81,6 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     local.emplace(options.linear_solver);
   LinearSolver& linear = solver ? *solver : *local;
   linear.set_lagged_factorization(options.lagged_factorization);
-  linear.set_conjugate_gradient_options(options.conjugate_gradient);
   std::optional<NewtonWorkspace> local_workspace;
   if (workspace == nullptr)
     local_workspace.emplace();

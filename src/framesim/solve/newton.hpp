@@ -30,8 +30,6 @@ struct NewtonOptions {
   /// LinearSolver::set_lagged_factorization: on systems of 1,000+ unknowns, CG preconditioned by the last
   /// factorisation instead of a factorisation per iteration (refreshed when CG slows down).
   bool lagged_factorization = true;
-  /// linear_solver CONJUGATE_GRADIENT: its tolerance, iteration cap and preconditioner.
-  ConjugateGradientOptions conjugate_gradient;
   /// An extra step criterion (empty: none): converged (CONVERGED_STEP) once the full Newton step Δq satisfies it,
   /// e.g. contact's "no collision point moves by more than a fraction of d̂" (IPC's displacement criterion), where
   /// projected barrier Hessians converge linearly and the relative step_tolerance would take hundreds of
