@@ -226,8 +226,9 @@ TEST(CliRun, CantileverAndGradedBeamFollowTimoshenkoBeamTheory) {
     ASSERT_EQ(r.exit_code, 0) << r.output;
     const double tip = -read_json(out / "stats.json")["final_probe_displacements"]["tip"][2].get<double>();
     EXPECT_NEAR(tip / c.theory, 1.0, c.tolerance) << c.example << ": tip " << tip << " m, theory " << c.theory << " m";
-    if (c.example == "graded_beam")
+    if (c.example == "graded_beam") {
       EXPECT_LT(tip, c.theory) << "the 3D beam is stiffer than beam theory near its soft root";
+    }
   }
 }
 

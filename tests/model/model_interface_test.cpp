@@ -225,9 +225,10 @@ TEST_P(ModelInterface, BadPointsAndNamesAreInputErrorsNamingTheKey) {
               (void)m.named_frames("nowhere", "/boundary_conditions/3/frames/0");
             }).find("/boundary_conditions/3/frames/0: no "),
             std::string::npos);
-  if (GetParam() == "fem")
+  if (GetParam() == "fem") {
     EXPECT_NE(message([&] { (void)m.named_frames("auto_0", "/x"); }).find("automatic frames do not exist"),
               std::string::npos);
+  }
   scenefile::BoundaryConditionSpec empty = b->scene.simulation.boundary_conditions.at(0);
   empty.box = Eigen::AlignedBox3d(Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(2, 2, 2));
   empty.frame = "no_such_frame";
