@@ -78,7 +78,7 @@ void BM_ImplicitNewtonIteration(benchmark::State& state) {
   }
   state.counters["frames"] = static_cast<double>(m.sim->model().rest_positions().size());
   state.counters["samples"] = static_cast<double>(m.sim->model().samples().size());
-  state.counters["integration_points"] = static_cast<double>(m.sim->elastic().map().point_count());
+  state.counters["integration_points"] = static_cast<double>(m.sim->sample_elastic().map().point_count());
   state.counters["dofs"] = static_cast<double>(q.size());
   state.counters["seconds_per_sample"] =
       benchmark::Counter(static_cast<double>(m.sim->model().samples().size()),

@@ -139,8 +139,8 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
       benchmark::Counter(static_cast<double>(minor_page_faults() - faults_before), benchmark::Counter::kAvgIterations);
   state.counters["frames"] = static_cast<double>(sim.model().rest_positions().size());
   state.counters["samples"] = static_cast<double>(sim.model().samples().size());
-  state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
-  const framesim::kinematics::LinearMap& map = sim.elastic().map();
+  state.counters["integration_points"] = static_cast<double>(sim.sample_elastic().map().point_count());
+  const framesim::kinematics::LinearMap& map = sim.sample_elastic().map();
   double influences = 0.0;
   for (std::size_t j = 0; j < map.point_count(); ++j)
     influences += map.influence_count(j);
@@ -240,7 +240,7 @@ void phases(benchmark::State& state, int frames, int samples, const std::string&
     state.counters[name] = ms / static_cast<double>(state.iterations());
   state.counters["free_dofs"] = static_cast<double>(reduced.size());
   state.counters["hessian_entries"] = static_cast<double>(H.nonZeros());
-  state.counters["integration_points"] = static_cast<double>(sim.elastic().map().point_count());
+  state.counters["integration_points"] = static_cast<double>(sim.sample_elastic().map().point_count());
 }
 void BM_small_phases_10f_200s(benchmark::State& state) {
   phases(state, 10, 200, "elaston", "corotational");

@@ -106,7 +106,7 @@ int run_simulation(const RunArguments& arguments) {
   stats["frames"] = simulation.model().rest_positions().size();
   stats["samples"] = simulation.model().samples().size();
   stats["sample_mode"] = std::string(quadrature::to_string(simulation.model().samples().mode));
-  stats["integration_points"] = simulation.elastic().map().point_count();
+  stats["integration_points"] = simulation.sample_elastic().map().point_count();
   stats["voxels"] = simulation.model().mass_points().size();
   stats["dofs"] = simulation.dof_count();
   stats["free_dofs"] = simulation.free_dof_count();

@@ -262,7 +262,7 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
   const std::vector<Eigen::Vector3d> x = m_sample_map.points(q);
   const std::vector<Eigen::Vector3d> u = displacements(x, m_sample_map);
   const std::vector<double> stress = von_mises(m_sample_map.deformation_gradients(q), m_sample_laws);
-  const std::vector<double> energies = m_sim->elastic().sample_energies(q);
+  const std::vector<double> energies = m_sim->sample_elastic().sample_energies(q);
   const auto& samples = m_sim->model().samples().samples;
   std::vector<double> volume(samples.size()), E(samples.size()), psi(samples.size());
   for (std::size_t s = 0; s < samples.size(); ++s) {

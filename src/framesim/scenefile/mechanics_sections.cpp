@@ -127,7 +127,7 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   ElasticitySpec elasticity;
   if (node == nullptr)
     return elasticity;
-  node->allow_keys({"law", "project_psd", "moment_integration"});
+  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation"});
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   if (const auto projection = node->find("project_psd")) {
@@ -141,6 +141,10 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   }
   if (const auto moments = node->find("moment_integration"))
     elasticity.moment_integration = moments->boolean();
+  if (const auto relaxation = node->find("relaxation")) {
+    elasticity.relaxation.where = relaxation->where();
+    elasticity.relaxation.enabled = relaxation->boolean();
+  }
   return elasticity;
 }
 

@@ -83,6 +83,13 @@ struct ElasticitySpec {
   [[nodiscard]] bool moment_integration_for(quadrature::SampleMode mode) const {
     return moment_integration.value_or(mode != quadrature::SampleMode::VOXEL);
   }
+  /// /elasticity/relaxation: the frames' stiffness is that of the least-energy fine field whose projection the
+  /// frames' field is (energy::relaxed_stiffness), instead of the samples' energy. Linear law, frame model only.
+  struct Relaxation {
+    bool enabled = false;
+    std::string where; ///< "scene.json: /elasticity/relaxation"
+  };
+  Relaxation relaxation;
 };
 
 /// One entry of /loads.

@@ -11,8 +11,9 @@
 #include "framesim/core/log.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
-#include "framesim/energy/point_force_energy.hpp"
+#include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
+#include "framesim/energy/relaxed_stiffness.hpp"
 #include "framesim/simulation/contact_model.hpp"
 
 namespace framesim::simulation {
@@ -42,15 +43,25 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   elastic.moment_integration = spec.elasticity.moment_integration_for(spec.samples.mode);
   m_model->configure_elastic(elastic);
   build_mass();
-  m_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
-  m_total = std::make_shared<energy::TotalEnergy>(m_elastic->dof_count());
-  m_elastic_term = m_total->add(m_elastic);
+  m_sample_elastic =
+      std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
+  m_rest = m_model->rest_dofs();
+  m_total = std::make_shared<energy::TotalEnergy>(m_sample_elastic->dof_count());
   m_time_step = spec.analysis.time_step;
   m_mass_damping_alpha = spec.analysis.damping_mass;
-  m_rest = m_model->rest_dofs();
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
-  build_loads();
-  build_boundary_conditions();
+  if (spec.elasticity.relaxation.enabled) {
+    // The relaxed stiffness depends on which frames are prescribed, and the loads on it.
+    build_boundary_conditions();
+    m_elastic = build_relaxed_elastic(elastic);
+    m_elastic_term = m_total->add(m_elastic);
+    build_loads();
+  } else {
+    m_elastic = m_sample_elastic;
+    m_elastic_term = m_total->add(m_elastic);
+    build_loads();
+    build_boundary_conditions();
+  }
   build_dynamics();
   m_q = m_rest;
   m_v = Eigen::VectorXd::Zero(m_rest.size());
@@ -62,6 +73,43 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());
 }
 
+std::shared_ptr<const energy::EnergyTerm>
+Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
+  const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
+  if (elastic.law != constitutive::LawKind::LINEAR)
+    throw InputError(fmt::format("{}: the relaxed stiffness is that of the linear law; set /elasticity/law to "
+                                 "\"linear\" (it is \"{}\")",
+                                 spec.where, constitutive::to_string(elastic.law)));
+  const shape_functions::ShapeFunctions* shape_functions = m_model->voxel_shape_functions();
+  if (shape_functions == nullptr)
+    throw InputError(fmt::format("{}: applies to the frame model only (/model/kind is \"fem\")", spec.where));
+  const auto start = std::chrono::steady_clock::now();
+  energy::RelaxationOptions options;
+  options.rigid_stiffening = elastic.rigid_stiffening;
+  options.fixed_dofs = m_fixed;
+  options.where = spec.where;
+  energy::RelaxedStiffness relaxed =
+      energy::relaxed_stiffness(m_type, m_frame_positions, m_pre->material, *shape_functions, options);
+  logger().info("relaxed stiffness: {} fine DOFs, factor {} entries, {:.2f} s", relaxed.fine_dofs,
+                relaxed.factor_entries, seconds_since(start));
+  m_relaxed_loads = relaxed.loads;
+  auto term = std::make_shared<energy::QuadraticEnergy>(std::move(relaxed.matrix));
+  term->set_centre(m_rest);
+  return term;
+}
+
+Eigen::VectorXd Simulation::load_force(const std::vector<kinematics::PointInfluences>& points,
+                                       std::span<const Eigen::Vector3d> forces) const {
+  if (m_relaxed_loads) {
+    std::vector<Eigen::Vector3d> positions(points.size());
+    for (std::size_t p = 0; p < points.size(); ++p)
+      positions[p] = points[p].rest_position;
+    return m_relaxed_loads->generalised_force(positions, forces);
+  }
+  const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
+  return map.points_transpose_times(forces);
+}
+
 void Simulation::build_loads() {
   const scenefile::SimulationSpec& spec = m_scene->simulation;
   const energy::MassPoints& mass_points = m_model->mass_points();
@@ -69,18 +117,39 @@ void Simulation::build_loads() {
     std::shared_ptr<const energy::EnergyTerm> term;
     switch (load.kind) {
     case scenefile::LoadSpec::Kind::GRAVITY:
-      term =
-          std::make_shared<energy::LinearEnergy>(energy::gravity_energy(m_mass_map, mass_points.masses, load.vector));
+      if (m_relaxed_loads) {
+        std::vector<Eigen::Vector3d> forces(mass_points.size());
+        for (std::size_t p = 0; p < forces.size(); ++p)
+          forces[p] = mass_points.masses[p] * load.vector;
+        term = std::make_shared<energy::LinearEnergy>(load_force(mass_points.points, forces));
+      } else {
+        term =
+            std::make_shared<energy::LinearEnergy>(energy::gravity_energy(m_mass_map, mass_points.masses, load.vector));
+      }
       break;
     case scenefile::LoadSpec::Kind::REGION_FORCE: {
       // The material whose voxel centres lie in the box (the FEM's mass points are Gauss points of those voxels).
       std::vector<std::uint8_t> selected(mass_points.size(), 0);
       for (std::size_t p = 0; p < selected.size(); ++p)
         selected[p] = load.box.contains(m_pre->material.grid.centre(mass_points.voxels[p])) ? 1 : 0;
-      term = std::make_shared<energy::LinearEnergy>(energy::region_force_energy(
-          m_mass_map,
-          load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes,
-          selected, load.box, load.vector, load.where));
+      const std::vector<double>& amounts =
+          load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes;
+      energy::LinearEnergy spread =
+          energy::region_force_energy(m_mass_map, amounts, selected, load.box, load.vector, load.where);
+      if (m_relaxed_loads) {
+        double total = 0.0;
+        for (std::size_t p = 0; p < selected.size(); ++p)
+          total += selected[p] != 0 ? amounts[p] : 0.0;
+        std::vector<kinematics::PointInfluences> points;
+        std::vector<Eigen::Vector3d> forces;
+        for (std::size_t p = 0; p < selected.size(); ++p)
+          if (selected[p] != 0) {
+            points.push_back(mass_points.points[p]);
+            forces.push_back((amounts[p] / total) * load.vector);
+          }
+        spread = energy::LinearEnergy(load_force(points, forces));
+      }
+      term = std::make_shared<energy::LinearEnergy>(std::move(spread));
       break;
     }
     case scenefile::LoadSpec::Kind::TRACTION: {
@@ -90,27 +159,26 @@ void Simulation::build_loads() {
       const Eigen::Vector3d margin = Eigen::Vector3d::Constant(1e-9 * grid.spacing.maxCoeff());
       const Eigen::AlignedBox3d box(load.box.min() - margin, load.box.max() + margin);
       model::FaceLoadPoints face = m_model->face_load_points(load.face_axis, load.face_sign, box);
-      std::vector<kinematics::PointInfluences>& points = face.points;
       std::vector<Eigen::Vector3d> forces;
       for (double area : face.areas)
         forces.push_back(area * load.vector);
-      if (points.empty())
+      if (face.points.empty())
         throw InputError(fmt::format("{}: no boundary face with outward normal {}{} has its centre in the region",
                                      load.where, load.face_sign > 0 ? '+' : '-', "xyz"[load.face_axis]));
-      const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
-      term = std::make_shared<energy::LinearEnergy>(map.points_transpose_times(forces));
+      term = std::make_shared<energy::LinearEnergy>(load_force(face.points, forces));
       Eigen::Vector3d total = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& f : forces)
         total += f;
-      logger().debug("{}: traction on {} points, total force [{:g}, {:g}, {:g}] N", load.where, points.size(),
+      logger().debug("{}: traction on {} points, total force [{:g}, {:g}, {:g}] N", load.where, face.points.size(),
                      total.x(), total.y(), total.z());
       break;
     }
     case scenefile::LoadSpec::Kind::POINT_FORCE:
-      term = std::make_shared<energy::LinearEnergy>(energy::point_force_energy(
-          m_type, m_frame_positions, m_model->point_influences(load.point, load.where), load.vector));
+      term = std::make_shared<energy::LinearEnergy>(
+          load_force({m_model->point_influences(load.point, load.where)}, std::span(&load.vector, 1)));
       break;
     case scenefile::LoadSpec::Kind::SPRING: {
+      // A spring's force depends on q: it acts through the frames' field.
       auto spring = std::make_shared<energy::DragSpringEnergy>(
           m_type, m_frame_positions, m_model->point_influences(load.point, load.where), load.stiffness);
       spring->set_target(load.target);

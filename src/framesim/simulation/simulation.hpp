@@ -18,6 +18,7 @@
 #include "framesim/energy/point_targets_energy.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
+#include "framesim/energy/relaxed_stiffness.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/model.hpp"
@@ -110,7 +111,11 @@ public:
   [[nodiscard]] const std::vector<std::uint8_t>& fixed_dofs() const { return m_fixed; }
   /// Per frame: true when all its DOFs are fixed or prescribed.
   [[nodiscard]] std::vector<std::uint8_t> fixed_frames() const;
-  [[nodiscard]] const energy::ElasticEnergy& elastic() const { return *m_elastic; }
+  /// The elastic energy in the total: the samples' (sample_elastic()), or with /elasticity/relaxation the relaxed
+  /// stiffness's quadratic form (energy::relaxed_stiffness).
+  [[nodiscard]] const energy::EnergyTerm& elastic() const { return *m_elastic; }
+  /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds.
+  [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const { return *m_sample_elastic; }
   [[nodiscard]] const model::Precomputation& precomputation() const { return *m_pre; }
   [[nodiscard]] const scenefile::Scene& scene() const { return *m_scene; }
   [[nodiscard]] const scenefile::SimulationSpec& spec() const { return m_scene->simulation; }
@@ -165,6 +170,15 @@ private:
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
     std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
+  /// The relaxed stiffness's term (/elasticity/relaxation); InputError unless the law is linear and the model has
+  /// per-voxel shape functions.
+  /// Also keeps the consistent load forces (m_relaxed_loads) for build_loads().
+  [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
+  build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic);
+  /// The generalised force of point forces `forces` at rest positions `points`: J_xᵀ f through the frames'
+  /// influences, or with the relaxed stiffness its consistent Xᵀ f (energy::RelaxedLoads).
+  [[nodiscard]] Eigen::VectorXd load_force(const std::vector<kinematics::PointInfluences>& points,
+                                           std::span<const Eigen::Vector3d> forces) const;
   void build_loads();
   void build_boundary_conditions();
   /// The map of the mass points and, for a dynamic analysis, the mass matrix.
@@ -192,7 +206,9 @@ private:
   kinematics::FrameType m_type;
   std::span<const Eigen::Vector3d> m_frame_positions; ///< the model's rest positions
   kinematics::LinearMap m_mass_map;
-  std::shared_ptr<energy::ElasticEnergy> m_elastic;
+  std::shared_ptr<energy::ElasticEnergy> m_sample_elastic;
+  std::shared_ptr<const energy::EnergyTerm> m_elastic;         ///< m_sample_elastic, or the relaxed stiffness's term
+  std::shared_ptr<const energy::RelaxedLoads> m_relaxed_loads; ///< with the relaxed stiffness: its load forces
   std::shared_ptr<energy::TotalEnergy> m_total;
   struct RampedLoad {
     std::size_t term = 0; ///< index in m_total

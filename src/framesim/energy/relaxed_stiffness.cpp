@@ -1,0 +1,545 @@
+// The frames' stiffness of the least-energy fine field with the frames' field as its L2 projection.
+#include "framesim/energy/relaxed_stiffness.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <vector>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Dense>
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
+#include "framesim/energy/voxel_hexahedron.hpp"
+#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/solve/blas_threads.hpp"
+
+namespace framesim::energy {
+namespace {
+
+/// Distinct Poisson ratios above this count are not cached: each voxel's element is computed when needed.
+constexpr std::size_t MAX_CACHED_RATIOS = 1024;
+/// Right-hand sides per block of the fine solves (bounds the dense workspace to 3N · this doubles).
+constexpr Eigen::Index SOLVE_BLOCK = 64;
+/// Eigenvalues of the frames' Gram matrix Φᵀ D Φ below this fraction of the largest are directions of a frame basis
+/// dependent at the voxel resolution (round-off of S would dominate their constraints below about 1e-8).
+constexpr double DEPENDENT_TOLERANCE = 1e-7;
+
+/// The corner lattice of a voxel grid: node (i, j, k) at origin + (i, j, k)·spacing, x fastest.
+std::int64_t lattice_index(const Eigen::Vector3i& dims, const Eigen::Vector3i& n) {
+  return std::int64_t{n.x()} + std::int64_t{dims.x()} * (std::int64_t{n.y()} + std::int64_t{dims.y()} * n.z());
+}
+
+/// Whether points fix a rigid body: at least three that do not lie on one line.
+bool anchors_rigid_motion(const std::vector<Eigen::Vector3d>& points, double h) {
+  if (points.size() < 3)
+    return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points)
+    mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points)
+    covariance += (p - mean) * (p - mean).transpose();
+  covariance /= static_cast<double>(points.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance, Eigen::EigenvaluesOnly);
+  return eigen.eigenvalues()(1) > 1e-6 * h * h;
+}
+
+/// Six fine DOFs (3 · node + component) whose pinning removes the rigid motions of the nodes: node a (the first)
+/// entirely; at b, the farthest node from a, the two components other than the largest of b − a; at c, the node
+/// farthest from the line ab, the component along the largest coordinate of the normal (b − a) × (c − a).
+std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3i>& nodes, const Eigen::Vector3d& spacing) {
+  FRAMESIM_CHECK(nodes.size() >= 3, "relaxed stiffness: {} nodes", nodes.size());
+  const auto position = [&](std::size_t n) { return Eigen::Vector3d(nodes[n].cast<double>().cwiseProduct(spacing)); };
+  const std::size_t a = 0;
+  std::size_t b = 0;
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+    if ((position(n) - position(a)).squaredNorm() > (position(b) - position(a)).squaredNorm())
+      b = n;
+  const Eigen::Vector3d axis = (position(b) - position(a)).normalized();
+  std::size_t c = 0;
+  double farthest = -1.0;
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    const double d = axis.cross(position(n) - position(a)).squaredNorm();
+    if (d > farthest) {
+      farthest = d;
+      c = n;
+    }
+  }
+  FRAMESIM_CHECK(farthest > 0.0, "relaxed stiffness: the object's nodes lie on one line");
+  int k = 0;
+  axis.cwiseAbs().maxCoeff(&k);
+  int m = 0;
+  axis.cross(position(c) - position(a)).cwiseAbs().maxCoeff(&m);
+  std::vector<Eigen::Index> pins;
+  const auto dof = [](std::size_t n, int component) { return static_cast<Eigen::Index>(3 * n) + component; };
+  for (int i = 0; i < 3; ++i)
+    pins.push_back(dof(a, i));
+  for (int i = 0; i < 3; ++i)
+    if (i != k)
+      pins.push_back(dof(b, i));
+  pins.push_back(dof(c, m));
+  return pins;
+}
+
+} // namespace
+
+struct RelaxedLoads::Data {
+  geometry::VoxelGrid grid;
+  std::vector<std::uint8_t> inside;  ///< #voxels
+  std::vector<std::int32_t> node_of; ///< #lattice nodes: node index, -1 off the object
+  Eigen::Index fine = 0;             ///< 3 · #nodes
+  std::vector<Eigen::Index> free_of; ///< fine DOF -> free DOF (the fluctuation's unknowns), -1 when held
+  Eigen::Index free = 0;             ///< free DOFs
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt; ///< K_FF
+  Eigen::SparseMatrix<double> Phi;                              ///< Φ, 3N × dofs
+  Eigen::SparseMatrix<double> H;                                ///< (K Φ)_F, free × dofs
+  Eigen::SparseMatrix<double> DPhiF;                            ///< (D Φ)_F, free × dofs
+  Eigen::MatrixXd B;             ///< dofs × kept: C' = Bᵀ (DΦ)_Fᵀ, the independent constraints
+  Eigen::LLT<Eigen::MatrixXd> S; ///< of S' = C' K_FF⁻¹ C'ᵀ
+  Eigen::MatrixXd W;             ///< C' K_FF⁻¹ H, kept × dofs
+
+  /// The free rows of a fine vector.
+  [[nodiscard]] Eigen::MatrixXd free_rows(const Eigen::MatrixXd& b) const {
+    Eigen::MatrixXd out(free, b.cols());
+    for (Eigen::Index d = 0; d < fine; ++d)
+      if (free_of[static_cast<std::size_t>(d)] >= 0)
+        out.row(free_of[static_cast<std::size_t>(d)]) = b.row(d);
+    return out;
+  }
+  /// C' y for free-DOF vectors y.
+  [[nodiscard]] Eigen::MatrixXd constrain(const Eigen::MatrixXd& y) const {
+    return B.transpose() * (DPhiF.transpose() * y);
+  }
+};
+
+RelaxedLoads::RelaxedLoads(std::unique_ptr<Data> data) : m_data(std::move(data)) {}
+RelaxedLoads::~RelaxedLoads() = default;
+
+Eigen::VectorXd RelaxedLoads::generalised_force(std::span<const Eigen::Vector3d> points,
+                                                std::span<const Eigen::Vector3d> forces) const {
+  FRAMESIM_CHECK(points.size() == forces.size(), "{} points, {} forces", points.size(), forces.size());
+  const Data& d = *m_data;
+  const geometry::VoxelGrid& grid = d.grid;
+  const Eigen::Vector3i lattice = grid.dims + Eigen::Vector3i::Ones();
+  const auto inside = [&](const Eigen::Vector3i& ijk) {
+    return grid.contains(ijk) && d.inside[static_cast<std::size_t>(grid.index(ijk))] != 0;
+  };
+  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(d.fine, 1);
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    // The inside voxel holding the point: the one it lies in, else (a point on a face, edge or corner of the
+    // object) the inside voxel among those touching it whose centre is nearest.
+    const Eigen::Vector3d local = (points[p] - grid.origin).cwiseQuotient(grid.spacing);
+    Eigen::Vector3i voxel = local.array().floor().cast<int>();
+    if (!inside(voxel)) {
+      double best = std::numeric_limits<double>::infinity();
+      const Eigen::Vector3i around = voxel;
+      for (int n = 0; n < 27; ++n) {
+        const Eigen::Vector3i candidate = around + Eigen::Vector3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1);
+        const double distance = (candidate.cast<double>().array() + 0.5 - local.array()).matrix().squaredNorm();
+        if (inside(candidate) && distance < best) {
+          best = distance;
+          voxel = candidate;
+        }
+      }
+      FRAMESIM_CHECK(std::isfinite(best) && best < 3.0, "load point [{}, {}, {}] m is off the object", points[p].x(),
+                     points[p].y(), points[p].z());
+    }
+    const Eigen::Vector3d t = (local - voxel.cast<double>()).cwiseMax(0.0).cwiseMin(1.0);
+    for (int n = 0; n < 8; ++n) {
+      const Eigen::Vector3i c = voxel_corner(n);
+      const double w = (c.x() ? t.x() : 1.0 - t.x()) * (c.y() ? t.y() : 1.0 - t.y()) * (c.z() ? t.z() : 1.0 - t.z());
+      const std::int32_t id = d.node_of[static_cast<std::size_t>(lattice_index(lattice, voxel + c))];
+      FRAMESIM_CHECK(id >= 0, "corner of inside voxel without a node");
+      f.block<3, 1>(3 * static_cast<Eigen::Index>(id), 0) += w * forces[p];
+    }
+  }
+  // Xᵀ f = Φᵀ f − Hᵀ y + Wᵀ S'⁻¹ C' y with y = K_FF⁻¹ f_F (docs/derivations/relaxed-stiffness.md).
+  const Eigen::MatrixXd y = d.llt.solve(d.free_rows(f));
+  Eigen::VectorXd g = d.Phi.transpose() * f.col(0);
+  g -= d.H.transpose() * y.col(0);
+  g += d.W.transpose() * d.S.solve(d.constrain(y)).col(0);
+  return g;
+}
+
+Eigen::MatrixXd rigid_motion_dofs(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions) {
+  const int dofs = kinematics::dof_count(type);
+  const int monomials = kinematics::monomial_count(type);
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(frame_rest_positions.size()) * dofs, 6);
+  for (int m = 0; m < 6; ++m) {
+    // u(p) = b + W p with W = [ω]×: t_i moves by u(c_i), the linear columns of Q_i by W (x = t + Q m(p − c)).
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
+    if (m < 3) {
+      b(m) = 1.0;
+    } else {
+      const Eigen::Vector3d w = Eigen::Vector3d::Unit(m - 3);
+      W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+    }
+    for (std::size_t i = 0; i < frame_rest_positions.size(); ++i) {
+      const Eigen::Index base = static_cast<Eigen::Index>(i) * dofs;
+      R.block<3, 1>(base, m) = b + W * frame_rest_positions[i];
+      if (monomials >= 3)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            R(base + 3 + r * monomials + c, m) = W(r, c);
+    }
+  }
+  return R;
+}
+
+RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
+                                   const material::MaterialImage& material,
+                                   const shape_functions::ShapeFunctions& shape_functions,
+                                   const RelaxationOptions& options) {
+  if (!(options.rigid_stiffening > 0.0) || !std::isfinite(options.rigid_stiffening))
+    throw InputError(fmt::format("{}: rigid_stiffening = {}: must be a finite number > 0 (1 = off)", options.where,
+                                 options.rigid_stiffening));
+  const auto start = std::chrono::steady_clock::now();
+  const auto phase = [&](const char* what) {
+    logger().debug("relaxed stiffness: {} after {:.3f} s", what,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  };
+  const geometry::VoxelGrid& grid = material.grid;
+  FRAMESIM_CHECK(shape_functions.grid.dims == grid.dims, "shape functions on a {}x{}x{} grid, material on {}x{}x{}",
+                 shape_functions.grid.dims.x(), shape_functions.grid.dims.y(), shape_functions.grid.dims.z(),
+                 grid.dims.x(), grid.dims.y(), grid.dims.z());
+  const int dofs = kinematics::dof_count(type);
+  const auto coarse = static_cast<Eigen::Index>(frame_rest_positions.size()) * dofs;
+  FRAMESIM_CHECK(options.fixed_dofs.empty() || options.fixed_dofs.size() == static_cast<std::size_t>(coarse),
+                 "{} fixed-DOF flags for {} DOFs", options.fixed_dofs.size(), coarse);
+  const std::int64_t voxels = grid.voxel_count();
+  const Eigen::Vector3i lattice = grid.dims + Eigen::Vector3i::Ones();
+  const auto inside = [&](const Eigen::Vector3i& ijk) {
+    return grid.contains(ijk) && material.inside[static_cast<std::size_t>(grid.index(ijk))] != 0;
+  };
+
+  // The nodes: corners of inside voxels, numbered in lattice order.
+  std::vector<std::int32_t> node_of(static_cast<std::size_t>(lattice.prod()), -1);
+  double stiffest = 0.0;
+  double softest = std::numeric_limits<double>::infinity();
+  for (std::int64_t v = 0; v < voxels; ++v) {
+    if (material.inside[static_cast<std::size_t>(v)] == 0)
+      continue;
+    const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
+    softest = std::min(softest, E);
+    if (shape_functions.rigid_owner_of(v) < 0)
+      stiffest = std::max(stiffest, E);
+    for (int n = 0; n < 8; ++n)
+      node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))] = 0;
+  }
+  FRAMESIM_CHECK(std::isfinite(softest), "relaxed stiffness: the object has no inside voxel");
+  if (!(stiffest > 0.0))
+    stiffest = std::numeric_limits<double>::infinity();
+  // E of a voxel, rigid regions stiffened as the samples' energy stiffens them.
+  const auto stiffened_modulus = [&](std::int64_t v) {
+    const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
+    return shape_functions.rigid_owner_of(v) >= 0 ? std::max(E, options.rigid_stiffening * std::min(E, stiffest)) : E;
+  };
+  std::vector<Eigen::Vector3i> nodes;
+  for (std::size_t id = 0; id < node_of.size(); ++id)
+    if (node_of[id] == 0) {
+      node_of[id] = static_cast<std::int32_t>(nodes.size());
+      const auto i = static_cast<std::int64_t>(id);
+      nodes.emplace_back(static_cast<int>(i % lattice.x()), static_cast<int>((i / lattice.x()) % lattice.y()),
+                         static_cast<int>(i / (std::int64_t{lattice.x()} * lattice.y())));
+    }
+  const auto fine = static_cast<Eigen::Index>(3 * nodes.size());
+
+  // Fine stiffness (lower triangle) and lumped nodal volumes.
+
+  std::map<double, Matrix24d> unit_elements;
+  for (std::int64_t v = 0; v < voxels && unit_elements.size() <= MAX_CACHED_RATIOS; ++v)
+    if (material.inside[static_cast<std::size_t>(v)] != 0) {
+      const double nu = material.poisson_ratio[static_cast<std::size_t>(v)];
+      if (!unit_elements.contains(nu))
+        unit_elements.emplace(nu, unit_voxel_stiffness(grid.spacing, nu));
+    }
+  const bool cached = unit_elements.size() <= MAX_CACHED_RATIOS;
+  Eigen::SparseMatrix<double> K(fine, fine);
+  K.reserve(Eigen::VectorXi::Constant(fine, 81));
+  Eigen::VectorXd D = Eigen::VectorXd::Zero(fine);
+  const double voxel_volume = grid.spacing.prod();
+  for (std::int64_t v = 0; v < voxels; ++v) {
+    const auto i = static_cast<std::size_t>(v);
+    if (material.inside[i] == 0)
+      continue;
+    const double E = material.youngs_modulus[i];
+    const double stiffening = shape_functions.rigid_owner_of(v) >= 0
+                                  ? std::max(E, options.rigid_stiffening * std::min(E, stiffest)) / E
+                                  : 1.0;
+    const Matrix24d Ke = cached ? Matrix24d(stiffening * E * unit_elements.at(material.poisson_ratio[i]))
+                                : Matrix24d(stiffening * voxel_stiffness(grid.spacing, E, material.poisson_ratio[i]));
+    std::array<Eigen::Index, 8> corner;
+    for (int n = 0; n < 8; ++n)
+      corner[static_cast<std::size_t>(n)] =
+          node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
+    for (int a = 0; a < 8; ++a) {
+      D.segment<3>(3 * corner[static_cast<std::size_t>(a)]).array() += voxel_volume / 8.0;
+      for (int b = 0; b < 8; ++b)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) {
+            const Eigen::Index row = 3 * corner[static_cast<std::size_t>(a)] + r;
+            const Eigen::Index col = 3 * corner[static_cast<std::size_t>(b)] + c;
+            if (row >= col)
+              K.coeffRef(row, col) += Ke(3 * a + r, 3 * b + c);
+          }
+    }
+  }
+  K.makeCompressed();
+  phase("fine stiffness assembled");
+
+  // Φ: the frames' displacement basis at the nodes, each node's shape functions the E-weighted mean of its
+  // adjacent inside voxels' (rigid regions with their stiffened E, so that a node on a region's face moves with the
+  // region, as the held nodes must). Across a jump in E the stiff side sets the node, so a stiff voxel whose weights
+  // are uniform (an inclusion moving rigidly) is not strained through its corners; in 1D, with weights of slopes ∝ 1/E
+  // on either side of an interface (the compliance interpolation), this mean is their value at the interface.
+  std::vector<kinematics::PointInfluences> points(nodes.size());
+  for (std::size_t p = 0; p < nodes.size(); ++p) {
+    std::vector<shape_functions::Influence>& out = points[p].influences;
+    double total = 0.0;
+    for (int n = 0; n < 8; ++n) {
+      const Eigen::Vector3i ijk = nodes[p] - voxel_corner(n);
+      if (!inside(ijk))
+        continue;
+      const std::int64_t v = grid.index(ijk);
+      const double E = stiffened_modulus(v);
+      total += E;
+      for (int s = 0; s < shape_functions.influences; ++s) {
+        const std::size_t slot = shape_functions.slot(v, s);
+        const std::int32_t frame = shape_functions.frames[slot];
+        if (frame < 0)
+          break;
+        const auto it = std::find_if(out.begin(), out.end(), [&](const auto& i) { return i.frame == frame; });
+        if (it == out.end())
+          out.push_back({frame, E * shape_functions.weights[slot]});
+        else
+          it->weight += E * shape_functions.weights[slot];
+      }
+    }
+    for (shape_functions::Influence& i : out)
+      i.weight /= total;
+    points[p].rest_position = grid.origin + nodes[p].cast<double>().cwiseProduct(grid.spacing);
+  }
+  const kinematics::LinearMap map(type, frame_rest_positions, points, kinematics::MapOrder::POINT);
+  points = {};
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (std::size_t p = 0; p < nodes.size(); ++p)
+    for (int s = 0; s < map.influence_count(p); ++s) {
+      const kinematics::PointBlock block = map.point_block(p, s);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < dofs; ++c)
+          if (block(r, c) != 0.0)
+            triplets.emplace_back(static_cast<Eigen::Index>(3 * p) + r,
+                                  static_cast<Eigen::Index>(map.frame(p, s)) * dofs + c, block(r, c));
+    }
+  Eigen::SparseMatrix<double> Phi(fine, coarse);
+  Phi.setFromTriplets(triplets.begin(), triplets.end());
+  triplets = {};
+  phase("frame basis at the nodes");
+  const Eigen::SparseMatrix<double> DPhi = D.asDiagonal() * Phi; // the constraints' transpose, Cᵀ
+  const Eigen::MatrixXd G = Eigen::MatrixXd(Eigen::SparseMatrix<double>(Phi.transpose() * DPhi));
+
+  // The fluctuation v = u − Φq is zero on the held nodes (those of rigid-region voxels: a fixed or driven region
+  // frame holds its region's fine field exactly) and D-orthogonal to the frames' space elsewhere. Without held
+  // nodes that fix a rigid motion, six DOFs are held instead (all of node a, the two components of node b across
+  // ab, the component of node c along the normal of abc): the orthogonality already excludes the rigid motions
+  // from v, so this only removes six of its 3N − 6 freedoms.
+  auto data = std::make_unique<RelaxedLoads::Data>();
+  data->grid = grid;
+  data->inside = material.inside;
+  data->fine = fine;
+  std::vector<std::uint8_t> held_dof(static_cast<std::size_t>(fine), 0);
+  std::vector<Eigen::Vector3d> held_positions;
+  for (std::int64_t v = 0; v < voxels; ++v)
+    if (material.inside[static_cast<std::size_t>(v)] != 0 && shape_functions.rigid_owner_of(v) >= 0)
+      for (int n = 0; n < 8; ++n) {
+        const Eigen::Vector3i node = grid.coords(v) + voxel_corner(n);
+        const auto id = static_cast<std::size_t>(node_of[static_cast<std::size_t>(lattice_index(lattice, node))]);
+        if (held_dof[3 * id] == 0)
+          held_positions.push_back(node.cast<double>().cwiseProduct(grid.spacing));
+        held_dof[3 * id] = held_dof[3 * id + 1] = held_dof[3 * id + 2] = 1;
+      }
+  if (!anchors_rigid_motion(held_positions, grid.spacing.minCoeff()))
+    for (const Eigen::Index d : rigid_pins(nodes, grid.spacing))
+      held_dof[static_cast<std::size_t>(d)] = 1;
+  data->free_of.assign(static_cast<std::size_t>(fine), -1);
+  for (Eigen::Index d = 0; d < fine; ++d)
+    if (held_dof[static_cast<std::size_t>(d)] == 0)
+      data->free_of[static_cast<std::size_t>(d)] = data->free++;
+  const Eigen::Index free = data->free;
+  FRAMESIM_CHECK(free > 0, "relaxed stiffness: every node is held");
+
+  // K_FF, (KΦ)_F and (DΦ)_F.
+  const Eigen::SparseMatrix<double> Kfull = K.selfadjointView<Eigen::Lower>();
+  const Eigen::SparseMatrix<double> KPhi = Kfull * Phi;
+  Eigen::MatrixXd PhiKPhi = Eigen::MatrixXd(Eigen::SparseMatrix<double>(Phi.transpose() * KPhi));
+  Eigen::SparseMatrix<double> Kff(free, free);
+  {
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<std::size_t>(K.nonZeros()));
+    for (Eigen::Index col = 0; col < K.outerSize(); ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
+        const Eigen::Index r = data->free_of[static_cast<std::size_t>(it.row())];
+        const Eigen::Index c = data->free_of[static_cast<std::size_t>(it.col())];
+        if (r >= 0 && c >= 0)
+          entries.emplace_back(r, c, it.value());
+      }
+    K = {};
+    Kff.setFromTriplets(entries.begin(), entries.end());
+  }
+  Eigen::SparseMatrix<double> select(free, fine); // picks the free rows
+  {
+    std::vector<Eigen::Triplet<double>> ones;
+    for (Eigen::Index d = 0; d < fine; ++d)
+      if (data->free_of[static_cast<std::size_t>(d)] >= 0)
+        ones.emplace_back(data->free_of[static_cast<std::size_t>(d)], d, 1.0);
+    select.setFromTriplets(ones.begin(), ones.end());
+  }
+  data->H = select * KPhi;
+  data->DPhiF = select * DPhi;
+
+  // One BLAS thread for the factorisation and the blocked solves: OpenBLAS's own threads, besides TBB's, made them
+  // 12× slower on a loaded 2-core machine (34 s against 2.8 s on the micro-structure beam).
+  const int blas = solve::blas_threads();
+  solve::set_blas_threads(1);
+  struct RestoreBlas {
+    int threads;
+    ~RestoreBlas() {
+      if (threads > 0)
+        solve::set_blas_threads(threads);
+    }
+  } restore{blas};
+  data->llt.compute(Kff);
+  FRAMESIM_CHECK(data->llt.info() == Eigen::Success,
+                 "relaxed stiffness: the fine stiffness of the free nodes ({} DOFs) does not factorise", free);
+  phase("factorised");
+  RelaxedStiffness result;
+  result.nodes = nodes.size();
+  result.fine_dofs = static_cast<std::size_t>(fine);
+  result.factor_entries = static_cast<std::size_t>(data->llt.cholmod().lnz);
+
+  // The independent constraints: a D-orthonormal basis of the frames' space on the free nodes. DOFs of different
+  // units are scaled first, s = diag(G_F)^(-1/2): s G_F s = U Σ Uᵀ, B = s U_k Σ_k^(-1/2), dropping the directions of
+  // Σ below DEPENDENT_TOLERANCE of the largest (frames dependent at the voxel resolution, or with no free node).
+  const auto independent = [&](const Eigen::MatrixXd& gram, Eigen::Index& dropped) {
+    const Eigen::VectorXd scale =
+        gram.diagonal().cwiseMax(std::numeric_limits<double>::min()).cwiseSqrt().cwiseInverse();
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(scale.asDiagonal() * gram * scale.asDiagonal());
+    FRAMESIM_CHECK(eigen.info() == Eigen::Success, "relaxed stiffness: no eigen-decomposition of a Gram matrix");
+    const double largest = eigen.eigenvalues().maxCoeff();
+    dropped = 0;
+    while (dropped < gram.rows() && eigen.eigenvalues()(dropped) <= DEPENDENT_TOLERANCE * largest)
+      ++dropped;
+    return std::pair{eigen, scale};
+  };
+  // The constrained directions of the frames' DOFs, the columns of E (dofs × m): every DOF of a free frame without
+  // a rigid region. A frame that owns one has its affine part set by the region's held nodes (x = Φq there
+  // exactly) and its quadratic part held at zero below; prescribed frames cannot move to meet a constraint. The
+  // exact fine field, rigid on the regions, is then always in the space: its region frames' coefficients are its
+  // motion on the regions, the others' its projection.
+  std::vector<std::vector<Eigen::Index>> region_rows(frame_rest_positions.size());
+  for (std::int64_t v = 0; v < voxels; ++v) {
+    const std::int32_t owner = shape_functions.rigid_owner_of(v);
+    if (owner < 0 || material.inside[static_cast<std::size_t>(v)] == 0)
+      continue;
+    for (int n = 0; n < 8; ++n) {
+      const Eigen::Index id =
+          node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
+      for (int k = 0; k < 3; ++k)
+        region_rows[static_cast<std::size_t>(owner)].push_back(3 * id + k);
+    }
+  }
+  std::vector<Eigen::VectorXd> directions;
+  std::vector<Eigen::Index> region_frames;
+  for (std::size_t frame = 0; frame < frame_rest_positions.size(); ++frame) {
+    const auto base = static_cast<Eigen::Index>(frame) * dofs;
+    if (!region_rows[frame].empty()) {
+      region_frames.push_back(base);
+      continue;
+    }
+    if (!options.fixed_dofs.empty() && options.fixed_dofs[static_cast<std::size_t>(base)] != 0)
+      continue; // prescribed: its DOFs cannot take part in a constraint
+    for (int k = 0; k < dofs; ++k)
+      directions.push_back(Eigen::VectorXd::Unit(coarse, base + k));
+  }
+  Eigen::MatrixXd E(coarse, static_cast<Eigen::Index>(directions.size()));
+  for (std::size_t k = 0; k < directions.size(); ++k)
+    E.col(static_cast<Eigen::Index>(k)) = directions[k];
+  const Eigen::Index constrained = E.cols();
+  Eigen::Index dropped_free = 0;
+  const Eigen::MatrixXd gram_constraints =
+      E.transpose() * Eigen::MatrixXd(Eigen::SparseMatrix<double>(data->DPhiF.transpose() * (select * Phi))) * E;
+  Eigen::Index kept = 0;
+  data->B = Eigen::MatrixXd::Zero(coarse, 0);
+  if (constrained > 0) { // none when every frame is a region frame or prescribed
+    const auto [gram_free, scale_free] = independent(gram_constraints, dropped_free);
+    kept = constrained - dropped_free;
+    data->B = E * scale_free.asDiagonal() * gram_free.eigenvectors().rightCols(kept) *
+              gram_free.eigenvalues().tail(kept).cwiseSqrt().cwiseInverse().asDiagonal();
+  }
+
+  // K_c = Φᵀ K Φ − Hᵀ K_FF⁻¹ H + Wᵀ S'⁻¹ W, W = C' K_FF⁻¹ H, S' = C' K_FF⁻¹ C'ᵀ, by blocks of right-hand sides.
+  data->W.resize(kept, coarse);
+  for (Eigen::Index first = 0; first < coarse; first += SOLVE_BLOCK) {
+    const Eigen::Index width = std::min(SOLVE_BLOCK, coarse - first);
+    const Eigen::MatrixXd Y = data->llt.solve(Eigen::MatrixXd(data->H.middleCols(first, width)));
+    PhiKPhi.middleCols(first, width) -= data->H.transpose() * Y;
+    data->W.middleCols(first, width) = data->constrain(Y);
+  }
+  Eigen::MatrixXd S(kept, kept);
+  for (Eigen::Index first = 0; first < kept; first += SOLVE_BLOCK) {
+    const Eigen::Index width = std::min(SOLVE_BLOCK, kept - first);
+    S.middleCols(first, width) =
+        data->constrain(data->llt.solve(Eigen::MatrixXd(data->DPhiF * data->B.middleCols(first, width))));
+  }
+  phase("solved");
+  data->S.compute(0.5 * (S + S.transpose()));
+  FRAMESIM_CHECK(kept == 0 || data->S.info() == Eigen::Success,
+                 "relaxed stiffness: the constraints' compliance ({0}x{0}) is not positive definite", kept);
+  Eigen::MatrixXd Kc = PhiKPhi + data->W.transpose() * data->S.solve(data->W);
+
+  // Directions of the frames' DOFs that move no node at all have no energy and no load: a stiffness of the mean
+  // (scaled) diagonal holds them at zero, so that the total energy stays positive definite.
+  Eigen::Index dropped = 0;
+  const auto [gram, scale] = independent(G, dropped);
+  result.dependent_directions = static_cast<std::size_t>(dropped);
+  if (dropped > 0) {
+    const Eigen::MatrixXd held = scale.cwiseInverse().asDiagonal() * gram.eigenvectors().leftCols(dropped);
+    const double stiffness = (scale.asDiagonal() * Kc * scale.asDiagonal()).diagonal().mean();
+    Kc += stiffness * held * held.transpose();
+  }
+  // A region frame's quadratic coefficients (QUADRATIC frames): held at zero by a stiffness f k_t h⁴ each, k_t the
+  // mean stiffness of its translations (k_t h⁴: the same energy for the same displacement h²·Q at its nodes), f the
+  // rigid stiffening, so that a rigid region moves affinely, as the fine field does, even where it is too thin for
+  // its nodes to see them (a one-voxel layer does not see the curvature across it).
+  const int monomials = kinematics::monomial_count(type);
+  const double h4 = std::max(options.rigid_stiffening, 1.0) * std::pow(grid.spacing.minCoeff(), 4);
+  for (const Eigen::Index base : region_frames) {
+    const double translation = Kc.diagonal().segment<3>(base).mean();
+    for (int r = 0; r < 3; ++r)
+      for (int c = 3; c < monomials; ++c)
+        Kc(base + 3 + r * monomials + c, base + 3 + r * monomials + c) += translation * h4;
+  }
+  Kc = 0.5 * (Kc + Kc.transpose()).eval();
+  phase("condensed");
+  logger().debug("relaxed stiffness: {} of {} fine DOFs free, {} of {} constraints independent", free, fine, kept,
+                 coarse);
+  result.matrix = Kc.sparseView(0.0, 0.0);
+  result.matrix.makeCompressed();
+  if (result.dependent_directions > 0)
+    logger().info("{}: the frames' basis is dependent at the voxel resolution in {} of {} directions (held at zero)",
+                  options.where, result.dependent_directions, coarse);
+  data->Phi = Phi;
+  data->node_of = std::move(node_of);
+  result.loads = std::make_shared<const RelaxedLoads>(std::move(data));
+  return result;
+}
+
+} // namespace framesim::energy

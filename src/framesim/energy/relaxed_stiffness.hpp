@@ -1,0 +1,96 @@
+#pragma once
+/// The frames' elastic stiffness with the fine-scale fluctuation of the voxel material condensed out: numerical
+/// homogenisation of the voxels onto the frames (docs/derivations/relaxed-stiffness.md).
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/kinematics/frame_type.hpp"
+#include "framesim/material/material_image.hpp"
+#include "framesim/shape_functions/shape_functions.hpp"
+
+namespace framesim::energy {
+
+struct RelaxationOptions {
+  /// Stiffening of the voxels of a rigid region (ShapeFunctions::rigid_owner), as
+  /// ElasticEnergyOptions::rigid_stiffening: E_r = max(E, factor · min(E, E_stiff)).
+  double rigid_stiffening = 1e6;
+  /// dof_count flags (or empty: none), 1 for the DOFs of fixed or prescribed frames (whole frames): they take no
+  /// orthogonality constraint, since they cannot move to meet one.
+  std::vector<std::uint8_t> fixed_dofs;
+  std::string where = "elasticity.relaxation"; ///< location for error messages
+};
+
+/// The generalised forces of fine loads on the relaxed model: g = Xᵀ f, X the fine field of each frame DOF (the
+/// least-energy field with the frames' field as its projection, so u_fine = X q + a load's own zero-projection
+/// part). With these forces instead of Φᵀ f the frames' static answer is the L2 projection of the fine solution
+/// under the actual load, not under its projection onto the frames' space. Built by relaxed_stiffness().
+class RelaxedLoads {
+public:
+  struct Data;
+  explicit RelaxedLoads(std::unique_ptr<Data> data);
+  ~RelaxedLoads();
+  RelaxedLoads(const RelaxedLoads&) = delete;
+  RelaxedLoads& operator=(const RelaxedLoads&) = delete;
+
+  /// Xᵀ f for forces `forces` (newtons) at material points `points` (rest positions, metres; each on or in an
+  /// inside voxel, whose corners take it trilinearly), one fine solve. dof_count entries.
+  [[nodiscard]] Eigen::VectorXd generalised_force(std::span<const Eigen::Vector3d> points,
+                                                  std::span<const Eigen::Vector3d> forces) const;
+
+private:
+  std::unique_ptr<Data> m_data;
+};
+
+/// What relaxed_stiffness() built.
+struct RelaxedStiffness {
+  Eigen::SparseMatrix<double> matrix; ///< K_c, dof_count² (frames · dof_count(type)), symmetric PSD, dense pattern
+  std::size_t nodes = 0;              ///< voxel corners of the object: the fine mesh's nodes
+  std::size_t fine_dofs = 0;          ///< 3 · nodes
+  std::size_t factor_entries = 0;     ///< entries of the fine stiffness's Cholesky factor
+  /// Constraint directions dropped because the frames' basis is linearly dependent on the nodes (the Gram matrix
+  /// Φᵀ D Φ has a null space): 0 for a well-posed model.
+  std::size_t dependent_directions = 0;
+  std::shared_ptr<const RelaxedLoads> loads; ///< the consistent forces of loads (keeps the fine factor)
+};
+
+/// The linear elastic stiffness of the frames, E(q) = ½ (q − q₀)ᵀ K_c (q − q₀), whose energy is that of the fine
+/// displacement field the frames stand for: u = Φq + v with the least elastic energy, where the fluctuation v is
+/// zero on the held nodes and D-orthogonal to the frames' basis elsewhere (the frames' field is the fine field's
+/// L2 projection).
+///
+/// The fine model: the object's voxels as 8-node hexahedra with incompatible modes (voxel_hexahedron.hpp; material
+/// per voxel; rigid-region voxels stiffened as the samples' energy does), stiffness K and lumped nodal volumes D on
+/// the voxel corners. Φ: the frames' displacement basis at the nodes (each node's shape functions the mean of its
+/// adjacent inside voxels', weighted by their E). Held nodes: the corners of rigid-region voxels, so a region
+/// frame moves its region exactly (x = Φq there); without any, six DOFs that fix the rigid motions. The
+/// orthogonality applies to the frames that own no region and are not prescribed (options.fixed_dofs): a region
+/// frame's affine part is set by its held nodes and its quadratic part is held at zero; a prescribed frame cannot
+/// move to meet a constraint. With F the free fine DOFs, H = (K Φ)_F, C' the independent constraints:
+///
+///     K_c = Φᵀ K Φ − Hᵀ K_FF⁻¹ H + Wᵀ S'⁻¹ W,   W = C' K_FF⁻¹ H,   S' = C' K_FF⁻¹ C'ᵀ.
+///
+/// The exact fine solution (rigid on the regions) always lies in this space, so with the loads of `loads` the
+/// frames' static answer is the L2 projection of the fine one: on a heterogeneous 1D bar between grips, exact
+/// whatever frames are added. K_c has the rigid motions in its null space and is never stiffer than the frames'
+/// own hexahedral energy ½ (Φq)ᵀ K (Φq). Derivation: docs/derivations/relaxed-stiffness.md.
+///
+/// Cost: one Cholesky factorisation of the fine stiffness of the free nodes (CHOLMOD through Eigen's
+/// CholmodSupernodalLLT, for its dense right-hand sides) and about 2 · #DOFs solves; K_c is dense. Throws
+/// InputError naming options.where for a non-positive or non-finite rigid_stiffening.
+RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
+                                   const material::MaterialImage& material,
+                                   const shape_functions::ShapeFunctions& shape_functions,
+                                   const RelaxationOptions& options = {});
+
+/// The DOF increments of the infinitesimal rigid motions u(p) = a + ω × p of frames of `type` at
+/// `frame_rest_positions`: dof_count × 6, columns a = e_x, e_y, e_z, then ω = e_x, e_y, e_z.
+Eigen::MatrixXd rigid_motion_dofs(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions);
+
+} // namespace framesim::energy
