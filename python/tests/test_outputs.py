@@ -62,14 +62,14 @@ def test_the_result_writer_writes_the_run_series(tmp_path, bar_sim):
 
 
 def test_compare_models_gives_the_numbers_framesim_validate_reports(tmp_path):
-    result = framesim.validate(BAR_1D, tmp_path / "v")
+    result = framesim.validate(BAR_1D, tmp_path / "v", overrides=["elasticity.relaxation=false"])
     run = result["runs"][0]
-    assert run["l2_error"] < 1e-6  # exact in 1D
+    assert run["l2_error"] < 1e-6  # exact in 1D with the samples' energy
     fem = framesim.Simulation(framesim.load_scene(BAR_1D, ["model.kind=fem", "model.subdivision=1",
                                                            "model.gauss_points=3"]))
     assert fem.is_fem and fem.frame_type == "node" and fem.dofs_per_frame == 3
     fem.solve_static()
-    frames = framesim.Simulation(framesim.load_scene(BAR_1D))
+    frames = framesim.Simulation(framesim.load_scene(BAR_1D, ["elasticity.relaxation=false"]))
     frames.solve_static()
     c = framesim.compare_models(frames, fem)
     assert c["l2_error"] == pytest.approx(run["l2_error"], rel=1e-9, abs=1e-15)

@@ -109,6 +109,8 @@ def sections_of(doc):
 
 def test_a_scene_from_arrays_gives_bit_identical_results_to_the_same_scene_from_json():
     doc = bar()
+    # The samples' energy, whose samples follow the labels (the relaxed stiffness sees only E per voxel).
+    doc["elasticity"]["relaxation"] = False
     # Two materials: the arrays carry the heterogeneity (a stiff half), and the masked-out voxels are outside.
     doc["materials"].append({"name": "stiff", "E": 1e6, "nu": 0.25, "rho": 2000})
     doc["shapes"].append({"type": "box", "min": [0.1, 0, 0], "max": [0.2, 0.04, 0.04], "material": "stiff"})

@@ -138,8 +138,8 @@ TEST(CliRun, BarPulledMatchesTheAnalyticTipDisplacement) {
   // 0.19 m of E = 1e5, 0.2 m of 1e7 and 0.19 m of 1e6, F = 0.01 N, A = 4e-4 m².
   const double expected = 0.01 / 4e-4 * (0.19 / 1e5 + 0.2 / 1e7 + 0.19 / 1e6);
   const auto out = testing::fresh_temp_dir();
-  const CliRun r =
-      run_cli("run " + (testing::source_dir() / "examples" / "bar_pulled.json").string() + " -o " + out.string());
+  const CliRun r = run_cli("run " + (testing::source_dir() / "examples" / "bar_pulled.json").string() + " -o " +
+                           out.string() + " --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"];
   EXPECT_NEAR(tip[0].get<double>(), expected, 1e-4 * expected);

@@ -89,11 +89,12 @@ INSTANTIATE_TEST_SUITE_P(Snapshot, ReducedValidationSnapshot, ::testing::ValuesI
                          [](const auto& test) { return test.param.name; });
 
 TEST(CliValidate, TheOneDimensionalBarIsExact) {
-  // Voxel samples, two frames on rigid grips: the frame model reproduces the FEM (itself exact for a piecewise
+  // Voxel samples (the samples' energy, not the relaxed stiffness), two frames on rigid grips: the frame model
+  // reproduces the FEM (itself exact for a piecewise
   // linear field) and the analytic u(x) = F/A ∫ dx/E.
   const auto out = testing::fresh_temp_dir();
   const auto r = run_cli("-q validate " + (testing::source_dir() / "validation/scenes/bar_1d.json").string() + " -o " +
-                         out.string());
+                         out.string() + " --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json run = read_json(out / "validation.json").at("runs")[0];
   EXPECT_LT(run.at("l2_error").get<double>(), 1e-6);

@@ -78,7 +78,8 @@ TEST_P(RelaxedStiffnessProperties, RigidMotionsCostNothingAndTheMatrixIsPositive
 }
 
 /// The fine model built here from the public pieces, as the derivation states it: hexahedra with incompatible
-/// modes on the voxels, lumped nodal volumes D, the frames' basis Φ at the corners with E-weighted mean weights.
+/// modes on the voxels, lumped nodal volumes D, the frames' basis Φ at the corners with E-weighted mean weights
+/// (w = 1 for the region frame at the corners of its region).
 struct FineModel {
   Eigen::MatrixXd K, Phi;
   Eigen::VectorXd D;
@@ -115,6 +116,12 @@ FineModel fine_model(const Built& b, kinematics::FrameType type) {
       }
     }
   }
+  // A corner of a rigid-region voxel moves with its region: w = 1 for the region's frame.
+  std::vector<std::int32_t> owner(static_cast<std::size_t>(nodes), -1);
+  for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
+    if (sf.rigid_owner_of(v) >= 0)
+      for (int a = 0; a < 8; ++a)
+        owner[static_cast<std::size_t>(node(grid.coords(v) + voxel_corner(a)))] = sf.rigid_owner_of(v);
   std::vector<kinematics::PointInfluences> points(static_cast<std::size_t>(nodes));
   for (int k = 0; k < lattice.z(); ++k)
     for (int j = 0; j < lattice.y(); ++j)
@@ -122,6 +129,8 @@ FineModel fine_model(const Built& b, kinematics::FrameType type) {
         const auto n = static_cast<std::size_t>(node({i, j, k}));
         for (auto& inf : influences[n])
           inf.weight /= total[n];
+        if (owner[n] >= 0)
+          influences[n] = {{owner[n], 1.0}};
         points[n] = {grid.origin + Eigen::Vector3d(i, j, k).cwiseProduct(grid.spacing), influences[n]};
       }
   const kinematics::LinearMap map(type, sf.frame_positions, points, kinematics::MapOrder::POINT);
@@ -242,6 +251,29 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtraFrames, RelaxedBar, ::testing::Values(0, 1, 3, 10));
+
+TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
+  nlohmann::json doc = small_block(2, "affine");
+  doc["elasticity"].erase("relaxation"); // "auto"
+  {
+    const auto b = build(doc);
+    const simulation::Simulation sim(b->scene, b->pre);
+    EXPECT_NE(static_cast<const void*>(&sim.elastic()), static_cast<const void*>(&sim.sample_elastic()));
+  }
+  doc["elasticity"]["law"] = "corotational";
+  {
+    const auto b = build(doc);
+    const simulation::Simulation sim(b->scene, b->pre);
+    EXPECT_EQ(static_cast<const void*>(&sim.elastic()), static_cast<const void*>(&sim.sample_elastic()));
+  }
+  doc["elasticity"]["law"] = "linear";
+  doc["elasticity"]["relaxation"] = false;
+  {
+    const auto b = build(doc);
+    const simulation::Simulation sim(b->scene, b->pre);
+    EXPECT_EQ(static_cast<const void*>(&sim.elastic()), static_cast<const void*>(&sim.sample_elastic()));
+  }
+}
 
 TEST(RelaxedStiffnessScene, NeedsTheLinearLawAndFrames) {
   nlohmann::json doc = small_block(2, "affine");

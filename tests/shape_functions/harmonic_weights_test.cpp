@@ -325,8 +325,9 @@ TEST(HarmonicWeights, BadSourcesAreInputErrors) {
 // between the grip faces and the frame model is exact (the suite's bar_1d tolerance, 1e-6).
 TEST(HarmonicWeights, ValidationBarIsExact) {
   const auto out = testing::fresh_temp_dir();
-  const auto r = testing::run_cli("-q validate " + (testing::source_dir() / "validation/scenes/bar_1d.json").string() +
-                                  " -o " + out.string() + " --set shape_functions.type=harmonic");
+  const auto r =
+      testing::run_cli("-q validate " + (testing::source_dir() / "validation/scenes/bar_1d.json").string() + " -o " +
+                       out.string() + " --set shape_functions.type=harmonic --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json run = testing::read_json(out / "validation.json").at("runs")[0];
   EXPECT_LT(run.at("l2_error").get<double>(), 1e-6);

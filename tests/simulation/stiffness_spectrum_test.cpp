@@ -20,8 +20,10 @@
 namespace framesim::simulation {
 namespace {
 
-/// The lowest natural frequencies (Hz) of the cantilever example with `overrides`.
-std::vector<double> frequencies(const std::vector<std::string>& overrides, int count) {
+/// The lowest natural frequencies (Hz) of the cantilever example with `overrides`, with the samples' energy (the
+/// relaxed stiffness does not depend on the samples these tests compare).
+std::vector<double> frequencies(std::vector<std::string> overrides, int count) {
+  overrides.insert(overrides.begin(), "elasticity.relaxation=false");
   const scenefile::Scene scene =
       scenefile::load_scene(testing::source_dir() / "examples" / "cantilever.json", overrides);
   const model::Precomputation pre = pipeline::precompute(scene);

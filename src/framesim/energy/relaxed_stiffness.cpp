@@ -24,6 +24,8 @@ namespace {
 
 /// Distinct Poisson ratios above this count are not cached: each voxel's element is computed when needed.
 constexpr std::size_t MAX_CACHED_RATIOS = 1024;
+/// The stiffness factor that holds a region frame's quadratic coefficients at zero (relative to its translations').
+constexpr double QUADRATIC_HOLD = 1e6;
 /// Right-hand sides per block of the fine solves (bounds the dense workspace to 3N · this doubles).
 constexpr Eigen::Index SOLVE_BLOCK = 64;
 /// Eigenvalues of the frames' Gram matrix Φᵀ D Φ below this fraction of the largest are directions of a frame basis
@@ -237,11 +239,6 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   FRAMESIM_CHECK(std::isfinite(softest), "relaxed stiffness: the object has no inside voxel");
   if (!(stiffest > 0.0))
     stiffest = std::numeric_limits<double>::infinity();
-  // E of a voxel, rigid regions stiffened as the samples' energy stiffens them.
-  const auto stiffened_modulus = [&](std::int64_t v) {
-    const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
-    return shape_functions.rigid_owner_of(v) >= 0 ? std::max(E, options.rigid_stiffening * std::min(E, stiffest)) : E;
-  };
   std::vector<Eigen::Vector3i> nodes;
   for (std::size_t id = 0; id < node_of.size(); ++id)
     if (node_of[id] == 0) {
@@ -295,21 +292,32 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   K.makeCompressed();
   phase("fine stiffness assembled");
 
-  // Φ: the frames' displacement basis at the nodes, each node's shape functions the E-weighted mean of its
-  // adjacent inside voxels' (rigid regions with their stiffened E, so that a node on a region's face moves with the
-  // region, as the held nodes must). Across a jump in E the stiff side sets the node, so a stiff voxel whose weights
+  // Φ: the frames' displacement basis at the nodes: a node of a rigid-region voxel (a held node) takes its region
+  // frame's w = 1, so that it moves with the region; any other node the E-weighted mean of its adjacent inside
+  // voxels' shape functions. Across a jump in E the stiff side sets the node, so a stiff voxel whose weights
   // are uniform (an inclusion moving rigidly) is not strained through its corners; in 1D, with weights of slopes ∝ 1/E
   // on either side of an interface (the compliance interpolation), this mean is their value at the interface.
   std::vector<kinematics::PointInfluences> points(nodes.size());
   for (std::size_t p = 0; p < nodes.size(); ++p) {
     std::vector<shape_functions::Influence>& out = points[p].influences;
+    points[p].rest_position = grid.origin + nodes[p].cast<double>().cwiseProduct(grid.spacing);
+    std::int32_t owner = -1;
+    for (int n = 0; n < 8 && owner < 0; ++n) {
+      const Eigen::Vector3i ijk = nodes[p] - voxel_corner(n);
+      if (inside(ijk))
+        owner = shape_functions.rigid_owner_of(grid.index(ijk));
+    }
+    if (owner >= 0) { // a held node moves with its region
+      out.push_back({owner, 1.0});
+      continue;
+    }
     double total = 0.0;
     for (int n = 0; n < 8; ++n) {
       const Eigen::Vector3i ijk = nodes[p] - voxel_corner(n);
       if (!inside(ijk))
         continue;
       const std::int64_t v = grid.index(ijk);
-      const double E = stiffened_modulus(v);
+      const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
       total += E;
       for (int s = 0; s < shape_functions.influences; ++s) {
         const std::size_t slot = shape_functions.slot(v, s);
@@ -516,11 +524,11 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     Kc += stiffness * held * held.transpose();
   }
   // A region frame's quadratic coefficients (QUADRATIC frames): held at zero by a stiffness f k_t h⁴ each, k_t the
-  // mean stiffness of its translations (k_t h⁴: the same energy for the same displacement h²·Q at its nodes), f the
-  // rigid stiffening, so that a rigid region moves affinely, as the fine field does, even where it is too thin for
+  // mean stiffness of its translations (k_t h⁴: the same energy for the same displacement h²·Q at its nodes),
+  // f = QUADRATIC_HOLD, so that a rigid region moves affinely, as the fine field does, even where it is too thin for
   // its nodes to see them (a one-voxel layer does not see the curvature across it).
   const int monomials = kinematics::monomial_count(type);
-  const double h4 = std::max(options.rigid_stiffening, 1.0) * std::pow(grid.spacing.minCoeff(), 4);
+  const double h4 = QUADRATIC_HOLD * std::pow(grid.spacing.minCoeff(), 4);
   for (const Eigen::Index base : region_frames) {
     const double translation = Kc.diagonal().segment<3>(base).mean();
     for (int r = 0; r < 3; ++r)

@@ -19,8 +19,10 @@ namespace framesim::energy {
 
 struct RelaxationOptions {
   /// Stiffening of the voxels of a rigid region (ShapeFunctions::rigid_owner), as
-  /// ElasticEnergyOptions::rigid_stiffening: E_r = max(E, factor · min(E, E_stiff)).
-  double rigid_stiffening = 1e6;
+  /// ElasticEnergyOptions::rigid_stiffening: E_r = max(E, factor · min(E, E_stiff)). 1 (off) by default: the held
+  /// nodes already move a region with its frame, and a stiffened region only worsens the conditioning (on the 1D
+  /// bar, grips 1e8 times stiffer than the soft segment put round-off of 1e-4 into its lateral displacement).
+  double rigid_stiffening = 1.0;
   /// dof_count flags (or empty: none), 1 for the DOFs of fixed or prescribed frames (whole frames): they take no
   /// orthogonality constraint, since they cannot move to meet one.
   std::vector<std::uint8_t> fixed_dofs;
@@ -47,6 +49,12 @@ public:
 private:
   std::unique_ptr<Data> m_data;
 };
+
+/// The largest problem the automatic choice (/elasticity/relaxation "auto") relaxes: inside voxels (the fine
+/// factorisation, whose factor grows faster than the voxel count) and frame DOFs (the dense stiffness: 3,000²
+/// doubles, 72 MB, and its dense factorisation per run).
+inline constexpr std::int64_t MAX_AUTO_RELAXATION_VOXELS = 200'000;
+inline constexpr std::int64_t MAX_AUTO_RELAXATION_DOFS = 3'000;
 
 /// What relaxed_stiffness() built.
 struct RelaxedStiffness {

@@ -143,7 +143,13 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
     elasticity.moment_integration = moments->boolean();
   if (const auto relaxation = node->find("relaxation")) {
     elasticity.relaxation.where = relaxation->where();
-    elasticity.relaxation.enabled = relaxation->boolean();
+    using Mode = ElasticitySpec::Relaxation::Mode;
+    if (relaxation->is_boolean())
+      elasticity.relaxation.mode = relaxation->boolean() ? Mode::ON : Mode::OFF;
+    else if (relaxation->value_text() == "\"auto\"")
+      elasticity.relaxation.mode = Mode::AUTO;
+    else
+      relaxation->fail_value("expected true, false or \"auto\"");
   }
   return elasticity;
 }

@@ -84,9 +84,12 @@ struct ElasticitySpec {
     return moment_integration.value_or(mode != quadrature::SampleMode::VOXEL);
   }
   /// /elasticity/relaxation: the frames' stiffness is that of the least-energy fine field whose projection the
-  /// frames' field is (energy::relaxed_stiffness), instead of the samples' energy. Linear law, frame model only.
+  /// frames' field is (energy::relaxed_stiffness), instead of the samples' energy. ON needs the linear law and the
+  /// frame model; AUTO (the default) is ON for the linear law with frames when the fine problem fits
+  /// (relaxation_fits()), OFF otherwise.
   struct Relaxation {
-    bool enabled = false;
+    enum class Mode { AUTO, ON, OFF };
+    Mode mode = Mode::AUTO;
     std::string where; ///< "scene.json: /elasticity/relaxation"
   };
   Relaxation relaxation;

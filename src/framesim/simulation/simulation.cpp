@@ -50,7 +50,7 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   m_time_step = spec.analysis.time_step;
   m_mass_damping_alpha = spec.analysis.damping_mass;
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
-  if (spec.elasticity.relaxation.enabled) {
+  if (relaxation_wanted(elastic)) {
     // The relaxed stiffness depends on which frames are prescribed, and the loads on it.
     build_boundary_conditions();
     m_elastic = build_relaxed_elastic(elastic);
@@ -73,6 +73,27 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());
 }
 
+bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const {
+  using Mode = scenefile::ElasticitySpec::Relaxation::Mode;
+  const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
+  if (spec.mode == Mode::ON)
+    return true; // build_relaxed_elastic() reports what does not allow it
+  if (spec.mode == Mode::OFF || elastic.law != constitutive::LawKind::LINEAR ||
+      m_model->voxel_shape_functions() == nullptr)
+    return false;
+  std::int64_t inside = 0;
+  for (const std::uint8_t v : m_pre->material.inside)
+    inside += v != 0 ? 1 : 0;
+  const auto dofs = static_cast<std::int64_t>(m_rest.size());
+  if (inside > energy::MAX_AUTO_RELAXATION_VOXELS || dofs > energy::MAX_AUTO_RELAXATION_DOFS) {
+    logger().info("relaxed stiffness: not used ({} voxels, {} DOFs; the automatic choice takes at most {} and {}; "
+                  "/elasticity/relaxation = true forces it)",
+                  inside, dofs, energy::MAX_AUTO_RELAXATION_VOXELS, energy::MAX_AUTO_RELAXATION_DOFS);
+    return false;
+  }
+  return true;
+}
+
 std::shared_ptr<const energy::EnergyTerm>
 Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
@@ -85,7 +106,6 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
     throw InputError(fmt::format("{}: applies to the frame model only (/model/kind is \"fem\")", spec.where));
   const auto start = std::chrono::steady_clock::now();
   energy::RelaxationOptions options;
-  options.rigid_stiffening = elastic.rigid_stiffening;
   options.fixed_dofs = m_fixed;
   options.where = spec.where;
   energy::RelaxedStiffness relaxed =
@@ -93,6 +113,16 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   logger().info("relaxed stiffness: {} fine DOFs, factor {} entries, {:.2f} s", relaxed.fine_dofs,
                 relaxed.factor_entries, seconds_since(start));
   m_relaxed_loads = relaxed.loads;
+  // A region frame's quadratic coefficients are held at rest: its region moves affinely, as the fine field on its
+  // held nodes does, and a coefficient its nodes cannot see (a one-voxel layer's curvature across it) would
+  // otherwise swing the field far from the region by its lever arm.
+  const int monomials = kinematics::monomial_count(m_type);
+  const int n = kinematics::dof_count(m_type);
+  for (const std::int32_t owner : shape_functions->rigid_owner)
+    if (owner >= 0)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 3; c < monomials; ++c)
+          m_fixed[static_cast<std::size_t>(owner * n + 3 + r * monomials + c)] = 1;
   auto term = std::make_shared<energy::QuadraticEnergy>(std::move(relaxed.matrix));
   term->set_centre(m_rest);
   return term;

@@ -172,6 +172,9 @@ private:
   };
   /// The relaxed stiffness's term (/elasticity/relaxation); InputError unless the law is linear and the model has
   /// per-voxel shape functions.
+  /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear law, frames, and a
+  /// fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS).
+  [[nodiscard]] bool relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const;
   /// Also keeps the consistent load forces (m_relaxed_loads) for build_loads().
   [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
   build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic);
