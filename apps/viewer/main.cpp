@@ -35,9 +35,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   app.add_option("--drag", drag, "grab material point x,y,z and pull it by dx,dy,dz: \"x,y,z:dx,dy,dz\" (metres)");
   std::string rebuild;
-  app.add_option(
-      "--rebuild", rebuild,
-      "press Rebuild at rendered frame K with N frames and a shape-function type: \"K:N[:voronoi|shepard|hat]\"");
+  app.add_option("--rebuild", rebuild,
+                 "press Rebuild at rendered frame K with N frames and a shape-function type: "
+                 "\"K:N[:voronoi|shepard|hat|harmonic]\"");
   app.add_option("--record", options.record,
                  "write every frame as DIR/frame_NNNNNN.png (and DIR/movie.mp4 with ffmpeg)");
   app.add_option("--colour", colour, "colour map: none, E, stress, weight, voronoi")

@@ -389,9 +389,9 @@ void Viewer::apply(const PanelActions& actions) {
 void Viewer::start_rebuild() {
   if (m_rebuild.valid())
     return;
-  static const char* const TYPES[] = {"voronoi", "shepard", "hat"};
+  const int type = std::clamp(m_panel.shape_type, 0, static_cast<int>(SHAPE_FUNCTION_TYPES.size()) - 1);
   const std::vector<std::string> overrides = rebuild_overrides(*m_model, m_options.overrides, m_panel.frame_count,
-                                                               TYPES[std::clamp(m_panel.shape_type, 0, 2)]);
+                                                               SHAPE_FUNCTION_TYPES[static_cast<std::size_t>(type)]);
   m_progress = std::make_shared<ProgressSink>();
   auto logger = std::make_shared<spdlog::logger>(
       "framesim", spdlog::sinks_init_list{std::make_shared<spdlog::sinks::stderr_color_sink_mt>(), m_progress});

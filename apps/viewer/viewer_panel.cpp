@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <imgui.h>
 
+#include "core/rebuild_script.hpp"
 #include "framesim/io/colormap.hpp"
 
 namespace framesim::viewer {
@@ -85,8 +86,8 @@ PanelActions draw_panel(PanelState& state, int frames, bool playing, bool rebuil
     ImGui::BeginDisabled(rebuilding);
     ImGui::InputInt("frames", &state.frame_count);
     state.frame_count = std::clamp(state.frame_count, 1, 2000);
-    const char* types[] = {"voronoi", "shepard", "hat"};
-    ImGui::Combo("shape functions", &state.shape_type, types, 3);
+    ImGui::Combo("shape functions", &state.shape_type, SHAPE_FUNCTION_TYPES.data(),
+                 static_cast<int>(SHAPE_FUNCTION_TYPES.size()));
     if (ImGui::Button("Rebuild (precompute again)"))
       actions.rebuild = true;
     ImGui::EndDisabled();

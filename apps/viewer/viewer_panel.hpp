@@ -15,7 +15,7 @@ struct PanelState {
   ColourField colour = ColourField::NONE;
   int frame = 0;       ///< frame of FRAME_WEIGHT
   int frame_count = 0; ///< frames requested for a rebuild (automatic ones + user frames, as /frames/count)
-  int shape_type = 0;  ///< 0 voronoi, 1 shepard, 2 hat (rebuild)
+  int shape_type = 0;  ///< index into SHAPE_FUNCTION_TYPES (rebuild)
   bool show_frames = false, show_samples = false, show_rest = false, wireframe = false;
 };
 

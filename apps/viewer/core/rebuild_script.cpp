@@ -1,4 +1,5 @@
 // parse_rebuild_script(): the --rebuild option.
+#include <algorithm>
 #include <charconv>
 #include <vector>
 
@@ -11,9 +12,10 @@ namespace framesim::viewer {
 
 RebuildScript parse_rebuild_script(const std::string& text) {
   const auto fail = [&](const std::string& why) {
-    return InputError(fmt::format("--rebuild \"{}\": expected \"K:N[:voronoi|shepard|hat]\" (rebuild at rendered frame "
-                                  "K >= 0 with N >= 1 frames): {}",
-                                  text, why));
+    return InputError(
+        fmt::format("--rebuild \"{}\": expected \"K:N[:voronoi|shepard|hat|harmonic]\" (rebuild at rendered frame "
+                    "K >= 0 with N >= 1 frames): {}",
+                    text, why));
   };
   std::vector<std::string> parts;
   std::size_t begin = 0;
@@ -38,14 +40,10 @@ RebuildScript parse_rebuild_script(const std::string& text) {
   script.frames = integer(parts[1], 1);
   if (parts.size() == 3) {
     const std::string& type = parts[2];
-    if (type == "voronoi")
-      script.shape_type = 0;
-    else if (type == "shepard")
-      script.shape_type = 1;
-    else if (type == "hat")
-      script.shape_type = 2;
-    else
+    const auto it = std::find(SHAPE_FUNCTION_TYPES.begin(), SHAPE_FUNCTION_TYPES.end(), type);
+    if (it == SHAPE_FUNCTION_TYPES.end())
       throw fail(fmt::format("unknown shape-function type \"{}\"", type));
+    script.shape_type = static_cast<int>(it - SHAPE_FUNCTION_TYPES.begin());
   }
   return script;
 }

@@ -51,9 +51,10 @@ private:
 };
 
 /// The largest problem the automatic choice (/elasticity/relaxation "auto") relaxes: inside voxels (the fine
-/// factorisation, whose factor grows faster than the voxel count) and frame DOFs (the dense stiffness: 3,000²
+/// factorisation, whose factor grows faster than the voxel count: 88 M entries and 37 s on this 2-core machine,
+/// loaded, for the 38,000 voxels of examples/steak.json) and frame DOFs (the dense stiffness: 3,000²
 /// doubles, 72 MB, and its dense factorisation per run).
-inline constexpr std::int64_t MAX_AUTO_RELAXATION_VOXELS = 200'000;
+inline constexpr std::int64_t MAX_AUTO_RELAXATION_VOXELS = 100'000;
 inline constexpr std::int64_t MAX_AUTO_RELAXATION_DOFS = 3'000;
 
 /// What relaxed_stiffness() built.

@@ -91,6 +91,7 @@ TEST(ViewerRebuildScript, ParsesFrameCountAndType) {
   EXPECT_EQ(a.shape_type, 0);
   EXPECT_EQ(parse_rebuild_script("0:1:hat").shape_type, 2);
   EXPECT_EQ(parse_rebuild_script("0:1:shepard").shape_type, 1);
+  EXPECT_EQ(parse_rebuild_script("0:1:harmonic").shape_type, 3);
   const auto message = [](const std::string& text) {
     try {
       (void)parse_rebuild_script(text);
@@ -99,7 +100,8 @@ TEST(ViewerRebuildScript, ParsesFrameCountAndType) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("3"), "--rebuild \"3\": expected \"K:N[:voronoi|shepard|hat]\" (rebuild at rendered frame K >= 0 "
+  EXPECT_EQ(message("3"), "--rebuild \"3\": expected \"K:N[:voronoi|shepard|hat|harmonic]\" (rebuild at rendered "
+                          "frame K >= 0 "
                           "with N >= 1 frames): 1 fields");
   EXPECT_NE(message("3:0").find("\"0\" is not an integer >= 1"), std::string::npos);
   EXPECT_NE(message("-1:4").find("\"-1\" is not an integer >= 0"), std::string::npos);
