@@ -8,7 +8,6 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/distance/metric.hpp"
-#include "framesim/shape_functions/harmonic_region_transition.hpp"
 #include "framesim/shape_functions/harmonic_weights.hpp"
 #include "framesim/shape_functions/kernel_weights.hpp"
 #include "framesim/shape_functions/region_transition.hpp"

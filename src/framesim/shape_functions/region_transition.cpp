@@ -1,12 +1,14 @@
 #include "framesim/shape_functions/region_transition.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <vector>
 
 #include <tbb/parallel_for.h>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/shape_functions/harmonic_weights.hpp"
 #include "framesim/shape_functions/normalization.hpp"
 #include "framesim/shape_functions/rigid_regions.hpp"
 #include "framesim/shape_functions/top_k.hpp"
@@ -14,15 +16,17 @@
 
 namespace framesim::shape_functions {
 
-double region_transition_weight(double distance, double transition) {
-  if (!(distance > 0.0))
-    return 1.0;
-  return std::clamp(1.0 - distance / transition, 0.0, 1.0);
-}
+namespace {
 
-bool region_transition_weights(const material::MaterialImage& material, std::span<const double> slowness,
-                               std::span<const placement::Frame> frames, std::span<const std::int32_t> rigid_owners,
-                               double transition, distance::Method method, ShapeFunctions& out) {
+/// Fills `free_sf` (allocated for the free frames, in their order) with the free frames' weights w̃_i.
+using FreeWeights = std::function<void(std::span<const placement::Frame> free_frames, ShapeFunctions& free_sf)>;
+
+/// The scheme of region_transition_weights() with the free frames' weights of kind `free_kind` from
+/// `free_weights`. `reach_slowness`: the metric in which every deformable voxel must be reached by a free frame.
+bool transition_weights(const material::MaterialImage& material, std::span<const double> reach_slowness,
+                        std::span<const placement::Frame> frames, std::span<const std::int32_t> rigid_owners,
+                        double transition, distance::Method method, ShapeFunctionKind free_kind,
+                        const FreeWeights& free_weights, ShapeFunctions& out) {
   const geometry::VoxelGrid& grid = material.grid;
   const std::int64_t n = grid.voxel_count();
   FRAMESIM_CHECK(transition > 0.0, "region transition {} m: must be > 0", transition);
@@ -56,9 +60,9 @@ bool region_transition_weights(const material::MaterialImage& material, std::spa
     }
   }
   // Every deformable voxel must be reached by a free frame (a part held only by region frames keeps the plain
-  // Voronoi weights).
+  // weights).
   {
-    const distance::DistanceField reach = distance::propagate(grid, slowness, free_seeds, method);
+    const distance::DistanceField reach = distance::propagate(grid, reach_slowness, free_seeds, method);
     for (std::int64_t v = 0; v < n; ++v) {
       const auto s = static_cast<std::size_t>(v);
       if (material.inside[s] && rigid_owners[s] < 0 && reach.label[s] < 0)
@@ -66,10 +70,8 @@ bool region_transition_weights(const material::MaterialImage& material, std::spa
     }
   }
 
-  ShapeFunctions free_sf =
-      allocate_shape_functions(grid, ShapeFunctionKind::VORONOI, out.influences, false, std::move(free_positions));
-  distance::DistanceField free_cells;
-  voronoi_weights(material, slowness, free_frames, method, free_sf, free_cells);
+  ShapeFunctions free_sf = allocate_shape_functions(grid, free_kind, out.influences, false, std::move(free_positions));
+  free_weights(free_frames, free_sf);
 
   // Geodesic distance from the regions' faces (zero compliance inside them), out to the transition length.
   distance::Slowness euclidean = distance::slowness(material, distance::Metric::EUCLIDEAN);
@@ -111,9 +113,46 @@ bool region_transition_weights(const material::MaterialImage& material, std::spa
     }
     normalize_weights(out, v);
   });
-  logger().debug("region transition weights: {} region frames kept within {:.4g} m of their regions",
-                 frames.size() - free_index.size(), transition);
   return true;
+}
+
+} // namespace
+
+double region_transition_weight(double distance, double transition) {
+  if (!(distance > 0.0))
+    return 1.0;
+  return std::clamp(1.0 - distance / transition, 0.0, 1.0);
+}
+
+bool region_transition_weights(const material::MaterialImage& material, std::span<const double> slowness,
+                               std::span<const placement::Frame> frames, std::span<const std::int32_t> rigid_owners,
+                               double transition, distance::Method method, ShapeFunctions& out) {
+  const auto voronoi = [&](std::span<const placement::Frame> free_frames, ShapeFunctions& free_sf) {
+    distance::DistanceField free_cells;
+    voronoi_weights(material, slowness, free_frames, method, free_sf, free_cells);
+  };
+  if (!transition_weights(material, slowness, frames, rigid_owners, transition, method, ShapeFunctionKind::VORONOI,
+                          voronoi, out))
+    return false;
+  const auto region_frames = std::count_if(frames.begin(), frames.end(), [](const placement::Frame& f) {
+    return f.source == placement::FrameSource::Kind::REGION;
+  });
+  logger().debug("region transition weights: {} region frames kept within {:.4g} m of their regions", region_frames,
+                 transition);
+  return true;
+}
+
+bool harmonic_region_transition_weights(const material::MaterialImage& material,
+                                        std::span<const placement::Frame> frames,
+                                        std::span<const std::int32_t> rigid_owners, double transition,
+                                        distance::Method method, ShapeFunctions& out) {
+  // The regions are ordinary material for the free frames' weights: no Dirichlet node, their own E.
+  const distance::Slowness plain = distance::slowness(material, distance::Metric::EUCLIDEAN);
+  const auto harmonic = [&](std::span<const placement::Frame> free_frames, ShapeFunctions& free_sf) {
+    harmonic_weights(material, free_frames, {}, free_sf);
+  };
+  return transition_weights(material, plain.values, frames, rigid_owners, transition, method,
+                            ShapeFunctionKind::HARMONIC, harmonic, out);
 }
 
 } // namespace framesim::shape_functions
