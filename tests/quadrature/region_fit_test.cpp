@@ -9,7 +9,6 @@
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/region_fit.hpp"
 #include "framesim/quadrature/region_sample.hpp"
-#include "framesim/quadrature/voxel_sample.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
 #include "quadrature/sample_checks.hpp"
 #include "shape_functions/shape_test_scenes.hpp"

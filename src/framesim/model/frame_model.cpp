@@ -12,7 +12,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/geometry/boundary_surface.hpp"
 #include "framesim/quadrature/build_samples.hpp"
-#include "framesim/quadrature/cubature_selection.hpp"
+#include "framesim/quadrature/cubature.hpp"
 
 namespace framesim::model {
 

@@ -10,7 +10,6 @@
 #include "framesim/quadrature/region_partition.hpp"
 #include "framesim/quadrature/region_sample.hpp"
 #include "framesim/quadrature/smoothed_gradients.hpp"
-#include "framesim/quadrature/voxel_sample.hpp"
 
 namespace framesim::quadrature {
 

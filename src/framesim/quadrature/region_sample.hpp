@@ -1,5 +1,5 @@
 #pragma once
-/// The sample integrating a set of voxels of one material (REGION and ELASTON modes).
+/// The sample integrating one voxel (VOXEL mode) or a set of voxels of one material (REGION and ELASTON modes).
 #include <cstdint>
 #include <span>
 
@@ -8,6 +8,13 @@
 #include "framesim/shape_functions/shape_functions.hpp"
 
 namespace framesim::quadrature {
+
+/// The sample of inside voxel `voxel`: position = its centre, volume = the voxel volume, the cuboid's exact
+/// moments (first 0, second diag(h²)·V/12), the voxel's material and its stored influences (w, ∇w, and ∇²w when
+/// sf.has_hessians), fit_error 0, fit_order 0.
+/// Precondition: material and sf share the grid and `voxel` is inside.
+Sample voxel_sample(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
+                    std::int64_t voxel);
 
 /// The sample of the voxel set `voxels`: position = the voxel centroid p_s, volume = Σ V_voxel, exact moments
 /// about p_s (Σ of the cuboids' moments, parallel axis included), volume-averaged E, ν, ρ with the exact
