@@ -15,7 +15,6 @@
 
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/mass_points.hpp"
-#include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
@@ -23,6 +22,7 @@
 #include "framesim/shape_functions/build_shape_functions.hpp"
 #include "framesim/solve/newton.hpp"
 #include "shape_functions/shape_test_scenes.hpp"
+#include "support/point_force_energy.hpp"
 
 namespace framesim {
 namespace {
@@ -105,7 +105,7 @@ BarSolution solve_bar(quadrature::SampleMode mode, bool rigid_regions, double ri
   const std::int64_t last = m.grid.index(Eigen::Vector3i(NX - 1, 0, 0));
   const kinematics::PointInfluences tip{m.grid.centre(last), sf.at(last)};
   auto load = std::make_shared<energy::LinearEnergy>(
-      energy::point_force_energy(type, sf.frame_positions, tip, Eigen::Vector3d(FORCE, 0.0, 0.0)));
+      testing::point_force_energy(type, sf.frame_positions, tip, Eigen::Vector3d(FORCE, 0.0, 0.0)));
   energy::TotalEnergy total(elastic->dof_count());
   total.add(elastic);
   total.add(load);

@@ -11,7 +11,6 @@
 #include "energy/energy_test_scenes.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/mass_points.hpp"
-#include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/quadrature/build_samples.hpp"
@@ -19,6 +18,7 @@
 #include "framesim/solve/newton.hpp"
 #include "shape_functions/shape_test_scenes.hpp"
 #include "support/finite_difference.hpp"
+#include "support/point_force_energy.hpp"
 
 namespace framesim {
 namespace {
@@ -196,7 +196,7 @@ TEST(EnergyCubature, PiecewiseStiffBarMatchesTheContinuum) {
     auto elastic = std::make_shared<energy::ElasticEnergy>(type, sf.frame_positions, samples.samples,
                                                            options(LawKind::LINEAR, false));
     const std::int64_t last = m.grid.index(Eigen::Vector3i(NX - 1, 0, 0));
-    auto load = std::make_shared<energy::LinearEnergy>(energy::point_force_energy(
+    auto load = std::make_shared<energy::LinearEnergy>(testing::point_force_energy(
         type, sf.frame_positions, {m.grid.centre(last), sf.at(last)}, Eigen::Vector3d(FORCE, 0.0, 0.0)));
     energy::TotalEnergy total(elastic->dof_count());
     total.add(elastic);

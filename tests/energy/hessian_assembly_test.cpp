@@ -20,12 +20,12 @@
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/linear_energy.hpp"
-#include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
 #include "framesim/solve/objective.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
+#include "support/point_force_energy.hpp"
 
 namespace framesim {
 namespace {
@@ -363,7 +363,7 @@ SumProblem sum_problem() {
     }
   const kinematics::PointInfluences loaded{p.scene.samples[1].position, p.scene.samples[1].influences};
   p.load = std::make_shared<energy::LinearEnergy>(
-      energy::point_force_energy(FrameType::AFFINE, p.scene.frames, loaded, Eigen::Vector3d(3.0, 0.0, -1.0)));
+      testing::point_force_energy(FrameType::AFFINE, p.scene.frames, loaded, Eigen::Vector3d(3.0, 0.0, -1.0)));
   p.q = compressed_state(p.scene.frames);
   return p;
 }

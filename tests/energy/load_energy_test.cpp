@@ -8,11 +8,11 @@
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
-#include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/point_targets_energy.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
 #include "support/finite_difference.hpp"
+#include "support/point_force_energy.hpp"
 
 namespace framesim {
 namespace {
@@ -74,7 +74,7 @@ TEST(EnergyLoads, PointForceIsMinusForceDotPosition) {
   const PointScene s = point_scene(3);
   const Eigen::Vector3d f(1.0, -2.0, 0.5);
   for (FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC}) {
-    const energy::LinearEnergy load = energy::point_force_energy(type, s.frames, s.points[7], f);
+    const energy::LinearEnergy load = testing::point_force_energy(type, s.frames, s.points[7], f);
     const kinematics::LinearMap map(type, s.frames, s.points, kinematics::MapOrder::POINT);
     const Eigen::VectorXd q = testing::random_state(3, type, s.frames, 0.1);
     EXPECT_NEAR(load.value(q), -f.dot(map.points(q)[7]), 1e-12);

@@ -6,11 +6,11 @@
 #include "energy/energy_test_scenes.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
-#include "framesim/energy/point_force_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/solve/newton.hpp"
 #include "support/finite_difference.hpp"
+#include "support/point_force_energy.hpp"
 
 namespace framesim {
 namespace {
@@ -34,7 +34,7 @@ Problem problem() {
   p.spring = std::make_shared<energy::DragSpringEnergy>(FrameType::AFFINE, p.scene.frames, point, 1e3);
   p.spring->set_target(point.rest_position + Eigen::Vector3d(0.0, 0.05, 0.0));
   p.load = std::make_shared<energy::LinearEnergy>(
-      energy::point_force_energy(FrameType::AFFINE, p.scene.frames, point, Eigen::Vector3d(5.0, 0.0, 0.0)));
+      testing::point_force_energy(FrameType::AFFINE, p.scene.frames, point, Eigen::Vector3d(5.0, 0.0, 0.0)));
   return p;
 }
 
