@@ -22,6 +22,7 @@
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/newton.hpp"
 #include "shape_functions/shape_test_scenes.hpp"
+#include "support/built_scene.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim {
@@ -178,16 +179,10 @@ nlohmann::json fem_block_scene() {
   })");
 }
 
-struct Built {
-  scenefile::Scene scene;
-  model::Precomputation pre;
-};
+using testing::Built;
 
 std::unique_ptr<Built> build(const nlohmann::json& doc) {
-  auto b = std::make_unique<Built>();
-  b->scene = scenefile::parse_scene(doc.dump(), "fem_test.json");
-  b->pre = pipeline::precompute(b->scene, /*frames=*/false);
-  return b;
+  return testing::build(doc, "fem_test.json", /*frames=*/false);
 }
 
 TEST(FemScene, RigidMotionOfBothEndsIsReproducedExactly) {

@@ -18,15 +18,12 @@
 #include "framesim/model/model.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
+#include "support/built_scene.hpp"
 
 namespace framesim::model {
 namespace {
 
-struct Built {
-  scenefile::Scene scene;
-  Precomputation pre;
-  std::unique_ptr<Model> model;
-};
+using testing::Built;
 
 /// A block 0.2 × 0.1 × 0.1 m (voxel 0.025 m: 8 × 4 × 4) with two materials, clamped at x <= 0.025 m, and a user
 /// frame "tip" at a point; `kind` "affine", "quadratic" (3 automatic frames) or "fem".
@@ -44,9 +41,7 @@ std::unique_ptr<Built> block(const std::string& kind) {
     doc["model"] = {{"kind", "fem"}};
   else
     doc["model"] = {{"frame_type", kind}};
-  auto b = std::make_unique<Built>();
-  b->scene = scenefile::parse_scene(doc.dump(), "model_interface_test.json");
-  b->pre = pipeline::precompute(b->scene);
+  auto b = testing::build(doc, "model_interface_test.json");
   b->model = make_model(b->scene, b->pre);
   return b;
 }

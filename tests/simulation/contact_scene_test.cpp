@@ -19,21 +19,16 @@
 #include "framesim/simulation/simulation.hpp"
 #include "scenefile/scene_test_util.hpp"
 #include "simulation/contact_test_scenes.hpp"
+#include "support/built_scene.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::simulation {
 namespace {
 
-struct Built {
-  scenefile::Scene scene;
-  model::Precomputation pre;
-};
+using testing::Built;
 
 std::unique_ptr<Built> build(const nlohmann::json& doc) {
-  auto b = std::make_unique<Built>();
-  b->scene = scenefile::parse_scene(doc.dump(), "contact_scene_test.json");
-  b->pre = pipeline::precompute(b->scene);
-  return b;
+  return testing::build(doc, "contact_scene_test.json");
 }
 
 /// A 0.1 × 0.1 × 0.04 m block (voxel 0.02 m, 4 affine frames) with its bottom `gap` above the ground z = 0, under

@@ -15,6 +15,7 @@
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
+#include "support/built_scene.hpp"
 
 namespace framesim::simulation {
 namespace {
@@ -37,16 +38,10 @@ nlohmann::json region(double x0, double x1) {
   return {{"min", {x0, 0.0, 0.0}}, {"max", {x1, 0.1, 0.1}}};
 }
 
-struct Built {
-  scenefile::Scene scene;
-  model::Precomputation pre;
-};
+using testing::Built;
 
-std::unique_ptr<Built> build(const nlohmann::json& document) {
-  auto b = std::make_unique<Built>();
-  b->scene = scenefile::parse_scene(document.dump(), "simulation_test.json");
-  b->pre = pipeline::precompute(b->scene);
-  return b;
+std::unique_ptr<Built> build(const nlohmann::json& doc) {
+  return testing::build(doc, "simulation_test.json");
 }
 
 class SimulationRigidMotion : public ::testing::TestWithParam<std::string> {};
