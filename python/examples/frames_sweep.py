@@ -12,6 +12,11 @@ reports (docs/validation.md). Writes into --output:
     PYTHONPATH=build/python /usr/bin/python3 python/examples/frames_sweep.py
     PYTHONPATH=build/python /usr/bin/python3 python/examples/frames_sweep.py --frames 5,10,20,40
 
+With the linear law the frame model defaults to the relaxed stiffness (elasticity.relaxation), whose static answer
+is the solution of its fine model (hexahedra on the voxels) whatever the frames: the sweep then shows a flat line at
+that model's difference from the FEM. `--set elasticity.relaxation=false` sweeps the samples' energy, which
+converges to the FEM as frames are added.
+
 The default scene, examples/cantilever_inclusion.json (a 2 m cantilever with two 1000x stiffer inclusions under
 a tip load, 2624 voxels), has an FEM of 38k DOFs that solves in about 3 s on 2 cores; each frame model takes
 well under a second. --small sweeps 2, 4, 8 frames only.

@@ -182,14 +182,19 @@ def _sim_point_map(self, points):
 
 @_simulation_method
 def _sim_positions(self, points, q=None):
-    """(m, 3) deformed positions of the material points at rest positions `points` (current state, or `q`)."""
-    return self.point_map(points).positions(q)
+    """(m, 3) deformed positions of the material points at rest positions `points` (current state, or `q`):
+    rest positions plus displacements()."""
+    u = self.displacements(points, q)  # checks the points' shape and type
+    return _np.asarray(points, dtype=float).reshape(-1, 3) + u
 
 
 @_simulation_method
 def _sim_displacements(self, points, q=None):
-    """(m, 3) displacements of the material points at rest positions `points`."""
-    return self.point_map(points).displacements(q)
+    """(m, 3) displacements of the material points at rest positions `points` (current state, or `q`): the
+    model's field, which with the relaxed stiffness (has_fine_field) is its fine field, else the frames'
+    skinned field (point_map(points).displacements(q)). Raises InputError naming the point for one more than
+    a voxel outside the object."""
+    return _framesim._displacements_at(self, points, q)
 
 
 @_simulation_method

@@ -334,6 +334,14 @@ void bind_outputs(py::module_& m) {
       },
       py::arg("simulation"));
   m.def(
+      "_displacements_at",
+      [](const std::shared_ptr<SimulationHandle>& h, const py::handle& points, const py::handle& q) {
+        const std::vector<Eigen::Vector3d> rest = points_from(points, "points");
+        return points_array(
+            (*h)->displacements_at(state_or(*h, q), rest, [](std::size_t i) { return fmt::format("points[{}]", i); }));
+      },
+      py::arg("simulation"), py::arg("points"), py::arg("q") = py::none());
+  m.def(
       "_voxel_displacements",
       [](const std::shared_ptr<SimulationHandle>& h) {
         const validation::VoxelDisplacements u = validation::voxel_displacements(**h);

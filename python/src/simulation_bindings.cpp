@@ -164,6 +164,10 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("free_dof_count", [](const SimulationHandle& h) { return h->free_dof_count(); })
       .def_property_readonly("is_fem", [](const SimulationHandle& h) { return h->model().hex_mesh() != nullptr; })
       .def_property_readonly(
+          "has_fine_field", [](const SimulationHandle& h) { return h->has_fine_field(); },
+          "True when the model's displacement is the relaxed stiffness's fine field (elasticity.relaxation), "
+          "False when it is the frames' own skinned field.")
+      .def_property_readonly(
           "in_world", [](const SimulationHandle& h) { return h.world != nullptr; },
           "Whether this is a body of a World (stepped by World.step).")
       .def_property_readonly(

@@ -21,7 +21,9 @@ def run_example(name, *args):
 
 
 def test_the_frames_sweep_writes_its_plot_and_an_error_that_falls_with_the_frames(tmp_path):
-    out = run_example("frames_sweep.py", "--small", "--output", str(tmp_path))
+    # The samples' energy: a reduction that converges to the FEM as frames are added. (The relaxed stiffness, the
+    # linear law's default, gives its fine model's static answer whatever the frames: a flat line.)
+    out = run_example("frames_sweep.py", "--small", "--set", "elasticity.relaxation=false", "--output", str(tmp_path))
     assert "L2 error" in out
     sweep = json.loads((tmp_path / "sweep.json").read_text())
     runs = sweep["runs"]

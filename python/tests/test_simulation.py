@@ -1,7 +1,7 @@
 """Simulation: stepping, the state as NumPy arrays, the point map, stresses, live interaction."""
 import numpy as np
 import pytest
-from conftest import bar, dynamic_bar
+from conftest import ROOT, bar, dynamic_bar
 
 import framesim
 
@@ -87,7 +87,9 @@ def test_a_failed_step_raises_solver_error_and_keeps_the_state():
     np.testing.assert_array_equal(sim.q, sim.rest_q)
 
 
-def test_writing_frame_dofs_then_reading_positions_reproduces_the_point_map(bar_sim):
+def test_writing_frame_dofs_then_reading_positions_reproduces_the_point_map():
+    # The samples' energy: the model's field is the frames' skinned one.
+    bar_sim = framesim.Simulation(framesim.parse_scene(bar(elasticity={"law": "linear", "relaxation": False})))
     rng = np.random.default_rng(7)
     q = bar_sim.rest_q + 0.01 * rng.standard_normal((5, 12))
     bar_sim.q = q
@@ -109,7 +111,7 @@ def test_writing_frame_dofs_then_reading_positions_reproduces_the_point_map(bar_
     J = pm.jacobian()
     assert J.shape == (12, 60)
     np.testing.assert_allclose(J @ q.ravel(), x.ravel(), rtol=0, atol=1e-14)
-    np.testing.assert_array_equal(bar_sim.positions(points), x)
+    np.testing.assert_allclose(bar_sim.positions(points), x, rtol=0, atol=1e-15)
     np.testing.assert_array_equal(pm.displacements(), x - points)
     np.testing.assert_allclose(pm.positions(bar_sim.rest_q), points, atol=1e-15)
     np.testing.assert_array_equal(bar_sim.weights_at(points).toarray(), W)
@@ -258,3 +260,26 @@ def test_simulations_share_a_precomputation_and_keep_their_scene_alive():
     assert "framesim.Simulation 'bar'" in repr(a)
     with pytest.raises(ValueError, match="scene is None"):
         framesim.Simulation(None)
+
+
+def test_the_relaxed_bar_displaces_by_its_exact_fine_field():
+    # The 1D validation bar with three frames added: the relaxed stiffness (the linear law's default) gives the fine
+    # field, u(x) = F/A * integral of dx/E between the grips, at every point, while the frames' own skinned field
+    # is only its projection; with the samples' energy the model's field is the frames' one.
+    scene = ROOT / "validation" / "scenes" / "bar_1d.json"
+    relaxed = framesim.Simulation(framesim.load_scene(scene, ["frames.count=3"]))
+    assert relaxed.has_fine_field
+    relaxed.solve_static()
+    x = np.linspace(0.015, 0.605, 60)
+    points = np.column_stack([x, np.full_like(x, 0.01), np.full_like(x, 0.01)])
+    soft, stiff, medium = (np.clip(x - a, 0.0, 0.2) for a in (0.01, 0.21, 0.41))
+    exact = 0.01 / (0.02 * 0.02) * (soft / 1e5 + stiff / 1e7 + medium / 1e6)
+    u = relaxed.displacements(points)
+    np.testing.assert_allclose(u[:, 0], exact, rtol=0, atol=1e-5 * exact.max())
+    np.testing.assert_allclose(relaxed.positions(points), points + u, rtol=0, atol=1e-15)
+    skinned = relaxed.point_map(points).displacements()
+    assert np.abs(skinned[:, 0] - exact).max() > 10 * np.abs(u[:, 0] - exact).max()
+    samples = framesim.Simulation(framesim.load_scene(scene, ["frames.count=3", "elasticity.relaxation=false"]))
+    assert not samples.has_fine_field
+    samples.solve_static()
+    np.testing.assert_allclose(samples.displacements(points), samples.point_map(points).displacements(), atol=1e-15)

@@ -108,12 +108,13 @@ TEST(CliValidate, CantileverFemMatchesTimoshenkoAndTheFrameErrorFallsWithFrames)
   // tip probe is 1.23324e-3 m (apps/beam_theory.hpp). The reference FEM (hex20 on the 0.05 m voxels, 38,313 DOFs)
   // measures −0.020% from it, its discretisation error together with beam theory's own at ν = 0 (the hex20 FEM
   // converges to Timoshenko under refinement, tests/fem/fem_cantilever_test.cpp); tolerance 0.1%.
-  // The frame model (quadratic frames) is a reduction of the same continuum: its errors against the FEM fall as
-  // frames are added (measured L2 3.4%, 2.2%, 1.6% at 5, 10, 20 requested frames, docs/validation.md), and under a
-  // force load it stores less energy than the FEM (a stiffer Ritz approximation: energy error < 0).
+  // The frame model with the samples' energy (quadratic frames) is a reduction of the same continuum: its errors
+  // against the FEM fall as frames are added (measured L2 3.4%, 2.2%, 1.6% at 5, 10, 20 requested frames,
+  // docs/validation.md), and under a force load it stores less energy than the FEM (a stiffer Ritz approximation:
+  // energy error < 0).
   const auto out = testing::fresh_temp_dir();
   const auto r = run_cli("-q validate " + (testing::source_dir() / "examples/cantilever.json").string() + " -o " +
-                         out.string() + " --sweep frames.count=5,10,20");
+                         out.string() + " --sweep frames.count=5,10,20 --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json v = read_json(out / "validation.json");
   ASSERT_EQ(v.at("runs").size(), 3U);
@@ -132,6 +133,31 @@ TEST(CliValidate, CantileverFemMatchesTimoshenkoAndTheFrameErrorFallsWithFrames)
   // 20 frames: measured tip −1.2% from the FEM; within 2% of beam theory.
   const double tip = -v.at("runs")[2].at("probes").at("tip").at("frames")[2].get<double>();
   EXPECT_NEAR(tip / theory, 1.0, 0.02) << "20 frames: tip " << tip << " m";
+}
+
+TEST(CliValidate, RelaxedCantileverIsItsFineModelWhateverTheFrames) {
+  // The example's default, the relaxed stiffness (linear law): in statics its displacement is the fine field X q,
+  // the solution of the fine model (8-node hexahedra with incompatible modes on the voxels) less the tip
+  // traction's own fine-scale response (its part orthogonal to the frames' space, which the output field leaves
+  // out and which depends on the frames: 1.6e-6 of the displacement here). So the L2 error against the FEM is the
+  // same with 5 and 20 frames within 1e-5, and the tip is within the FEM's own 0.1% of Timoshenko theory
+  // (incompatible modes represent the bending of rectangular elements exactly).
+  const auto out = testing::fresh_temp_dir();
+  const auto r = run_cli("-q validate " + (testing::source_dir() / "examples/cantilever.json").string() + " -o " +
+                         out.string() + " --sweep frames.count=5,20");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json v = read_json(out / "validation.json");
+  ASSERT_EQ(v.at("runs").size(), 2U);
+  const double theory =
+      testing::timoshenko_deflection(1.975, 0.0, 1.95, 2.0, 1.0, 0.4, 0.0, [](double) { return 1e6; });
+  const double coarse = v.at("runs")[0].at("l2_error").get<double>();
+  const double fine = v.at("runs")[1].at("l2_error").get<double>();
+  EXPECT_NEAR(coarse, fine, 1e-5);
+  for (const nlohmann::json& run : v.at("runs")) {
+    ASSERT_TRUE(run.at("ok").get<bool>());
+    const double tip = -run.at("probes").at("tip").at("frames")[2].get<double>();
+    EXPECT_NEAR(tip / theory, 1.0, 1e-3) << "frames.count=" << run.at("sweep") << ": tip " << tip << " m";
+  }
 }
 
 TEST(CliValidate, SweepWritesOneRowPerValueAndTheSweepPlots) {

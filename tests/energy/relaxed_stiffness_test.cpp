@@ -4,8 +4,12 @@
 // answer is exact on a heterogeneous 1D bar whatever frames are added.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <span>
+#include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -14,23 +18,17 @@
 #include "framesim/energy/relaxed_stiffness.hpp"
 #include "framesim/energy/voxel_hexahedron.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
+#include "support/built_scene.hpp"
 
 namespace framesim::energy {
 namespace {
 
-struct Built {
-  scenefile::Scene scene;
-  model::Precomputation pre;
-};
+using testing::Built;
 
 std::unique_ptr<Built> build(const nlohmann::json& document) {
-  auto b = std::make_unique<Built>();
-  b->scene = scenefile::parse_scene(document.dump(), "relaxed_stiffness_test.json");
-  b->pre = pipeline::precompute(b->scene);
-  return b;
+  return testing::build(document, "relaxed_stiffness_test.json");
 }
 
 /// A block of 5 × 3 × 3 voxels (h = 0.1 m) with a stiff insert in the middle voxel (E ratio 100), a region frame
@@ -48,33 +46,6 @@ nlohmann::json small_block(int frames, const std::string& type) {
                    {"user", {{{"name", "root"}, {"region", {{"min", {0, 0, 0}}, {"max", {0.1, 0.3, 0.3}}}}}}}};
   doc["model"] = {{"frame_type", type}};
   return doc;
-}
-
-class RelaxedStiffnessProperties : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(RelaxedStiffnessProperties, RigidMotionsCostNothingAndTheMatrixIsPositiveSemiDefinite) {
-  const auto b = build(small_block(3, GetParam()));
-  const kinematics::FrameType type = kinematics::frame_type_from_name(GetParam(), "test");
-  const RelaxedStiffness relaxed =
-      relaxed_stiffness(type, b->pre.shape_functions.frame_positions, b->pre.material, b->pre.shape_functions);
-  const Eigen::MatrixXd K(relaxed.matrix);
-  EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
-  const Eigen::MatrixXd R = rigid_motion_dofs(type, b->pre.shape_functions.frame_positions);
-  EXPECT_LT((K * R).norm(), 1e-9 * K.norm() * R.norm());
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(K);
-  EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-9 * eigen.eigenvalues().maxCoeff());
-  EXPECT_EQ(relaxed.nodes, 6u * 4u * 4u);
-  // Consistent loads: a rigid motion's work is the loads' resultant and moment, whatever the fine correction.
-  const std::vector<Eigen::Vector3d> points = {{0.45, 0.15, 0.15}, {0.5, 0.3, 0.0}, {0.2, 0.05, 0.3}};
-  const std::vector<Eigen::Vector3d> forces = {{1.0, -2.0, 0.5}, {0.0, 0.3, -1.0}, {0.7, 0.0, 0.2}};
-  const Eigen::VectorXd g = relaxed.loads->generalised_force(points, forces);
-  Eigen::Matrix<double, 6, 1> resultant = Eigen::Matrix<double, 6, 1>::Zero();
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    resultant.head<3>() += forces[p];
-    resultant.tail<3>() += points[p].cross(forces[p]);
-  }
-  EXPECT_LT((R.transpose() * g - resultant).norm(), 1e-9 * resultant.norm());
-  EXPECT_EQ(relaxed.dependent_directions, 0u);
 }
 
 /// The fine model built here from the public pieces, as the derivation states it: hexahedra with incompatible
@@ -138,6 +109,128 @@ FineModel fine_model(const Built& b, kinematics::FrameType type) {
   return f;
 }
 
+/// The DOF increments of the infinitesimal rigid motions u(p) = a + ω × p of frames of `type` at `frames`:
+/// dof_count × 6, columns a = e_x, e_y, e_z, then ω = e_x, e_y, e_z (x = t + Q m(p − c): t moves by u(c), the
+/// linear columns of Q by [ω]×).
+Eigen::MatrixXd rigid_motion_dofs(kinematics::FrameType type, std::span<const Eigen::Vector3d> frames) {
+  const int dofs = kinematics::dof_count(type);
+  const int monomials = kinematics::monomial_count(type);
+  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(frames.size()) * dofs, 6);
+  for (int m = 0; m < 6; ++m) {
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
+    if (m < 3) {
+      b(m) = 1.0;
+    } else {
+      const Eigen::Vector3d w = Eigen::Vector3d::Unit(m - 3);
+      W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+    }
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      const Eigen::Index base = static_cast<Eigen::Index>(i) * dofs;
+      R.block<3, 1>(base, m) = b + W * frames[i];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          R(base + 3 + r * monomials + c, m) = W(r, c);
+    }
+  }
+  return R;
+}
+
+/// The n × #rows matrix whose columns are the unit vectors of `rows`.
+Eigen::MatrixXd selection(Eigen::Index n, const std::vector<Eigen::Index>& rows) {
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    P(rows[k], static_cast<Eigen::Index>(k)) = 1.0;
+  return P;
+}
+
+class RelaxedStiffnessProperties : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RelaxedStiffnessProperties, RigidMotionsCostNothingAndTheMatrixIsPositiveSemiDefinite) {
+  const auto b = build(small_block(3, GetParam()));
+  const kinematics::FrameType type = kinematics::frame_type_from_name(GetParam(), "test");
+  const RelaxedStiffness relaxed =
+      relaxed_stiffness(type, b->pre.shape_functions.frame_positions, b->pre.material, b->pre.shape_functions);
+  const Eigen::MatrixXd K(relaxed.matrix);
+  EXPECT_LT((K - K.transpose()).norm(), 1e-12 * K.norm());
+  const Eigen::MatrixXd R = rigid_motion_dofs(type, b->pre.shape_functions.frame_positions);
+  EXPECT_LT((K * R).norm(), 1e-9 * K.norm() * R.norm());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(K);
+  EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-9 * eigen.eigenvalues().maxCoeff());
+  EXPECT_EQ(relaxed.nodes, 6u * 4u * 4u);
+  // Consistent loads: a rigid motion's work is the loads' resultant and moment, whatever the fine correction.
+  const std::vector<Eigen::Vector3d> points = {{0.45, 0.15, 0.15}, {0.5, 0.3, 0.0}, {0.2, 0.05, 0.3}};
+  const std::vector<Eigen::Vector3d> forces = {{1.0, -2.0, 0.5}, {0.0, 0.3, -1.0}, {0.7, 0.0, 0.2}};
+  const Eigen::VectorXd g = relaxed.field->generalised_force(points, forces);
+  Eigen::Matrix<double, 6, 1> resultant = Eigen::Matrix<double, 6, 1>::Zero();
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    resultant.head<3>() += forces[p];
+    resultant.tail<3>() += points[p].cross(forces[p]);
+  }
+  EXPECT_LT((R.transpose() * g - resultant).norm(), 1e-9 * resultant.norm());
+  EXPECT_EQ(relaxed.dependent_directions, 0u);
+  // The fine field is the frames' field plus a fluctuation: a rigid motion of the frames moves it rigidly, and
+  // the consistent forces are the adjoint of the field, gᵀ dq = fᵀ X dq.
+  const RelaxedField& field = *relaxed.field;
+  for (int m = 0; m < 6; ++m) {
+    const Eigen::VectorXd u = field.fine_displacement(R.col(m), {});
+    const std::vector<Eigen::Vector3d> at = field.interpolate(u, points, [](std::size_t) { return "point"; });
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const Eigen::Vector3d rigid = m < 3 ? Eigen::Vector3d(Eigen::Vector3d::Unit(m))
+                                          : Eigen::Vector3d(Eigen::Vector3d::Unit(m - 3).cross(points[p]));
+      EXPECT_LT((at[p] - rigid).norm(), 1e-9) << "motion " << m << ", point " << p;
+    }
+  }
+  std::srand(3);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd dq = Eigen::VectorXd::Random(K.rows());
+    const Eigen::VectorXd f = field.spread(points, forces);
+    const double work = f.dot(field.fine_displacement(dq, {}));
+    EXPECT_NEAR(field.generalised_force(f).dot(dq), work, 1e-9 * std::abs(work) + 1e-12);
+  }
+  EXPECT_THROW((void)field.interpolate(Eigen::VectorXd::Zero(field.fine_dofs()),
+                                       std::vector<Eigen::Vector3d>{{2.0, 0.1, 0.1}},
+                                       [](std::size_t) { return "far point"; }),
+               InputError);
+}
+
+TEST_P(RelaxedStiffnessProperties, StaticAnswerIsTheFineSolution) {
+  // The block clamped by its region frame (every one of its DOFs fixed) under point loads: the relaxed static
+  // answer's fine field is the fine model's own solution with the region's nodes held, solved here densely.
+  const auto b = build(small_block(3, GetParam()));
+  const kinematics::FrameType type = kinematics::frame_type_from_name(GetParam(), "test");
+  const std::int32_t region = b->pre.shape_functions.rigid_owner_of(0);
+  ASSERT_GE(region, 0);
+  const int n = kinematics::dof_count(type);
+  RelaxationOptions options;
+  options.fixed_dofs.assign(b->pre.shape_functions.frame_positions.size() * static_cast<std::size_t>(n), 0);
+  for (int k = 0; k < n; ++k)
+    options.fixed_dofs[static_cast<std::size_t>(region * n + k)] = 1;
+  const RelaxedStiffness relaxed =
+      relaxed_stiffness(type, b->pre.shape_functions.frame_positions, b->pre.material, b->pre.shape_functions, options);
+  const std::vector<Eigen::Vector3d> points = {{0.45, 0.15, 0.15}, {0.5, 0.3, 0.0}, {0.3, 0.05, 0.3}};
+  const std::vector<Eigen::Vector3d> forces = {{1.0, -2.0, 0.5}, {0.0, 0.3, -1.0}, {0.7, 0.0, 0.2}};
+  const Eigen::VectorXd f = relaxed.field->spread(points, forces);
+  const Eigen::VectorXd g = relaxed.field->generalised_force(f);
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index k = 0; k < g.size(); ++k)
+    if (options.fixed_dofs[static_cast<std::size_t>(k)] == 0 && relaxed.held_dofs[static_cast<std::size_t>(k)] == 0)
+      free.push_back(k);
+  const Eigen::MatrixXd K(relaxed.matrix);
+  Eigen::VectorXd dq;
+  const Eigen::MatrixXd P = selection(g.size(), free);
+  dq = P * (P.transpose() * K * P).ldlt().solve(P.transpose() * g);
+  const Eigen::VectorXd u = relaxed.field->fine_displacement(dq, f);
+  const FineModel fine = fine_model(*b, type);
+  std::vector<Eigen::Index> loose; // the nodes off the region: x >= 0.1 (node i has x index i % 6)
+  for (Eigen::Index k = 0; k < fine.K.rows(); ++k)
+    if ((k / 3) % 6 >= 2)
+      loose.push_back(k);
+  const Eigen::MatrixXd L = selection(fine.K.rows(), loose);
+  const Eigen::VectorXd exact = L * (L.transpose() * fine.K * L).ldlt().solve(L.transpose() * f);
+  EXPECT_LT((u - exact).norm(), 1e-8 * exact.norm());
+}
+
 TEST(RelaxedStiffness, IsTheMinimumOfTheFineEnergyWithTheFramesFieldAsProjection) {
   // Affine frames (no quadratic coefficients to hold), stiffening off: E(q) = min ½ uᵀ K u subject to u = Φq on
   // the region's nodes and (Φᵀ D)_free u = (Φᵀ D Φ q)_free for the frames without a region, solved as one dense
@@ -197,6 +290,8 @@ TEST(RelaxedStiffness, IsTheMinimumOfTheFineEnergyWithTheFramesFieldAsProjection
     const double fine = 0.5 * u.dot(f.K * u);
     const double frames = 0.5 * q.dot(relaxed.matrix * q);
     EXPECT_NEAR(frames, fine, 1e-8 * fine) << "trial " << trial;
+    // The minimiser is the fine field of q.
+    EXPECT_LT((relaxed.field->fine_displacement(q, {}) - u).norm(), 1e-7 * u.norm()) << "trial " << trial;
     EXPECT_LE(frames, 0.5 * (f.Phi * q).dot(f.K * (f.Phi * q)) * (1.0 + 1e-12));
   }
 }
@@ -248,9 +343,32 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
   // No lateral motion but round-off: the grips are 1e8 times stiffer than the soft segment, which with (L/h)² =
   // 3600 puts the fine factor's condition near 4e11, so 1e-16 of it is about 4e-5 of the solution.
   EXPECT_LT(std::abs(u.y()) + std::abs(u.z()), 1e-3 * exact);
+  // The model's displacement field is the fine one, which is exact everywhere: u(x) = σ ∫ dx / E, with the grips
+  // rigid.
+  ASSERT_TRUE(sim.has_fine_field());
+  const auto exact_at = [](double x) {
+    const double soft = std::clamp(x - 0.01, 0.0, 0.2), stiff = std::clamp(x - 0.21, 0.0, 0.2),
+                 medium = std::clamp(x - 0.41, 0.0, 0.2);
+    return 25.0 * (soft / 1e5 + stiff / 1e7 + medium / 1e6);
+  };
+  std::vector<Eigen::Vector3d> centres;
+  for (int i = 0; i < 62; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        centres.emplace_back(0.005 + 0.01 * i, 0.005 + 0.01 * j, 0.005 + 0.01 * k);
+  const std::vector<Eigen::Vector3d> field =
+      sim.displacements_at(sim.q(), centres, [](std::size_t) { return std::string("voxel centre"); });
+  double worst = 0.0;
+  for (std::size_t p = 0; p < centres.size(); ++p)
+    worst = std::max(worst, (field[p] - Eigen::Vector3d(exact_at(centres[p].x()), 0.0, 0.0)).norm());
+  // 20 quadratic frames (600 DOFs) on this 2 × 2-voxel section are nearly dependent at the voxel resolution: the
+  // constraints' compliance S' is then ill-conditioned and its round-off reaches the field. The bound is the
+  // suite's target for the bar (0.5% L2), with a margin of 5.
+  const double bound = GetParam() >= 20 ? 1e-3 : 1e-5;
+  EXPECT_LT(worst, bound * exact) << GetParam() << " extra frames";
 }
 
-INSTANTIATE_TEST_SUITE_P(ExtraFrames, RelaxedBar, ::testing::Values(0, 1, 3, 10));
+INSTANTIATE_TEST_SUITE_P(ExtraFrames, RelaxedBar, ::testing::Values(0, 1, 3, 10, 20));
 
 TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
   nlohmann::json doc = small_block(2, "affine");

@@ -42,7 +42,9 @@ Eigen::VectorXd affine_motion(const simulation::Simulation& simulation, const Ei
 
 TEST(EmbeddedMesh, AffineMotionOfAllFramesMovesEveryVertexByIt) {
   for (const std::string type : {"affine", "quadratic"}) {
-    const scenefile::Scene scene = cantilever({"frames.count=8", "model.frame_type=" + type});
+    // The frames' own skinned field (the samples' energy): exact for any affine motion.
+    const scenefile::Scene scene =
+        cantilever({"frames.count=8", "model.frame_type=" + type, "elasticity.relaxation=false"});
     const model::Precomputation pre = pipeline::precompute(scene);
     const simulation::Simulation simulation(scene, pre);
     // The beam's own surface, finer than the voxels, a little outside the voxel centres everywhere.
@@ -61,6 +63,23 @@ TEST(EmbeddedMesh, AffineMotionOfAllFramesMovesEveryVertexByIt) {
       ASSERT_LT((x[v] - expected).norm(), 1e-12) << type << " vertex " << v;
     }
   }
+}
+
+TEST(EmbeddedMesh, TheRelaxedFineFieldMovesRigidlyWithTheFrames) {
+  // With the relaxed stiffness the mesh follows the fine field X Δq, whose fluctuation costs energy: it vanishes
+  // for the motions that cost none, the infinitesimal rigid ones F = I + [ω]× (the linear law's null space), so
+  // every vertex, the extrapolated ones too, moves by F p + b.
+  const scenefile::Scene scene = cantilever({"frames.count=8"});
+  const model::Precomputation pre = pipeline::precompute(scene);
+  const simulation::Simulation simulation(scene, pre);
+  ASSERT_TRUE(simulation.has_fine_field());
+  const EmbeddedMesh mesh(simulation, box_surface({-0.05, 0.0, 0.0}, {2.0, 0.4, 0.4}, 12), "skin", "test mesh");
+  Eigen::Matrix3d F;
+  F << 1.0, -0.003, 0.002, 0.003, 1.0, -0.001, -0.002, 0.001, 1.0;
+  const Eigen::Vector3d b(0.01, -0.02, 0.005);
+  const std::vector<Eigen::Vector3d> x = mesh.positions(affine_motion(simulation, F, b));
+  for (std::size_t v = 0; v < x.size(); ++v)
+    ASSERT_LT((x[v] - (F * mesh.rest().vertices[v] + b)).norm(), 1e-12) << "vertex " << v;
 }
 
 TEST(EmbeddedMesh, VerticesFollowTheSimulatedMaterial) {

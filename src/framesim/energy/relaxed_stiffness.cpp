@@ -2,11 +2,14 @@
 #include "framesim/energy/relaxed_stiffness.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/CholmodSupport>
@@ -15,6 +18,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/energy/relaxed_field_data.hpp"
 #include "framesim/energy/voxel_hexahedron.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/solve/blas_threads.hpp"
@@ -24,18 +28,11 @@ namespace {
 
 /// Distinct Poisson ratios above this count are not cached: each voxel's element is computed when needed.
 constexpr std::size_t MAX_CACHED_RATIOS = 1024;
-/// The stiffness factor that holds a region frame's quadratic coefficients at zero (relative to its translations').
-constexpr double QUADRATIC_HOLD = 1e6;
 /// Right-hand sides per block of the fine solves (bounds the dense workspace to 3N · this doubles).
 constexpr Eigen::Index SOLVE_BLOCK = 64;
 /// Eigenvalues of the frames' Gram matrix Φᵀ D Φ below this fraction of the largest are directions of a frame basis
 /// dependent at the voxel resolution (round-off of S would dominate their constraints below about 1e-8).
 constexpr double DEPENDENT_TOLERANCE = 1e-7;
-
-/// The corner lattice of a voxel grid: node (i, j, k) at origin + (i, j, k)·spacing, x fastest.
-std::int64_t lattice_index(const Eigen::Vector3i& dims, const Eigen::Vector3i& n) {
-  return std::int64_t{n.x()} + std::int64_t{dims.x()} * (std::int64_t{n.y()} + std::int64_t{dims.y()} * n.z());
-}
 
 /// Whether points fix a rigid body: at least three that do not lie on one line.
 bool anchors_rigid_motion(const std::vector<Eigen::Vector3d>& points, double h) {
@@ -91,110 +88,6 @@ std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3i>& nodes, 
 }
 
 } // namespace
-
-struct RelaxedLoads::Data {
-  geometry::VoxelGrid grid;
-  std::vector<std::uint8_t> inside;  ///< #voxels
-  std::vector<std::int32_t> node_of; ///< #lattice nodes: node index, -1 off the object
-  Eigen::Index fine = 0;             ///< 3 · #nodes
-  std::vector<Eigen::Index> free_of; ///< fine DOF -> free DOF (the fluctuation's unknowns), -1 when held
-  Eigen::Index free = 0;             ///< free DOFs
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt; ///< K_FF
-  Eigen::SparseMatrix<double> Phi;                              ///< Φ, 3N × dofs
-  Eigen::SparseMatrix<double> H;                                ///< (K Φ)_F, free × dofs
-  Eigen::SparseMatrix<double> DPhiF;                            ///< (D Φ)_F, free × dofs
-  Eigen::MatrixXd B;             ///< dofs × kept: C' = Bᵀ (DΦ)_Fᵀ, the independent constraints
-  Eigen::LLT<Eigen::MatrixXd> S; ///< of S' = C' K_FF⁻¹ C'ᵀ
-  Eigen::MatrixXd W;             ///< C' K_FF⁻¹ H, kept × dofs
-
-  /// The free rows of a fine vector.
-  [[nodiscard]] Eigen::MatrixXd free_rows(const Eigen::MatrixXd& b) const {
-    Eigen::MatrixXd out(free, b.cols());
-    for (Eigen::Index d = 0; d < fine; ++d)
-      if (free_of[static_cast<std::size_t>(d)] >= 0)
-        out.row(free_of[static_cast<std::size_t>(d)]) = b.row(d);
-    return out;
-  }
-  /// C' y for free-DOF vectors y.
-  [[nodiscard]] Eigen::MatrixXd constrain(const Eigen::MatrixXd& y) const {
-    return B.transpose() * (DPhiF.transpose() * y);
-  }
-};
-
-RelaxedLoads::RelaxedLoads(std::unique_ptr<Data> data) : m_data(std::move(data)) {}
-RelaxedLoads::~RelaxedLoads() = default;
-
-Eigen::VectorXd RelaxedLoads::generalised_force(std::span<const Eigen::Vector3d> points,
-                                                std::span<const Eigen::Vector3d> forces) const {
-  FRAMESIM_CHECK(points.size() == forces.size(), "{} points, {} forces", points.size(), forces.size());
-  const Data& d = *m_data;
-  const geometry::VoxelGrid& grid = d.grid;
-  const Eigen::Vector3i lattice = grid.dims + Eigen::Vector3i::Ones();
-  const auto inside = [&](const Eigen::Vector3i& ijk) {
-    return grid.contains(ijk) && d.inside[static_cast<std::size_t>(grid.index(ijk))] != 0;
-  };
-  Eigen::MatrixXd f = Eigen::MatrixXd::Zero(d.fine, 1);
-  for (std::size_t p = 0; p < points.size(); ++p) {
-    // The inside voxel holding the point: the one it lies in, else (a point on a face, edge or corner of the
-    // object) the inside voxel among those touching it whose centre is nearest.
-    const Eigen::Vector3d local = (points[p] - grid.origin).cwiseQuotient(grid.spacing);
-    Eigen::Vector3i voxel = local.array().floor().cast<int>();
-    if (!inside(voxel)) {
-      double best = std::numeric_limits<double>::infinity();
-      const Eigen::Vector3i around = voxel;
-      for (int n = 0; n < 27; ++n) {
-        const Eigen::Vector3i candidate = around + Eigen::Vector3i(n % 3 - 1, (n / 3) % 3 - 1, n / 9 - 1);
-        const double distance = (candidate.cast<double>().array() + 0.5 - local.array()).matrix().squaredNorm();
-        if (inside(candidate) && distance < best) {
-          best = distance;
-          voxel = candidate;
-        }
-      }
-      FRAMESIM_CHECK(std::isfinite(best) && best < 3.0, "load point [{}, {}, {}] m is off the object", points[p].x(),
-                     points[p].y(), points[p].z());
-    }
-    const Eigen::Vector3d t = (local - voxel.cast<double>()).cwiseMax(0.0).cwiseMin(1.0);
-    for (int n = 0; n < 8; ++n) {
-      const Eigen::Vector3i c = voxel_corner(n);
-      const double w = (c.x() ? t.x() : 1.0 - t.x()) * (c.y() ? t.y() : 1.0 - t.y()) * (c.z() ? t.z() : 1.0 - t.z());
-      const std::int32_t id = d.node_of[static_cast<std::size_t>(lattice_index(lattice, voxel + c))];
-      FRAMESIM_CHECK(id >= 0, "corner of inside voxel without a node");
-      f.block<3, 1>(3 * static_cast<Eigen::Index>(id), 0) += w * forces[p];
-    }
-  }
-  // Xᵀ f = Φᵀ f − Hᵀ y + Wᵀ S'⁻¹ C' y with y = K_FF⁻¹ f_F (docs/derivations/relaxed-stiffness.md).
-  const Eigen::MatrixXd y = d.llt.solve(d.free_rows(f));
-  Eigen::VectorXd g = d.Phi.transpose() * f.col(0);
-  g -= d.H.transpose() * y.col(0);
-  g += d.W.transpose() * d.S.solve(d.constrain(y)).col(0);
-  return g;
-}
-
-Eigen::MatrixXd rigid_motion_dofs(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions) {
-  const int dofs = kinematics::dof_count(type);
-  const int monomials = kinematics::monomial_count(type);
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(frame_rest_positions.size()) * dofs, 6);
-  for (int m = 0; m < 6; ++m) {
-    // u(p) = b + W p with W = [ω]×: t_i moves by u(c_i), the linear columns of Q_i by W (x = t + Q m(p − c)).
-    Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
-    if (m < 3) {
-      b(m) = 1.0;
-    } else {
-      const Eigen::Vector3d w = Eigen::Vector3d::Unit(m - 3);
-      W << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
-    }
-    for (std::size_t i = 0; i < frame_rest_positions.size(); ++i) {
-      const Eigen::Index base = static_cast<Eigen::Index>(i) * dofs;
-      R.block<3, 1>(base, m) = b + W * frame_rest_positions[i];
-      if (monomials >= 3)
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-            R(base + 3 + r * monomials + c, m) = W(r, c);
-    }
-  }
-  return R;
-}
 
 RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                                    const material::MaterialImage& material,
@@ -359,10 +252,11 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   // nodes that fix a rigid motion, six DOFs are held instead (all of node a, the two components of node b across
   // ab, the component of node c along the normal of abc): the orthogonality already excludes the rigid motions
   // from v, so this only removes six of its 3N − 6 freedoms.
-  auto data = std::make_unique<RelaxedLoads::Data>();
+  auto data = std::make_unique<RelaxedField::Data>();
   data->grid = grid;
   data->inside = material.inside;
   data->fine = fine;
+  data->coarse = coarse;
   std::vector<std::uint8_t> held_dof(static_cast<std::size_t>(fine), 0);
   std::vector<Eigen::Vector3d> held_positions;
   for (std::int64_t v = 0; v < voxels; ++v)
@@ -523,18 +417,13 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     const double stiffness = (scale.asDiagonal() * Kc * scale.asDiagonal()).diagonal().mean();
     Kc += stiffness * held * held.transpose();
   }
-  // A region frame's quadratic coefficients (QUADRATIC frames): held at zero by a stiffness f k_t h⁴ each, k_t the
-  // mean stiffness of its translations (k_t h⁴: the same energy for the same displacement h²·Q at its nodes),
-  // f = QUADRATIC_HOLD, so that a rigid region moves affinely, as the fine field does, even where it is too thin for
-  // its nodes to see them (a one-voxel layer does not see the curvature across it).
+  // A region frame's quadratic coefficients are the model's to hold at rest (RelaxedStiffness::held_dofs).
   const int monomials = kinematics::monomial_count(type);
-  const double h4 = QUADRATIC_HOLD * std::pow(grid.spacing.minCoeff(), 4);
-  for (const Eigen::Index base : region_frames) {
-    const double translation = Kc.diagonal().segment<3>(base).mean();
+  result.held_dofs.assign(static_cast<std::size_t>(coarse), 0);
+  for (const Eigen::Index base : region_frames)
     for (int r = 0; r < 3; ++r)
       for (int c = 3; c < monomials; ++c)
-        Kc(base + 3 + r * monomials + c, base + 3 + r * monomials + c) += translation * h4;
-  }
+        result.held_dofs[static_cast<std::size_t>(base + 3 + r * monomials + c)] = 1;
   Kc = 0.5 * (Kc + Kc.transpose()).eval();
   phase("condensed");
   logger().debug("relaxed stiffness: {} of {} fine DOFs free, {} of {} constraints independent", free, fine, kept,
@@ -546,7 +435,7 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
                   options.where, result.dependent_directions, coarse);
   data->Phi = Phi;
   data->node_of = std::move(node_of);
-  result.loads = std::make_shared<const RelaxedLoads>(std::move(data));
+  result.field = std::make_shared<const RelaxedField>(std::move(data));
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "framesim/energy/relaxed_field.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/material/material_image.hpp"
 #include "framesim/shape_functions/shape_functions.hpp"
@@ -29,27 +30,6 @@ struct RelaxationOptions {
   std::string where = "elasticity.relaxation"; ///< location for error messages
 };
 
-/// The generalised forces of fine loads on the relaxed model: g = Xᵀ f, X the fine field of each frame DOF (the
-/// least-energy field with the frames' field as its projection, so u_fine = X q + a load's own zero-projection
-/// part). With these forces instead of Φᵀ f the frames' static answer is the L2 projection of the fine solution
-/// under the actual load, not under its projection onto the frames' space. Built by relaxed_stiffness().
-class RelaxedLoads {
-public:
-  struct Data;
-  explicit RelaxedLoads(std::unique_ptr<Data> data);
-  ~RelaxedLoads();
-  RelaxedLoads(const RelaxedLoads&) = delete;
-  RelaxedLoads& operator=(const RelaxedLoads&) = delete;
-
-  /// Xᵀ f for forces `forces` (newtons) at material points `points` (rest positions, metres; each on or in an
-  /// inside voxel, whose corners take it trilinearly), one fine solve. dof_count entries.
-  [[nodiscard]] Eigen::VectorXd generalised_force(std::span<const Eigen::Vector3d> points,
-                                                  std::span<const Eigen::Vector3d> forces) const;
-
-private:
-  std::unique_ptr<Data> m_data;
-};
-
 /// The largest problem the automatic choice (/elasticity/relaxation "auto") relaxes: inside voxels (the fine
 /// factorisation, whose factor grows faster than the voxel count: 88 M entries and 37 s on this 2-core machine,
 /// loaded, for the 38,000 voxels of examples/steak.json) and frame DOFs (the dense stiffness: 3,000²
@@ -66,7 +46,12 @@ struct RelaxedStiffness {
   /// Constraint directions dropped because the frames' basis is linearly dependent on the nodes (the Gram matrix
   /// Φᵀ D Φ has a null space): 0 for a well-posed model.
   std::size_t dependent_directions = 0;
-  std::shared_ptr<const RelaxedLoads> loads; ///< the consistent forces of loads (keeps the fine factor)
+  /// DOFs the matrix leaves without a stiffness of their own, which the model must hold at rest: the quadratic
+  /// coefficients of a region frame (its region moves affinely, as the fine field on its held nodes does, and a
+  /// coefficient that its nodes cannot see, such as a one-voxel layer's curvature across it, would otherwise swing
+  /// the field far from the region by its lever arm). dof_count flags.
+  std::vector<std::uint8_t> held_dofs;
+  std::shared_ptr<const RelaxedField> field; ///< the fine field: consistent loads, fine displacements
 };
 
 /// The linear elastic stiffness of the frames, E(q) = ½ (q − q₀)ᵀ K_c (q − q₀), whose energy is that of the fine
@@ -80,12 +65,12 @@ struct RelaxedStiffness {
 /// adjacent inside voxels', weighted by their E). Held nodes: the corners of rigid-region voxels, so a region
 /// frame moves its region exactly (x = Φq there); without any, six DOFs that fix the rigid motions. The
 /// orthogonality applies to the frames that own no region and are not prescribed (options.fixed_dofs): a region
-/// frame's affine part is set by its held nodes and its quadratic part is held at zero; a prescribed frame cannot
-/// move to meet a constraint. With F the free fine DOFs, H = (K Φ)_F, C' the independent constraints:
+/// frame's affine part is set by its held nodes and its quadratic part is held at rest (held_dofs); a prescribed frame
+/// cannot move to meet a constraint. With F the free fine DOFs, H = (K Φ)_F, C' the independent constraints:
 ///
 ///     K_c = Φᵀ K Φ − Hᵀ K_FF⁻¹ H + Wᵀ S'⁻¹ W,   W = C' K_FF⁻¹ H,   S' = C' K_FF⁻¹ C'ᵀ.
 ///
-/// The exact fine solution (rigid on the regions) always lies in this space, so with the loads of `loads` the
+/// The exact fine solution (rigid on the regions) always lies in this space, so with the loads of `field` the
 /// frames' static answer is the L2 projection of the fine one: on a heterogeneous 1D bar between grips, exact
 /// whatever frames are added. K_c has the rigid motions in its null space and is never stiffer than the frames'
 /// own hexahedral energy ½ (Φq)ᵀ K (Φq). Derivation: docs/derivations/relaxed-stiffness.md.
@@ -97,9 +82,5 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
                                    const material::MaterialImage& material,
                                    const shape_functions::ShapeFunctions& shape_functions,
                                    const RelaxationOptions& options = {});
-
-/// The DOF increments of the infinitesimal rigid motions u(p) = a + ω × p of frames of `type` at
-/// `frame_rest_positions`: dof_count × 6, columns a = e_x, e_y, e_z, then ω = e_x, e_y, e_z.
-Eigen::MatrixXd rigid_motion_dofs(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions);
 
 } // namespace framesim::energy

@@ -11,7 +11,7 @@ namespace framesim::output {
 
 EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::TriangleMesh rest, std::string name,
                            std::string where)
-    : m_name(std::move(name)), m_rest(std::move(rest)) {
+    : m_sim(&simulation), m_name(std::move(name)), m_rest(std::move(rest)) {
   if (m_rest.vertices.empty() || m_rest.triangles.empty())
     throw InputError(fmt::format("{}: the mesh has {} vertices and {} triangles; an embedded mesh needs both", where,
                                  m_rest.vertex_count(), m_rest.triangle_count()));
@@ -44,7 +44,13 @@ EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::T
 }
 
 std::vector<Eigen::Vector3d> EmbeddedMesh::positions(const Eigen::VectorXd& q) const {
-  return m_map.points(q);
+  if (!m_sim->has_fine_field())
+    return m_map.points(q);
+  std::vector<Eigen::Vector3d> x = m_sim->displacements_at(
+      q, m_rest.vertices, [&](std::size_t v) { return fmt::format("mesh '{}': vertex {}", m_name, v); });
+  for (std::size_t v = 0; v < x.size(); ++v)
+    x[v] += m_rest.vertices[v];
+  return x;
 }
 
 geometry::TriangleMesh EmbeddedMesh::deformed(const Eigen::VectorXd& q) const {

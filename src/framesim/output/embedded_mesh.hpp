@@ -25,7 +25,8 @@ public:
 
   [[nodiscard]] const std::string& name() const { return m_name; }
   [[nodiscard]] const geometry::TriangleMesh& rest() const { return m_rest; }
-  /// Deformed vertex positions for the stacked frame DOFs `q` (#vertices, metres).
+  /// Deformed vertex positions for the stacked frame DOFs `q` (#vertices, metres): the simulation's displacement
+  /// (Simulation::displacements_at: its fine field with the relaxed stiffness), else the frames' field.
   [[nodiscard]] std::vector<Eigen::Vector3d> positions(const Eigen::VectorXd& q) const;
   /// The deformed mesh for `q`: rest triangles on positions(q).
   [[nodiscard]] geometry::TriangleMesh deformed(const Eigen::VectorXd& q) const;
@@ -33,6 +34,7 @@ public:
   [[nodiscard]] std::int64_t outside_vertices() const { return m_outside; }
 
 private:
+  const simulation::Simulation* m_sim; ///< must outlive the mesh
   std::string m_name;
   geometry::TriangleMesh m_rest;
   kinematics::LinearMap m_map;

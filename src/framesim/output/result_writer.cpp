@@ -35,6 +35,29 @@ std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x
   return u;
 }
 
+/// The displacements of `map`'s points at state q: the simulation's (its fine field with the relaxed stiffness),
+/// else the frames' field through the map.
+std::vector<Eigen::Vector3d> point_displacements(const simulation::Simulation& sim, const kinematics::LinearMap& map,
+                                                 const Eigen::VectorXd& q) {
+  if (!sim.has_fine_field())
+    return displacements(map.points(q), map);
+  std::vector<Eigen::Vector3d> rest(map.point_count());
+  for (std::size_t p = 0; p < rest.size(); ++p)
+    rest[p] = map.rest_position(p);
+  return sim.displacements_at(q, rest, [&](std::size_t p) {
+    return fmt::format("{}: output point [{}, {}, {}] m", sim.scene().file.string(), rest[p].x(), rest[p].y(),
+                       rest[p].z());
+  });
+}
+
+/// Rest positions plus displacements.
+std::vector<Eigen::Vector3d> deformed(const kinematics::LinearMap& map, const std::vector<Eigen::Vector3d>& u) {
+  std::vector<Eigen::Vector3d> x(u.size());
+  for (std::size_t p = 0; p < u.size(); ++p)
+    x[p] = map.rest_position(p) + u[p];
+  return x;
+}
+
 std::vector<double> von_mises(const std::vector<Eigen::Matrix3d>& F,
                               const std::vector<constitutive::ConstitutiveLaw>& laws) {
   return constitutive::von_mises_stresses(F, laws);
@@ -125,7 +148,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
 }
 
 std::vector<Eigen::Vector3d> ResultWriter::probe_displacements() const {
-  return displacements(m_probe_map.points(m_sim->q()), m_probe_map);
+  return point_displacements(*m_sim, m_probe_map, m_sim->q());
 }
 
 void ResultWriter::write() {
@@ -207,8 +230,8 @@ void ResultWriter::write_mesh(std::size_t index, const Eigen::VectorXd& q, const
 }
 
 void ResultWriter::write_surface(const Eigen::VectorXd& q, const std::filesystem::path& file) {
-  const std::vector<Eigen::Vector3d> x = m_vertex_map.points(q);
-  const std::vector<Eigen::Vector3d> u = displacements(x, m_vertex_map);
+  const std::vector<Eigen::Vector3d> u = point_displacements(*m_sim, m_vertex_map, q);
+  const std::vector<Eigen::Vector3d> x = deformed(m_vertex_map, u);
   const std::vector<double> voxel_stress = von_mises(m_face_voxel_map.deformation_gradients(q), m_face_laws);
   const material::MaterialImage& material = m_sim->precomputation().material;
   std::vector<double> stress(m_surface.size());
@@ -278,7 +301,7 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
 }
 
 void ResultWriter::write_probes(const Eigen::VectorXd& q) {
-  const std::vector<Eigen::Vector3d> u = displacements(m_probe_map.points(q), m_probe_map);
+  const std::vector<Eigen::Vector3d> u = point_displacements(*m_sim, m_probe_map, q);
   m_probes << m_sim->step_index() << ',' << fmt::format("{:.17g}", m_sim->time());
   for (const Eigen::Vector3d& d : u)
     m_probes << fmt::format(",{:.17g},{:.17g},{:.17g}", d.x(), d.y(), d.z());
@@ -292,7 +315,7 @@ void ResultWriter::write_picture(const std::filesystem::path& file) const {
   if (!m_surface_pvd)
     return;
   const Eigen::VectorXd& q = m_sim->q();
-  const std::vector<Eigen::Vector3d> x = m_vertex_map.points(q);
+  const std::vector<Eigen::Vector3d> x = deformed(m_vertex_map, point_displacements(*m_sim, m_vertex_map, q));
   std::vector<Eigen::Vector3d> rest(x.size());
   Eigen::Vector3d spread = Eigen::Vector3d::Zero();
   double max_u = 0.0;

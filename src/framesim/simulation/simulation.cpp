@@ -43,10 +43,9 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   elastic.moment_integration = spec.elasticity.moment_integration_for(spec.samples.mode);
   m_model->configure_elastic(elastic);
   build_mass();
-  m_sample_elastic =
-      std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
+  m_elastic_options = elastic;
   m_rest = m_model->rest_dofs();
-  m_total = std::make_shared<energy::TotalEnergy>(m_sample_elastic->dof_count());
+  m_total = std::make_shared<energy::TotalEnergy>(m_rest.size());
   m_time_step = spec.analysis.time_step;
   m_mass_damping_alpha = spec.analysis.damping_mass;
   m_fixed.assign(static_cast<std::size_t>(m_rest.size()), 0);
@@ -57,6 +56,8 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
   } else {
+    m_sample_elastic =
+        std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
     m_elastic = m_sample_elastic;
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
@@ -112,17 +113,10 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
       energy::relaxed_stiffness(m_type, m_frame_positions, m_pre->material, *shape_functions, options);
   logger().info("relaxed stiffness: {} fine DOFs, factor {} entries, {:.2f} s", relaxed.fine_dofs,
                 relaxed.factor_entries, seconds_since(start));
-  m_relaxed_loads = relaxed.loads;
-  // A region frame's quadratic coefficients are held at rest: its region moves affinely, as the fine field on its
-  // held nodes does, and a coefficient its nodes cannot see (a one-voxel layer's curvature across it) would
-  // otherwise swing the field far from the region by its lever arm.
-  const int monomials = kinematics::monomial_count(m_type);
-  const int n = kinematics::dof_count(m_type);
-  for (const std::int32_t owner : shape_functions->rigid_owner)
-    if (owner >= 0)
-      for (int r = 0; r < 3; ++r)
-        for (int c = 3; c < monomials; ++c)
-          m_fixed[static_cast<std::size_t>(owner * n + 3 + r * monomials + c)] = 1;
+  m_relaxed_field = relaxed.field;
+  for (std::size_t d = 0; d < relaxed.held_dofs.size(); ++d)
+    if (relaxed.held_dofs[d] != 0)
+      m_fixed[d] = 1; // held at rest: m_q starts at m_rest
   auto term = std::make_shared<energy::QuadraticEnergy>(std::move(relaxed.matrix));
   term->set_centre(m_rest);
   return term;
@@ -130,14 +124,45 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
 
 Eigen::VectorXd Simulation::load_force(const std::vector<kinematics::PointInfluences>& points,
                                        std::span<const Eigen::Vector3d> forces) const {
-  if (m_relaxed_loads) {
+  if (m_relaxed_field) {
     std::vector<Eigen::Vector3d> positions(points.size());
     for (std::size_t p = 0; p < points.size(); ++p)
       positions[p] = points[p].rest_position;
-    return m_relaxed_loads->generalised_force(positions, forces);
+    return m_relaxed_field->generalised_force(positions, forces);
   }
   const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
   return map.points_transpose_times(forces);
+}
+
+const energy::ElasticEnergy& Simulation::sample_elastic() const {
+  if (!m_sample_elastic)
+    m_sample_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples,
+                                                               m_elastic_options);
+  return *m_sample_elastic;
+}
+
+std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd& q,
+                                                          std::span<const Eigen::Vector3d> points,
+                                                          const std::function<std::string(std::size_t)>& where) const {
+  FRAMESIM_CHECK(q.size() == m_rest.size(), "{} DOFs for a model of {}", q.size(), m_rest.size());
+  if (m_relaxed_field) {
+    if (m_fine_cache.u.size() == 0 || m_fine_cache.q != q) {
+      m_fine_cache.u = m_relaxed_field->fine_displacement(q - m_rest, {});
+      m_fine_cache.q = q;
+    }
+    return m_relaxed_field->interpolate(m_fine_cache.u, points, where);
+  }
+  std::vector<kinematics::PointInfluences> influences;
+  influences.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    influences.push_back(m_model->point_influences(points[i], where(i)));
+  const kinematics::LinearMap map(m_type, m_frame_positions, influences, kinematics::MapOrder::POINT);
+  const std::vector<Eigen::Vector3d> x = map.points(q);
+  const std::vector<Eigen::Vector3d> x0 = map.points(m_rest);
+  std::vector<Eigen::Vector3d> u(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    u[i] = x[i] - x0[i];
+  return u;
 }
 
 void Simulation::build_loads() {
@@ -147,7 +172,7 @@ void Simulation::build_loads() {
     std::shared_ptr<const energy::EnergyTerm> term;
     switch (load.kind) {
     case scenefile::LoadSpec::Kind::GRAVITY:
-      if (m_relaxed_loads) {
+      if (m_relaxed_field) {
         std::vector<Eigen::Vector3d> forces(mass_points.size());
         for (std::size_t p = 0; p < forces.size(); ++p)
           forces[p] = mass_points.masses[p] * load.vector;
@@ -166,7 +191,7 @@ void Simulation::build_loads() {
           load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes;
       energy::LinearEnergy spread =
           energy::region_force_energy(m_mass_map, amounts, selected, load.box, load.vector, load.where);
-      if (m_relaxed_loads) {
+      if (m_relaxed_field) {
         double total = 0.0;
         for (std::size_t p = 0; p < selected.size(); ++p)
           total += selected[p] != 0 ? amounts[p] : 0.0;

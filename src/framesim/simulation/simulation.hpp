@@ -1,6 +1,7 @@
 #pragma once
 /// The Mechanics stages composed for one scene: samples → energy terms → constraints → static or implicit Euler steps.
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -114,8 +115,20 @@ public:
   /// The elastic energy in the total: the samples' (sample_elastic()), or with /elasticity/relaxation the relaxed
   /// stiffness's quadratic form (energy::relaxed_stiffness).
   [[nodiscard]] const energy::EnergyTerm& elastic() const { return *m_elastic; }
-  /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds.
-  [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const { return *m_sample_elastic; }
+  /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds. With
+  /// the relaxed stiffness it is built on the first call (only the outputs and the statistics read it then).
+  [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const;
+  /// Whether the model's displacement is the relaxed stiffness's fine field (energy::RelaxedField): the
+  /// voxel-scale field the frames' DOFs stand for, rather than the frames' own skinned field.
+  [[nodiscard]] bool has_fine_field() const { return m_relaxed_field != nullptr; }
+  /// The displacement at state `q` (dof_count() entries) of the material points at rest positions `points`: with
+  /// has_fine_field() the fine field X (q − q_rest) of the frames' DOFs (energy::RelaxedField::fine_displacement
+  /// without loads: zero at rest, the same in statics and dynamics; two fine solves, cached for the last q), else
+  /// the frames' field through the model's influences. Throws InputError naming where(i) for a point off the
+  /// object.
+  [[nodiscard]] std::vector<Eigen::Vector3d>
+  displacements_at(const Eigen::VectorXd& q, std::span<const Eigen::Vector3d> points,
+                   const std::function<std::string(std::size_t)>& where) const;
   [[nodiscard]] const model::Precomputation& precomputation() const { return *m_pre; }
   [[nodiscard]] const scenefile::Scene& scene() const { return *m_scene; }
   [[nodiscard]] const scenefile::SimulationSpec& spec() const { return m_scene->simulation; }
@@ -175,11 +188,12 @@ private:
   /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear law, frames, and a
   /// fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS).
   [[nodiscard]] bool relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const;
-  /// Also keeps the consistent load forces (m_relaxed_loads) for build_loads().
+  /// Also keeps the fine field (m_relaxed_field) for build_loads() and displacements_at(), and fixes the DOFs the
+  /// relaxed stiffness leaves to the model (energy::RelaxedStiffness::held_dofs).
   [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
   build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic);
   /// The generalised force of point forces `forces` at rest positions `points`: J_xᵀ f through the frames'
-  /// influences, or with the relaxed stiffness its consistent Xᵀ f (energy::RelaxedLoads).
+  /// influences, or with the relaxed stiffness its consistent Xᵀ f (energy::RelaxedField).
   [[nodiscard]] Eigen::VectorXd load_force(const std::vector<kinematics::PointInfluences>& points,
                                            std::span<const Eigen::Vector3d> forces) const;
   void build_loads();
@@ -209,9 +223,19 @@ private:
   kinematics::FrameType m_type;
   std::span<const Eigen::Vector3d> m_frame_positions; ///< the model's rest positions
   kinematics::LinearMap m_mass_map;
-  std::shared_ptr<energy::ElasticEnergy> m_sample_elastic;
+  energy::ElasticEnergyOptions m_elastic_options;
+  mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic;         ///< m_sample_elastic, or the relaxed stiffness's term
-  std::shared_ptr<const energy::RelaxedLoads> m_relaxed_loads; ///< with the relaxed stiffness: its load forces
+  std::shared_ptr<const energy::RelaxedField> m_relaxed_field; ///< with the relaxed stiffness: its fine field
+  struct FineLoad {
+    std::size_t term = 0;  ///< index in m_total: its weight scales `force`
+    Eigen::VectorXd force; ///< fine nodal forces at weight 1
+  };
+  std::vector<FineLoad> m_fine_loads; ///< the loads that act on the fine field
+  struct FineCache {
+    Eigen::VectorXd q, weights, u; ///< the state and load weights of the last fine displacement u
+  };
+  mutable FineCache m_fine_cache;
   std::shared_ptr<energy::TotalEnergy> m_total;
   struct RampedLoad {
     std::size_t term = 0; ///< index in m_total

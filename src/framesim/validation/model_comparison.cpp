@@ -7,7 +7,6 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
 
 namespace framesim::validation {
 
@@ -47,7 +46,18 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
       continue;
     out.voxels.push_back(v);
     out.volumes.push_back(material.grid.voxel_volume());
-    points.push_back(simulation.model().voxel_influences(v));
+    if (!simulation.has_fine_field())
+      points.push_back(simulation.model().voxel_influences(v));
+  }
+  if (simulation.has_fine_field()) { // the fine field at the voxel centres
+    std::vector<Eigen::Vector3d> centres;
+    centres.reserve(out.voxels.size());
+    for (const std::int64_t v : out.voxels)
+      centres.push_back(material.grid.centre(v));
+    out.u = simulation.displacements_at(simulation.q(), centres, [&](std::size_t i) {
+      return fmt::format("{}: voxel {}", simulation.scene().file.string(), out.voxels[i]);
+    });
+    return out;
   }
   const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
                                   kinematics::MapOrder::POINT);
@@ -60,28 +70,13 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
 
 Eigen::Vector3d displacement_at(const simulation::Simulation& simulation, const Eigen::Vector3d& point,
                                 const std::string& where) {
-  const std::vector<kinematics::PointInfluences> points = {simulation.model().point_influences(point, where)};
-  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
-                                  kinematics::MapOrder::POINT);
-  return map.points(simulation.q())[0] - point;
+  return simulation.displacements_at(simulation.q(), std::span(&point, 1), [&](std::size_t) { return where; })[0];
 }
 
 std::vector<Eigen::Vector3d> displacements_at(const simulation::Simulation& simulation,
                                               std::span<const Eigen::Vector3d> points,
                                               const std::function<std::string(std::size_t)>& where) {
-  std::vector<kinematics::PointInfluences> influences;
-  influences.reserve(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i)
-    influences.push_back(simulation.model().point_influences(points[i], where(i)));
-  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), influences,
-                                  kinematics::MapOrder::POINT);
-  const std::vector<Eigen::Vector3d> x = map.points(simulation.q());
-  const std::vector<Eigen::Vector3d> x0 =
-      map.points(kinematics::rest_dofs(simulation.model().frame_type(), simulation.model().rest_positions()));
-  std::vector<Eigen::Vector3d> u(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i)
-    u[i] = x[i] - x0[i];
-  return u;
+  return simulation.displacements_at(simulation.q(), points, where);
 }
 
 ModelComparison compare_models(const simulation::Simulation& model, const simulation::Simulation& reference) {
