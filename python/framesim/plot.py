@@ -12,7 +12,17 @@ directories at any depth (a `validation/run` results directory). Into each valid
                           one colour per --series value; the legend gives each curve's fitted slope
     error_vs_samples.png  with --sweep: L2 error against the number of integration samples, likewise
 
-The data: validation.json's "runs" (frames, samples, series, sweep, l2_error, tip_error), "fem" (dofs) and
+and into each case directory of a `validation/run` results directory (one holding a fem_resolutions study: the
+case's coarser FEMs, `framesim validate --fem-coarse`):
+
+    pareto.png            L2 error against step time and against DOFs, log-log: every frame run of every study of
+                          the case (one marker and colour per series, joined in frame-count order), the coarser FEMs
+                          (labelled by voxel size), the reference FEM's step time and DOFs (dashed vertical lines)
+                          and the Pareto front of all points (grey band); errors below 1e-7 (0 included) are drawn
+                          at 1e-7 and the caption says how many
+
+The data: validation.json's "runs" (frames, samples, series, sweep, l2_error, tip_error; for the Pareto figure
+dofs and step_seconds), "fem" (dofs, step_seconds), "fem_resolutions" (label, ok, l2_error, dofs, step_seconds) and
 "centre_line" (axis, component; null when no frame run was compared), and centreline.csv (run,x,y,z,u_x,u_y,u_z
 in metres; run is "fem" or the run's index in "runs"). The fitted slope is the least-squares slope of
 log(error) against log(frames) (or samples): the observed convergence rate.
@@ -21,8 +31,9 @@ The module imports nothing of the compiled framesim extension, so the file runs 
 it by path). Figures render on matplotlib's Agg canvas (no display; no pyplot, so a caller's backend and figures
 are left alone). Exit status: 0; 1 when matplotlib cannot be imported; 2 for bad input (no validation.json, a
 malformed file), the message naming the file, key and value.
-As functions: plot(path) for either kind of directory, plot_validation(directory) for one validate directory;
-both return the files written and raise PlotError (a ValueError) for bad input.
+As functions: plot(path) for either kind of directory, plot_validation(directory) for one validate directory,
+plot_pareto(case_dir, out_file, title) for one case's Pareto figure (None when no run succeeded); they return the
+files written and raise PlotError (a ValueError) for bad input.
 """
 import csv
 import json
@@ -52,6 +63,7 @@ def _matplotlib():
     render with the Agg canvas and leave the caller's backend and open figures alone."""
     try:
         import matplotlib.backends.backend_agg
+        import matplotlib.colors
         import matplotlib.figure
         import matplotlib.ticker
     except ImportError as e:
@@ -349,6 +361,238 @@ def _save(fig, path):
     return Path(path)
 
 
+# ---------------------------------------------------------------------------------------------------------- pareto
+
+PARETO_FILE = "pareto.png"
+PARETO_ERROR_FLOOR = 1e-7  # L2 errors below it (0 included) are drawn on it: log axes have no 0
+PARETO_FIGURE_SIZE = (14.0, 6.2)  # inches
+FEM_RESOLUTIONS = "fem_resolutions"  # the study directory of a case's coarser FEMs (framesim validate --fem-coarse)
+# Series colours: matplotlib's ten without its grey (the FEMs and the front are black and grey), then nine darker
+# or more saturated hues; with the ten markers every series of up to 90 has its own pair.
+SERIES_COLOURS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C8", "C9",
+                  "#1a1a80", "#808000", "#800000", "#008080", "#e600e6", "#66a61e", "#b8860b", "#4b0082", "#ff6f61"]
+
+
+def _optional_seconds(value, where):
+    """A step time in seconds (>= 0) or None when absent."""
+    return None if value is None else _number(value, where, positive=True)
+
+
+def _fem_resolution_rows(v, path):
+    """The "fem_resolutions" rows of validation.json `v` (read from `path`), checked for what the Pareto figure
+    reads: label, ok and, when ok, l2_error, dofs and step_seconds."""
+    rows = v.get("fem_resolutions", [])
+    if not isinstance(rows, list):
+        raise PlotError(f"{path}: /fem_resolutions: expected an array of coarser FEMs, got {json.dumps(rows)}")
+    for i, f in enumerate(rows):
+        where = f"{path}: /fem_resolutions/{i}"
+        if not isinstance(f, dict):
+            raise PlotError(f"{where}: expected an object, got {json.dumps(f)}")
+        _string(f.get("label"), f"{where}/label")
+        if not isinstance(f.get("ok"), bool):
+            raise PlotError(f"{where}/ok: expected true or false, got {json.dumps(f.get('ok'))}")
+        if f["ok"]:
+            _number(f.get("l2_error"), f"{where}/l2_error", positive=True)
+            _number(f.get("dofs"), f"{where}/dofs", positive=True)
+            _optional_seconds(f.get("step_seconds"), f"{where}/step_seconds")
+    return rows
+
+
+def _reference_fem(v, path):
+    """(DOFs, step seconds) of the reference FEM of validation.json `v`; either is None when not known (no "fem",
+    a failed FEM, or the key absent)."""
+    fem = v.get("fem")
+    if fem is None:
+        return None, None
+    if not isinstance(fem, dict):
+        raise PlotError(f"{path}: /fem: expected an object, got {json.dumps(fem)}")
+    if fem.get("ok") is False:
+        return None, None
+    dofs = fem.get("dofs")
+    dofs = None if dofs is None else _number(dofs, f"{path}: /fem/dofs", positive=True)
+    return dofs, _optional_seconds(fem.get("step_seconds"), f"{path}: /fem/step_seconds")
+
+
+def _series_key(v):
+    """The override key of a validation's --series ("elasticity.relaxation" of "elasticity.relaxation=false,true"),
+    or None without one."""
+    series = v.get("series")
+    return series.split("=", 1)[0] if isinstance(series, str) and "=" in series else None
+
+
+def load_pareto(case_dir):
+    """The points of a case's Pareto figure, from the validation.json of each study directory of `case_dir` (a
+    `validation/run` results directory of one case) and of its fem_resolutions directory:
+
+        {"series": [{"label", "study", "points": [(frames, dofs, step_seconds, l2_error), ...]}, ...],
+         "fems": [(label, dofs, step_seconds, l2_error), ...], "reference": (dofs, step_seconds),
+         "failed": number of failed frame runs and coarse FEMs}
+
+    Each series is one --series value of one study, its points in frame-count order; the fem_resolutions directory's
+    own frame run (the scene's default model, also in the studies) is not a series. Failed runs and runs without an
+    L2 error are left out. PlotError naming the file for bad input."""
+    case_dir = Path(case_dir)
+    if not case_dir.exists():
+        raise PlotError(f"{case_dir}: does not exist")
+    if not case_dir.is_dir():
+        raise PlotError(f"{case_dir}: not a directory (expected a validation/run case directory)")
+    studies = sorted(d for d in case_dir.iterdir() if d.is_dir() and (d / "validation.json").exists())
+    if not studies:
+        raise PlotError(f"{case_dir}: no study directory with a validation.json in it (expected a validation/run "
+                        "case directory: one `framesim validate -o DIR` directory per study)")
+    series, fems, failed = [], [], 0
+    reference = (None, None)
+    labels = {}  # legend label: study, to tell apart the same series value in two studies
+    for d in studies:
+        v = load_validation(d)
+        path = v["_path"]
+        for i, r in enumerate(v["runs"]):
+            if r["ok"]:
+                _number(r.get("dofs"), f"{path}: /runs/{i}/dofs", positive=True)
+                _optional_seconds(r.get("step_seconds"), f"{path}: /runs/{i}/step_seconds")
+        dofs, step = _reference_fem(v, path)
+        if d.name == FEM_RESOLUTIONS or reference == (None, None):
+            reference = (dofs if dofs is not None else reference[0], step if step is not None else reference[1])
+        if d.name == FEM_RESOLUTIONS:
+            for f in _fem_resolution_rows(v, path):
+                if not f["ok"]:
+                    failed += 1
+                    continue
+                fems.append((f["label"], float(f["dofs"]), f.get("step_seconds"), float(f["l2_error"])))
+            continue
+        key = _series_key(v)
+        groups = {}
+        for r in v["runs"]:
+            if not r["ok"] or r.get("l2_error") is None:
+                failed += not r["ok"]
+                continue
+            groups.setdefault(r["series"], []).append(
+                (r["frames"], float(r["dofs"]), r.get("step_seconds"), float(r["l2_error"])))
+        for value, points in groups.items():
+            label = plain_label(f"{key}={value}" if key and value else (value or d.name))
+            if labels.setdefault(label, d.name) != d.name:
+                label += f" ({d.name})"
+            series.append({"label": label, "study": d.name, "points": sorted(points, key=lambda p: p[0])})
+    fems.sort(key=lambda f: f[1])
+    return {"series": series, "fems": fems, "reference": reference, "failed": failed}
+
+
+def pareto_front(points):
+    """The lower-left envelope of (cost, error) points: those no other point beats in both (cost no higher and
+    error lower, or cost lower and error no higher), in increasing cost."""
+    front = []
+    for x, y in sorted(points):
+        if not front or y < front[-1][1]:
+            if front and front[-1][0] == x:
+                front.pop()
+            front.append((x, y))
+    return front
+
+
+def pareto_figure(data, title=None, mpl=None, floor=PARETO_ERROR_FLOOR):
+    """The Pareto figure (matplotlib Figure) of load_pareto's `data`: L2 error against step time and against DOFs,
+    log-log; None when no run has a positive cost to draw."""
+    mpl = mpl or _matplotlib()
+    clipped = set()  # (kind, index, point index) of errors drawn on the floor
+
+    def error(e, ident):
+        if e < floor:
+            clipped.add(ident)
+            return floor
+        return e
+
+    panels = [(2, "step time [s]"), (1, "DOFs")]  # index into a point: (frames, dofs, step, l2) / (label, ...)
+    if not any((p[i] or 0) > 0 for i, _ in panels for s in data["series"] for p in s["points"]) and \
+            not any((f[i] or 0) > 0 for i, _ in panels for f in data["fems"]):
+        return None
+    fig = mpl.figure.Figure(figsize=PARETO_FIGURE_SIZE, dpi=DPI)
+    mpl.backends.backend_agg.FigureCanvasAgg(fig)
+    axes = fig.subplots(1, 2, sharey=True)
+    ref_dofs, ref_step = data["reference"]
+    for ax, (i, xlabel) in zip(axes, panels):
+        everything = []
+        for k, s in enumerate(data["series"]):
+            pts = [(p[i], error(p[3], ("s", k, n)), p[0]) for n, p in enumerate(s["points"]) if (p[i] or 0) > 0]
+            if not pts:
+                continue
+            colour = SERIES_COLOURS[k % len(SERIES_COLOURS)]
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], color=mpl.colors.to_rgba(colour, 0.6), linewidth=1.0,
+                    marker=MARKERS[k % len(MARKERS)], markersize=5.5, markerfacecolor=colour,
+                    markeredgewidth=0.6, markeredgecolor="white", label=_text(s["label"]), zorder=3)
+            everything += [(x, y, ("frames", p_frames, colour)) for x, y, p_frames in pts]
+        fems = [(f[i], error(f[3], ("f", n, 0)), f[0]) for n, f in enumerate(data["fems"]) if (f[i] or 0) > 0]
+        if fems:
+            ax.plot([f[0] for f in fems], [f[1] for f in fems], color="black", linestyle=":", linewidth=1.0,
+                    marker="s", markersize=6.5, markerfacecolor="white", markeredgewidth=1.4,
+                    label="coarser FEM (fem_resolutions)", zorder=4)
+            for n, (x, y, label) in enumerate(fems):  # above and below in turn: neighbours may share a height
+                ax.annotate(_text(label), (x, y), xytext=(4, 5 if n % 2 == 0 else -13), textcoords="offset points",
+                            fontsize=8, color="black", zorder=5)
+            everything += [(x, y, ("fem", label, "black")) for x, y, label in fems]
+        front = pareto_front([(x, y) for x, y, _ in everything])
+        if len(front) > 1:
+            ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="0.55", linewidth=7.0,
+                    alpha=0.25, solid_capstyle="round", label="Pareto front (all points)", zorder=1)
+        on_front = set(front)
+        for x, y, (kind, what, colour) in everything:
+            if kind == "frames" and (x, y) in on_front:
+                ax.annotate(f"{what}", (x, y), xytext=(-4, -11), textcoords="offset points", fontsize=7,
+                            color=colour, ha="right", zorder=5)
+        ref = ref_step if i == 2 else ref_dofs
+        if ref is not None and ref > 0:
+            ax.axvline(ref, color="0.3", linestyle="--", linewidth=1.2, zorder=2,
+                       label="reference FEM (L2 0 by definition)")
+            ax.annotate(f"reference FEM\n{ref:.3g} s" if i == 2 else f"reference FEM\n{int(ref)} DOFs",
+                        (ref, 1.0), xycoords=("data", "axes fraction"), xytext=(-4, -4),
+                        textcoords="offset points", ha="right", va="top", fontsize=8, color="0.3")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.grid(True, which="major", color="0.88", linewidth=0.8)
+        ax.grid(True, which="minor", color="0.95", linewidth=0.6)
+        ax.set_xlabel(xlabel)
+        if ax.get_xlim()[1] / ax.get_xlim()[0] < 100:
+            _label_log_axis(mpl, ax.xaxis, *ax.get_xlim())
+    if clipped:
+        for ax in axes:
+            ax.axhline(floor, color="0.6", linestyle=":", linewidth=0.8, zorder=1)
+    lo, hi = axes[0].get_ylim()
+    if hi / lo < 100:
+        _label_log_axis(mpl, axes[0].yaxis, lo, hi)
+    axes[0].set_ylabel("L2 error against the reference FEM")
+    axes[0].set_title("against step time")
+    axes[1].set_title("against DOFs")
+    handles, labels = axes[1].get_legend_handles_labels()
+    axes[1].legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=8)
+    if title:
+        fig.suptitle(_text(title))
+    caption = ("Every frame-model run of the case's studies (one marker and colour per series, joined in "
+               "frame-count order; the frame count labels the runs on the Pareto front) and the coarser FEMs "
+               "(labelled by voxel size), each against the reference FEM. Step time: wall-clock seconds of one "
+               "solve step. Grey band: the Pareto front (lower-left envelope of all points).")
+    frame_clips = sum(1 for c in clipped if c[0] == "s")
+    fem_clips = len(clipped) - frame_clips
+    if clipped:
+        caption += (f" L2 errors below {floor:.0e} (0 included) are drawn on the dotted line at {floor:.0e}: "
+                    f"{frame_clips} frame-run and {fem_clips} coarse-FEM points.")
+    if data["failed"]:
+        caption += f" {data['failed']} failed run{'s' if data['failed'] != 1 else ''} left out."
+    fig.text(0.01, -0.01, _text(_wrap(caption, 170)), ha="left", va="top", fontsize=8, color="0.25")
+    return fig
+
+
+def plot_pareto(case_dir, out_file=None, title=None):
+    """Draws the Pareto figure of a validation/run case directory (its studies and fem_resolutions) into
+    `out_file` (default CASE_DIR/pareto.png); returns the file, or None (nothing written) when no run succeeded
+    with a positive cost. PlotError naming the file for bad input."""
+    data = load_pareto(case_dir)
+    fig = pareto_figure(data, title if title is not None else Path(case_dir).name)
+    if fig is None:
+        return None
+    return _save(fig, Path(out_file) if out_file is not None else Path(case_dir) / PARETO_FILE)
+
+
+# ---------------------------------------------------------------------------------------------------------------- files
+
 def plot_validation(directory):
     """Draws the figures of one `framesim validate` directory into it; returns the files written."""
     directory = Path(directory)
@@ -382,11 +626,27 @@ def validation_directories(path):
     return found
 
 
+def case_directories(path):
+    """The validation/run case directories at or below `path`: those with a fem_resolutions study (sorted)."""
+    path = Path(path)
+    if not path.is_dir():
+        return []
+    found = [f.parent.parent for f in path.rglob(f"{FEM_RESOLUTIONS}/validation.json")]
+    if (path / FEM_RESOLUTIONS / "validation.json").exists():
+        found.append(path)
+    return sorted(set(found))
+
+
 def plot(path):
-    """Draws the figures of a `framesim validate` directory, or of every one below `path`; returns the files."""
+    """Draws the figures of a `framesim validate` directory, or of every one below `path`, and the Pareto figure
+    of every case directory at or below it (one with a fem_resolutions study); returns the files."""
     written = []
     for directory in validation_directories(path):
         written += plot_validation(directory)
+    for case in case_directories(path):
+        pareto = plot_pareto(case)
+        if pareto is not None:
+            written.append(pareto)
     return written
 
 

@@ -222,3 +222,198 @@ def test_a_malformed_centre_line_csv_names_the_line_and_column(copy_of):
     assert 'line 3: run: expected "fem" or a run index below 6' in plot_error(copy_of)
     path.unlink()
     assert "centreline.csv: not found" in plot_error(copy_of)
+
+
+# ------------------------------------------------------------------------------------------------ Pareto figure
+# Small synthetic validation/run case directories: two studies (a sweep with a series) and the coarser FEMs.
+
+FEM = {"ok": True, "dofs": 5000, "elements": 200, "integration_points": 5400, "law": "linear", "step_seconds": 2.0}
+
+
+def frame_run(value, frames, l2, step, ok=True):
+    """A row of validation.json's "runs": --series value `value`, `frames` frames (sweep value frames - 1)."""
+    return {"label": f"key={value} frames.count={frames - 1}", "series": value, "sweep": str(frames - 1), "ok": ok,
+            "failure": "" if ok else "the Newton solve did not converge", "frames": frames, "samples": 40 * frames,
+            "dofs": 30 * frames, "l2_error": l2 if ok else None, "max_error": l2 if ok else None,
+            "tip_error": l2 if ok else None, "energy_error": -l2 if ok else None, "precompute_seconds": 0.01,
+            "step_seconds": step if ok else None}
+
+
+def coarse_fem(label, dofs, l2, step, ok=True):
+    """A row of validation.json's "fem_resolutions"."""
+    return {"label": label, "ok": ok, "failure": "" if ok else "the FEM solve did not converge", "voxel_size": 0.1,
+            "elements": dofs // 20, "dofs": dofs, "l2_error": l2 if ok else None, "tip_error": l2 if ok else None,
+            "energy_error": -l2 if ok else None, "step_seconds": step if ok else None}
+
+
+def write_validation(directory, runs, series=None, sweep=None, fem_resolutions=()):
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / "validation.json").write_text(json.dumps(
+        {"fem": FEM, "runs": runs, "series": series, "sweep": sweep, "centre_line": None,
+         "fem_resolutions": list(fem_resolutions)}))
+    return directory / "validation.json"
+
+
+def synthetic_case(root):
+    """A case directory: a relaxation study (2 series, one failed run, one L2 of exactly 0), a frame-type study and
+    the coarser FEMs (one failed)."""
+    case = root / "case"
+    write_validation(case / "relaxation", [
+        frame_run("false", 6, 0.3, 0.002), frame_run("false", 11, 0.1, 0.01), frame_run("false", 21, 0.05, 0.05),
+        frame_run("true", 6, 0.004, 0.001), frame_run("true", 11, 0.0, 0.008),
+        frame_run("true", 21, None, None, ok=False)],
+        series="elasticity.relaxation=false,true", sweep="frames.count=5,10,20")
+    write_validation(case / "frame_type", [
+        frame_run("affine", 6, 0.6, 0.001), frame_run("affine", 11, 0.4, 0.003),
+        frame_run("quadratic", 6, 0.03, 0.004), frame_run("quadratic", 11, 0.02, 0.02)],
+        series="model.frame_type=affine,quadratic", sweep="frames.count=5,10")
+    write_validation(case / "fem_resolutions", [dict(frame_run("", 11, 0.1, 0.01), label="frames", sweep="")],
+                     fem_resolutions=[coarse_fem("h=0.1", 2000, 0.002, 0.5), coarse_fem("h=0.2", 400, 0.03, 0.02),
+                                      coarse_fem("h=0.4", 100, None, None, ok=False)])
+    return case
+
+
+def test_the_pareto_figure_of_a_case_is_a_png(tmp_path):
+    plot = plot_module()
+    case = synthetic_case(tmp_path)
+    out = tmp_path / "figures" / "case_pareto.png"
+    out.parent.mkdir()
+    assert plot.plot_pareto(case, out, "1. A case") == out
+    width, height = png_size(out)
+    assert 1000 <= width <= 2500 and 400 <= height <= 1200, (width, height)
+    import matplotlib.image
+    rgb = (matplotlib.image.imread(out)[..., :3] * 255).round().astype(int)
+    # The first series in matplotlib's blue; the coarse FEMs' black squares; mostly white background.
+    for colour in ((31, 119, 180), (0, 0, 0)):
+        assert np.any(np.all(np.abs(rgb - colour) <= 2, axis=-1)), colour
+    assert np.mean(np.all(rgb == 255, axis=-1)) > 0.5
+    assert plot.plot_pareto(case) == case / "pareto.png"  # the default file and title
+    png_size(case / "pareto.png")
+
+
+def test_the_pareto_data_leaves_out_failed_runs_and_the_caption_says_so(tmp_path):
+    plot = plot_module()
+    data = plot.load_pareto(synthetic_case(tmp_path))
+    labels = [s["label"] for s in data["series"]]
+    assert labels == ["model.frame_type=affine", "model.frame_type=quadratic", "elasticity.relaxation=false",
+                      "elasticity.relaxation=true"]
+    relaxed = data["series"][3]["points"]
+    assert [p[0] for p in relaxed] == [6, 11]  # the failed 21-frame run is left out, in frame-count order
+    assert relaxed[1][3] == 0.0
+    assert [f[0] for f in data["fems"]] == ["h=0.2", "h=0.1"]  # the failed h=0.4 is left out; by DOFs
+    assert data["failed"] == 2
+    assert data["reference"] == (5000, 2.0)
+    fig = plot.pareto_figure(data, "a case")
+    caption = " ".join(t.get_text().replace("\n", " ") for t in fig.texts)
+    assert "below 1e-07 (0 included) are drawn on the dotted line at 1e-07: 1 frame-run and 0 coarse-FEM" in caption
+    assert "2 failed runs left out" in caption
+    step_axes, dofs_axes = fig.axes
+    for ax in fig.axes:
+        assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+        assert ax.get_ylim()[0] > 0
+    legend = [t.get_text() for t in dofs_axes.get_legend().get_texts()]
+    assert legend[:4] == labels
+    assert "coarser FEM (fem_resolutions)" in legend and "Pareto front (all points)" in legend
+    assert any(t.startswith("reference FEM") for t in legend)
+    # The reference FEM's vertical lines at its step time and DOFs.
+    xs = {ax: [line.get_xdata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"] for ax in fig.axes}
+    assert xs[step_axes] == [2.0] and xs[dofs_axes] == [5000]
+
+
+def test_the_pareto_front_is_the_lower_left_envelope():
+    front = plot_module().pareto_front
+    assert front([(1, 0.5), (2, 0.6), (3, 0.1), (3, 0.2), (0.5, 0.9), (4, 0.1), (5, 0.01)]) == \
+        [(0.5, 0.9), (1, 0.5), (3, 0.1), (5, 0.01)]
+    assert front([(1, 1)]) == [(1, 1)] and front([]) == []
+
+
+def test_a_case_without_a_successful_run_has_no_pareto_figure(tmp_path):
+    plot = plot_module()
+    case = tmp_path / "case"
+    write_validation(case / "study", [frame_run("a", 6, None, None, ok=False)], series="key=a", sweep="x=5")
+    assert plot.plot_pareto(case) is None
+    assert not (case / "pareto.png").exists()
+
+
+def test_bad_pareto_input_raises_plot_error_naming_the_file(tmp_path):
+    plot = plot_module()
+    with pytest.raises(plot.PlotError, match=f"{tmp_path / 'missing'}: does not exist"):
+        plot.plot_pareto(tmp_path / "missing")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(plot.PlotError, match="no study directory with a validation.json"):
+        plot.plot_pareto(tmp_path / "empty")
+    case = synthetic_case(tmp_path)
+    path = case / "relaxation" / "validation.json"
+    good = path.read_text()
+    path.write_text('{"runs": [')
+    with pytest.raises(plot.PlotError, match=f"{path}: not valid JSON"):
+        plot.plot_pareto(case)
+    bad = json.loads(good)
+    del bad["runs"][1]["dofs"]
+    path.write_text(json.dumps(bad))
+    with pytest.raises(plot.PlotError, match=f"{path}: /runs/1/dofs: expected a finite number, got null"):
+        plot.plot_pareto(case)
+    bad = json.loads(good)
+    bad["runs"][0]["step_seconds"] = "fast"
+    path.write_text(json.dumps(bad))
+    with pytest.raises(plot.PlotError, match=f'{path}: /runs/0/step_seconds: expected a finite number, got "fast"'):
+        plot.plot_pareto(case)
+    path.write_text(good)
+    path = case / "fem_resolutions" / "validation.json"
+    bad = json.loads(path.read_text())
+    bad["fem_resolutions"][0]["l2_error"] = -1
+    path.write_text(json.dumps(bad))
+    with pytest.raises(plot.PlotError, match=f"{path}: /fem_resolutions/0/l2_error: expected a number >= 0"):
+        plot.plot_pareto(case)
+    bad["fem_resolutions"] = {"h=0.1": 1}
+    path.write_text(json.dumps(bad))
+    with pytest.raises(plot.PlotError, match=f"{path}: /fem_resolutions: expected an array"):
+        plot.plot_pareto(case)
+    assert not (case / "pareto.png").exists()
+
+
+def test_a_results_tree_gets_the_pareto_figure_of_each_case_from_the_file_alone(tmp_path):
+    synthetic_case(tmp_path / "results")
+    write_validation(tmp_path / "results" / "other" / "study", [frame_run("a", 6, 0.1, 0.01)], series="k=a",
+                     sweep="frames.count=5")  # no fem_resolutions: not a case with a Pareto figure
+    env = {k: val for k, val in os.environ.items() if k != "PYTHONPATH"}
+    r = run_plot([str(PLOT), str(tmp_path / "results")], env=env, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert str(tmp_path / "results" / "case" / "pareto.png") in r.stdout.splitlines()
+    png_size(tmp_path / "results" / "case" / "pareto.png")
+    assert not (tmp_path / "results" / "other" / "pareto.png").exists()
+    path = tmp_path / "results" / "case" / "fem_resolutions" / "validation.json"
+    bad = json.loads(path.read_text())
+    bad["fem_resolutions"][1]["ok"] = "yes"
+    path.write_text(json.dumps(bad))
+    r = run_plot([str(PLOT), str(tmp_path / "results")], env=env, cwd=tmp_path)
+    assert r.returncode == 2 and f"{path}: /fem_resolutions/1/ok: expected true or false" in r.stderr, r.stderr
+
+
+def test_validation_run_embeds_each_case_s_pareto_figure_in_its_page(tmp_path):
+    """validation/run's report step (on a copy: its ROOT set to tmp_path) copies the figure and embeds it."""
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("validation_run", str(ROOT / "validation" / "run"))
+    run = importlib.util.module_from_spec(importlib.util.spec_from_loader("validation_run", loader))
+    loader.exec_module(run)
+    run.ROOT = tmp_path
+    results = tmp_path / "results"
+    synthetic_case(results)
+    suite = {"cases": [{"name": "case", "title": "1. A case", "scene": "scene.json", "set": [],
+                        "studies": [{"name": "relaxation", "sweep": "frames.count=5,10,20",
+                                     "series": "elasticity.relaxation=false,true"}],
+                        "fem_resolutions": [{"label": "h=0.1", "set": []}]},
+                       {"name": "not_run", "title": "2. Not run", "scene": "scene.json", "set": [], "studies": [],
+                        "fem_resolutions": [{"label": "h=0.1", "set": []}]}]}
+    plot = run.load_plot_module()
+    for case in suite["cases"]:
+        run.draw_pareto(plot, results, case)
+    png_size(results / "case" / "pareto.png")
+    assert not (results / "not_run").exists()
+    run.write_report(suite, results, {})
+    page = (tmp_path / "docs" / "validation.md").read_text()
+    assert "![case Pareto: L2 error against step time and DOFs](images/validation/case_pareto.png)" in page
+    assert "not_run_pareto" not in page
+    assert (tmp_path / "docs" / "images" / "validation" / "case_pareto.png").read_bytes() == \
+        (results / "case" / "pareto.png").read_bytes()

@@ -135,13 +135,12 @@ TEST(CliValidate, CantileverFemMatchesTimoshenkoAndTheFrameErrorFallsWithFrames)
   EXPECT_NEAR(tip / theory, 1.0, 0.02) << "20 frames: tip " << tip << " m";
 }
 
-TEST(CliValidate, RelaxedCantileverIsItsFineModelWhateverTheFrames) {
-  // The example's default, the relaxed stiffness (linear law): in statics its displacement is the fine field X q,
-  // the solution of the fine model (8-node hexahedra with incompatible modes on the voxels) less the tip
-  // traction's own fine-scale response (its part orthogonal to the frames' space, which the output field leaves
-  // out and which depends on the frames: 1.6e-6 of the displacement here). So the L2 error against the FEM is the
-  // same with 5 and 20 frames within 1e-5, and the tip is within the FEM's own 0.1% of Timoshenko theory
-  // (incompatible modes represent the bending of rectangular elements exactly).
+TEST(CliValidate, RelaxedCantileverIsTheFemWhateverTheFrames) {
+  // The example's default, the relaxed stiffness (linear law) on the FEM's own 20-node hexahedra: in statics its
+  // displacement is the fine field X q, that FEM's solution but for the load (the tip force reaches the fine
+  // model through the frame model's load points, one per voxel, rather than the FEM's Gauss points, and its own
+  // fine-scale response is left out of X q). So its L2 distance to the FEM, with 5 or 20 frames, is below the
+  // FEM's own distance to Timoshenko theory at the tip, and its tip is within the FEM's 0.1% of that theory.
   const auto out = testing::fresh_temp_dir();
   const auto r = run_cli("-q validate " + (testing::source_dir() / "examples/cantilever.json").string() + " -o " +
                          out.string() + " --sweep frames.count=5,20");
@@ -150,11 +149,10 @@ TEST(CliValidate, RelaxedCantileverIsItsFineModelWhateverTheFrames) {
   ASSERT_EQ(v.at("runs").size(), 2U);
   const double theory =
       testing::timoshenko_deflection(1.975, 0.0, 1.95, 2.0, 1.0, 0.4, 0.0, [](double) { return 1e6; });
-  const double coarse = v.at("runs")[0].at("l2_error").get<double>();
-  const double fine = v.at("runs")[1].at("l2_error").get<double>();
-  EXPECT_NEAR(coarse, fine, 1e-5);
+  const double fem = -v.at("runs")[0].at("probes").at("tip").at("fem")[2].get<double>();
   for (const nlohmann::json& run : v.at("runs")) {
     ASSERT_TRUE(run.at("ok").get<bool>());
+    EXPECT_LT(run.at("l2_error").get<double>(), std::abs(fem / theory - 1.0)) << "frames.count=" << run.at("sweep");
     const double tip = -run.at("probes").at("tip").at("frames")[2].get<double>();
     EXPECT_NEAR(tip / theory, 1.0, 1e-3) << "frames.count=" << run.at("sweep") << ": tip " << tip << " m";
   }
@@ -216,14 +214,16 @@ std::string small_cantilever() {
 TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
   // The same beam on 0.2 m voxels (two hex20 through the depth): clamp face and free length unchanged, the tip load
   // as two whole voxel layers with the same resultant and moment about the clamp. Hex20 is within 0.1% of the fine
-  // FEM there (Timoshenko-like bending is nearly exact for it), far better than 10 frames.
+  // FEM there (Timoshenko-like bending is nearly exact for it), far better than 10 frames with the samples' energy
+  // (the relaxed stiffness, which is the fine FEM in statics, would be better still).
   const std::string coarse = "h=0.2:grid.voxel_size=0.2;grid.bounds.min=[-0.2,0,0];shapes.0.min=[-0.2,0,0];"
                              "boundary_conditions.0.region.min=[-0.2,0,0];loads=["
                              R"({"type":"force","region":{"min":[1.8,0,0],"max":[2,0.4,0.4]},"force":[0,0,-1.25]},)"
                              R"({"type":"force","region":{"min":[1.6,0,0],"max":[1.8,0.4,0.4]},"force":[0,0,0.25]}])";
   const auto out = testing::fresh_temp_dir();
   const auto r = run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " +
-                         quoted(coarse) + " --fem-cache " + (out / "cache").string());
+                         quoted(coarse) + " --fem-cache " + (out / "cache").string() +
+                         " --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json v = read_json(out / "validation.json");
   ASSERT_EQ(v.at("fem_resolutions").size(), 1U);
@@ -252,7 +252,8 @@ TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
   // Again from the FEM cache: the fine FEM is not solved again, and the numbers are the same.
   const auto again = out / "again";
   const auto r2 = run_cli("validate " + small_cantilever() + " -o " + again.string() + " --fem-coarse " +
-                          quoted(coarse) + " --fem-cache " + (out / "cache").string());
+                          quoted(coarse) + " --fem-cache " + (out / "cache").string() +
+                          " --set elasticity.relaxation=false");
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
   EXPECT_NE(r2.output.find("FEM state from the cache"), std::string::npos) << r2.output;
   EXPECT_DOUBLE_EQ(read_json(again / "validation.json").at("fem_resolutions")[0].at("l2_error").get<double>(), l2);

@@ -20,6 +20,7 @@
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
+#include "framesim/validation/model_comparison.hpp"
 #include "support/built_scene.hpp"
 
 namespace framesim::energy {
@@ -358,9 +359,12 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
         centres.emplace_back(0.005 + 0.01 * i, 0.005 + 0.01 * j, 0.005 + 0.01 * k);
   const std::vector<Eigen::Vector3d> field =
       sim.displacements_at(sim.q(), centres, [](std::size_t) { return std::string("voxel centre"); });
-  double worst = 0.0;
-  for (std::size_t p = 0; p < centres.size(); ++p)
-    worst = std::max(worst, (field[p] - Eigen::Vector3d(exact_at(centres[p].x()), 0.0, 0.0)).norm());
+  double worst = 0.0, lateral = 0.0;
+  for (std::size_t p = 0; p < centres.size(); ++p) {
+    worst = std::max(worst, std::abs(field[p].x() - exact_at(centres[p].x())));
+    lateral = std::max(lateral, field[p].tail<2>().norm());
+  }
+  EXPECT_LT(lateral, 1e-3 * exact) << "round-off, as at the tip";
   // 20 quadratic frames (600 DOFs) on this 2 × 2-voxel section are nearly dependent at the voxel resolution: the
   // constraints' compliance S' is then ill-conditioned and its round-off reaches the field. The bound is the
   // suite's target for the bar (0.5% L2), with a margin of 5.
@@ -369,6 +373,42 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtraFrames, RelaxedBar, ::testing::Values(0, 1, 3, 10, 20));
+
+TEST(RelaxedStiffnessScene, TheTwentyNodeFineModelReproducesTheReferenceFem) {
+  // A heterogeneous block (ν = 0.3, a stiff insert 100× the matrix) between two grips 1e6× stiffer than the matrix,
+  // the left one fixed, the right one pulled and twisted. The relaxed frames on the FEM's own 20-node hexahedra
+  // (fine_element "hex20") solve that FEM's problem whatever frames are added; the only difference left is the
+  // FEM's grips, which are stiff material rather than rigid (their strain is about 1e-6 of the matrix's).
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "grid": {"voxel_size": 0.05, "bounds": {"min": [0, 0, 0], "max": [0.4, 0.1, 0.1]}},
+    "materials": [{"name": "grip", "E": 1e11, "nu": 0.3, "rho": 1000}, {"name": "soft", "E": 1e5, "nu": 0.3, "rho": 1000},
+                  {"name": "stiff", "E": 1e7, "nu": 0.3, "rho": 1000}],
+    "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "material": "soft"},
+               {"type": "box", "min": [0.15, 0.0, 0.05], "max": [0.25, 0.05, 0.1], "material": "stiff"},
+               {"type": "box", "min": [0, 0, 0], "max": [0.05, 0.1, 0.1], "material": "grip"},
+               {"type": "box", "min": [0.35, 0, 0], "max": [0.4, 0.1, 0.1], "material": "grip"}],
+    "frames": {"user": [{"name": "left", "region": {"min": [0, 0, 0], "max": [0.05, 0.1, 0.1]}},
+                        {"name": "right", "region": {"min": [0.35, 0, 0], "max": [0.4, 0.1, 0.1]}}]},
+    "elasticity": {"law": "linear", "fine_element": "hex20"},
+    "boundary_conditions": [{"type": "fixed_frames", "frames": ["left"]}],
+    "loads": [{"type": "point_force", "point": [0.4, 0.1, 0.1], "force": [2, -1, 1]}],
+    "analysis": {"type": "static", "steps": 1}
+  })");
+  auto fem_doc = doc;
+  fem_doc["model"] = {{"kind", "fem"}, {"subdivision", 1}, {"gauss_points", 3}};
+  const auto fem = build(fem_doc);
+  simulation::Simulation reference(fem->scene, fem->pre);
+  ASSERT_TRUE(reference.step().ok());
+  for (const int extra : {0, 3}) {
+    doc["frames"]["count"] = extra;
+    const auto b = build(doc);
+    simulation::Simulation frames(b->scene, b->pre);
+    ASSERT_TRUE(frames.has_fine_field());
+    ASSERT_TRUE(frames.step().ok());
+    const validation::ModelComparison c = validation::compare_models(frames, reference);
+    EXPECT_LT(c.l2_error, 1e-5) << extra << " extra frames";
+  }
+}
 
 TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
   nlohmann::json doc = small_block(2, "affine");
@@ -407,6 +447,15 @@ TEST(RelaxedStiffnessScene, NeedsTheLinearLawAndFrames) {
   nlohmann::json bad = small_block(2, "affine");
   bad["elasticity"]["relaxation"] = "yes";
   EXPECT_THROW((void)scenefile::parse_scene(bad.dump(), "bad.json"), InputError);
+  nlohmann::json element = small_block(2, "affine");
+  element["elasticity"]["fine_element"] = "hex27";
+  try {
+    (void)scenefile::parse_scene(element.dump(), "bad.json");
+    FAIL() << "accepted fine_element hex27";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/elasticity/fine_element"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hex20"), std::string::npos) << e.what();
+  }
 }
 
 } // namespace

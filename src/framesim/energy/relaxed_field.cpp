@@ -21,12 +21,12 @@ Eigen::VectorXd RelaxedField::spread(std::span<const Eigen::Vector3d> points,
                                      std::span<const Eigen::Vector3d> forces) const {
   FRAMESIM_CHECK(points.size() == forces.size(), "{} points, {} forces", points.size(), forces.size());
   Eigen::VectorXd f = Eigen::VectorXd::Zero(m_data->fine);
+  std::vector<NodeWeight> nodes;
   for (std::size_t p = 0; p < points.size(); ++p) {
-    const auto corners = m_data->corners(points[p]);
-    FRAMESIM_CHECK(corners.has_value(), "load point [{}, {}, {}] m is off the object", points[p].x(), points[p].y(),
-                   points[p].z());
-    for (const auto& [id, w] : *corners)
-      f.segment<3>(3 * static_cast<Eigen::Index>(id)) += w * forces[p];
+    FRAMESIM_CHECK(m_data->locate(points[p], nodes), "load point [{}, {}, {}] m is off the object", points[p].x(),
+                   points[p].y(), points[p].z());
+    for (const NodeWeight& n : nodes)
+      f.segment<3>(3 * static_cast<Eigen::Index>(n.node)) += n.weight * forces[p];
   }
   return f;
 }
@@ -75,14 +75,14 @@ std::vector<Eigen::Vector3d> RelaxedField::interpolate(const Eigen::VectorXd& u,
                                                        const std::function<std::string(std::size_t)>& where) const {
   FRAMESIM_CHECK(u.size() == m_data->fine, "{} fine displacements for {} fine DOFs", u.size(), m_data->fine);
   std::vector<Eigen::Vector3d> out(points.size(), Eigen::Vector3d::Zero());
+  std::vector<NodeWeight> nodes;
   for (std::size_t p = 0; p < points.size(); ++p) {
-    const auto corners = m_data->corners(points[p]);
-    if (!corners)
+    if (!m_data->locate(points[p], nodes))
       throw InputError(fmt::format("{}: point [{:g}, {:g}, {:g}] lies outside the object (more than one voxel from "
                                    "any inside voxel)",
                                    where(p), points[p].x(), points[p].y(), points[p].z()));
-    for (const auto& [id, w] : *corners)
-      out[p] += w * u.segment<3>(3 * static_cast<Eigen::Index>(id));
+    for (const NodeWeight& n : nodes)
+      out[p] += n.weight * u.segment<3>(3 * static_cast<Eigen::Index>(n.node));
   }
   return out;
 }

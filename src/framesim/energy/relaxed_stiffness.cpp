@@ -2,14 +2,10 @@
 #include "framesim/energy/relaxed_stiffness.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <map>
-#include <optional>
-#include <utility>
 #include <vector>
 
 #include <Eigen/CholmodSupport>
@@ -19,15 +15,11 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/energy/relaxed_field_data.hpp"
-#include "framesim/energy/voxel_hexahedron.hpp"
-#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/solve/blas_threads.hpp"
 
 namespace framesim::energy {
 namespace {
 
-/// Distinct Poisson ratios above this count are not cached: each voxel's element is computed when needed.
-constexpr std::size_t MAX_CACHED_RATIOS = 1024;
 /// Right-hand sides per block of the fine solves (bounds the dense workspace to 3N · this doubles).
 constexpr Eigen::Index SOLVE_BLOCK = 64;
 /// Eigenvalues of the frames' Gram matrix Φᵀ D Φ below this fraction of the largest are directions of a frame basis
@@ -53,19 +45,18 @@ bool anchors_rigid_motion(const std::vector<Eigen::Vector3d>& points, double h) 
 /// Six fine DOFs (3 · node + component) whose pinning removes the rigid motions of the nodes: node a (the first)
 /// entirely; at b, the farthest node from a, the two components other than the largest of b − a; at c, the node
 /// farthest from the line ab, the component along the largest coordinate of the normal (b − a) × (c − a).
-std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3i>& nodes, const Eigen::Vector3d& spacing) {
+std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3d>& nodes) {
   FRAMESIM_CHECK(nodes.size() >= 3, "relaxed stiffness: {} nodes", nodes.size());
-  const auto position = [&](std::size_t n) { return Eigen::Vector3d(nodes[n].cast<double>().cwiseProduct(spacing)); };
   const std::size_t a = 0;
   std::size_t b = 0;
   for (std::size_t n = 0; n < nodes.size(); ++n)
-    if ((position(n) - position(a)).squaredNorm() > (position(b) - position(a)).squaredNorm())
+    if ((nodes[n] - nodes[a]).squaredNorm() > (nodes[b] - nodes[a]).squaredNorm())
       b = n;
-  const Eigen::Vector3d axis = (position(b) - position(a)).normalized();
+  const Eigen::Vector3d axis = (nodes[b] - nodes[a]).normalized();
   std::size_t c = 0;
   double farthest = -1.0;
   for (std::size_t n = 0; n < nodes.size(); ++n) {
-    const double d = axis.cross(position(n) - position(a)).squaredNorm();
+    const double d = axis.cross(nodes[n] - nodes[a]).squaredNorm();
     if (d > farthest) {
       farthest = d;
       c = n;
@@ -75,7 +66,7 @@ std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3i>& nodes, 
   int k = 0;
   axis.cwiseAbs().maxCoeff(&k);
   int m = 0;
-  axis.cross(position(c) - position(a)).cwiseAbs().maxCoeff(&m);
+  axis.cross(nodes[c] - nodes[a]).cwiseAbs().maxCoeff(&m);
   std::vector<Eigen::Index> pins;
   const auto dof = [](std::size_t n, int component) { return static_cast<Eigen::Index>(3 * n) + component; };
   for (int i = 0; i < 3; ++i)
@@ -96,180 +87,57 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   if (!(options.rigid_stiffening > 0.0) || !std::isfinite(options.rigid_stiffening))
     throw InputError(fmt::format("{}: rigid_stiffening = {}: must be a finite number > 0 (1 = off)", options.where,
                                  options.rigid_stiffening));
+  FRAMESIM_CHECK(shape_functions.grid.dims == material.grid.dims,
+                 "shape functions on a {}x{}x{} grid, material on {}x{}x{}", shape_functions.grid.dims.x(),
+                 shape_functions.grid.dims.y(), shape_functions.grid.dims.z(), material.grid.dims.x(),
+                 material.grid.dims.y(), material.grid.dims.z());
+  return relaxed_stiffness(
+      type, frame_rest_positions,
+      voxel_fine_model(type, frame_rest_positions, material, shape_functions, options.rigid_stiffening), options);
+}
+
+RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
+                                   FineModel model, const RelaxationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto phase = [&](const char* what) {
     logger().debug("relaxed stiffness: {} after {:.3f} s", what,
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   };
-  const geometry::VoxelGrid& grid = material.grid;
-  FRAMESIM_CHECK(shape_functions.grid.dims == grid.dims, "shape functions on a {}x{}x{} grid, material on {}x{}x{}",
-                 shape_functions.grid.dims.x(), shape_functions.grid.dims.y(), shape_functions.grid.dims.z(),
-                 grid.dims.x(), grid.dims.y(), grid.dims.z());
   const int dofs = kinematics::dof_count(type);
   const auto coarse = static_cast<Eigen::Index>(frame_rest_positions.size()) * dofs;
   FRAMESIM_CHECK(options.fixed_dofs.empty() || options.fixed_dofs.size() == static_cast<std::size_t>(coarse),
                  "{} fixed-DOF flags for {} DOFs", options.fixed_dofs.size(), coarse);
-  const std::int64_t voxels = grid.voxel_count();
-  const Eigen::Vector3i lattice = grid.dims + Eigen::Vector3i::Ones();
-  const auto inside = [&](const Eigen::Vector3i& ijk) {
-    return grid.contains(ijk) && material.inside[static_cast<std::size_t>(grid.index(ijk))] != 0;
-  };
-
-  // The nodes: corners of inside voxels, numbered in lattice order.
-  std::vector<std::int32_t> node_of(static_cast<std::size_t>(lattice.prod()), -1);
-  double stiffest = 0.0;
-  double softest = std::numeric_limits<double>::infinity();
-  for (std::int64_t v = 0; v < voxels; ++v) {
-    if (material.inside[static_cast<std::size_t>(v)] == 0)
-      continue;
-    const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
-    softest = std::min(softest, E);
-    if (shape_functions.rigid_owner_of(v) < 0)
-      stiffest = std::max(stiffest, E);
-    for (int n = 0; n < 8; ++n)
-      node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))] = 0;
-  }
-  FRAMESIM_CHECK(std::isfinite(softest), "relaxed stiffness: the object has no inside voxel");
-  if (!(stiffest > 0.0))
-    stiffest = std::numeric_limits<double>::infinity();
-  std::vector<Eigen::Vector3i> nodes;
-  for (std::size_t id = 0; id < node_of.size(); ++id)
-    if (node_of[id] == 0) {
-      node_of[id] = static_cast<std::int32_t>(nodes.size());
-      const auto i = static_cast<std::int64_t>(id);
-      nodes.emplace_back(static_cast<int>(i % lattice.x()), static_cast<int>((i / lattice.x()) % lattice.y()),
-                         static_cast<int>(i / (std::int64_t{lattice.x()} * lattice.y())));
-    }
-  const auto fine = static_cast<Eigen::Index>(3 * nodes.size());
-
-  // Fine stiffness (lower triangle) and lumped nodal volumes.
-
-  std::map<double, Matrix24d> unit_elements;
-  for (std::int64_t v = 0; v < voxels && unit_elements.size() <= MAX_CACHED_RATIOS; ++v)
-    if (material.inside[static_cast<std::size_t>(v)] != 0) {
-      const double nu = material.poisson_ratio[static_cast<std::size_t>(v)];
-      if (!unit_elements.contains(nu))
-        unit_elements.emplace(nu, unit_voxel_stiffness(grid.spacing, nu));
-    }
-  const bool cached = unit_elements.size() <= MAX_CACHED_RATIOS;
-  Eigen::SparseMatrix<double> K(fine, fine);
-  K.reserve(Eigen::VectorXi::Constant(fine, 81));
-  Eigen::VectorXd D = Eigen::VectorXd::Zero(fine);
-  const double voxel_volume = grid.spacing.prod();
-  for (std::int64_t v = 0; v < voxels; ++v) {
-    const auto i = static_cast<std::size_t>(v);
-    if (material.inside[i] == 0)
-      continue;
-    const double E = material.youngs_modulus[i];
-    const double stiffening = shape_functions.rigid_owner_of(v) >= 0
-                                  ? std::max(E, options.rigid_stiffening * std::min(E, stiffest)) / E
-                                  : 1.0;
-    const Matrix24d Ke = cached ? Matrix24d(stiffening * E * unit_elements.at(material.poisson_ratio[i]))
-                                : Matrix24d(stiffening * voxel_stiffness(grid.spacing, E, material.poisson_ratio[i]));
-    std::array<Eigen::Index, 8> corner;
-    for (int n = 0; n < 8; ++n)
-      corner[static_cast<std::size_t>(n)] =
-          node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
-    for (int a = 0; a < 8; ++a) {
-      D.segment<3>(3 * corner[static_cast<std::size_t>(a)]).array() += voxel_volume / 8.0;
-      for (int b = 0; b < 8; ++b)
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) {
-            const Eigen::Index row = 3 * corner[static_cast<std::size_t>(a)] + r;
-            const Eigen::Index col = 3 * corner[static_cast<std::size_t>(b)] + c;
-            if (row >= col)
-              K.coeffRef(row, col) += Ke(3 * a + r, 3 * b + c);
-          }
-    }
-  }
-  K.makeCompressed();
-  phase("fine stiffness assembled");
-
-  // Φ: the frames' displacement basis at the nodes: a node of a rigid-region voxel (a held node) takes its region
-  // frame's w = 1, so that it moves with the region; any other node the E-weighted mean of its adjacent inside
-  // voxels' shape functions. Across a jump in E the stiff side sets the node, so a stiff voxel whose weights
-  // are uniform (an inclusion moving rigidly) is not strained through its corners; in 1D, with weights of slopes ∝ 1/E
-  // on either side of an interface (the compliance interpolation), this mean is their value at the interface.
-  std::vector<kinematics::PointInfluences> points(nodes.size());
-  for (std::size_t p = 0; p < nodes.size(); ++p) {
-    std::vector<shape_functions::Influence>& out = points[p].influences;
-    points[p].rest_position = grid.origin + nodes[p].cast<double>().cwiseProduct(grid.spacing);
-    std::int32_t owner = -1;
-    for (int n = 0; n < 8 && owner < 0; ++n) {
-      const Eigen::Vector3i ijk = nodes[p] - voxel_corner(n);
-      if (inside(ijk))
-        owner = shape_functions.rigid_owner_of(grid.index(ijk));
-    }
-    if (owner >= 0) { // a held node moves with its region
-      out.push_back({owner, 1.0});
-      continue;
-    }
-    double total = 0.0;
-    for (int n = 0; n < 8; ++n) {
-      const Eigen::Vector3i ijk = nodes[p] - voxel_corner(n);
-      if (!inside(ijk))
-        continue;
-      const std::int64_t v = grid.index(ijk);
-      const double E = material.youngs_modulus[static_cast<std::size_t>(v)];
-      total += E;
-      for (int s = 0; s < shape_functions.influences; ++s) {
-        const std::size_t slot = shape_functions.slot(v, s);
-        const std::int32_t frame = shape_functions.frames[slot];
-        if (frame < 0)
-          break;
-        const auto it = std::find_if(out.begin(), out.end(), [&](const auto& i) { return i.frame == frame; });
-        if (it == out.end())
-          out.push_back({frame, E * shape_functions.weights[slot]});
-        else
-          it->weight += E * shape_functions.weights[slot];
-      }
-    }
-    for (shape_functions::Influence& i : out)
-      i.weight /= total;
-    points[p].rest_position = grid.origin + nodes[p].cast<double>().cwiseProduct(grid.spacing);
-  }
-  const kinematics::LinearMap map(type, frame_rest_positions, points, kinematics::MapOrder::POINT);
-  points = {};
-  std::vector<Eigen::Triplet<double>> triplets;
-  for (std::size_t p = 0; p < nodes.size(); ++p)
-    for (int s = 0; s < map.influence_count(p); ++s) {
-      const kinematics::PointBlock block = map.point_block(p, s);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < dofs; ++c)
-          if (block(r, c) != 0.0)
-            triplets.emplace_back(static_cast<Eigen::Index>(3 * p) + r,
-                                  static_cast<Eigen::Index>(map.frame(p, s)) * dofs + c, block(r, c));
-    }
-  Eigen::SparseMatrix<double> Phi(fine, coarse);
-  Phi.setFromTriplets(triplets.begin(), triplets.end());
-  triplets = {};
-  phase("frame basis at the nodes");
+  const auto fine = static_cast<Eigen::Index>(3 * model.nodes.size());
+  FRAMESIM_CHECK(model.K.rows() == fine && model.D.size() == fine && model.Phi.rows() == fine &&
+                     model.Phi.cols() == coarse && model.region_of.size() == model.nodes.size() && model.locate,
+                 "relaxed stiffness: an inconsistent fine model ({} nodes)", model.nodes.size());
+  Eigen::SparseMatrix<double> K = std::move(model.K);
+  const Eigen::VectorXd& D = model.D;
+  const Eigen::SparseMatrix<double>& Phi = model.Phi;
   const Eigen::SparseMatrix<double> DPhi = D.asDiagonal() * Phi; // the constraints' transpose, Cᵀ
   const Eigen::MatrixXd G = Eigen::MatrixXd(Eigen::SparseMatrix<double>(Phi.transpose() * DPhi));
 
-  // The fluctuation v = u − Φq is zero on the held nodes (those of rigid-region voxels: a fixed or driven region
-  // frame holds its region's fine field exactly) and D-orthogonal to the frames' space elsewhere. Without held
-  // nodes that fix a rigid motion, six DOFs are held instead (all of node a, the two components of node b across
-  // ab, the component of node c along the normal of abc): the orthogonality already excludes the rigid motions
-  // from v, so this only removes six of its 3N − 6 freedoms.
+  // The fluctuation v = u − Φq is zero on the held nodes (those of rigid regions: a fixed or driven region frame
+  // holds its region's fine field exactly) and D-orthogonal to the frames' space elsewhere. Without held nodes
+  // that fix a rigid motion, six DOFs are held instead (all of node a, the two components of node b across ab,
+  // the component of node c along the normal of abc): the orthogonality already excludes the rigid motions from
+  // v, so this only removes six of its 3N − 6 freedoms.
   auto data = std::make_unique<RelaxedField::Data>();
-  data->grid = grid;
-  data->inside = material.inside;
+  data->locate = model.locate;
   data->fine = fine;
   data->coarse = coarse;
   std::vector<std::uint8_t> held_dof(static_cast<std::size_t>(fine), 0);
   std::vector<Eigen::Vector3d> held_positions;
-  for (std::int64_t v = 0; v < voxels; ++v)
-    if (material.inside[static_cast<std::size_t>(v)] != 0 && shape_functions.rigid_owner_of(v) >= 0)
-      for (int n = 0; n < 8; ++n) {
-        const Eigen::Vector3i node = grid.coords(v) + voxel_corner(n);
-        const auto id = static_cast<std::size_t>(node_of[static_cast<std::size_t>(lattice_index(lattice, node))]);
-        if (held_dof[3 * id] == 0)
-          held_positions.push_back(node.cast<double>().cwiseProduct(grid.spacing));
-        held_dof[3 * id] = held_dof[3 * id + 1] = held_dof[3 * id + 2] = 1;
-      }
-  if (!anchors_rigid_motion(held_positions, grid.spacing.minCoeff()))
-    for (const Eigen::Index d : rigid_pins(nodes, grid.spacing))
+  std::vector<std::uint8_t> region_frame(frame_rest_positions.size(), 0);
+  for (std::size_t n = 0; n < model.nodes.size(); ++n)
+    if (const std::int32_t owner = model.region_of[n]; owner >= 0) {
+      held_positions.push_back(model.nodes[n]);
+      held_dof[3 * n] = held_dof[3 * n + 1] = held_dof[3 * n + 2] = 1;
+      region_frame[static_cast<std::size_t>(owner)] = 1;
+    }
+  const double spacing = std::cbrt(D.mean()); // about the node spacing: D holds each node's share of the volume
+  if (!anchors_rigid_motion(held_positions, spacing))
+    for (const Eigen::Index d : rigid_pins(model.nodes))
       held_dof[static_cast<std::size_t>(d)] = 1;
   data->free_of.assign(static_cast<std::size_t>(fine), -1);
   for (Eigen::Index d = 0; d < fine; ++d)
@@ -323,7 +191,8 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
                  "relaxed stiffness: the fine stiffness of the free nodes ({} DOFs) does not factorise", free);
   phase("factorised");
   RelaxedStiffness result;
-  result.nodes = nodes.size();
+  result.nodes = model.nodes.size();
+  result.element = model.element;
   result.fine_dofs = static_cast<std::size_t>(fine);
   result.factor_entries = static_cast<std::size_t>(data->llt.cholmod().lnz);
 
@@ -346,23 +215,11 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   // exactly) and its quadratic part held at zero below; prescribed frames cannot move to meet a constraint. The
   // exact fine field, rigid on the regions, is then always in the space: its region frames' coefficients are its
   // motion on the regions, the others' its projection.
-  std::vector<std::vector<Eigen::Index>> region_rows(frame_rest_positions.size());
-  for (std::int64_t v = 0; v < voxels; ++v) {
-    const std::int32_t owner = shape_functions.rigid_owner_of(v);
-    if (owner < 0 || material.inside[static_cast<std::size_t>(v)] == 0)
-      continue;
-    for (int n = 0; n < 8; ++n) {
-      const Eigen::Index id =
-          node_of[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
-      for (int k = 0; k < 3; ++k)
-        region_rows[static_cast<std::size_t>(owner)].push_back(3 * id + k);
-    }
-  }
   std::vector<Eigen::VectorXd> directions;
   std::vector<Eigen::Index> region_frames;
   for (std::size_t frame = 0; frame < frame_rest_positions.size(); ++frame) {
     const auto base = static_cast<Eigen::Index>(frame) * dofs;
-    if (!region_rows[frame].empty()) {
+    if (region_frame[frame] != 0) {
       region_frames.push_back(base);
       continue;
     }
@@ -434,7 +291,6 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     logger().info("{}: the frames' basis is dependent at the voxel resolution in {} of {} directions (held at zero)",
                   options.where, result.dependent_directions, coarse);
   data->Phi = Phi;
-  data->node_of = std::move(node_of);
   result.field = std::make_shared<const RelaxedField>(std::move(data));
   return result;
 }

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "framesim/energy/fine_model.hpp"
 #include "framesim/energy/relaxed_field.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/material/material_image.hpp"
@@ -40,7 +41,8 @@ inline constexpr std::int64_t MAX_AUTO_RELAXATION_DOFS = 3'000;
 /// What relaxed_stiffness() built.
 struct RelaxedStiffness {
   Eigen::SparseMatrix<double> matrix; ///< K_c, dof_count² (frames · dof_count(type)), symmetric PSD, dense pattern
-  std::size_t nodes = 0;              ///< voxel corners of the object: the fine mesh's nodes
+  std::string element;                ///< the fine model's elements (FineModel::element)
+  std::size_t nodes = 0;              ///< the fine model's nodes
   std::size_t fine_dofs = 0;          ///< 3 · nodes
   std::size_t factor_entries = 0;     ///< entries of the fine stiffness's Cholesky factor
   /// Constraint directions dropped because the frames' basis is linearly dependent on the nodes (the Gram matrix
@@ -82,5 +84,11 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
                                    const material::MaterialImage& material,
                                    const shape_functions::ShapeFunctions& shape_functions,
                                    const RelaxationOptions& options = {});
+
+/// The same condensation of any fine model (fine_model.hpp; `model` is consumed): the voxels' hexahedra with
+/// incompatible modes, as above (voxel_fine_model), or the reference FEM's 20-node hexahedra
+/// (model::fem_fine_model). Its nodes of region_of >= 0 are the held nodes.
+RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
+                                   FineModel model, const RelaxationOptions& options = {});
 
 } // namespace framesim::energy

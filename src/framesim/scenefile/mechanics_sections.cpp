@@ -127,7 +127,7 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   ElasticitySpec elasticity;
   if (node == nullptr)
     return elasticity;
-  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation"});
+  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation", "fine_element"});
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   if (const auto projection = node->find("project_psd")) {
@@ -150,6 +150,19 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
       elasticity.relaxation.mode = Mode::AUTO;
     else
       relaxation->fail_value("expected true, false or \"auto\"");
+  }
+  if (const auto element = node->find("fine_element")) {
+    elasticity.relaxation.element_where = element->where();
+    using Element = ElasticitySpec::Relaxation::Element;
+    const std::string text = element->value_text();
+    if (text == "\"auto\"")
+      elasticity.relaxation.element = Element::AUTO;
+    else if (text == "\"hex8\"")
+      elasticity.relaxation.element = Element::HEX8;
+    else if (text == "\"hex20\"")
+      elasticity.relaxation.element = Element::HEX20;
+    else
+      element->fail_value("expected \"auto\", \"hex8\" or \"hex20\"");
   }
   return elasticity;
 }

@@ -91,6 +91,13 @@ struct ElasticitySpec {
     enum class Mode { AUTO, ON, OFF };
     Mode mode = Mode::AUTO;
     std::string where; ///< "scene.json: /elasticity/relaxation"
+    /// /elasticity/fine_element: the fine model's elements. HEX20: the reference FEM's 20-node hexahedra on the
+    /// voxels (the relaxed frames' static answer is then that FEM's); HEX8: 8-node hexahedra with incompatible
+    /// modes on the voxel corners (about a quarter of the fine DOFs); AUTO: HEX20 up to
+    /// model::MAX_AUTO_HEX20_VOXELS inside voxels, HEX8 above.
+    enum class Element { AUTO, HEX8, HEX20 };
+    Element element = Element::AUTO;
+    std::string element_where; ///< "scene.json: /elasticity/fine_element"
   };
   Relaxation relaxation;
 };

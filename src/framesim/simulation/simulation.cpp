@@ -14,6 +14,7 @@
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
 #include "framesim/energy/relaxed_stiffness.hpp"
+#include "framesim/model/fem_fine_model.hpp"
 #include "framesim/simulation/contact_model.hpp"
 
 namespace framesim::simulation {
@@ -109,10 +110,19 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   energy::RelaxationOptions options;
   options.fixed_dofs = m_fixed;
   options.where = spec.where;
+  using Element = scenefile::ElasticitySpec::Relaxation::Element;
+  std::int64_t inside = 0;
+  for (const std::uint8_t v : m_pre->material.inside)
+    inside += v != 0 ? 1 : 0;
+  const bool hex20 =
+      spec.element == Element::HEX20 || (spec.element == Element::AUTO && inside <= model::MAX_AUTO_HEX20_VOXELS);
   energy::RelaxedStiffness relaxed =
-      energy::relaxed_stiffness(m_type, m_frame_positions, m_pre->material, *shape_functions, options);
-  logger().info("relaxed stiffness: {} fine DOFs, factor {} entries, {:.2f} s", relaxed.fine_dofs,
-                relaxed.factor_entries, seconds_since(start));
+      hex20 ? energy::relaxed_stiffness(
+                  m_type, m_frame_positions,
+                  model::fem_fine_model(m_type, m_frame_positions, m_pre->material, *shape_functions), options)
+            : energy::relaxed_stiffness(m_type, m_frame_positions, m_pre->material, *shape_functions, options);
+  logger().info("relaxed stiffness: {} fine model, {} fine DOFs, factor {} entries, {:.2f} s", relaxed.element,
+                relaxed.fine_dofs, relaxed.factor_entries, seconds_since(start));
   m_relaxed_field = relaxed.field;
   for (std::size_t d = 0; d < relaxed.held_dofs.size(); ++d)
     if (relaxed.held_dofs[d] != 0)
