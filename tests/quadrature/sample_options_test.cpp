@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "framesim/core/error.hpp"
+#include "framesim/core/parse_name.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
 #include "shape_functions/shape_test_scenes.hpp"
@@ -15,15 +16,17 @@ namespace {
 using quadrature::SampleMode;
 
 TEST(SampleOptions, ModeNamesRoundTrip) {
-  for (SampleMode m : {SampleMode::VOXEL, SampleMode::REGION, SampleMode::ELASTON}) {
+  // The scene reader looks the names up with parse_name over the modes.
+  constexpr SampleMode ALL[] = {SampleMode::VOXEL, SampleMode::REGION, SampleMode::ELASTON};
+  for (SampleMode m : ALL) {
     SampleMode parsed = SampleMode::VOXEL;
-    ASSERT_TRUE(quadrature::parse_sample_mode(quadrature::to_string(m), parsed));
+    ASSERT_TRUE(parse_name<SampleMode>(quadrature::to_string(m), ALL, parsed));
     EXPECT_EQ(parsed, m);
   }
   EXPECT_EQ(quadrature::to_string(SampleMode::ELASTON), "elaston");
   SampleMode out = SampleMode::REGION;
-  EXPECT_FALSE(quadrature::parse_sample_mode("elastons", out));
-  EXPECT_FALSE(quadrature::parse_sample_mode("", out));
+  EXPECT_FALSE(parse_name<SampleMode>("elastons", ALL, out));
+  EXPECT_FALSE(parse_name<SampleMode>("", ALL, out));
   EXPECT_EQ(out, SampleMode::REGION);
 }
 

@@ -3,6 +3,10 @@
 #include <string>
 #include <string_view>
 
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
+
 namespace framesim::kinematics {
 
 /// How a frame moves the points it influences. Every type maps a point through a 3×(1+M) frame matrix
@@ -46,10 +50,25 @@ constexpr int dof_count(FrameType type) {
 }
 
 /// Lower-case name: "affine", "quadratic" (as written in scene files) or "node".
-std::string_view frame_type_name(FrameType type);
+constexpr std::string_view frame_type_name(FrameType type) {
+  switch (type) {
+  case FrameType::AFFINE:
+    return "affine";
+  case FrameType::QUADRATIC:
+    return "quadratic";
+  case FrameType::NODE:
+    return "node";
+  }
+  return "unknown";
+}
 
 /// Parses a frame type name; throws framesim::InputError naming `where` (file and JSON pointer) and the
 /// allowed values when `name` is unknown.
-FrameType frame_type_from_name(std::string_view name, const std::string& where);
+inline FrameType frame_type_from_name(std::string_view name, const std::string& where) {
+  for (const FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC})
+    if (name == frame_type_name(type))
+      return type;
+  throw InputError(fmt::format("{}: unknown frame type \"{}\" (allowed: \"affine\", \"quadratic\")", where, name));
+}
 
 } // namespace framesim::kinematics

@@ -2,6 +2,8 @@
 /// Where the samples' weight gradients ∇w come from (docs/derivations/quadrature.md "Smoothed gradients").
 #include <string_view>
 
+#include "framesim/core/parse_name.hpp"
+
 namespace framesim::quadrature {
 
 enum class GradientMode {
@@ -13,8 +15,19 @@ enum class GradientMode {
 };
 
 /// "fitted" / "smoothed", the names used in scene files.
-std::string_view to_string(GradientMode mode);
+inline std::string_view to_string(GradientMode mode) {
+  switch (mode) {
+  case GradientMode::FITTED:
+    return "fitted";
+  case GradientMode::SMOOTHED:
+    return "smoothed";
+  }
+  return "unknown";
+}
 /// The mode named `name`; returns false (leaving `out` unchanged) for an unknown name.
-bool parse_gradient_mode(std::string_view name, GradientMode& out);
+inline bool parse_gradient_mode(std::string_view name, GradientMode& out) {
+  static constexpr GradientMode ALL_GRADIENT_MODE[] = {GradientMode::FITTED, GradientMode::SMOOTHED};
+  return parse_name<GradientMode>(name, ALL_GRADIENT_MODE, out);
+}
 
 } // namespace framesim::quadrature

@@ -11,8 +11,16 @@ enum class SampleMode {
 };
 
 /// "voxel" / "region" / "elaston", the names used in scene files.
-std::string_view to_string(SampleMode mode);
-/// The mode named `name`; returns false (leaving `out` unchanged) for an unknown name.
-bool parse_sample_mode(std::string_view name, SampleMode& out);
+inline std::string_view to_string(SampleMode mode) {
+  switch (mode) {
+  case SampleMode::VOXEL:
+    return "voxel";
+  case SampleMode::REGION:
+    return "region";
+  case SampleMode::ELASTON:
+    return "elaston";
+  }
+  return "unknown";
+}
 
 } // namespace framesim::quadrature

@@ -2,6 +2,7 @@
 /// Options of the shape-function stage.
 #include <string_view>
 
+#include "framesim/core/parse_name.hpp"
 #include "framesim/distance/metric.hpp"
 
 namespace framesim::shape_functions {
@@ -37,7 +38,23 @@ struct ShapeFunctionOptions {
   double region_transition = 2.0;
 };
 
-std::string_view to_string(ShapeFunctionKind kind);
-bool parse_shape_function_kind(std::string_view name, ShapeFunctionKind& out);
+inline std::string_view to_string(ShapeFunctionKind kind) {
+  switch (kind) {
+  case ShapeFunctionKind::VORONOI:
+    return "voronoi";
+  case ShapeFunctionKind::SHEPARD:
+    return "shepard";
+  case ShapeFunctionKind::HAT:
+    return "hat";
+  case ShapeFunctionKind::HARMONIC:
+    return "harmonic";
+  }
+  return "unknown";
+}
+inline bool parse_shape_function_kind(std::string_view name, ShapeFunctionKind& out) {
+  static constexpr ShapeFunctionKind ALL_SHAPE_FUNCTION_KIND[] = {
+      ShapeFunctionKind::VORONOI, ShapeFunctionKind::SHEPARD, ShapeFunctionKind::HAT, ShapeFunctionKind::HARMONIC};
+  return parse_name<ShapeFunctionKind>(name, ALL_SHAPE_FUNCTION_KIND, out);
+}
 
 } // namespace framesim::shape_functions
