@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "framesim/quadrature/moments.hpp"
+#include "quadrature/sample_checks.hpp"
 
 namespace framesim {
 namespace {
@@ -56,7 +57,7 @@ TEST(QuadratureMoments, ShiftIsTheParallelAxisTheorem) {
   direct += quadrature::cuboid_moments(b - centroid, h);
   quadrature::Moments about_a = quadrature::cuboid_moments(Eigen::Vector3d::Zero(), h);
   about_a += quadrature::cuboid_moments(b - a, h);
-  const quadrature::Moments shifted = quadrature::shifted_moments(about_a, 2 * V, centroid - a);
+  const quadrature::Moments shifted = testing::shifted_moments(about_a, 2 * V, centroid - a);
   EXPECT_NEAR((shifted.first - direct.first).norm(), 0.0, 1e-20);
   EXPECT_NEAR(direct.first.norm(), 0.0, 1e-20);
   EXPECT_NEAR((shifted.second - direct.second).norm(), 0.0, 1e-12 * direct.second.norm());

@@ -11,6 +11,16 @@
 
 namespace framesim::testing {
 
+/// The moments `m` of a volume `volume` (m³) taken about the point p_s + `shift` instead of p_s (parallel axis):
+/// first − V·shift and second − first·shiftᵀ − shift·firstᵀ + V·shift·shiftᵀ.
+inline quadrature::Moments shifted_moments(const quadrature::Moments& m, double volume, const Eigen::Vector3d& shift) {
+  quadrature::Moments out;
+  out.first = m.first - volume * shift;
+  out.second =
+      m.second - m.first * shift.transpose() - shift * m.first.transpose() + volume * (shift * shift.transpose());
+  return out;
+}
+
 /// Every inside voxel in exactly one sample, outside voxels in none; counts and labels consistent.
 inline void expect_partition(const material::MaterialImage& m, const quadrature::Samples& samples) {
   ASSERT_EQ(samples.voxel_sample.size(), static_cast<std::size_t>(m.grid.voxel_count()));
@@ -62,9 +72,8 @@ inline void expect_exact_moments(const material::MaterialImage& m, const quadrat
   double volume = 0.0, sample_E_volume = 0.0;
   for (const quadrature::Sample& s : samples.samples) {
     volume += s.volume;
-    total += quadrature::shifted_moments(s.moments, s.volume, centroid - s.position);
-    total_E +=
-        quadrature::shifted_moments(s.youngs_modulus_moments, s.youngs_modulus * s.volume, centroid - s.position);
+    total += shifted_moments(s.moments, s.volume, centroid - s.position);
+    total_E += shifted_moments(s.youngs_modulus_moments, s.youngs_modulus * s.volume, centroid - s.position);
     sample_E_volume += s.youngs_modulus * s.volume;
     EXPECT_LT(s.moments.first.norm(), 1e-12 * s.volume * grid.spacing.norm()) << "p_s is not the centroid";
     EXPECT_NEAR((s.moments.second - s.moments.second.transpose()).norm(), 0.0, 1e-14 * s.moments.second.norm());

@@ -26,10 +26,13 @@ struct Moments {
 
 /// Exact moments of an axis-aligned cuboid with edge lengths `size` (metres) whose centre lies at `offset`
 /// (metres) from the reference point: first = V·offset, second = V·(offset·offsetᵀ + diag(size²)/12), V = Π size.
-Moments cuboid_moments(const Eigen::Vector3d& offset, const Eigen::Vector3d& size);
-
-/// The moments `m` of a volume `volume` (m³) taken about the point p_s + `shift` instead of p_s (parallel axis):
-/// first − V·shift and second − first·shiftᵀ − shift·firstᵀ + V·shift·shiftᵀ.
-Moments shifted_moments(const Moments& m, double volume, const Eigen::Vector3d& shift);
+inline Moments cuboid_moments(const Eigen::Vector3d& offset, const Eigen::Vector3d& size) {
+  const double volume = size.prod();
+  Moments m;
+  m.first = volume * offset;
+  m.second = volume * (offset * offset.transpose());
+  m.second.diagonal() += (volume / 12.0) * size.cwiseAbs2();
+  return m;
+}
 
 } // namespace framesim::quadrature
