@@ -7,7 +7,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/geometry/mesh_topology.hpp"
-#include "framesim/geometry/mesh_transform.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 #include "geometry/mesh_test_shapes.hpp"
 
 namespace framesim::geometry {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "framesim/geometry/mesh_topology.hpp"
-#include "framesim/geometry/mesh_transform.hpp"
 #include "framesim/geometry/mesh_voxelizer.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 #include "framesim/geometry/winding_number.hpp"
 #include "geometry/mesh_test_shapes.hpp"
 

@@ -3,6 +3,7 @@
 /// meshes carry (docs/design/008-geometry-input.md).
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -27,5 +28,28 @@ struct TriangleMesh {
     return box;
   }
 };
+
+/// The mesh with every vertex mapped by `transform` (metres in, metres out). When the linear part has a negative
+/// determinant (a reflection) the triangles are reversed so that normals still point out of a closed mesh.
+[[nodiscard]] inline TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Affine3d& transform) {
+  TriangleMesh out;
+  out.vertices.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    out.vertices.emplace_back(transform * v);
+  out.triangles = mesh.triangles;
+  if (transform.linear().determinant() < 0.0)
+    for (auto& t : out.triangles)
+      std::swap(t[1], t[2]);
+  return out;
+}
+
+/// Bounding box of the transformed vertices (same as transformed(mesh, transform).bounds(), without the copy).
+[[nodiscard]] inline Eigen::AlignedBox3d transformed_bounds(const TriangleMesh& mesh,
+                                                            const Eigen::Affine3d& transform) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3d& v : mesh.vertices)
+    box.extend(transform * v);
+  return box;
+}
 
 } // namespace framesim::geometry

@@ -1,6 +1,7 @@
 #pragma once
-/// Surface mesh files (OBJ, STL, PLY) as geometry::TriangleMesh, for meshes used as material geometry (the Geometry
-/// issue). Coordinates are taken as metres; a scene scales or places a mesh with image/mesh_transform.hpp.
+/// Surface mesh files (OBJ, STL, PLY) as geometry::TriangleMesh, for meshes used as material geometry.
+/// Coordinates are taken as metres; a scene scales or places a mesh with geometry::transformed()
+/// (geometry/triangle_mesh.hpp).
 #include <filesystem>
 #include <span>
 

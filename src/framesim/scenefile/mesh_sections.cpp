@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/geometry/mesh_transform.hpp"
+#include "framesim/geometry/triangle_mesh.hpp"
 #include "framesim/io/mesh_reader.hpp"
 #include "framesim/scenefile/scene_sections.hpp"
 
