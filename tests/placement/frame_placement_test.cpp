@@ -10,7 +10,6 @@
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator.hpp"
 #include "framesim/placement/frame_placement.hpp"
-#include "framesim/placement/frame_seeds.hpp"
 
 namespace framesim::placement {
 namespace {

@@ -3,7 +3,7 @@
 #include "distance/material_blocks.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/placement/farthest_point_insertion.hpp"
-#include "framesim/placement/frame_seeds.hpp"
+#include "framesim/placement/frame_placement.hpp"
 #include "framesim/placement/lloyd_relaxation.hpp"
 
 namespace framesim::placement {

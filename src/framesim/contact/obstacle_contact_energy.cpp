@@ -14,7 +14,7 @@
 #include "framesim/contact/friction_smoothing.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/project_psd.hpp"
-#include "framesim/energy/hessian_from_values.hpp"
+#include "framesim/energy/energy_term.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
 namespace framesim::contact {

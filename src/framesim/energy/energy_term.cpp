@@ -1,6 +1,10 @@
 #include "framesim/energy/energy_term.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <span>
+#include <vector>
 
 #include "framesim/core/error.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
@@ -31,6 +35,16 @@ void EnergyTerm::add_matrix_values(const Eigen::SparseMatrix<double>& A, double 
                  "a Hessian with {} entries for a pattern of {}: the term's pattern changed", A.nonZeros(),
                  slots.size());
   solve::scatter_add(solve::values_of(A), weight, slots, values);
+}
+
+Eigen::SparseMatrix<double> hessian_from_values(const EnergyTerm& term, const Eigen::VectorXd& q) {
+  Eigen::SparseMatrix<double> H = term.hessian_pattern();
+  H.makeCompressed();
+  std::vector<std::int32_t> identity(static_cast<std::size_t>(H.nonZeros()));
+  std::iota(identity.begin(), identity.end(), 0);
+  term.add_hessian_values(q, solve::Tangent::CONFIGURED, 1.0, identity,
+                          std::span<double>(H.valuePtr(), identity.size()));
+  return H;
 }
 
 } // namespace framesim::energy

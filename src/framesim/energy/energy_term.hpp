@@ -59,4 +59,8 @@ protected:
                                 std::span<const std::int32_t> slots, std::span<double> values);
 };
 
+/// The term's hessian_pattern() filled by its add_hessian_values() (weight 1, every entry its own slot,
+/// Tangent::CONFIGURED): hessian() for terms whose assembly writes values only.
+[[nodiscard]] Eigen::SparseMatrix<double> hessian_from_values(const EnergyTerm& term, const Eigen::VectorXd& q);
+
 } // namespace framesim::energy

@@ -7,7 +7,6 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/placement/farthest_point_insertion.hpp"
-#include "framesim/placement/frame_seeds.hpp"
 #include "framesim/placement/lloyd_relaxation.hpp"
 
 namespace framesim::placement {
@@ -31,6 +30,14 @@ std::int64_t occupied_voxel_count(const std::vector<Frame>& frames) {
 }
 
 } // namespace
+
+std::vector<distance::Seed> frame_seeds(std::span<const Frame> frames) {
+  std::vector<distance::Seed> seeds;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    for (const std::int64_t v : frames[i].seed_voxels)
+      seeds.push_back({v, 0.0, static_cast<std::int32_t>(i)});
+  return seeds;
+}
 
 FramePlacement place_frames(const material::MaterialImage& material, std::span<const FrameSource> user_frames,
                             const PlacementOptions& options) {

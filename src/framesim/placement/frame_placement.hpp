@@ -44,6 +44,10 @@ struct FramePlacement {
   distance::DistanceField voronoi; ///< final Voronoi cells of `frames` in the placement metric (label = frame index)
 };
 
+/// Seeds of a multi-source propagation from `frames`: every seed voxel of frame i at distance 0 with label i,
+/// so the propagation's labels are frame indices (Voronoi cells).
+std::vector<distance::Seed> frame_seeds(std::span<const Frame> frames);
+
 /// Resolves user frame sources to voxels: a POINT takes the inside voxel containing it (or, if that voxel is
 /// outside the object, the nearest inside voxel within one voxel diagonal); a REGION takes every inside voxel
 /// whose centre lies in the box and marks the frame Frame::source = REGION (a rigid region for the shape
