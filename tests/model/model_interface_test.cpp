@@ -13,8 +13,6 @@
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/model/fem_model.hpp"
-#include "framesim/model/frame_model.hpp"
 #include "framesim/model/model.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
@@ -58,14 +56,12 @@ TEST_P(ModelInterface, TheFactoryBuildsTheModelTheSceneAsksFor) {
   const auto b = block(GetParam());
   const Model& m = *b->model;
   if (GetParam() == "fem") {
-    ASSERT_NE(dynamic_cast<const FemModel*>(&m), nullptr);
     EXPECT_EQ(m.frame_type(), kinematics::FrameType::NODE);
     ASSERT_NE(m.hex_mesh(), nullptr);
     EXPECT_EQ(m.voxel_shape_functions(), nullptr);
     EXPECT_FALSE(m.has_frame_axes());
     EXPECT_EQ(m.frame_count(), m.hex_mesh()->nodes.size());
   } else {
-    ASSERT_NE(dynamic_cast<const FrameModel*>(&m), nullptr);
     EXPECT_EQ(m.frame_type(),
               GetParam() == "affine" ? kinematics::FrameType::AFFINE : kinematics::FrameType::QUADRATIC);
     EXPECT_EQ(m.hex_mesh(), nullptr);

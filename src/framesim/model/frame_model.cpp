@@ -1,9 +1,10 @@
 // The frame model: frames, shape-function influences, samples and voxel mass points.
-#include "framesim/model/frame_model.hpp"
+#include "framesim/model/model.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include <fmt/format.h>
 #include <tbb/task_group.h>
@@ -13,8 +14,43 @@
 #include "framesim/geometry/boundary_surface.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/cubature.hpp"
+#include "framesim/shape_functions/shape_function_evaluator.hpp"
 
 namespace framesim::model {
+namespace {
+
+/// Frames of scene.simulation.model.frame_type at the precomputation's frame positions. Influences anywhere come
+/// from the shape-function evaluator (points up to one voxel outside the object take the nearest inside
+/// voxels'), at voxel centres from the per-voxel shape functions. The samples are the scene's integration
+/// samples (/samples, voxels or elastons), built in a task while the mass points are computed; the mass points
+/// are the inside voxel centres.
+class FrameModel final : public Model {
+public:
+  /// Throws InputError as quadrature::build_samples does; precondition (checked): `pre` has frames.
+  FrameModel(const scenefile::Scene& scene, const Precomputation& pre);
+
+  void configure_elastic(energy::ElasticEnergyOptions& options) const override;
+  [[nodiscard]] kinematics::PointInfluences point_influences(const Eigen::Vector3d& point,
+                                                             const std::string& where) const override;
+  [[nodiscard]] kinematics::PointInfluences voxel_influences(std::int64_t voxel) const override;
+  /// One point per boundary voxel face, at its centre, with the face's area.
+  [[nodiscard]] FaceLoadPoints face_load_points(int axis, int sign, const Eigen::AlignedBox3d& box) const override;
+  /// The frame sourced on the region (its seed voxels have weight 1, so they move exactly rigidly).
+  [[nodiscard]] std::vector<std::int32_t> region_frames(const scenefile::BoundaryConditionSpec& bc) const override;
+  /// The frame of that name (user frames and "auto_<n>").
+  [[nodiscard]] std::vector<std::int32_t> named_frames(const std::string& name,
+                                                       const std::string& where) const override;
+  [[nodiscard]] bool has_frame_axes() const override { return true; }
+  [[nodiscard]] const shape_functions::ShapeFunctions* voxel_shape_functions() const override {
+    return &m_pre->shape_functions;
+  }
+
+private:
+  /// Index of the frame named `name`; InputError naming `where` and listing the frames otherwise.
+  [[nodiscard]] std::int32_t frame_index(const std::string& name, const std::string& where) const;
+
+  std::unique_ptr<shape_functions::ShapeFunctionEvaluator> m_evaluator;
+};
 
 FrameModel::FrameModel(const scenefile::Scene& scene, const Precomputation& pre) : Model(scene, pre) {
   const scenefile::SimulationSpec& spec = scene.simulation;
@@ -99,6 +135,12 @@ std::vector<std::int32_t> FrameModel::region_frames(const scenefile::BoundaryCon
 
 std::vector<std::int32_t> FrameModel::named_frames(const std::string& name, const std::string& where) const {
   return {frame_index(name, where)};
+}
+
+} // namespace
+
+std::unique_ptr<Model> make_frame_model(const scenefile::Scene& scene, const Precomputation& pre) {
+  return std::make_unique<FrameModel>(scene, pre);
 }
 
 } // namespace framesim::model

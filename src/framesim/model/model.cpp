@@ -5,8 +5,6 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/rest_dofs.hpp"
-#include "framesim/model/fem_model.hpp"
-#include "framesim/model/frame_model.hpp"
 
 namespace framesim::model {
 
@@ -21,9 +19,9 @@ Eigen::VectorXd Model::rest_dofs() const {
 std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre) {
   switch (scene.simulation.model.kind) {
   case scenefile::ModelSpec::Kind::FEM:
-    return std::make_unique<FemModel>(scene, pre);
+    return make_fem_model(scene, pre);
   case scenefile::ModelSpec::Kind::FRAMES:
-    return std::make_unique<FrameModel>(scene, pre);
+    return make_frame_model(scene, pre);
   }
   throw InternalError("make_model: unknown model kind");
 }

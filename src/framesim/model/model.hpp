@@ -101,9 +101,19 @@ protected:
   std::vector<StageTiming> m_timings;
 };
 
-/// The model `scene.simulation.model` asks for, built on `pre` (both must outlive it): a FrameModel for
-/// "frames", a FemModel for "fem". Throws InputError as the models' constructors do.
+/// The model `scene.simulation.model` asks for, built on `pre` (both must outlive it): make_frame_model() for
+/// "frames", make_fem_model() for "fem". Throws InputError as the models' constructors do.
 [[nodiscard]] std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre);
+
+/// The frame model (model/frame_model.cpp): frames of scene.simulation.model.frame_type at the precomputation's
+/// frame positions, shape-function influences, the scene's integration samples, voxel mass points. Throws
+/// InputError as quadrature::build_samples does; precondition (checked): `pre` has frames.
+[[nodiscard]] std::unique_ptr<Model> make_frame_model(const scenefile::Scene& scene, const Precomputation& pre);
+
+/// The reference FEM (model/fem_model.cpp): 20-node hexahedra on the voxels, their nodes as NODE carriers, Gauss
+/// points as samples and mass points (consistent mass). Throws InputError for a dynamic analysis with a lumped
+/// mass and for /model values fem::build_hex_mesh or fem::gauss_samples reject.
+[[nodiscard]] std::unique_ptr<Model> make_fem_model(const scenefile::Scene& scene, const Precomputation& pre);
 
 /// The InputError of a point outside the object, naming `where`.
 [[noreturn]] void throw_outside(const Eigen::Vector3d& point, const std::string& where);
