@@ -221,9 +221,9 @@ TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
                              R"({"type":"force","region":{"min":[1.8,0,0],"max":[2,0.4,0.4]},"force":[0,0,-1.25]},)"
                              R"({"type":"force","region":{"min":[1.6,0,0],"max":[1.8,0.4,0.4]},"force":[0,0,0.25]}])";
   const auto out = testing::fresh_temp_dir();
-  const auto r = run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " +
-                         quoted(coarse) + " --fem-cache " + (out / "cache").string() +
-                         " --set elasticity.relaxation=false");
+  const auto r =
+      run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " + quoted(coarse) +
+              " --fem-cache " + (out / "cache").string() + " --set elasticity.relaxation=false");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json v = read_json(out / "validation.json");
   ASSERT_EQ(v.at("fem_resolutions").size(), 1U);
@@ -251,9 +251,9 @@ TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
 
   // Again from the FEM cache: the fine FEM is not solved again, and the numbers are the same.
   const auto again = out / "again";
-  const auto r2 = run_cli("validate " + small_cantilever() + " -o " + again.string() + " --fem-coarse " +
-                          quoted(coarse) + " --fem-cache " + (out / "cache").string() +
-                          " --set elasticity.relaxation=false");
+  const auto r2 =
+      run_cli("validate " + small_cantilever() + " -o " + again.string() + " --fem-coarse " + quoted(coarse) +
+              " --fem-cache " + (out / "cache").string() + " --set elasticity.relaxation=false");
   ASSERT_EQ(r2.exit_code, 0) << r2.output;
   EXPECT_NE(r2.output.find("FEM state from the cache"), std::string::npos) << r2.output;
   EXPECT_DOUBLE_EQ(read_json(again / "validation.json").at("fem_resolutions")[0].at("l2_error").get<double>(), l2);
