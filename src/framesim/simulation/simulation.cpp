@@ -83,9 +83,7 @@ bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) 
   if (spec.mode == Mode::OFF || elastic.law != constitutive::LawKind::LINEAR ||
       m_model->voxel_shape_functions() == nullptr)
     return false;
-  std::int64_t inside = 0;
-  for (const std::uint8_t v : m_pre->material.inside)
-    inside += v != 0 ? 1 : 0;
+  const std::int64_t inside = m_pre->material.inside_count();
   const auto dofs = static_cast<std::int64_t>(m_rest.size());
   if (inside > energy::MAX_AUTO_RELAXATION_VOXELS || dofs > energy::MAX_AUTO_RELAXATION_DOFS) {
     logger().info("relaxed stiffness: not used ({} voxels, {} DOFs; the automatic choice takes at most {} and {}; "
@@ -111,9 +109,7 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   options.fixed_dofs = m_fixed;
   options.where = spec.where;
   using Element = scenefile::ElasticitySpec::Relaxation::Element;
-  std::int64_t inside = 0;
-  for (const std::uint8_t v : m_pre->material.inside)
-    inside += v != 0 ? 1 : 0;
+  const std::int64_t inside = m_pre->material.inside_count();
   const bool hex20 =
       spec.element == Element::HEX20 || (spec.element == Element::AUTO && inside <= model::MAX_AUTO_HEX20_VOXELS);
   energy::RelaxedStiffness relaxed =
