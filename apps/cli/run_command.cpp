@@ -84,7 +84,7 @@ int run_simulation(const RunArguments& arguments) {
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
   const scenefile::Scene scene = scenefile::load_scene(arguments.scene, overrides);
-  const bool fem = scene.simulation.model.kind == scenefile::ModelSpec::Kind::FEM;
+  const bool fem = scene.simulation.model.is_mesh();
   const model::Precomputation pre = pipeline::precompute(scene);
   simulation::Simulation simulation(scene, pre);
   output::ResultWriter writer(simulation, arguments.output);
@@ -99,8 +99,13 @@ int run_simulation(const RunArguments& arguments) {
   stats["frame_type"] = std::string(kinematics::frame_type_name(simulation.model().frame_type()));
   if (fem) {
     stats["elements"] = simulation.model().hex_mesh()->elements.size();
-    stats["subdivision"] = spec.model.subdivision;
     stats["gauss_points"] = spec.model.gauss_points;
+    if (spec.model.kind == scenefile::ModelSpec::Kind::COMPOSITE_FEM) {
+      stats["coarsening"] = spec.model.coarsening;
+      stats["condensation"] = spec.model.condensed(spec.elasticity.law);
+    } else {
+      stats["subdivision"] = spec.model.subdivision;
+    }
   }
   stats["law"] = std::string(constitutive::to_string(spec.elasticity.law));
   stats["frames"] = simulation.model().rest_positions().size();

@@ -2,6 +2,7 @@
 // value, and compares them with the reference FEM.
 #include "validate_command.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <functional>
@@ -175,9 +176,9 @@ ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std
   run.overrides = overrides;
   const auto start = std::chrono::steady_clock::now();
   run.scene = std::make_unique<scenefile::Scene>(scenefile::load_scene(arguments.scene, overrides));
-  const bool is_fem = run.scene->simulation.model.kind == scenefile::ModelSpec::Kind::FEM;
+  const bool is_fem = run.scene->simulation.model.is_mesh();
   if (!fem && is_fem)
-    throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
+    throw InputError(fmt::format("{}: /model/kind is a FEM: validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));
   run.pre = std::make_unique<model::Precomputation>(pipeline::precompute(*run.scene));
@@ -197,12 +198,30 @@ ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std
   return run;
 }
 
-/// The coarse FEMs' overrides, in order: the fine FEM's, then the value's own, then model.kind=fem (a coarse
-/// model is always a FEM).
+/// The coarse FEMs' overrides, in order: the fine FEM's, then the value's own (a value may make it the composite
+/// FEM with model.kind=composite_fem; otherwise it stays the FEM). model.kind=frames is rejected: a coarse model
+/// is always a FEM.
 std::vector<std::string> coarse_overrides(const std::vector<std::string>& fem_overrides, const CoarseFem& coarse) {
   std::vector<std::string> out = fem_overrides;
-  out.insert(out.end(), coarse.overrides.begin(), coarse.overrides.end());
-  out.emplace_back("model.kind=fem");
+  bool composite = false;
+  for (const std::string& o : coarse.overrides) {
+    if (o == "model.kind=composite_fem") {
+      composite = true;
+      out.erase(std::remove_if(out.begin(), out.end(),
+                               [](const std::string& f) {
+                                 return f.starts_with("model.subdivision=") || f.starts_with("model.gauss_points=");
+                               }),
+                out.end());
+    } else if (o.starts_with("model.kind=") && o != "model.kind=fem") {
+      throw InputError(
+          fmt::format("--fem-coarse '{}': '{}': a coarse model is \"fem\" or \"composite_fem\"", coarse.text, o));
+    }
+  }
+  // The composite FEM takes its own Gauss rule and has no subdivision: the fine FEM's values go, the value's stay.
+  for (const std::string& o : coarse.overrides)
+    if (!composite || !o.starts_with("model.kind="))
+      out.push_back(o);
+  out.emplace_back(composite ? "model.kind=composite_fem" : "model.kind=fem");
   return out;
 }
 
@@ -280,9 +299,8 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
     series_values.emplace_back("", "");
 
   // Bad input first, before the (longer) FEM solve: the scene must describe the frame model.
-  if (scenefile::load_scene(arguments.scene, arguments.overrides).simulation.model.kind ==
-      scenefile::ModelSpec::Kind::FEM)
-    throw InputError(fmt::format("{}: /model/kind is \"fem\": validate compares the scene's frame model with the FEM, "
+  if (scenefile::load_scene(arguments.scene, arguments.overrides).simulation.model.is_mesh())
+    throw InputError(fmt::format("{}: /model/kind is a FEM: validate compares the scene's frame model with the FEM, "
                                  "so the scene must describe the frame model",
                                  arguments.scene.string()));
   std::vector<std::string> fem_overrides = arguments.overrides;

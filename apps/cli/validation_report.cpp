@@ -175,7 +175,13 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   row.failure = run.failure;
   const simulation::Simulation& sim = *run.simulation;
   row.voxel_size = run.pre->material.grid.spacing;
-  row.subdivision = run.scene->simulation.model.subdivision;
+  const scenefile::ModelSpec& model = run.scene->simulation.model;
+  row.subdivision = model.subdivision;
+  row.model = std::string(scenefile::model_kind_name(model.kind));
+  if (model.kind == scenefile::ModelSpec::Kind::COMPOSITE_FEM) {
+    row.coarsening = model.coarsening;
+    row.condensation = model.condensed(run.scene->simulation.elasticity.law);
+  }
   row.elements = sim.model().hex_mesh()->elements.size();
   row.nodes = sim.model().hex_mesh()->nodes.size();
   row.integration_points = sim.model().samples().size();
@@ -276,6 +282,9 @@ nlohmann::json ValidationReport::json(double wall_seconds, const CentreLine& lin
                           {"failure", r.failure},
                           {"voxel_size", voxel_size_json(r.voxel_size)},
                           {"subdivision", r.subdivision},
+                          {"model", r.model},
+                          {"coarsening", r.coarsening},
+                          {"condensation", r.condensation},
                           {"elements", r.elements},
                           {"nodes", r.nodes},
                           {"dofs", r.dofs},
@@ -347,12 +356,12 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
                        csv_number(step), csv_number(fem_step));
   }
   if (!m_fem_rows.empty()) {
-    md +=
-        "\nCoarser FEMs against the FEM above (errors over its voxel centres):\n\n"
-        "| FEM | voxel [m] | elements | DOFs | L2 error | max error | tip error | energy error | precompute [s] | "
-        "step [s] | FEM step / step |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+    md += "\nCoarser FEMs against the FEM above (errors over its voxel centres):\n\n"
+          "| FEM | model | voxel [m] | elements | DOFs | L2 error | max error | tip error | energy error | "
+          "precompute [s] | step [s] | FEM step / step |\n"
+          "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     std::string fem_csv = "label,ok,voxel_x,voxel_y,voxel_z,elements,dofs,l2_error,max_error,tip_error,energy_error,"
-                          "precompute_seconds,step_seconds,fem_step_seconds\n";
+                          "precompute_seconds,step_seconds,fem_step_seconds,model,coarsening,condensation\n";
     for (const FemRow& r : m_fem_rows) {
       const double step = step_seconds(r.solve_seconds, r.steps);
       double l2 = NAN, mx = NAN, tip = NAN, energy = NAN;
@@ -362,15 +371,18 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
         tip = tip_error(*r.comparison);
         energy = r.comparison->energy_error();
       }
-      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
-                        r.ok ? r.label : r.label + " (failed: " + r.failure + ")", voxel_size_text(r.voxel_size),
+      const std::string model = r.model == "composite_fem" ? fmt::format("composite, {}³ voxels, {}", r.coarsening,
+                                                                         r.condensation ? "condensed" : "integrated")
+                                                           : r.model;
+      md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n",
+                        r.ok ? r.label : r.label + " (failed: " + r.failure + ")", model, voxel_size_text(r.voxel_size),
                         r.elements, r.dofs, percent(l2), percent(mx), percent(tip), percent(energy),
                         g3(r.precompute_seconds + r.build_seconds), g3(step), g3(fem_step / step));
-      fem_csv +=
-          fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.label), r.ok ? 1 : 0,
-                      csv_number(r.voxel_size.x()), csv_number(r.voxel_size.y()), csv_number(r.voxel_size.z()),
-                      r.elements, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
-                      csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step));
+      fem_csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_text(r.label), r.ok ? 1 : 0,
+                             csv_number(r.voxel_size.x()), csv_number(r.voxel_size.y()), csv_number(r.voxel_size.z()),
+                             r.elements, r.dofs, csv_number(l2), csv_number(mx), csv_number(tip), csv_number(energy),
+                             csv_number(r.precompute_seconds + r.build_seconds), csv_number(step), csv_number(fem_step),
+                             r.model, r.coarsening, r.condensation ? 1 : 0);
     }
     write_text(directory / "fem_resolutions.csv", fem_csv);
   }

@@ -76,6 +76,9 @@ private:
     std::string failure;
     Eigen::Vector3d voxel_size = Eigen::Vector3d::Zero(); ///< metres
     int subdivision = 1;
+    std::string model = "fem"; ///< scenefile::model_kind_name
+    int coarsening = 1;        ///< composite FEM: voxels per brick edge
+    bool condensation = false; ///< composite FEM: condensed bricks
     std::size_t elements = 0, nodes = 0, integration_points = 0;
     long dofs = 0, free_dofs = 0;
     int steps = 0, newton_iterations = 0;

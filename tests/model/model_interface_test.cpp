@@ -1,5 +1,5 @@
-// The model interface for both discretisations (frames, affine and quadratic, and the 20-node FEM): point
-// influences reproduce x = J q at a random state, affine DOFs give x and F exactly (patch test), the DOFs a FRAME
+// The model interface for every discretisation (frames, affine and quadratic, the 20-node FEM and the composite FEM):
+// point influences reproduce x = J q at a random state, affine DOFs give x and F exactly (patch test), the DOFs a FRAME
 // region prescribes, named frames, and InputErrors for points outside the object.
 #include <gtest/gtest.h>
 
@@ -24,7 +24,8 @@ namespace {
 using testing::Built;
 
 /// A block 0.2 × 0.1 × 0.1 m (voxel 0.025 m: 8 × 4 × 4) with two materials, clamped at x <= 0.025 m, and a user
-/// frame "tip" at a point; `kind` "affine", "quadratic" (3 automatic frames) or "fem".
+/// frame "tip" at a point; `kind` "affine", "quadratic" (3 automatic frames), "fem" or "composite" (bricks of 2³
+/// voxels, boundaries at the even voxel indices).
 std::unique_ptr<Built> block(const std::string& kind) {
   nlohmann::json doc = nlohmann::json::parse(R"({
     "grid": {"voxel_size": 0.025, "bounds": {"min": [0, 0, 0], "max": [0.2, 0.1, 0.1]}},
@@ -37,6 +38,8 @@ std::unique_ptr<Built> block(const std::string& kind) {
   })");
   if (kind == "fem")
     doc["model"] = {{"kind", "fem"}};
+  else if (kind == "composite")
+    doc["model"] = {{"kind", "composite_fem"}, {"coarsening", 2}};
   else
     doc["model"] = {{"frame_type", kind}};
   auto b = testing::build(doc, "model_interface_test.json");
@@ -55,7 +58,7 @@ class ModelInterface : public ::testing::TestWithParam<std::string> {};
 TEST_P(ModelInterface, TheFactoryBuildsTheModelTheSceneAsksFor) {
   const auto b = block(GetParam());
   const Model& m = *b->model;
-  if (GetParam() == "fem") {
+  if (GetParam() == "fem" || GetParam() == "composite") {
     EXPECT_EQ(m.frame_type(), kinematics::FrameType::NODE);
     ASSERT_NE(m.hex_mesh(), nullptr);
     EXPECT_EQ(m.voxel_shape_functions(), nullptr);
@@ -171,6 +174,12 @@ TEST_P(ModelInterface, AFrameRegionPrescribesTheCarriersOfItsVoxels) {
     EXPECT_EQ(frames.size(), 155U);
     for (std::int32_t a : frames)
       EXPECT_LE(m.rest_positions()[static_cast<std::size_t>(a)].x(), 0.025 + 1e-12);
+  } else if (GetParam() == "composite") {
+    // The brick nodes in the clamped layer's extent x <= 0.025 m: on the bricks' face x = 0 (2 × 2 bricks) 3·3
+    // corners + 2·3·2 mid-edge nodes, and the 3·3 mid-edge nodes of the x edges at x = 0.025 m.
+    EXPECT_EQ(frames.size(), 30U);
+    for (std::int32_t a : frames)
+      EXPECT_LE(m.rest_positions()[static_cast<std::size_t>(a)].x(), 0.025 + 1e-12);
   } else {
     // The frame sourced on the region: weight 1 at every voxel whose centre lies in it.
     ASSERT_EQ(frames.size(), 1U);
@@ -190,9 +199,10 @@ TEST_P(ModelInterface, AFrameRegionPrescribesTheCarriersOfItsVoxels) {
   }
   // A fixed_frames name: the frame itself, or the nodes of the voxel holding the user frame's point.
   const std::vector<std::int32_t> tip = m.named_frames("tip", "/boundary_conditions/1");
-  EXPECT_EQ(tip.size(), GetParam() == "fem" ? 20U : 1U);
+  EXPECT_EQ(tip.size(), GetParam() == "fem" || GetParam() == "composite" ? 20U : 1U);
+  // The point's voxel starts at x = 0.175 m, its brick at 0.15 m.
   for (std::int32_t a : tip)
-    EXPECT_GE(m.rest_positions()[static_cast<std::size_t>(a)].x(), 0.175 - 1e-12);
+    EXPECT_GE(m.rest_positions()[static_cast<std::size_t>(a)].x(), (GetParam() == "composite" ? 0.15 : 0.175) - 1e-12);
 }
 
 TEST_P(ModelInterface, BadPointsAndNamesAreInputErrorsNamingTheKey) {
@@ -216,7 +226,7 @@ TEST_P(ModelInterface, BadPointsAndNamesAreInputErrorsNamingTheKey) {
               (void)m.named_frames("nowhere", "/boundary_conditions/3/frames/0");
             }).find("/boundary_conditions/3/frames/0: no "),
             std::string::npos);
-  if (GetParam() == "fem") {
+  if (GetParam() == "fem" || GetParam() == "composite") {
     EXPECT_NE(message([&] { (void)m.named_frames("auto_0", "/x"); }).find("automatic frames do not exist"),
               std::string::npos);
   }
@@ -227,7 +237,7 @@ TEST_P(ModelInterface, BadPointsAndNamesAreInputErrorsNamingTheKey) {
   EXPECT_EQ(message([&] { (void)m.region_frames(empty); }).rfind("/boundary_conditions/0: ", 0), 0U);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, ModelInterface, ::testing::Values("affine", "quadratic", "fem"));
+INSTANTIATE_TEST_SUITE_P(Kinds, ModelInterface, ::testing::Values("affine", "quadratic", "fem", "composite"));
 
 } // namespace
 } // namespace framesim::model

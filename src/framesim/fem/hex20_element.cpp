@@ -1,5 +1,7 @@
 #include "framesim/fem/hex20_element.hpp"
 
+#include "framesim/fem/gauss_rule.hpp"
+
 namespace framesim::fem {
 
 const std::array<Eigen::Vector3d, HEX20_NODES>& hex20_node_coordinates() {
@@ -70,6 +72,28 @@ Eigen::Matrix<double, HEX20_NODES, 3> hex20_shape_gradients(const Eigen::Vector3
     }
   }
   return dn;
+}
+
+Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu) {
+  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+  const double mu = 1.0 / (2.0 * (1.0 + nu));
+  const HexGaussRule rule = hex_gauss_rule(3);
+  const double det = size.prod() / 8.0;
+  const Eigen::Vector3d scale = 2.0 * size.cwiseInverse(); // ∂ξ/∂x
+  Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> K;
+  K.setZero();
+  for (std::size_t g = 0; g < rule.points.size(); ++g) {
+    const Eigen::Matrix<double, HEX20_NODES, 3> grad = hex20_shape_gradients(rule.points[g]) * scale.asDiagonal();
+    const double w = rule.weights[g] * det;
+    for (int a = 0; a < HEX20_NODES; ++a)
+      for (int b = 0; b < HEX20_NODES; ++b) {
+        const Eigen::Vector3d ga = grad.row(a).transpose();
+        const Eigen::Vector3d gb = grad.row(b).transpose();
+        K.block<3, 3>(3 * a, 3 * b) += w * (lambda * ga * gb.transpose() + mu * gb * ga.transpose() +
+                                            mu * ga.dot(gb) * Eigen::Matrix3d::Identity());
+      }
+  }
+  return K;
 }
 
 } // namespace framesim::fem

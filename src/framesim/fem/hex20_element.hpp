@@ -27,4 +27,10 @@ Eigen::Matrix<double, HEX20_NODES, 1> hex20_shape_functions(const Eigen::Vector3
 /// sums to zero. The physical gradient is ∇N_a = J⁻ᵀ (∂N_a/∂ξ)ᵀ with J = Σ_a x_a (∂N_a/∂ξ).
 Eigen::Matrix<double, HEX20_NODES, 3> hex20_shape_gradients(const Eigen::Vector3d& xi);
 
+/// The element's stiffness matrix under the linear law, for an axis-aligned brick of edge lengths `size` (metres),
+/// E = 1 Pa and Poisson ratio ν, by the 3×3×3 Gauss rule (exact for the undistorted brick): 60×60, DOF 3a + i
+/// is component i of node a, block (a, b) = Σ_g w_g det J (λ g_a g_bᵀ + μ g_b g_aᵀ + μ (g_a · g_b) I) with
+/// g_a = ∇N_a, the Hessian of λ (tr ε)²/2 + μ ε:ε. It scales with E; its null space is the six rigid motions.
+Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu);
+
 } // namespace framesim::fem

@@ -15,31 +15,6 @@ namespace {
 
 using Matrix60d = Eigen::Matrix<double, 3 * fem::HEX20_NODES, 3 * fem::HEX20_NODES>;
 
-/// The stiffness of one brick of edge lengths `size` with E = 1 and Poisson ratio ν, by the 3×3×3 Gauss rule:
-/// block (a, b) = Σ_g w_g det J (λ g_a g_bᵀ + μ g_b g_aᵀ + μ (g_a · g_b) I), g_a = ∇N_a (the linear law's
-/// λ (tr ε)²/2 + μ ε:ε).
-Matrix60d unit_brick_stiffness(const Eigen::Vector3d& size, double nu) {
-  const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
-  const double mu = 1.0 / (2.0 * (1.0 + nu));
-  const fem::HexGaussRule rule = fem::hex_gauss_rule(3);
-  const double det = size.prod() / 8.0;
-  const Eigen::Vector3d scale = 2.0 * size.cwiseInverse(); // ∂ξ/∂x
-  Matrix60d K = Matrix60d::Zero();
-  for (std::size_t g = 0; g < rule.points.size(); ++g) {
-    const Eigen::Matrix<double, fem::HEX20_NODES, 3> grad =
-        fem::hex20_shape_gradients(rule.points[g]) * scale.asDiagonal();
-    const double w = rule.weights[g] * det;
-    for (int a = 0; a < fem::HEX20_NODES; ++a)
-      for (int b = 0; b < fem::HEX20_NODES; ++b) {
-        const Eigen::Vector3d ga = grad.row(a).transpose();
-        const Eigen::Vector3d gb = grad.row(b).transpose();
-        K.block<3, 3>(3 * a, 3 * b) += w * (lambda * ga * gb.transpose() + mu * gb * ga.transpose() +
-                                            mu * ga.dot(gb) * Eigen::Matrix3d::Identity());
-      }
-  }
-  return K;
-}
-
 /// The HRZ shares of a brick's volume per node: Σ_g w_g N_a², normalised to sum 1.
 Eigen::Matrix<double, fem::HEX20_NODES, 1> volume_shares() {
   const fem::HexGaussRule rule = fem::hex_gauss_rule(3);
@@ -70,7 +45,7 @@ energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eig
     const double nu = material.poisson_ratio[v];
     auto it = unit.find(nu);
     if (it == unit.end())
-      it = unit.emplace(nu, unit_brick_stiffness(mesh->element_size, nu)).first;
+      it = unit.emplace(nu, fem::hex20_unit_stiffness(mesh->element_size, nu)).first;
     const double E = material.youngs_modulus[v];
     const auto& nodes = mesh->elements[static_cast<std::size_t>(e)];
     for (int a = 0; a < fem::HEX20_NODES; ++a) {

@@ -20,6 +20,8 @@ std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomput
   switch (scene.simulation.model.kind) {
   case scenefile::ModelSpec::Kind::FEM:
     return make_fem_model(scene, pre);
+  case scenefile::ModelSpec::Kind::COMPOSITE_FEM:
+    return make_composite_model(scene, pre);
   case scenefile::ModelSpec::Kind::FRAMES:
     return make_frame_model(scene, pre);
   }

@@ -3,12 +3,14 @@
 /// influences of any material point, behind one interface for frames and for the reference FEM.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/SparseCore>
 
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/mass_points.hpp"
@@ -88,6 +90,13 @@ public:
   [[nodiscard]] virtual const shape_functions::ShapeFunctions* voxel_shape_functions() const { return nullptr; }
   /// The hexahedral mesh of a finite-element model, or null.
   [[nodiscard]] virtual const fem::HexMesh* hex_mesh() const { return nullptr; }
+  /// The elastic term's constant Hessian K when the model precomputes it (the composite FEM under the linear law:
+  /// its bricks' stiffness from the fine voxels), the elastic energy then being ½ (q − q₀)ᵀ K (q − q₀); nothing
+  /// when the elastic energy is integrated over samples(). `options` holds the scene's /elasticity choices.
+  [[nodiscard]] virtual std::optional<Eigen::SparseMatrix<double>>
+  constant_stiffness(const energy::ElasticEnergyOptions& /*options*/) const {
+    return std::nullopt;
+  }
 
 protected:
   Model(const scenefile::Scene& scene, const Precomputation& pre) : m_scene(&scene), m_pre(&pre) {}
@@ -102,7 +111,8 @@ protected:
 };
 
 /// The model `scene.simulation.model` asks for, built on `pre` (both must outlive it): make_frame_model() for
-/// "frames", make_fem_model() for "fem". Throws InputError as the models' constructors do.
+/// "frames", make_fem_model() for "fem", make_composite_model() for "composite_fem". Throws InputError as the models'
+/// constructors do.
 [[nodiscard]] std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre);
 
 /// The frame model (model/frame_model.cpp): frames of scene.simulation.model.frame_type at the precomputation's
@@ -114,6 +124,13 @@ protected:
 /// points as samples and mass points (consistent mass). Throws InputError for a dynamic analysis with a lumped
 /// mass and for /model values fem::build_hex_mesh or fem::gauss_samples reject.
 [[nodiscard]] std::unique_ptr<Model> make_fem_model(const scenefile::Scene& scene, const Precomputation& pre);
+
+/// The composite coarse FEM (model/composite_model.cpp): 20-node bricks of /model/coarsening³ voxels, their nodes
+/// as NODE carriers, the fine voxels' Gauss points with the bricks' influences as samples and mass points; with
+/// the linear law the bricks' stiffness is condensed (or integrated) from the fine voxels' 20-node hexahedra.
+/// Throws InputError for a dynamic analysis with a lumped mass, for /model/condensation with a law other than the
+/// linear one, and for /model values fem::build_composite_mesh rejects.
+[[nodiscard]] std::unique_ptr<Model> make_composite_model(const scenefile::Scene& scene, const Precomputation& pre);
 
 /// The InputError of a point outside the object, naming `where`.
 [[noreturn]] void throw_outside(const Eigen::Vector3d& point, const std::string& where);

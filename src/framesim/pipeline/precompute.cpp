@@ -9,8 +9,7 @@
 namespace framesim::pipeline {
 
 model::Precomputation precompute(const scenefile::Scene& scene, bool frames) {
-  const bool fem = scene.simulation.model.kind == scenefile::ModelSpec::Kind::FEM;
-  if (!frames || fem)
+  if (!frames || scene.simulation.model.is_mesh())
     return model::precompute_stages(scene, /*frames=*/false);
   if (scene.insertion.enabled)
     return precompute_with_insertion(scene);

@@ -66,22 +66,57 @@ ModelSpec read_model(const JsonNode* node) {
   ModelSpec model;
   if (node == nullptr)
     return model;
-  node->allow_keys({"kind", "frame_type", "subdivision", "gauss_points"});
-  if (const auto kind = node->find("kind"))
-    model.kind = kind->choice({"frames", "fem"}) == "fem" ? ModelSpec::Kind::FEM : ModelSpec::Kind::FRAMES;
+  node->allow_keys(
+      {"kind", "frame_type", "subdivision", "gauss_points", "coarsening", "coarse_offset", "condensation"});
+  if (const auto kind = node->find("kind")) {
+    const std::string name = kind->choice({"frames", "fem", "composite_fem"});
+    model.kind = name == "fem"             ? ModelSpec::Kind::FEM
+                 : name == "composite_fem" ? ModelSpec::Kind::COMPOSITE_FEM
+                                           : ModelSpec::Kind::FRAMES;
+  }
   if (const auto type = node->find("frame_type"))
     model.frame_type = kinematics::frame_type_from_name(type->choice({"affine", "quadratic"}), type->where());
   if (model.kind == ModelSpec::Kind::FRAMES)
-    reject_keys(*node, {"subdivision", "gauss_points"}, "applies only with \"kind\": \"fem\"");
+    reject_keys(*node, {"subdivision", "gauss_points"}, "applies only with \"kind\": \"fem\" or \"composite_fem\"");
+  if (model.kind != ModelSpec::Kind::COMPOSITE_FEM)
+    reject_keys(*node, {"coarsening", "coarse_offset", "condensation"},
+                "applies only with \"kind\": \"composite_fem\"");
+  if (model.kind == ModelSpec::Kind::COMPOSITE_FEM)
+    reject_keys(*node, {"subdivision"}, "applies only with \"kind\": \"fem\" (a composite brick holds whole voxels)");
   if (const auto subdivision = node->find("subdivision"))
     model.subdivision = static_cast<int>(subdivision->integer_in(1, 4));
-  if (const auto gauss = node->find("gauss_points"))
+  if (model.kind == ModelSpec::Kind::COMPOSITE_FEM) {
+    model.gauss_points = 2;
+    if (const auto gauss = node->find("gauss_points"))
+      model.gauss_points = static_cast<int>(gauss->integer_in(1, 4));
+    if (const auto c = node->find("coarsening"))
+      model.coarsening = static_cast<int>(c->integer_in(1, 64));
+    if (const auto offset = node->find("coarse_offset")) {
+      const std::vector<JsonNode> entries = offset->elements();
+      if (entries.size() != 3)
+        offset->fail_value("expected an array of three whole numbers [i, j, k]");
+      for (int a = 0; a < 3; ++a)
+        model.coarse_offset[a] =
+            static_cast<int>(entries[static_cast<std::size_t>(a)].integer_in(0, model.coarsening - 1));
+    }
+    if (const auto condensation = node->find("condensation"))
+      model.condensation = condensation->boolean();
+  } else if (const auto gauss = node->find("gauss_points")) {
     model.gauss_points = static_cast<int>(gauss->integer_in(2, 4));
+  }
   return model;
 }
 
 std::string_view model_kind_name(ModelSpec::Kind kind) {
-  return kind == ModelSpec::Kind::FEM ? "fem" : "frames";
+  switch (kind) {
+  case ModelSpec::Kind::FEM:
+    return "fem";
+  case ModelSpec::Kind::COMPOSITE_FEM:
+    return "composite_fem";
+  case ModelSpec::Kind::FRAMES:
+    break;
+  }
+  return "frames";
 }
 
 void read_samples(const JsonNode* node, const std::string& where, quadrature::SampleOptions& samples,

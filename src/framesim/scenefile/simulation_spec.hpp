@@ -38,16 +38,34 @@ struct ModelSpec {
   enum class Kind {
     FRAMES, ///< the frame-based meshless model (the default)
     FEM,    ///< the reference hexahedral FEM on the same voxel grid (fem/; 20-node serendipity elements)
+    /// 20-node bricks of coarsening³ voxels whose stiffness comes from the fine voxels they hold
+    /// (fem/composite_mesh.hpp): the coarse FEM a practitioner would use on a heterogeneous object
+    COMPOSITE_FEM,
   };
   Kind kind = Kind::FRAMES;
   /// Quadratic by default: affine frames lock in bending (docs/design/004-locking-study.md: a 20-frame cantilever
   /// is 33% too stiff with affine frames and 4.5% with quadratic ones). Ignored by the FEM.
   kinematics::FrameType frame_type = kinematics::FrameType::QUADRATIC;
-  int subdivision = 1;  ///< FEM: elements per voxel edge (each voxel split s×s×s), 1..4
-  int gauss_points = 3; ///< FEM: Gauss points per element axis (3 = full integration of the 20-node hexahedron), 2..4
+  int subdivision = 1; ///< FEM: elements per voxel edge (each voxel split s×s×s), 1..4
+  /// FEM: Gauss points per element axis (3 = full integration of the 20-node hexahedron), 2..4; composite FEM:
+  /// per fine voxel axis, 1..4 (default 2; with the linear law the stiffness is integrated exactly whatever it is).
+  int gauss_points = 3;
+  int coarsening = 2; ///< composite FEM: fine voxels per brick edge, 1..64
+  /// Composite FEM: brick boundaries lie at the fine voxel indices ≡ coarse_offset (mod coarsening), per axis.
+  Eigen::Vector3i coarse_offset = Eigen::Vector3i::Zero();
+  /// Composite FEM: condense each brick's interior fine nodes (true, the linear law only) or integrate the fine
+  /// material against the brick's shape functions (false); unset: condensed under the linear law.
+  std::optional<bool> condensation;
+
+  /// Whether the composite FEM's bricks are condensed under `law`.
+  [[nodiscard]] bool condensed(constitutive::LawKind law) const {
+    return condensation.value_or(law == constitutive::LawKind::LINEAR);
+  }
+  /// Whether the model is a mesh of nodes (the FEM or the composite FEM) rather than frames.
+  [[nodiscard]] bool is_mesh() const { return kind != Kind::FRAMES; }
 };
 
-/// "frames" or "fem".
+/// "frames", "fem" or "composite_fem".
 std::string_view model_kind_name(ModelSpec::Kind kind);
 
 /// The sample options a scene gets when /samples says nothing: one sample per voxel with smoothed gradients (the

@@ -56,6 +56,13 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
     m_elastic = build_relaxed_elastic(elastic);
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
+  } else if (std::optional<Eigen::SparseMatrix<double>> K = m_model->constant_stiffness(elastic)) {
+    auto term = std::make_shared<energy::QuadraticEnergy>(std::move(*K));
+    term->set_centre(m_rest);
+    m_elastic = term;
+    m_elastic_term = m_total->add(m_elastic);
+    build_loads();
+    build_boundary_conditions();
   } else {
     m_sample_elastic =
         std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
@@ -103,7 +110,8 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
                                  spec.where, constitutive::to_string(elastic.law)));
   const shape_functions::ShapeFunctions* shape_functions = m_model->voxel_shape_functions();
   if (shape_functions == nullptr)
-    throw InputError(fmt::format("{}: applies to the frame model only (/model/kind is \"fem\")", spec.where));
+    throw InputError(fmt::format("{}: applies to the frame model only (/model/kind is \"{}\")", spec.where,
+                                 scenefile::model_kind_name(m_scene->simulation.model.kind)));
   const auto start = std::chrono::steady_clock::now();
   energy::RelaxationOptions options;
   options.fixed_dofs = m_fixed;

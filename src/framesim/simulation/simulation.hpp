@@ -112,11 +112,13 @@ public:
   [[nodiscard]] const std::vector<std::uint8_t>& fixed_dofs() const { return m_fixed; }
   /// Per frame: true when all its DOFs are fixed or prescribed.
   [[nodiscard]] std::vector<std::uint8_t> fixed_frames() const;
-  /// The elastic energy in the total: the samples' (sample_elastic()), or with /elasticity/relaxation the relaxed
-  /// stiffness's quadratic form (energy::relaxed_stiffness).
+  /// The elastic energy in the total: the samples' (sample_elastic()), with /elasticity/relaxation the relaxed
+  /// stiffness's quadratic form (energy::relaxed_stiffness), or the model's constant stiffness
+  /// (model::Model::constant_stiffness, the composite FEM under the linear law) as a quadratic form.
   [[nodiscard]] const energy::EnergyTerm& elastic() const { return *m_elastic; }
   /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds. With
-  /// the relaxed stiffness it is built on the first call (only the outputs and the statistics read it then).
+  /// the relaxed or a constant stiffness it is built on the first call (only the outputs and the statistics read it
+  /// then).
   [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const;
   /// Whether the model's displacement is the relaxed stiffness's fine field (energy::RelaxedField): the
   /// voxel-scale field the frames' DOFs stand for, rather than the frames' own skinned field.
@@ -225,7 +227,7 @@ private:
   kinematics::LinearMap m_mass_map;
   energy::ElasticEnergyOptions m_elastic_options;
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
-  std::shared_ptr<const energy::EnergyTerm> m_elastic;         ///< m_sample_elastic, or the relaxed stiffness's term
+  std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
   std::shared_ptr<const energy::RelaxedField> m_relaxed_field; ///< with the relaxed stiffness: its fine field
   struct FineLoad {
     std::size_t term = 0;  ///< index in m_total: its weight scales `force`
