@@ -371,6 +371,9 @@ FEM_RESOLUTIONS = "fem_resolutions"  # the study directory of a case's coarser F
 # or more saturated hues; with the ten markers every series of up to 90 has its own pair.
 SERIES_COLOURS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C8", "C9",
                   "#1a1a80", "#808000", "#800000", "#008080", "#e600e6", "#66a61e", "#b8860b", "#4b0082", "#ff6f61"]
+# The coarse FEM series (fem_group): black for the re-rasterised FEM, greys for the composite FEM's bricks.
+FEM_COLOURS = ["black", "0.35", "0.6"]
+FEM_MARKERS = ["s", "D", "v"]
 
 
 def _optional_seconds(value, where):
@@ -420,12 +423,20 @@ def _series_key(v):
     return series.split("=", 1)[0] if isinstance(series, str) and "=" in series else None
 
 
+def fem_group(row):
+    """The Pareto series of a fem_resolutions row: the FEM on a coarser (re-rasterised) grid, or the composite FEM's
+    condensed or integrated bricks on the fine grid (rows without "model" are the FEM)."""
+    if row.get("model") == "composite_fem":
+        return "composite FEM, condensed" if row.get("condensation") else "composite FEM, integrated"
+    return "coarser FEM (re-rasterised)"
+
+
 def load_pareto(case_dir):
     """The points of a case's Pareto figure, from the validation.json of each study directory of `case_dir` (a
     `validation/run` results directory of one case) and of its fem_resolutions directory:
 
         {"series": [{"label", "study", "points": [(frames, dofs, step_seconds, l2_error), ...]}, ...],
-         "fems": [(label, dofs, step_seconds, l2_error), ...], "reference": (dofs, step_seconds),
+         "fems": [(label, dofs, step_seconds, l2_error, group), ...], "reference": (dofs, step_seconds),
          "failed": number of failed frame runs and coarse FEMs}
 
     Each series is one --series value of one study, its points in frame-count order; the fem_resolutions directory's
@@ -458,7 +469,8 @@ def load_pareto(case_dir):
                 if not f["ok"]:
                     failed += 1
                     continue
-                fems.append((f["label"], float(f["dofs"]), f.get("step_seconds"), float(f["l2_error"])))
+                fems.append((f["label"], float(f["dofs"]), f.get("step_seconds"), float(f["l2_error"]),
+                             fem_group(f)))
             continue
         key = _series_key(v)
         groups = {}
@@ -520,15 +532,20 @@ def pareto_figure(data, title=None, mpl=None, floor=PARETO_ERROR_FLOOR):
                     marker=MARKERS[k % len(MARKERS)], markersize=5.5, markerfacecolor=colour,
                     markeredgewidth=0.6, markeredgecolor="white", label=_text(s["label"]), zorder=3)
             everything += [(x, y, ("frames", p_frames, colour)) for x, y, p_frames in pts]
-        fems = [(f[i], error(f[3], ("f", n, 0)), f[0]) for n, f in enumerate(data["fems"]) if (f[i] or 0) > 0]
-        if fems:
-            ax.plot([f[0] for f in fems], [f[1] for f in fems], color="black", linestyle=":", linewidth=1.0,
-                    marker="s", markersize=6.5, markerfacecolor="white", markeredgewidth=1.4,
-                    label="coarser FEM (fem_resolutions)", zorder=4)
+        groups = list(dict.fromkeys(f[4] for f in data["fems"]))
+        for g, group in enumerate(groups):
+            fems = [(f[i], error(f[3], ("f", n, 0)), f[0]) for n, f in enumerate(data["fems"])
+                    if f[4] == group and (f[i] or 0) > 0]
+            if not fems:
+                continue
+            colour = FEM_COLOURS[g % len(FEM_COLOURS)]
+            ax.plot([f[0] for f in fems], [f[1] for f in fems], color=colour, linestyle=":", linewidth=1.0,
+                    marker=FEM_MARKERS[g % len(FEM_MARKERS)], markersize=6.5, markerfacecolor="white",
+                    markeredgewidth=1.4, markeredgecolor=colour, label=group, zorder=4)
             for n, (x, y, label) in enumerate(fems):  # above and below in turn: neighbours may share a height
                 ax.annotate(_text(label), (x, y), xytext=(4, 5 if n % 2 == 0 else -13), textcoords="offset points",
-                            fontsize=8, color="black", zorder=5)
-            everything += [(x, y, ("fem", label, "black")) for x, y, label in fems]
+                            fontsize=8, color=colour, zorder=5)
+            everything += [(x, y, ("fem", label, colour)) for x, y, label in fems]
         front = pareto_front([(x, y) for x, y, _ in everything])
         if len(front) > 1:
             ax.step([p[0] for p in front], [p[1] for p in front], where="post", color="0.55", linewidth=7.0,

@@ -269,7 +269,9 @@ def synthetic_case(root):
         series="model.frame_type=affine,quadratic", sweep="frames.count=5,10")
     write_validation(case / "fem_resolutions", [dict(frame_run("", 11, 0.1, 0.01), label="frames", sweep="")],
                      fem_resolutions=[coarse_fem("h=0.1", 2000, 0.002, 0.5), coarse_fem("h=0.2", 400, 0.03, 0.02),
-                                      coarse_fem("h=0.4", 100, None, None, ok=False)])
+                                      coarse_fem("h=0.4", 100, None, None, ok=False),
+                                      dict(coarse_fem("c4", 300, 0.001, 0.2), model="composite_fem",
+                                           coarsening=4, condensation=True)])
     return case
 
 
@@ -300,7 +302,9 @@ def test_the_pareto_data_leaves_out_failed_runs_and_the_caption_says_so(tmp_path
     relaxed = data["series"][3]["points"]
     assert [p[0] for p in relaxed] == [6, 11]  # the failed 21-frame run is left out, in frame-count order
     assert relaxed[1][3] == 0.0
-    assert [f[0] for f in data["fems"]] == ["h=0.2", "h=0.1"]  # the failed h=0.4 is left out; by DOFs
+    assert [f[0] for f in data["fems"]] == ["c4", "h=0.2", "h=0.1"]  # the failed h=0.4 is left out; by DOFs
+    assert [f[4] for f in data["fems"]] == ["composite FEM, condensed", "coarser FEM (re-rasterised)",
+                                            "coarser FEM (re-rasterised)"]
     assert data["failed"] == 2
     assert data["reference"] == (5000, 2.0)
     fig = plot.pareto_figure(data, "a case")
@@ -313,7 +317,8 @@ def test_the_pareto_data_leaves_out_failed_runs_and_the_caption_says_so(tmp_path
         assert ax.get_ylim()[0] > 0
     legend = [t.get_text() for t in dofs_axes.get_legend().get_texts()]
     assert legend[:4] == labels
-    assert "coarser FEM (fem_resolutions)" in legend and "Pareto front (all points)" in legend
+    assert "coarser FEM (re-rasterised)" in legend and "composite FEM, condensed" in legend
+    assert "Pareto front (all points)" in legend
     assert any(t.startswith("reference FEM") for t in legend)
     # The reference FEM's vertical lines at its step time and DOFs.
     xs = {ax: [line.get_xdata()[0] for line in ax.get_lines() if line.get_linestyle() == "--"] for ax in fig.axes}
