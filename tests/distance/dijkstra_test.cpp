@@ -6,10 +6,12 @@
 #include "distance/material_blocks.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator.hpp"
+#include "support/distance_fields.hpp"
 
 namespace framesim::distance {
 namespace {
 
+using framesim::testing::geodesic_distance;
 using framesim::testing::grid_of;
 using framesim::testing::homogeneous_block;
 

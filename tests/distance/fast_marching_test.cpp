@@ -7,10 +7,12 @@
 #include "framesim/distance/eikonal_update.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator.hpp"
+#include "support/distance_fields.hpp"
 
 namespace framesim::distance {
 namespace {
 
+using framesim::testing::geodesic_distance;
 using framesim::testing::grid_of;
 using framesim::testing::homogeneous_block;
 

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "framesim/core/error.hpp"
-#include "framesim/distance/metric.hpp"
 #include "framesim/distance/propagator_state.hpp"
 
 namespace framesim::distance {
@@ -71,16 +70,6 @@ DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double>
   Propagator propagator(grid, slowness, method);
   propagator.run(seeds, max_distance);
   return {propagator.distances(), propagator.labels()};
-}
-
-DistanceField compliance_distance(const material::MaterialImage& material, std::span<const Seed> seeds, Method method) {
-  const Slowness s = slowness(material, Metric::COMPLIANCE);
-  return propagate(material.grid, s.values, seeds, method);
-}
-
-DistanceField geodesic_distance(const material::MaterialImage& material, std::span<const Seed> seeds, Method method) {
-  const Slowness s = slowness(material, Metric::EUCLIDEAN);
-  return propagate(material.grid, s.values, seeds, method);
 }
 
 } // namespace framesim::distance

@@ -89,12 +89,4 @@ struct DistanceField {
 DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,
                         Method method, double max_distance = INFINITE_DISTANCE);
 
-/// Compliance distance d_c(x) = min over seeds of ∫ E_ref / E |dx| (Faure et al. 2011, §4), with Voronoi labels.
-DistanceField compliance_distance(const material::MaterialImage& material, std::span<const Seed> seeds,
-                                  Method method = Method::DIJKSTRA);
-
-/// Euclidean-geodesic distance inside the object (paths never leave the inside voxels), with Voronoi labels.
-DistanceField geodesic_distance(const material::MaterialImage& material, std::span<const Seed> seeds,
-                                Method method = Method::DIJKSTRA);
-
 } // namespace framesim::distance
