@@ -21,7 +21,7 @@ endforeach()
 
 add_library(framesim_test_support STATIC ${FRAMESIM_SUPPORT_SOURCES})
 target_include_directories(framesim_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(framesim_test_support PUBLIC framesim::framesim GTest::gtest PRIVATE framesim_options)
+target_link_libraries(framesim_test_support PUBLIC framesim::framesim GTest::gtest PRIVATE framesim_options PNG::PNG)
 target_compile_definitions(framesim_test_support PUBLIC FRAMESIM_PYTHON="/usr/bin/python3")
 # The paths of this checkout and build are seen by support/paths.cpp alone, so that the other test objects do not
 # depend on where the tree lives (a second checkout compiles them to the same objects, which ccache can share).

@@ -3,14 +3,15 @@
 #include <gtest/gtest.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/io/png_reader.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "support/paths.hpp"
+#include "support/png_reader.hpp"
 
 namespace framesim::io {
 namespace {
 
 using framesim::testing::fresh_temp_dir;
+using framesim::testing::read_png;
 
 TEST(PngWriter, RgbRoundTripKeepsSizeAndPixels) {
   auto image = RasterImage::filled(37, 21, {10, 20, 30});

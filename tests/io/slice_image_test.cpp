@@ -6,10 +6,10 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/io/colormap.hpp"
-#include "framesim/io/png_reader.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/slice_image.hpp"
 #include "support/paths.hpp"
+#include "support/png_reader.hpp"
 
 namespace framesim::io {
 namespace {
@@ -182,7 +182,7 @@ TEST(SliceImage, WritesAReadablePng) {
   const auto s = render_slice(f.grid, f.values, f.inside, options);
   const auto path = framesim::testing::fresh_temp_dir() / "slice.png";
   write_png(s.image, path);
-  const auto back = read_png(path);
+  const auto back = framesim::testing::read_png(path);
   EXPECT_EQ(back.width, s.image.width);
   EXPECT_EQ(back.height, s.image.height);
   EXPECT_EQ(back.pixels, s.image.pixels);

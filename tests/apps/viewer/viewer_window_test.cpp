@@ -11,8 +11,8 @@
 
 #include "apps/cli_runner.hpp"
 #include "core/orbit_camera.hpp"
-#include "framesim/io/png_reader.hpp"
 #include "support/paths.hpp"
+#include "support/png_reader.hpp"
 
 namespace framesim::viewer {
 namespace {
@@ -79,7 +79,7 @@ TEST_F(ViewerWindow, TheScreenshotShowsTheObject) {
   const ViewRun r = run_view(fmt::format("{} -q --width {} --height {} --frames 3 --screenshot {}", scene.string(),
                                          WIDTH, HEIGHT, shot.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const io::RasterImage image = io::read_png(shot);
+  const io::RasterImage image = testing::read_png(shot);
   ASSERT_EQ(image.width, WIDTH);
   ASSERT_EQ(image.height, HEIGHT);
   // The beam covers the middle of the picture: its centre and its two ends are not background, the corners
@@ -105,7 +105,7 @@ TEST_F(ViewerWindow, AScriptedDragMovesTheObjectWhereItIsPulled) {
   // Pull the free end's top up by 0.15 m.
   const ViewRun r = run_view(common + " --drag \"0.39,0.05,0.09:0,0,0.15\" --screenshot " + pulled.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const io::RasterImage a = io::read_png(still), b = io::read_png(pulled);
+  const io::RasterImage a = testing::read_png(still), b = testing::read_png(pulled);
   // Where the pictures differ (outside the text panels, whose numbers change): around and above the free end.
   const Eigen::Vector2d free_end = pixel_of(Eigen::Vector3d(0.4, 0.05, 0.1));
   const Eigen::Vector2d clamped_end = pixel_of(Eigen::Vector3d(0.0, 0.05, 0.1));
@@ -164,7 +164,7 @@ TEST_F(ViewerWindow, RecordWritesEveryFrameAndRebuildSwapsTheModel) {
   for (int f = 0; f < 3; ++f) {
     const auto file = record / fmt::format("frame_{:06d}.png", f);
     ASSERT_TRUE(std::filesystem::exists(file)) << file;
-    const io::RasterImage image = io::read_png(file);
+    const io::RasterImage image = testing::read_png(file);
     EXPECT_EQ(image.width, 320);
     EXPECT_EQ(image.height, 200);
   }

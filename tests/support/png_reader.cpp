@@ -1,4 +1,4 @@
-#include "framesim/io/png_reader.hpp"
+#include "support/png_reader.hpp"
 
 #include <cstdint>
 #include <cstring>
@@ -9,9 +9,9 @@
 
 #include "framesim/core/error.hpp"
 
-namespace framesim::io {
+namespace framesim::testing {
 
-RasterImage read_png(const std::filesystem::path& path) {
+io::RasterImage read_png(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(fmt::format("cannot read PNG '{}': {}", path.string(),
@@ -33,7 +33,7 @@ RasterImage read_png(const std::filesystem::path& path) {
   }
   const bool alpha = (png.format & PNG_FORMAT_FLAG_ALPHA) != 0;
   png.format = alpha ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
-  RasterImage image;
+  io::RasterImage image;
   image.width = static_cast<int>(png.width);
   image.height = static_cast<int>(png.height);
   image.channels = alpha ? 4 : 3;
@@ -44,4 +44,4 @@ RasterImage read_png(const std::filesystem::path& path) {
   return image;
 }
 
-} // namespace framesim::io
+} // namespace framesim::testing
