@@ -9,10 +9,13 @@
 #include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/geometry/triangle_mesh.hpp"
 #include "geometry/mesh_test_shapes.hpp"
+#include "support/mesh_measures.hpp"
 
 namespace framesim::geometry {
 namespace {
 
+using framesim::testing::surface_area;
+using framesim::testing::transformed_bounds;
 using testing::concatenate;
 using testing::cube;
 using testing::icosphere;

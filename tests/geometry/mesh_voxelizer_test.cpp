@@ -14,10 +14,13 @@
 #include "framesim/geometry/triangle_mesh.hpp"
 #include "framesim/geometry/winding_number.hpp"
 #include "geometry/mesh_test_shapes.hpp"
+#include "support/mesh_measures.hpp"
 
 namespace framesim::geometry {
 namespace {
 
+using framesim::testing::surface_area;
+using framesim::testing::winding_numbers;
 using testing::concatenate;
 using testing::cube;
 using testing::icosphere;

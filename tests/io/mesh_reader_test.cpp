@@ -15,6 +15,7 @@
 #include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/io/mesh_reader.hpp"
 #include "geometry/mesh_test_shapes.hpp"
+#include "support/mesh_measures.hpp"
 #include "support/paths.hpp"
 
 namespace framesim::io {
@@ -101,7 +102,7 @@ TEST(MeshReader, AsciiStlAndPlyAndQuadsAreRead) {
   const geometry::TriangleMesh quad =
       read_mesh(write_file(dir / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nl 1 3\n"));
   EXPECT_EQ(quad.triangle_count(), 2U);
-  EXPECT_NEAR(geometry::surface_area(quad), 1.0, 1e-7);
+  EXPECT_NEAR(framesim::testing::surface_area(quad), 1.0, 1e-7);
 }
 
 TEST(MeshReader, MalformedFilesFailWithTheirName) {

@@ -15,6 +15,7 @@
 #include "framesim/simulation/world.hpp"
 #include "scenefile/scene_test_util.hpp"
 #include "support/finite_difference.hpp"
+#include "support/mesh_measures.hpp"
 
 namespace framesim::simulation {
 namespace {
@@ -92,7 +93,7 @@ TEST(World, ACubeDroppedOnABlockNeverEntersItAndComesToRestOnIt) {
     for (std::size_t a = 0; a < 2; ++a) {
       const geometry::TriangleMesh other = deformed_surface(world, 1 - a);
       const std::vector<Eigen::Vector3d> points = deformed_surface(world, a).vertices;
-      const std::vector<double> w = geometry::winding_numbers(other, points);
+      const std::vector<double> w = testing::winding_numbers(other, points);
       for (std::size_t p = 0; p < w.size(); ++p)
         ASSERT_LT(w[p], 0.5) << "step " << r.step << ": point " << p << " of body " << a << " is inside the other";
     }

@@ -158,14 +158,6 @@ double signed_volume(const TriangleMesh& mesh) {
   return six_v / 6.0;
 }
 
-double surface_area(const TriangleMesh& mesh) {
-  check_indices(mesh);
-  double twice = 0.0;
-  for (const auto& t : mesh.triangles)
-    twice += (vertex(mesh, t[1]) - vertex(mesh, t[0])).cross(vertex(mesh, t[2]) - vertex(mesh, t[0])).norm();
-  return 0.5 * twice;
-}
-
 std::vector<Eigen::Vector3d> vertex_normals(const TriangleMesh& mesh) {
   check_indices(mesh);
   std::vector<Eigen::Vector3d> normals(mesh.vertices.size(), Eigen::Vector3d::Zero());

@@ -49,9 +49,6 @@ struct MeshTopology {
 /// outside; meaningless for an open mesh.
 [[nodiscard]] double signed_volume(const TriangleMesh& mesh);
 
-/// Total triangle area (square metres).
-[[nodiscard]] double surface_area(const TriangleMesh& mesh);
-
 /// Area-weighted unit vertex normals (#vertices): the normalised sum of (b − a) × (c − a) over the incident
 /// triangles. A vertex with no incident triangle of non-zero area gets the zero vector.
 [[nodiscard]] std::vector<Eigen::Vector3d> vertex_normals(const TriangleMesh& mesh);

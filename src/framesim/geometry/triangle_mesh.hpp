@@ -43,13 +43,4 @@ struct TriangleMesh {
   return out;
 }
 
-/// Bounding box of the transformed vertices (same as transformed(mesh, transform).bounds(), without the copy).
-[[nodiscard]] inline Eigen::AlignedBox3d transformed_bounds(const TriangleMesh& mesh,
-                                                            const Eigen::Affine3d& transform) {
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& v : mesh.vertices)
-    box.extend(transform * v);
-  return box;
-}
-
 } // namespace framesim::geometry

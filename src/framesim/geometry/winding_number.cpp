@@ -54,22 +54,6 @@ double winding_number(const TriangleMesh& mesh, const Eigen::Vector3d& p) {
   return sum * INV_FOUR_PI;
 }
 
-std::vector<double> winding_numbers(const TriangleMesh& mesh, std::span<const Eigen::Vector3d> points) {
-  check_indices(mesh);
-  std::vector<double> w(points.size(), 0.0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 16), [&](const auto& range) {
-    for (std::size_t i = range.begin(); i != range.end(); ++i) {
-      double sum = 0.0;
-      for (const auto& t : mesh.triangles) {
-        const auto v = corners(mesh, t);
-        sum += solid_angle(v[0], v[1], v[2], points[i]);
-      }
-      w[i] = sum * INV_FOUR_PI;
-    }
-  });
-  return w;
-}
-
 WindingNumberTree::WindingNumberTree(const TriangleMesh& mesh, double accuracy) : m_accuracy(accuracy) {
   check_indices(mesh);
   FRAMESIM_CHECK(accuracy > 1.0, "winding number tree accuracy {} must be > 1", accuracy);

@@ -26,10 +26,6 @@ namespace framesim::geometry {
 /// Cost O(#triangles). Precondition: valid triangle indices.
 [[nodiscard]] double winding_number(const TriangleMesh& mesh, const Eigen::Vector3d& p);
 
-/// winding_number() of every point of `points` (#points, metres), exact, in parallel (oneTBB). Cost
-/// O(#points · #triangles); for many points against a large mesh use WindingNumberTree.
-[[nodiscard]] std::vector<double> winding_numbers(const TriangleMesh& mesh, std::span<const Eigen::Vector3d> points);
-
 /// Fast approximate generalised winding numbers (Barill, Dickson, Schmidt, Levin & Jacobson 2018, "Fast winding
 /// numbers for soups and clouds", eq. 9 truncated after the second-order term): a bounding-volume hierarchy over
 /// the triangles whose clusters far from the query point p (distance > `accuracy`·cluster radius) contribute
