@@ -11,6 +11,7 @@
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/constitutive/rotation_variant_svd.hpp"
 #include "support/finite_difference.hpp"
+#include "support/law_domain.hpp"
 
 namespace framesim::constitutive {
 namespace {
@@ -39,7 +40,7 @@ class LawDerivatives : public ::testing::TestWithParam<Param> {};
 
 TEST_P(LawDerivatives, StressAndTangentMatchFiniteDifferences) {
   const auto [kind, c, seed] = GetParam();
-  if (c == DeformationCase::INVERTED && !defined_when_inverted(kind))
+  if (c == DeformationCase::INVERTED && !testing::defined_when_inverted(kind))
     GTEST_SKIP() << to_string(kind) << " is not defined for det F <= 0";
   std::mt19937_64 rng(seed);
   const Eigen::Matrix3d F = testing::deformation(c, rng);

@@ -8,6 +8,7 @@
 #include "constitutive/law_test_support.hpp"
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/core/project_psd.hpp"
+#include "support/law_domain.hpp"
 
 namespace framesim::constitutive {
 namespace {
@@ -24,7 +25,7 @@ TEST_P(LawProjectedTangent, IsPsdAndEqualsTheProjectedExactTangent) {
   for (const std::uint64_t seed : testing::test_seeds())
     for (const auto c : {testing::DeformationCase::RANDOM, testing::DeformationCase::NEAR_SINGULAR,
                          testing::DeformationCase::INVERTED, testing::DeformationCase::LARGE_STRETCH}) {
-      if (c == testing::DeformationCase::INVERTED && !defined_when_inverted(kind))
+      if (c == testing::DeformationCase::INVERTED && !testing::defined_when_inverted(kind))
         continue;
       SCOPED_TRACE(::testing::Message() << "seed " << seed << " F " << testing::to_string(c));
       std::mt19937_64 rng(seed);

@@ -11,6 +11,7 @@
 #include "energy/energy_test_scenes.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "support/finite_difference.hpp"
+#include "support/law_domain.hpp"
 
 namespace framesim {
 namespace {
@@ -136,7 +137,7 @@ TEST(EnergyElastic, ProjectedHessianIsSymmetricPsdWithFixedPattern) {
     const energy::ElasticEnergy energy(FrameType::AFFINE, scene.frames, scene.samples, {law, true});
     // A large deformation (noise 0.3 on every DOF, some samples inverted): the unprojected tangents of the
     // nonlinear laws are indefinite there. Mooney–Rivlin is undefined for det F <= 0: a milder 0.05.
-    const double noise = constitutive::defined_when_inverted(law) ? 0.3 : 0.05;
+    const double noise = testing::defined_when_inverted(law) ? 0.3 : 0.05;
     const Eigen::VectorXd q = testing::random_state(3, FrameType::AFFINE, scene.frames, noise);
     const Eigen::SparseMatrix<double> H = energy.hessian(q);
     const Eigen::MatrixXd Hd(H);

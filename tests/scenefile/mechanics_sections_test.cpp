@@ -4,6 +4,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -244,10 +245,11 @@ TEST(MechanicsSolver, EveryKeyAndErrors) {
   EXPECT_EQ(s.step_tolerance, 1e-10);
   EXPECT_EQ(s.linear_solver, framesim::solve::LinearSolverKind::SIMPLICIAL_LDLT);
   EXPECT_EQ(s.max_line_search_steps, 5);
-  for (const char* name : {"auto", "simplicial_ldlt", "cholmod", "dense_ldlt"}) {
-    framesim::solve::LinearSolverKind expected{};
-    ASSERT_TRUE(framesim::solve::parse_linear_solver_kind(name, expected));
-    EXPECT_EQ(parse(with("solver", {{"linear_solver", name}})).simulation.solver.linear_solver, expected);
+  using framesim::solve::LinearSolverKind;
+  for (const LinearSolverKind kind : {LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT,
+                                      LinearSolverKind::SUPERNODAL_LLT, LinearSolverKind::DENSE_LDLT}) {
+    const std::string name(framesim::solve::to_string(kind));
+    EXPECT_EQ(parse(with("solver", {{"linear_solver", name}})).simulation.solver.linear_solver, kind) << name;
   }
 
   EXPECT_HAS(scene_error(with("solver", {{"max_iterations", 0}})),

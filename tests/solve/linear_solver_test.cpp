@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
+#include <string_view>
 
 #include <Eigen/Dense>
 
@@ -82,10 +84,18 @@ TEST(LinearSolver, NewPatternTriggersNewAnalysisAndAutoPicksBySize) {
   solve::LinearSolver large;
   ASSERT_TRUE(large.factorize(laplacian(8, 0.1)));
   EXPECT_EQ(large.kind(), solve::LinearSolverKind::SUPERNODAL_LLT);
-  solve::LinearSolverKind k{};
-  EXPECT_TRUE(solve::parse_linear_solver_kind("cholmod", k));
-  EXPECT_EQ(k, solve::LinearSolverKind::SUPERNODAL_LLT);
-  EXPECT_FALSE(solve::parse_linear_solver_kind("lu", k));
+}
+
+TEST(LinearSolver, EveryKindHasItsOwnName) {
+  // The scene reader finds a kind by its to_string() name, so the names must differ.
+  std::set<std::string_view> names;
+  for (const solve::LinearSolverKind kind :
+       {solve::LinearSolverKind::AUTO, solve::LinearSolverKind::SIMPLICIAL_LDLT,
+        solve::LinearSolverKind::SUPERNODAL_LLT, solve::LinearSolverKind::DENSE_LDLT}) {
+    EXPECT_NE(solve::to_string(kind), "?");
+    EXPECT_TRUE(names.insert(solve::to_string(kind)).second) << solve::to_string(kind);
+  }
+  EXPECT_EQ(solve::to_string(solve::LinearSolverKind::SUPERNODAL_LLT), "cholmod");
 }
 
 } // namespace

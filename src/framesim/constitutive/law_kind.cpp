@@ -1,8 +1,6 @@
 // Names of the constitutive laws as they appear in scene files.
 #include "framesim/constitutive/law_kind.hpp"
 
-#include "framesim/core/parse_name.hpp"
-
 #include <array>
 
 namespace framesim::constitutive {
@@ -30,14 +28,6 @@ std::string_view to_string(LawKind kind) {
     return "mooney_rivlin";
   }
   return "unknown";
-}
-
-bool parse_law_kind(std::string_view name, LawKind& out) {
-  return parse_name<LawKind>(name, ALL_KINDS, out);
-}
-
-bool defined_when_inverted(LawKind kind) {
-  return kind != LawKind::MOONEY_RIVLIN;
 }
 
 } // namespace framesim::constitutive

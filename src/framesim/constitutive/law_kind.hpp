@@ -20,12 +20,4 @@ std::span<const LawKind> all_law_kinds();
 /// The scene-file name of `kind` ("linear", "corotational", ...).
 std::string_view to_string(LawKind kind);
 
-/// The LawKind named `name` (exact, lower case); false and `out` untouched for an unknown name, so the scene
-/// reader can report it with its JSON pointer and a suggestion.
-bool parse_law_kind(std::string_view name, LawKind& out);
-
-/// Whether `kind` is defined for inverted F (det F <= 0). Only MOONEY_RIVLIN is not: its isochoric invariants
-/// use J^(-2/3), so it returns ψ = +∞ there (see mooney_rivlin.hpp).
-bool defined_when_inverted(LawKind kind);
-
 } // namespace framesim::constitutive

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "framesim/core/parse_name.hpp"
-
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
@@ -26,13 +24,6 @@ std::string_view to_string(LinearSolverKind kind) {
     return "dense_ldlt";
   }
   return "?";
-}
-
-bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out) {
-  static constexpr LinearSolverKind ALL_LINEAR_SOLVER_KIND[] = {
-      LinearSolverKind::AUTO, LinearSolverKind::SIMPLICIAL_LDLT, LinearSolverKind::SUPERNODAL_LLT,
-      LinearSolverKind::DENSE_LDLT};
-  return parse_name<LinearSolverKind>(name, ALL_LINEAR_SOLVER_KIND, out);
 }
 
 namespace {

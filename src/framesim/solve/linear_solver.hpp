@@ -16,7 +16,6 @@ enum class LinearSolverKind {
 };
 
 std::string_view to_string(LinearSolverKind kind);
-bool parse_linear_solver_kind(std::string_view name, LinearSolverKind& out);
 
 /// Solves A x = b for symmetric positive (semi-)definite A. The symbolic analysis is done on the first
 /// factorize() and reused while the sparsity pattern stays the same (checked: it is redone if it changes).
