@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <tuple>
 
@@ -10,6 +11,17 @@
 
 namespace framesim::io {
 namespace {
+
+/// Linear light of an 8-bit sRGB channel (the sRGB transfer function inverted).
+double linear(std::uint8_t c) {
+  const double s = c / 255.0;
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
+}
+
+/// Relative luminance of an sRGB colour (Rec. 709 weights on linearised channels), 0 for black, 1 for white.
+double luminance(Rgb colour) {
+  return 0.2126 * linear(colour.r) + 0.7152 * linear(colour.g) + 0.0722 * linear(colour.b);
+}
 
 TEST(Colormap, ViridisEndpointsAndClamping) {
   EXPECT_EQ(viridis(0.0), (Rgb{68, 1, 84}));    // #440154

@@ -70,11 +70,6 @@ Rgb from_hsv(double h, double s, double v) {
   return {to_byte(255.0 * (r + m)), to_byte(255.0 * (g + m)), to_byte(255.0 * (b + m))};
 }
 
-double linear(std::uint8_t c) {
-  const double s = c / 255.0;
-  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-}
-
 } // namespace
 
 Rgb viridis(double t) {
@@ -113,10 +108,6 @@ double normalise(double value, double lo, double hi, bool log_scale) {
   if (!(hi > lo))
     return 0.5;
   return std::clamp((value - lo) / (hi - lo), 0.0, 1.0);
-}
-
-double luminance(Rgb colour) {
-  return 0.2126 * linear(colour.r) + 0.7152 * linear(colour.g) + 0.0722 * linear(colour.b);
 }
 
 } // namespace framesim::io

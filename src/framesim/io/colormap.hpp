@@ -22,7 +22,4 @@ namespace framesim::io {
 /// (hi <= lo) maps everything to 0.5; NaN stays NaN.
 [[nodiscard]] double normalise(double value, double lo, double hi, bool log_scale = false);
 
-/// Relative luminance of an sRGB colour (Rec. 709 weights on linearised channels), 0 for black, 1 for white.
-[[nodiscard]] double luminance(Rgb colour);
-
 } // namespace framesim::io
