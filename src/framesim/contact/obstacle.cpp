@@ -24,14 +24,14 @@ std::string vector_text(const Eigen::Vector3d& v) {
   return fmt::format("({}, {}, {})", v.x(), v.y(), v.z());
 }
 
-void require_finite(const Eigen::Vector3d& v, std::string_view what, std::string_view name) {
+void require_finite(const Eigen::Vector3d& v, ObstacleKind kind, std::string_view name) {
   if (!v.allFinite())
-    throw InputError(fmt::format("{} obstacle: {} {} must be finite", what, name, vector_text(v)));
+    throw InputError(fmt::format("{} obstacle: {} {} must be finite", obstacle_kind_name(kind), name, vector_text(v)));
 }
 
-void require_positive_radius(double radius, std::string_view what) {
+void require_positive_radius(double radius, ObstacleKind kind) {
   if (!std::isfinite(radius) || !(radius > 0.0))
-    throw InputError(fmt::format("{} obstacle: radius {} must be > 0 (and finite)", what, radius));
+    throw InputError(fmt::format("{} obstacle: radius {} must be > 0 (and finite)", obstacle_kind_name(kind), radius));
 }
 
 /// Signed distance of the ball of `radius` around the origin at q (the sphere and the capsule's caps).
@@ -113,11 +113,12 @@ Eigen::Vector3d Obstacle::displacement(const Eigen::Vector3d& x, double t0, doub
 
 PlaneObstacle::PlaneObstacle(const Eigen::Vector3d& point, const Eigen::Vector3d& normal)
     : m_point(point), m_normal(normal) {
-  require_finite(point, "plane", "point");
-  require_finite(normal, "plane", "normal");
+  require_finite(point, ObstacleKind::PLANE, "point");
+  require_finite(normal, ObstacleKind::PLANE, "normal");
   const double length = normal.norm();
   if (!(length > 0.0))
-    throw InputError(fmt::format("plane obstacle: normal {} must be non-zero", vector_text(normal)));
+    throw InputError(fmt::format("{} obstacle: normal {} must be non-zero", obstacle_kind_name(ObstacleKind::PLANE),
+                                 vector_text(normal)));
   m_normal = normal / length;
 }
 
@@ -144,8 +145,8 @@ geometry::TriangleMesh PlaneObstacle::rest_surface(double extent) const {
 // SphereObstacle
 
 SphereObstacle::SphereObstacle(const Eigen::Vector3d& centre, double radius) : m_centre(centre), m_radius(radius) {
-  require_finite(centre, "sphere", "centre");
-  require_positive_radius(radius, "sphere");
+  require_finite(centre, ObstacleKind::SPHERE, "centre");
+  require_positive_radius(radius, ObstacleKind::SPHERE);
 }
 
 SignedDistance SphereObstacle::rest_distance(const Eigen::Vector3d& x) const {
@@ -162,16 +163,17 @@ geometry::TriangleMesh SphereObstacle::rest_surface(double /*extent*/) const {
 BoxObstacle::BoxObstacle(const Eigen::Vector3d& centre, const Eigen::Vector3d& half_extents,
                          const Eigen::Matrix3d& rotation)
     : m_centre(centre), m_half_extents(half_extents), m_rotation(rotation) {
-  require_finite(centre, "box", "centre");
+  require_finite(centre, ObstacleKind::BOX, "centre");
   if (!half_extents.allFinite() || !(half_extents.minCoeff() > 0.0))
-    throw InputError(
-        fmt::format("box obstacle: half extents {} must all be > 0 (and finite)", vector_text(half_extents)));
+    throw InputError(fmt::format("{} obstacle: half extents {} must all be > 0 (and finite)",
+                                 obstacle_kind_name(ObstacleKind::BOX), vector_text(half_extents)));
   const double orthogonality = (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm();
   if (!rotation.allFinite() || !(orthogonality <= 1e-6) || !(rotation.determinant() > 0.0))
-    throw InputError(fmt::format("box obstacle: rotation [{}; {}; {}] must be a rotation matrix (orthonormal, det +1; "
+    throw InputError(fmt::format("{} obstacle: rotation [{}; {}; {}] must be a rotation matrix (orthonormal, det +1; "
                                  "|RᵀR − I| = {}, det = {})",
-                                 vector_text(rotation.row(0).transpose()), vector_text(rotation.row(1).transpose()),
-                                 vector_text(rotation.row(2).transpose()), orthogonality, rotation.determinant()));
+                                 obstacle_kind_name(ObstacleKind::BOX), vector_text(rotation.row(0).transpose()),
+                                 vector_text(rotation.row(1).transpose()), vector_text(rotation.row(2).transpose()),
+                                 orthogonality, rotation.determinant()));
   // Remove the round-off of a user-given matrix so that the SDF is exactly 1-Lipschitz.
   m_rotation = Eigen::Quaterniond(rotation).normalized().toRotationMatrix();
 }
@@ -215,9 +217,9 @@ geometry::TriangleMesh BoxObstacle::rest_surface(double /*extent*/) const {
 
 CapsuleObstacle::CapsuleObstacle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius)
     : m_a(a), m_b(b), m_radius(radius) {
-  require_finite(a, "capsule", "end point a");
-  require_finite(b, "capsule", "end point b");
-  require_positive_radius(radius, "capsule");
+  require_finite(a, ObstacleKind::CAPSULE, "end point a");
+  require_finite(b, ObstacleKind::CAPSULE, "end point b");
+  require_positive_radius(radius, ObstacleKind::CAPSULE);
 }
 
 SignedDistance CapsuleObstacle::rest_distance(const Eigen::Vector3d& x) const {

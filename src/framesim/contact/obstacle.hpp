@@ -14,7 +14,8 @@ namespace framesim::contact {
 /// The obstacle shapes.
 enum class ObstacleKind { PLANE, SPHERE, BOX, CAPSULE, MESH };
 
-/// Lower-case name of `kind` as the scene format spells it: "plane", "sphere", "box", "capsule", "mesh".
+/// Lower-case name of `kind` as the scene format spells it: "plane", "sphere", "box", "capsule", "mesh". The
+/// analytic obstacles' error messages start with it ("sphere obstacle: radius ...").
 [[nodiscard]] std::string_view obstacle_kind_name(ObstacleKind kind);
 
 /// A rigid obstacle: a solid whose signed distance is known at rest, moved by a prescribed RigidMotion. Bodies live
