@@ -21,7 +21,7 @@
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/region_force_energy.hpp"
 #include "framesim/energy/total_energy.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/placement/frame_placement.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"

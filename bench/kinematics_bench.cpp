@@ -7,7 +7,6 @@
 #include <random>
 
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
 
 namespace {
 

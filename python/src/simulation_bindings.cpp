@@ -9,7 +9,7 @@
 #include "arrays.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/kinematics/frame_type.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "handles.hpp"

@@ -17,7 +17,7 @@
 #include "framesim/contact/edge_edge_distance.hpp"
 #include "framesim/contact/point_triangle_distance.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim::contact {

@@ -9,7 +9,7 @@
 
 #include "framesim/contact/conservative_advancement.hpp"
 #include "framesim/contact/obstacle_contact_energy.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "support/finite_difference.hpp"
 
 namespace framesim::contact {

@@ -22,7 +22,7 @@
 #include "framesim/energy/linear_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/solve/objective.hpp"
 #include "framesim/solve/sparse_patterns.hpp"
 #include "support/point_force_energy.hpp"

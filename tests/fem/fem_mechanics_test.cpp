@@ -15,7 +15,7 @@
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/hex_mesh.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"

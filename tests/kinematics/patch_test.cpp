@@ -8,7 +8,6 @@
 
 #include "framesim/core/tensor_layout.hpp"
 #include "framesim/kinematics/linear_map.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
 #include "kinematics/kinematics_test_util.hpp"
 
 namespace framesim {

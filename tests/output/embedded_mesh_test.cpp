@@ -7,7 +7,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/geometry/mesh_primitives.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/output/embedded_mesh.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/error_indicator.hpp"
 #include "framesim/pipeline/frame_insertion.hpp"

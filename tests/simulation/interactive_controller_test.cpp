@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"

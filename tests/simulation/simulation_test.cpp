@@ -10,7 +10,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/energy/linear_energy.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"

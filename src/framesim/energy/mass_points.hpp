@@ -1,5 +1,6 @@
 #pragma once
-/// The material points that carry mass and body forces: one per inside voxel.
+/// The material points that carry mass and body forces: one per inside voxel. mass_points() is defined in
+/// mass_matrix.cpp, beside the mass matrix these points give.
 #include <cstdint>
 #include <vector>
 

@@ -1,5 +1,6 @@
 #pragma once
-/// The kinematic map of linear frame types: q → points x, deformation gradients F and their derivatives ∇F.
+/// The kinematic map of linear frame types: q → points x, deformation gradients F and their derivatives ∇F; and
+/// the rest DOFs q0, which map every point to itself.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -128,5 +129,10 @@ private:
   std::vector<double> m_G;                       ///< #slots · (1+M) · 3  G (column-major (1+M)×3)
   std::vector<double> m_H;                       ///< #slots · (1+M) · 9  H (column-major (1+M)×9)
 };
+
+/// Stacked rest DOFs, #frames·dof_count(type): t_i = c_i and Q_i = [I | 0] (A_i = I for affine frames), so
+/// that x(p) = p and F = I at every point whose weights are a partition of unity (docs/derivations/kinematics.md).
+/// `frame_rest_positions`: #frames rest positions c_i, metres.
+Eigen::VectorXd rest_dofs(FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions);
 
 } // namespace framesim::kinematics

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 
 namespace framesim::model {
 

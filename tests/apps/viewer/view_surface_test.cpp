@@ -14,7 +14,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/kinematics/frame_type.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/scenefile/scene.hpp"
