@@ -13,7 +13,7 @@
 #include "framesim/fem/composite_stiffness.hpp"
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/hex_mesh.hpp"
-#include "framesim/kinematics/rest_dofs.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 
 namespace framesim::fem {
 namespace {
