@@ -211,6 +211,37 @@ std::string small_cantilever() {
          " --set frames.count=10";
 }
 
+TEST(CliValidate, CompositeFemsAreComparedWithTheFemOnItsOwnGrid) {
+  // The composite FEM needs no re-rasterised scene: bricks of 2³ and 4³ voxels (one brick through the section),
+  // brick boundaries on the clamped layer's far face. Homogeneous material: integrated bricks are the FEM of the
+  // coarser grid, and one 20-node brick through the depth bends to within 1% (the re-rasterised FEM with 0.4 m
+  // voxels: 0.70% L2 in docs/validation.md); the condensed 2³ bricks are closer still.
+  const auto out = testing::fresh_temp_dir();
+  const auto r = run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " +
+                         quoted("c2:model.kind=composite_fem;model.coarsening=2;model.coarse_offset=[1,0,0]") +
+                         " --fem-coarse " +
+                         quoted("c4i:model.kind=composite_fem;model.coarsening=4;model.coarse_offset=[1,0,0];"
+                                "model.condensation=false") +
+                         " --set elasticity.relaxation=false --set elasticity.law=linear");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json v = read_json(out / "validation.json");
+  ASSERT_EQ(v.at("fem_resolutions").size(), 2U);
+  const nlohmann::json& c2 = v.at("fem_resolutions")[0];
+  const nlohmann::json& c4 = v.at("fem_resolutions")[1];
+  EXPECT_EQ(c2.at("model"), "composite_fem");
+  EXPECT_EQ(c2.at("coarsening"), 2);
+  EXPECT_TRUE(c2.at("condensation").get<bool>());
+  EXPECT_FALSE(c4.at("condensation").get<bool>());
+  EXPECT_DOUBLE_EQ(c2.at("voxel_size").get<double>(), 0.1) << "the fine grid";
+  EXPECT_EQ(c2.at("elements"), 11 * 2 * 2); // 21 voxels along x from offset 1: 1 + 10 bricks
+  EXPECT_EQ(c4.at("elements"), 6 * 1 * 1);
+  const double e2 = c2.at("l2_error").get<double>();
+  const double e4 = c4.at("l2_error").get<double>();
+  EXPECT_GT(e2, 0.0);
+  EXPECT_LT(e2, e4);
+  EXPECT_LT(e4, 0.01);
+}
+
 TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
   // The same beam on 0.2 m voxels (two hex20 through the depth): clamp face and free length unchanged, the tip load
   // as two whole voxel layers with the same resultant and moment about the clamp. Hex20 is within 0.1% of the fine
@@ -247,7 +278,7 @@ TEST(CliValidate, CoarseFemsAreComparedWithTheFem) {
   std::ifstream md(out / "table.md");
   std::stringstream text;
   text << md.rdbuf();
-  EXPECT_NE(text.str().find("| h=0.2 | 0.2 | 44 |"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("| h=0.2 | fem | 0.2 | 44 |"), std::string::npos) << text.str();
 
   // Again from the FEM cache: the fine FEM is not solved again, and the numbers are the same.
   const auto again = out / "again";
@@ -285,6 +316,8 @@ TEST(CliValidate, BadCoarseFemsExitWithAMessageNamingTheValue) {
       {R"(h:loads.0.region={"min":[0.62,0,0])", "unbalanced"},
       {"h:grid.voxle_size=0.02", "did you mean 'voxel_size'"}, // unknown key: the scene's message, with a suggestion
       {"h:grid.bounds.max=[0.31,0.02,0.02]", "/loads/0"},      // the coarse scene cannot be built
+      {"h:model.kind=frames", "a coarse model is \"fem\" or \"composite_fem\""},
+      {"h:model.kind=composite_fem;model.coarsening=0", "/model/coarsening"},
   };
   for (const auto& [value, part] : cases) {
     const auto r = run_cli("validate " + bar + " -o " + out + " --fem-coarse " + quoted(value));

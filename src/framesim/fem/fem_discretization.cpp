@@ -123,33 +123,40 @@ energy::MassPoints fem_mass_points(const HexMesh& mesh, const material::Material
   return out;
 }
 
+std::vector<std::int64_t> boundary_face_voxels(const material::MaterialImage& material, int axis, int sign,
+                                               const Eigen::AlignedBox3d& box) {
+  FRAMESIM_CHECK(axis >= 0 && axis < 3, "axis {} is not 0, 1 or 2", axis);
+  FRAMESIM_CHECK(sign == 1 || sign == -1, "sign {} is not +1 or -1", sign);
+  const geometry::VoxelGrid& grid = material.grid;
+  Eigen::Vector3i step = Eigen::Vector3i::Zero();
+  step[axis] = sign;
+  std::vector<std::int64_t> out;
+  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+    if (!material.inside[static_cast<std::size_t>(v)])
+      continue;
+    const Eigen::Vector3i across = grid.coords(v) + step;
+    if (grid.contains(across) && material.inside[static_cast<std::size_t>(grid.index(across))])
+      continue;
+    Eigen::Vector3d face_centre = grid.centre(v);
+    face_centre[axis] += 0.5 * sign * grid.spacing[axis];
+    if (box.contains(face_centre))
+      out.push_back(v);
+  }
+  return out;
+}
+
 FacePoints boundary_face_points(const HexMesh& mesh, const material::MaterialImage& material, int axis, int sign,
                                 const Eigen::AlignedBox3d& box, int gauss_points) {
   check_same_grid(mesh, material);
-  FRAMESIM_CHECK(axis >= 0 && axis < 3, "axis {} is not 0, 1 or 2", axis);
-  FRAMESIM_CHECK(sign == 1 || sign == -1, "sign {} is not +1 or -1", sign);
   const QuadGaussRule rule = quad_gauss_rule(gauss_points);
-  const geometry::VoxelGrid& grid = mesh.grid;
   const int s = mesh.subdivision;
   const int t1 = (axis + 1) % 3; // the face's tangential axes
   const int t2 = (axis + 2) % 3;
   // Area of an element face over the reference square's area 4.
   const double face_jacobian = 0.25 * mesh.element_size[t1] * mesh.element_size[t2];
-  Eigen::Vector3i step = Eigen::Vector3i::Zero();
-  step[axis] = sign;
   FacePoints out;
-  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+  for (const std::int64_t v : boundary_face_voxels(material, axis, sign, box)) {
     const std::int32_t first = mesh.voxel_first_element[static_cast<std::size_t>(v)];
-    if (first < 0)
-      continue;
-    const Eigen::Vector3i ijk = grid.coords(v);
-    const Eigen::Vector3i across = ijk + step;
-    if (grid.contains(across) && material.inside[static_cast<std::size_t>(grid.index(across))])
-      continue;
-    Eigen::Vector3d face_centre = grid.centre(v);
-    face_centre[axis] += 0.5 * sign * grid.spacing[axis];
-    if (!box.contains(face_centre))
-      continue;
     Eigen::Vector3i sub = Eigen::Vector3i::Zero();
     sub[axis] = sign > 0 ? s - 1 : 0;
     for (int b = 0; b < s; ++b)

@@ -49,6 +49,12 @@ struct FacePoints {
   std::vector<double> areas;                       ///< #points area weights w_g·(face Jacobian), m²
 };
 
+/// The inside voxels of `material`, in increasing order, whose face with outward normal `sign`·e_`axis` is on the
+/// boundary (the neighbour across it is outside or off the grid) and has its centre in the closed box `box`.
+/// Preconditions (checked): axis ∈ {0, 1, 2}, sign = ±1.
+std::vector<std::int64_t> boundary_face_voxels(const material::MaterialImage& material, int axis, int sign,
+                                               const Eigen::AlignedBox3d& box);
+
 /// Gauss points of the boundary voxel faces with outward normal `sign`·e_`axis` whose face centre lies in the
 /// closed box `box` (metres). A voxel face is on the boundary when the voxel is inside and its neighbour across
 /// the face is outside or off the grid. Each such face is split into its s×s element faces, each integrated with
