@@ -17,7 +17,8 @@ case's coarser FEMs, `framesim validate --fem-coarse`):
 
     pareto.png            L2 error against step time and against DOFs, log-log: every frame run of every study of
                           the case (one marker and colour per series, joined in frame-count order), the coarser FEMs
-                          (labelled by voxel size), the reference FEM's step time and DOFs (dashed vertical lines)
+                          (one series per fem_group: re-rasterised, labelled by voxel size; composite, cN for bricks
+                          of N³ voxels), the reference FEM's step time and DOFs (dashed vertical lines)
                           and the Pareto front of all points (grey band); errors below 1e-7 (0 included) are drawn
                           at 1e-7 and the caption says how many
 
@@ -371,7 +372,9 @@ FEM_RESOLUTIONS = "fem_resolutions"  # the study directory of a case's coarser F
 # or more saturated hues; with the ten markers every series of up to 90 has its own pair.
 SERIES_COLOURS = ["C0", "C1", "C2", "C3", "C4", "C5", "C6", "C8", "C9",
                   "#1a1a80", "#808000", "#800000", "#008080", "#e600e6", "#66a61e", "#b8860b", "#4b0082", "#ff6f61"]
-# The coarse FEM series (fem_group): black for the re-rasterised FEM, greys for the composite FEM's bricks.
+# The coarse FEM series (fem_group), each with its colour and marker: black squares for the re-rasterised FEM,
+# grey diamonds and triangles for the composite FEM's condensed and integrated bricks.
+FEM_GROUPS = ["coarser FEM (re-rasterised)", "composite FEM, condensed", "composite FEM, integrated"]
 FEM_COLOURS = ["black", "0.35", "0.6"]
 FEM_MARKERS = ["s", "D", "v"]
 
@@ -424,11 +427,11 @@ def _series_key(v):
 
 
 def fem_group(row):
-    """The Pareto series of a fem_resolutions row: the FEM on a coarser (re-rasterised) grid, or the composite FEM's
-    condensed or integrated bricks on the fine grid (rows without "model" are the FEM)."""
+    """The Pareto series of a fem_resolutions row, one of FEM_GROUPS: the FEM on a coarser (re-rasterised) grid, or
+    the composite FEM's condensed or integrated bricks on the fine grid (rows without "model" are the FEM)."""
     if row.get("model") == "composite_fem":
-        return "composite FEM, condensed" if row.get("condensation") else "composite FEM, integrated"
-    return "coarser FEM (re-rasterised)"
+        return FEM_GROUPS[1] if row.get("condensation") else FEM_GROUPS[2]
+    return FEM_GROUPS[0]
 
 
 def load_pareto(case_dir):
@@ -532,8 +535,7 @@ def pareto_figure(data, title=None, mpl=None, floor=PARETO_ERROR_FLOOR):
                     marker=MARKERS[k % len(MARKERS)], markersize=5.5, markerfacecolor=colour,
                     markeredgewidth=0.6, markeredgecolor="white", label=_text(s["label"]), zorder=3)
             everything += [(x, y, ("frames", p_frames, colour)) for x, y, p_frames in pts]
-        groups = list(dict.fromkeys(f[4] for f in data["fems"]))
-        for g, group in enumerate(groups):
+        for g, group in enumerate(FEM_GROUPS):
             fems = [(f[i], error(f[3], ("f", n, 0)), f[0]) for n, f in enumerate(data["fems"])
                     if f[4] == group and (f[i] or 0) > 0]
             if not fems:
@@ -584,7 +586,8 @@ def pareto_figure(data, title=None, mpl=None, floor=PARETO_ERROR_FLOOR):
         fig.suptitle(_text(title))
     caption = ("Every frame-model run of the case's studies (one marker and colour per series, joined in "
                "frame-count order; the frame count labels the runs on the Pareto front) and the coarser FEMs "
-               "(labelled by voxel size), each against the reference FEM. Step time: wall-clock seconds of one "
+               "(re-rasterised, labelled by voxel size; composite, cN for bricks of N³ voxels), each against the "
+               "reference FEM. Step time: wall-clock seconds of one "
                "solve step. Grey band: the Pareto front (lower-left envelope of all points).")
     frame_clips = sum(1 for c in clipped if c[0] == "s")
     fem_clips = len(clipped) - frame_clips
