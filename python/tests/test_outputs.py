@@ -83,6 +83,23 @@ def test_compare_models_gives_the_numbers_framesim_validate_reports(tmp_path):
     assert same["l2_error"] == 0 and same["max_error"] == 0 and np.nanmax(same["voxel_error"]) == 0
 
 
+def test_the_composite_fem_solves_the_bar_from_python_on_its_bricks(tmp_path):
+    # The 1D bar on bricks of 2³ voxels (brick boundaries at the odd voxel indices, so one lies on the left grip's
+    # far face): a mesh model like the FEM, whose nodes are the bricks', close to the FEM's answer.
+    scene = framesim.load_scene(BAR_1D, ["model.kind=composite_fem", "model.coarsening=2",
+                                         "model.coarse_offset=[1,0,0]"])
+    assert scene.model == "composite_fem"
+    composite = framesim.Simulation(scene)
+    assert composite.is_fem and composite.frame_type == "node" and composite.dofs_per_frame == 3
+    composite.solve_static()
+    fem = framesim.Simulation(framesim.load_scene(BAR_1D, ["model.kind=fem"]))
+    fem.solve_static()
+    assert composite.dof_count < fem.dof_count
+    c = framesim.compare_models(composite, fem)
+    assert 0 < c["l2_error"] < 1e-3  # docs/validation.md, bar_1d "FEM resolution": c2 9.7e-4% L2
+    assert np.all(np.isfinite(composite.displacements([[0.3, 0.01, 0.01], [0.615, 0.01, 0.01]])))
+
+
 @pytest.mark.skipif(cli() is None, reason="the framesim executable is not built")
 def test_validate_from_python_matches_the_cli(tmp_path):
     from_python = framesim.validate(BAR_1D, tmp_path / "py", sweep="frames.count=0,1")
