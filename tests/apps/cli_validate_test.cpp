@@ -217,12 +217,12 @@ TEST(CliValidate, CompositeFemsAreComparedWithTheFemOnItsOwnGrid) {
   // coarser grid, and one 20-node brick through the depth bends to within 1% (the re-rasterised FEM with 0.4 m
   // voxels: 0.70% L2 in docs/validation.md); the condensed 2³ bricks are closer still.
   const auto out = testing::fresh_temp_dir();
-  const auto r = run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " +
-                         quoted("c2:model.kind=composite_fem;model.coarsening=2;model.coarse_offset=[1,0,0]") +
-                         " --fem-coarse " +
-                         quoted("c4i:model.kind=composite_fem;model.coarsening=4;model.coarse_offset=[1,0,0];"
-                                "model.condensation=false") +
-                         " --set elasticity.relaxation=false --set elasticity.law=linear");
+  const auto r =
+      run_cli("-q validate " + small_cantilever() + " -o " + out.string() + " --fem-coarse " +
+              quoted("c2:model.kind=composite_fem;model.coarsening=2;model.coarse_offset=[1,0,0]") + " --fem-coarse " +
+              quoted("c4i:model.kind=composite_fem;model.coarsening=4;model.coarse_offset=[1,0,0];"
+                     "model.condensation=false") +
+              " --set elasticity.relaxation=false --set elasticity.law=linear");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json v = read_json(out / "validation.json");
   ASSERT_EQ(v.at("fem_resolutions").size(), 2U);
