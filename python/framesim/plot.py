@@ -153,16 +153,9 @@ def load_validation(directory):
     if not isinstance(v, dict):
         raise PlotError(f"{path}: expected a JSON object, got {type(v).__name__}")
     runs = v.get("runs")
-    if not isinstance(runs, list):
-        raise PlotError(f"{path}: /runs: expected an array of runs, got {json.dumps(runs)}")
-    for i, r in enumerate(runs):
-        where = f"{path}: /runs/{i}"
-        if not isinstance(r, dict):
-            raise PlotError(f"{where}: expected an object, got {json.dumps(r)}")
+    for where, r in _rows_with_ok(runs, f"{path}: /runs", "runs"):
         for key in ("label", "series", "sweep"):
             _string(r.get(key), f"{where}/{key}")
-        if not isinstance(r.get("ok"), bool):
-            raise PlotError(f"{where}/ok: expected true or false, got {json.dumps(r.get('ok'))}")
         for key in ("frames", "samples"):
             _number(r.get(key), f"{where}/{key}", positive=True)
         if r["ok"]:
@@ -384,19 +377,28 @@ def _optional_seconds(value, where):
     return None if value is None else _number(value, where, positive=True)
 
 
+def _rows_with_ok(rows, where, what):
+    """(where, row) for each row of the array `rows` found at `where`, each checked to be an object with a boolean
+    "ok"; PlotError naming the place otherwise."""
+    if not isinstance(rows, list):
+        raise PlotError(f"{where}: expected an array of {what}, got {json.dumps(rows)}")
+    out = []
+    for i, r in enumerate(rows):
+        at = f"{where}/{i}"
+        if not isinstance(r, dict):
+            raise PlotError(f"{at}: expected an object, got {json.dumps(r)}")
+        if not isinstance(r.get("ok"), bool):
+            raise PlotError(f"{at}/ok: expected true or false, got {json.dumps(r.get('ok'))}")
+        out.append((at, r))
+    return out
+
+
 def _fem_resolution_rows(v, path):
     """The "fem_resolutions" rows of validation.json `v` (read from `path`), checked for what the Pareto figure
     reads: label, ok and, when ok, l2_error, dofs and step_seconds."""
     rows = v.get("fem_resolutions", [])
-    if not isinstance(rows, list):
-        raise PlotError(f"{path}: /fem_resolutions: expected an array of coarser FEMs, got {json.dumps(rows)}")
-    for i, f in enumerate(rows):
-        where = f"{path}: /fem_resolutions/{i}"
-        if not isinstance(f, dict):
-            raise PlotError(f"{where}: expected an object, got {json.dumps(f)}")
+    for where, f in _rows_with_ok(rows, f"{path}: /fem_resolutions", "coarser FEMs"):
         _string(f.get("label"), f"{where}/label")
-        if not isinstance(f.get("ok"), bool):
-            raise PlotError(f"{where}/ok: expected true or false, got {json.dumps(f.get('ok'))}")
         if f["ok"]:
             _number(f.get("l2_error"), f"{where}/l2_error", positive=True)
             _number(f.get("dofs"), f"{where}/dofs", positive=True)

@@ -137,10 +137,10 @@ TEST(CompositeFem, PointsMassAndFacesFollowTheFineVoxels) {
   for (std::size_t v = 0; v < m.inside.size(); ++v)
     mass += m.inside[v] != 0 ? m.density[v] * m.grid.voxel_volume() : 0.0;
   for (int n = 1; n <= 3; ++n) {
-    const energy::MassPoints points = composite_mass_points(mesh, m, n);
-    EXPECT_NEAR(points.total_mass(), mass, 1e-12 * mass);
     const quadrature::Samples samples = composite_gauss_samples(mesh, m, n);
     EXPECT_EQ(samples.size(), static_cast<std::size_t>(n * n * n * m.inside_count()));
+    const energy::MassPoints points = composite_mass_points(samples);
+    EXPECT_NEAR(points.total_mass(), mass, 1e-12 * mass);
   }
   // The bricks interpolate: their influences at any fine point sum to 1 and reproduce the point.
   const quadrature::Samples samples = composite_gauss_samples(mesh, m, 2);

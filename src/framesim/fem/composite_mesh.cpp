@@ -83,80 +83,57 @@ CompositeMesh build_composite_mesh(const material::MaterialImage& material, int 
   return mesh;
 }
 
-namespace {
-
-/// Calls f(voxel, position, volume, influences) for the n³ Gauss points of every inside fine voxel, voxel by voxel.
-template <class F>
-void for_each_fine_gauss_point(const CompositeMesh& mesh, const material::MaterialImage& material, int gauss_points,
-                               F&& f) {
-  const HexGaussRule rule = hex_gauss_rule(gauss_points);
-  const geometry::VoxelGrid& grid = mesh.fine;
-  const double eighth = grid.voxel_volume() / 8.0;
-  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
-    if (!material.inside[static_cast<std::size_t>(v)])
-      continue;
-    const Eigen::Vector3d lower = voxel_lower(grid, v);
-    for (std::size_t g = 0; g < rule.points.size(); ++g) {
-      const Eigen::Vector3d p = lower + (0.5 * (rule.points[g].array() + 1.0) * grid.spacing.array()).matrix();
-      f(v, p, rule.weights[g] * eighth, fem_point_influences(mesh.coarse, mesh.point_in_voxel(v, p)));
-    }
-  }
-}
-
-} // namespace
-
 quadrature::Samples composite_gauss_samples(const CompositeMesh& mesh, const material::MaterialImage& material,
                                             int gauss_points) {
   check_same_grid(mesh, material);
-  const auto per_voxel = static_cast<std::int64_t>(hex_gauss_rule(gauss_points).points.size());
+  const HexGaussRule rule = hex_gauss_rule(gauss_points);
+  const geometry::VoxelGrid& grid = mesh.fine;
+  const auto per_voxel = static_cast<std::int64_t>(rule.points.size());
   const std::int64_t inside = material.inside_count();
   FRAMESIM_CHECK(per_voxel * inside <= std::numeric_limits<std::int32_t>::max(), "{} Gauss points overflow int32",
                  per_voxel * inside);
+  const double eighth = grid.voxel_volume() / 8.0;
   quadrature::Samples out;
   out.mode = quadrature::SampleMode::VOXEL;
-  out.grid = mesh.fine;
+  out.grid = grid;
   out.samples.reserve(static_cast<std::size_t>(per_voxel * inside));
-  out.voxel_sample.assign(static_cast<std::size_t>(mesh.fine.voxel_count()), -1);
-  for_each_fine_gauss_point(
-      mesh, material, gauss_points,
-      [&](std::int64_t v, const Eigen::Vector3d& p, double volume, std::vector<shape_functions::Influence> influences) {
-        const auto u = static_cast<std::size_t>(v);
-        if (out.voxel_sample[u] < 0)
-          out.voxel_sample[u] = static_cast<std::int32_t>(out.samples.size());
-        quadrature::Sample s;
-        s.position = p;
-        s.volume = volume;
-        s.youngs_modulus = material.youngs_modulus[u];
-        s.poisson_ratio = material.poisson_ratio[u];
-        s.density = material.density[u];
-        s.label = material.label[u];
-        s.influences = std::move(influences);
-        s.voxel = v;
-        s.voxel_count = 1;
-        out.samples.push_back(std::move(s));
-      });
+  out.voxel_sample.assign(static_cast<std::size_t>(grid.voxel_count()), -1);
+  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+    const auto u = static_cast<std::size_t>(v);
+    if (!material.inside[u])
+      continue;
+    out.voxel_sample[u] = static_cast<std::int32_t>(out.samples.size());
+    const Eigen::Vector3d lower = voxel_lower(grid, v);
+    for (std::size_t g = 0; g < rule.points.size(); ++g) {
+      quadrature::Sample s;
+      s.position = lower + (0.5 * (rule.points[g].array() + 1.0) * grid.spacing.array()).matrix();
+      s.volume = rule.weights[g] * eighth;
+      s.youngs_modulus = material.youngs_modulus[u];
+      s.poisson_ratio = material.poisson_ratio[u];
+      s.density = material.density[u];
+      s.label = material.label[u];
+      s.influences = fem_point_influences(mesh.coarse, mesh.point_in_voxel(v, s.position));
+      s.voxel = v;
+      s.voxel_count = 1;
+      out.samples.push_back(std::move(s));
+    }
+  }
   out.region_count = static_cast<int>(out.samples.size());
   return out;
 }
 
-energy::MassPoints composite_mass_points(const CompositeMesh& mesh, const material::MaterialImage& material,
-                                         int gauss_points) {
-  check_same_grid(mesh, material);
+energy::MassPoints composite_mass_points(const quadrature::Samples& samples) {
   energy::MassPoints out;
-  const std::size_t count =
-      hex_gauss_rule(gauss_points).points.size() * static_cast<std::size_t>(material.inside_count());
-  out.points.reserve(count);
-  out.masses.reserve(count);
-  out.volumes.reserve(count);
-  out.voxels.reserve(count);
-  for_each_fine_gauss_point(
-      mesh, material, gauss_points,
-      [&](std::int64_t v, const Eigen::Vector3d& p, double volume, std::vector<shape_functions::Influence> influences) {
-        out.points.push_back({p, std::move(influences)});
-        out.masses.push_back(material.density[static_cast<std::size_t>(v)] * volume);
-        out.volumes.push_back(volume);
-        out.voxels.push_back(v);
-      });
+  out.points.reserve(samples.size());
+  out.masses.reserve(samples.size());
+  out.volumes.reserve(samples.size());
+  out.voxels.reserve(samples.size());
+  for (const quadrature::Sample& s : samples.samples) {
+    out.points.push_back({s.position, s.influences});
+    out.masses.push_back(s.density * s.volume);
+    out.volumes.push_back(s.volume);
+    out.voxels.push_back(s.voxel);
+  }
   return out;
 }
 

@@ -48,10 +48,10 @@ CompositeMesh build_composite_mesh(const material::MaterialImage& material, int 
 quadrature::Samples composite_gauss_samples(const CompositeMesh& mesh, const material::MaterialImage& material,
                                             int gauss_points);
 
-/// The same points as mass points (mass ρ w_g V/8): Σ masses N_a N_b is the bricks' consistent mass matrix of the
-/// fine density (exact for n >= 3).
-energy::MassPoints composite_mass_points(const CompositeMesh& mesh, const material::MaterialImage& material,
-                                         int gauss_points);
+/// The mass points of composite_gauss_samples(): the same points and influences, mass ρ w_g V/8 (the samples' own
+/// density and volume), so that Σ masses N_a N_b is the bricks' consistent mass matrix of the fine density (exact
+/// for n >= 3). Built from the samples so the bricks' influences are evaluated once per point.
+energy::MassPoints composite_mass_points(const quadrature::Samples& samples);
 
 /// The n×n Gauss points of the fine boundary faces with outward normal `sign`·e_`axis` whose centre lies in
 /// `box`, with the influences of their voxel's brick (a uniform traction gives the bricks' consistent loads).

@@ -66,7 +66,7 @@ CompositeModel::CompositeModel(const scenefile::Scene& scene, const Precomputati
   m_type = kinematics::FrameType::NODE;
   m_rest_positions = m_mesh.coarse.nodes;
   m_samples = fem::composite_gauss_samples(m_mesh, pre.material, spec.model.gauss_points);
-  m_mass_points = fem::composite_mass_points(m_mesh, pre.material, spec.model.gauss_points);
+  m_mass_points = fem::composite_mass_points(m_samples);
   m_timings.push_back({"mesh", seconds_since(start)});
   logger().info("composite FEM: {} 20-node bricks of {}³ voxels, {} nodes, {} Gauss points",
                 m_mesh.coarse.elements.size(), spec.model.coarsening, m_mesh.coarse.nodes.size(), m_samples.size());

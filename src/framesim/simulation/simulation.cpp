@@ -56,17 +56,16 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
     m_elastic = build_relaxed_elastic(elastic);
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
-  } else if (std::optional<Eigen::SparseMatrix<double>> K = m_model->constant_stiffness(elastic)) {
-    auto term = std::make_shared<energy::QuadraticEnergy>(std::move(*K));
-    term->set_centre(m_rest);
-    m_elastic = term;
-    m_elastic_term = m_total->add(m_elastic);
-    build_loads();
-    build_boundary_conditions();
   } else {
-    m_sample_elastic =
-        std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
-    m_elastic = m_sample_elastic;
+    if (std::optional<Eigen::SparseMatrix<double>> K = m_model->constant_stiffness(elastic)) {
+      auto term = std::make_shared<energy::QuadraticEnergy>(std::move(*K));
+      term->set_centre(m_rest);
+      m_elastic = term;
+    } else {
+      m_sample_elastic =
+          std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
+      m_elastic = m_sample_elastic;
+    }
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
     build_boundary_conditions();
