@@ -109,10 +109,10 @@ int run_simulation(const RunArguments& arguments) {
   }
   stats["law"] = std::string(constitutive::to_string(spec.elasticity.law));
   stats["frames"] = simulation.model().rest_positions().size();
-  stats["samples"] = simulation.model().samples().size();
-  stats["sample_mode"] = std::string(quadrature::to_string(simulation.model().samples().mode));
+  stats["samples"] = simulation.model().sample_count();
+  stats["sample_mode"] = std::string(quadrature::to_string(simulation.model().sample_mode()));
   stats["integration_points"] = simulation.sample_elastic().map().point_count();
-  stats["voxels"] = simulation.model().mass_points().size();
+  stats["voxels"] = simulation.precomputation().material.inside_count();
   stats["dofs"] = simulation.dof_count();
   stats["free_dofs"] = simulation.free_dof_count();
   nlohmann::json timings = nlohmann::json::object();

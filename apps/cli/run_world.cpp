@@ -94,7 +94,7 @@ int run_world(const RunArguments& arguments) {
     bodies.push_back(
         {{"name", world_scene.body_names[b]},
          {"frames", body.model().rest_positions().size()},
-         {"samples", body.model().samples().size()},
+         {"samples", body.model().sample_count()},
          {"dofs", body.dof_count()},
          {"obstacle_collision_points", body.contact() ? body.contact()->points().size() : 0},
          {"body_collision_points", world.body_contact() ? world.body_contact()->surfaces()[b].points.size() : 0}});

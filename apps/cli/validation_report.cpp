@@ -142,7 +142,7 @@ void ValidationReport::add(ModelRun run) {
   row.failure = run.failure;
   const simulation::Simulation& sim = *run.simulation;
   row.frames = sim.model().rest_positions().size();
-  row.samples = sim.model().samples().size();
+  row.samples = sim.model().sample_count();
   row.integration_points = sim.sample_elastic().map().point_count();
   row.dofs = static_cast<long>(sim.dof_count());
   row.free_dofs = static_cast<long>(sim.free_dof_count());
@@ -154,7 +154,7 @@ void ValidationReport::add(ModelRun run) {
   row.frame_type = std::string(kinematics::frame_type_name(sim.model().frame_type()));
   row.shape_functions = fmt::format("{}/{}", shape_functions::to_string(run.scene->shape_functions.kind),
                                     distance::to_string(run.scene->shape_functions.metric));
-  row.sample_mode = std::string(quadrature::to_string(sim.model().samples().mode));
+  row.sample_mode = std::string(quadrature::to_string(sim.model().sample_mode()));
   if (run.ok) {
     row.comparison = validation::compare_models(sim, *m_fem.simulation);
     const validation::ModelComparison& c = *row.comparison;
@@ -184,7 +184,7 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   }
   row.elements = sim.model().hex_mesh()->elements.size();
   row.nodes = sim.model().hex_mesh()->nodes.size();
-  row.integration_points = sim.model().samples().size();
+  row.integration_points = sim.model().sample_count();
   row.dofs = static_cast<long>(sim.dof_count());
   row.free_dofs = static_cast<long>(sim.free_dof_count());
   row.steps = run.steps;
@@ -219,7 +219,7 @@ nlohmann::json ValidationReport::json(double wall_seconds, const CentreLine& lin
               {"nodes", fem.model().hex_mesh()->nodes.size()},
               {"dofs", fem.dof_count()},
               {"free_dofs", fem.free_dof_count()},
-              {"integration_points", fem.model().samples().size()},
+              {"integration_points", fem.model().sample_count()},
               {"law", std::string(constitutive::to_string(m_fem.scene->simulation.elasticity.law))},
               {"precompute_seconds", m_fem.precompute_seconds},
               {"build_seconds", m_fem.build_seconds},
@@ -328,7 +328,7 @@ void ValidationReport::write_tables(const std::filesystem::path& directory) cons
   std::string md = fmt::format(
       "FEM: {} hex20 elements (subdivision {}), {} DOFs, {} Gauss points; precompute {:.3g} s, step {:.3g} s\n\n",
       m_fem.simulation->model().hex_mesh()->elements.size(), m_fem.scene->simulation.model.subdivision,
-      m_fem.simulation->dof_count(), m_fem.simulation->model().samples().size(),
+      m_fem.simulation->dof_count(), m_fem.simulation->model().sample_count(),
       m_fem.precompute_seconds + m_fem.build_seconds, fem_step);
   md +=
       "| run | frames | samples | DOFs | L2 error | max error | tip error | energy error | precompute [s] | step [s] | "

@@ -3,8 +3,6 @@
 // grid; condensed they are softer but keep the rigid motions; loads and held regions follow the fine voxels.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <Eigen/Eigenvalues>
 
 #include "framesim/core/error.hpp"
@@ -14,34 +12,13 @@
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/linear_map.hpp"
+#include "support/random_material.hpp"
 
 namespace framesim::fem {
 namespace {
 
-/// A box of `dims` voxels of edge `h`; with `seed` != 0 random E in [1e4, 1e7] Pa and ν in {0, 0.3, 0.45} per
-/// voxel and a few outside voxels in the corner, otherwise homogeneous (E 1e6 Pa, ν 0.3).
 material::MaterialImage box(const Eigen::Vector3i& dims, double h, unsigned seed = 0) {
-  geometry::VoxelGrid grid;
-  grid.dims = dims;
-  grid.spacing = Eigen::Vector3d::Constant(h);
-  grid.origin = Eigen::Vector3d(0.1, -0.2, 0.05);
-  material::MaterialImage m = material::MaterialImage::empty(grid);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> exponent(4.0, 7.0);
-  std::uniform_int_distribution<int> pick(0, 2);
-  const double nus[3] = {0.0, 0.3, 0.45};
-  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
-    const auto u = static_cast<std::size_t>(v);
-    const Eigen::Vector3i ijk = grid.coords(v);
-    if (seed != 0 && ijk.x() == dims.x() - 1 && ijk.y() == 0 && ijk.z() == 0)
-      continue; // an outside corner voxel
-    m.inside[u] = 1;
-    m.youngs_modulus[u] = seed != 0 ? std::pow(10.0, exponent(rng)) : 1e6;
-    m.poisson_ratio[u] = seed != 0 ? nus[pick(rng)] : 0.3;
-    m.density[u] = 1000.0;
-    m.label[u] = 0;
-  }
-  return m;
+  return testing::box_material(dims, h, seed);
 }
 
 Eigen::MatrixXd dense(const Eigen::SparseMatrix<double>& K) {

@@ -10,13 +10,14 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/fem/hex20_element.hpp"
+#include "framesim/fem/hex_assembly.hpp"
 
 namespace framesim::fem {
 
 namespace {
 
 constexpr int BRICK_DOFS = 3 * HEX20_NODES;
-using Matrix60d = Eigen::Matrix<double, BRICK_DOFS, BRICK_DOFS>;
+using Matrix60d = ElementMatrix;
 using BrickBasis = Eigen::Matrix<double, Eigen::Dynamic, BRICK_DOFS>;
 
 /// One brick's fine model: the fine nodes of its inside voxels on the brick's half-voxel lattice (0..2c per axis)
@@ -157,22 +158,9 @@ Eigen::SparseMatrix<double> composite_stiffness(const CompositeMesh& mesh, const
     brick_stiffness[e] =
         condense(fine, mesh.coarsening, kind, fmt::format("({}, {}, {})", cell.x(), cell.y(), cell.z()));
   });
-  const auto dofs = static_cast<Eigen::Index>(3 * coarse.nodes.size());
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(bricks * BRICK_DOFS * BRICK_DOFS);
-  for (std::size_t e = 0; e < bricks; ++e) {
-    const auto& nodes = coarse.elements[e];
-    for (int a = 0; a < HEX20_NODES; ++a)
-      for (int b = 0; b < HEX20_NODES; ++b)
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c)
-            triplets.emplace_back(3 * nodes[static_cast<std::size_t>(a)] + r,
-                                  3 * nodes[static_cast<std::size_t>(b)] + c, brick_stiffness[e](3 * a + r, 3 * b + c));
-  }
-  Eigen::SparseMatrix<double> K(dofs, dofs);
-  K.setFromTriplets(triplets.begin(), triplets.end());
-  K.makeCompressed();
-  return K;
+  return assemble_elements(
+      coarse, [&](std::int32_t e, ElementMatrix& Ke) { Ke = brick_stiffness[static_cast<std::size_t>(e)]; },
+      Triangles::BOTH);
 }
 
 } // namespace framesim::fem

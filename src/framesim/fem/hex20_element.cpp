@@ -74,10 +74,11 @@ Eigen::Matrix<double, HEX20_NODES, 3> hex20_shape_gradients(const Eigen::Vector3
   return dn;
 }
 
-Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu) {
+Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu,
+                                                                             int gauss_points) {
   const double lambda = nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
   const double mu = 1.0 / (2.0 * (1.0 + nu));
-  const HexGaussRule rule = hex_gauss_rule(3);
+  const HexGaussRule rule = hex_gauss_rule(gauss_points);
   const double det = size.prod() / 8.0;
   const Eigen::Vector3d scale = 2.0 * size.cwiseInverse(); // ∂ξ/∂x
   Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> K;

@@ -28,9 +28,11 @@ Eigen::Matrix<double, HEX20_NODES, 1> hex20_shape_functions(const Eigen::Vector3
 Eigen::Matrix<double, HEX20_NODES, 3> hex20_shape_gradients(const Eigen::Vector3d& xi);
 
 /// The element's stiffness matrix under the linear law, for an axis-aligned brick of edge lengths `size` (metres),
-/// E = 1 Pa and Poisson ratio ν, by the 3×3×3 Gauss rule (exact for the undistorted brick): 60×60, DOF 3a + i
-/// is component i of node a, block (a, b) = Σ_g w_g det J (λ g_a g_bᵀ + μ g_b g_aᵀ + μ (g_a · g_b) I) with
-/// g_a = ∇N_a, the Hessian of λ (tr ε)²/2 + μ ε:ε. It scales with E; its null space is the six rigid motions.
-Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu);
+/// E = 1 Pa and Poisson ratio ν, by the n×n×n Gauss rule (n = `gauss_points`, 1..4; n >= 3 is exact for the
+/// undistorted brick, whose integrand has degree 4 per axis): 60×60, DOF 3a + i is component i of node a, block
+/// (a, b) = Σ_g w_g det J (λ g_a g_bᵀ + μ g_b g_aᵀ + μ (g_a · g_b) I) with g_a = ∇N_a, the Hessian of
+/// λ (tr ε)²/2 + μ ε:ε. It scales with E; with n >= 3 its null space is the six rigid motions.
+Eigen::Matrix<double, 3 * HEX20_NODES, 3 * HEX20_NODES> hex20_unit_stiffness(const Eigen::Vector3d& size, double nu,
+                                                                             int gauss_points = 3);
 
 } // namespace framesim::fem

@@ -10,6 +10,8 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/fem/fem_discretization.hpp"
+#include "framesim/fem/gauss_rule.hpp"
+#include "framesim/fem/hex_assembly.hpp"
 #include "framesim/fem/hex_mesh.hpp"
 
 namespace framesim::model {
@@ -19,6 +21,11 @@ namespace {
 /// carriers (kinematics::FrameType::NODE, x(p) = Σ_a N_a(p) x_a), its Gauss points (n³ per element, n =
 /// /model/gauss_points) both the samples and the mass points, so that Σ masses N_a N_b is the consistent mass
 /// matrix. Influences are the 20 nodes of the element holding the point.
+///
+/// Under the linear law the stiffness is assembled element by element (constant_stiffness()), the same matrix as
+/// the Gauss points' Hessian, so the samples and the mass points (20 influences per Gauss point, most of the
+/// memory of a large mesh) are built only when something asks for them: other laws, inertia, body loads,
+/// penalty regions, sample outputs.
 class FemModel final : public Model {
 public:
   /// Throws InputError for a dynamic analysis with a lumped mass (the 20-node hexahedron has none) and for
@@ -41,6 +48,10 @@ public:
                                                        const std::string& where) const override;
   [[nodiscard]] bool has_frame_axes() const override { return false; }
   [[nodiscard]] const fem::HexMesh* hex_mesh() const override { return &m_mesh; }
+  /// Under the linear law: Σ_e E_e K(ν_e) of the elements' unit stiffness by the model's Gauss rule
+  /// (fem::hex20_unit_stiffness), assembled over the mesh's node adjacency.
+  [[nodiscard]] std::optional<Eigen::SparseMatrix<double>>
+  constant_stiffness(const energy::ElasticEnergyOptions& options) const override;
 
 private:
   fem::HexMesh m_mesh;
@@ -57,12 +68,15 @@ FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : M
   m_mesh = fem::build_hex_mesh(pre.material, spec.model.subdivision);
   m_type = kinematics::FrameType::NODE;
   m_rest_positions = m_mesh.nodes;
-  m_samples = fem::gauss_samples(m_mesh, pre.material, spec.model.gauss_points);
-  m_mass_points = fem::fem_mass_points(m_mesh, pre.material, spec.model.gauss_points);
+  const int n = spec.model.gauss_points;
+  fem::hex_gauss_rule(n); // rejects a bad /model/gauss_points now, not at the first use of the samples
+  defer_samples(m_mesh.elements.size() * static_cast<std::size_t>(n * n * n), quadrature::SampleMode::VOXEL,
+                [this, n] { return fem::gauss_samples(m_mesh, m_pre->material, n); });
+  defer_mass_points([this, n] { return fem::fem_mass_points(m_mesh, m_pre->material, n); });
   m_timings.push_back({"mesh", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
   logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh.elements.size(),
                 spec.model.subdivision * spec.model.subdivision * spec.model.subdivision, m_mesh.nodes.size(),
-                m_samples.size());
+                sample_count());
 }
 
 void FemModel::configure_elastic(energy::ElasticEnergyOptions& options) const {
@@ -78,6 +92,18 @@ kinematics::PointInfluences FemModel::point_influences(const Eigen::Vector3d& po
 
 kinematics::PointInfluences FemModel::voxel_influences(std::int64_t voxel) const {
   return point_influences(m_pre->material.grid.centre(voxel), "voxel centre");
+}
+
+std::optional<Eigen::SparseMatrix<double>>
+FemModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const {
+  if (options.law != constitutive::LawKind::LINEAR)
+    return std::nullopt;
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::SparseMatrix<double> K =
+      fem::linear_stiffness(m_mesh, m_pre->material, m_scene->simulation.model.gauss_points, fem::Triangles::BOTH);
+  logger().info("FEM: linear stiffness of {} elements assembled, {} entries, {:.2f} s", m_mesh.elements.size(),
+                K.nonZeros(), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return K;
 }
 
 FaceLoadPoints FemModel::face_load_points(int axis, int sign, const Eigen::AlignedBox3d& box) const {

@@ -16,6 +16,36 @@ Eigen::VectorXd Model::rest_dofs() const {
   return kinematics::rest_dofs(m_type, m_rest_positions);
 }
 
+const quadrature::Samples& Model::samples() const {
+  if (m_build_samples) {
+    m_samples = m_build_samples();
+    m_build_samples = nullptr;
+  }
+  return m_samples;
+}
+
+std::size_t Model::sample_count() const {
+  return m_build_samples ? m_deferred_sample_count : m_samples.size();
+}
+
+const energy::MassPoints& Model::mass_points() const {
+  if (m_build_mass_points) {
+    m_mass_points = m_build_mass_points();
+    m_build_mass_points = nullptr;
+  }
+  return m_mass_points;
+}
+
+void Model::defer_samples(std::size_t count, quadrature::SampleMode mode, std::function<quadrature::Samples()> build) {
+  m_deferred_sample_count = count;
+  m_samples.mode = mode;
+  m_build_samples = std::move(build);
+}
+
+void Model::defer_mass_points(std::function<energy::MassPoints()> build) {
+  m_build_mass_points = std::move(build);
+}
+
 std::unique_ptr<Model> make_model(const scenefile::Scene& scene, const Precomputation& pre) {
   switch (scene.simulation.model.kind) {
   case scenefile::ModelSpec::Kind::FEM:

@@ -2,6 +2,7 @@
 /// The discretisation a simulation runs on: the DOF layout, the integration samples, the mass points and the
 /// influences of any material point, behind one interface for frames and for the reference FEM.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -54,11 +55,15 @@ public:
   [[nodiscard]] Eigen::Index dof_count() const;
   /// The DOFs of the rest state (kinematics::rest_dofs: every point at its rest position).
   [[nodiscard]] Eigen::VectorXd rest_dofs() const;
-  /// The integration samples of the elastic energy.
-  [[nodiscard]] const quadrature::Samples& samples() const { return m_samples; }
+  /// The integration samples of the elastic energy. A model may build them on the first call (the FEM does:
+  /// with a constant stiffness nothing integrates over its Gauss points unless an output asks for them).
+  [[nodiscard]] const quadrature::Samples& samples() const;
+  /// samples().size() and samples().mode, without building deferred samples.
+  [[nodiscard]] std::size_t sample_count() const;
+  [[nodiscard]] quadrature::SampleMode sample_mode() const { return m_samples.mode; }
   /// The mass points (inertia, gravity, region forces, penalty regions); MassPoints::voxels says which voxel each
-  /// lies in.
-  [[nodiscard]] const energy::MassPoints& mass_points() const { return m_mass_points; }
+  /// lies in. Built on the first call where the model defers them.
+  [[nodiscard]] const energy::MassPoints& mass_points() const;
   /// Wall-clock time of building the model (mesh or samples).
   [[nodiscard]] const std::vector<StageTiming>& timings() const { return m_timings; }
   [[nodiscard]] const Precomputation& precomputation() const { return *m_pre; }
@@ -101,13 +106,23 @@ public:
 protected:
   Model(const scenefile::Scene& scene, const Precomputation& pre) : m_scene(&scene), m_pre(&pre) {}
 
+  /// Has samples() build the samples with `build` on its first call; `count` and `mode` are what it will build.
+  void defer_samples(std::size_t count, quadrature::SampleMode mode, std::function<quadrature::Samples()> build);
+  /// Has mass_points() build the mass points with `build` on its first call.
+  void defer_mass_points(std::function<energy::MassPoints()> build);
+
   const scenefile::Scene* m_scene;
   const Precomputation* m_pre;
   kinematics::FrameType m_type = kinematics::FrameType::AFFINE;
   std::vector<Eigen::Vector3d> m_rest_positions;
-  quadrature::Samples m_samples;
-  energy::MassPoints m_mass_points;
+  mutable quadrature::Samples m_samples;
+  mutable energy::MassPoints m_mass_points;
   std::vector<StageTiming> m_timings;
+
+private:
+  mutable std::function<quadrature::Samples()> m_build_samples;
+  mutable std::function<energy::MassPoints()> m_build_mass_points;
+  std::size_t m_deferred_sample_count = 0;
 };
 
 /// The model `scene.simulation.model` asks for, built on `pre` (both must outlive it): make_frame_model() for

@@ -180,11 +180,11 @@ std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd&
 
 void Simulation::build_loads() {
   const scenefile::SimulationSpec& spec = m_scene->simulation;
-  const energy::MassPoints& mass_points = m_model->mass_points();
   for (const scenefile::LoadSpec& load : spec.loads) {
     std::shared_ptr<const energy::EnergyTerm> term;
     switch (load.kind) {
-    case scenefile::LoadSpec::Kind::GRAVITY:
+    case scenefile::LoadSpec::Kind::GRAVITY: {
+      const energy::MassPoints& mass_points = m_model->mass_points();
       if (m_relaxed_field) {
         std::vector<Eigen::Vector3d> forces(mass_points.size());
         for (std::size_t p = 0; p < forces.size(); ++p)
@@ -192,10 +192,12 @@ void Simulation::build_loads() {
         term = std::make_shared<energy::LinearEnergy>(load_force(mass_points.points, forces));
       } else {
         term =
-            std::make_shared<energy::LinearEnergy>(energy::gravity_energy(m_mass_map, mass_points.masses, load.vector));
+            std::make_shared<energy::LinearEnergy>(energy::gravity_energy(mass_map(), mass_points.masses, load.vector));
       }
       break;
+    }
     case scenefile::LoadSpec::Kind::REGION_FORCE: {
+      const energy::MassPoints& mass_points = m_model->mass_points();
       // The material whose voxel centres lie in the box (the FEM's mass points are Gauss points of those voxels).
       std::vector<std::uint8_t> selected(mass_points.size(), 0);
       for (std::size_t p = 0; p < selected.size(); ++p)
@@ -203,7 +205,7 @@ void Simulation::build_loads() {
       const std::vector<double>& amounts =
           load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes;
       energy::LinearEnergy spread =
-          energy::region_force_energy(m_mass_map, amounts, selected, load.box, load.vector, load.where);
+          energy::region_force_energy(mass_map(), amounts, selected, load.box, load.vector, load.where);
       if (m_relaxed_field) {
         double total = 0.0;
         for (std::size_t p = 0; p < selected.size(); ++p)
@@ -262,7 +264,6 @@ void Simulation::build_loads() {
 
 void Simulation::build_boundary_conditions() {
   const scenefile::SimulationSpec& spec = m_scene->simulation;
-  const energy::MassPoints& mass_points = m_model->mass_points();
   const int n = kinematics::dof_count(m_type);
   const auto fix_frames = [&](const std::vector<std::int32_t>& frames) {
     for (std::int32_t frame : frames)
@@ -283,6 +284,7 @@ void Simulation::build_boundary_conditions() {
       fix_frames(prescribed.frames);
     } else {
       const geometry::VoxelGrid& grid = m_pre->material.grid;
+      const energy::MassPoints& mass_points = m_model->mass_points();
       std::vector<kinematics::PointInfluences> points;
       std::vector<double> masses;
       double max_ratio = 0.0; // E / (ρ h²) over the held voxels
@@ -308,11 +310,17 @@ void Simulation::build_boundary_conditions() {
   }
 }
 
+const kinematics::LinearMap& Simulation::mass_map() {
+  if (!m_mass_map) {
+    const energy::MassPoints& mass_points = m_model->mass_points();
+    m_mass_map.emplace(m_type, m_frame_positions, mass_points.points, kinematics::MapOrder::POINT);
+  }
+  return *m_mass_map;
+}
+
 void Simulation::build_mass() {
-  const energy::MassPoints& mass_points = m_model->mass_points();
-  m_mass_map = kinematics::LinearMap(m_type, m_frame_positions, mass_points.points, kinematics::MapOrder::POINT);
   if (m_scene->simulation.analysis.kind == scenefile::AnalysisSpec::Kind::DYNAMIC)
-    m_mass = energy::mass_matrix(m_mass_map, mass_points.masses, m_scene->simulation.analysis.mass);
+    m_mass = energy::mass_matrix(mass_map(), m_model->mass_points().masses, m_scene->simulation.analysis.mass);
 }
 
 void Simulation::build_dynamics() {

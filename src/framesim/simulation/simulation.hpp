@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -202,6 +203,8 @@ private:
   void build_boundary_conditions();
   /// The map of the mass points and, for a dynamic analysis, the mass matrix.
   void build_mass();
+  /// The mass points' linear map (built on the first call: a static analysis without body loads needs none).
+  const kinematics::LinearMap& mass_map();
   void build_dynamics();
   /// Adds the mass-proportional damping term (α M, weight α / h).
   void add_mass_damping();
@@ -224,7 +227,7 @@ private:
   std::unique_ptr<model::Model> m_model;
   kinematics::FrameType m_type;
   std::span<const Eigen::Vector3d> m_frame_positions; ///< the model's rest positions
-  kinematics::LinearMap m_mass_map;
+  std::optional<kinematics::LinearMap> m_mass_map;    ///< the mass points' map, built by mass_map() when first needed
   energy::ElasticEnergyOptions m_elastic_options;
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
