@@ -111,7 +111,7 @@ int run_simulation(const RunArguments& arguments) {
   stats["frames"] = simulation.model().rest_positions().size();
   stats["samples"] = simulation.model().sample_count();
   stats["sample_mode"] = std::string(quadrature::to_string(simulation.model().sample_mode()));
-  stats["integration_points"] = simulation.sample_elastic().map().point_count();
+  stats["integration_points"] = simulation.integration_point_count();
   stats["voxels"] = simulation.precomputation().material.inside_count();
   stats["dofs"] = simulation.dof_count();
   stats["free_dofs"] = simulation.free_dof_count();

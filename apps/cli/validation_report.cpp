@@ -143,7 +143,7 @@ void ValidationReport::add(ModelRun run) {
   const simulation::Simulation& sim = *run.simulation;
   row.frames = sim.model().rest_positions().size();
   row.samples = sim.model().sample_count();
-  row.integration_points = sim.sample_elastic().map().point_count();
+  row.integration_points = sim.integration_point_count();
   row.dofs = static_cast<long>(sim.dof_count());
   row.free_dofs = static_cast<long>(sim.free_dof_count());
   row.steps = run.steps;

@@ -91,7 +91,8 @@ TEST(LinearSolver, EveryKindHasItsOwnName) {
   std::set<std::string_view> names;
   for (const solve::LinearSolverKind kind :
        {solve::LinearSolverKind::AUTO, solve::LinearSolverKind::SIMPLICIAL_LDLT,
-        solve::LinearSolverKind::SUPERNODAL_LLT, solve::LinearSolverKind::DENSE_LDLT}) {
+        solve::LinearSolverKind::SUPERNODAL_LLT, solve::LinearSolverKind::DENSE_LDLT,
+        solve::LinearSolverKind::TWO_LEVEL_CG}) {
     EXPECT_NE(solve::to_string(kind), "?");
     EXPECT_TRUE(names.insert(solve::to_string(kind)).second) << solve::to_string(kind);
   }

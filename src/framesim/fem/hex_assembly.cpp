@@ -1,6 +1,7 @@
 #include "framesim/fem/hex_assembly.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <map>
 #include <vector>
@@ -104,6 +105,54 @@ Eigen::SparseMatrix<double> assemble_elements(const HexMesh& mesh,
     }
   }
   return A;
+}
+
+Eigen::SparseMatrix<double> corner_prolongation(const HexMesh& mesh) {
+  // The ends of each mid-edge node's edge, in the element's local numbering (hex20_node_coordinates()).
+  static constexpr std::array<std::array<int, 2>, 12> EDGES{{{0, 1},
+                                                             {1, 2},
+                                                             {2, 3},
+                                                             {3, 0},
+                                                             {4, 5},
+                                                             {5, 6},
+                                                             {6, 7},
+                                                             {7, 4},
+                                                             {0, 4},
+                                                             {1, 5},
+                                                             {2, 6},
+                                                             {3, 7}}};
+  const auto nodes = static_cast<std::size_t>(mesh.node_count());
+  std::vector<std::int32_t> corner(nodes, -1);
+  for (const auto& e : mesh.elements)
+    for (int a = 0; a < 8; ++a)
+      corner[static_cast<std::size_t>(e[static_cast<std::size_t>(a)])] = 0;
+  std::int32_t corners = 0;
+  for (std::int32_t& c : corner)
+    if (c == 0)
+      c = corners++;
+  std::vector<std::array<std::int32_t, 2>> ends(nodes, {-1, -1});
+  for (const auto& e : mesh.elements)
+    for (int k = 0; k < 12; ++k)
+      ends[static_cast<std::size_t>(e[static_cast<std::size_t>(8 + k)])] = {
+          corner[static_cast<std::size_t>(e[static_cast<std::size_t>(EDGES[static_cast<std::size_t>(k)][0])])],
+          corner[static_cast<std::size_t>(e[static_cast<std::size_t>(EDGES[static_cast<std::size_t>(k)][1])])]};
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(3 * 2 * nodes);
+  for (std::size_t n = 0; n < nodes; ++n)
+    for (int i = 0; i < 3; ++i) {
+      const auto row = static_cast<Eigen::Index>(3 * n) + i;
+      if (corner[n] >= 0) {
+        triplets.emplace_back(row, 3 * corner[n] + i, 1.0);
+      } else {
+        FRAMESIM_CHECK(ends[n][0] >= 0 && ends[n][1] >= 0, "node {} is neither a corner nor a mid-edge node", n);
+        triplets.emplace_back(row, 3 * ends[n][0] + i, 0.5);
+        triplets.emplace_back(row, 3 * ends[n][1] + i, 0.5);
+      }
+    }
+  Eigen::SparseMatrix<double> P(static_cast<Eigen::Index>(3 * nodes), 3 * static_cast<Eigen::Index>(corners));
+  P.setFromTriplets(triplets.begin(), triplets.end());
+  P.makeCompressed();
+  return P;
 }
 
 Eigen::SparseMatrix<double> linear_stiffness(const HexMesh& mesh, const material::MaterialImage& material,

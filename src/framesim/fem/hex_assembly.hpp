@@ -30,6 +30,13 @@ Eigen::SparseMatrix<double> assemble_elements(const HexMesh& mesh,
                                               const std::function<void(std::int32_t, ElementMatrix&)>& element,
                                               Triangles triangles);
 
+/// The trilinear field of the same mesh as a subspace of its 20-node field: 3·nodes × 3·corners, corner c (a node
+/// that is a corner of some element, numbered in increasing node order) carrying 1 at itself and ½ at the
+/// mid-edge nodes of the edges it ends, per component (DOF 3c + i to DOF 3n + i). Every 8-node hexahedron field
+/// on the mesh is exactly P y, so Pᵀ K P is the 8-node elements' stiffness integrated by K's rule: the coarse level
+/// of p-multigrid (solve::TwoLevelPreconditioner).
+Eigen::SparseMatrix<double> corner_prolongation(const HexMesh& mesh);
+
 /// The mesh's stiffness under the linear law: Σ_e E_e hex20_unit_stiffness(element_size, ν_e, gauss_points), E and
 /// ν of the voxel that owns element e. With gauss_points >= 3 this is exactly the Hessian of the linear law over
 /// gauss_samples(mesh, material, gauss_points).

@@ -52,6 +52,10 @@ public:
   /// (fem::hex20_unit_stiffness), assembled over the mesh's node adjacency.
   [[nodiscard]] std::optional<Eigen::SparseMatrix<double>>
   constant_stiffness(const energy::ElasticEnergyOptions& options) const override;
+  /// The trilinear field of the mesh (p-multigrid's coarse level).
+  [[nodiscard]] std::optional<Eigen::SparseMatrix<double>> coarse_space() const override {
+    return fem::corner_prolongation(m_mesh);
+  }
 
 private:
   fem::HexMesh m_mesh;

@@ -103,6 +103,11 @@ public:
     return std::nullopt;
   }
 
+  /// A coarse subspace of the DOFs for the two-level solver (solve::TwoLevelPreconditioner): dof_count() rows,
+  /// DOF field ≈ P y; the FEM's is the trilinear field of its mesh (fem::corner_prolongation). Nothing when the
+  /// model has none (its systems are small enough to factorise).
+  [[nodiscard]] virtual std::optional<Eigen::SparseMatrix<double>> coarse_space() const { return std::nullopt; }
+
 protected:
   Model(const scenefile::Scene& scene, const Precomputation& pre) : m_scene(&scene), m_pre(&pre) {}
 

@@ -56,9 +56,9 @@ double non_negative(const JsonNode& node, std::string_view rule) {
 
 constexpr std::array<quadrature::SampleMode, 3> SAMPLE_MODES{
     quadrature::SampleMode::VOXEL, quadrature::SampleMode::REGION, quadrature::SampleMode::ELASTON};
-constexpr std::array<solve::LinearSolverKind, 4> LINEAR_SOLVERS{
+constexpr std::array<solve::LinearSolverKind, 5> LINEAR_SOLVERS{
     solve::LinearSolverKind::AUTO, solve::LinearSolverKind::SIMPLICIAL_LDLT, solve::LinearSolverKind::SUPERNODAL_LLT,
-    solve::LinearSolverKind::DENSE_LDLT};
+    solve::LinearSolverKind::DENSE_LDLT, solve::LinearSolverKind::TWO_LEVEL_CG};
 
 } // namespace
 

@@ -61,6 +61,7 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
       auto term = std::make_shared<energy::QuadraticEnergy>(std::move(*K));
       term->set_centre(m_rest);
       m_elastic = term;
+      m_constant_stiffness = true;
     } else {
       m_sample_elastic =
           std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
@@ -77,8 +78,62 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   if (spec.contact.enabled())
     build_contact();
   m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, m_q);
+  build_coarse_space();
   m_timings.push_back({"assembly", seconds_since(assembly)});
   logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());
+}
+
+void Simulation::build_coarse_space() {
+  using Kind = solve::LinearSolverKind;
+  const Kind kind = m_scene->simulation.solver.linear_solver;
+  if (kind != Kind::AUTO && kind != Kind::TWO_LEVEL_CG)
+    return;
+  if (kind == Kind::AUTO && m_reduced->size() < solve::LinearSolver::TWO_LEVEL_MIN_UNKNOWNS)
+    return; // AUTO factorises systems this small
+  std::optional<Eigen::SparseMatrix<double>> P = m_model->coarse_space();
+  if (!P) {
+    if (kind == Kind::TWO_LEVEL_CG)
+      throw InputError(fmt::format("{}: /solver/linear_solver: \"two_level_cg\" needs a model with a coarse space "
+                                   "(/model/kind \"fem\"; it is \"{}\")",
+                                   m_scene->file.string(), scenefile::model_kind_name(m_scene->simulation.model.kind)));
+    return;
+  }
+  // The free rows, and the coarse DOFs that keep an entry there, renumbered; the smoother's blocks are the free
+  // DOFs of each carrier.
+  const int per_frame = kinematics::dof_count(m_type);
+  std::vector<Eigen::Index> row(m_fixed.size(), -1);
+  solve::CoarseSpace space;
+  Eigen::Index rows = 0;
+  for (std::size_t d = 0; d < m_fixed.size(); ++d)
+    if (m_fixed[d] == 0)
+      row[d] = rows++;
+  std::vector<Eigen::Index> column(static_cast<std::size_t>(P->cols()), -1);
+  Eigen::Index columns = 0;
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Eigen::Index c = 0; c < P->outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(*P, c); it; ++it) {
+      const Eigen::Index r = row[static_cast<std::size_t>(it.row())];
+      if (r < 0)
+        continue;
+      Eigen::Index& k = column[static_cast<std::size_t>(c)];
+      if (k < 0)
+        k = columns++;
+      triplets.emplace_back(r, k, it.value());
+    }
+  space.prolongation.resize(rows, columns);
+  space.prolongation.setFromTriplets(triplets.begin(), triplets.end());
+  for (std::size_t d = 0; d < m_fixed.size();) {
+    const std::size_t end = std::min(m_fixed.size(), (d / static_cast<std::size_t>(per_frame) + 1) *
+                                                         static_cast<std::size_t>(per_frame));
+    std::int8_t free = 0;
+    for (std::size_t e = d; e < end; ++e)
+      free = static_cast<std::int8_t>(free + (m_fixed[e] == 0 ? 1 : 0));
+    for (std::int8_t b = free; b > 0; b = static_cast<std::int8_t>(b - 3))
+      space.blocks.push_back(std::min<std::int8_t>(b, 3));
+    d = end;
+  }
+  logger().info("two-level solver: coarse space of {} DOFs for {} free DOFs", columns, rows);
+  m_solver.set_coarse_space(std::move(space));
 }
 
 bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const {
@@ -152,6 +207,12 @@ const energy::ElasticEnergy& Simulation::sample_elastic() const {
     m_sample_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples,
                                                                m_elastic_options);
   return *m_sample_elastic;
+}
+
+std::size_t Simulation::integration_point_count() const {
+  if (m_constant_stiffness && !m_sample_elastic)
+    return m_model->sample_count();
+  return static_cast<std::size_t>(sample_elastic().map().point_count());
 }
 
 std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd& q,

@@ -121,6 +121,9 @@ public:
   /// the relaxed or a constant stiffness it is built on the first call (only the outputs and the statistics read it
   /// then).
   [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const;
+  /// The points the elastic energy is integrated over: sample_elastic()'s once it exists or when the total holds
+  /// it; with a model's constant stiffness its samples (one point each), counted without building them.
+  [[nodiscard]] std::size_t integration_point_count() const;
   /// Whether the model's displacement is the relaxed stiffness's fine field (energy::RelaxedField): the
   /// voxel-scale field the frames' DOFs stand for, rather than the frames' own skinned field.
   [[nodiscard]] bool has_fine_field() const { return m_relaxed_field != nullptr; }
@@ -203,6 +206,9 @@ private:
   void build_boundary_conditions();
   /// The map of the mass points and, for a dynamic analysis, the mass matrix.
   void build_mass();
+  /// Hands the model's coarse space, restricted to the free DOFs, to the linear solver when it may use it
+  /// (solver "two_level_cg", or "auto" on a system of LinearSolver::TWO_LEVEL_MIN_UNKNOWNS free DOFs or more).
+  void build_coarse_space();
   /// The mass points' linear map (built on the first call: a static analysis without body loads needs none).
   const kinematics::LinearMap& mass_map();
   void build_dynamics();
@@ -231,6 +237,7 @@ private:
   energy::ElasticEnergyOptions m_elastic_options;
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
+  bool m_constant_stiffness = false;                   ///< m_elastic is the model's constant stiffness
   std::shared_ptr<const energy::RelaxedField> m_relaxed_field; ///< with the relaxed stiffness: its fine field
   struct FineLoad {
     std::size_t term = 0;  ///< index in m_total: its weight scales `force`

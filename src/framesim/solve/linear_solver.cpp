@@ -1,13 +1,15 @@
 #include "framesim/solve/linear_solver.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <optional>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
-#include "framesim/solve/sparse_patterns.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
 namespace framesim::solve {
@@ -22,12 +24,60 @@ std::string_view to_string(LinearSolverKind kind) {
     return "cholmod";
   case LinearSolverKind::DENSE_LDLT:
     return "dense_ldlt";
+  case LinearSolverKind::TWO_LEVEL_CG:
+    return "two_level_cg";
   }
   return "?";
 }
 
 namespace {
 constexpr Eigen::Index DENSE_LIMIT = 200;
+
+/// 64-bit mixing of a word sequence (splitmix64's finaliser per word): equal inputs give equal fingerprints, and
+/// a change anywhere changes it but with probability 2⁻⁶⁴.
+struct Fingerprint {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  void add(std::uint64_t w) {
+    w += 0x9e3779b97f4a7c15ULL + h;
+    w = (w ^ (w >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    w = (w ^ (w >> 27)) * 0x94d049bb133111ebULL;
+    h = w ^ (w >> 31);
+  }
+  template <class T> void add_all(const T* p, Eigen::Index n) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      std::uint64_t w = 0;
+      std::memcpy(&w, p + i, sizeof(T));
+      add(w);
+    }
+  }
+};
+
+/// What identifies a compressed matrix's pattern, and its values.
+struct MatrixPrint {
+  Eigen::Index rows = -1;
+  Eigen::Index entries = -1;
+  std::uint64_t pattern = 0;
+  std::uint64_t values = 0;
+  bool same_pattern(const MatrixPrint& o) const {
+    return rows == o.rows && entries == o.entries && pattern == o.pattern;
+  }
+};
+
+MatrixPrint print_of(const Eigen::SparseMatrix<double>& A) {
+  MatrixPrint p;
+  if (!A.isCompressed())
+    return p; // never equal to a compressed one's
+  p.rows = A.rows();
+  p.entries = A.nonZeros();
+  Fingerprint pattern;
+  pattern.add_all(A.outerIndexPtr(), A.outerSize() + 1);
+  pattern.add_all(A.innerIndexPtr(), A.nonZeros());
+  Fingerprint values;
+  values.add_all(A.valuePtr(), A.nonZeros());
+  p.pattern = pattern.h;
+  p.values = values.h;
+  return p;
+}
 
 } // namespace
 
@@ -38,13 +88,15 @@ struct LinearSolver::Impl {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholmod;
   Eigen::LDLT<Eigen::MatrixXd> dense;
   Eigen::MatrixXd dense_matrix; ///< DENSE_LDLT: A as a dense matrix (kept, so no allocation per factorisation)
-  Eigen::SparseMatrix<double> pattern;
+  TwoLevelPreconditioner two_level;
+  std::optional<CoarseSpace> coarse_space;
+  MatrixPrint analysed_print; ///< the pattern of the last symbolic analysis
   bool analysed = false;
   bool factorized = false;
   int symbolic = 0;
   int numeric = 0;
   int reused = 0;
-  Eigen::SparseMatrix<double> factor;                   ///< the matrix of the last successful factorisation
+  MatrixPrint factor_print;                             ///< the matrix of the last successful factorisation
   bool lagged = false;                                  ///< set_lagged_factorization()
   const Eigen::SparseMatrix<double>* pending = nullptr; ///< lagged: the matrix solve() works on, not factorised
   bool refresh = false;                                 ///< lagged: factorise at the next factorize()
@@ -53,11 +105,15 @@ struct LinearSolver::Impl {
   Eigen::VectorXd r, z, p, Ap;     ///< CG workspaces
   bool negative_curvature = false; ///< the last CG met pᵀAp <= 0
 
-  /// Numeric (and, for a new pattern, symbolic) factorisation of A.
-  bool factor_now(const Eigen::SparseMatrix<double>& A);
-  /// Preconditioned CG on `pending` from x = M⁻¹ b; false when it does not converge or meets negative curvature.
-  bool conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  /// x = M⁻¹ b with the last factorisation.
+  /// Numeric (and, for a new pattern, symbolic) factorisation of A, whose fingerprints are `print`.
+  bool factor_now(const Eigen::SparseMatrix<double>& A, const MatrixPrint& print);
+  /// Preconditioned CG on `pending` from x = M⁻¹ b (M: the last factorisation, or the two-level cycle), to a
+  /// relative residual `tolerance` within `max_iterations`; false when it does not converge or meets negative
+  /// curvature.
+  bool conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int max_iterations);
+  /// x = M⁻¹ b.
+  void precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+  /// x = A⁻¹ b with the last factorisation (direct kinds).
   void direct_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 };
 
@@ -71,26 +127,36 @@ LinearSolver& LinearSolver::operator=(LinearSolver&&) noexcept = default;
 bool LinearSolver::factorize(const Eigen::SparseMatrix<double>& A) {
   FRAMESIM_CHECK(A.rows() == A.cols(), "matrix is {}x{}", A.rows(), A.cols());
   Impl& s = *m_impl;
-  if (s.used == LinearSolverKind::AUTO)
-    s.used = s.requested != LinearSolverKind::AUTO
-                 ? s.requested
-                 : (A.rows() < DENSE_LIMIT ? LinearSolverKind::DENSE_LDLT : LinearSolverKind::SUPERNODAL_LLT);
+  if (s.used == LinearSolverKind::AUTO) {
+    if (s.requested != LinearSolverKind::AUTO)
+      s.used = s.requested;
+    else if (A.rows() < DENSE_LIMIT)
+      s.used = LinearSolverKind::DENSE_LDLT;
+    else if (s.coarse_space && A.rows() >= TWO_LEVEL_MIN_UNKNOWNS)
+      s.used = LinearSolverKind::TWO_LEVEL_CG;
+    else
+      s.used = LinearSolverKind::SUPERNODAL_LLT;
+  }
   s.pending = nullptr;
   // The same matrix as the last successful factorisation (a linear law's constant Hessian, a repeated solve):
-  // keep that factorisation. Comparing the values costs one pass, far less than factorising.
-  const bool same = s.factorized && same_pattern(s.factor, A);
-  if (same && std::equal(A.valuePtr(), A.valuePtr() + A.nonZeros(), s.factor.valuePtr())) {
+  // keep that factorisation. Fingerprinting the matrix costs one pass, far less than factorising.
+  const MatrixPrint print = print_of(A);
+  const bool same = s.factorized && print.same_pattern(s.factor_print);
+  if (same && print.values == s.factor_print.values) {
     ++s.reused;
+    if (s.used == LinearSolverKind::TWO_LEVEL_CG)
+      s.pending = &A;
     return true;
   }
-  if (same && s.lagged && !s.refresh && s.used != LinearSolverKind::DENSE_LDLT && A.rows() >= LAGGED_MIN_UNKNOWNS) {
-    s.pending = &A; // solve() runs CG on A, preconditioned by the factorisation of s.factor
+  if (same && s.lagged && !s.refresh && s.used != LinearSolverKind::DENSE_LDLT &&
+      s.used != LinearSolverKind::TWO_LEVEL_CG && A.rows() >= LAGGED_MIN_UNKNOWNS) {
+    s.pending = &A; // solve() runs CG on A, preconditioned by the last factorisation
     return true;
   }
-  return s.factor_now(A);
+  return s.factor_now(A, print);
 }
 
-bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A) {
+bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A, const MatrixPrint& print) {
   factorized = false;
   pending = nullptr;
   refresh = false;
@@ -99,13 +165,19 @@ bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A) {
     dense_matrix = A;
     dense.compute(dense_matrix);
     factorized = dense.info() == Eigen::Success && dense.isPositive();
+  } else if (used == LinearSolverKind::TWO_LEVEL_CG) {
+    FRAMESIM_CHECK(coarse_space.has_value(), "the two-level solver has no coarse space");
+    FRAMESIM_CHECK(A.isCompressed(), "the two-level solver needs a compressed matrix");
+    factorized = two_level.compute(A, *coarse_space);
+    if (factorized)
+      pending = &A;
   } else {
-    if (!analysed || !same_pattern(pattern, A)) { // A's pattern, compressed (same_pattern is false otherwise)
+    if (!analysed || !print.same_pattern(analysed_print)) { // A's pattern, compressed (never equal otherwise)
       if (used == LinearSolverKind::SIMPLICIAL_LDLT)
         ldlt.analyzePattern(A);
       else
         cholmod.analyzePattern(A);
-      pattern = A;
+      analysed_print = print;
       analysed = true;
       ++symbolic;
     }
@@ -117,8 +189,8 @@ bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A) {
       factorized = cholmod.info() == Eigen::Success;
     }
   }
-  if (factorized && A.isCompressed())
-    factor = A; // same pattern as last time: a copy of the values, no allocation
+  if (factorized)
+    factor_print = print;
   return factorized;
 }
 
@@ -137,24 +209,32 @@ void LinearSolver::Impl::direct_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
   }
 }
 
-bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+void LinearSolver::Impl::precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  if (used == LinearSolverKind::TWO_LEVEL_CG)
+    two_level.apply(*pending, b, x);
+  else
+    direct_solve(b, x);
+}
+
+bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+                                             int max_iterations) {
   const Eigen::SparseMatrix<double>& A = *pending;
-  const double goal = LAGGED_TOLERANCE * b.norm();
+  const double goal = tolerance * b.norm();
   negative_curvature = false;
-  direct_solve(b, x); // the old factorisation's answer: the start
+  precondition(b, x); // the start: the old factorisation's answer, or one two-level cycle
   symmetric_times(A, x, r);
   r = b - r;
   double rz = 0.0;
-  for (int it = 0; it <= LAGGED_MAX_ITERATIONS; ++it) {
+  for (int it = 0; it <= max_iterations; ++it) {
     if (!(r.norm() > goal)) { // also ends on NaN, which the caller's allFinite() then reports
       ++lagged_solves;
       lagged_iterations += it;
       refresh = it > LAGGED_REFRESH_ITERATIONS;
       return true;
     }
-    if (it == LAGGED_MAX_ITERATIONS)
+    if (it == max_iterations)
       break;
-    direct_solve(r, z);
+    precondition(r, z);
     const double rz_new = r.dot(z);
     if (it == 0)
       p = z;
@@ -178,18 +258,31 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   Impl& s = *m_impl;
   if (!s.factorized)
     return false;
+  if (s.used == LinearSolverKind::TWO_LEVEL_CG) {
+    if (s.pending == nullptr)
+      return false;
+    return s.conjugate_gradients(b, x, TWO_LEVEL_TOLERANCE, TWO_LEVEL_MAX_ITERATIONS) && x.allFinite();
+  }
   if (s.pending != nullptr) {
     const Eigen::SparseMatrix<double>& A = *s.pending;
-    if (s.conjugate_gradients(b, x))
+    if (s.conjugate_gradients(b, x, LAGGED_TOLERANCE, LAGGED_MAX_ITERATIONS))
       return x.allFinite();
     if (s.negative_curvature)
       return false; // a proof that A is not positive definite: no factorisation needed to say so
     // CG did not make it: factorise A itself, which also tells whether it is positive definite.
-    if (!s.factor_now(A))
+    if (!s.factor_now(A, print_of(A)))
       return false;
   }
   s.direct_solve(b, x);
   return x.allFinite();
+}
+
+void LinearSolver::set_coarse_space(CoarseSpace space) {
+  m_impl->coarse_space = std::move(space);
+  m_impl->factorized = false; // a preconditioner set up on the old space must not be kept
+}
+bool LinearSolver::has_coarse_space() const {
+  return m_impl->coarse_space.has_value();
 }
 
 void LinearSolver::set_lagged_factorization(bool on) {
