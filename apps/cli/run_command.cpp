@@ -174,6 +174,12 @@ int run_simulation(const RunArguments& arguments) {
       {"steps", simulation.step_index()},     {"newton_iterations", newton_iterations},
       {"solve_seconds", solve_seconds},       {"output_seconds", output_seconds},
       {"wall_seconds", seconds_since(start)}, {"max_penalty_violation", simulation.max_penalty_violation()}};
+  const solve::LinearSolver& solver = simulation.linear_solver();
+  stats["linear_solver"] = {{"kind", std::string(solve::to_string(solver.kind()))},
+                            {"factorizations", solver.numeric_factorizations()},
+                            {"reused_factorizations", solver.reused_factorizations()},
+                            {"cg_solves", solver.lagged_solves()},
+                            {"cg_iterations", solver.lagged_iterations()}};
   if (const contact::ObstacleContactEnergy* contact = simulation.contact()) {
     const contact::ContactParameters& p = contact->parameters();
     stats["contact"] = contact_json(simulation);

@@ -1,6 +1,8 @@
 #include "framesim/energy/total_energy.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "framesim/core/error.hpp"
@@ -61,25 +63,52 @@ void TotalEnergy::bind() const {
   patterns.reserve(m_terms.size() + 1);
   patterns.emplace_back(m_dof_count, m_dof_count); // so that an empty sum has a (0-entry) pattern too
   patterns.back().makeCompressed();
-  for (const Weighted& t : m_terms) {
-    patterns.push_back(t.term->hessian_pattern());
+  m_single = -1;
+  std::size_t with_entries = 0;
+  for (std::size_t t = 0; t < m_terms.size(); ++t) {
+    patterns.push_back(m_terms[t].term->hessian_pattern());
     patterns.back().makeCompressed();
+    if (patterns.back().nonZeros() > 0) {
+      ++with_entries;
+      m_single = static_cast<std::ptrdiff_t>(t);
+    }
   }
-  std::vector<solve::Slots> positions;
-  m_pattern = solve::union_pattern(patterns, positions);
-  m_positions.assign(positions.begin() + 1, positions.end());
   m_outer_slots.clear();
   m_composed.clear();
   m_bound = true;
+  if (with_entries == 1) {
+    m_entries = patterns[static_cast<std::size_t>(m_single) + 1].nonZeros();
+    m_pattern = Eigen::SparseMatrix<double>();
+    m_positions.assign(m_terms.size(), {});
+    return;
+  }
+  m_single = -1;
+  std::vector<solve::Slots> positions;
+  m_pattern = solve::union_pattern(patterns, positions);
+  m_entries = m_pattern.nonZeros();
+  m_positions.assign(positions.begin() + 1, positions.end());
 }
 
 Eigen::SparseMatrix<double> TotalEnergy::hessian_pattern() const {
   bind();
+  if (m_single >= 0) {
+    Eigen::SparseMatrix<double> pattern = m_terms[static_cast<std::size_t>(m_single)].term->hessian_pattern();
+    pattern.makeCompressed();
+    std::fill(pattern.valuePtr(), pattern.valuePtr() + pattern.nonZeros(), 0.0);
+    return pattern;
+  }
   return m_pattern;
 }
 
 void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const {
   bind();
+  if (m_single >= 0) {
+    const std::span<double> values = solve::zeroed_values_in_pattern(H, hessian_pattern());
+    solve::Slots identity(values.size());
+    std::iota(identity.begin(), identity.end(), 0);
+    add_hessian_values(q, tangent, 1.0, identity, values);
+    return;
+  }
   const std::span<double> values = solve::zeroed_values_in_pattern(H, m_pattern);
   for (std::size_t t = 0; t < m_terms.size(); ++t)
     if (m_terms[t].weight != 0.0)
@@ -89,8 +118,14 @@ void TotalEnergy::hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent,
 void TotalEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                                      std::span<const std::int32_t> slots, std::span<double> values) const {
   bind();
-  FRAMESIM_CHECK(slots.size() == static_cast<std::size_t>(m_pattern.nonZeros()),
-                 "{} slots for a Hessian pattern of {} entries", slots.size(), m_pattern.nonZeros());
+  FRAMESIM_CHECK(slots.size() == static_cast<std::size_t>(m_entries), "{} slots for a Hessian pattern of {} entries",
+                 slots.size(), m_entries);
+  if (m_single >= 0) { // the union is the term's pattern: the caller's slots are the term's
+    const Weighted& t = m_terms[static_cast<std::size_t>(m_single)];
+    if (t.weight != 0.0)
+      t.term->add_hessian_values(q, tangent, weight * t.weight, slots, values);
+    return;
+  }
   if (m_composed.size() != m_terms.size() ||
       !std::equal(slots.begin(), slots.end(), m_outer_slots.begin(), m_outer_slots.end())) {
     m_outer_slots.assign(slots.begin(), slots.end());

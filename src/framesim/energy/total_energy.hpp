@@ -60,7 +60,11 @@ private:
   std::vector<Weighted> m_terms;
   std::uint64_t m_version = 0;
   mutable bool m_bound = false;
-  mutable Eigen::SparseMatrix<double> m_pattern; ///< the union of the terms' patterns
+  /// The only term with Hessian entries, or −1: its pattern is then the union, its scatter map the identity, and
+  /// neither is stored (a linear FEM's stiffness is most of the memory; loads have no Hessian).
+  mutable std::ptrdiff_t m_single = -1;
+  mutable std::int64_t m_entries = 0;            ///< entries of the union
+  mutable Eigen::SparseMatrix<double> m_pattern; ///< the union of the terms' patterns (not with m_single)
   mutable std::vector<solve::Slots> m_positions; ///< per term: its entries' indices in m_pattern
   mutable solve::Slots m_outer_slots;            ///< add_hessian_values: the slots m_composed was made for
   mutable std::vector<solve::Slots> m_composed;  ///< per term: m_positions then m_outer_slots

@@ -133,7 +133,7 @@ Matrix60d condense(const BrickFineModel& fine, int coarsening, CompositeStiffnes
 } // namespace
 
 Eigen::SparseMatrix<double> composite_stiffness(const CompositeMesh& mesh, const material::MaterialImage& material,
-                                                CompositeStiffness kind) {
+                                                CompositeStiffness kind, std::vector<ElementMatrix>* bricks_out) {
   FRAMESIM_CHECK(mesh.fine.dims == material.grid.dims && mesh.fine.spacing == material.grid.spacing &&
                      mesh.voxel_element.size() == static_cast<std::size_t>(material.grid.voxel_count()),
                  "the composite mesh was not built from this material image (different grids)");
@@ -158,9 +158,12 @@ Eigen::SparseMatrix<double> composite_stiffness(const CompositeMesh& mesh, const
     brick_stiffness[e] =
         condense(fine, mesh.coarsening, kind, fmt::format("({}, {}, {})", cell.x(), cell.y(), cell.z()));
   });
-  return assemble_elements(
+  Eigen::SparseMatrix<double> K = assemble_elements(
       coarse, [&](std::int32_t e, ElementMatrix& Ke) { Ke = brick_stiffness[static_cast<std::size_t>(e)]; },
       Triangles::BOTH);
+  if (bricks_out != nullptr)
+    *bricks_out = std::move(brick_stiffness);
+  return K;
 }
 
 } // namespace framesim::fem

@@ -2,7 +2,10 @@
 /// The composite bricks' linear elastic stiffness from the fine voxels they hold (docs/design/017-composite-fem.md).
 #include <Eigen/SparseCore>
 
+#include <vector>
+
 #include "framesim/fem/composite_mesh.hpp"
+#include "framesim/fem/hex_assembly.hpp"
 #include "framesim/material/material_image.hpp"
 
 namespace framesim::fem {
@@ -29,7 +32,8 @@ enum class CompositeStiffness {
 /// Throws InputError when a brick's interior material touches none of its faces (CONDENSED: K_ii is singular),
 /// naming the brick's cell.
 /// Precondition (checked): `material` is the image `mesh` was built from.
+/// With `bricks`, each brick's 60×60 matrix (in mesh.coarse's element order) is also stored there.
 Eigen::SparseMatrix<double> composite_stiffness(const CompositeMesh& mesh, const material::MaterialImage& material,
-                                                CompositeStiffness kind);
+                                                CompositeStiffness kind, std::vector<ElementMatrix>* bricks = nullptr);
 
 } // namespace framesim::fem

@@ -109,18 +109,8 @@ Eigen::SparseMatrix<double> assemble_elements(const HexMesh& mesh,
 
 Eigen::SparseMatrix<double> corner_prolongation(const HexMesh& mesh) {
   // The ends of each mid-edge node's edge, in the element's local numbering (hex20_node_coordinates()).
-  static constexpr std::array<std::array<int, 2>, 12> EDGES{{{0, 1},
-                                                             {1, 2},
-                                                             {2, 3},
-                                                             {3, 0},
-                                                             {4, 5},
-                                                             {5, 6},
-                                                             {6, 7},
-                                                             {7, 4},
-                                                             {0, 4},
-                                                             {1, 5},
-                                                             {2, 6},
-                                                             {3, 7}}};
+  static constexpr std::array<std::array<int, 2>, 12> EDGES{
+      {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6}, {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
   const auto nodes = static_cast<std::size_t>(mesh.node_count());
   std::vector<std::int32_t> corner(nodes, -1);
   for (const auto& e : mesh.elements)

@@ -39,7 +39,7 @@ public:
                                                        const std::string& where) const override;
   [[nodiscard]] bool has_frame_axes() const override { return false; }
   [[nodiscard]] const fem::HexMesh* hex_mesh() const override { return &m_mesh.coarse; }
-  [[nodiscard]] std::optional<Eigen::SparseMatrix<double>>
+  [[nodiscard]] std::optional<ConstantStiffness>
   constant_stiffness(const energy::ElasticEnergyOptions& options) const override;
 
 private:
@@ -135,17 +135,28 @@ std::vector<std::int32_t> CompositeModel::named_frames(const std::string& name, 
                                where, name));
 }
 
-std::optional<Eigen::SparseMatrix<double>>
+std::optional<Model::ConstantStiffness>
 CompositeModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const {
   if (options.law != constitutive::LawKind::LINEAR)
     return std::nullopt;
   const auto start = std::chrono::steady_clock::now();
   const bool condensed = m_scene->simulation.model.condensed(options.law);
-  Eigen::SparseMatrix<double> K = fem::composite_stiffness(
-      m_mesh, m_pre->material, condensed ? fem::CompositeStiffness::CONDENSED : fem::CompositeStiffness::INTEGRATED);
+  std::vector<fem::ElementMatrix> bricks;
+  ConstantStiffness out;
+  out.matrix = fem::composite_stiffness(
+      m_mesh, m_pre->material, condensed ? fem::CompositeStiffness::CONDENSED : fem::CompositeStiffness::INTEGRATED,
+      &bricks);
+  energy::QuadraticElements& el = out.elements.emplace();
+  el.nodes_per_element = fem::HEX20_NODES;
+  for (std::size_t e = 0; e < bricks.size(); ++e) {
+    el.nodes.insert(el.nodes.end(), m_mesh.coarse.elements[e].begin(), m_mesh.coarse.elements[e].end());
+    el.scale.push_back(1.0);
+    el.reference.push_back(static_cast<std::int32_t>(e));
+    el.references.emplace_back(bricks[e]);
+  }
   logger().info("composite FEM: {} brick stiffness from {} fine voxels in {:.2f} s",
                 condensed ? "condensed" : "integrated", m_pre->material.inside_count(), seconds_since(start));
-  return K;
+  return out;
 }
 
 } // namespace

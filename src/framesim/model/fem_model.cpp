@@ -1,6 +1,7 @@
 // The reference FEM as a model: mesh, Gauss points, element influences, node sets of regions.
 #include "framesim/model/model.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <optional>
@@ -50,7 +51,8 @@ public:
   [[nodiscard]] const fem::HexMesh* hex_mesh() const override { return &m_mesh; }
   /// Under the linear law: Σ_e E_e K(ν_e) of the elements' unit stiffness by the model's Gauss rule
   /// (fem::hex20_unit_stiffness), assembled over the mesh's node adjacency.
-  [[nodiscard]] std::optional<Eigen::SparseMatrix<double>>
+  /// Its elements: E_e and the unit stiffness per ν.
+  [[nodiscard]] std::optional<ConstantStiffness>
   constant_stiffness(const energy::ElasticEnergyOptions& options) const override;
   /// The trilinear field of the mesh (p-multigrid's coarse level).
   [[nodiscard]] std::optional<Eigen::SparseMatrix<double>> coarse_space() const override {
@@ -98,16 +100,35 @@ kinematics::PointInfluences FemModel::voxel_influences(std::int64_t voxel) const
   return point_influences(m_pre->material.grid.centre(voxel), "voxel centre");
 }
 
-std::optional<Eigen::SparseMatrix<double>>
+std::optional<Model::ConstantStiffness>
 FemModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const {
   if (options.law != constitutive::LawKind::LINEAR)
     return std::nullopt;
   const auto start = std::chrono::steady_clock::now();
-  Eigen::SparseMatrix<double> K =
-      fem::linear_stiffness(m_mesh, m_pre->material, m_scene->simulation.model.gauss_points, fem::Triangles::BOTH);
+  const material::MaterialImage& material = m_pre->material;
+  const int n = m_scene->simulation.model.gauss_points;
+  ConstantStiffness out;
+  out.matrix = fem::linear_stiffness(m_mesh, material, n, fem::Triangles::BOTH);
+  energy::QuadraticElements& el = out.elements.emplace();
+  el.nodes_per_element = fem::HEX20_NODES;
+  el.nodes.reserve(m_mesh.elements.size() * fem::HEX20_NODES);
+  std::vector<double> ratios;
+  for (std::size_t e = 0; e < m_mesh.elements.size(); ++e) {
+    el.nodes.insert(el.nodes.end(), m_mesh.elements[e].begin(), m_mesh.elements[e].end());
+    const auto v = static_cast<std::size_t>(m_mesh.element_voxel[e]);
+    const double nu = material.poisson_ratio[v];
+    auto it = std::find(ratios.begin(), ratios.end(), nu);
+    if (it == ratios.end()) {
+      ratios.push_back(nu);
+      el.references.emplace_back(fem::hex20_unit_stiffness(m_mesh.element_size, nu, n));
+      it = ratios.end() - 1;
+    }
+    el.reference.push_back(static_cast<std::int32_t>(it - ratios.begin()));
+    el.scale.push_back(material.youngs_modulus[v]);
+  }
   logger().info("FEM: linear stiffness of {} elements assembled, {} entries, {:.2f} s", m_mesh.elements.size(),
-                K.nonZeros(), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  return K;
+                out.matrix.nonZeros(), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return out;
 }
 
 FaceLoadPoints FemModel::face_load_points(int axis, int sign, const Eigen::AlignedBox3d& box) const {

@@ -14,6 +14,7 @@
 #include <Eigen/SparseCore>
 
 #include "framesim/energy/elastic_energy.hpp"
+#include "framesim/energy/element_quadratic_energy.hpp"
 #include "framesim/energy/mass_points.hpp"
 #include "framesim/fem/hex_mesh.hpp"
 #include "framesim/kinematics/frame_type.hpp"
@@ -95,14 +96,19 @@ public:
   [[nodiscard]] virtual const shape_functions::ShapeFunctions* voxel_shape_functions() const { return nullptr; }
   /// The hexahedral mesh of a finite-element model, or null.
   [[nodiscard]] virtual const fem::HexMesh* hex_mesh() const { return nullptr; }
-  /// The elastic term's constant Hessian K when the model precomputes it (the composite FEM under the linear law:
-  /// its bricks' stiffness from the fine voxels), the elastic energy then being ½ (q − q₀)ᵀ K (q − q₀); nothing
-  /// when the elastic energy is integrated over samples(). `options` holds the scene's /elasticity choices.
-  [[nodiscard]] virtual std::optional<Eigen::SparseMatrix<double>>
+  /// The elastic term's constant Hessian K when the model precomputes it (the FEMs under the linear law), the
+  /// elastic energy then being ½ (q − q₀)ᵀ K (q − q₀); nothing when the elastic energy is integrated over
+  /// samples(). With `elements`, K is their sum and the energy is evaluated element by element on each element's
+  /// deformation (energy::ElementQuadraticEnergy: no round-off from stiff elements that translate). `options`
+  /// holds the scene's /elasticity choices.
+  struct ConstantStiffness {
+    Eigen::SparseMatrix<double> matrix;
+    std::optional<energy::QuadraticElements> elements;
+  };
+  [[nodiscard]] virtual std::optional<ConstantStiffness>
   constant_stiffness(const energy::ElasticEnergyOptions& /*options*/) const {
     return std::nullopt;
   }
-
   /// A coarse subspace of the DOFs for the two-level solver (solve::TwoLevelPreconditioner): dof_count() rows,
   /// DOF field ≈ P y; the FEM's is the trilinear field of its mesh (fem::corner_prolongation). Nothing when the
   /// model has none (its systems are small enough to factorise).

@@ -57,10 +57,16 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
   } else {
-    if (std::optional<Eigen::SparseMatrix<double>> K = m_model->constant_stiffness(elastic)) {
-      auto term = std::make_shared<energy::QuadraticEnergy>(std::move(*K));
-      term->set_centre(m_rest);
-      m_elastic = term;
+    if (std::optional<model::Model::ConstantStiffness> K = m_model->constant_stiffness(elastic)) {
+      if (K->elements) {
+        auto term = std::make_shared<energy::ElementQuadraticEnergy>(std::move(*K->elements), std::move(K->matrix));
+        term->set_centre(m_rest);
+        m_elastic = term;
+      } else {
+        auto term = std::make_shared<energy::QuadraticEnergy>(std::move(K->matrix));
+        term->set_centre(m_rest);
+        m_elastic = term;
+      }
       m_constant_stiffness = true;
     } else {
       m_sample_elastic =
@@ -123,8 +129,8 @@ void Simulation::build_coarse_space() {
   space.prolongation.resize(rows, columns);
   space.prolongation.setFromTriplets(triplets.begin(), triplets.end());
   for (std::size_t d = 0; d < m_fixed.size();) {
-    const std::size_t end = std::min(m_fixed.size(), (d / static_cast<std::size_t>(per_frame) + 1) *
-                                                         static_cast<std::size_t>(per_frame));
+    const std::size_t end =
+        std::min(m_fixed.size(), (d / static_cast<std::size_t>(per_frame) + 1) * static_cast<std::size_t>(per_frame));
     std::int8_t free = 0;
     for (std::size_t e = d; e < end; ++e)
       free = static_cast<std::int8_t>(free + (m_fixed[e] == 0 ? 1 : 0));

@@ -107,6 +107,8 @@ public:
   /// The discretisation: DOF layout, samples, mass points, influences of material points.
   [[nodiscard]] const model::Model& model() const { return *m_model; }
   [[nodiscard]] Eigen::Index dof_count() const { return m_total->size(); }
+  /// The linear solver of the steps (its kind, factorisations and CG iterations so far).
+  [[nodiscard]] const solve::LinearSolver& linear_solver() const { return m_solver; }
   /// Number of DOFs Newton solves for (free DOFs).
   [[nodiscard]] Eigen::Index free_dof_count() const { return m_reduced->size(); }
   /// DOF mask: 1 where the DOF is fixed or prescribed.
@@ -115,7 +117,7 @@ public:
   [[nodiscard]] std::vector<std::uint8_t> fixed_frames() const;
   /// The elastic energy in the total: the samples' (sample_elastic()), with /elasticity/relaxation the relaxed
   /// stiffness's quadratic form (energy::relaxed_stiffness), or the model's constant stiffness
-  /// (model::Model::constant_stiffness, the composite FEM under the linear law) as a quadratic form.
+  /// (model::Model::constant_stiffness, the FEMs under the linear law) as a quadratic form, element by element.
   [[nodiscard]] const energy::EnergyTerm& elastic() const { return *m_elastic; }
   /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds. With
   /// the relaxed or a constant stiffness it is built on the first call (only the outputs and the statistics read it

@@ -1,6 +1,7 @@
 #include "framesim/solve/linear_solver.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <Eigen/SparseCholesky>
 
 #include "framesim/core/error.hpp"
+#include "framesim/core/log.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
 namespace framesim::solve {
@@ -32,6 +34,8 @@ std::string_view to_string(LinearSolverKind kind) {
 
 namespace {
 constexpr Eigen::Index DENSE_LIMIT = 200;
+constexpr int PROGRESS_ITERATIONS = 25; ///< a long CG solve logs its residual this often ...
+constexpr int PROGRESS_SECONDS = 5;     ///< ... once it has run this long
 
 /// 64-bit mixing of a word sequence (splitmix64's finaliser per word): equal inputs give equal fingerprints, and
 /// a change anywhere changes it but with probability 2⁻⁶⁴.
@@ -43,7 +47,8 @@ struct Fingerprint {
     w = (w ^ (w >> 27)) * 0x94d049bb133111ebULL;
     h = w ^ (w >> 31);
   }
-  template <class T> void add_all(const T* p, Eigen::Index n) {
+  template <class T>
+  void add_all(const T* p, Eigen::Index n) {
     for (Eigen::Index i = 0; i < n; ++i) {
       std::uint64_t w = 0;
       std::memcpy(&w, p + i, sizeof(T));
@@ -225,7 +230,12 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
   symmetric_times(A, x, r);
   r = b - r;
   double rz = 0.0;
+  const auto start = std::chrono::steady_clock::now();
   for (int it = 0; it <= max_iterations; ++it) {
+    if (it > 0 && it % PROGRESS_ITERATIONS == 0 &&
+        std::chrono::steady_clock::now() - start > std::chrono::seconds(PROGRESS_SECONDS))
+      logger().info("{} CG: iteration {}, relative residual {:.2e} (goal {:.0e})", to_string(used), it,
+                    r.norm() / b.norm(), tolerance);
     if (!(r.norm() > goal)) { // also ends on NaN, which the caller's allFinite() then reports
       ++lagged_solves;
       lagged_iterations += it;

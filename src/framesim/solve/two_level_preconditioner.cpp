@@ -29,10 +29,9 @@ TwoLevelPreconditioner& TwoLevelPreconditioner::operator=(TwoLevelPreconditioner
 
 bool TwoLevelPreconditioner::compute(const Eigen::SparseMatrix<double>& A, const CoarseSpace& space) {
   const Eigen::Index n = A.rows();
-  FRAMESIM_CHECK(A.cols() == n && A.isCompressed(), "a compressed square matrix is needed ({}x{})", A.rows(),
-                 A.cols());
-  FRAMESIM_CHECK(space.prolongation.rows() == n, "a coarse space of {} rows for {} unknowns",
-                 space.prolongation.rows(), n);
+  FRAMESIM_CHECK(A.cols() == n && A.isCompressed(), "a compressed square matrix is needed ({}x{})", A.rows(), A.cols());
+  FRAMESIM_CHECK(space.prolongation.rows() == n, "a coarse space of {} rows for {} unknowns", space.prolongation.rows(),
+                 n);
   // Smoother blocks and their inverses.
   m_block_start.assign(1, 0);
   if (space.blocks.empty()) {

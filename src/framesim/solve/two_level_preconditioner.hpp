@@ -50,9 +50,9 @@ private:
 
   Eigen::SparseMatrix<double> m_P;
   Eigen::SparseMatrix<double, Eigen::RowMajor> m_Pt; ///< Pᵀ, for a product parallel over coarse rows
-  struct Coarse; ///< the factorisation of A_c (CHOLMOD, kept out of this header)
+  struct Coarse;                                     ///< the factorisation of A_c (CHOLMOD, kept out of this header)
   std::unique_ptr<Coarse> m_coarse;
-  std::vector<Eigen::Index> m_block_start;     ///< #blocks + 1
+  std::vector<Eigen::Index> m_block_start;      ///< #blocks + 1
   std::vector<Eigen::Matrix3d> m_block_inverse; ///< the top-left size × size part is D_b⁻¹
   double m_omega = 1.0;
   mutable Eigen::VectorXd m_t, m_Az, m_rc, m_yc;
