@@ -13,6 +13,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/output/result_writer.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
@@ -23,10 +24,6 @@
 namespace framesim::cli {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 nlohmann::json step_json(const simulation::StepReport& r, double output_seconds) {
   return {{"step", r.step},

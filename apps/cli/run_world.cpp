@@ -13,6 +13,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/output/result_writer.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"
@@ -159,7 +160,7 @@ int run_world(const RunArguments& arguments) {
   stats["totals"] = {{"steps", world.step_index()},
                      {"newton_iterations", newton_iterations},
                      {"solve_seconds", solve_seconds},
-                     {"wall_seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()},
+                     {"wall_seconds", seconds_since(start)},
                      {"min_body_distance", number(min_body_distance)},
                      {"min_obstacle_distance", number(min_obstacle_distance)}};
   stats["final_contact"] = body_contact_json(world);

@@ -15,6 +15,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"
@@ -27,10 +28,6 @@
 namespace framesim::cli {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// Splits text[begin, end) at `separator` outside JSON objects, arrays and strings (JSON values hold commas and
 /// colons). Pieces may be empty; InputError (naming `option` and `text`) for unbalanced quotes or brackets.

@@ -11,6 +11,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/io/data_array.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/slice_image.hpp"
@@ -234,7 +235,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
     io::write_png(io::render_slice(grid, cell_distance, material.inside, o).image, out("slice_distance.png"));
     files.push_back("slice_distance.png");
   }
-  const double write_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+  const double write_seconds = seconds_since(write_start);
 
   // Machine-readable statistics.
   nlohmann::json j;
@@ -272,7 +273,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
   for (const auto& t : pre.timings)
     timings[t.stage] = t.seconds;
   timings["write outputs"] = write_seconds;
-  timings["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timings["total"] = seconds_since(start);
   j["time_s"] = timings;
   files.push_back("stats.json");
   j["files"] = files;

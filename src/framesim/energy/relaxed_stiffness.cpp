@@ -14,6 +14,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/relaxed_field_data.hpp"
 #include "framesim/solve/blas_threads.hpp"
 
@@ -100,8 +101,7 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
                                    FineModel model, const RelaxationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const auto phase = [&](const char* what) {
-    logger().debug("relaxed stiffness: {} after {:.3f} s", what,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    logger().debug("relaxed stiffness: {} after {:.3f} s", what, seconds_since(start));
   };
   const int dofs = kinematics::dof_count(type);
   const auto coarse = static_cast<Eigen::Index>(frame_rest_positions.size()) * dofs;

@@ -7,16 +7,13 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/fem/composite_mesh.hpp"
 #include "framesim/fem/composite_stiffness.hpp"
 #include "framesim/model/model.hpp"
 
 namespace framesim::model {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// The bricks of fem::build_composite_mesh (/model/coarsening, /model/coarse_offset): their nodes are the DOF
 /// carriers (kinematics::FrameType::NODE), the n³ Gauss points of every inside fine voxel (n = /model/gauss_points)

@@ -10,6 +10,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/gauss_rule.hpp"
 #include "framesim/fem/hex_assembly.hpp"
@@ -79,7 +80,7 @@ FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : M
   defer_samples(m_mesh.elements.size() * static_cast<std::size_t>(n * n * n), quadrature::SampleMode::VOXEL,
                 [this, n] { return fem::gauss_samples(m_mesh, m_pre->material, n); });
   defer_mass_points([this, n] { return fem::fem_mass_points(m_mesh, m_pre->material, n); });
-  m_timings.push_back({"mesh", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  m_timings.push_back({"mesh", seconds_since(start)});
   logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh.elements.size(),
                 spec.model.subdivision * spec.model.subdivision * spec.model.subdivision, m_mesh.nodes.size(),
                 sample_count());
@@ -127,7 +128,7 @@ FemModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const 
     el.scale.push_back(material.youngs_modulus[v]);
   }
   logger().info("FEM: linear stiffness of {} elements assembled, {} entries, {:.2f} s", m_mesh.elements.size(),
-                out.matrix.nonZeros(), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+                out.matrix.nonZeros(), seconds_since(start));
   return out;
 }
 

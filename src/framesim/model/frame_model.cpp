@@ -11,6 +11,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/geometry/boundary_surface.hpp"
 #include "framesim/quadrature/build_samples.hpp"
 #include "framesim/quadrature/cubature.hpp"
@@ -76,7 +77,7 @@ FrameModel::FrameModel(const scenefile::Scene& scene, const Precomputation& pre)
     throw;
   }
   concurrent.wait(); // rethrows what build_samples threw
-  m_timings.push_back({"samples", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  m_timings.push_back({"samples", seconds_since(start)});
   logger().info("{} samples ({} mode, {} regions, {} splits) for {} frames", m_samples.size(),
                 quadrature::to_string(m_samples.mode), m_samples.region_count, m_samples.splits,
                 m_rest_positions.size());

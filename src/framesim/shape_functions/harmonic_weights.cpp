@@ -14,6 +14,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/shape_functions/normalization.hpp"
 #include "framesim/shape_functions/top_k.hpp"
 #include "framesim/shape_functions/voronoi_weights.hpp"
@@ -215,7 +216,7 @@ HarmonicSystem::HarmonicSystem(const material::MaterialImage& material, std::spa
   FRAMESIM_CHECK(m_llt->info() == Eigen::Success,
                  "harmonic weights: CHOLMOD failed on the conductance matrix of {} unknowns (status {})", size,
                  m_llt->cholmod().status);
-  m_factor_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m_factor_seconds = seconds_since(start);
   logger().debug("harmonic weights: {} unknowns factorised in {:.3f} s", size, m_factor_seconds);
 }
 

@@ -9,6 +9,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
@@ -20,10 +21,6 @@
 namespace framesim::simulation {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// Penalty stiffness per unit mass (1/s²) when the scene gives none: the springs of a voxel are PENALTY_RATIO
 /// times as stiff as the voxel's own axial stiffness E·h (k ρ h³ = ratio · E h), so the held points drift by

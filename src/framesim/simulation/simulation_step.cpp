@@ -5,6 +5,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/simulation/contact_step.hpp"
 #include "framesim/simulation/simulation.hpp"
 
@@ -146,7 +147,7 @@ StepReport Simulation::step() {
   Eigen::VectorXd& q_new = m_work.q_new;
   m_reduced->to_full(q_reduced, q_new);
   end_step(q_new, report);
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = seconds_since(start);
   return report;
 }
 

@@ -11,6 +11,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/stacked_term.hpp"
 #include "framesim/simulation/contact_model.hpp"
 #include "framesim/simulation/contact_step.hpp"
@@ -237,7 +238,7 @@ WorldStepReport World::step() {
     report.min_body_distance = m_body_contact->min_distance(q_now, m_body_contact->parameters().dhat);
     report.body_contact_energy = m_body_contact->value(q_now);
   }
-  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = seconds_since(start);
   return report;
 }
 
