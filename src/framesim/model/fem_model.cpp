@@ -109,7 +109,6 @@ FemModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const 
   const material::MaterialImage& material = m_pre->material;
   const int n = m_scene->simulation.model.gauss_points;
   ConstantStiffness out;
-  out.matrix = fem::linear_stiffness(m_mesh, material, n, fem::Triangles::BOTH);
   energy::QuadraticElements& el = out.elements.emplace();
   el.nodes_per_element = fem::HEX20_NODES;
   el.nodes.reserve(m_mesh.elements.size() * fem::HEX20_NODES);
@@ -127,6 +126,14 @@ FemModel::constant_stiffness(const energy::ElasticEnergyOptions& options) const 
     el.reference.push_back(static_cast<std::int32_t>(it - ratios.begin()));
     el.scale.push_back(material.youngs_modulus[v]);
   }
+  // The assembled sum of the same element matrices (fem::linear_stiffness's, without computing them again).
+  out.matrix = fem::assemble_elements(
+      m_mesh,
+      [&](std::int32_t e, fem::ElementMatrix& Ke) {
+        const auto u = static_cast<std::size_t>(e);
+        Ke = el.scale[u] * el.references[static_cast<std::size_t>(el.reference[u])];
+      },
+      fem::Triangles::BOTH);
   logger().info("FEM: linear stiffness of {} elements assembled, {} entries, {:.2f} s", m_mesh.elements.size(),
                 out.matrix.nonZeros(), seconds_since(start));
   return out;
