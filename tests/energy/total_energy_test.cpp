@@ -6,6 +6,7 @@
 #include "energy/energy_test_scenes.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
+#include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/total_energy.hpp"
 #include "framesim/solve/newton.hpp"
@@ -56,6 +57,30 @@ TEST(EnergyTotal, WeightedSumAndDerivatives) {
   EXPECT_LT(testing::relative_error(Eigen::MatrixXd(total.hessian(q)), H_expected), 1e-14);
   EXPECT_EQ(total.hessian(q).nonZeros(),
             total.hessian(kinematics::rest_dofs(FrameType::AFFINE, p.scene.frames)).nonZeros());
+}
+
+TEST(EnergyTotal, QuadraticWhenEveryWeightedTermIs) {
+  // The sum is quadratic exactly when its terms with a non-zero weight are: Newton's one-step rule relies on it.
+  const Problem p = problem();
+  const Eigen::Index n = p.elastic->dof_count();
+  Eigen::SparseMatrix<double> K(n, n);
+  K.setIdentity();
+  auto quadratic = std::make_shared<energy::QuadraticEnergy>(K);
+  energy::TotalEnergy total(n);
+  EXPECT_TRUE(total.quadratic()); // no terms: zero
+  total.add(quadratic, 1.0);
+  total.add(p.load, 1.0);
+  EXPECT_TRUE(total.quadratic());
+  const std::size_t corotational = total.add(p.elastic, 1.0);
+  EXPECT_FALSE(total.quadratic());
+  total.set_weight(corotational, 0.0);
+  EXPECT_TRUE(total.quadratic());
+  std::vector<std::uint8_t> fixed(static_cast<std::size_t>(n), 0);
+  fixed[0] = 1;
+  const energy::ReducedObjective reduced(total, fixed, Eigen::VectorXd::Zero(n));
+  EXPECT_TRUE(reduced.quadratic());
+  total.set_weight(corotational, 1.0);
+  EXPECT_FALSE(reduced.quadratic());
 }
 
 TEST(EnergyReduced, FixedFramesAreEliminated) {

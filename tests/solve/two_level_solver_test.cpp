@@ -3,6 +3,8 @@
 // one set-up for a repeated matrix, failures reported, and the scene's "two_level_cg" choice.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include "framesim/pipeline/precompute.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/solve/linear_solver.hpp"
+#include "framesim/solve/newton.hpp"
 #include "support/random_material.hpp"
 
 namespace framesim {
@@ -79,6 +82,74 @@ TEST(TwoLevelSolver, GivesTheDirectSolversAnswerOnRandomMaterial) {
   EXPECT_LT((x - x_direct).norm(), 1e-8 * x_direct.norm());
   EXPECT_LT((beam.K * x - b).norm(), solve::LinearSolver::TWO_LEVEL_TOLERANCE * b.norm() * 10.0);
   EXPECT_EQ(cg.lagged_solves(), 1);
+  EXPECT_TRUE(cg.last_solve_iterative());
+  EXPECT_FALSE(direct.last_solve_iterative());
+}
+
+/// ½ xᵀKx − bᵀx whose gradient carries deterministic noise of `noise` · |b| that changes with x, as the round-off
+/// of force sums over stiff material does; quadratic or not as told.
+class NoisyQuadratic : public solve::Objective {
+public:
+  NoisyQuadratic(const Eigen::SparseMatrix<double>& K, Eigen::VectorXd b, double noise, bool quadratic)
+      : m_K(K), m_b(std::move(b)), m_noise(noise * m_b.norm() / std::sqrt(static_cast<double>(m_b.size()))),
+        m_quadratic(quadratic) {}
+  Eigen::Index size() const override { return m_b.size(); }
+  double value(const Eigen::VectorXd& x) const override { return 0.5 * x.dot(m_K * x) - m_b.dot(x); }
+  Eigen::VectorXd gradient(const Eigen::VectorXd& x) const override {
+    Eigen::VectorXd g = m_K * x - m_b;
+    for (Eigen::Index i = 0; i < g.size(); ++i) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &x[i], sizeof bits);
+      bits = (bits ^ (bits >> 29) ^ static_cast<std::uint64_t>(i + 1)) * 0x9E3779B97F4A7C15ULL;
+      g[i] += m_noise * (2.0 * static_cast<double>(bits >> 11) / static_cast<double>(1ULL << 53) - 1.0);
+    }
+    return g;
+  }
+  Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*x*/) const override { return m_K; }
+  bool quadratic() const override { return m_quadratic; }
+
+private:
+  Eigen::SparseMatrix<double> m_K;
+  Eigen::VectorXd m_b;
+  double m_noise;
+  bool m_quadratic;
+};
+
+TEST(TwoLevelSolver, NewtonSolvesAQuadraticObjectiveWithOneIterativeSolve) {
+  // Gradient noise of 1e-6 |b|: above Newton's goal (1e-8 |b|), far below √tol |b|. On a quadratic objective the
+  // full CG step is the solution and the next iteration would only chase the noise.
+  const Clamped beam = clamped_beam({10, 3, 3}, 11);
+  const Eigen::VectorXd b = load(beam.K.rows());
+  solve::LinearSolver direct(solve::LinearSolverKind::SUPERNODAL_LLT);
+  ASSERT_TRUE(direct.factorize(beam.K));
+  Eigen::VectorXd exact;
+  ASSERT_TRUE(direct.solve(b, exact));
+  for (const bool quadratic : {true, false}) {
+    const NoisyQuadratic objective(beam.K, b, 1e-6, quadratic);
+    solve::LinearSolver cg(solve::LinearSolverKind::TWO_LEVEL_CG);
+    cg.set_coarse_space(beam.space);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+    const solve::SolveReport report = solve::newton(objective, x, {}, &cg);
+    ASSERT_TRUE(report.converged()) << report.summary();
+    EXPECT_GT(report.gradient_norm, 1e-8 * b.norm()) << report.summary(); // the noise floor, not the goal
+    EXPECT_LT((x - exact).norm(), 1e-6 * exact.norm()) << "quadratic " << quadratic;
+    if (quadratic) {
+      EXPECT_EQ(report.iterations, 1) << report.summary();
+      EXPECT_EQ(report.status, solve::SolveStatus::CONVERGED_STEP) << report.summary();
+      EXPECT_EQ(cg.lagged_solves(), 1);
+    } else {
+      EXPECT_GT(report.iterations, 1) << report.summary(); // not known to be quadratic: it iterates on
+    }
+  }
+  // A direct solve's next iteration is a cheap refinement: it is still taken on a quadratic objective.
+  const NoisyQuadratic objective(beam.K, b, 1e-6, true);
+  solve::LinearSolver cholmod(solve::LinearSolverKind::SUPERNODAL_LLT);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+  solve::NewtonOptions options;
+  options.lagged_factorization = false;
+  const solve::SolveReport report = solve::newton(objective, x, options, &cholmod);
+  EXPECT_TRUE(report.converged()) << report.summary();
+  EXPECT_GT(report.iterations, 1) << report.summary();
 }
 
 TEST(TwoLevelSolver, IterationsDoNotGrowWithTheMesh) {

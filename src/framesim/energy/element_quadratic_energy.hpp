@@ -38,6 +38,7 @@ public:
   ElementQuadraticEnergy(QuadraticElements elements, Eigen::SparseMatrix<double> hessian);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_hessian.rows(); }
+  [[nodiscard]] bool quadratic() const override { return true; }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
   void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const override;

@@ -45,6 +45,8 @@ public:
   [[nodiscard]] virtual double max_step(const Eigen::VectorXd& /*q*/, const Eigen::VectorXd& /*dq*/) const {
     return 1.0;
   }
+  /// Whether E is a quadratic (or linear) function of q: its Hessian does not depend on q. Default false.
+  [[nodiscard]] virtual bool quadratic() const { return false; }
 
   EnergyTerm() = default;
   EnergyTerm(const EnergyTerm&) = default;

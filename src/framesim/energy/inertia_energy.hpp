@@ -24,6 +24,7 @@ public:
   }
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_mass.rows(); }
+  [[nodiscard]] bool quadratic() const override { return true; }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override {
     m_work = q - m_x_tilde;
     m_product.noalias() = m_mass * m_work;

@@ -18,6 +18,7 @@ public:
   explicit LinearEnergy(Eigen::VectorXd generalised_force) : m_force(std::move(generalised_force)) {}
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_force.size(); }
+  [[nodiscard]] bool quadratic() const override { return true; }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override { return -m_force.dot(q); }
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& /*q*/) const override { return -m_force; }
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {

@@ -23,6 +23,7 @@ public:
     m_matrix.makeCompressed();
   }
   [[nodiscard]] Eigen::Index dof_count() const override { return m_matrix.rows(); }
+  [[nodiscard]] bool quadratic() const override { return true; }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override {
     m_work = q - m_centre;
     m_product.noalias() = m_matrix * m_work;

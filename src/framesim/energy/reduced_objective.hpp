@@ -42,6 +42,7 @@ public:
   void hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const override;
   /// The full objective's bound along the full step (zero at the fixed DOFs).
   [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
+  [[nodiscard]] bool quadratic() const override { return m_full->quadratic(); }
 
   /// The full DOFs for reduced `q`, full.size() entries.
   [[nodiscard]] Eigen::VectorXd to_full(const Eigen::VectorXd& q) const;

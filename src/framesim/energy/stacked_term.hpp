@@ -29,6 +29,7 @@ public:
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
   [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
+  [[nodiscard]] bool quadratic() const override { return m_inner->quadratic(); }
 
   [[nodiscard]] Eigen::Index offset() const { return m_offset; }
   [[nodiscard]] Eigen::Index size() const { return m_inner->size(); }

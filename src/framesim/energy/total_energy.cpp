@@ -43,6 +43,11 @@ double TotalEnergy::max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq
   return alpha;
 }
 
+bool TotalEnergy::quadratic() const {
+  return std::all_of(m_terms.begin(), m_terms.end(),
+                     [](const Weighted& t) { return t.weight == 0.0 || t.term->quadratic(); });
+}
+
 void TotalEnergy::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
   g.setZero(m_dof_count);
   for (const Weighted& t : m_terms)

@@ -47,6 +47,8 @@ public:
   void hessian_into(const Eigen::VectorXd& q, solve::Tangent tangent, Eigen::SparseMatrix<double>& H) const override;
   /// The smallest max_step() of the terms with non-zero weight.
   [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
+  /// Every term with a non-zero weight quadratic.
+  [[nodiscard]] bool quadratic() const override;
 
 private:
   struct Weighted {

@@ -109,6 +109,7 @@ struct LinearSolver::Impl {
   int lagged_iterations = 0;
   Eigen::VectorXd r, z, p, Ap;     ///< CG workspaces
   bool negative_curvature = false; ///< the last CG met pᵀAp <= 0
+  bool last_iterative = false;     ///< the last solve() was CG meeting its tolerance
 
   /// Numeric (and, for a new pattern, symbolic) factorisation of A, whose fingerprints are `print`.
   bool factor_now(const Eigen::SparseMatrix<double>& A, const MatrixPrint& print);
@@ -266,17 +267,21 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
 
 bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   Impl& s = *m_impl;
+  s.last_iterative = false;
   if (!s.factorized)
     return false;
   if (s.used == LinearSolverKind::TWO_LEVEL_CG) {
     if (s.pending == nullptr)
       return false;
-    return s.conjugate_gradients(b, x, TWO_LEVEL_TOLERANCE, TWO_LEVEL_MAX_ITERATIONS) && x.allFinite();
+    s.last_iterative = s.conjugate_gradients(b, x, TWO_LEVEL_TOLERANCE, TWO_LEVEL_MAX_ITERATIONS) && x.allFinite();
+    return s.last_iterative;
   }
   if (s.pending != nullptr) {
     const Eigen::SparseMatrix<double>& A = *s.pending;
-    if (s.conjugate_gradients(b, x, LAGGED_TOLERANCE, LAGGED_MAX_ITERATIONS))
-      return x.allFinite();
+    if (s.conjugate_gradients(b, x, LAGGED_TOLERANCE, LAGGED_MAX_ITERATIONS)) {
+      s.last_iterative = x.allFinite();
+      return s.last_iterative;
+    }
     if (s.negative_curvature)
       return false; // a proof that A is not positive definite: no factorisation needed to say so
     // CG did not make it: factorise A itself, which also tells whether it is positive definite.
@@ -299,6 +304,9 @@ void LinearSolver::set_lagged_factorization(bool on) {
   m_impl->lagged = on;
   if (!on)
     m_impl->pending = nullptr;
+}
+bool LinearSolver::last_solve_iterative() const {
+  return m_impl->last_iterative;
 }
 int LinearSolver::lagged_solves() const {
   return m_impl->lagged_solves;

@@ -69,6 +69,9 @@ public:
   /// Solves done by preconditioned CG (lagged or two-level), and their CG iterations in all.
   [[nodiscard]] int lagged_solves() const;
   [[nodiscard]] int lagged_iterations() const;
+  /// Whether the last successful solve() was answered by preconditioned CG (lagged or two-level) meeting its
+  /// relative residual, rather than by a factorisation of A.
+  [[nodiscard]] bool last_solve_iterative() const;
   /// The solver actually used (AUTO resolved at the first factorize()).
   [[nodiscard]] LinearSolverKind kind() const;
   /// Number of symbolic analyses done so far (1 for a fixed pattern).

@@ -160,6 +160,8 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
       report.status = SolveStatus::LINEAR_SOLVE_FAILED;
       return report;
     }
+    // The step of the objective's own Hessian by conjugate gradients that met their relative residual.
+    const bool iterative_step = shift == 0.0 && linear.last_solve_iterative();
     if (shift > 0.0)
       ++report.regularisations;
 
@@ -234,6 +236,15 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     }
     if (report.gradient_norm <= gradient_goal) {
       report.status = SolveStatus::CONVERGED_GRADIENT;
+      return report;
+    }
+    // One exact Newton step solves a quadratic objective. After a full step solved by CG to its relative residual,
+    // the gradient left is that residual plus the round-off of evaluating the forces (stiff inclusions floor it
+    // above the tolerance); a further iteration would be a whole iterative solve spent on round-off (a linear FEM
+    // of 500,000 unknowns took three where one gave the solution to 1e-8 of |q|). Taken once the gradient is down
+    // to noise_goal, so that a Hessian that is not the objective's still iterates.
+    if (iterative_step && alpha == 1.0 && objective.quadratic() && report.gradient_norm <= noise_goal) {
+      report.status = SolveStatus::CONVERGED_STEP;
       return report;
     }
     if (stalled >= STALLED_ITERATIONS) {

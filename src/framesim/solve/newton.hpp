@@ -17,7 +17,8 @@ struct NewtonOptions {
   int max_iterations = 50;
   double gradient_tolerance = 1e-8; ///< converged when |∇E| <= tol · max(1, |∇E(q₀)|) ...
   double step_tolerance = 1e-12;    ///< ... or when the Newton step |Δq| <= tol · max(1, |q|), or at round-off:
-                                    ///< |∇E| <= √tol · |∇E(q₀)| and the energy cannot be lowered further
+                                    ///< |∇E| <= √tol · |∇E(q₀)| and the energy cannot be lowered further,
+                                    ///< or after a full step solved by CG on a quadratic objective
   double armijo = 1e-4;             ///< sufficient decrease: E(q + αΔq) <= E(q) + armijo·α·∇E·Δq
   double backtrack = 0.5;           ///< α ← backtrack·α
   int max_line_search_steps = 40;

@@ -56,6 +56,8 @@ public:
   [[nodiscard]] virtual double max_step(const Eigen::VectorXd& /*q*/, const Eigen::VectorXd& /*dq*/) const {
     return 1.0;
   }
+  /// Whether E is a quadratic (or linear) function of q, so that one exact Newton step solves it. Default false.
+  [[nodiscard]] virtual bool quadratic() const { return false; }
 
   Objective() = default;
   Objective(const Objective&) = default;
