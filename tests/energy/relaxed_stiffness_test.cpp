@@ -341,9 +341,12 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
                                   kinematics::MapOrder::POINT);
   const Eigen::Vector3d u = map.points(sim.q())[0] - tip;
   EXPECT_NEAR(u.x(), exact, 1e-5 * exact) << GetParam() << " extra frames";
-  // No lateral motion but round-off: the grips are 1e8 times stiffer than the soft segment, which with (L/h)² =
-  // 3600 puts the fine factor's condition near 4e11, so 1e-16 of it is about 4e-5 of the solution.
-  EXPECT_LT(std::abs(u.y()) + std::abs(u.z()), 1e-3 * exact);
+  // No lateral motion but round-off. The grips (1e6 times the soft segment) are rigid elements whose energy is
+  // written in their frame's linear coefficients, so their 4e9 N/m of stretch stiffness does not leak into the
+  // translations. What is left is ε·|K_e| of the segments' 248 elements (up to 1e5 N/m each) against the bar's
+  // lateral stiffness (3EI/L³ ≈ 0.02 N/m): at most 248 · 2e-16 · 1e5 / 0.02 ≈ 2.5e-7 of the axial motion. Through
+  // K_e the grips gave 1.2e-5.
+  EXPECT_LT(std::abs(u.y()) + std::abs(u.z()), 1e-6 * exact);
   // The model's displacement field is the fine one, which is exact everywhere: u(x) = σ ∫ dx / E, with the grips
   // rigid.
   ASSERT_TRUE(sim.has_fine_field());
@@ -364,7 +367,7 @@ TEST_P(RelaxedBar, IsExactWhateverFramesAreAdded) {
     worst = std::max(worst, std::abs(field[p].x() - exact_at(centres[p].x())));
     lateral = std::max(lateral, field[p].tail<2>().norm());
   }
-  EXPECT_LT(lateral, 1e-3 * exact) << "round-off, as at the tip";
+  EXPECT_LT(lateral, 1e-6 * exact) << "round-off, as at the tip";
   // 20 quadratic frames (600 DOFs) on this 2 × 2-voxel section are nearly dependent at the voxel resolution: the
   // constraints' compliance S' is then ill-conditioned and its round-off reaches the field. The bound is the
   // suite's target for the bar (0.5% L2), with a margin of 5.

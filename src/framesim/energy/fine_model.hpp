@@ -25,14 +25,28 @@ struct NodeWeight {
   double weight = 0.0;
 };
 
+/// An element whose nodes one region frame holds, left out of FineModel::K. Its nodes follow that frame's motion,
+/// affine on the region (its quadratic coefficients are held at rest), so its energy is exactly ½ V ε:C:ε with ε
+/// the symmetric part of the change of the frame's linear coefficients, which the relaxed stiffness adds in those
+/// terms. Through K_e the rigid part of that motion would not cost exactly nothing: K_e times a translation is
+/// ε_mach·|K_e|, which grips 10⁶ times stiffer than their neighbours turned into lateral motion of 10⁻⁵ of the
+/// displacement on a pulled bar.
+struct RigidElement {
+  std::int32_t frame = -1; ///< the region frame
+  double volume = 0.0;     ///< m³
+  double E = 0.0;          ///< Young's modulus, Pa (with any stiffening of the region)
+  double nu = 0.0;         ///< Poisson ratio
+};
+
 /// A fine model of N nodes with 3 displacement DOFs each (DOF 3·node + component).
 struct FineModel {
-  std::string element;                 ///< its elements, for messages: "hex8" or "hex20"
-  std::vector<Eigen::Vector3d> nodes;  ///< N rest positions, metres
-  Eigen::SparseMatrix<double> K;       ///< 3N × 3N linear elastic stiffness, lower triangle, N/m
-  Eigen::VectorXd D;                   ///< 3N lumped nodal volumes, m³, all > 0: the projection's inner product
-  Eigen::SparseMatrix<double> Phi;     ///< 3N × dof_count: the frames' displacement basis at the nodes
-  std::vector<std::int32_t> region_of; ///< N: the frame whose rigid region holds the node, or -1
+  std::string element;                      ///< its elements, for messages: "hex8" or "hex20"
+  std::vector<Eigen::Vector3d> nodes;       ///< N rest positions, metres
+  Eigen::SparseMatrix<double> K;            ///< 3N × 3N linear elastic stiffness, lower triangle, N/m
+  Eigen::VectorXd D;                        ///< 3N lumped nodal volumes, m³, all > 0: the projection's inner product
+  Eigen::SparseMatrix<double> Phi;          ///< 3N × dof_count: the frames' displacement basis at the nodes
+  std::vector<std::int32_t> region_of;      ///< N: the frame whose rigid region holds the node, or -1
+  std::vector<RigidElement> rigid_elements; ///< the elements held by one region frame, not in K
   /// Fills `out` with the nodes and weights that carry the material point at rest position `p` (Σ weights = 1;
   /// a point up to about a voxel outside the object takes the nearest inside element's, clamped to it), or
   /// returns false when no inside element is within reach.

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
+#include "framesim/constitutive/lame_parameters.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/core/stopwatch.hpp"
@@ -77,6 +78,30 @@ std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3d>& nodes) 
       pins.push_back(dof(b, i));
   pins.push_back(dof(c, m));
   return pins;
+}
+
+/// M += the Hessian of Σ_e ½ V_e ε:C_e:ε over the rigid elements, ε = sym(G) and G(r, c) the change of the region
+/// frame's coefficient Q(r, c), c < 3, DOF frame·dofs + 3 + r·M + c: V (λ δ_rc δ_st + μ (δ_rs δ_ct + δ_rt δ_cs)).
+/// Translations and rotations (skew G) cost exactly nothing.
+void add_rigid_elements(kinematics::FrameType type, const std::vector<RigidElement>& elements, Eigen::MatrixXd& M) {
+  const int dofs = kinematics::dof_count(type);
+  const int monomials = kinematics::monomial_count(type);
+  FRAMESIM_CHECK(elements.empty() || monomials >= 3, "rigid elements of a frame type without linear coefficients");
+  for (const RigidElement& e : elements) {
+    FRAMESIM_CHECK(e.frame >= 0 && (e.frame + 1) * static_cast<Eigen::Index>(dofs) <= M.rows(),
+                   "a rigid element of frame {} among {} DOFs", e.frame, M.rows());
+    const constitutive::LameParameters lame = constitutive::lame_parameters(e.E, e.nu);
+    const auto dof = [&](int r, int c) { return static_cast<Eigen::Index>(e.frame) * dofs + 3 + r * monomials + c; };
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        for (int s = 0; s < 3; ++s)
+          for (int t = 0; t < 3; ++t) {
+            const double h = lame.lambda * (r == c && s == t ? 1.0 : 0.0) +
+                             lame.mu * ((r == s && c == t ? 1.0 : 0.0) + (r == t && c == s ? 1.0 : 0.0));
+            if (h != 0.0)
+              M(dof(r, c), dof(s, t)) += e.volume * h;
+          }
+  }
 }
 
 } // namespace
@@ -150,6 +175,7 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   const Eigen::SparseMatrix<double> Kfull = K.selfadjointView<Eigen::Lower>();
   const Eigen::SparseMatrix<double> KPhi = Kfull * Phi;
   Eigen::MatrixXd PhiKPhi = Eigen::MatrixXd(Eigen::SparseMatrix<double>(Phi.transpose() * KPhi));
+  add_rigid_elements(type, model.rigid_elements, PhiKPhi);
   Eigen::SparseMatrix<double> Kff(free, free);
   {
     std::vector<Eigen::Triplet<double>> entries;

@@ -140,7 +140,15 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
   FRAMESIM_CHECK(!f.nodes.empty(), "relaxed stiffness: the object has no inside voxel");
   const auto fine = static_cast<Eigen::Index>(3 * f.nodes.size());
 
-  // Stiffness (lower triangle) and lumped nodal volumes.
+  // The frames' basis at the nodes, and the region frames that hold nodes.
+  std::vector<kinematics::PointInfluences> points(f.nodes.size());
+  f.region_of.assign(f.nodes.size(), -1);
+  for (std::size_t p = 0; p < f.nodes.size(); ++p)
+    points[p] = node_influences(material, shape_functions, f.nodes[p], f.region_of[p]);
+  f.Phi = frame_basis(type, frame_rest_positions, points);
+
+  // Stiffness (lower triangle) and lumped nodal volumes; a voxel whose corners one region frame holds is a
+  // RigidElement instead.
   std::map<double, Matrix24d> unit_elements;
   for (std::int64_t v = 0; v < voxels && unit_elements.size() <= MAX_CACHED_RATIOS; ++v)
     if (material.inside[static_cast<std::size_t>(v)] != 0) {
@@ -160,14 +168,22 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
     const double E = material.youngs_modulus[i];
     const double stiffening =
         shape_functions.rigid_owner_of(v) >= 0 ? std::max(E, rigid_stiffening * std::min(E, stiffest)) / E : 1.0;
-    const Matrix24d Ke = cached ? Matrix24d(stiffening * E * unit_elements.at(material.poisson_ratio[i]))
-                                : Matrix24d(stiffening * voxel_stiffness(grid.spacing, E, material.poisson_ratio[i]));
     std::array<Eigen::Index, 8> corner;
     for (int n = 0; n < 8; ++n)
       corner[static_cast<std::size_t>(n)] =
           (*node_of)[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
-    for (int a = 0; a < 8; ++a) {
+    for (int a = 0; a < 8; ++a)
       f.D.segment<3>(3 * corner[static_cast<std::size_t>(a)]).array() += voxel_volume / 8.0;
+    const std::int32_t holder = f.region_of[static_cast<std::size_t>(corner[0])];
+    if (holder >= 0 && std::all_of(corner.begin(), corner.end(), [&](Eigen::Index n) {
+          return f.region_of[static_cast<std::size_t>(n)] == holder;
+        })) {
+      f.rigid_elements.push_back({holder, voxel_volume, stiffening * E, material.poisson_ratio[i]});
+      continue;
+    }
+    const Matrix24d Ke = cached ? Matrix24d(stiffening * E * unit_elements.at(material.poisson_ratio[i]))
+                                : Matrix24d(stiffening * voxel_stiffness(grid.spacing, E, material.poisson_ratio[i]));
+    for (int a = 0; a < 8; ++a) {
       for (int b = 0; b < 8; ++b)
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 3; ++c) {
@@ -179,12 +195,6 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
     }
   }
   f.K.makeCompressed();
-
-  std::vector<kinematics::PointInfluences> points(f.nodes.size());
-  f.region_of.assign(f.nodes.size(), -1);
-  for (std::size_t p = 0; p < f.nodes.size(); ++p)
-    points[p] = node_influences(material, shape_functions, f.nodes[p], f.region_of[p]);
-  f.Phi = frame_basis(type, frame_rest_positions, points);
 
   // A point's voxel: the inside voxel it lies in, else (a point on a face, edge or corner of the object, or just
   // off it) the inside voxel among the 27 around it whose centre is nearest, with the point clamped to it.

@@ -146,9 +146,12 @@ Eigen::SparseMatrix<double> corner_prolongation(const HexMesh& mesh) {
 }
 
 Eigen::SparseMatrix<double> linear_stiffness(const HexMesh& mesh, const material::MaterialImage& material,
-                                             int gauss_points, Triangles triangles) {
+                                             int gauss_points, Triangles triangles,
+                                             std::span<const std::uint8_t> left_out) {
   FRAMESIM_CHECK(mesh.grid.dims == material.grid.dims && mesh.grid.spacing == material.grid.spacing,
                  "the mesh was not built from this material image (different grids)");
+  FRAMESIM_CHECK(left_out.empty() || left_out.size() == mesh.elements.size(), "{} element flags for {} elements",
+                 left_out.size(), mesh.elements.size());
   std::map<double, ElementMatrix> unit;
   for (const std::int64_t v : mesh.element_voxel) {
     const double nu = material.poisson_ratio[static_cast<std::size_t>(v)];
@@ -158,6 +161,10 @@ Eigen::SparseMatrix<double> linear_stiffness(const HexMesh& mesh, const material
   return assemble_elements(
       mesh,
       [&](std::int32_t e, ElementMatrix& Ke) {
+        if (!left_out.empty() && left_out[static_cast<std::size_t>(e)] != 0) {
+          Ke.setZero();
+          return;
+        }
         const auto v = static_cast<std::size_t>(mesh.element_voxel[static_cast<std::size_t>(e)]);
         Ke = material.youngs_modulus[v] * unit.at(material.poisson_ratio[v]);
       },

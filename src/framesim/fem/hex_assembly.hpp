@@ -2,6 +2,7 @@
 /// Assembly of element matrices of a 20-node hexahedral mesh into one sparse matrix over its nodes' DOFs.
 #include <cstdint>
 #include <functional>
+#include <span>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -39,9 +40,11 @@ Eigen::SparseMatrix<double> corner_prolongation(const HexMesh& mesh);
 
 /// The mesh's stiffness under the linear law: Σ_e E_e hex20_unit_stiffness(element_size, ν_e, gauss_points), E and
 /// ν of the voxel that owns element e. With gauss_points >= 3 this is exactly the Hessian of the linear law over
-/// gauss_samples(mesh, material, gauss_points).
+/// gauss_samples(mesh, material, gauss_points). Elements flagged in `left_out` (empty, or one flag per element)
+/// add nothing; the pattern is the same.
 /// Precondition (checked): `mesh` was built from `material`.
 Eigen::SparseMatrix<double> linear_stiffness(const HexMesh& mesh, const material::MaterialImage& material,
-                                             int gauss_points, Triangles triangles);
+                                             int gauss_points, Triangles triangles,
+                                             std::span<const std::uint8_t> left_out = {});
 
 } // namespace framesim::fem

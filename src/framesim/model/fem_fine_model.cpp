@@ -1,6 +1,8 @@
 // The relaxed stiffness's fine model on the reference FEM's 20-node hexahedra.
 #include "framesim/model/fem_fine_model.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -32,18 +34,30 @@ energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eig
   f.element = "hex20";
   f.nodes = mesh->nodes;
   const auto fine = static_cast<Eigen::Index>(3 * f.nodes.size());
-  f.K = fem::linear_stiffness(*mesh, material, 3, fem::Triangles::LOWER);
-  const Eigen::Matrix<double, fem::HEX20_NODES, 1> shares = volume_shares();
-  const double volume = mesh->element_size.prod();
-  f.D = Eigen::VectorXd::Zero(fine);
-  for (const auto& nodes : mesh->elements)
-    for (int a = 0; a < fem::HEX20_NODES; ++a)
-      f.D.segment<3>(3 * static_cast<Eigen::Index>(nodes[static_cast<std::size_t>(a)])).array() += volume * shares(a);
   std::vector<kinematics::PointInfluences> points(f.nodes.size());
   f.region_of.assign(f.nodes.size(), -1);
   for (std::size_t n = 0; n < f.nodes.size(); ++n)
     points[n] = energy::node_influences(material, shape_functions, f.nodes[n], f.region_of[n]);
   f.Phi = energy::frame_basis(type, frame_rest_positions, points);
+  // Elements whose nodes one region frame holds are RigidElements (energy::RigidElement), not in K.
+  const double volume = mesh->element_size.prod();
+  std::vector<std::uint8_t> rigid(mesh->elements.size(), 0);
+  for (std::size_t e = 0; e < mesh->elements.size(); ++e) {
+    const auto& nodes = mesh->elements[e];
+    const std::int32_t holder = f.region_of[static_cast<std::size_t>(nodes[0])];
+    if (holder < 0 || !std::all_of(nodes.begin(), nodes.end(),
+                                   [&](std::int32_t n) { return f.region_of[static_cast<std::size_t>(n)] == holder; }))
+      continue;
+    rigid[e] = 1;
+    const auto v = static_cast<std::size_t>(mesh->element_voxel[e]);
+    f.rigid_elements.push_back({holder, volume, material.youngs_modulus[v], material.poisson_ratio[v]});
+  }
+  f.K = fem::linear_stiffness(*mesh, material, 3, fem::Triangles::LOWER, rigid);
+  const Eigen::Matrix<double, fem::HEX20_NODES, 1> shares = volume_shares();
+  f.D = Eigen::VectorXd::Zero(fine);
+  for (const auto& nodes : mesh->elements)
+    for (int a = 0; a < fem::HEX20_NODES; ++a)
+      f.D.segment<3>(3 * static_cast<Eigen::Index>(nodes[static_cast<std::size_t>(a)])).array() += volume * shares(a);
   f.locate = [mesh](const Eigen::Vector3d& p, std::vector<energy::NodeWeight>& out) {
     const std::optional<fem::ElementPoint> at = fem::locate(*mesh, p);
     if (!at)
