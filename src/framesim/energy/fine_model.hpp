@@ -5,6 +5,7 @@
 /// incompatible modes (voxel_fine_model, here) and the reference FEM's 20-node hexahedra (model/fem_fine_model.hpp).
 #include <cstdint>
 #include <functional>
+#include <iterator>
 #include <span>
 #include <string>
 #include <vector>
@@ -37,6 +38,17 @@ struct RigidElement {
   double E = 0.0;          ///< Young's modulus, Pa (with any stiffening of the region)
   double nu = 0.0;         ///< Poisson ratio
 };
+
+/// The region frame that holds every one of an element's `nodes` (their region_of entries), or -1: the test for a
+/// RigidElement.
+template <class Nodes>
+std::int32_t holding_frame(const std::vector<std::int32_t>& region_of, const Nodes& nodes) {
+  const std::int32_t holder = region_of[static_cast<std::size_t>(*std::begin(nodes))];
+  for (const auto n : nodes)
+    if (region_of[static_cast<std::size_t>(n)] != holder)
+      return -1;
+  return holder;
+}
 
 /// A fine model of N nodes with 3 displacement DOFs each (DOF 3·node + component).
 struct FineModel {

@@ -1,7 +1,6 @@
 #include "framesim/energy/total_energy.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <numeric>
 #include <vector>
 

@@ -174,10 +174,7 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
           (*node_of)[static_cast<std::size_t>(lattice_index(lattice, grid.coords(v) + voxel_corner(n)))];
     for (int a = 0; a < 8; ++a)
       f.D.segment<3>(3 * corner[static_cast<std::size_t>(a)]).array() += voxel_volume / 8.0;
-    const std::int32_t holder = f.region_of[static_cast<std::size_t>(corner[0])];
-    if (holder >= 0 && std::all_of(corner.begin(), corner.end(), [&](Eigen::Index n) {
-          return f.region_of[static_cast<std::size_t>(n)] == holder;
-        })) {
+    if (const std::int32_t holder = holding_frame(f.region_of, corner); holder >= 0) {
       f.rigid_elements.push_back({holder, voxel_volume, stiffening * E, material.poisson_ratio[i]});
       continue;
     }

@@ -1,7 +1,6 @@
 // The relaxed stiffness's fine model on the reference FEM's 20-node hexahedra.
 #include "framesim/model/fem_fine_model.hpp"
 
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -43,10 +42,8 @@ energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eig
   const double volume = mesh->element_size.prod();
   std::vector<std::uint8_t> rigid(mesh->elements.size(), 0);
   for (std::size_t e = 0; e < mesh->elements.size(); ++e) {
-    const auto& nodes = mesh->elements[e];
-    const std::int32_t holder = f.region_of[static_cast<std::size_t>(nodes[0])];
-    if (holder < 0 || !std::all_of(nodes.begin(), nodes.end(),
-                                   [&](std::int32_t n) { return f.region_of[static_cast<std::size_t>(n)] == holder; }))
+    const std::int32_t holder = energy::holding_frame(f.region_of, mesh->elements[e]);
+    if (holder < 0)
       continue;
     rigid[e] = 1;
     const auto v = static_cast<std::size_t>(mesh->element_voxel[e]);

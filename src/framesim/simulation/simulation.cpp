@@ -55,15 +55,14 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
     build_loads();
   } else {
     if (std::optional<model::Model::ConstantStiffness> K = m_model->constant_stiffness(elastic)) {
-      if (K->elements) {
-        auto term = std::make_shared<energy::ElementQuadraticEnergy>(std::move(*K->elements), std::move(K->matrix));
+      const auto centred = [this](auto term) -> std::shared_ptr<const energy::EnergyTerm> {
         term->set_centre(m_rest);
-        m_elastic = term;
-      } else {
-        auto term = std::make_shared<energy::QuadraticEnergy>(std::move(K->matrix));
-        term->set_centre(m_rest);
-        m_elastic = term;
-      }
+        return term;
+      };
+      m_elastic =
+          K->elements
+              ? centred(std::make_shared<energy::ElementQuadraticEnergy>(std::move(*K->elements), std::move(K->matrix)))
+              : centred(std::make_shared<energy::QuadraticEnergy>(std::move(K->matrix)));
       m_constant_stiffness = true;
     } else {
       m_sample_elastic =
