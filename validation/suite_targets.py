@@ -57,7 +57,8 @@ def nearest(runs, frames):
 
 def default_runs(out_root, case):
     """The runs of a case's default frame model, by frame count: the relaxed stiffness (the default for the linear
-    law, elasticity.relaxation "auto") where the case has a "relaxation" study, else the samples' energy of its
+    and corotational laws, elasticity.relaxation "auto") where the case has a "relaxation" study, else the samples'
+    energy of its
     "shape_functions" (compliance weights) or "frame_type" (quadratic frames) study. Returns (study label, runs)."""
     for study, series, label in (("relaxation", "true", "relaxed stiffness"),
                                  ("shape_functions", "compliance", "samples' energy"),
@@ -95,11 +96,11 @@ def equal_time(fems, frames):
 def targets_section(out_root):
     """The suite's targets, measured from the stored results (docs/validation.md "Targets")."""
     lines = ["## Targets", "", "Measured from the studies below. \"Default model\" is what a scene gets without "
-             "further settings: quadratic frames, compliance Voronoi weights, voxel samples, and for the linear law the "
-             "relaxed stiffness (elasticity.relaxation \"auto\"; docs/design/016-relaxed-stiffness.md), measured by "
-             "the \"relaxation\" studies' relaxed runs; the corotational cases (graded, gravity) have the samples' "
-             "energy. The other studies of most cases set elasticity.relaxation = false to compare options of the "
-             "samples' energy. Frame counts are frames.count; region and user frames come on top.", "",
+             "further settings: quadratic frames, compliance Voronoi weights, voxel samples, and for the linear and "
+             "corotational laws the relaxed stiffness (elasticity.relaxation \"auto\", corotated by parts under the "
+             "corotational law of the graded and gravity cases; docs/design/016-relaxed-stiffness.md), measured by the "
+             "\"relaxation\" studies' relaxed runs. The other studies set elasticity.relaxation = false to compare "
+             "options of the samples' energy. Frame counts are frames.count; region and user frames come on top.", "",
              "| target | measured | met |", "| --- | --- | --- |"]
 
     def row(target, measured, met):

@@ -413,7 +413,7 @@ TEST(RelaxedStiffnessScene, TheTwentyNodeFineModelReproducesTheReferenceFem) {
   }
 }
 
-TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
+TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearAndCorotationalLaws) {
   nlohmann::json doc = small_block(2, "affine");
   doc["elasticity"].erase("relaxation"); // "auto"
   {
@@ -422,6 +422,13 @@ TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
     EXPECT_NE(static_cast<const void*>(&sim.elastic()), static_cast<const void*>(&sim.sample_elastic()));
   }
   doc["elasticity"]["law"] = "corotational";
+  {
+    const auto b = build(doc);
+    const simulation::Simulation sim(b->scene, b->pre);
+    EXPECT_NE(static_cast<const void*>(&sim.elastic()), static_cast<const void*>(&sim.sample_elastic()));
+    EXPECT_TRUE(sim.has_fine_field());
+  }
+  doc["elasticity"]["law"] = "stable_neo_hookean";
   {
     const auto b = build(doc);
     const simulation::Simulation sim(b->scene, b->pre);
@@ -436,13 +443,13 @@ TEST(RelaxedStiffnessScene, IsChosenAutomaticallyForTheLinearLawOnly) {
   }
 }
 
-TEST(RelaxedStiffnessScene, NeedsTheLinearLawAndFrames) {
+TEST(RelaxedStiffnessScene, NeedsTheLinearOrCorotationalLawAndFrames) {
   nlohmann::json doc = small_block(2, "affine");
-  doc["elasticity"]["law"] = "corotational";
+  doc["elasticity"]["law"] = "stable_neo_hookean";
   const auto b = build(doc);
   try {
     simulation::Simulation sim(b->scene, b->pre);
-    FAIL() << "accepted the corotational law";
+    FAIL() << "accepted the stable Neo-Hookean law";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/elasticity/relaxation"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("linear"), std::string::npos) << e.what();

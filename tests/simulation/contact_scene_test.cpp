@@ -52,12 +52,8 @@ nlohmann::json block_scene(double gap, const Eigen::Vector3d& g, double mu, int 
 
 /// Kinetic + elastic + load potentials + the barrier's stored energy at the simulation's state (J).
 double mechanical_energy(const Simulation& sim) {
-  double e = sim.kinetic_energy() + sim.elastic().value(sim.q()) + sim.contact()->barrier_energy(sim.q());
-  const energy::TotalEnergy& total = sim.total_energy();
-  for (std::size_t t = 0; t < total.term_count(); ++t)
-    if (const auto* load = dynamic_cast<const energy::LinearEnergy*>(&total.term(t)))
-      e += total.weight(t) * load->value(sim.q());
-  return e;
+  return sim.kinetic_energy() + sim.elastic().value(sim.q()) + sim.contact()->barrier_energy(sim.q()) +
+         sim.load_energy(sim.q());
 }
 
 /// Mean x displacement of the collision points (the block's sliding), metres.
@@ -84,9 +80,9 @@ TEST(ContactScene, ADroppedBlockComesToRestOnTheGroundAndNeverGoesBelowIt) {
     ASSERT_GT(r.min_contact_distance, 0.0) << "step " << r.step;
     touched = touched || r.min_contact_distance < 1e-3;
     // Implicit Euler with a conservative barrier and dissipative friction: never more energy than before, up to
-    // Newton's tolerance on a J-scale total (the drop releases 0.04 J).
+    // Newton's tolerance on a J-scale total (the drop releases 0.04 J; the start is the zero of the potentials).
     const double e = mechanical_energy(sim);
-    EXPECT_LE(e, previous + 1e-9 * std::abs(start)) << "step " << r.step;
+    EXPECT_LE(e, previous + 1e-9 * std::max(std::abs(start), std::abs(e))) << "step " << r.step << ": " << e - previous;
     previous = e;
   }
   EXPECT_TRUE(touched);

@@ -174,8 +174,9 @@ TEST(InteractiveController, OneGrabSpringIsReusedAndReleased) {
   Simulation sim_(b->scene, b->pre), hanging_(b->scene, b->pre);
   InteractiveController sim(sim_), hanging(hanging_);
   const Eigen::Vector3d tip(0.39, 0.05, 0.05);
-  hanging.grab(tip, tip, 0.0);       // a spring of stiffness 0: only measures the tip
-  ASSERT_TRUE(hanging_.step().ok()); // gravity alone
+  hanging.grab(tip, tip, 0.0); // a spring of stiffness 0: only measures the tip
+  const StepReport first = hanging_.step();
+  ASSERT_TRUE(first.ok()) << first.solve.summary(); // gravity alone
   const double sagged = hanging.grab_spring().point(hanging_.q()).z();
   EXPECT_LT(sagged, tip.z() - 1e-3);
   const std::size_t terms = sim_.total_energy().term_count();

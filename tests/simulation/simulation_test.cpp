@@ -103,11 +103,7 @@ TEST(Simulation, FixedFramesKeepTheirRestDofsAndLoadsRamp) {
 
 /// Total mechanical energy of a swinging block: kinetic + elastic − work of gravity.
 double mechanical_energy(const Simulation& sim) {
-  double potential = 0.0;
-  for (std::size_t t = 0; t < sim.total_energy().term_count(); ++t)
-    if (dynamic_cast<const energy::LinearEnergy*>(&sim.total_energy().term(t)) != nullptr)
-      potential += sim.total_energy().weight(t) * sim.total_energy().term(t).value(sim.q());
-  return sim.kinetic_energy() + sim.elastic().value(sim.q()) + potential;
+  return sim.kinetic_energy() + sim.elastic().value(sim.q()) + sim.load_energy(sim.q());
 }
 
 TEST(Simulation, ImplicitEulerStaysBoundedOver1000LargeStepsAndDissipates) {

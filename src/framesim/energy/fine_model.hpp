@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "framesim/energy/fine_parts.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/point_influences.hpp"
 #include "framesim/material/material_image.hpp"
@@ -59,6 +60,10 @@ struct FineModel {
   Eigen::SparseMatrix<double> Phi;          ///< 3N × dof_count: the frames' displacement basis at the nodes
   std::vector<std::int32_t> region_of;      ///< N: the frame whose rigid region holds the node, or -1
   std::vector<RigidElement> rigid_elements; ///< the elements held by one region frame, not in K
+  /// The elements of K in groups (fine_parts.hpp), when the builder was given a voxel grouping; empty otherwise.
+  std::vector<FinePart> parts;
+  /// N: the part whose rotation a node's fluctuation takes (FinePart order; -1: none, or no parts).
+  std::vector<std::int32_t> node_part;
   /// Fills `out` with the nodes and weights that carry the material point at rest position `p` (Σ weights = 1;
   /// a point up to about a voxel outside the object takes the nearest inside element's, clamped to it), or
   /// returns false when no inside element is within reach.
@@ -85,9 +90,11 @@ Eigen::SparseMatrix<double> frame_basis(kinematics::FrameType type,
 /// The voxels' own fine model ("hex8"): an 8-node hexahedron with incompatible modes per inside voxel
 /// (voxel_hexahedron.hpp), material per voxel, nodes at the voxel corners, volumes lumped in eighths, points
 /// interpolated trilinearly in their voxel. `rigid_stiffening` stiffens the voxels of rigid regions as
-/// RelaxationOptions::rigid_stiffening says.
+/// RelaxationOptions::rigid_stiffening says. With `part_of_voxel` (one entry per grid voxel, voxel_parts()) the
+/// elements of K are also grouped into FineModel::parts.
 FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                            const material::MaterialImage& material,
-                           const shape_functions::ShapeFunctions& shape_functions, double rigid_stiffening);
+                           const shape_functions::ShapeFunctions& shape_functions, double rigid_stiffening,
+                           std::span<const std::int32_t> part_of_voxel = {});
 
 } // namespace framesim::energy

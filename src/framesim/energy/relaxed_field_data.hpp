@@ -25,9 +25,11 @@ struct RelaxedField::Data {
   Eigen::SparseMatrix<double> Phi;                              ///< Φ, 3N × dofs
   Eigen::SparseMatrix<double> H;                                ///< (K Φ)_F, free × dofs
   Eigen::SparseMatrix<double> DPhiF;                            ///< (D Φ)_F, free × dofs
-  Eigen::MatrixXd B;             ///< dofs × kept: C' = Bᵀ (DΦ)_Fᵀ, the independent constraints
-  Eigen::LLT<Eigen::MatrixXd> S; ///< of S' = C' K_FF⁻¹ C'ᵀ
-  Eigen::MatrixXd W;             ///< C' K_FF⁻¹ H, kept × dofs
+  Eigen::MatrixXd B;                   ///< dofs × kept: C' = Bᵀ (DΦ)_Fᵀ, the independent constraints
+  Eigen::LLT<Eigen::MatrixXd> S;       ///< of S' = C' K_FF⁻¹ C'ᵀ
+  Eigen::MatrixXd W;                   ///< C' K_FF⁻¹ H, kept × dofs
+  std::vector<std::int32_t> node_part; ///< FineModel::node_part, when the stiffness has parts
+  Eigen::MatrixXd rest_turned;         ///< with parts: the fluctuation of turned_copies(rest), free × 9
 
   /// The free rows of a fine vector.
   [[nodiscard]] Eigen::MatrixXd free_rows(const Eigen::MatrixXd& b) const {
@@ -41,6 +43,28 @@ struct RelaxedField::Data {
   [[nodiscard]] Eigen::MatrixXd constrain(const Eigen::MatrixXd& y) const {
     return B.transpose() * (DPhiF.transpose() * y);
   }
+  /// The fluctuation v = X dq − Φ dq on the free DOFs for the columns of `dq` (dofs × k): K_FF⁻¹ (−H dq + C'ᵀ λ)
+  /// with S' λ = W dq, one fine solve for the k columns.
+  [[nodiscard]] Eigen::MatrixXd fluctuation(const Eigen::MatrixXd& dq) const {
+    Eigen::MatrixXd rhs = -(H * dq);
+    if (B.cols() > 0)
+      rhs += DPhiF * (B * S.solve(W * dq));
+    return llt.solve(rhs);
+  }
 };
+
+/// The nine copies E_kl q (columns 3k + l, dofs × 9) that put component l of every 3-vector of q (frames of `type`:
+/// translations and columns of Q) in component k: Σ_kl M_kl E_kl q turns every 3-vector of q by M.
+Eigen::MatrixXd turned_copies(kinematics::FrameType type, const Eigen::VectorXd& q);
+
+/// M += the Hessian of Σ_e ½ V_e ε:C_e:ε over rigid elements in the linear coefficients of their region frames
+/// (relaxed_stiffness.cpp).
+void add_rigid_elements(kinematics::FrameType type, const std::vector<RigidElement>& elements, Eigen::MatrixXd& M);
+
+/// RelaxedStiffness::parts for the field `data` (complete but for node_part), K_c and the fluctuation of every frame
+/// DOF on the free DOFs, free × dofs (the fine field X is Φ plus it on the free rows) (relaxed_parts.cpp).
+std::vector<RelaxedPart> relaxed_parts(const RelaxedField::Data& data, kinematics::FrameType type,
+                                       std::vector<FinePart> parts, const std::vector<RigidElement>& rigid,
+                                       const Eigen::MatrixXd& Kc, const Eigen::MatrixXd& fluctuation);
 
 } // namespace framesim::energy

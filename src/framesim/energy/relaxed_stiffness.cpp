@@ -17,6 +17,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/relaxed_field_data.hpp"
+#include "framesim/kinematics/linear_map.hpp"
 #include "framesim/solve/blas_threads.hpp"
 
 namespace framesim::energy {
@@ -80,6 +81,8 @@ std::vector<Eigen::Index> rigid_pins(const std::vector<Eigen::Vector3d>& nodes) 
   return pins;
 }
 
+} // namespace
+
 /// M += the Hessian of Σ_e ½ V_e ε:C_e:ε over the rigid elements, ε = sym(G) and G(r, c) the change of the region
 /// frame's coefficient Q(r, c), c < 3, DOF frame·dofs + 3 + r·M + c: V (λ δ_rc δ_st + μ (δ_rs δ_ct + δ_rt δ_cs)).
 /// Translations and rotations (skew G) cost exactly nothing.
@@ -103,8 +106,6 @@ void add_rigid_elements(kinematics::FrameType type, const std::vector<RigidEleme
           }
   }
 }
-
-} // namespace
 
 RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                                    const material::MaterialImage& material,
@@ -272,17 +273,29 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
 
   // K_c = Φᵀ K Φ − Hᵀ K_FF⁻¹ H + Wᵀ S'⁻¹ W, W = C' K_FF⁻¹ H, S' = C' K_FF⁻¹ C'ᵀ, by blocks of right-hand sides.
   data->W.resize(kept, coarse);
+  // With parts, the solves are kept: the fluctuation of every frame DOF on the free DOFs is then
+  // X_F = K_FF⁻¹ (−H + C'ᵀ S'⁻¹ W) = −Y + Z S'⁻¹ W with Y = K_FF⁻¹ H and Z = K_FF⁻¹ C'ᵀ, without solving again.
+  const bool keep = !model.parts.empty();
+  Eigen::MatrixXd Yall, Zall;
+  if (keep) {
+    Yall.resize(free, coarse);
+    Zall.resize(free, kept);
+  }
   for (Eigen::Index first = 0; first < coarse; first += SOLVE_BLOCK) {
     const Eigen::Index width = std::min(SOLVE_BLOCK, coarse - first);
     const Eigen::MatrixXd Y = data->llt.solve(Eigen::MatrixXd(data->H.middleCols(first, width)));
     PhiKPhi.middleCols(first, width) -= data->H.transpose() * Y;
     data->W.middleCols(first, width) = data->constrain(Y);
+    if (keep)
+      Yall.middleCols(first, width) = Y;
   }
   Eigen::MatrixXd S(kept, kept);
   for (Eigen::Index first = 0; first < kept; first += SOLVE_BLOCK) {
     const Eigen::Index width = std::min(SOLVE_BLOCK, kept - first);
-    S.middleCols(first, width) =
-        data->constrain(data->llt.solve(Eigen::MatrixXd(data->DPhiF * data->B.middleCols(first, width))));
+    const Eigen::MatrixXd Z = data->llt.solve(Eigen::MatrixXd(data->DPhiF * data->B.middleCols(first, width)));
+    S.middleCols(first, width) = data->constrain(Z);
+    if (keep)
+      Zall.middleCols(first, width) = Z;
   }
   phase("solved");
   data->S.compute(0.5 * (S + S.transpose()));
@@ -317,6 +330,16 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     logger().info("{}: the frames' basis is dependent at the voxel resolution in {} of {} directions (held at zero)",
                   options.where, result.dependent_directions, coarse);
   data->Phi = Phi;
+  if (!model.parts.empty()) {
+    Yall *= -1.0;
+    if (kept > 0)
+      Yall.noalias() += Zall * data->S.solve(data->W);
+    Zall = {};
+    result.parts = relaxed_parts(*data, type, std::move(model.parts), model.rigid_elements, Kc, Yall);
+    data->node_part = std::move(model.node_part);
+    data->rest_turned = data->fluctuation(turned_copies(type, kinematics::rest_dofs(type, frame_rest_positions)));
+    phase("parts");
+  }
   result.field = std::make_shared<const RelaxedField>(std::move(data));
   return result;
 }

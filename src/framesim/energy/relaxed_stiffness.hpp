@@ -37,6 +37,23 @@ struct RelaxationOptions {
 /// doubles, 72 MB, and its dense factorisation per run).
 inline constexpr std::int64_t MAX_AUTO_RELAXATION_VOXELS = 100'000;
 inline constexpr std::int64_t MAX_AUTO_RELAXATION_DOFS = 3'000;
+/// The corotated relaxed stiffness (the corotational law) holds the dense fine field while it builds its parts
+/// (relaxed_parts_bytes()): the automatic choice takes it up to this many bytes, and splits the object into at
+/// most as many parts as keep their dense matrices within MAX_COROTATED_PART_BYTES.
+inline constexpr std::int64_t MAX_AUTO_COROTATED_BYTES = 4'000'000'000;
+inline constexpr std::int64_t MAX_COROTATED_PART_BYTES = 1'000'000'000;
+
+/// One part of the corotated relaxed stiffness (docs/derivations/relaxed-stiffness.md, "Corotation"): the energy
+/// of a group of fine elements as a quadratic form of the frames' DOFs, and the mean deformation gradient of the
+/// fine field over them, whose rotation the part takes.
+struct RelaxedPart {
+  std::vector<Eigen::Index> dofs; ///< the frames' DOFs it acts on, increasing; empty: all of them
+  Eigen::MatrixXd K;              ///< m × m (m = dofs.size(), or all DOFs), symmetric PSD: X_pᵀ K^(p) X_p
+  /// 9 × m: F_p = I + gradient · Δq (Δq = q − q_rest on those DOFs), the row-major vec of the mean of ∇x over the
+  /// part's elements for the frames' field Φ q (which, unlike the fine field, turns exactly with the frames).
+  Eigen::MatrixXd gradient;
+  double volume = 0.0; ///< m³ (0 for the remainder part)
+};
 
 /// What relaxed_stiffness() built.
 struct RelaxedStiffness {
@@ -54,7 +71,17 @@ struct RelaxedStiffness {
   /// the field far from the region by its lever arm). dof_count flags.
   std::vector<std::uint8_t> held_dofs;
   std::shared_ptr<const RelaxedField> field; ///< the fine field: consistent loads, fine displacements
+  /// With a fine model that has parts (FineModel::parts): K_c split by part, Σ_p K_p = K_c. One entry per fine
+  /// part, one per region frame with rigid elements (their ½ V ε:C:ε, on that frame's DOFs, rotating with its
+  /// linear coefficients), and last the remainder K_c − Σ (the stiffness that holds directions moving no node,
+  /// and round-off), rotating with the mean over the whole object. Empty without parts.
+  std::vector<RelaxedPart> parts;
 };
+
+/// The bytes that the parts of relaxed_stiffness() hold at most while they are built: the kept fine solves
+/// K_FF⁻¹ H and K_FF⁻¹ C'ᵀ (fine DOFs × frame DOFs each, whose combination is the fluctuation of every frame DOF),
+/// and the parts' matrices.
+std::int64_t relaxed_parts_bytes(std::int64_t fine_dofs, std::int64_t frame_dofs, std::int64_t parts);
 
 /// The linear elastic stiffness of the frames, E(q) = ½ (q − q₀)ᵀ K_c (q − q₀), whose energy is that of the fine
 /// displacement field the frames stand for: u = Φq + v with the least elastic energy, where the fluctuation v is

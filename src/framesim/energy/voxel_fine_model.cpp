@@ -108,7 +108,10 @@ Eigen::SparseMatrix<double> frame_basis(kinematics::FrameType type,
 
 FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                            const material::MaterialImage& material,
-                           const shape_functions::ShapeFunctions& shape_functions, double rigid_stiffening) {
+                           const shape_functions::ShapeFunctions& shape_functions, double rigid_stiffening,
+                           std::span<const std::int32_t> part_of_voxel) {
+  FRAMESIM_CHECK(part_of_voxel.empty() || part_of_voxel.size() == static_cast<std::size_t>(material.grid.voxel_count()),
+                 "{} voxel parts for {} voxels", part_of_voxel.size(), material.grid.voxel_count());
   const geometry::VoxelGrid& grid = material.grid;
   const std::int64_t voxels = grid.voxel_count();
   const Eigen::Vector3i lattice = grid.dims + Eigen::Vector3i::Ones();
@@ -161,6 +164,12 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
   f.K.reserve(Eigen::VectorXi::Constant(fine, 81));
   f.D = Eigen::VectorXd::Zero(fine);
   const double voxel_volume = grid.spacing.prod();
+  struct Element {
+    std::int64_t voxel;
+    std::array<std::int32_t, 8> corner;
+    double stiffening;
+  };
+  std::vector<Element> elements; // those in K, for the parts
   for (std::int64_t v = 0; v < voxels; ++v) {
     const auto i = static_cast<std::size_t>(v);
     if (material.inside[i] == 0)
@@ -180,6 +189,11 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
     }
     const Matrix24d Ke = cached ? Matrix24d(stiffening * E * unit_elements.at(material.poisson_ratio[i]))
                                 : Matrix24d(stiffening * voxel_stiffness(grid.spacing, E, material.poisson_ratio[i]));
+    if (!part_of_voxel.empty()) {
+      Element& element = elements.emplace_back(Element{v, {}, stiffening});
+      for (int n = 0; n < 8; ++n)
+        element.corner[static_cast<std::size_t>(n)] = static_cast<std::int32_t>(corner[static_cast<std::size_t>(n)]);
+    }
     for (int a = 0; a < 8; ++a) {
       for (int b = 0; b < 8; ++b)
         for (int r = 0; r < 3; ++r)
@@ -192,6 +206,34 @@ FineModel voxel_fine_model(kinematics::FrameType type, std::span<const Eigen::Ve
     }
   }
   f.K.makeCompressed();
+
+  if (!part_of_voxel.empty()) {
+    // ∫ ∂N_a/∂x_c dV over a voxel: the trilinear N_a's derivative is linear in the other coordinates, so its mean
+    // is its value at the centre, s_c / (4 h_c) with s_c = ±1 the corner's side (incompatible modes have zero mean
+    // gradient).
+    Eigen::MatrixX3d gradients(8, 3);
+    for (int n = 0; n < 8; ++n)
+      for (int c = 0; c < 3; ++c)
+        gradients(n, c) = voxel_volume * (2.0 * voxel_corner(n)(c) - 1.0) / (4.0 * grid.spacing(c));
+    std::vector<std::int32_t> element_part(elements.size());
+    for (std::size_t e = 0; e < elements.size(); ++e)
+      element_part[e] = part_of_voxel[static_cast<std::size_t>(elements[e].voxel)];
+    f.parts = fine_parts(
+        f.nodes.size(), element_part,
+        [&](std::size_t e, PartElement& out) {
+          const Element& element = elements[e];
+          const auto i = static_cast<std::size_t>(element.voxel);
+          out.nodes = element.corner;
+          out.K = cached
+                      ? Eigen::MatrixXd(element.stiffening * material.youngs_modulus[i] *
+                                        unit_elements.at(material.poisson_ratio[i]))
+                      : Eigen::MatrixXd(element.stiffening * voxel_stiffness(grid.spacing, material.youngs_modulus[i],
+                                                                             material.poisson_ratio[i]));
+          out.integrated_gradients = gradients;
+          out.volume = voxel_volume;
+        },
+        f.node_part);
+  }
 
   // A point's voxel: the inside voxel it lies in, else (a point on a face, edge or corner of the object, or just
   // off it) the inside voxel among the 27 around it whose centre is nearest, with the point clamped to it.

@@ -2,6 +2,7 @@
 #include "framesim/model/fem_fine_model.hpp"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -27,7 +28,10 @@ Eigen::Matrix<double, fem::HEX20_NODES, 1> volume_shares() {
 
 energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                                  const material::MaterialImage& material,
-                                 const shape_functions::ShapeFunctions& shape_functions, int subdivision) {
+                                 const shape_functions::ShapeFunctions& shape_functions, int subdivision,
+                                 std::span<const std::int32_t> part_of_voxel) {
+  FRAMESIM_CHECK(part_of_voxel.empty() || part_of_voxel.size() == static_cast<std::size_t>(material.grid.voxel_count()),
+                 "{} voxel parts for {} voxels", part_of_voxel.size(), material.grid.voxel_count());
   auto mesh = std::make_shared<const fem::HexMesh>(fem::build_hex_mesh(material, subdivision));
   energy::FineModel f;
   f.element = "hex20";
@@ -55,6 +59,34 @@ energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eig
   for (const auto& nodes : mesh->elements)
     for (int a = 0; a < fem::HEX20_NODES; ++a)
       f.D.segment<3>(3 * static_cast<Eigen::Index>(nodes[static_cast<std::size_t>(a)])).array() += volume * shares(a);
+  if (!part_of_voxel.empty()) {
+    // ∫ ∂N_a/∂x_c dV over a brick, by the 3×3×3 rule (exact: the derivatives have degree <= 2 per axis).
+    const fem::HexGaussRule rule = fem::hex_gauss_rule(3);
+    Eigen::MatrixX3d gradients = Eigen::MatrixX3d::Zero(fem::HEX20_NODES, 3);
+    for (std::size_t g = 0; g < rule.points.size(); ++g)
+      gradients += rule.weights[g] * fem::hex20_shape_gradients(rule.points[g]);
+    for (int c = 0; c < 3; ++c)
+      gradients.col(c) *= (2.0 / mesh->element_size(c)) * (volume / 8.0); // ∂ξ/∂x and det J
+    std::map<double, fem::ElementMatrix> unit;
+    std::vector<std::int32_t> element_part(mesh->elements.size(), -1);
+    for (std::size_t e = 0; e < mesh->elements.size(); ++e)
+      if (rigid[e] == 0)
+        element_part[e] = part_of_voxel[static_cast<std::size_t>(mesh->element_voxel[e])];
+    f.parts = energy::fine_parts(
+        f.nodes.size(), element_part,
+        [&](std::size_t e, energy::PartElement& out) {
+          const auto v = static_cast<std::size_t>(mesh->element_voxel[e]);
+          const double nu = material.poisson_ratio[v];
+          auto it = unit.find(nu);
+          if (it == unit.end())
+            it = unit.emplace(nu, fem::hex20_unit_stiffness(mesh->element_size, nu, 3)).first;
+          out.nodes = mesh->elements[e];
+          out.K = material.youngs_modulus[v] * it->second;
+          out.integrated_gradients = gradients;
+          out.volume = volume;
+        },
+        f.node_part);
+  }
   f.locate = [mesh](const Eigen::Vector3d& p, std::vector<energy::NodeWeight>& out) {
     const std::optional<fem::ElementPoint> at = fem::locate(*mesh, p);
     if (!at)

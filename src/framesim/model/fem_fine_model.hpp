@@ -23,9 +23,12 @@ inline constexpr std::int64_t MAX_AUTO_HEX20_VOXELS = 25'000;
 /// Gauss points (exact for these undistorted bricks), nodal volumes lumped by the HRZ rule (each element's volume
 /// shared in proportion to the diagonal of its consistent mass: positive, unlike the serendipity row sums), the
 /// frames' basis at the nodes (energy::node_influences), and points interpolated by their element's shape
-/// functions (fem::locate). Throws InputError as build_hex_mesh does for a subdivision outside 1..4.
+/// functions (fem::locate). With `part_of_voxel` (one entry per grid voxel, energy::voxel_parts()) the elements of
+/// K are also grouped into FineModel::parts, each element in its voxel's part. Throws InputError as build_hex_mesh
+/// does for a subdivision outside 1..4.
 energy::FineModel fem_fine_model(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                                  const material::MaterialImage& material,
-                                 const shape_functions::ShapeFunctions& shape_functions, int subdivision = 1);
+                                 const shape_functions::ShapeFunctions& shape_functions, int subdivision = 1,
+                                 std::span<const std::int32_t> part_of_voxel = {});
 
 } // namespace framesim::model

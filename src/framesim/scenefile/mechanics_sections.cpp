@@ -162,7 +162,7 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   ElasticitySpec elasticity;
   if (node == nullptr)
     return elasticity;
-  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation", "fine_element"});
+  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation", "fine_element", "parts_per_frame"});
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   if (const auto projection = node->find("project_psd")) {
@@ -199,6 +199,8 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
     else
       element->fail_value("expected \"auto\", \"hex8\" or \"hex20\"");
   }
+  if (const auto parts = node->find("parts_per_frame"))
+    elasticity.relaxation.parts_per_frame = static_cast<int>(parts->integer_in(1, 64));
   return elasticity;
 }
 

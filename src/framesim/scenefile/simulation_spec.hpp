@@ -116,6 +116,11 @@ struct ElasticitySpec {
     enum class Element { AUTO, HEX8, HEX20 };
     Element element = Element::AUTO;
     std::string element_where; ///< "scene.json: /elasticity/fine_element"
+    /// /elasticity/parts_per_frame: under the corotational law, the parts each frame's cell is split into, each
+    /// with its own rotation (energy::voxel_parts), 1..64; fewer where their matrices would pass
+    /// energy::MAX_COROTATED_PART_BYTES.
+    int parts_per_frame = DEFAULT_PARTS_PER_FRAME;
+    static constexpr int DEFAULT_PARTS_PER_FRAME = 1;
   };
   Relaxation relaxation;
 };

@@ -10,6 +10,8 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/core/stopwatch.hpp"
+#include "framesim/energy/corotated_fine_load.hpp"
+#include "framesim/energy/corotated_relaxed_energy.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
@@ -143,7 +145,8 @@ bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) 
   const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
   if (spec.mode == Mode::ON)
     return true; // build_relaxed_elastic() reports what does not allow it
-  if (spec.mode == Mode::OFF || elastic.law != constitutive::LawKind::LINEAR ||
+  const bool corotated = elastic.law == constitutive::LawKind::COROTATIONAL;
+  if (spec.mode == Mode::OFF || (elastic.law != constitutive::LawKind::LINEAR && !corotated) ||
       m_model->voxel_shape_functions() == nullptr)
     return false;
   const std::int64_t inside = m_pre->material.inside_count();
@@ -154,15 +157,43 @@ bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) 
                   inside, dofs, energy::MAX_AUTO_RELAXATION_VOXELS, energy::MAX_AUTO_RELAXATION_DOFS);
     return false;
   }
+  if (corotated) {
+    // The dense fine field X and the parts' matrices are held while the parts are built.
+    const std::int64_t fine = (relaxation_hex20() ? 12 : 4) * inside; // about 4 (hex20) or 1.3 (hex8) nodes a voxel
+    const std::int64_t bytes = energy::relaxed_parts_bytes(fine, dofs, relaxation_part_limit());
+    if (bytes > energy::MAX_AUTO_COROTATED_BYTES) {
+      logger().info("relaxed stiffness: not used for the corotational law (its parts need about {:.1f} GB; the "
+                    "automatic choice takes at most {:.1f} GB; /elasticity/relaxation = true forces it)",
+                    1e-9 * static_cast<double>(bytes), 1e-9 * static_cast<double>(energy::MAX_AUTO_COROTATED_BYTES));
+      return false;
+    }
+  }
   return true;
+}
+
+bool Simulation::relaxation_hex20() const {
+  using Element = scenefile::ElasticitySpec::Relaxation::Element;
+  const Element element = m_scene->simulation.elasticity.relaxation.element;
+  return element == Element::HEX20 ||
+         (element == Element::AUTO && m_pre->material.inside_count() <= model::MAX_AUTO_HEX20_VOXELS);
+}
+
+std::int32_t Simulation::relaxation_part_limit() const {
+  const auto dofs = static_cast<double>(m_rest.size());
+  const auto frames = static_cast<std::int32_t>(m_frame_positions.size());
+  const int split = m_scene->simulation.elasticity.relaxation.parts_per_frame;
+  const double fit = static_cast<double>(energy::MAX_COROTATED_PART_BYTES) / (8.0 * dofs * dofs);
+  return std::clamp(static_cast<std::int32_t>(std::min(fit, 1e6)), 1, std::max(frames * split, 1));
 }
 
 std::shared_ptr<const energy::EnergyTerm>
 Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
-  if (elastic.law != constitutive::LawKind::LINEAR)
-    throw InputError(fmt::format("{}: the relaxed stiffness is that of the linear law; set /elasticity/law to "
-                                 "\"linear\" (it is \"{}\")",
+  const bool corotated = elastic.law == constitutive::LawKind::COROTATIONAL;
+  if (elastic.law != constitutive::LawKind::LINEAR && !corotated)
+    throw InputError(fmt::format("{}: the relaxed stiffness is that of the linear law, or corotated for the "
+                                 "corotational law; set /elasticity/law to \"linear\" or \"corotational\" (it is "
+                                 "\"{}\")",
                                  spec.where, constitutive::to_string(elastic.law)));
   const shape_functions::ShapeFunctions* shape_functions = m_model->voxel_shape_functions();
   if (shape_functions == nullptr)
@@ -172,21 +203,29 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
   energy::RelaxationOptions options;
   options.fixed_dofs = m_fixed;
   options.where = spec.where;
-  using Element = scenefile::ElasticitySpec::Relaxation::Element;
-  const std::int64_t inside = m_pre->material.inside_count();
-  const bool hex20 =
-      spec.element == Element::HEX20 || (spec.element == Element::AUTO && inside <= model::MAX_AUTO_HEX20_VOXELS);
-  energy::RelaxedStiffness relaxed =
-      hex20 ? energy::relaxed_stiffness(
-                  m_type, m_frame_positions,
-                  model::fem_fine_model(m_type, m_frame_positions, m_pre->material, *shape_functions), options)
-            : energy::relaxed_stiffness(m_type, m_frame_positions, m_pre->material, *shape_functions, options);
-  logger().info("relaxed stiffness: {} fine model, {} fine DOFs, factor {} entries, {:.2f} s", relaxed.element,
-                relaxed.fine_dofs, relaxed.factor_entries, seconds_since(start));
+  // Under the corotational law each frame's cell (or group of cells) of the fine model rotates as one part.
+  energy::VoxelParts parts;
+  if (corotated)
+    parts = energy::voxel_parts(*shape_functions, m_frame_positions, m_pre->material.inside, relaxation_part_limit(),
+                                spec.parts_per_frame);
+  energy::FineModel fine =
+      relaxation_hex20()
+          ? model::fem_fine_model(m_type, m_frame_positions, m_pre->material, *shape_functions, 1, parts.part_of_voxel)
+          : energy::voxel_fine_model(m_type, m_frame_positions, m_pre->material, *shape_functions,
+                                     options.rigid_stiffening, parts.part_of_voxel);
+  energy::RelaxedStiffness relaxed = energy::relaxed_stiffness(m_type, m_frame_positions, std::move(fine), options);
+  logger().info("relaxed stiffness: {} fine model, {} fine DOFs, factor {} entries{}, {:.2f} s", relaxed.element,
+                relaxed.fine_dofs, relaxed.factor_entries,
+                corotated ? fmt::format(", corotated in {} parts", relaxed.parts.size()) : std::string(),
+                seconds_since(start));
   m_relaxed_field = relaxed.field;
   for (std::size_t d = 0; d < relaxed.held_dofs.size(); ++d)
     if (relaxed.held_dofs[d] != 0)
       m_fixed[d] = 1; // held at rest: m_q starts at m_rest
+  if (corotated) {
+    m_corotated = std::make_shared<energy::CorotatedRelaxedEnergy>(m_type, m_rest, relaxed.parts);
+    return m_corotated;
+  }
   auto term = std::make_shared<energy::QuadraticEnergy>(std::move(relaxed.matrix));
   term->set_centre(m_rest);
   return term;
@@ -202,6 +241,25 @@ Eigen::VectorXd Simulation::load_force(const std::vector<kinematics::PointInflue
   }
   const kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
   return map.points_transpose_times(forces);
+}
+
+std::shared_ptr<const energy::EnergyTerm> Simulation::load_term(const std::vector<kinematics::PointInfluences>& points,
+                                                                std::span<const Eigen::Vector3d> forces) const {
+  if (m_corotated) {
+    std::vector<Eigen::Vector3d> positions(points.size());
+    for (std::size_t p = 0; p < points.size(); ++p)
+      positions[p] = points[p].rest_position;
+    return std::make_shared<energy::CorotatedFineLoad>(m_type, m_rest, m_corotated, *m_relaxed_field,
+                                                       m_relaxed_field->spread(positions, forces));
+  }
+  return std::make_shared<energy::LinearEnergy>(load_force(points, forces));
+}
+
+double Simulation::load_energy(const Eigen::VectorXd& q) const {
+  double e = 0.0;
+  for (const RampedLoad& load : m_ramped)
+    e += m_total->weight(load.term) * m_total->term(load.term).value(q);
+  return e;
 }
 
 const energy::ElasticEnergy& Simulation::sample_elastic() const {
@@ -223,7 +281,9 @@ std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd&
   FRAMESIM_CHECK(q.size() == m_rest.size(), "{} DOFs for a model of {}", q.size(), m_rest.size());
   if (m_relaxed_field) {
     if (m_fine_cache.u.size() == 0 || m_fine_cache.q != q) {
-      m_fine_cache.u = m_relaxed_field->fine_displacement(q - m_rest, {});
+      m_fine_cache.u = m_corotated
+                           ? m_relaxed_field->rotated_fine_displacement(m_type, q, m_rest, m_corotated->rotations(q))
+                           : m_relaxed_field->fine_displacement(q - m_rest, {});
       m_fine_cache.q = q;
     }
     return m_relaxed_field->interpolate(m_fine_cache.u, points, where);
@@ -252,7 +312,7 @@ void Simulation::build_loads() {
         std::vector<Eigen::Vector3d> forces(mass_points.size());
         for (std::size_t p = 0; p < forces.size(); ++p)
           forces[p] = mass_points.masses[p] * load.vector;
-        term = std::make_shared<energy::LinearEnergy>(load_force(mass_points.points, forces));
+        term = load_term(mass_points.points, forces);
       } else {
         term =
             std::make_shared<energy::LinearEnergy>(energy::gravity_energy(mass_map(), mass_points.masses, load.vector));
@@ -267,8 +327,6 @@ void Simulation::build_loads() {
         selected[p] = load.box.contains(m_pre->material.grid.centre(mass_points.voxels[p])) ? 1 : 0;
       const std::vector<double>& amounts =
           load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes;
-      energy::LinearEnergy spread =
-          energy::region_force_energy(mass_map(), amounts, selected, load.box, load.vector, load.where);
       if (m_relaxed_field) {
         double total = 0.0;
         for (std::size_t p = 0; p < selected.size(); ++p)
@@ -280,9 +338,13 @@ void Simulation::build_loads() {
             points.push_back(mass_points.points[p]);
             forces.push_back((amounts[p] / total) * load.vector);
           }
-        spread = energy::LinearEnergy(load_force(points, forces));
+        if (points.empty()) // the same message as region_force_energy's
+          (void)energy::region_force_energy(mass_map(), amounts, selected, load.box, load.vector, load.where);
+        term = load_term(points, forces);
+      } else {
+        term = std::make_shared<energy::LinearEnergy>(
+            energy::region_force_energy(mass_map(), amounts, selected, load.box, load.vector, load.where));
       }
-      term = std::make_shared<energy::LinearEnergy>(std::move(spread));
       break;
     }
     case scenefile::LoadSpec::Kind::TRACTION: {
@@ -298,7 +360,7 @@ void Simulation::build_loads() {
       if (face.points.empty())
         throw InputError(fmt::format("{}: no boundary face with outward normal {}{} has its centre in the region",
                                      load.where, load.face_sign > 0 ? '+' : '-', "xyz"[load.face_axis]));
-      term = std::make_shared<energy::LinearEnergy>(load_force(face.points, forces));
+      term = load_term(face.points, forces);
       Eigen::Vector3d total = Eigen::Vector3d::Zero();
       for (const Eigen::Vector3d& f : forces)
         total += f;
@@ -307,8 +369,7 @@ void Simulation::build_loads() {
       break;
     }
     case scenefile::LoadSpec::Kind::POINT_FORCE:
-      term = std::make_shared<energy::LinearEnergy>(
-          load_force({m_model->point_influences(load.point, load.where)}, std::span(&load.vector, 1)));
+      term = load_term({m_model->point_influences(load.point, load.where)}, std::span(&load.vector, 1));
       break;
     case scenefile::LoadSpec::Kind::SPRING: {
       // A spring's force depends on q: it acts through the frames' field.

@@ -13,6 +13,7 @@
 
 #include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/energy/corotated_relaxed_energy.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
@@ -146,6 +147,9 @@ public:
   [[nodiscard]] const energy::TotalEnergy& total_energy() const { return *m_total; }
   /// ½ vᵀ M v, joules (needs a dynamic analysis; 0 otherwise).
   [[nodiscard]] double kinetic_energy() const;
+  /// The loads' potential at q (J): Σ over the loads of their current weight times their energy term, minus the work
+  /// of the dead loads and the springs' stored energy.
+  [[nodiscard]] double load_energy(const Eigen::VectorXd& q) const;
   /// Largest distance of a penalty-held point from its target, metres (0 without penalty regions).
   [[nodiscard]] double max_penalty_violation() const;
   /// The contact with obstacles (/contact), or null when the scene has none. Its time is the last step's.
@@ -196,6 +200,12 @@ private:
   /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear law, frames, and a
   /// fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS).
   [[nodiscard]] bool relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const;
+  /// Whether the relaxed stiffness's fine model is the 20-node one (/elasticity/fine_element).
+  [[nodiscard]] bool relaxation_hex20() const;
+  /// The most parts of the corotated relaxed stiffness: /elasticity/parts_per_frame per frame, fewer when their
+  /// matrices would pass
+  /// energy::MAX_COROTATED_PART_BYTES.
+  [[nodiscard]] std::int32_t relaxation_part_limit() const;
   /// Also keeps the fine field (m_relaxed_field) for build_loads() and displacements_at(), and fixes the DOFs the
   /// relaxed stiffness leaves to the model (energy::RelaxedStiffness::held_dofs).
   [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
@@ -204,6 +214,11 @@ private:
   /// influences, or with the relaxed stiffness its consistent Xᵀ f (energy::RelaxedField).
   [[nodiscard]] Eigen::VectorXd load_force(const std::vector<kinematics::PointInfluences>& points,
                                            std::span<const Eigen::Vector3d> forces) const;
+  /// The term of a dead load of point forces `forces` at rest positions `points`: the linear work of
+  /// load_force(), or under the corotated relaxed stiffness the work on its turned fine field
+  /// (energy::CorotatedFineLoad).
+  [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
+  load_term(const std::vector<kinematics::PointInfluences>& points, std::span<const Eigen::Vector3d> forces) const;
   void build_loads();
   void build_boundary_conditions();
   /// The map of the mass points and, for a dynamic analysis, the mass matrix.
@@ -240,7 +255,8 @@ private:
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
   bool m_constant_stiffness = false;                   ///< m_elastic is the model's constant stiffness
-  std::shared_ptr<const energy::RelaxedField> m_relaxed_field; ///< with the relaxed stiffness: its fine field
+  std::shared_ptr<const energy::RelaxedField> m_relaxed_field;       ///< with the relaxed stiffness: its fine field
+  std::shared_ptr<const energy::CorotatedRelaxedEnergy> m_corotated; ///< the relaxed stiffness, corotated
   struct FineLoad {
     std::size_t term = 0;  ///< index in m_total: its weight scales `force`
     Eigen::VectorXd force; ///< fine nodal forces at weight 1

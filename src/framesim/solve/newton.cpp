@@ -90,6 +90,7 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
   Eigen::VectorXd& g = ws.g;
   Eigen::VectorXd& dq = ws.dq;
   objective.gradient_into(q, g);
+  ws.trial_g.resize(g.size()); // sized with the others, not on the first round-off line search (an allocation)
   report.initial_energy = report.energy = energy;
   report.initial_gradient_norm = report.gradient_norm = g.norm();
   if (!std::isfinite(energy) || !g.allFinite()) {

@@ -1,0 +1,100 @@
+#pragma once
+/// The relaxed stiffness under the corotational law: each part of the fine model keeps its relaxed energy in the
+/// frame of its own rotation (docs/derivations/relaxed-stiffness.md, "Corotation").
+#include <array>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "framesim/constitutive/rotation_variant_svd.hpp"
+#include "framesim/energy/energy_term.hpp"
+#include "framesim/energy/relaxed_stiffness.hpp"
+#include "framesim/kinematics/frame_type.hpp"
+
+namespace framesim::energy {
+
+/// E(q) = Σ_p ½ r_pᵀ K_p r_p,  r_p = R_pᵀ q − q_rest,
+///
+/// over the parts of a relaxed stiffness (RelaxedStiffness::parts, Σ_p K_p = K_c), where R_pᵀ q rotates every
+/// 3-vector of the frames' DOFs (each frame's translation and each column of its Q) by R_pᵀ, and R_p is the
+/// rotation of the polar decomposition of the part's mean deformation gradient F_p = I + G_p (q − q_rest). A frame
+/// field moved rigidly, x → R x + b, gives F_p = R for every part and r_p a translation, which K_p does not see: the
+/// energy is invariant under rigid motions of any size, and at small displacements it is the linear relaxed energy
+/// ½ Δqᵀ K_c Δq to second order. The gradient is exact (with the rotation's derivative,
+/// constitutive::rotation_derivative); the Hessian is Σ_p J_pᵀ K_p J_p with J_p = ∂r_p/∂q (Gauss–Newton, PSD, what
+/// solve::Tangent::PROJECTED gets) plus the terms of the force f_p = K_p r_p times R_p's first and second
+/// derivatives (the latter, a 9×9 matrix of F_p alone, by central differences of the closed-form ∂R/∂F).
+/// The frames' DOFs `q` with every 3-vector (each frame's translation and each column of its Q) multiplied by M,
+/// into `out` (sized like q; not q itself).
+void turn_dofs(kinematics::FrameType type, const Eigen::VectorXd& q, const Eigen::Matrix3d& M, Eigen::VectorXd& out);
+
+class CorotatedRelaxedEnergy final : public EnergyTerm {
+public:
+  /// `parts`: RelaxedStiffness::parts of frames of `type` whose rest DOFs are `rest`.
+  CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen::VectorXd rest, const std::vector<RelaxedPart>& parts);
+
+  [[nodiscard]] Eigen::Index dof_count() const override { return m_rest.size(); }
+  [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& q) const override;
+  void add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const override;
+  [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
+  void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                          std::span<const std::int32_t> slots, std::span<double> values) const override;
+
+  /// R_p of every part at q (the order of RelaxedStiffness::parts).
+  [[nodiscard]] std::vector<Eigen::Matrix3d> rotations(const Eigen::VectorXd& q) const;
+  [[nodiscard]] std::size_t part_count() const { return m_parts.size(); }
+  /// Part p's rotation at q and ∂vec(R_p)/∂vec(F_p) (9×9, row-major vec), for terms that turn with the parts.
+  struct PartRotation {
+    Eigen::Matrix3d R;
+    Eigen::Matrix<double, 9, 9> dR_dF;
+  };
+  [[nodiscard]] PartRotation part_rotation(std::size_t p, const Eigen::VectorXd& q) const;
+  /// g += weight · (∂vec(F_p)/∂q)ᵀ v: a 9-vector on F_p back to the frames' DOFs.
+  void add_part_gradient_transpose(std::size_t p, const Eigen::Matrix<double, 9, 1>& v, double weight,
+                                   Eigen::VectorXd& g) const;
+
+private:
+  /// A part's state at the last q it was evaluated at (workspaces: no allocation once sized).
+  struct State {
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::MatrixXd q;      ///< T × 3: the part's DOFs at q
+    Eigen::MatrixXd r;      ///< T × 3: R_pᵀ q − q_rest, row b = (R_pᵀ q_b − rest_b)ᵀ
+    Eigen::VectorXd f;      ///< 3T: K_p r (component-major)
+    Eigen::VectorXd force;  ///< 3T: ∂E_p/∂q in the local order (with the rotation's share)
+    Eigen::MatrixXd turned; ///< T × 3: R_p f_b as rows
+    double energy = 0.0;
+    /// add_rotation_terms()'s 3T × 3 workspaces (per twist mode k: u_k, a_k, c_k, Gᵀ t_k, K u_k, ...) and 9 × 3T.
+    Eigen::MatrixXd U, A, C, Gt, KU, cross, GtE, SG;
+  };
+  struct Part {
+    /// DOF of the frames at component-major local index i = c · T + b: component c of 3-vector b (T vectors).
+    std::vector<Eigen::Index> order;
+    Eigen::Index vectors = 0; ///< T
+    Eigen::MatrixXd K;        ///< 3T × 3T in the local order
+    Eigen::MatrixXd G;        ///< 9 × 3T in the local order
+    Eigen::MatrixXd rest;     ///< T × 3: q_rest in the local order
+    mutable State state;
+  };
+  /// F_p at q.
+  [[nodiscard]] Eigen::Matrix3d deformation(const Part& part, const Eigen::VectorXd& q) const;
+  /// F_p at q, and its rotation-variant SVD.
+  [[nodiscard]] constitutive::RotationVariantSvd deformation_svd(const Part& part, const Eigen::VectorXd& q) const;
+  /// Fills part.state at q: R_p, r_p, f_p and the energy, and with `force` the gradient's share.
+  void evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const;
+  /// ∂²E/∂q² into m_hessian: Σ_p of J_pᵀ K_p J_p (J_p = ∂r_p/∂q) and, with `stress`, the terms of f_p times the
+  /// rotation's derivative (add_rotation_terms()).
+  void dense_hessian(const Eigen::VectorXd& q, bool stress) const;
+  /// H += the terms of the part's Hessian (local order, evaluate() done) that come from R_p's derivative.
+  void add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
+
+  Eigen::VectorXd m_rest;
+  std::vector<Part> m_parts;
+  mutable Eigen::MatrixXd m_hessian;                     ///< dense_hessian()'s result
+  mutable std::vector<Eigen::MatrixXd> m_turn, m_turned; ///< dense_hessian()'s per-part workspaces, a batch
+};
+
+} // namespace framesim::energy
