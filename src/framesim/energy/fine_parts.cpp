@@ -131,16 +131,16 @@ VoxelParts voxel_parts(const shape_functions::ShapeFunctions& shape_functions,
     const auto voxel = static_cast<std::int64_t>(v);
     std::int32_t owner = shape_functions.rigid_owner_of(voxel);
     if (owner < 0) {
-      double largest = -std::numeric_limits<double>::infinity();
-      for (int s = 0; s < shape_functions.influences; ++s) {
-        const std::size_t slot = shape_functions.slot(voxel, s);
-        if (shape_functions.frames[slot] < 0)
-          break;
-        if (shape_functions.weights[slot] > largest) {
-          largest = shape_functions.weights[slot];
-          owner = shape_functions.frames[slot];
+      // The nearest frame: compact cells, whatever the material (a part stands for one rotation, so it must be
+      // small where the object bends; cells of the compliance metric follow the material and can run along a
+      // whole stiff layer).
+      const Eigen::Vector3d centre = shape_functions.grid.centre(voxel);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (std::int32_t f = 0; f < frames; ++f)
+        if (const double d = (frame_rest_positions[static_cast<std::size_t>(f)] - centre).squaredNorm(); d < nearest) {
+          nearest = d;
+          owner = f;
         }
-      }
     }
     FRAMESIM_CHECK(owner >= 0 && owner < frames, "inside voxel {} has no frame", v);
     cell[v] = group[static_cast<std::size_t>(owner)];

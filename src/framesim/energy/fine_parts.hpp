@@ -44,8 +44,8 @@ std::vector<FinePart> fine_parts(std::size_t node_count, std::span<const std::in
                                  const std::function<void(std::size_t, PartElement&)>& element,
                                  std::vector<std::int32_t>& node_part);
 
-/// The grouping of the voxels that the corotated relaxed stiffness uses: each inside voxel goes to the frame of
-/// its largest shape function (the frames' cells; a rigid region's voxels to its frame); with more frames than
+/// The grouping of the voxels that the corotated relaxed stiffness uses: each inside voxel goes to its nearest
+/// frame (Euclidean cells, compact whatever the material; a rigid region's voxels to its frame); with more frames than
 /// `max_parts`, frames are first gathered into `max_parts` groups around seeds spread by farthest-point sampling of
 /// their rest positions, each frame in the group of its nearest seed. Each group is then split into up to `split`
 /// parts (fewer where max_parts would be passed) around farthest-point seeds of its voxel centres, each voxel in
