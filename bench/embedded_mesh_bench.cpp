@@ -1,6 +1,8 @@
 /// Benchmarks of embedded output meshes: evaluating the frames' influences at the vertices of
 /// a ~100k-vertex surface mesh (target < 1 s) and skinning it per step (target < 5 ms), on a 0.4 × 0.2 × 0.2 m
-/// block of 1 cm voxels with 20 quadratic frames (the default frame type) and a clamped end.
+/// block of 1 cm voxels with 20 quadratic frames (the default frame type) and a clamped end. The frames' own skinned
+/// field, so the samples' energy (elasticity.relaxation false: the relaxed stiffness's fine factorisation is not what
+/// is measured here).
 #include <benchmark/benchmark.h>
 
 #include "framesim/geometry/mesh_primitives.hpp"
@@ -21,6 +23,7 @@ struct Block {
       "materials": [{"name": "gel", "E": 1e5, "nu": 0.3}],
       "shapes": [{"type": "box", "min": [0, 0, 0], "max": [0.4, 0.2, 0.2], "material": "gel"}],
       "frames": {"count": 20},
+      "elasticity": {"relaxation": false},
       "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.01, 0.2, 0.2]}}]})",
                                                   "embedded_mesh_bench.json");
   model::Precomputation pre = pipeline::precompute(scene);

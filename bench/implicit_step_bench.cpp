@@ -39,7 +39,7 @@ Model& model(int frames, int samples, int quadratic) {
       "grid": {"voxel_size": 0.01, "bounds": {"min": [0, 0, 0], "max": [1.0, 0.2, 0.2]}},
       "materials": [{"name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000}],
       "shapes": [{"type": "box", "min": [0, 0, 0], "max": [1.0, 0.2, 0.2], "material": "gel"}],
-      "elasticity": {"law": "corotational"},
+      "elasticity": {"law": "corotational", "relaxation": false},
       "boundary_conditions": [{"type": "clamp", "region": {"min": [0, 0, 0], "max": [0.01, 0.2, 0.2]}}],
       "loads": [{"type": "gravity", "acceleration": [0, 0, -9.81]}],
       "analysis": {"type": "dynamic", "steps": 1, "time_step": 0.01}

@@ -67,7 +67,9 @@ nlohmann::json beam(int frames, int samples, const std::string& mode, const std:
   doc["shapes"] = {{{"type", "box"}, {"min", {0, 0, 0}}, {"max", {length, 0.2, 0.2}}, {"material", "gel"}}};
   doc["boundary_conditions"] = {{{"type", "clamp"}, {"region", {{"min", {0, 0, 0}}, {"max", {voxel, 0.2, 0.2}}}}}};
   // "one_point": elastons integrated at their centre only (the original implementation's cost model).
-  doc["elasticity"] = {{"law", law}, {"moment_integration", mode != "one_point"}};
+  // The samples' energy: the step-rate targets are those of the elastons (the relaxed stiffness has its own cost
+  // profile, a dense stiffness; docs/design/016-relaxed-stiffness.md).
+  doc["elasticity"] = {{"law", law}, {"moment_integration", mode != "one_point"}, {"relaxation", false}};
   doc["frames"] = {{"count", frames - 1}}; // the clamp adds a region frame
   doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
   return doc;
