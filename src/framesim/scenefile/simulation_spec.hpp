@@ -102,9 +102,10 @@ struct ElasticitySpec {
     return moment_integration.value_or(mode != quadrature::SampleMode::VOXEL);
   }
   /// /elasticity/relaxation: the frames' stiffness is that of the least-energy fine field whose projection the
-  /// frames' field is (energy::relaxed_stiffness), instead of the samples' energy. ON needs the linear law and the
-  /// frame model; AUTO (the default) is ON for the linear law with frames when the fine problem fits
-  /// (relaxation_fits()), OFF otherwise.
+  /// frames' field is (energy::relaxed_stiffness; corotated by parts under the corotational law,
+  /// energy::CorotatedRelaxedEnergy), instead of the samples' energy. ON needs the linear or corotational law and
+  /// the frame model; AUTO (the default) is ON for those laws with frames when the fine problem fits
+  /// (simulation::Simulation::relaxation_wanted()), OFF otherwise.
   struct Relaxation {
     enum class Mode { AUTO, ON, OFF };
     Mode mode = Mode::AUTO;

@@ -195,10 +195,9 @@ private:
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
     std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
-  /// The relaxed stiffness's term (/elasticity/relaxation); InputError unless the law is linear and the model has
-  /// per-voxel shape functions.
-  /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear law, frames, and a
-  /// fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS).
+  /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear or corotational
+  /// law, frames, and a fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS, and for
+  /// the corotational law within energy::MAX_AUTO_COROTATED_BYTES).
   [[nodiscard]] bool relaxation_wanted(const energy::ElasticEnergyOptions& elastic) const;
   /// Whether the relaxed stiffness's fine model is the 20-node one (/elasticity/fine_element).
   [[nodiscard]] bool relaxation_hex20() const;
@@ -206,8 +205,10 @@ private:
   /// matrices would pass
   /// energy::MAX_COROTATED_PART_BYTES.
   [[nodiscard]] std::int32_t relaxation_part_limit() const;
-  /// Also keeps the fine field (m_relaxed_field) for build_loads() and displacements_at(), and fixes the DOFs the
-  /// relaxed stiffness leaves to the model (energy::RelaxedStiffness::held_dofs).
+  /// The relaxed stiffness's term (/elasticity/relaxation), corotated under the corotational law; InputError unless
+  /// the law is linear or corotational and the model has per-voxel shape functions. Also keeps the fine field
+  /// (m_relaxed_field) for build_loads() and displacements_at(), and fixes the DOFs the relaxed stiffness leaves to
+  /// the model (energy::RelaxedStiffness::held_dofs).
   [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
   build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic);
   /// The generalised force of point forces `forces` at rest positions `points`: J_xᵀ f through the frames'
