@@ -3,6 +3,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/tensor_layout.hpp"
+#include "framesim/energy/frame_vectors.hpp"
 
 namespace framesim::energy {
 namespace {
@@ -14,7 +15,7 @@ Eigen::Matrix3d outer_sum(kinematics::FrameType type, const Eigen::VectorXd& x, 
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   for (Eigen::Index base = 0; base < x.size(); base += dofs)
     for (int v = 0; v <= monomials; ++v) {
-      const auto index = [&](int c) { return v == 0 ? base + c : base + 3 + c * monomials + (v - 1); };
+      const auto index = [&](int c) { return frame_vector_dof(base, monomials, v, c); };
       const Eigen::Vector3d a(x(index(0)), x(index(1)), x(index(2)));
       const Eigen::Vector3d b(y(index(0)), y(index(1)), y(index(2)));
       sum += a * b.transpose();

@@ -9,6 +9,7 @@
 #include "framesim/constitutive/rotation_variant_svd.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/tensor_layout.hpp"
+#include "framesim/energy/frame_vectors.hpp"
 
 namespace framesim::energy {
 
@@ -39,7 +40,7 @@ CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen
       // The frame's 3-vectors: its translation, then each column c of Q (DOFs 3 + r·M + c, r = 0..2).
       for (int v = 0; v <= monomials; ++v, ++b)
         for (int c = 0; c < 3; ++c) {
-          const Eigen::Index k = v == 0 ? base + c : base + 3 + c * monomials + (v - 1);
+          const Eigen::Index k = frame_vector_dof(base, monomials, v, c);
           position[static_cast<std::size_t>(k)] = c * part.vectors + b;
           part.order[static_cast<std::size_t>(c * part.vectors + b)] = local[static_cast<std::size_t>(k)];
         }
@@ -325,7 +326,7 @@ void turn_dofs(kinematics::FrameType type, const Eigen::VectorXd& q, const Eigen
   out.resize(q.size());
   for (Eigen::Index base = 0; base < q.size(); base += dofs)
     for (int v = 0; v <= monomials; ++v) {
-      const auto index = [&](int c) { return v == 0 ? base + c : base + 3 + c * monomials + (v - 1); };
+      const auto index = [&](int c) { return frame_vector_dof(base, monomials, v, c); };
       const Eigen::Vector3d x(q(index(0)), q(index(1)), q(index(2)));
       const Eigen::Vector3d y = M * x;
       for (int c = 0; c < 3; ++c)

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "framesim/energy/frame_vectors.hpp"
 #include "framesim/energy/relaxed_field_data.hpp"
 
 namespace framesim::energy {
@@ -79,7 +80,7 @@ Eigen::MatrixXd turned_copies(kinematics::FrameType type, const Eigen::VectorXd&
   Eigen::MatrixXd columns = Eigen::MatrixXd::Zero(q.size(), 9);
   for (Eigen::Index base = 0; base < q.size(); base += dofs)
     for (int v = 0; v <= monomials; ++v) {
-      const auto index = [&](int c) { return v == 0 ? base + c : base + 3 + c * monomials + (v - 1); };
+      const auto index = [&](int c) { return frame_vector_dof(base, monomials, v, c); };
       for (int k = 0; k < 3; ++k)
         for (int l = 0; l < 3; ++l)
           columns(index(k), 3 * k + l) = q(index(l));
