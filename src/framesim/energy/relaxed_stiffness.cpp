@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include <Eigen/CholmodSupport>
@@ -260,8 +261,9 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     E.col(static_cast<Eigen::Index>(k)) = directions[k];
   const Eigen::Index constrained = E.cols();
   Eigen::Index dropped_free = 0;
-  const Eigen::MatrixXd gram_constraints =
-      E.transpose() * Eigen::MatrixXd(Eigen::SparseMatrix<double>(data->DPhiF.transpose() * (select * Phi))) * E;
+  const Eigen::SparseMatrix<double> PhiF = select * Phi;
+  const Eigen::MatrixXd gram_F = Eigen::MatrixXd(Eigen::SparseMatrix<double>(data->DPhiF.transpose() * PhiF));
+  const Eigen::MatrixXd gram_constraints = E.transpose() * gram_F * E;
   Eigen::Index kept = 0;
   data->B = Eigen::MatrixXd::Zero(coarse, 0);
   if (constrained > 0) { // none when every frame is a region frame or prescribed
@@ -281,13 +283,47 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     Yall.resize(free, coarse);
     Zall.resize(free, kept);
   }
-  for (Eigen::Index first = 0; first < coarse; first += SOLVE_BLOCK) {
-    const Eigen::Index width = std::min(SOLVE_BLOCK, coarse - first);
-    const Eigen::MatrixXd Y = data->llt.solve(Eigen::MatrixXd(data->H.middleCols(first, width)));
-    PhiKPhi.middleCols(first, width) -= data->H.transpose() * Y;
-    data->W.middleCols(first, width) = data->constrain(Y);
-    if (keep)
-      Yall.middleCols(first, width) = Y;
+  // Y = K_FF⁻¹ H = Φ_F + K_FF⁻¹ K_FH Φ_H, since H = K_FF Φ_F + K_FH Φ_H. Only the columns of Φ with an entry on a
+  // held DOF (the region frames', or the frames that reach the six pins) need a solve; every other column is Φ_F
+  // itself, and its column of ΦᵀKΦ − Hᵀ Y is zero up to round-off (the rigid elements' term aside): the least-energy
+  // fine field of such a DOF, without the projection constraint, is that DOF's own skinned field.
+  std::vector<Eigen::Index> reaching, inner;
+  {
+    std::vector<std::uint8_t> reaches(static_cast<std::size_t>(coarse), 0);
+    for (Eigen::Index col = 0; col < Phi.outerSize(); ++col)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(Phi, col); it; ++it)
+        if (held_dof[static_cast<std::size_t>(it.row())] != 0 && it.value() != 0.0)
+          reaches[static_cast<std::size_t>(it.col())] = 1;
+    for (Eigen::Index j = 0; j < coarse; ++j)
+      (reaches[static_cast<std::size_t>(j)] != 0 ? reaching : inner).push_back(j);
+  }
+  const auto block = static_cast<std::size_t>(SOLVE_BLOCK);
+  for (std::size_t first = 0; first < reaching.size(); first += block) {
+    const auto columns =
+        std::span<const Eigen::Index>(reaching).subspan(first, std::min(block, reaching.size() - first));
+    Eigen::MatrixXd rhs(free, static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      rhs.col(static_cast<Eigen::Index>(k)) = data->H.col(columns[k]);
+    const Eigen::MatrixXd Y = data->llt.solve(rhs);
+    const Eigen::MatrixXd HtY = data->H.transpose() * Y;
+    const Eigen::MatrixXd WY = data->constrain(Y);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      const Eigen::Index j = columns[k];
+      PhiKPhi.col(j) -= HtY.col(static_cast<Eigen::Index>(k));
+      data->W.col(j) = WY.col(static_cast<Eigen::Index>(k));
+      if (keep)
+        Yall.col(j) = Y.col(static_cast<Eigen::Index>(k));
+    }
+  }
+  if (!inner.empty()) { // Y = Φ_F: sparse products, no solve
+    const Eigen::MatrixXd HtPhi = Eigen::MatrixXd(Eigen::SparseMatrix<double>(data->H.transpose() * PhiF));
+    const Eigen::MatrixXd WPhi = data->B.transpose() * gram_F;
+    for (const Eigen::Index j : inner) {
+      PhiKPhi.col(j) -= HtPhi.col(j);
+      data->W.col(j) = WPhi.col(j);
+      if (keep)
+        Yall.col(j) = PhiF.col(j);
+    }
   }
   Eigen::MatrixXd S(kept, kept);
   for (Eigen::Index first = 0; first < kept; first += SOLVE_BLOCK) {
@@ -297,6 +333,8 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
     if (keep)
       Zall.middleCols(first, width) = Z;
   }
+  logger().debug("relaxed stiffness: {} of {} frame DOFs reach a held node, {} constraint solves", reaching.size(),
+                 coarse, kept);
   phase("solved");
   data->S.compute(0.5 * (S + S.transpose()));
   FRAMESIM_CHECK(kept == 0 || data->S.info() == Eigen::Success,
