@@ -54,7 +54,8 @@ struct Model {
 constexpr int SWING = 100;
 
 /// A beam `length` × 0.2 × 0.2 m of voxels `voxel`, `frames` frames (affine), `samples` elastons integrated with
-/// the moment cubature (`mode` "elaston") or at their centre ("one_point"), `law`.
+/// the moment cubature (`mode` "elaston"; "sample_rotation", with one rotation per elaston under the corotational
+/// law) or at their centre ("one_point"), `law`.
 nlohmann::json beam(int frames, int samples, const std::string& mode, const std::string& law, double length,
                     double voxel) {
   nlohmann::json doc = nlohmann::json::parse(R"({
@@ -69,7 +70,12 @@ nlohmann::json beam(int frames, int samples, const std::string& mode, const std:
   // "one_point": elastons integrated at their centre only (the original implementation's cost model).
   // The samples' energy: the step-rate targets are those of the elastons (the relaxed stiffness has its own cost
   // profile, a dense stiffness; docs/design/016-relaxed-stiffness.md).
-  doc["elasticity"] = {{"law", law}, {"moment_integration", mode != "one_point"}, {"relaxation", false}};
+  // "sample_rotation": the cubature with one rotation per elaston (/elasticity/rotation "sample") instead of the
+  // corotational law at every point.
+  doc["elasticity"] = {{"law", law},
+                       {"moment_integration", mode != "one_point"},
+                       {"relaxation", false},
+                       {"rotation", mode == "sample_rotation" ? "sample" : "point"}};
   doc["frames"] = {{"count", frames - 1}}; // the clamp adds a region frame
   doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
   return doc;
@@ -168,6 +174,30 @@ void BM_small_100f_2000s_one_point_one_iteration(benchmark::State& state) {
 void BM_large_1000f_20000s_one_iteration(benchmark::State& state) {
   run_steps(state, 1000, 20000, "elaston", "stable_neo_hookean", 1, 1e-6);
 }
+void BM_small_10f_200s_sample_rotation_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "sample_rotation", "corotational", 1, 1e-6);
+}
+void BM_small_10f_200s_sample_rotation_converged(benchmark::State& state) {
+  run_steps(state, 10, 200, "sample_rotation", "corotational", 50, 1e-6);
+}
+void BM_small_100f_2000s_sample_rotation_one_iteration(benchmark::State& state) {
+  run_steps(state, 100, 2000, "sample_rotation", "corotational", 1, 1e-6);
+}
+BENCHMARK(BM_small_10f_200s_sample_rotation_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_sample_rotation_converged)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_sample_rotation_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_small_10f_200s_one_iteration)
     ->ArgName("threads")
     ->Arg(1)

@@ -65,6 +65,8 @@ void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_c
   cmd->add_option("--max-frame-channels", arguments.max_frame_channels,
                   "write one weight channel per frame when there are at most this many frames")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--set", arguments.overrides,
+                  "override a scene value before parsing, e.g. --set frames.count=200 --set output.compression=zlib");
   cmd->callback([&] {
     run_weights(arguments);
     exit_code = 0;
@@ -74,7 +76,7 @@ void add_weights_command(CLI::App& app, WeightsArguments& arguments, int& exit_c
 void run_weights(const WeightsArguments& arguments) {
   const auto start = std::chrono::steady_clock::now();
   (void)parse_axis(arguments.slice_axis); // before the precomputation: a bad axis fails at once
-  const scenefile::Scene scene = scenefile::load_scene(arguments.scene);
+  const scenefile::Scene scene = scenefile::load_scene(arguments.scene, arguments.overrides);
   const model::Precomputation pre = pipeline::precompute(scene);
   write_weights(scene, pre, arguments, start);
 }
@@ -116,7 +118,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
         io::DataArray::scalars<double>("density [kg/m^3]", material.density),
         io::DataArray::scalars<std::uint8_t>("inside", material.inside),
         io::DataArray::scalars<std::int32_t>("material_label", material.label)};
-    io::write_vti(grid, arrays, out("material.vti"));
+    io::write_vti(grid, arrays, out("material.vti"), scene.simulation.output.compression);
     material::write_material_nrrd(material, out("material.nrrd"));
     files.insert(files.end(), {"material.vti", "material.nrrd"});
   }
@@ -143,7 +145,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
       arrays.push_back(io::DataArray::scalars<std::int32_t>(fmt::format("frame_{}", s), slot_frames[s]));
       arrays.push_back(io::DataArray::scalars<double>(fmt::format("weight_{}", s), slot_weights[s]));
     }
-    io::write_vti(grid, arrays, out("weights.vti"));
+    io::write_vti(grid, arrays, out("weights.vti"), scene.simulation.output.compression);
     files.push_back("weights.vti");
   }
 
@@ -169,7 +171,7 @@ void write_weights(const scenefile::Scene& scene, const model::Precomputation& p
     for (std::size_t f = 0; f < frames.size(); ++f)
       arrays.push_back(io::DataArray::scalars<double>(fmt::format("w_{}_{}", f, frames[f].name), per_frame[f]));
     arrays.push_back(io::DataArray::vectors(fmt::format("grad_w_{} [1/m]", arguments.frame), chosen_gradient));
-    io::write_vti(grid, arrays, out("weights_per_frame.vti"));
+    io::write_vti(grid, arrays, out("weights_per_frame.vti"), scene.simulation.output.compression);
     files.push_back("weights_per_frame.vti");
   }
 

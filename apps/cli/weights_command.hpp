@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "framesim/model/precomputation.hpp"
 #include "framesim/scenefile/scene.hpp"
@@ -16,10 +17,11 @@ namespace framesim::cli {
 struct WeightsArguments {
   std::filesystem::path scene;
   std::filesystem::path output;
-  std::string slice_axis = "z"; ///< axis perpendicular to the PNG slices
-  int slice_index = -1;         ///< -1: middle slice
-  int frame = 0;                ///< frame whose weight is drawn
-  int max_frame_channels = 64;  ///< per-frame weight channels written when there are at most this many frames
+  std::string slice_axis = "z";       ///< axis perpendicular to the PNG slices
+  int slice_index = -1;               ///< -1: middle slice
+  int frame = 0;                      ///< frame whose weight is drawn
+  int max_frame_channels = 64;        ///< per-frame weight channels written when there are at most this many frames
+  std::vector<std::string> overrides; ///< --set KEY=VALUE, applied to the scene before parsing
 };
 
 /// Registers the `weights` subcommand on `app`; the callback runs it and stores its exit code in `exit_code`.

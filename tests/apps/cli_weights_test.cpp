@@ -2,7 +2,10 @@
 // message naming the problem.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
 
 #include "apps/cli_runner.hpp"
 #include "support/paths.hpp"
@@ -92,6 +95,26 @@ TEST(CliErrors, OptionValuesAreChecked) {
   EXPECT_NE(frame.output.find("--frame 99"), std::string::npos) << frame.output;
   const CliRun axis = run_cli("weights " + scene.string() + " -o " + out.string() + " --slice-axis w");
   EXPECT_NE(axis.exit_code, 0) << axis.output;
+}
+
+TEST(CliWeights, SetOverridesTheSceneAndZlibCompressesTheVolumes) {
+  const auto scene = testing::source_dir() / "examples" / "layered_bar.json";
+  const auto dir = testing::fresh_temp_dir();
+  const auto raw = dir / "raw";
+  const auto zlib = dir / "zlib";
+  ASSERT_EQ(run_cli("weights " + scene.string() + " -o " + raw.string()).exit_code, 0);
+  const CliRun r = run_cli("weights " + scene.string() + " -o " + zlib.string() + " --set output.compression=zlib");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"material.vti", "weights.vti"}) {
+    std::ifstream in(zlib / f, std::ios::binary);
+    std::string head(400, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    EXPECT_NE(head.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos) << f;
+    EXPECT_LT(std::filesystem::file_size(zlib / f), std::filesystem::file_size(raw / f)) << f;
+  }
+  const CliRun bad = run_cli("weights " + scene.string() + " -o " + zlib.string() + " --set output.compression=lz4");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("/output/compression"), std::string::npos) << bad.output;
 }
 
 } // namespace

@@ -1,4 +1,4 @@
-// The corotated relaxed stiffness (energy/corotated_relaxed_energy.hpp, relaxed_parts.cpp, fine_parts.hpp), checked by
+// The corotated relaxed stiffness (energy/corotated_parts_energy.hpp, relaxed_parts.cpp, fine_parts.hpp), checked by
 // what its definition implies: its parts sum to the linear relaxed stiffness; it is invariant under rigid motions of
 // any size and equals the linear relaxed energy to second order at small displacements; its gradient is the
 // derivative of its energy (central differences); its Hessian is K_c at rest and turns with a rigid rotation; its
@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "framesim/energy/corotated_fine_load.hpp"
-#include "framesim/energy/corotated_relaxed_energy.hpp"
+#include "framesim/energy/corotated_parts_energy.hpp"
 #include "framesim/energy/fine_parts.hpp"
 #include "framesim/energy/relaxed_field.hpp"
 #include "framesim/energy/relaxed_stiffness.hpp"
@@ -53,7 +53,7 @@ struct Corotated {
   kinematics::FrameType type;
   Eigen::VectorXd rest;
   RelaxedStiffness relaxed;
-  std::unique_ptr<CorotatedRelaxedEnergy> energy;
+  std::unique_ptr<CorotatedPartsEnergy> energy;
 };
 
 /// The corotated relaxed stiffness of `b` with the "hex8" or "hex20" fine model, parts capped at `max_parts`.
@@ -64,7 +64,7 @@ Corotated corotated(const Built& b, kinematics::FrameType type, bool hex20, std:
       hex20 ? model::fem_fine_model(type, frames, b.pre.material, b.pre.shape_functions, 1, parts.part_of_voxel)
             : voxel_fine_model(type, frames, b.pre.material, b.pre.shape_functions, 1.0, parts.part_of_voxel);
   Corotated c{type, kinematics::rest_dofs(type, frames), relaxed_stiffness(type, frames, std::move(fine)), nullptr};
-  c.energy = std::make_unique<CorotatedRelaxedEnergy>(type, c.rest, c.relaxed.parts);
+  c.energy = std::make_unique<CorotatedPartsEnergy>(type, c.rest, c.relaxed.parts);
   return c;
 }
 
@@ -261,7 +261,7 @@ TEST_P(CorotatedRelaxed, LoadIsTheWorkOnTheTurnedFineField) {
   const std::vector<Eigen::Vector3d> points = {{0.45, 0.15, 0.15}, {0.5, 0.3, 0.0}, {0.3, 0.05, 0.3}};
   const std::vector<Eigen::Vector3d> forces = {{1.0, -2.0, 0.5}, {0.0, 0.3, -1.0}, {0.7, 0.0, 0.2}};
   const Eigen::VectorXd f = field.spread(points, forces);
-  const std::shared_ptr<const CorotatedRelaxedEnergy> parts(std::move(c.energy));
+  const std::shared_ptr<const CorotatedPartsEnergy> parts(std::move(c.energy));
   const CorotatedFineLoad load(c.type, c.rest, parts, field, f);
   // E = −fᵀ u(q) with u the turned fine field, at a strained state turned far from rest.
   const Eigen::VectorXd q = moved(c.type, deformed(c.rest, 11, 2e-2), large_rotation(), Eigen::Vector3d(0.1, 0, 0));

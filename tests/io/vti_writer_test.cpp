@@ -1,4 +1,6 @@
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -62,6 +64,37 @@ TEST(VtiWriter, VtkReadsGridAndAllArrayTypes) {
   EXPECT_EQ(dump.arrays[2].values, std::vector<double>(label.begin(), label.end()));
   EXPECT_EQ(dump.arrays[3].values, std::vector<double>(inside.begin(), inside.end()));
   EXPECT_EQ(dump.arrays[4].values, vec);
+}
+
+TEST(VtiWriter, VtkReadsZlibCompressedArraysOfAnyBlockCount) {
+  if (!framesim::testing::python_vtk_available())
+    GTEST_SKIP() << FRAMESIM_PYTHON << " cannot import vtk (python3-vtk9)";
+  // 64 × 64 × 32 doubles are exactly one block (1 MiB, no partial block); × 40 they are one full block and a
+  // partial one; the bytes one partial block.
+  for (const int nz : {32, 40}) {
+    SCOPED_TRACE(::testing::Message() << "nz " << nz);
+    geometry::VoxelGrid grid;
+    grid.dims = {64, 64, nz};
+    grid.spacing = {0.01, 0.01, 0.02};
+    const auto n = static_cast<std::size_t>(grid.voxel_count());
+    std::vector<double> smooth(n);
+    std::vector<std::uint8_t> inside(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      // A frame's weight: zero outside its support (most voxels), smooth inside.
+      smooth[v] = v % 4096 < 1024 ? std::sin(1e-3 * static_cast<double>(v % 4096)) : 0.0;
+      inside[v] = static_cast<std::uint8_t>(v % 3 == 0);
+    }
+    const std::vector<DataArray> arrays = {DataArray::scalars<double>("smooth", smooth),
+                                           DataArray::scalars<std::uint8_t>("inside", inside)};
+    const auto dir = fresh_temp_dir();
+    write_vti(grid, arrays, dir / "raw.vti");
+    write_vti(grid, arrays, dir / "zlib.vti", VtkCompression::ZLIB);
+    EXPECT_LT(std::filesystem::file_size(dir / "zlib.vti"), std::filesystem::file_size(dir / "raw.vti") / 2);
+    const auto dump = framesim::testing::vtk_dump(dir, dir / "zlib.vti");
+    ASSERT_EQ(dump.arrays.size(), 2u);
+    EXPECT_EQ(dump.arrays[0].values, smooth);
+    EXPECT_EQ(dump.arrays[1].values, std::vector<double>(inside.begin(), inside.end()));
+  }
 }
 
 TEST(VtiWriter, NoArraysIsStillValid) {

@@ -268,6 +268,16 @@ TEST(MechanicsSolver, EveryKeyAndErrors) {
              "unknown key /solver/max_iteration; did you mean 'max_iterations'?");
 }
 
+TEST(MechanicsOutput, CompressionKeyAndErrors) {
+  EXPECT_EQ(parse(with("output", {{"every", 1}})).simulation.output.compression, framesim::io::VtkCompression::NONE);
+  EXPECT_EQ(parse(with("output", {{"compression", "zlib"}})).simulation.output.compression,
+            framesim::io::VtkCompression::ZLIB);
+  EXPECT_EQ(parse(with("output", {{"compression", "none"}})).simulation.output.compression,
+            framesim::io::VtkCompression::NONE);
+  EXPECT_HAS(scene_error(with("output", {{"compression", "gzip"}})),
+             "/output/compression = \"gzip\": expected \"none\" or \"zlib\"");
+}
+
 TEST(MechanicsOutput, EveryKeyAndErrors) {
   const auto o =
       parse(with("output", {{"every", 5},

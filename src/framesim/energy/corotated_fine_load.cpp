@@ -26,7 +26,7 @@ Eigen::Matrix3d outer_sum(kinematics::FrameType type, const Eigen::VectorXd& x, 
 } // namespace
 
 CorotatedFineLoad::CorotatedFineLoad(kinematics::FrameType type, Eigen::VectorXd rest,
-                                     std::shared_ptr<const CorotatedRelaxedEnergy> parts, const RelaxedField& field,
+                                     std::shared_ptr<const CorotatedPartsEnergy> parts, const RelaxedField& field,
                                      const Eigen::VectorXd& fine_force)
     : m_type(type), m_rest(std::move(rest)), m_parts(std::move(parts)), m_linear(field.generalised_force(fine_force)),
       m_turned(field.turned_fluctuation_forces(fine_force)) {
@@ -68,7 +68,7 @@ void CorotatedFineLoad::add_gradient(const Eigen::VectorXd& q, double weight, Ei
   g.noalias() -= weight * m_frames_force;
   for (const auto& [part, h] : m_turned) {
     const auto p = static_cast<std::size_t>(part);
-    const CorotatedRelaxedEnergy::PartRotation rotation = m_parts->part_rotation(p, q);
+    const CorotatedPartsEnergy::PartRotation rotation = m_parts->part_rotation(p, q);
     const Eigen::Matrix3d& R = rotation.R;
     turn_dofs(m_type, q, R.transpose(), m_y);
     m_y -= m_rest;

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "framesim/energy/corotated_relaxed_energy.hpp"
+#include "framesim/energy/corotated_parts_energy.hpp"
 #include "framesim/energy/energy_term.hpp"
 #include "framesim/energy/relaxed_field.hpp"
 
@@ -27,7 +27,7 @@ namespace framesim::energy {
 class CorotatedFineLoad final : public EnergyTerm {
 public:
   CorotatedFineLoad(kinematics::FrameType type, Eigen::VectorXd rest,
-                    std::shared_ptr<const CorotatedRelaxedEnergy> parts, const RelaxedField& field,
+                    std::shared_ptr<const CorotatedPartsEnergy> parts, const RelaxedField& field,
                     const Eigen::VectorXd& fine_force);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_rest.size(); }
@@ -44,7 +44,7 @@ public:
 private:
   kinematics::FrameType m_type;
   Eigen::VectorXd m_rest;
-  std::shared_ptr<const CorotatedRelaxedEnergy> m_parts;
+  std::shared_ptr<const CorotatedPartsEnergy> m_parts;
   Eigen::VectorXd m_frames_force;                                 ///< Φᵀ f
   Eigen::VectorXd m_linear;                                       ///< Xᵀ f
   std::vector<std::pair<std::int32_t, Eigen::MatrixXd>> m_turned; ///< RelaxedField::turned_fluctuation_forces

@@ -224,6 +224,35 @@ ElasticEnergy::Workspace& ElasticEnergy::state(const Eigen::VectorXd& q, bool st
   return ws;
 }
 
+ElasticEnergy::SampleStiffness ElasticEnergy::sample_stiffness(std::size_t s) const {
+  FRAMESIM_CHECK(s < sample_count(), "sample {} of {}", s, sample_count());
+  SampleStiffness out;
+  const std::size_t first = m_point_offsets[s];
+  if (first == m_point_offsets[s + 1])
+    return out;
+  const int k = m_map.influence_count(first);
+  const int n = kinematics::dof_count(m_map.frame_type());
+  out.frames.assign(m_map.frames(first), m_map.frames(first) + k);
+  out.K = Eigen::MatrixXd::Zero(k * n, k * n);
+  const Matrix9d S = shear_projection();
+  std::vector<kinematics::DeformationGradientBlock> B(static_cast<std::size_t>(k));
+  for (std::size_t j = first; j < m_point_offsets[s + 1]; ++j) {
+    const Matrix9d C = m_volumes[j] * m_laws[j].first_piola_derivative(Eigen::Matrix3d::Identity());
+    for (int a = 0; a < k; ++a) {
+      auto& Ba = B[static_cast<std::size_t>(a)];
+      Ba = m_map.deformation_gradient_block(j, a);
+      if (m_reduced_shear) // ∂F'/∂q_a = (I − S) J_a + S J_a,centre, as in the Hessian
+        Ba += S * (m_centre_map.deformation_gradient_block(s, a) - Ba);
+    }
+    for (int b = 0; b < k; ++b) {
+      const kinematics::DeformationGradientBlock CB = C * B[static_cast<std::size_t>(b)];
+      for (int a = 0; a < k; ++a)
+        out.K.block(a * n, b * n, n, n).noalias() += B[static_cast<std::size_t>(a)].transpose() * CB;
+    }
+  }
+  return out;
+}
+
 std::vector<double> ElasticEnergy::sample_energies(const Eigen::VectorXd& q) const {
   const Workspace& ws = state(q, true);
   std::vector<double> e(sample_count());

@@ -101,6 +101,14 @@ public:
   [[nodiscard]] double point_volume(std::size_t j) const { return m_volumes[j]; }
   /// The energy of each sample, Σ_{j in s} V_j ψ_j(F_j(q)), joules, sample_count() values.
   [[nodiscard]] std::vector<double> sample_energies(const Eigen::VectorXd& q) const;
+  /// Sample s's stiffness at rest: the Hessian of its points' energy at F = I, K = Σ_{j in s} V_j B_jᵀ C_j B_j with
+  /// C_j the point's tangent there (for the corotational law the linear law's), on the DOFs of the sample's frames
+  /// (`frames`, the sample's slot order; frame by frame, dof_count(type) each). Empty for a sample without points.
+  struct SampleStiffness {
+    std::vector<std::int32_t> frames;
+    Eigen::MatrixXd K;
+  };
+  [[nodiscard]] SampleStiffness sample_stiffness(std::size_t s) const;
 
 private:
   /// What the term knows about its last q; every vector keeps its capacity between calls.

@@ -46,7 +46,7 @@ public:
   /// fine nodal forces `fine_force` (fine_dofs() entries, or empty for none): Φ dq + v with v the least-energy
   /// fluctuation (zero on held nodes, D-orthogonal to the constrained frames' space), two fine solves.
   [[nodiscard]] Eigen::VectorXd fine_displacement(const Eigen::VectorXd& dq, const Eigen::VectorXd& fine_force) const;
-  /// The fine nodal displacement of the corotated relaxed model (CorotatedRelaxedEnergy) at the frames' DOFs `q`
+  /// The fine nodal displacement of the corotated relaxed model (CorotatedPartsEnergy) at the frames' DOFs `q`
   /// (rest `rest`, frames of `type`): u = Φ (q − rest) + R_p v(R_pᵀ q − rest) at a node of part p, the fluctuation
   /// of the part's unrotated state turned by its rotation (`part_rotations`, one per fine part, in the order of
   /// RelaxedStiffness::parts); the frames' field itself needs no rotation, being linear in q. One fine solve with

@@ -13,6 +13,7 @@
 
 #include "framesim/energy/fine_model.hpp"
 #include "framesim/energy/relaxed_field.hpp"
+#include "framesim/energy/stiffness_part.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/material/material_image.hpp"
 #include "framesim/shape_functions/shape_functions.hpp"
@@ -44,16 +45,9 @@ inline constexpr std::int64_t MAX_AUTO_COROTATED_BYTES = 4'000'000'000;
 inline constexpr std::int64_t MAX_COROTATED_PART_BYTES = 1'000'000'000;
 
 /// One part of the corotated relaxed stiffness (docs/derivations/relaxed-stiffness.md, "Corotation"): the energy
-/// of a group of fine elements as a quadratic form of the frames' DOFs, and the mean deformation gradient of the
-/// fine field over them, whose rotation the part takes.
-struct RelaxedPart {
-  std::vector<Eigen::Index> dofs; ///< the frames' DOFs it acts on, increasing; empty: all of them
-  Eigen::MatrixXd K;              ///< m × m (m = dofs.size(), or all DOFs), symmetric PSD: X_pᵀ K^(p) X_p
-  /// 9 × m: F_p = I + gradient · Δq (Δq = q − q_rest on those DOFs), the row-major vec of the mean of ∇x over the
-  /// part's elements for the frames' field Φ q (which, unlike the fine field, turns exactly with the frames).
-  Eigen::MatrixXd gradient;
-  double volume = 0.0; ///< m³ (0 for the remainder part)
-};
+/// of a group of fine elements as a quadratic form of the frames' DOFs (X_pᵀ K^(p) X_p), and the mean deformation
+/// gradient of the frames' field over them; its DOFs are increasing.
+using RelaxedPart = StiffnessPart;
 
 /// What relaxed_stiffness() built.
 struct RelaxedStiffness {

@@ -7,8 +7,8 @@
 
 namespace framesim::io {
 
-void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data,
-               const std::filesystem::path& path) {
+void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_data, const std::filesystem::path& path,
+               VtkCompression compression) {
   FRAMESIM_CHECK((grid.dims.array() > 0).all(), "grid dims must be positive, got {} {} {}", grid.dims.x(),
                  grid.dims.y(), grid.dims.z());
   const auto voxels = static_cast<std::size_t>(grid.voxel_count());
@@ -22,8 +22,8 @@ void write_vti(const geometry::VoxelGrid& grid, std::span<const DataArray> cell_
       active = &array;
   }
   const std::string extent = fmt::format("0 {} 0 {} 0 {}", grid.dims.x(), grid.dims.y(), grid.dims.z());
-  detail::VtkAppendedData data(path);
-  std::string text = detail::vtk_file_open("ImageData");
+  detail::VtkAppendedData data(path, compression);
+  std::string text = detail::vtk_file_open("ImageData", compression);
   text += fmt::format("  <ImageData WholeExtent=\"{}\" Origin=\"{} {} {}\" Spacing=\"{} {} {}\" "
                       "Direction=\"1 0 0 0 1 0 0 0 1\">\n",
                       extent, grid.origin.x(), grid.origin.y(), grid.origin.z(), grid.spacing.x(), grid.spacing.y(),

@@ -162,7 +162,8 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   ElasticitySpec elasticity;
   if (node == nullptr)
     return elasticity;
-  node->allow_keys({"law", "project_psd", "moment_integration", "relaxation", "fine_element", "parts_per_frame"});
+  node->allow_keys(
+      {"law", "project_psd", "moment_integration", "relaxation", "fine_element", "parts_per_frame", "rotation"});
   if (const auto law = node->find("law"))
     elasticity.law = read_named<constitutive::LawKind>(*law, constitutive::all_law_kinds());
   if (const auto projection = node->find("project_psd")) {
@@ -201,6 +202,19 @@ ElasticitySpec read_elasticity(const JsonNode* node) {
   }
   if (const auto parts = node->find("parts_per_frame"))
     elasticity.relaxation.parts_per_frame = static_cast<int>(parts->integer_in(1, 64));
+  if (const auto rotation = node->find("rotation")) {
+    using Rotation = ElasticitySpec::Rotation;
+    const std::string text = rotation->value_text();
+    if (text == "\"sample\"")
+      elasticity.rotation = Rotation::SAMPLE;
+    else if (text == "\"point\"")
+      elasticity.rotation = Rotation::POINT;
+    else
+      rotation->fail_value("expected \"point\" or \"sample\"");
+    if (elasticity.rotation == Rotation::SAMPLE && elasticity.law != constitutive::LawKind::COROTATIONAL)
+      rotation->fail_value("\"sample\" needs /elasticity/law \"corotational\" (the other laws have no rotation to "
+                           "share)");
+  }
   return elasticity;
 }
 
@@ -272,7 +286,16 @@ OutputSpec read_output(const JsonNode* node, std::span<const material::MaterialS
     default_meshes();
     return output;
   }
-  node->allow_keys({"every", "probes", "surface", "frames", "samples", "meshes"});
+  node->allow_keys({"every", "probes", "surface", "frames", "samples", "meshes", "compression"});
+  if (const auto compression = node->find("compression")) {
+    const std::string text = compression->value_text();
+    if (text == "\"none\"")
+      output.compression = io::VtkCompression::NONE;
+    else if (text == "\"zlib\"")
+      output.compression = io::VtkCompression::ZLIB;
+    else
+      compression->fail_value("expected \"none\" or \"zlib\"");
+  }
   if (const auto meshes = node->find("meshes")) {
     const auto items = meshes->elements();
     for (std::size_t i = 0; i < items.size(); ++i) {

@@ -14,6 +14,7 @@
 #include "framesim/constitutive/law_kind.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/geometry/triangle_mesh.hpp"
+#include "framesim/io/vtk_compression.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/quadrature/sample_options.hpp"
 #include "framesim/scenefile/contact_spec.hpp"
@@ -103,7 +104,7 @@ struct ElasticitySpec {
   }
   /// /elasticity/relaxation: the frames' stiffness is that of the least-energy fine field whose projection the
   /// frames' field is (energy::relaxed_stiffness; corotated by parts under the corotational law,
-  /// energy::CorotatedRelaxedEnergy), instead of the samples' energy. ON needs the linear or corotational law and
+  /// energy::CorotatedPartsEnergy), instead of the samples' energy. ON needs the linear or corotational law and
   /// the frame model; AUTO (the default) is ON for those laws with frames when the fine problem fits
   /// (simulation::Simulation::relaxation_wanted()), OFF otherwise.
   struct Relaxation {
@@ -124,6 +125,17 @@ struct ElasticitySpec {
     static constexpr int DEFAULT_PARTS_PER_FRAME = 1;
   };
   Relaxation relaxation;
+  /// /elasticity/rotation: under the corotational law, where the rotation is taken. POINT (the default): the law
+  /// at every integration point. SAMPLE: one rotation per sample, the polar rotation of F at its centre, for all its
+  /// integration points, so that its energy is its linear energy turned by that rotation (stiffness warping per
+  /// sample, as the original generalised elastons; energy::sample_parts, energy::CorotatedPartsEnergy). Within 1%
+  /// of POINT on the large-deformation cantilever, but its dense per-sample blocks make a step 2–4× dearer than the
+  /// per-point assembly (docs/performance.md, "One rotation per elaston").
+  enum class Rotation { POINT, SAMPLE };
+  Rotation rotation = Rotation::POINT;
+  [[nodiscard]] bool rotation_per_sample() const {
+    return law == constitutive::LawKind::COROTATIONAL && rotation == Rotation::SAMPLE;
+  }
 };
 
 /// One entry of /loads.
@@ -230,6 +242,9 @@ struct OutputSpec {
   bool samples = true; ///< sample series
   /// Embedded meshes; when /output/meshes is absent, one per mesh shape (its own surface at full resolution).
   std::vector<OutputMeshSpec> meshes = {};
+  /// /output/compression: how the voxel volumes of `framesim weights` (material.vti, weights.vti,
+  /// weights_per_frame.vti) store their arrays; "zlib" keeps a scan-sized result small enough to open.
+  io::VtkCompression compression = io::VtkCompression::NONE;
 };
 
 /// All mechanics sections of a scene (each has defaults, so a Foundation-only scene is valid).

@@ -11,12 +11,13 @@
 #include "framesim/core/log.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/corotated_fine_load.hpp"
-#include "framesim/energy/corotated_relaxed_energy.hpp"
+#include "framesim/energy/corotated_parts_energy.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
 #include "framesim/energy/region_force_energy.hpp"
 #include "framesim/energy/relaxed_stiffness.hpp"
+#include "framesim/energy/sample_parts.hpp"
 #include "framesim/model/fem_fine_model.hpp"
 #include "framesim/simulation/contact_model.hpp"
 
@@ -67,9 +68,13 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
               : centred(std::make_shared<energy::QuadraticEnergy>(std::move(K->matrix)));
       m_constant_stiffness = true;
     } else {
-      m_sample_elastic =
-          std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, m_model->samples().samples, elastic);
-      m_elastic = m_sample_elastic;
+      const auto& samples = m_model->samples().samples;
+      m_sample_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, samples, elastic);
+      if (spec.elasticity.rotation_per_sample())
+        m_elastic = std::make_shared<energy::CorotatedPartsEnergy>(
+            m_type, m_rest, energy::sample_parts(*m_sample_elastic, m_frame_positions, samples), false);
+      else
+        m_elastic = m_sample_elastic;
     }
     m_elastic_term = m_total->add(m_elastic);
     build_loads();
@@ -223,7 +228,7 @@ Simulation::build_relaxed_elastic(const energy::ElasticEnergyOptions& elastic) {
     if (relaxed.held_dofs[d] != 0)
       m_fixed[d] = 1; // held at rest: m_q starts at m_rest
   if (corotated) {
-    m_corotated = std::make_shared<energy::CorotatedRelaxedEnergy>(m_type, m_rest, relaxed.parts);
+    m_corotated = std::make_shared<energy::CorotatedPartsEnergy>(m_type, m_rest, relaxed.parts);
     return m_corotated;
   }
   auto term = std::make_shared<energy::QuadraticEnergy>(std::move(relaxed.matrix));

@@ -13,7 +13,7 @@
 
 #include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/energy/corotated_relaxed_energy.hpp"
+#include "framesim/energy/corotated_parts_energy.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
@@ -257,7 +257,7 @@ private:
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
   bool m_constant_stiffness = false;                   ///< m_elastic is the model's constant stiffness
   std::shared_ptr<const energy::RelaxedField> m_relaxed_field;       ///< with the relaxed stiffness: its fine field
-  std::shared_ptr<const energy::CorotatedRelaxedEnergy> m_corotated; ///< the relaxed stiffness, corotated
+  std::shared_ptr<const energy::CorotatedPartsEnergy> m_corotated; ///< the relaxed stiffness, corotated
   struct FineLoad {
     std::size_t term = 0;  ///< index in m_total: its weight scales `force`
     Eigen::VectorXd force; ///< fine nodal forces at weight 1

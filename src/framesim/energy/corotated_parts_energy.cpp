@@ -1,5 +1,5 @@
-// The corotated relaxed stiffness: per-part rotations of the frames' DOFs.
-#include "framesim/energy/corotated_relaxed_energy.hpp"
+// A stiffness by parts, each corotated: per-part rotations of the frames' DOFs.
+#include "framesim/energy/corotated_parts_energy.hpp"
 
 #include <algorithm>
 
@@ -13,14 +13,16 @@
 
 namespace framesim::energy {
 
-CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen::VectorXd rest,
-                                               const std::vector<RelaxedPart>& parts)
+CorotatedPartsEnergy::CorotatedPartsEnergy(kinematics::FrameType type, Eigen::VectorXd rest,
+                                           std::span<const StiffnessPart> parts, bool project_translations)
     : m_rest(std::move(rest)) {
   const int dofs = kinematics::dof_count(type);
   const int monomials = kinematics::monomial_count(type);
   const Eigen::Index n = m_rest.size();
   FRAMESIM_CHECK(n % dofs == 0, "{} DOFs for frames of {}", n, dofs);
-  for (const RelaxedPart& source : parts) {
+  m_dense =
+      parts.empty() || std::any_of(parts.begin(), parts.end(), [](const StiffnessPart& p) { return p.dofs.empty(); });
+  for (const StiffnessPart& source : parts) {
     std::vector<Eigen::Index> local = source.dofs; // local index -> DOF
     if (local.empty())
       for (Eigen::Index d = 0; d < n; ++d)
@@ -30,9 +32,16 @@ CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen
                        source.gradient.cols() == m,
                    "a relaxed part of {} DOFs with a {}x{} stiffness and a {}x{} gradient", m, source.K.rows(),
                    source.K.cols(), source.gradient.rows(), source.gradient.cols());
+    for (Eigen::Index k = 0; k < m; ++k) // whole frames, each in its DOF order
+      FRAMESIM_CHECK(
+          local[static_cast<std::size_t>(k)] == local[static_cast<std::size_t>(k - k % dofs)] + k % dofs &&
+              local[static_cast<std::size_t>(k - k % dofs)] % dofs == 0 && local[static_cast<std::size_t>(k)] < n,
+          "a part's DOF {} (entry {}) is not a whole frame's among {} DOFs", local[static_cast<std::size_t>(k)], k, n);
     Part part;
     part.vectors = m / 3;
     part.order.resize(static_cast<std::size_t>(m));
+    part.slot.resize(static_cast<std::size_t>(m));
+    part.within.resize(static_cast<std::size_t>(m));
     std::vector<Eigen::Index> position(static_cast<std::size_t>(m)); // component-major index of local DOF
     Eigen::Index b = 0;
     for (Eigen::Index frame = 0; frame < m / dofs; ++frame) {
@@ -41,8 +50,11 @@ CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen
       for (int v = 0; v <= monomials; ++v, ++b)
         for (int c = 0; c < 3; ++c) {
           const Eigen::Index k = frame_vector_dof(base, monomials, v, c);
-          position[static_cast<std::size_t>(k)] = c * part.vectors + b;
-          part.order[static_cast<std::size_t>(c * part.vectors + b)] = local[static_cast<std::size_t>(k)];
+          const auto i = static_cast<std::size_t>(c * part.vectors + b);
+          position[static_cast<std::size_t>(k)] = static_cast<Eigen::Index>(i);
+          part.order[i] = local[static_cast<std::size_t>(k)];
+          part.slot[i] = static_cast<std::int32_t>(frame);
+          part.within[i] = static_cast<std::int32_t>(k - base);
         }
     }
     part.K.resize(m, m);
@@ -57,7 +69,7 @@ CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen
     // only to the round-off of the fine solves (1e-10 of |K_p|), which a large translation of the whole object
     // would turn into energy; Pᵀ K P is K_p where that holds and sees no translation in floating point.
     const Eigen::Index frames = m / dofs;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 3 && project_translations; ++c) {
       const auto translation = [&](Eigen::Index frame) { return c * part.vectors + frame * (1 + monomials); };
       Eigen::VectorXd sum = Eigen::VectorXd::Zero(m);
       for (Eigen::Index f = 0; f < frames; ++f)
@@ -84,10 +96,36 @@ CorotatedRelaxedEnergy::CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen
     state.SG.resize(9, m);
     m_parts.push_back(std::move(part));
   }
-  m_hessian.resize(n, n);
+  if (m_dense) {
+    m_hessian.resize(n, n);
+    return;
+  }
+  // The block pattern of the frame pairs that share a part, and each part's block indices.
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
+  const auto frame_of = [&](const StiffnessPart& source, Eigen::Index k) {
+    return static_cast<std::int32_t>(source.dofs[static_cast<std::size_t>(k * dofs)] / dofs);
+  };
+  for (const StiffnessPart& source : parts) {
+    const auto frames = static_cast<Eigen::Index>(source.dofs.size()) / dofs;
+    for (Eigen::Index a = 0; a < frames; ++a)
+      for (Eigen::Index b = a; b < frames; ++b)
+        pairs.emplace_back(frame_of(source, a), frame_of(source, b));
+  }
+  m_pattern = BlockPattern(static_cast<std::int32_t>(n / dofs), dofs, pairs);
+  m_positions = m_pattern.assembled_positions();
+  m_blocks.assign(m_pattern.value_count(), 0.0);
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    const auto frames = static_cast<Eigen::Index>(parts[p].dofs.size()) / dofs;
+    Part& part = m_parts[p];
+    part.blocks.resize(static_cast<std::size_t>(frames * frames));
+    for (Eigen::Index b = 0; b < frames; ++b)
+      for (Eigen::Index a = 0; a < frames; ++a)
+        part.blocks[static_cast<std::size_t>(b * frames + a)] =
+            m_pattern.block(frame_of(parts[p], a), frame_of(parts[p], b));
+  }
 }
 
-Eigen::Matrix3d CorotatedRelaxedEnergy::deformation(const Part& part, const Eigen::VectorXd& q) const {
+Eigen::Matrix3d CorotatedPartsEnergy::deformation(const Part& part, const Eigen::VectorXd& q) const {
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity(); // I + G_p Δq, row-major vec
   for (Eigen::Index i = 0; i < 3 * part.vectors; ++i) {
     const double dq = q(part.order[static_cast<std::size_t>(i)]) - part.rest(i % part.vectors, i / part.vectors);
@@ -97,12 +135,12 @@ Eigen::Matrix3d CorotatedRelaxedEnergy::deformation(const Part& part, const Eige
   return F;
 }
 
-constitutive::RotationVariantSvd CorotatedRelaxedEnergy::deformation_svd(const Part& part,
-                                                                         const Eigen::VectorXd& q) const {
+constitutive::RotationVariantSvd CorotatedPartsEnergy::deformation_svd(const Part& part,
+                                                                       const Eigen::VectorXd& q) const {
   return constitutive::rotation_variant_svd(deformation(part, q));
 }
 
-void CorotatedRelaxedEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const {
+void CorotatedPartsEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const {
   State& s = part.state;
   const Eigen::Index T = part.vectors;
   for (Eigen::Index i = 0; i < 3 * T; ++i)
@@ -129,7 +167,7 @@ void CorotatedRelaxedEnergy::evaluate(const Part& part, const Eigen::VectorXd& q
   s.force.noalias() += part.G.transpose() * dE_dF;
 }
 
-double CorotatedRelaxedEnergy::value(const Eigen::VectorXd& q) const {
+double CorotatedPartsEnergy::value(const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(q.size() == dof_count(), "{} DOFs for {}", q.size(), dof_count());
   tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, false); });
   double sum = 0.0; // in part order: the same bits whatever the threads
@@ -138,13 +176,13 @@ double CorotatedRelaxedEnergy::value(const Eigen::VectorXd& q) const {
   return sum;
 }
 
-Eigen::VectorXd CorotatedRelaxedEnergy::gradient(const Eigen::VectorXd& q) const {
+Eigen::VectorXd CorotatedPartsEnergy::gradient(const Eigen::VectorXd& q) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(dof_count());
   add_gradient(q, 1.0, g);
   return g;
 }
 
-void CorotatedRelaxedEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
+void CorotatedPartsEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
   FRAMESIM_CHECK(q.size() == dof_count() && g.size() == dof_count(), "{} DOFs, {} gradient entries for {}", q.size(),
                  g.size(), dof_count());
   tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, true); });
@@ -153,56 +191,77 @@ void CorotatedRelaxedEnergy::add_gradient(const Eigen::VectorXd& q, double weigh
       g(part.order[static_cast<std::size_t>(i)]) += weight * part.state.force(i);
 }
 
-void CorotatedRelaxedEnergy::dense_hessian(const Eigen::VectorXd& q, bool stress) const {
-  m_hessian.setZero();
+void CorotatedPartsEnergy::part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
+                                        Eigen::MatrixXd& out) const {
+  evaluate(part, q, false);
+  const Eigen::Matrix3d& R = part.state.R;
+  const Eigen::Index T = part.vectors;
+  if (KR.rows() < 3 * T) { // grown once, to the largest part
+    KR.resize(3 * T, 3 * T);
+    out.resize(3 * T, 3 * T);
+  }
+  // (R ⊗ I_T) K (R ⊗ I_T)ᵀ in T × T blocks: H_ab = Σ_cd R_ac K_cd R_bd; KR's blocks (c, b) = Σ_d K_cd R_bd.
+  for (int c = 0; c < 3; ++c)
+    for (int b = 0; b < 3; ++b) {
+      auto block = KR.block(c * T, b * T, T, T);
+      block = R(b, 0) * part.K.block(c * T, 0, T, T);
+      for (int d = 1; d < 3; ++d)
+        block += R(b, d) * part.K.block(c * T, d * T, T, T);
+    }
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      auto block = out.block(a * T, b * T, T, T);
+      block = R(a, 0) * KR.block(0, b * T, T, T);
+      for (int c = 1; c < 3; ++c)
+        block += R(a, c) * KR.block(c * T, b * T, T, T);
+    }
+  add_rotation_terms(part, q, stress, out.topLeftCorner(3 * T, 3 * T));
+}
+
+void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stress) const {
+  if (m_dense)
+    m_hessian.setZero();
+  else
+    std::fill(m_blocks.begin(), m_blocks.end(), 0.0);
+  const auto n = static_cast<std::size_t>(m_pattern.block_size());
   // Parts turned in parallel a batch at a time, added in part order (the same bits whatever the threads).
-  constexpr std::size_t BATCH = 8;
-  m_turn.resize(BATCH);
-  m_turned.resize(BATCH);
-  for (std::size_t first = 0; first < m_parts.size(); first += BATCH) {
-    const std::size_t count = std::min(BATCH, m_parts.size() - first);
-    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t k) {
-      const Part& part = m_parts[first + k];
-      evaluate(part, q, false);
-      const Eigen::Matrix3d& R = part.state.R;
-      const Eigen::Index T = part.vectors;
-      // (R ⊗ I_T) K (R ⊗ I_T)ᵀ in T × T blocks: H_ab = Σ_cd R_ac K_cd R_bd.
-      Eigen::MatrixXd& KR = m_turn[k]; // blocks (c, b) = Σ_d K_cd R_bd
-      Eigen::MatrixXd& out = m_turned[k];
-      if (KR.rows() < 3 * T) { // grown once, to the largest part
-        KR.resize(3 * T, 3 * T);
-        out.resize(3 * T, 3 * T);
-      }
-      for (int c = 0; c < 3; ++c)
-        for (int b = 0; b < 3; ++b) {
-          auto block = KR.block(c * T, b * T, T, T);
-          block = R(b, 0) * part.K.block(c * T, 0, T, T);
-          for (int d = 1; d < 3; ++d)
-            block += R(b, d) * part.K.block(c * T, d * T, T, T);
-        }
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) {
-          auto block = out.block(a * T, b * T, T, T);
-          block = R(a, 0) * KR.block(0, b * T, T, T);
-          for (int c = 1; c < 3; ++c)
-            block += R(a, c) * KR.block(c * T, b * T, T, T);
-        }
-      add_rotation_terms(part, q, stress, out.topLeftCorner(3 * T, 3 * T));
-    });
+  const std::size_t batch = m_dense ? 8 : 64;
+  m_turn.resize(batch);
+  m_turned.resize(batch);
+  for (std::size_t first = 0; first < m_parts.size(); first += batch) {
+    const std::size_t count = std::min(batch, m_parts.size() - first);
+    tbb::parallel_for(std::size_t{0}, count,
+                      [&](std::size_t k) { part_hessian(m_parts[first + k], q, stress, m_turn[k], m_turned[k]); });
     for (std::size_t k = 0; k < count; ++k) {
       const Part& part = m_parts[first + k];
+      const Eigen::MatrixXd& H = m_turned[k];
       const auto m = static_cast<Eigen::Index>(part.order.size());
+      if (m_dense) {
+        for (Eigen::Index j = 0; j < m; ++j) {
+          const Eigen::Index col = part.order[static_cast<std::size_t>(j)];
+          for (Eigen::Index i = 0; i < m; ++i)
+            m_hessian(part.order[static_cast<std::size_t>(i)], col) += H(i, j);
+        }
+        continue;
+      }
+      // Block (slot a, slot b) of the pattern, column-major n × n: entry (within_i, within_j), symmetrised.
+      const auto frames = static_cast<std::size_t>(m) / n;
       for (Eigen::Index j = 0; j < m; ++j) {
-        const Eigen::Index col = part.order[static_cast<std::size_t>(j)];
-        for (Eigen::Index i = 0; i < m; ++i)
-          m_hessian(part.order[static_cast<std::size_t>(i)], col) += m_turned[k](i, j);
+        const auto sj = static_cast<std::size_t>(part.slot[static_cast<std::size_t>(j)]);
+        const auto wj = static_cast<std::size_t>(part.within[static_cast<std::size_t>(j)]);
+        for (Eigen::Index i = 0; i < m; ++i) {
+          const auto si = static_cast<std::size_t>(part.slot[static_cast<std::size_t>(i)]);
+          const auto wi = static_cast<std::size_t>(part.within[static_cast<std::size_t>(i)]);
+          const auto block = static_cast<std::size_t>(part.blocks[sj * frames + si]);
+          m_blocks[block * n * n + wj * n + wi] += 0.5 * (H(i, j) + H(j, i));
+        }
       }
     }
   }
 }
 
-void CorotatedRelaxedEnergy::add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress,
-                                                Eigen::Ref<Eigen::MatrixXd> H) const {
+void CorotatedPartsEnergy::add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress,
+                                              Eigen::Ref<Eigen::MatrixXd> H) const {
   // With w = G dq and dR = Σ_k λ_k (t_k · w) T_k (the three twist modes of ∂R/∂F), dr = Rᵀ ⊙ dq + dRᵀ ⊙ q, so
   // J_r = Rᵀ⊙ + Σ_k λ_k u_k g_kᵀ with u_k = T_kᵀ ⊙ q and g_k = Gᵀ t_k: Jᵀ K J adds
   // Σ_k λ_k (a_k g_kᵀ + g_k a_kᵀ) + Σ_kj λ_k λ_j (u_k · K u_j) g_k g_jᵀ, a_k = R ⊙ K u_k. The stress terms
@@ -267,15 +326,19 @@ void CorotatedRelaxedEnergy::add_rotation_terms(const Part& part, const Eigen::V
   H.noalias() += part.G.transpose() * s.SG;
 }
 
-Eigen::SparseMatrix<double> CorotatedRelaxedEnergy::hessian(const Eigen::VectorXd& q) const {
-  dense_hessian(q, true);
+Eigen::SparseMatrix<double> CorotatedPartsEnergy::hessian(const Eigen::VectorXd& q) const {
+  assemble_hessian(q, true);
+  if (!m_dense)
+    return m_pattern.assemble(m_blocks);
   Eigen::SparseMatrix<double> out = hessian_pattern();
   const Eigen::MatrixXd H = 0.5 * (m_hessian + m_hessian.transpose());
   std::copy(H.data(), H.data() + H.size(), out.valuePtr());
   return out;
 }
 
-Eigen::SparseMatrix<double> CorotatedRelaxedEnergy::hessian_pattern() const {
+Eigen::SparseMatrix<double> CorotatedPartsEnergy::hessian_pattern() const {
+  if (!m_dense) // the frame pairs that share a part
+    return m_pattern.assemble(std::vector<double>(m_pattern.value_count(), 0.0));
   // Dense: every part couples every DOF (the fine field of a frame reaches the whole object).
   const Eigen::Index n = dof_count();
   Eigen::SparseMatrix<double> pattern(n, n);
@@ -287,13 +350,23 @@ Eigen::SparseMatrix<double> CorotatedRelaxedEnergy::hessian_pattern() const {
   return pattern;
 }
 
-void CorotatedRelaxedEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
-                                                std::span<const std::int32_t> slots, std::span<double> values) const {
+void CorotatedPartsEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                              std::span<const std::int32_t> slots, std::span<double> values) const {
+  // The projected tangent leaves out the stress terms, which can make the tangent indefinite: Jᵀ K J is PSD.
+  const bool stress = tangent != solve::Tangent::PROJECTED;
+  if (!m_dense) {
+    FRAMESIM_CHECK(slots.size() == m_blocks.size(), "{} slots for a pattern of {} entries", slots.size(),
+                   m_blocks.size());
+    assemble_hessian(q, stress);
+    for (std::size_t v = 0; v < m_blocks.size(); ++v)
+      if (const std::int32_t slot = slots[static_cast<std::size_t>(m_positions[v])]; slot >= 0)
+        values[static_cast<std::size_t>(slot)] += weight * m_blocks[v];
+    return;
+  }
   const Eigen::Index n = dof_count();
   FRAMESIM_CHECK(static_cast<Eigen::Index>(slots.size()) == n * n, "{} slots for a dense {}x{} Hessian", slots.size(),
                  n, n);
-  // The projected tangent leaves out the stress terms, which can make the tangent indefinite: Jᵀ K J is PSD.
-  dense_hessian(q, tangent != solve::Tangent::PROJECTED);
+  assemble_hessian(q, stress);
   // The pattern is dense and column-major: its k-th entry is H(k % n, k / n); symmetrised on the fly.
   std::size_t k = 0;
   for (Eigen::Index col = 0; col < n; ++col)
@@ -302,16 +375,15 @@ void CorotatedRelaxedEnergy::add_hessian_values(const Eigen::VectorXd& q, solve:
         values[static_cast<std::size_t>(slots[k])] += weight * 0.5 * (m_hessian(row, col) + m_hessian(col, row));
 }
 
-CorotatedRelaxedEnergy::PartRotation CorotatedRelaxedEnergy::part_rotation(std::size_t p,
-                                                                           const Eigen::VectorXd& q) const {
+CorotatedPartsEnergy::PartRotation CorotatedPartsEnergy::part_rotation(std::size_t p, const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(p < m_parts.size() && q.size() == dof_count(), "part {} of {}, {} DOFs for {}", p, m_parts.size(),
                  q.size(), dof_count());
   const constitutive::RotationVariantSvd svd = deformation_svd(m_parts[p], q);
   return {constitutive::polar_decomposition(svd).R, constitutive::rotation_derivative(svd)};
 }
 
-void CorotatedRelaxedEnergy::add_part_gradient_transpose(std::size_t p, const Eigen::Matrix<double, 9, 1>& v,
-                                                         double weight, Eigen::VectorXd& g) const {
+void CorotatedPartsEnergy::add_part_gradient_transpose(std::size_t p, const Eigen::Matrix<double, 9, 1>& v,
+                                                       double weight, Eigen::VectorXd& g) const {
   FRAMESIM_CHECK(p < m_parts.size() && g.size() == dof_count(), "part {} of {}, {} entries for {}", p, m_parts.size(),
                  g.size(), dof_count());
   const Part& part = m_parts[p];
@@ -334,7 +406,7 @@ void turn_dofs(kinematics::FrameType type, const Eigen::VectorXd& q, const Eigen
     }
 }
 
-std::vector<Eigen::Matrix3d> CorotatedRelaxedEnergy::rotations(const Eigen::VectorXd& q) const {
+std::vector<Eigen::Matrix3d> CorotatedPartsEnergy::rotations(const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(q.size() == dof_count(), "{} DOFs for {}", q.size(), dof_count());
   std::vector<Eigen::Matrix3d> out;
   for (const Part& part : m_parts)

@@ -1,7 +1,9 @@
 #pragma once
-/// The relaxed stiffness under the corotational law: each part of the fine model keeps its relaxed energy in the
-/// frame of its own rotation (docs/derivations/relaxed-stiffness.md, "Corotation").
+/// A stiffness split into parts, each kept in the frame of its own rotation: the relaxed stiffness under the
+/// corotational law (docs/derivations/relaxed-stiffness.md, "Corotation"), and the samples' stiffness warped by one
+/// rotation per sample (energy/sample_parts.hpp).
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -9,31 +11,38 @@
 #include <Eigen/SparseCore>
 
 #include "framesim/constitutive/rotation_variant_svd.hpp"
+#include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
-#include "framesim/energy/relaxed_stiffness.hpp"
+#include "framesim/energy/stiffness_part.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 
 namespace framesim::energy {
 
 /// E(q) = Σ_p ½ r_pᵀ K_p r_p,  r_p = R_pᵀ q − q_rest,
 ///
-/// over the parts of a relaxed stiffness (RelaxedStiffness::parts, Σ_p K_p = K_c), where R_pᵀ q rotates every
-/// 3-vector of the frames' DOFs (each frame's translation and each column of its Q) by R_pᵀ, and R_p is the
-/// rotation of the polar decomposition of the part's mean deformation gradient F_p = I + G_p (q − q_rest). A frame
+/// over parts p (StiffnessPart: the relaxed stiffness's parts, Σ_p K_p = K_c, or one per sample), where R_pᵀ q
+/// rotates every 3-vector of the frames' DOFs (each frame's translation and each column of its Q) by R_pᵀ, and R_p
+/// is the rotation of the polar decomposition of the part's deformation gradient F_p = I + G_p (q − q_rest). A frame
 /// field moved rigidly, x → R x + b, gives F_p = R for every part and r_p a translation, which K_p does not see: the
-/// energy is invariant under rigid motions of any size, and at small displacements it is the linear relaxed energy
-/// ½ Δqᵀ K_c Δq to second order. The gradient is exact (with the rotation's derivative,
-/// constitutive::rotation_derivative); the Hessian is Σ_p J_pᵀ K_p J_p with J_p = ∂r_p/∂q (Gauss–Newton, PSD, what
-/// solve::Tangent::PROJECTED gets) plus the terms of the force f_p = K_p r_p times R_p's first and second
-/// derivatives (the latter, a 9×9 matrix of F_p alone, by central differences of the closed-form ∂R/∂F).
+/// energy is invariant under rigid motions of any size, and at small displacements it is ½ Δqᵀ (Σ_p K_p) Δq to
+/// second order. The gradient is exact (with the rotation's derivative, constitutive::rotation_derivative); the
+/// Hessian is Σ_p J_pᵀ K_p J_p with J_p = ∂r_p/∂q (Gauss–Newton, PSD, what solve::Tangent::PROJECTED gets) plus the
+/// terms of the force f_p = K_p r_p times R_p's first and second derivatives (the latter, a 9×9 matrix of F_p alone,
+/// by central differences of the closed-form ∂R/∂F).
+///
+/// Parts on all DOFs (StiffnessPart::dofs empty) make the Hessian dense; parts on a few frames each give it the
+/// block pattern of the frame pairs that share a part.
 /// The frames' DOFs `q` with every 3-vector (each frame's translation and each column of its Q) multiplied by M,
 /// into `out` (sized like q; not q itself).
 void turn_dofs(kinematics::FrameType type, const Eigen::VectorXd& q, const Eigen::Matrix3d& M, Eigen::VectorXd& out);
 
-class CorotatedRelaxedEnergy final : public EnergyTerm {
+class CorotatedPartsEnergy final : public EnergyTerm {
 public:
-  /// `parts`: RelaxedStiffness::parts of frames of `type` whose rest DOFs are `rest`.
-  CorotatedRelaxedEnergy(kinematics::FrameType type, Eigen::VectorXd rest, const std::vector<RelaxedPart>& parts);
+  /// `parts` of frames of `type` whose rest DOFs are `rest`. `project_translations`: take Pᵀ K_p P, P removing the
+  /// mean of the part's frames' translations, so that a translation of the whole object costs nothing in floating
+  /// point (for K_p whose null space holds the translations only to the round-off of fine solves).
+  CorotatedPartsEnergy(kinematics::FrameType type, Eigen::VectorXd rest, std::span<const StiffnessPart> parts,
+                       bool project_translations = true);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_rest.size(); }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
@@ -77,6 +86,9 @@ private:
     Eigen::MatrixXd K;        ///< 3T × 3T in the local order
     Eigen::MatrixXd G;        ///< 9 × 3T in the local order
     Eigen::MatrixXd rest;     ///< T × 3: q_rest in the local order
+    /// Block pattern: for local index i, the frame slot (into `blocks`) and the DOF within the frame.
+    std::vector<std::int32_t> slot, within;
+    std::vector<std::int64_t> blocks; ///< slots² block indices of m_pattern, column slot major
     mutable State state;
   };
   /// F_p at q.
@@ -85,16 +97,23 @@ private:
   [[nodiscard]] constitutive::RotationVariantSvd deformation_svd(const Part& part, const Eigen::VectorXd& q) const;
   /// Fills part.state at q: R_p, r_p, f_p and the energy, and with `force` the gradient's share.
   void evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const;
-  /// ∂²E/∂q² into m_hessian: Σ_p of J_pᵀ K_p J_p (J_p = ∂r_p/∂q) and, with `stress`, the terms of f_p times the
-  /// rotation's derivative (add_rotation_terms()).
-  void dense_hessian(const Eigen::VectorXd& q, bool stress) const;
+  /// ∂²E/∂q²: Σ_p of J_pᵀ K_p J_p (J_p = ∂r_p/∂q) and, with `stress`, the terms of f_p times the rotation's
+  /// derivative (add_rotation_terms()); into m_hessian (dense), or m_blocks (the block pattern's values).
+  void assemble_hessian(const Eigen::VectorXd& q, bool stress) const;
+  /// Part p's Hessian in its local order at q, symmetrised, into `out` (3T × 3T at least).
+  void part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
+                    Eigen::MatrixXd& out) const;
   /// H += the terms of the part's Hessian (local order, evaluate() done) that come from R_p's derivative.
   void add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
 
   Eigen::VectorXd m_rest;
   std::vector<Part> m_parts;
-  mutable Eigen::MatrixXd m_hessian;                     ///< dense_hessian()'s result
-  mutable std::vector<Eigen::MatrixXd> m_turn, m_turned; ///< dense_hessian()'s per-part workspaces, a batch
+  bool m_dense = true;                                   ///< a part acts on all DOFs: a dense Hessian
+  BlockPattern m_pattern;                                ///< otherwise the frame pairs that share a part
+  std::vector<std::int32_t> m_positions;                 ///< m_pattern.assembled_positions()
+  mutable std::vector<double> m_blocks;                  ///< assemble_hessian()'s block values
+  mutable Eigen::MatrixXd m_hessian;                     ///< assemble_hessian()'s dense result
+  mutable std::vector<Eigen::MatrixXd> m_turn, m_turned; ///< assemble_hessian()'s per-part workspaces, a batch
 };
 
 } // namespace framesim::energy
