@@ -77,8 +77,9 @@ namespace framesim::simulation {
 namespace {
 
 /// A clamped beam under gravity (the shape of bench/step_targets_bench.cpp, smaller), dynamic, `frames` affine
-/// frames, elastons with the moment cubature.
-[[maybe_unused]] nlohmann::json beam(int frames, const std::string& law) { // unused where malloc is not counted
+/// frames, elastons with the moment cubature; `elasticity` adds keys to /elasticity (JSON object text).
+[[maybe_unused]] nlohmann::json beam(int frames, const std::string& law,
+                                     const std::string& elasticity) { // unused where malloc is not counted
   nlohmann::json doc = nlohmann::json::parse(R"({
     "grid": {"voxel_size": 0.02, "bounds": {"min": [0, 0, 0], "max": [0.6, 0.12, 0.12]}},
     "materials": [{"name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000}],
@@ -89,7 +90,8 @@ namespace {
     "samples": {"mode": "elaston"}
   })");
   doc["frames"] = {{"count", frames}};
-  doc["elasticity"] = {{"law", law}};
+  doc["elasticity"] = nlohmann::json::parse(elasticity);
+  doc["elasticity"]["law"] = law;
   return doc;
 }
 
@@ -107,14 +109,15 @@ TEST(StepAllocationCounter, SeesAVectorAndAnEigenVector) {
 #endif
 }
 
-class StepAllocations : public ::testing::TestWithParam<std::tuple<int, std::string>> {};
+class StepAllocations : public ::testing::TestWithParam<std::tuple<int, std::string, std::string>> {};
 
 TEST_P(StepAllocations, NoneOnceWarm) {
 #ifndef FRAMESIM_COUNTS_ALLOCATIONS
   GTEST_SKIP() << "malloc is not counted in this build (sanitizers own it)";
 #else
-  const auto& [frames, law] = GetParam();
-  const scenefile::Scene scene = scenefile::parse_scene(beam(frames, law).dump(), "step_allocation_test.json");
+  const auto& [frames, law, elasticity] = GetParam();
+  const scenefile::Scene scene =
+      scenefile::parse_scene(beam(frames, law, elasticity).dump(), "step_allocation_test.json");
   const model::Precomputation pre = pipeline::precompute(scene);
   Simulation sim(scene, pre);
   for (int s = 0; s < 3; ++s) // warm: workspaces sized, patterns bound, symbolic factorisation done
@@ -146,11 +149,17 @@ TEST_P(StepAllocations, NoneOnceWarm) {
 #endif
 }
 
-// frames.count 4 (the dense LDLT), 10 and 40 (CHOLMOD); two laws. The counts report the free DOFs on failure.
-INSTANTIATE_TEST_SUITE_P(Beams, StepAllocations,
-                         ::testing::Values(std::make_tuple(4, std::string("corotational")),
-                                           std::make_tuple(10, std::string("corotational")),
-                                           std::make_tuple(40, std::string("stable_neo_hookean"))));
+// frames.count 4 (the dense LDLT), 10 and 40 (CHOLMOD); two laws; the corotational law as the relaxed stiffness by
+// parts (its default here), at every cubature point and with one rotation per sample. The counts report the free
+// DOFs on failure.
+INSTANTIATE_TEST_SUITE_P(
+    Beams, StepAllocations,
+    ::testing::Values(std::make_tuple(4, std::string("corotational"), std::string("{}")),
+                      std::make_tuple(10, std::string("corotational"), std::string("{}")),
+                      std::make_tuple(10, std::string("corotational"), std::string(R"({"relaxation": false})")),
+                      std::make_tuple(10, std::string("corotational"),
+                                      std::string(R"({"relaxation": false, "rotation": "sample"})")),
+                      std::make_tuple(40, std::string("stable_neo_hookean"), std::string("{}"))));
 
 } // namespace
 } // namespace framesim::simulation
