@@ -341,12 +341,13 @@ Eigen::SparseMatrix<double> CorotatedPartsEnergy::hessian_pattern() const {
     return m_pattern.assemble(std::vector<double>(m_pattern.value_count(), 0.0));
   // Dense: every part couples every DOF (the fine field of a frame reaches the whole object).
   const Eigen::Index n = dof_count();
-  Eigen::SparseMatrix<double> pattern(n, n);
-  pattern.reserve(Eigen::VectorXi::Constant(n, static_cast<int>(n)));
+  std::vector<Eigen::Triplet<double>> entries; // explicit zeros: setFromTriplets keeps them
+  entries.reserve(static_cast<std::size_t>(n * n));
   for (Eigen::Index c = 0; c < n; ++c)
     for (Eigen::Index r = 0; r < n; ++r)
-      pattern.insert(r, c) = 0.0;
-  pattern.makeCompressed();
+      entries.emplace_back(r, c, 0.0);
+  Eigen::SparseMatrix<double> pattern(n, n);
+  pattern.setFromTriplets(entries.begin(), entries.end());
   return pattern;
 }
 
