@@ -106,6 +106,23 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
         kinematics::LinearMap(type, frame_rest_positions, centres, kinematics::MapOrder::DEFORMATION_GRADIENT);
   }
 
+  for (std::size_t j = 0; j < m_map.point_count(); ++j)
+    FRAMESIM_CHECK(m_map.influence_count(j) <= MAX_INFLUENCES, "integration point {} has {} influences (at most {})", j,
+                   m_map.influence_count(j), MAX_INFLUENCES);
+  partition_samples();
+  m_corotational = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
+    return law.kind == constitutive::LawKind::COROTATIONAL;
+  });
+  m_constant_tangent = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
+    return law.kind == constitutive::LawKind::LINEAR; // C constant and PSD: projected = exact
+  });
+}
+
+void ElasticEnergy::build_hessian_structure() const {
+  if (m_hessian_ready)
+    return;
+  m_hessian_ready = true;
+  const std::size_t sample_total = sample_count();
   // Every point of a sample has the sample's frames in the sample's order: the pattern and the block indices are
   // per sample, shared by its points. A sample with the same frames, in the same order, as the last sample that got
   // its own block indices shares them too (m_pair_offsets[s] points at that sample's): the FEM's n³ Gauss points of
@@ -117,7 +134,7 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
     return k == m_map.influence_count(j) && std::equal(m_map.frames(i), m_map.frames(i) + k, m_map.frames(j));
   };
   std::vector<std::size_t> owners; // the samples that own their block indices
-  for (std::size_t s = 0; s < samples.size(); ++s)
+  for (std::size_t s = 0; s < sample_total; ++s)
     if (m_point_offsets[s + 1] > m_point_offsets[s] && (owners.empty() || !same_frames(owners.back(), s)))
       owners.push_back(s);
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
@@ -127,11 +144,11 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
       for (int b = a + 1; b < m_map.influence_count(j); ++b)
         pairs.emplace_back(m_map.frame(j, a), m_map.frame(j, b));
   }
-  m_pattern = BlockPattern(m_map.frame_count(), kinematics::dof_count(type), pairs);
+  m_pattern = BlockPattern(m_map.frame_count(), kinematics::dof_count(m_map.frame_type()), pairs);
   pairs = {};
-  m_pair_offsets.assign(samples.size() + 1, 0);
+  m_pair_offsets.assign(sample_total + 1, 0);
   std::size_t owner = 0; // index into owners
-  for (std::size_t s = 0; s < samples.size(); ++s) {
+  for (std::size_t s = 0; s < sample_total; ++s) {
     if (owner < owners.size() && owners[owner] == s) {
       m_pair_offsets[s] = m_pair_blocks.size();
       const std::size_t j = m_point_offsets[s];
@@ -145,11 +162,7 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
       m_pair_offsets[s] = owner > 0 ? m_pair_offsets[owners[owner - 1]] : 0;
     }
   }
-  m_pair_offsets[samples.size()] = m_pair_blocks.size();
-  for (std::size_t j = 0; j < m_map.point_count(); ++j)
-    FRAMESIM_CHECK(m_map.influence_count(j) <= MAX_INFLUENCES, "integration point {} has {} influences (at most {})", j,
-                   m_map.influence_count(j), MAX_INFLUENCES);
-  partition_samples();
+  m_pair_offsets[sample_total] = m_pair_blocks.size();
   m_csc_index = m_pattern.assembled_positions();
   if (!m_reduced_shear) {
     // The Kronecker assembly writes its blocks in the row-interleaved DOF order (energy/hessian_blocks.hpp): fold
@@ -166,12 +179,6 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
               frame_order[b * n2 + static_cast<std::size_t>(frame_dof_of_interleaved(monomials, col) * n +
                                                             frame_dof_of_interleaved(monomials, row))];
   }
-  m_corotational = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
-    return law.kind == constitutive::LawKind::COROTATIONAL;
-  });
-  m_constant_tangent = std::all_of(m_laws.begin(), m_laws.end(), [](const constitutive::ConstitutiveLaw& law) {
-    return law.kind == constitutive::LawKind::LINEAR; // C constant and PSD: projected = exact
-  });
 }
 
 void ElasticEnergy::partition_samples() {
@@ -321,6 +328,7 @@ void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen:
 }
 
 const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) const {
+  build_hessian_structure();
   if (m_constant_tangent && m_workspace.constant_blocks)
     return m_workspace.blocks[0];
   Workspace& ws = state(q, false);
@@ -463,11 +471,13 @@ Eigen::SparseMatrix<double> ElasticEnergy::hessian(const Eigen::VectorXd& q) con
 }
 
 Eigen::SparseMatrix<double> ElasticEnergy::hessian_pattern() const {
+  build_hessian_structure();
   return m_pattern.assemble(std::vector<double>(m_pattern.value_count(), 0.0));
 }
 
 void ElasticEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                                        std::span<const std::int32_t> slots, std::span<double> values) const {
+  build_hessian_structure();
   FRAMESIM_CHECK(slots.size() == m_pattern.value_count(), "{} slots for a Hessian pattern of {} entries", slots.size(),
                  m_pattern.value_count());
   const std::vector<double>& blocks = hessian_blocks(q, m_project_psd || tangent == solve::Tangent::PROJECTED);

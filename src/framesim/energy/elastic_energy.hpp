@@ -132,6 +132,9 @@ private:
 
   /// Fills m_chunk_offsets: the samples in up to HESSIAN_CHUNKS contiguous ranges of about equal point counts.
   void partition_samples();
+  /// Builds m_pattern, m_pair_offsets, m_pair_blocks and m_csc_index once (the block pattern of the frame pairs that
+  /// share a sample, each sample's block indices, each block value's place in the assembled matrix).
+  void build_hessian_structure() const;
   /// The workspace with F (and, if `stress`, ψ and P) at q, recomputed only when q differs from the last call's.
   Workspace& state(const Eigen::VectorXd& q, bool stress) const;
   /// The Hessian's block values (m_pattern's blocks, mirrored; the DOF order inside a block is row-interleaved
@@ -146,15 +149,19 @@ private:
   std::vector<std::size_t> m_point_offsets{0};       ///< #samples + 1, first point of each sample
   std::vector<std::int32_t> m_point_sample;          ///< #points, the sample of each point
   bool m_project_psd = false;
-  BlockPattern m_pattern;
-  std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
-  std::vector<std::int64_t> m_pair_blocks;    ///< per sample, influences² block indices (slot a row, slot b column)
+  // The Hessian structure, built by build_hessian_structure() on the first Hessian asked for: an energy asked only
+  // for values and gradients (the per-sample energies of the output) never holds it.
+  mutable bool m_hessian_ready = false;
+  mutable BlockPattern m_pattern;
+  mutable std::vector<std::size_t> m_pair_offsets{0}; ///< #samples + 1, into m_pair_blocks
+  mutable std::vector<std::int64_t>
+      m_pair_blocks; ///< per sample, influences² block indices (slot a row, slot b column)
   std::vector<std::size_t> m_chunk_offsets{0, 0}; ///< #chunks + 1, sample ranges of the Hessian assembly
   bool m_corotational = false;     ///< every point has the corotational law: the Hessian reuses the stress's SVD
   bool m_constant_tangent = false; ///< every point has the linear law: ∂P/∂F and so the Hessian do not depend on q
   /// m_pattern.value_count(): each block value's index in hessian_pattern(); with the Kronecker assembly (no reduced
   /// shear) the block's rows and columns are in the row-interleaved order of energy/hessian_blocks.hpp.
-  std::vector<std::int32_t> m_csc_index;
+  mutable std::vector<std::int32_t> m_csc_index;
   mutable Workspace m_workspace;
 };
 
