@@ -26,9 +26,8 @@ namespace framesim::energy {
 /// the rotation times the fluctuation's share of the load, is left out (an empty pattern).
 class CorotatedFineLoad final : public EnergyTerm {
 public:
-  CorotatedFineLoad(kinematics::FrameType type, Eigen::VectorXd rest,
-                    std::shared_ptr<const CorotatedPartsEnergy> parts, const RelaxedField& field,
-                    const Eigen::VectorXd& fine_force);
+  CorotatedFineLoad(kinematics::FrameType type, Eigen::VectorXd rest, std::shared_ptr<const CorotatedPartsEnergy> parts,
+                    const RelaxedField& field, const Eigen::VectorXd& fine_force);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_rest.size(); }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;

@@ -30,8 +30,8 @@ CorotatedPartsEnergy::CorotatedPartsEnergy(kinematics::FrameType type, Eigen::Ve
     const auto m = static_cast<Eigen::Index>(local.size());
     FRAMESIM_CHECK(m % dofs == 0 && source.K.rows() == m && source.K.cols() == m && source.gradient.rows() == 9 &&
                        source.gradient.cols() == m,
-                   "a part of {} DOFs with a {}x{} stiffness and a {}x{} gradient", m, source.K.rows(),
-                   source.K.cols(), source.gradient.rows(), source.gradient.cols());
+                   "a part of {} DOFs with a {}x{} stiffness and a {}x{} gradient", m, source.K.rows(), source.K.cols(),
+                   source.gradient.rows(), source.gradient.cols());
     for (Eigen::Index k = 0; k < m; ++k) // whole frames, each in its DOF order
       FRAMESIM_CHECK(
           local[static_cast<std::size_t>(k)] == local[static_cast<std::size_t>(k - k % dofs)] + k % dofs &&

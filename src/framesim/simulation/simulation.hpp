@@ -256,7 +256,7 @@ private:
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
   bool m_constant_stiffness = false;                   ///< m_elastic is the model's constant stiffness
-  std::shared_ptr<const energy::RelaxedField> m_relaxed_field;       ///< with the relaxed stiffness: its fine field
+  std::shared_ptr<const energy::RelaxedField> m_relaxed_field;     ///< with the relaxed stiffness: its fine field
   std::shared_ptr<const energy::CorotatedPartsEnergy> m_corotated; ///< the relaxed stiffness, corotated
   struct FineLoad {
     std::size_t term = 0;  ///< index in m_total: its weight scales `force`
