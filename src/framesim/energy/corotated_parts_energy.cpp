@@ -145,7 +145,9 @@ void CorotatedPartsEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, 
   const Eigen::Index T = part.vectors;
   for (Eigen::Index i = 0; i < 3 * T; ++i)
     s.q(i % T, i / T) = q(part.order[static_cast<std::size_t>(i)]);
-  const constitutive::RotationVariantSvd svd = deformation_svd(part, q);
+  s.F = deformation(part, q);
+  s.svd = constitutive::rotation_variant_svd(s.F);
+  const constitutive::RotationVariantSvd& svd = s.svd;
   s.R = constitutive::polar_decomposition(svd).R;
   s.r.noalias() = s.q * s.R; // row b: (R_pᵀ q_b)ᵀ = q_bᵀ R_p
   s.r -= part.rest;
@@ -215,7 +217,7 @@ void CorotatedPartsEnergy::part_hessian(const Part& part, const Eigen::VectorXd&
       for (int c = 1; c < 3; ++c)
         block += R(a, c) * KR.block(c * T, b * T, T, T);
     }
-  add_rotation_terms(part, q, stress, out.topLeftCorner(3 * T, 3 * T));
+  add_rotation_terms(part, stress, out.topLeftCorner(3 * T, 3 * T));
 }
 
 void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stress) const {
@@ -260,8 +262,7 @@ void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stres
   }
 }
 
-void CorotatedPartsEnergy::add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress,
-                                              Eigen::Ref<Eigen::MatrixXd> H) const {
+void CorotatedPartsEnergy::add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const {
   // With w = G dq and dR = Σ_k λ_k (t_k · w) T_k (the three twist modes of ∂R/∂F), dr = Rᵀ ⊙ dq + dRᵀ ⊙ q, so
   // J_r = Rᵀ⊙ + Σ_k λ_k u_k g_kᵀ with u_k = T_kᵀ ⊙ q and g_k = Gᵀ t_k: Jᵀ K J adds
   // Σ_k λ_k (a_k g_kᵀ + g_k a_kᵀ) + Σ_kj λ_k λ_j (u_k · K u_j) g_k g_jᵀ, a_k = R ⊙ K u_k. The stress terms
@@ -270,7 +271,8 @@ void CorotatedPartsEnergy::add_rotation_terms(const Part& part, const Eigen::Vec
   // sees is the parts' torque, second order in r.
   State& s = part.state;
   const Eigen::Index T = part.vectors;
-  const constitutive::RotationDerivativeModes modes = constitutive::rotation_derivative_modes(deformation_svd(part, q));
+  // evaluate() at q came first (part_hessian()): its F_p and SVD are those of q.
+  const constitutive::RotationDerivativeModes modes = constitutive::rotation_derivative_modes(s.svd);
   const Eigen::Map<const Eigen::MatrixXd> f(s.f.data(), T, 3);
   for (int k = 0; k < 3; ++k) {
     const Eigen::Matrix3d Tk = unflatten(modes.twist[static_cast<std::size_t>(k)]);
@@ -304,7 +306,7 @@ void CorotatedPartsEnergy::add_rotation_terms(const Part& part, const Eigen::Vec
   // in F of ⟨R(F), M⟩, a 9×9 matrix of F alone, by central differences of the closed-form ∂R/∂F (its twist
   // modes' own derivative would need the SVD's second derivatives). M's symmetric part, first order in r, makes
   // this term as large as the others.
-  const Eigen::Matrix3d F = deformation(part, q);
+  const Eigen::Matrix3d& F = s.F;
   Eigen::Matrix3d M;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)

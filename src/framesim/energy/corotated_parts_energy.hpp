@@ -70,7 +70,9 @@ private:
   /// A part's state at the last q it was evaluated at (workspaces: no allocation once sized).
   struct State {
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    Eigen::MatrixXd q;      ///< T × 3: the part's DOFs at q
+    Eigen::Matrix3d F = Eigen::Matrix3d::Identity(); ///< F_p at that q
+    constitutive::RotationVariantSvd svd;            ///< of F_p, for the rotation's derivatives
+    Eigen::MatrixXd q;                               ///< T × 3: the part's DOFs at q
     Eigen::MatrixXd r;      ///< T × 3: R_pᵀ q − q_rest, row b = (R_pᵀ q_b − rest_b)ᵀ
     Eigen::VectorXd f;      ///< 3T: K_p r (component-major)
     Eigen::VectorXd force;  ///< 3T: ∂E_p/∂q in the local order (with the rotation's share)
@@ -104,7 +106,7 @@ private:
   void part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
                     Eigen::MatrixXd& out) const;
   /// H += the terms of the part's Hessian (local order, evaluate() done) that come from R_p's derivative.
-  void add_rotation_terms(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
+  void add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
 
   Eigen::VectorXd m_rest;
   std::vector<Part> m_parts;
