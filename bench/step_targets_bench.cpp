@@ -116,7 +116,7 @@ long minor_page_faults() {
 }
 
 void run_steps(benchmark::State& state, int frames, int samples, const std::string& mode, const std::string& law,
-               int iterations, double tolerance, int fixed_threads = 0) {
+               int iterations, double tolerance, int fixed_threads = 0, bool hessian_products = true) {
   const int threads = fixed_threads > 0 ? fixed_threads : static_cast<int>(state.range(0));
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   framesim::solve::set_blas_threads(threads); // CHOLMOD's OpenBLAS on as many threads as TBB
@@ -127,10 +127,13 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
   m.scene.simulation.analysis.start = iterations == 1 ? framesim::scenefile::AnalysisSpec::Start::PREVIOUS
                                                       : framesim::scenefile::AnalysisSpec::Start::INERTIAL;
   m.scene.simulation.analysis.accept_iteration_cap = iterations == 1;
+  m.scene.simulation.solver.hessian_products = hessian_products;
   int newton = 0;
   int steps = 0;
   sim.set_state(m.q, m.v);
   const long faults_before = minor_page_faults();
+  const int cg_before = sim.linear_solver().lagged_iterations();
+  const int factorisations_before = sim.linear_solver().numeric_factorizations();
   for (auto _ : state) {
     if (++steps % SWING == 0)
       sim.set_state(m.q, m.v);
@@ -143,6 +146,12 @@ void run_steps(benchmark::State& state, int frames, int samples, const std::stri
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["newton_iterations"] =
       benchmark::Counter(static_cast<double>(newton), benchmark::Counter::kAvgIterations);
+  // CG iterations on Hessian products (or on the lagged assembled Hessian) and fresh factorisations, per step.
+  state.counters["cg_iterations"] = benchmark::Counter(
+      static_cast<double>(sim.linear_solver().lagged_iterations() - cg_before), benchmark::Counter::kAvgIterations);
+  state.counters["factorisations"] =
+      benchmark::Counter(static_cast<double>(sim.linear_solver().numeric_factorizations() - factorisations_before),
+                         benchmark::Counter::kAvgIterations);
   state.counters["page_faults"] =
       benchmark::Counter(static_cast<double>(minor_page_faults() - faults_before), benchmark::Counter::kAvgIterations);
   state.counters["frames"] = static_cast<double>(sim.model().rest_positions().size());
@@ -183,6 +192,40 @@ void BM_small_10f_200s_sample_rotation_converged(benchmark::State& state) {
 void BM_small_100f_2000s_sample_rotation_one_iteration(benchmark::State& state) {
   run_steps(state, 100, 2000, "sample_rotation", "corotational", 1, 1e-6);
 }
+/// The same steps with the Hessian assembled and factorised every Newton iteration (/solver/hessian_products
+/// false), the baseline of the matrix-free steps.
+void BM_small_10f_200s_assembled_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "elaston", "corotational", 1, 1e-6, 0, false);
+}
+void BM_small_10f_200s_assembled_converged(benchmark::State& state) {
+  run_steps(state, 10, 200, "elaston", "corotational", 50, 1e-6, 0, false);
+}
+void BM_small_100f_2000s_assembled_one_iteration(benchmark::State& state) {
+  run_steps(state, 100, 2000, "elaston", "corotational", 1, 1e-6, 0, false);
+}
+void BM_large_1000f_20000s_assembled_one_iteration(benchmark::State& state) {
+  run_steps(state, 1000, 20000, "elaston", "stable_neo_hookean", 1, 1e-6, 0, false);
+}
+BENCHMARK(BM_small_10f_200s_assembled_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_assembled_converged)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_assembled_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_1000f_20000s_assembled_one_iteration)
+    ->ArgName("threads")
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_small_10f_200s_sample_rotation_one_iteration)
     ->ArgName("threads")
     ->Arg(1)

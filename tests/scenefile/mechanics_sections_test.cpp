@@ -238,8 +238,14 @@ TEST(MechanicsSolver, EveryKeyAndErrors) {
                                        {"gradient_tolerance", 1e-6},
                                        {"step_tolerance", 1e-10},
                                        {"linear_solver", "simplicial_ldlt"},
-                                       {"max_line_search_steps", 5}}))
+                                       {"max_line_search_steps", 5},
+                                       {"lagged_factorization", false},
+                                       {"hessian_products", false}}))
                      .simulation.solver;
+  EXPECT_FALSE(s.lagged_factorization);
+  EXPECT_FALSE(s.hessian_products);
+  EXPECT_TRUE(parse(with("solver", {{"max_iterations", 3}})).simulation.solver.hessian_products); // the default
+  EXPECT_HAS(scene_error(with("solver", {{"hessian_products", "yes"}})), "/solver/hessian_products = \"yes\"");
   EXPECT_EQ(s.max_iterations, 7);
   EXPECT_EQ(s.gradient_tolerance, 1e-6);
   EXPECT_EQ(s.step_tolerance, 1e-10);

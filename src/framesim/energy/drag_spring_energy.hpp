@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "framesim/core/error.hpp"
 #include "framesim/energy/energy_term.hpp"
 #include "framesim/kinematics/frame_type.hpp"
 #include "framesim/kinematics/linear_map.hpp"
@@ -27,6 +28,13 @@ public:
   void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override {
     add_matrix_values(m_hessian, weight, slots, values);
+  }
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
+                         const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
+    FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
+                   out.size(), dof_count());
+    out.noalias() += weight * (m_hessian * v);
   }
 
   /// Current position x(p; q) of the grabbed point, metres.

@@ -23,17 +23,8 @@ namespace {
 constexpr std::size_t GRAIN = 256;
 /// Sample chunks of the Hessian assembly: each holds a whole block array, so as many as this machine has cores.
 constexpr std::size_t HESSIAN_CHUNKS = 2;
-/// Most influences of one integration point the Hessian assembly takes (FRAMESIM_CHECK at construction).
-constexpr int MAX_INFLUENCES = 64;
 /// Block values per task of the element-wise passes over the Hessian's blocks (sum of chunks, scatter).
 constexpr std::size_t VALUE_GRAIN = 1 << 15;
-
-/// S(X) = the symmetric off-diagonal (shear) part of X.
-Eigen::Matrix3d shear_part(const Eigen::Matrix3d& X) {
-  Eigen::Matrix3d S = 0.5 * (X + X.transpose());
-  S.diagonal().setZero();
-  return S;
-}
 
 /// S as a 9×9 operator on row-major vec(F) (core/tensor_layout.hpp): an orthogonal projection, S = Sᵀ.
 Matrix9d shear_projection() {
@@ -48,6 +39,12 @@ Matrix9d shear_projection() {
 }
 
 } // namespace
+
+Eigen::Matrix3d ElasticEnergy::shear_part(const Eigen::Matrix3d& X) {
+  Eigen::Matrix3d S = 0.5 * (X + X.transpose());
+  S.diagonal().setZero();
+  return S;
+}
 
 ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                              std::span<const quadrature::Sample> samples, const ElasticEnergyOptions& options)
@@ -203,6 +200,7 @@ ElasticEnergy::Workspace& ElasticEnergy::state(const Eigen::VectorXd& q, bool st
   if (ws.q.size() != q.size() || ws.q != q) {
     ws.q = q;
     ws.has_stress = false;
+    ws.has_tangents = false;
     ws.F.resize(points);
     m_map.deformation_gradients(q, ws.F);
     if (m_reduced_shear) {
@@ -297,12 +295,18 @@ Eigen::VectorXd ElasticEnergy::gradient(const Eigen::VectorXd& q) const {
 
 void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
   FRAMESIM_CHECK(g.size() == dof_count(), "gradient has {} entries, the energy has {} DOFs", g.size(), dof_count());
-  Workspace& ws = state(q, true);
+  const Workspace& ws = state(q, true);
+  add_transpose_times(ws.P, weight, g);
+}
+
+void ElasticEnergy::add_transpose_times(std::span<const Eigen::Matrix3d> M, double weight,
+                                        Eigen::VectorXd& out) const {
+  Workspace& ws = m_workspace;
   const std::size_t chunks = m_chunk_offsets.size() - 1;
   ws.gradients.resize(chunks);
-  // J_Fᵀ vec(V P) per chunk of samples into its own vector, the chunks then summed in order: the same bits for any
+  // J_Fᵀ vec(M) per chunk of samples into its own vector, the chunks then summed in order: the same bits for any
   // number of threads. With reduced shear, ∂F_j'/∂q = (I − S) J_F,j + S J_F,s: the shear part of each point's
-  // stress goes to its sample's centre.
+  // matrix goes to its sample's centre.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const auto& range) {
     for (std::size_t c = range.begin(); c != range.end(); ++c) {
       Eigen::VectorXd& part = ws.gradients[c];
@@ -311,11 +315,11 @@ void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen:
         Eigen::Matrix3d centre = Eigen::Matrix3d::Zero();
         for (std::size_t j = m_point_offsets[s]; j < m_point_offsets[s + 1]; ++j) {
           if (m_reduced_shear) {
-            const Eigen::Matrix3d S = shear_part(ws.P[j]);
+            const Eigen::Matrix3d S = shear_part(M[j]);
             centre += S;
-            m_map.add_deformation_gradient_transpose_times(j, ws.P[j] - S, part);
+            m_map.add_deformation_gradient_transpose_times(j, M[j] - S, part);
           } else {
-            m_map.add_deformation_gradient_transpose_times(j, ws.P[j], part);
+            m_map.add_deformation_gradient_transpose_times(j, M[j], part);
           }
         }
         if (m_reduced_shear)
@@ -324,7 +328,7 @@ void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen:
     }
   });
   for (std::size_t c = 0; c < chunks; ++c)
-    g.noalias() += weight * ws.gradients[c];
+    out.noalias() += weight * ws.gradients[c];
 }
 
 const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& q, bool project) const {

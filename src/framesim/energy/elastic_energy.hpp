@@ -74,6 +74,10 @@ struct ElasticEnergyOptions {
 /// calls (no allocation once warm), so calls must not overlap.
 class ElasticEnergy final : public EnergyTerm {
 public:
+  /// Most influences of one integration point (checked at construction: the Hessian assembly's and the products'
+  /// per-point workspaces are that large).
+  static constexpr int MAX_INFLUENCES = 64;
+
   /// `frame_rest_positions`: #frames c_i, metres. `samples`: integration points (quadrature::build_samples),
   /// each with E > 0 and 0 <= ν < 0.5 (InputError otherwise) and influences naming frames in [0, #frames).
   /// Samples with rigid_frame >= 0 use E · options.rigid_stiffening (InputError unless finite and > 0).
@@ -89,6 +93,13 @@ public:
   /// solve::Tangent::PROJECTED projects every point's ∂P/∂F to PSD, whatever options.project_psd says.
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
+  /// Matrix-free unless the law is linear (whose Hessian is assembled once and kept): every point's tangent
+  /// V_j ∂P/∂F at q is computed once and kept while q stays, then each product is
+  /// Σ_j J_F,jᵀ vec(V_j ∂P/∂F : (J_F,j v)), linear in #points·influences like the gradient.
+  [[nodiscard]] bool hessian_products() const override { return !m_constant_tangent; }
+  /// With the same bits for any number of threads (the gradient's fixed partition of the samples).
+  void add_hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, double weight, const Eigen::VectorXd& v,
+                         Eigen::VectorXd& out) const override;
 
   /// The map at the integration points (F_j = deformation_gradients(q)[j]): the samples themselves unless
   /// moment_integration, then the cubature points of sample s at indices [point_offset(s), point_offset(s + 1)).
@@ -128,8 +139,13 @@ private:
     std::vector<std::vector<std::int64_t>> local_pairs; ///< #chunks, slot pair -> its index in sample_blocks
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
     bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
+    std::vector<Matrix9d> tangents;  ///< add_hessian_times: #points V_j ∂P/∂F at q, symmetrised ...
+    bool has_tangents = false;       ///< ... computed for this q ...
+    bool projected_tangents = false; ///< ... and projected to PSD or not
   };
 
+  /// S(X) = the symmetric off-diagonal (shear) part of X (reduced shear).
+  static Eigen::Matrix3d shear_part(const Eigen::Matrix3d& X);
   /// Fills m_chunk_offsets: the samples in up to HESSIAN_CHUNKS contiguous ranges of about equal point counts.
   void partition_samples();
   /// Builds m_pattern, m_pair_offsets, m_pair_blocks and m_csc_index once (the block pattern of the frame pairs that
@@ -137,6 +153,9 @@ private:
   void build_hessian_structure() const;
   /// The workspace with F (and, if `stress`, ψ and P) at q, recomputed only when q differs from the last call's.
   Workspace& state(const Eigen::VectorXd& q, bool stress) const;
+  /// out += weight · Σ_j ∂F_j'/∂qᵀ vec(M_j) for #points matrices M (the stresses V_j P_j, or their changes), in the
+  /// fixed partition of the samples (the same bits for any number of threads).
+  void add_transpose_times(std::span<const Eigen::Matrix3d> M, double weight, Eigen::VectorXd& out) const;
   /// The Hessian's block values (m_pattern's blocks, mirrored; the DOF order inside a block is row-interleaved
   /// except with reduced shear, see m_csc_index) at q, in m_workspace.blocks[0].
   const std::vector<double>& hessian_blocks(const Eigen::VectorXd& q, bool project) const;

@@ -29,6 +29,18 @@ void EnergyTerm::add_hessian_values(const Eigen::VectorXd& q, solve::Tangent /*t
   add_matrix_values(H, weight, slots, values);
 }
 
+void EnergyTerm::add_hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                   const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
+                 out.size(), dof_count());
+  Eigen::SparseMatrix<double> H = hessian_pattern();
+  H.makeCompressed();
+  std::vector<std::int32_t> identity(static_cast<std::size_t>(H.nonZeros()));
+  std::iota(identity.begin(), identity.end(), 0);
+  add_hessian_values(q, tangent, 1.0, identity, std::span<double>(H.valuePtr(), identity.size()));
+  out.noalias() += weight * (H * v);
+}
+
 void EnergyTerm::add_matrix_values(const Eigen::SparseMatrix<double>& A, double weight,
                                    std::span<const std::int32_t> slots, std::span<double> values) {
   FRAMESIM_CHECK(A.isCompressed() && static_cast<std::size_t>(A.nonZeros()) == slots.size(),

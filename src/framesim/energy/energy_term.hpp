@@ -47,6 +47,13 @@ public:
   }
   /// Whether E is a quadratic (or linear) function of q: its Hessian does not depend on q. Default false.
   [[nodiscard]] virtual bool quadratic() const { return false; }
+  /// Whether add_hessian_times() is computed without assembling the Hessian (solve::Objective::hessian_products).
+  /// Default false.
+  [[nodiscard]] virtual bool hessian_products() const { return false; }
+  /// out += weight · ∂²E/∂q²(q) v (`tangent`; v and out: dof_count() entries). Default: through the assembled
+  /// Hessian (hessian_pattern() and add_hessian_values(); allocates).
+  virtual void add_hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                 const Eigen::VectorXd& v, Eigen::VectorXd& out) const;
 
   EnergyTerm() = default;
   EnergyTerm(const EnergyTerm&) = default;

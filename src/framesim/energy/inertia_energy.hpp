@@ -41,6 +41,13 @@ public:
   [[nodiscard]] Eigen::VectorXd gradient(const Eigen::VectorXd& q) const override {
     return m_mass * (q - m_x_tilde) / (m_time_step * m_time_step);
   }
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
+                         const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
+    FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
+                   out.size(), dof_count());
+    out.noalias() += (weight / (m_time_step * m_time_step)) * (m_mass * v);
+  }
   [[nodiscard]] Eigen::SparseMatrix<double> hessian(const Eigen::VectorXd& /*q*/) const override {
     return m_mass / (m_time_step * m_time_step);
   }

@@ -29,6 +29,9 @@ public:
   }
   void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double /*weight*/,
                           std::span<const std::int32_t> /*slots*/, std::span<double> /*values*/) const override {}
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double /*weight*/,
+                         const Eigen::VectorXd& /*v*/, Eigen::VectorXd& /*out*/) const override {} // zero Hessian
   /// f = −gradient.
   [[nodiscard]] const Eigen::VectorXd& generalised_force() const { return m_force; }
 

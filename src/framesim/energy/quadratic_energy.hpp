@@ -35,6 +35,13 @@ public:
     m_work = q - m_centre;
     g.noalias() += weight * (m_matrix * m_work);
   }
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
+                         const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
+    FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
+                   out.size(), dof_count());
+    out.noalias() += weight * (m_matrix * v);
+  }
   void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override {
     add_matrix_values(m_matrix, weight, slots, values);

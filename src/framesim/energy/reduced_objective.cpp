@@ -97,6 +97,18 @@ Eigen::VectorXd ReducedObjective::gradient(const Eigen::VectorXd& q) const {
   return g;
 }
 
+void ReducedObjective::hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, const Eigen::VectorXd& v,
+                                     Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(v.size() == size(), "reduced vector has {} entries, expected {}", v.size(), size());
+  m_full_dq.setZero(m_full->size());
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    m_full_dq[m_free[r]] = v[static_cast<Eigen::Index>(r)];
+  m_full->hessian_times(full_of(q), tangent, m_full_dq, m_full_hv);
+  out.resize(size());
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    out[static_cast<Eigen::Index>(r)] = m_full_hv[m_free[r]];
+}
+
 void ReducedObjective::bind() const {
   if (m_bound && m_bound_version == m_full->hessian_pattern_version())
     return;

@@ -43,6 +43,10 @@ public:
   /// The full objective's bound along the full step (zero at the fixed DOFs).
   [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
   [[nodiscard]] bool quadratic() const override { return m_full->quadratic(); }
+  [[nodiscard]] bool hessian_products() const override { return m_full->hessian_products(); }
+  /// The free rows of the full Hessian times v placed at the free DOFs (zero at the fixed ones).
+  void hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, const Eigen::VectorXd& v,
+                     Eigen::VectorXd& out) const override;
 
   /// The full DOFs for reduced `q`, full.size() entries.
   [[nodiscard]] Eigen::VectorXd to_full(const Eigen::VectorXd& q) const;
@@ -69,7 +73,7 @@ private:
   mutable Eigen::SparseMatrix<double> m_pattern;         ///< the free rows and columns of the full pattern
   mutable solve::Slots m_positions;                      ///< full pattern entry → m_pattern entry, or −1
   mutable solve::Slots m_outer_slots, m_composed;        ///< add_hessian_values: the caller's slots, composed
-  mutable Eigen::VectorXd m_full_q, m_full_g, m_full_dq; ///< workspaces
+  mutable Eigen::VectorXd m_full_q, m_full_g, m_full_dq, m_full_hv; ///< workspaces
 };
 
 } // namespace framesim::energy

@@ -47,6 +47,20 @@ bool TotalEnergy::quadratic() const {
                      [](const Weighted& t) { return t.weight == 0.0 || t.term->quadratic(); });
 }
 
+bool TotalEnergy::hessian_products() const {
+  return std::all_of(m_terms.begin(), m_terms.end(),
+                     [](const Weighted& t) { return t.weight == 0.0 || t.term->hessian_products(); });
+}
+
+void TotalEnergy::hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, const Eigen::VectorXd& v,
+                                Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(v.size() == m_dof_count, "a vector of {} entries for {} DOFs", v.size(), m_dof_count);
+  out.setZero(m_dof_count);
+  for (const Weighted& t : m_terms)
+    if (t.weight != 0.0)
+      t.term->add_hessian_times(q, tangent, t.weight, v, out);
+}
+
 void TotalEnergy::gradient_into(const Eigen::VectorXd& q, Eigen::VectorXd& g) const {
   g.setZero(m_dof_count);
   for (const Weighted& t : m_terms)

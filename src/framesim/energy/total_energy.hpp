@@ -49,6 +49,11 @@ public:
   [[nodiscard]] double max_step(const Eigen::VectorXd& q, const Eigen::VectorXd& dq) const override;
   /// Every term with a non-zero weight quadratic.
   [[nodiscard]] bool quadratic() const override;
+  /// Every term with a non-zero weight computes Hessian products without assembling.
+  [[nodiscard]] bool hessian_products() const override;
+  /// out = Σ_t weight_t ∇²E_t(q) v over the terms with non-zero weight (EnergyTerm::add_hessian_times).
+  void hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, const Eigen::VectorXd& v,
+                     Eigen::VectorXd& out) const override;
 
 private:
   struct Weighted {

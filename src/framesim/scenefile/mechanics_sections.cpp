@@ -258,8 +258,9 @@ solve::NewtonOptions read_solver(const JsonNode* node) {
   if (node == nullptr)
     return solver;
   node->allow_keys({"max_iterations", "gradient_tolerance", "step_tolerance", "linear_solver", "max_line_search_steps",
-                    "lagged_factorization"});
+                    "lagged_factorization", "hessian_products"});
   solver.lagged_factorization = node->boolean_or("lagged_factorization", solver.lagged_factorization);
+  solver.hessian_products = node->boolean_or("hessian_products", solver.hessian_products);
   if (const auto iterations = node->find("max_iterations"))
     solver.max_iterations = static_cast<int>(iterations->integer_in(1, 10'000));
   if (const auto tolerance = node->find("gradient_tolerance"))

@@ -108,15 +108,22 @@ struct LinearSolver::Impl {
   int lagged_solves = 0;
   int lagged_iterations = 0;
   Eigen::VectorXd r, z, p, Ap;     ///< CG workspaces
+  /// `pending` as an Operator.
+  struct PendingOperator final : Operator {
+    const Impl* impl = nullptr;
+    void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const override { symmetric_times(*impl->pending, v, out); }
+  };
+  PendingOperator pending_operator;
   bool negative_curvature = false; ///< the last CG met pᵀAp <= 0
   bool last_iterative = false;     ///< the last solve() was CG meeting its tolerance
 
   /// Numeric (and, for a new pattern, symbolic) factorisation of A, whose fingerprints are `print`.
   bool factor_now(const Eigen::SparseMatrix<double>& A, const MatrixPrint& print);
-  /// Preconditioned CG on `pending` from x = M⁻¹ b (M: the last factorisation, or the two-level cycle), to a
-  /// relative residual `tolerance` within `max_iterations`; false when it does not converge or meets negative
-  /// curvature.
-  bool conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int max_iterations);
+  /// Preconditioned CG on `A` (by default `pending`) from x = M⁻¹ b (M: the last factorisation, or the two-level
+  /// cycle), to a relative residual `tolerance` within `max_iterations`; false when it does not converge or meets
+  /// negative curvature. A solve that needed more than `refresh_after` iterations makes a fresh factorisation due.
+  bool conjugate_gradients(const Operator& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+                           int max_iterations, int refresh_after);
   /// x = M⁻¹ b.
   void precondition(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
   /// x = A⁻¹ b with the last factorisation (direct kinds).
@@ -125,6 +132,7 @@ struct LinearSolver::Impl {
 
 LinearSolver::LinearSolver(LinearSolverKind kind) : m_impl(std::make_unique<Impl>()) {
   m_impl->requested = kind;
+  m_impl->pending_operator.impl = m_impl.get();
 }
 LinearSolver::~LinearSolver() = default;
 LinearSolver::LinearSolver(LinearSolver&&) noexcept = default;
@@ -222,13 +230,12 @@ void LinearSolver::Impl::precondition(const Eigen::VectorXd& b, Eigen::VectorXd&
     direct_solve(b, x);
 }
 
-bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
-                                             int max_iterations) {
-  const Eigen::SparseMatrix<double>& A = *pending;
+bool LinearSolver::Impl::conjugate_gradients(const Operator& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                                             double tolerance, int max_iterations, int refresh_after) {
   const double goal = tolerance * b.norm();
   negative_curvature = false;
   precondition(b, x); // the start: the old factorisation's answer, or one two-level cycle
-  symmetric_times(A, x, r);
+  A.apply(x, r);
   r = b - r;
   double rz = 0.0;
   const auto start = std::chrono::steady_clock::now();
@@ -240,7 +247,7 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
     if (!(r.norm() > goal)) { // also ends on NaN, which the caller's allFinite() then reports
       ++lagged_solves;
       lagged_iterations += it;
-      refresh = it > LAGGED_REFRESH_ITERATIONS;
+      refresh = it > refresh_after;
       return true;
     }
     if (it == max_iterations)
@@ -252,7 +259,7 @@ bool LinearSolver::Impl::conjugate_gradients(const Eigen::VectorXd& b, Eigen::Ve
     else
       p = z + (rz_new / rz) * p;
     rz = rz_new;
-    symmetric_times(A, p, Ap);
+    A.apply(p, Ap);
     const double curvature = p.dot(Ap);
     if (!(curvature > 0.0)) {
       negative_curvature = true; // pᵀAp <= 0: A is not positive definite (or NaN crept in)
@@ -273,12 +280,15 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   if (s.used == LinearSolverKind::TWO_LEVEL_CG) {
     if (s.pending == nullptr)
       return false;
-    s.last_iterative = s.conjugate_gradients(b, x, TWO_LEVEL_TOLERANCE, TWO_LEVEL_MAX_ITERATIONS) && x.allFinite();
+    s.last_iterative = s.conjugate_gradients(s.pending_operator, b, x, TWO_LEVEL_TOLERANCE, TWO_LEVEL_MAX_ITERATIONS,
+                                             TWO_LEVEL_MAX_ITERATIONS) &&
+                       x.allFinite();
     return s.last_iterative;
   }
   if (s.pending != nullptr) {
     const Eigen::SparseMatrix<double>& A = *s.pending;
-    if (s.conjugate_gradients(b, x, LAGGED_TOLERANCE, LAGGED_MAX_ITERATIONS)) {
+    if (s.conjugate_gradients(s.pending_operator, b, x, LAGGED_TOLERANCE, LAGGED_MAX_ITERATIONS,
+                              LAGGED_REFRESH_ITERATIONS)) {
       s.last_iterative = x.allFinite();
       return s.last_iterative;
     }
@@ -290,6 +300,24 @@ bool LinearSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   }
   s.direct_solve(b, x);
   return x.allFinite();
+}
+
+bool LinearSolver::can_precondition(Eigen::Index n) const {
+  const Impl& s = *m_impl;
+  return s.factorized && !s.refresh && s.used != LinearSolverKind::TWO_LEVEL_CG && s.factor_print.rows == n;
+}
+
+bool LinearSolver::solve_preconditioned(const Operator& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  Impl& s = *m_impl;
+  s.last_iterative = false;
+  FRAMESIM_CHECK(can_precondition(b.size()), "no factorisation of {} unknowns to precondition with", b.size());
+  const bool converged =
+      s.conjugate_gradients(A, b, x, PRODUCTS_TOLERANCE, PRODUCTS_MAX_ITERATIONS, PRODUCTS_REFRESH_ITERATIONS) &&
+      x.allFinite();
+  if (!converged)
+    s.refresh = true; // the caller assembles A: factorise it afresh, not CG on it again
+  s.last_iterative = converged;
+  return converged;
 }
 
 void LinearSolver::set_coarse_space(CoarseSpace space) {

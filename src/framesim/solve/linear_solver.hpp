@@ -59,6 +59,40 @@ public:
   static constexpr int LAGGED_MAX_ITERATIONS = 40;
   static constexpr int LAGGED_REFRESH_ITERATIONS = 12;
 
+  /// A symmetric linear operator v → A v, for solve_preconditioned().
+  class Operator {
+  public:
+    virtual void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const = 0;
+
+  protected:
+    Operator() = default;
+    ~Operator() = default;
+    Operator(const Operator&) = default;
+    Operator& operator=(const Operator&) = default;
+  };
+  /// Whether solve_preconditioned() can run on a system of n unknowns: a direct factorisation (not TWO_LEVEL_CG)
+  /// of n unknowns is at hand, and no fresh one is due (see below).
+  [[nodiscard]] bool can_precondition(Eigen::Index n) const;
+  /// x ≈ A⁻¹ b by conjugate gradients on `A`, given by its products only (a Hessian that is never assembled),
+  /// preconditioned by the last factorisation (of an earlier matrix), to a relative residual of PRODUCTS_TOLERANCE
+  /// within PRODUCTS_MAX_ITERATIONS. Returns false when CG does not converge, meets negative curvature or the result
+  /// is not finite; then, and after a solve that needed more than PRODUCTS_REFRESH_ITERATIONS, a fresh
+  /// factorisation is due: can_precondition() is false until factorize() has made one (the caller assembles A).
+  /// Counts in lagged_solves() and lagged_iterations(); last_solve_iterative() is true after a successful one.
+  bool solve_preconditioned(const Operator& A, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  /// An inexact Newton step (Dembo, Eisenstat & Steihaug 1982): a relative residual of 1e-6 keeps Newton's
+  /// convergence down to any gradient tolerance, and changes a one-iteration step by 1e-6 of itself, far below its
+  /// own error. CG needs about half the iterations of the 1e-10 that LAGGED_TOLERANCE asks of the assembled matrix.
+  static constexpr double PRODUCTS_TOLERANCE = 1e-6;
+  /// Past this many iterations a fresh factorisation pays: right after one CG needs 1–2 iterations, and the
+  /// Hessian's drift (rotations of the corotated tangent) adds about one per implicit step. Measured on the
+  /// step-rate scenes (docs/performance.md, "Matrix-free Newton steps"): 3, 5 and 8 give 1.14, 1.14 and 1.31 ms
+  /// at 10 frames and 31.0, 25.8 and 25.2 ms at 100 frames.
+  static constexpr int PRODUCTS_REFRESH_ITERATIONS = 5;
+  /// Beyond this the factorisation is too stale to be worth more products (or the operator is indefinite without
+  /// CG having met the proof yet): assembling and factorising costs less.
+  static constexpr int PRODUCTS_MAX_ITERATIONS = 3 * PRODUCTS_REFRESH_ITERATIONS;
+
   /// The coarse space of TWO_LEVEL_CG (and of AUTO's choice of it), for the matrices factorize() will be given.
   void set_coarse_space(CoarseSpace space);
   [[nodiscard]] bool has_coarse_space() const;

@@ -48,6 +48,21 @@ constexpr int STALLED_ITERATIONS = 3;
 /// Iterations that take the projected Hessian at once after the configured one failed (NewtonWorkspace).
 constexpr int PROJECTED_STREAK = 4;
 
+/// The objective's Hessian at q as a linear operator (products only).
+class HessianOperator final : public LinearSolver::Operator {
+public:
+  HessianOperator(const Objective& objective, const Eigen::VectorXd& q, Tangent tangent)
+      : m_objective(objective), m_q(q), m_tangent(tangent) {}
+  void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
+    m_objective.hessian_times(m_q, m_tangent, v, out);
+  }
+
+private:
+  const Objective& m_objective;
+  const Eigen::VectorXd& m_q;
+  Tangent m_tangent;
+};
+
 /// Where each diagonal entry of H sits among its values (−1 when the pattern lacks it).
 void find_diagonal(const Eigen::SparseMatrix<double>& H, std::vector<std::int32_t>& diagonal) {
   diagonal.assign(static_cast<std::size_t>(H.cols()), -1);
@@ -134,9 +149,21 @@ SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonO
     const bool projected_first = options.projected_fallback && ws.projected_ahead > 0;
     if (projected_first)
       --ws.projected_ahead;
-    take_hessian(projected_first ? Tangent::PROJECTED : Tangent::CONFIGURED);
     double shift = 0.0;
-    bool ok = direction(0.0);
+    bool ok = false;
+    const Tangent first_tangent = projected_first ? Tangent::PROJECTED : Tangent::CONFIGURED;
+    // Matrix-free: CG on products of the Hessian, preconditioned by the last factorisation. When it fails
+    // (indefinite, or too slow: the factorisation is stale), the Hessian is assembled and factorised below.
+    const bool products = options.lagged_factorization && options.hessian_products && objective.hessian_products() &&
+                          linear.can_precondition(objective.size());
+    if (products) {
+      const HessianOperator hessian(objective, q, first_tangent);
+      ok = linear.solve_preconditioned(hessian, ws.rhs, dq) && g.dot(dq) < 0.0;
+    }
+    if (!ok) {
+      take_hessian(first_tangent);
+      ok = direction(0.0);
+    }
     if (ok && projected_first)
       ++report.projected_iterations;
     if (!ok && options.projected_fallback && !projected_first) {

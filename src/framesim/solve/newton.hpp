@@ -31,6 +31,13 @@ struct NewtonOptions {
   /// LinearSolver::set_lagged_factorization: on systems of 1,000+ unknowns, CG preconditioned by the last
   /// factorisation instead of a factorisation per iteration (refreshed when CG slows down).
   bool lagged_factorization = true;
+  /// With lagged_factorization, on objectives that compute Hessian products without assembling
+  /// (Objective::hessian_products): once a Hessian has been factorised, each Newton system is solved by conjugate
+  /// gradients on products, preconditioned by that factorisation (LinearSolver::solve_preconditioned), on systems of
+  /// any size; the Hessian is assembled and factorised afresh only when CG fails or slows down. An inexact Newton
+  /// step (LinearSolver::PRODUCTS_TOLERANCE, 1e-6 relative residual) without an assembly per iteration: the same
+  /// converged solution, and a one-iteration step within 1e-6 of the exactly solved one.
+  bool hessian_products = true;
   /// An extra step criterion (empty: none): converged (CONVERGED_STEP) once the full Newton step Δq satisfies it,
   /// e.g. contact's "no collision point moves by more than a fraction of d̂" (IPC's displacement criterion), where
   /// projected barrier Hessians converge linearly and the relative step_tolerance would take hundreds of
@@ -83,7 +90,8 @@ struct NewtonWorkspace {
 /// Minimises `objective` from `q` (updated in place; on failure it holds the last accepted iterate, which has an
 /// energy no larger than the start). Each iteration solves ∇²E Δq = −∇E (with a growing diagonal shift when the
 /// factorisation fails or Δq is not a descent direction), then backtracks until the Armijo condition holds, so
-/// the energy decreases monotonically. The linear solver keeps its symbolic factorisation across iterations.
+/// the energy decreases monotonically. The linear solver keeps its symbolic factorisation across iterations, and
+/// with options.hessian_products its last factorisation preconditions CG on Hessian products.
 /// The Hessian is taken with Objective::hessian_into() into `workspace` (its fixed pattern reused across solves).
 SolveReport newton(const Objective& objective, Eigen::VectorXd& q, const NewtonOptions& options,
                    LinearSolver* solver = nullptr, NewtonWorkspace* workspace = nullptr);

@@ -28,4 +28,13 @@ void Objective::hessian_into(const Eigen::VectorXd& q, Tangent /*tangent*/, Eige
   H.makeCompressed();
 }
 
+void Objective::hessian_times(const Eigen::VectorXd& q, Tangent tangent, const Eigen::VectorXd& v,
+                              Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(v.size() == size(), "a vector of {} entries for {} DOFs", v.size(), size());
+  Eigen::SparseMatrix<double> H;
+  hessian_into(q, tangent, H);
+  out.resize(size());
+  out.noalias() = H * v; // both triangles stored
+}
+
 } // namespace framesim::solve

@@ -58,6 +58,14 @@ public:
   }
   /// Whether E is a quadratic (or linear) function of q, so that one exact Newton step solves it. Default false.
   [[nodiscard]] virtual bool quadratic() const { return false; }
+  /// Whether hessian_times() is computed without assembling the Hessian (matrix-free products), so that Newton can
+  /// solve its systems by conjugate gradients on products, preconditioned by the factorisation of an earlier
+  /// Hessian (NewtonOptions::hessian_products). Default false.
+  [[nodiscard]] virtual bool hessian_products() const { return false; }
+  /// out = ∇²E(q) v (`tangent`), size() entries (out resized). Default: through hessian_into() (assembles the
+  /// Hessian, allocates).
+  virtual void hessian_times(const Eigen::VectorXd& q, Tangent tangent, const Eigen::VectorXd& v,
+                             Eigen::VectorXd& out) const;
 
   Objective() = default;
   Objective(const Objective&) = default;
