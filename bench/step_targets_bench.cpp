@@ -72,9 +72,11 @@ nlohmann::json beam(int frames, int samples, const std::string& mode, const std:
   // profile, a dense stiffness; docs/design/016-relaxed-stiffness.md).
   // "sample_rotation": the cubature with one rotation per elaston (/elasticity/rotation "sample") instead of the
   // corotational law at every point.
+  // "relaxed": the relaxed stiffness corotated by parts, what /elasticity/relaxation "auto" takes for this beam
+  // (the validation suite's accurate model; the samples then carry only the mass and the output).
   doc["elasticity"] = {{"law", law},
                        {"moment_integration", mode != "one_point"},
-                       {"relaxation", false},
+                       {"relaxation", mode == "relaxed"},
                        {"rotation", mode == "sample_rotation" ? "sample" : "point"}};
   doc["frames"] = {{"count", frames - 1}}; // the clamp adds a region frame
   doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
@@ -192,6 +194,35 @@ void BM_small_10f_200s_sample_rotation_converged(benchmark::State& state) {
 void BM_small_100f_2000s_sample_rotation_one_iteration(benchmark::State& state) {
   run_steps(state, 100, 2000, "sample_rotation", "corotational", 1, 1e-6);
 }
+/// The 10-frame beam with the relaxed stiffness (docs/design/016-relaxed-stiffness.md): its dense 12 parts replace
+/// the elastons' energy.
+void BM_small_10f_200s_relaxed_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "relaxed", "corotational", 1, 1e-6);
+}
+void BM_small_10f_200s_relaxed_converged(benchmark::State& state) {
+  run_steps(state, 10, 200, "relaxed", "corotational", 50, 1e-6);
+}
+void BM_small_10f_200s_relaxed_assembled_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "relaxed", "corotational", 1, 1e-6, 0, false);
+}
+BENCHMARK(BM_small_10f_200s_relaxed_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_relaxed_converged)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_10f_200s_relaxed_assembled_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 /// The same steps with the Hessian assembled and factorised every Newton iteration (/solver/hessian_products
 /// false), the baseline of the matrix-free steps.
 void BM_small_10f_200s_assembled_one_iteration(benchmark::State& state) {
@@ -272,6 +303,63 @@ BENCHMARK(BM_small_100f_2000s_one_point_one_iteration)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_large_1000f_20000s_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// The viewer's real-time example as it is (examples/interactive_beam.json: 10 affine frames, 200 elastons, the
+/// relaxed stiffness corotated by parts, a stiff ball, one Newton iteration per step), stepped from a few steps into
+/// its swing and put back there every SWING steps, with the Hessian's products (the default) or assembled.
+void example_steps(benchmark::State& state, const char* file, bool hessian_products) {
+  const int threads = static_cast<int>(state.range(0));
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  framesim::solve::set_blas_threads(threads);
+  static std::map<std::string, std::unique_ptr<Model>> cache;
+  auto& slot = cache[file];
+  if (!slot) {
+    framesim::logger().set_level(spdlog::level::warn);
+    slot = std::make_unique<Model>();
+    slot->scene = framesim::scenefile::load_scene(std::string(FRAMESIM_EXAMPLES_DIR) + "/" + file);
+    slot->pre = framesim::pipeline::precompute(slot->scene);
+    slot->sim = std::make_unique<Simulation>(slot->scene, slot->pre);
+    for (int s = 0; s < 3; ++s)
+      (void)slot->sim->step();
+    slot->q = slot->sim->q();
+    slot->v = slot->sim->velocity();
+  }
+  Model& m = *slot;
+  m.scene.simulation.solver.hessian_products = hessian_products;
+  Simulation& sim = *m.sim;
+  sim.set_state(m.q, m.v);
+  const int cg_before = sim.linear_solver().lagged_iterations();
+  int steps = 0;
+  for (auto _ : state) {
+    if (++steps % SWING == 0)
+      sim.set_state(m.q, m.v);
+    if (!sim.step().ok())
+      state.SkipWithError("step failed");
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["cg_iterations"] = benchmark::Counter(
+      static_cast<double>(sim.linear_solver().lagged_iterations() - cg_before), benchmark::Counter::kAvgIterations);
+  state.counters["free_dofs"] = static_cast<double>(sim.free_dof_count());
+}
+void BM_small_example_interactive_beam(benchmark::State& state) {
+  example_steps(state, "interactive_beam.json", true);
+}
+void BM_small_example_interactive_beam_assembled(benchmark::State& state) {
+  example_steps(state, "interactive_beam.json", false);
+}
+BENCHMARK(BM_small_example_interactive_beam)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_example_interactive_beam_assembled)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)

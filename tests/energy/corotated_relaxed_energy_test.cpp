@@ -225,6 +225,41 @@ TEST_P(CorotatedRelaxed, GradientIsTheEnergysDerivative) {
   EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-9 * eigen.eigenvalues().maxCoeff());
 }
 
+TEST_P(CorotatedRelaxed, HessianProductsEqualTheAssembledHessianTimesAVector) {
+  const auto b = testing::build(small_block(3, std::get<0>(GetParam())), "corotated.json");
+  const Corotated c = corotated(*b, type(), hex20());
+  ASSERT_TRUE(c.energy->hessian_products());
+  const Eigen::VectorXd q = moved(c.type, deformed(c.rest, 11, 2e-2), large_rotation(), Eigen::Vector3d(0.1, 0, 0));
+  for (const solve::Tangent tangent : {solve::Tangent::CONFIGURED, solve::Tangent::PROJECTED}) {
+    const Eigen::MatrixXd H(hessian_of(*c.energy, q, tangent));
+    for (unsigned seed = 0; seed < 3; ++seed) {
+      std::srand(100 + seed);
+      const Eigen::VectorXd v = Eigen::VectorXd::Random(q.size());
+      Eigen::VectorXd out = Eigen::VectorXd::Ones(q.size()); // it adds
+      c.energy->add_hessian_times(q, tangent, -0.5, v, out);
+      EXPECT_LT(((out.array() - 1.0).matrix() + 0.5 * H * v).norm(), 1e-11 * (H * v).norm()) << "seed " << seed;
+    }
+  }
+  // Another q: the rotation terms are formed again.
+  const Eigen::VectorXd q2 = deformed(c.rest, 12, 2e-2);
+  const Eigen::VectorXd v = Eigen::VectorXd::Ones(q.size());
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(q.size());
+  c.energy->add_hessian_times(q2, solve::Tangent::CONFIGURED, 1.0, v, out);
+  const Eigen::VectorXd at_q2 = c.energy->hessian(q2) * v;
+  EXPECT_LT((out - at_q2).norm(), 1e-11 * out.norm());
+  // Back at q after an assembly and an energy at q2 (which rewrite the parts' states): the products follow q.
+  const Eigen::VectorXd at_q = Eigen::MatrixXd(c.energy->hessian(q)) * v;
+  (void)c.energy->hessian(q2);
+  (void)c.energy->value(q2);
+  out.setZero();
+  c.energy->add_hessian_times(q, solve::Tangent::CONFIGURED, 1.0, v, out);
+  EXPECT_LT((out - at_q).norm(), 1e-11 * at_q.norm());
+  out.setZero();
+  (void)c.energy->value(q2);
+  c.energy->add_hessian_times(q2, solve::Tangent::CONFIGURED, 1.0, v, out);
+  EXPECT_LT((out - at_q2).norm(), 1e-11 * at_q2.norm());
+}
+
 TEST_P(CorotatedRelaxed, FineFieldMovesRigidlyWithTheFrames) {
   const auto b = testing::build(small_block(3, std::get<0>(GetParam())), "corotated.json");
   const Corotated c = corotated(*b, type(), hex20());

@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <random>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -130,6 +132,22 @@ TEST(SampleParts, GradientAndHessianMatchFiniteDifferences) {
                                                [&](const Eigen::VectorXd& x) { return w.parts.gradient(x); }, q)),
                 1e-6);
       EXPECT_LT(testing::relative_error(H, H.transpose()), 1e-13);
+      // Matrix-free products, of the exact and of the projected (Gauss–Newton) Hessian.
+      for (const solve::Tangent tangent : {solve::Tangent::CONFIGURED, solve::Tangent::PROJECTED}) {
+        const Eigen::SparseMatrix<double> A = [&] {
+          Eigen::SparseMatrix<double> P = w.parts.hessian_pattern();
+          std::vector<std::int32_t> slots(static_cast<std::size_t>(P.nonZeros()));
+          for (std::size_t k = 0; k < slots.size(); ++k)
+            slots[k] = static_cast<std::int32_t>(k);
+          w.parts.add_hessian_values(q, tangent, 1.0, slots,
+                                     std::span<double>(P.valuePtr(), static_cast<std::size_t>(P.nonZeros())));
+          return P;
+        }();
+        const Eigen::VectorXd v = testing::random_state(seed + 40, type, scene.frames, 1.0) - w.rest;
+        Eigen::VectorXd out = Eigen::VectorXd::Zero(q.size());
+        w.parts.add_hessian_times(q, tangent, 1.0, v, out);
+        EXPECT_LT(testing::relative_error(out, A * v), 1e-12);
+      }
     }
 }
 

@@ -37,6 +37,10 @@ public:
   [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
+  /// The Hessian left out (empty) has the zero product.
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double /*weight*/,
+                         const Eigen::VectorXd& /*v*/, Eigen::VectorXd& /*out*/) const override {}
   /// Xᵀ f: the linear relaxed load's generalised force (its gradient at rest is minus this).
   [[nodiscard]] const Eigen::VectorXd& linear_force() const { return m_linear; }
 

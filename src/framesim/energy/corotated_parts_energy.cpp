@@ -169,9 +169,20 @@ void CorotatedPartsEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, 
   s.force.noalias() += part.G.transpose() * dE_dF;
 }
 
+void CorotatedPartsEnergy::evaluate_all(const Eigen::VectorXd& q, bool force) const {
+  if (m_state_q.size() == q.size() && m_state_q == q && (m_state_force || !force))
+    return; // every part's state is that of q already
+  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, force); });
+  const bool same = m_state_q.size() == q.size() && m_state_q == q;
+  m_state_q = q;
+  m_state_force = force || (same && m_state_force);
+  if (m_products_q.size() != q.size() || m_products_q != q)
+    m_products_valid = false; // the rotation terms in the states are not those of the rotations now there
+}
+
 double CorotatedPartsEnergy::value(const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(q.size() == dof_count(), "{} DOFs for {}", q.size(), dof_count());
-  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, false); });
+  evaluate_all(q, false);
   double sum = 0.0; // in part order: the same bits whatever the threads
   for (const Part& part : m_parts)
     sum += part.state.energy;
@@ -187,7 +198,7 @@ Eigen::VectorXd CorotatedPartsEnergy::gradient(const Eigen::VectorXd& q) const {
 void CorotatedPartsEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen::VectorXd& g) const {
   FRAMESIM_CHECK(q.size() == dof_count() && g.size() == dof_count(), "{} DOFs, {} gradient entries for {}", q.size(),
                  g.size(), dof_count());
-  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, true); });
+  evaluate_all(q, true);
   for (const Part& part : m_parts) // in part order: the same bits whatever the threads
     for (Eigen::Index i = 0; i < part.state.force.size(); ++i)
       g(part.order[static_cast<std::size_t>(i)]) += weight * part.state.force(i);
@@ -195,7 +206,7 @@ void CorotatedPartsEnergy::add_gradient(const Eigen::VectorXd& q, double weight,
 
 void CorotatedPartsEnergy::part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
                                         Eigen::MatrixXd& out) const {
-  evaluate(part, q, false);
+  (void)q; // evaluate_all(q, ...) came first (assemble_hessian())
   const Eigen::Matrix3d& R = part.state.R;
   const Eigen::Index T = part.vectors;
   if (KR.rows() < 3 * T) { // grown once, to the largest part
@@ -217,10 +228,12 @@ void CorotatedPartsEnergy::part_hessian(const Part& part, const Eigen::VectorXd&
       for (int c = 1; c < 3; ++c)
         block += R(a, c) * KR.block(c * T, b * T, T, T);
     }
+  prepare_rotation_terms(part, stress);
   add_rotation_terms(part, stress, out.topLeftCorner(3 * T, 3 * T));
 }
 
 void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stress) const {
+  evaluate_all(q, false);
   if (m_dense)
     m_hessian.setZero();
   else
@@ -260,9 +273,12 @@ void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stres
       }
     }
   }
+  m_products_q = q; // the parts' states hold the rotation terms of (q, stress) now
+  m_products_stress = stress;
+  m_products_valid = true;
 }
 
-void CorotatedPartsEnergy::add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const {
+void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress) const {
   // With w = G dq and dR = Σ_k λ_k (t_k · w) T_k (the three twist modes of ∂R/∂F), dr = Rᵀ ⊙ dq + dRᵀ ⊙ q, so
   // J_r = Rᵀ⊙ + Σ_k λ_k u_k g_kᵀ with u_k = T_kᵀ ⊙ q and g_k = Gᵀ t_k: Jᵀ K J adds
   // Σ_k λ_k (a_k g_kᵀ + g_k a_kᵀ) + Σ_kj λ_k λ_j (u_k · K u_j) g_k g_jᵀ, a_k = R ⊙ K u_k. The stress terms
@@ -295,11 +311,8 @@ void CorotatedPartsEnergy::add_rotation_terms(const Part& part, bool stress, Eig
     s.cross += s.C;
   for (int k = 0; k < 3; ++k)
     s.cross.col(k) *= lambda(k);
-  H.noalias() += s.cross * s.Gt.transpose();
-  H.noalias() += s.Gt * s.cross.transpose();
   const Eigen::Matrix3d weighted = lambda.asDiagonal() * E * lambda.asDiagonal();
   s.GtE.noalias() = s.Gt * weighted;
-  H.noalias() += s.GtE * s.Gt.transpose();
   if (!stress)
     return;
   // The gradient's Gᵀ (∂R/∂F)ᵀ vec(M), M = Σ_b q_b f_bᵀ, differentiated through ∂R/∂F at fixed M: the Hessian
@@ -323,9 +336,64 @@ void CorotatedPartsEnergy::add_rotation_terms(const Part& part, bool stress, Eig
                      constitutive::rotation_derivative(constitutive::rotation_variant_svd(minus)).transpose() * m) /
                     (2.0 * step);
   }
-  const Matrix9d symmetric = 0.5 * (second + second.transpose());
-  s.SG.noalias() = symmetric * part.G;
+  s.second = 0.5 * (second + second.transpose());
+}
+
+void CorotatedPartsEnergy::add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const {
+  State& s = part.state;
+  H.noalias() += s.cross * s.Gt.transpose();
+  H.noalias() += s.Gt * s.cross.transpose();
+  H.noalias() += s.GtE * s.Gt.transpose();
+  if (!stress)
+    return;
+  s.SG.noalias() = s.second * part.G;
   H.noalias() += part.G.transpose() * s.SG;
+}
+
+void CorotatedPartsEnergy::add_hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
+                                             const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(q.size() == dof_count() && v.size() == dof_count() && out.size() == dof_count(),
+                 "{}, {} and {} entries for {} DOFs", q.size(), v.size(), out.size(), dof_count());
+  // The projected tangent leaves out the stress terms, as in the assembly.
+  const bool stress = tangent != solve::Tangent::PROJECTED;
+  if (!m_products_valid || m_products_q.size() != q.size() || m_products_q != q || m_products_stress != stress) {
+    evaluate_all(q, false);
+    tbb::parallel_for(std::size_t{0}, m_parts.size(),
+                      [&](std::size_t p) { prepare_rotation_terms(m_parts[p], stress); });
+    m_products_q = q;
+    m_products_stress = stress;
+    m_products_valid = true;
+  }
+  // Per part, in its local order: H_p x = R̃ K_p R̃ᵀ x + cross (Gtᵀ x) + Gt (crossᵀ x) + GtE (Gtᵀ x) [+ Gᵀ second G x],
+  // R̃ turning each of the T 3-vectors (the rows of the T × 3 view x(b, c) = x[c·T + b]).
+  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) {
+    const Part& part = m_parts[p];
+    State& s = part.state;
+    const Eigen::Index T = part.vectors;
+    s.x.resize(3 * T);
+    s.y.resize(3 * T);
+    s.z.resize(3 * T);
+    for (Eigen::Index i = 0; i < 3 * T; ++i)
+      s.x(i) = v(part.order[static_cast<std::size_t>(i)]);
+    const Eigen::Map<const Eigen::MatrixXd> X(s.x.data(), T, 3);
+    Eigen::Map<Eigen::MatrixXd> Y(s.y.data(), T, 3);
+    Y.noalias() = X * s.R; // rows: (R_pᵀ x_b)ᵀ
+    s.z.noalias() = part.K * s.y;
+    Y.noalias() = Eigen::Map<const Eigen::MatrixXd>(s.z.data(), T, 3) * s.R.transpose(); // back: R_p z_b
+    const Eigen::Vector3d gx = s.Gt.transpose() * s.x; // fixed-size results: no temporaries on the heap
+    const Eigen::Vector3d cx = s.cross.transpose() * s.x;
+    s.y.noalias() += s.cross * gx;
+    s.y.noalias() += s.Gt * cx;
+    s.y.noalias() += s.GtE * gx;
+    if (stress) {
+      const Vector9d Gx = part.G * s.x;
+      const Vector9d SGx = s.second * Gx;
+      s.y.noalias() += part.G.transpose() * SGx;
+    }
+  });
+  for (const Part& part : m_parts) // in part order: the same bits whatever the threads
+    for (Eigen::Index i = 0; i < part.state.y.size(); ++i)
+      out(part.order[static_cast<std::size_t>(i)]) += weight * part.state.y(i);
 }
 
 Eigen::SparseMatrix<double> CorotatedPartsEnergy::hessian(const Eigen::VectorXd& q) const {
@@ -381,6 +449,10 @@ void CorotatedPartsEnergy::add_hessian_values(const Eigen::VectorXd& q, solve::T
 CorotatedPartsEnergy::PartRotation CorotatedPartsEnergy::part_rotation(std::size_t p, const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(p < m_parts.size() && q.size() == dof_count(), "part {} of {}, {} DOFs for {}", p, m_parts.size(),
                  q.size(), dof_count());
+  if (m_state_q.size() == q.size() && m_state_q == q) { // the part's state has F_p's SVD at q
+    const constitutive::RotationVariantSvd& svd = m_parts[p].state.svd;
+    return {m_parts[p].state.R, constitutive::rotation_derivative(svd)};
+  }
   const constitutive::RotationVariantSvd svd = deformation_svd(m_parts[p], q);
   return {constitutive::polar_decomposition(svd).R, constitutive::rotation_derivative(svd)};
 }

@@ -11,6 +11,7 @@
 #include <Eigen/SparseCore>
 
 #include "framesim/constitutive/rotation_variant_svd.hpp"
+#include "framesim/core/tensor_layout.hpp"
 #include "framesim/energy/block_pattern.hpp"
 #include "framesim/energy/energy_term.hpp"
 #include "framesim/energy/stiffness_part.hpp"
@@ -52,6 +53,11 @@ public:
   [[nodiscard]] Eigen::SparseMatrix<double> hessian_pattern() const override;
   void add_hessian_values(const Eigen::VectorXd& q, solve::Tangent tangent, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override;
+  /// Matrix-free: each part's rotation terms are formed once per q (and tangent), then a product costs one
+  /// multiplication by each K_p and a few 3T × 3 products per part (no 3T × 3T turned blocks).
+  [[nodiscard]] bool hessian_products() const override { return true; }
+  void add_hessian_times(const Eigen::VectorXd& q, solve::Tangent tangent, double weight, const Eigen::VectorXd& v,
+                         Eigen::VectorXd& out) const override;
 
   /// R_p of every part at q (the order of RelaxedStiffness::parts).
   [[nodiscard]] std::vector<Eigen::Matrix3d> rotations(const Eigen::VectorXd& q) const;
@@ -78,8 +84,10 @@ private:
     Eigen::VectorXd force;  ///< 3T: ∂E_p/∂q in the local order (with the rotation's share)
     Eigen::MatrixXd turned; ///< T × 3: R_p f_b as rows
     double energy = 0.0;
-    /// add_rotation_terms()'s 3T × 3 workspaces (per twist mode k: u_k, a_k, c_k, Gᵀ t_k, K u_k, ...) and 9 × 3T.
+    /// prepare_rotation_terms()'s 3T × 3 workspaces (per twist mode k: u_k, a_k, c_k, Gᵀ t_k, K u_k, ...) and 9 × 3T.
     Eigen::MatrixXd U, A, C, Gt, KU, cross, GtE, SG;
+    Matrix9d second = Matrix9d::Zero(); ///< with the stress terms: the symmetrised Hessian in F of ⟨R(F), M⟩
+    Eigen::VectorXd x, y, z; ///< add_hessian_times(): the part's share of v, of the product, and K_p times it (3T)
   };
   struct Part {
     /// DOF of the frames at component-major local index i = c · T + b: component c of 3-vector b (T vectors).
@@ -99,13 +107,19 @@ private:
   [[nodiscard]] constitutive::RotationVariantSvd deformation_svd(const Part& part, const Eigen::VectorXd& q) const;
   /// Fills part.state at q: R_p, r_p, f_p and the energy, and with `force` the gradient's share.
   void evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const;
+  /// evaluate() of every part at q, unless their states are of q already (with the force when `force`): the energy,
+  /// the gradient and the Hessian at one q (a Newton iterate) share one evaluation.
+  void evaluate_all(const Eigen::VectorXd& q, bool force) const;
   /// ∂²E/∂q²: Σ_p of J_pᵀ K_p J_p (J_p = ∂r_p/∂q) and, with `stress`, the terms of f_p times the rotation's
   /// derivative (add_rotation_terms()); into m_hessian (dense), or m_blocks (the block pattern's values).
   void assemble_hessian(const Eigen::VectorXd& q, bool stress) const;
   /// Part p's Hessian in its local order at q, symmetrised, into `out` (3T × 3T at least).
   void part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
                     Eigen::MatrixXd& out) const;
-  /// H += the terms of the part's Hessian (local order, evaluate() done) that come from R_p's derivative.
+  /// The terms of the part's Hessian that come from R_p's derivative (evaluate() at q done), into its state:
+  /// H_rot = cross Gtᵀ + Gt crossᵀ + GtE Gtᵀ (+ Gᵀ second G with the stress terms).
+  void prepare_rotation_terms(const Part& part, bool stress) const;
+  /// H += the rotation terms (prepare_rotation_terms() done), local order.
   void add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
 
   Eigen::VectorXd m_rest;
@@ -116,6 +130,11 @@ private:
   mutable std::vector<double> m_blocks;                  ///< assemble_hessian()'s block values
   mutable Eigen::MatrixXd m_hessian;                     ///< assemble_hessian()'s dense result
   mutable std::vector<Eigen::MatrixXd> m_turn, m_turned; ///< assemble_hessian()'s per-part workspaces, a batch
+  mutable Eigen::VectorXd m_state_q; ///< the q of every part's state (empty: none), ...
+  mutable bool m_state_force = false; ///< ... with the gradient's share
+  mutable Eigen::VectorXd m_products_q; ///< the q (and tangent) the parts' rotation terms are of
+  mutable bool m_products_stress = false;
+  mutable bool m_products_valid = false; ///< the parts' states hold the rotation terms of m_products_q
 };
 
 } // namespace framesim::energy
