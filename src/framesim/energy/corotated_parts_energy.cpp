@@ -154,8 +154,14 @@ void CorotatedPartsEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, 
   const Eigen::Map<const Eigen::VectorXd> r(s.r.data(), 3 * T);
   s.f.noalias() = part.K * r;
   s.energy = 0.5 * r.dot(s.f);
-  if (!force)
-    return;
+  if (force)
+    evaluate_force(part);
+}
+
+void CorotatedPartsEnergy::evaluate_force(const Part& part) const {
+  State& s = part.state;
+  const Eigen::Index T = part.vectors;
+  const constitutive::RotationVariantSvd& svd = s.svd;
   // ∂E/∂q_b through r: R_p f_b (row form f_bᵀ R_pᵀ).
   const Eigen::Map<const Eigen::MatrixXd> f(s.f.data(), T, 3);
   s.turned.noalias() = f * s.R.transpose();
@@ -172,8 +178,14 @@ void CorotatedPartsEnergy::evaluate(const Part& part, const Eigen::VectorXd& q, 
 void CorotatedPartsEnergy::evaluate_all(const Eigen::VectorXd& q, bool force) const {
   if (m_state_q.size() == q.size() && m_state_q == q && (m_state_force || !force))
     return; // every part's state is that of q already
-  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) { evaluate(m_parts[p], q, force); });
   const bool same = m_state_q.size() == q.size() && m_state_q == q;
+  // At the same q only the force is missing: the energy's evaluation (K_p r) stays.
+  tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) {
+    if (same)
+      evaluate_force(m_parts[p]);
+    else
+      evaluate(m_parts[p], q, force);
+  });
   m_state_q = q;
   m_state_force = force || (same && m_state_force);
   if (m_products_q.size() != q.size() || m_products_q != q)
@@ -228,7 +240,7 @@ void CorotatedPartsEnergy::part_hessian(const Part& part, const Eigen::VectorXd&
       for (int c = 1; c < 3; ++c)
         block += R(a, c) * KR.block(c * T, b * T, T, T);
     }
-  prepare_rotation_terms(part, stress);
+  prepare_rotation_terms(part, stress, true);
   add_rotation_terms(part, stress, out.topLeftCorner(3 * T, 3 * T));
 }
 
@@ -278,7 +290,7 @@ void CorotatedPartsEnergy::assemble_hessian(const Eigen::VectorXd& q, bool stres
   m_products_valid = true;
 }
 
-void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress) const {
+void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress, bool assembly) const {
   // With w = G dq and dR = Σ_k λ_k (t_k · w) T_k (the three twist modes of ∂R/∂F), dr = Rᵀ ⊙ dq + dRᵀ ⊙ q, so
   // J_r = Rᵀ⊙ + Σ_k λ_k u_k g_kᵀ with u_k = T_kᵀ ⊙ q and g_k = Gᵀ t_k: Jᵀ K J adds
   // Σ_k λ_k (a_k g_kᵀ + g_k a_kᵀ) + Σ_kj λ_k λ_j (u_k · K u_j) g_k g_jᵀ, a_k = R ⊙ K u_k. The stress terms
@@ -296,6 +308,17 @@ void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress)
     Eigen::Map<Eigen::MatrixXd>(s.C.col(k).data(), T, 3).noalias() = f * Tk.transpose(); // rows f_bᵀ T_kᵀ
     s.Gt.col(k).noalias() = part.G.transpose() * modes.twist[static_cast<std::size_t>(k)];
   }
+  s.lambda = modes.eigenvalue;
+  if (assembly) {
+    prepare_assembly_terms(part, stress);
+  }
+  if (stress)
+    prepare_stress_second(part);
+}
+
+void CorotatedPartsEnergy::prepare_assembly_terms(const Part& part, bool stress) const {
+  State& s = part.state;
+  const Eigen::Index T = part.vectors;
   for (int k = 0; k < 3; ++k) // matrix-vector products: no blocking workspace
     s.KU.col(k).noalias() = part.K * s.U.col(k);
   for (int k = 0; k < 3; ++k)
@@ -305,7 +328,7 @@ void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress)
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 3; ++j)
       E(k, j) = s.U.col(k).dot(s.KU.col(j));
-  const Eigen::Vector3d& lambda = modes.eigenvalue;
+  const Eigen::Vector3d& lambda = s.lambda;
   s.cross = s.A; // Σ_k λ_k (a_k + c_k) g_kᵀ, symmetrised
   if (stress)
     s.cross += s.C;
@@ -313,8 +336,11 @@ void CorotatedPartsEnergy::prepare_rotation_terms(const Part& part, bool stress)
     s.cross.col(k) *= lambda(k);
   const Eigen::Matrix3d weighted = lambda.asDiagonal() * E * lambda.asDiagonal();
   s.GtE.noalias() = s.Gt * weighted;
-  if (!stress)
-    return;
+}
+
+void CorotatedPartsEnergy::prepare_stress_second(const Part& part) const {
+  State& s = part.state;
+  const Eigen::Map<const Eigen::MatrixXd> f(s.f.data(), part.vectors, 3);
   // The gradient's Gᵀ (∂R/∂F)ᵀ vec(M), M = Σ_b q_b f_bᵀ, differentiated through ∂R/∂F at fixed M: the Hessian
   // in F of ⟨R(F), M⟩, a 9×9 matrix of F alone, by central differences of the closed-form ∂R/∂F (its twist
   // modes' own derivative would need the SVD's second derivatives). M's symmetric part, first order in r, makes
@@ -359,13 +385,16 @@ void CorotatedPartsEnergy::add_hessian_times(const Eigen::VectorXd& q, solve::Ta
   if (!m_products_valid || m_products_q.size() != q.size() || m_products_q != q || m_products_stress != stress) {
     evaluate_all(q, false);
     tbb::parallel_for(std::size_t{0}, m_parts.size(),
-                      [&](std::size_t p) { prepare_rotation_terms(m_parts[p], stress); });
+                      [&](std::size_t p) { prepare_rotation_terms(m_parts[p], stress, false); });
     m_products_q = q;
     m_products_stress = stress;
     m_products_valid = true;
   }
-  // Per part, in its local order: H_p x = R̃ K_p R̃ᵀ x + cross (Gtᵀ x) + Gt (crossᵀ x) + GtE (Gtᵀ x) [+ Gᵀ second G x],
-  // R̃ turning each of the T 3-vectors (the rows of the T × 3 view x(b, c) = x[c·T + b]).
+  // Per part, in its local order (x: the part's share of v, T 3-vectors as the rows of x(b, c) = x[c·T + b]; R̃ turns
+  // each), the terms of prepare_rotation_terms() regrouped around one multiplication by K_p:
+  //   H_p x = R̃ z + C (λ∘g) + Gt (λ∘(Uᵀ z + Cᵀ x)) [+ Gᵀ S G x],  z = K_p (R̃ᵀ x + U (λ∘g)),  g = Gtᵀ x,
+  // since a_k = R̃ K u_k gives A (λ∘g) = R̃ K U (λ∘g) and Aᵀ x = Uᵀ K R̃ᵀ x, and E = Uᵀ K U (the C terms with the
+  // stress only).
   tbb::parallel_for(std::size_t{0}, m_parts.size(), [&](std::size_t p) {
     const Part& part = m_parts[p];
     State& s = part.state;
@@ -377,19 +406,23 @@ void CorotatedPartsEnergy::add_hessian_times(const Eigen::VectorXd& q, solve::Ta
       s.x(i) = v(part.order[static_cast<std::size_t>(i)]);
     const Eigen::Map<const Eigen::MatrixXd> X(s.x.data(), T, 3);
     Eigen::Map<Eigen::MatrixXd> Y(s.y.data(), T, 3);
+    const Eigen::Vector3d g = s.Gt.transpose() * s.x; // fixed-size results: no temporaries on the heap
+    const Eigen::Vector3d lg = s.lambda.cwiseProduct(g);
     Y.noalias() = X * s.R; // rows: (R_pᵀ x_b)ᵀ
+    s.y.noalias() += s.U * lg;
     s.z.noalias() = part.K * s.y;
-    Y.noalias() = Eigen::Map<const Eigen::MatrixXd>(s.z.data(), T, 3) * s.R.transpose(); // back: R_p z_b
-    const Eigen::Vector3d gx = s.Gt.transpose() * s.x; // fixed-size results: no temporaries on the heap
-    const Eigen::Vector3d cx = s.cross.transpose() * s.x;
-    s.y.noalias() += s.cross * gx;
-    s.y.noalias() += s.Gt * cx;
-    s.y.noalias() += s.GtE * gx;
+    Y.noalias() = Eigen::Map<const Eigen::MatrixXd>(s.z.data(), T, 3) * s.R.transpose(); // R̃ z
+    Eigen::Vector3d t = s.U.transpose() * s.z;
     if (stress) {
+      const Eigen::Vector3d cx = s.C.transpose() * s.x;
+      t += cx;
+      s.y.noalias() += s.C * lg;
       const Vector9d Gx = part.G * s.x;
       const Vector9d SGx = s.second * Gx;
       s.y.noalias() += part.G.transpose() * SGx;
     }
+    const Eigen::Vector3d lt = s.lambda.cwiseProduct(t);
+    s.y.noalias() += s.Gt * lt;
   });
   for (const Part& part : m_parts) // in part order: the same bits whatever the threads
     for (Eigen::Index i = 0; i < part.state.y.size(); ++i)

@@ -87,6 +87,7 @@ private:
     /// prepare_rotation_terms()'s 3T × 3 workspaces (per twist mode k: u_k, a_k, c_k, Gᵀ t_k, K u_k, ...) and 9 × 3T.
     Eigen::MatrixXd U, A, C, Gt, KU, cross, GtE, SG;
     Matrix9d second = Matrix9d::Zero(); ///< with the stress terms: the symmetrised Hessian in F of ⟨R(F), M⟩
+    Eigen::Vector3d lambda = Eigen::Vector3d::Zero(); ///< the twist modes' eigenvalues of ∂R/∂F
     Eigen::VectorXd x, y, z; ///< add_hessian_times(): the part's share of v, of the product, and K_p times it (3T)
   };
   struct Part {
@@ -107,6 +108,8 @@ private:
   [[nodiscard]] constitutive::RotationVariantSvd deformation_svd(const Part& part, const Eigen::VectorXd& q) const;
   /// Fills part.state at q: R_p, r_p, f_p and the energy, and with `force` the gradient's share.
   void evaluate(const Part& part, const Eigen::VectorXd& q, bool force) const;
+  /// The gradient's share of a part evaluated without it (evaluate(..., false) done at the q wanted).
+  void evaluate_force(const Part& part) const;
   /// evaluate() of every part at q, unless their states are of q already (with the force when `force`): the energy,
   /// the gradient and the Hessian at one q (a Newton iterate) share one evaluation.
   void evaluate_all(const Eigen::VectorXd& q, bool force) const;
@@ -117,8 +120,13 @@ private:
   void part_hessian(const Part& part, const Eigen::VectorXd& q, bool stress, Eigen::MatrixXd& KR,
                     Eigen::MatrixXd& out) const;
   /// The terms of the part's Hessian that come from R_p's derivative (evaluate() at q done), into its state:
-  /// H_rot = cross Gtᵀ + Gt crossᵀ + GtE Gtᵀ (+ Gᵀ second G with the stress terms).
-  void prepare_rotation_terms(const Part& part, bool stress) const;
+  /// H_rot = cross Gtᵀ + Gt crossᵀ + GtE Gtᵀ (+ Gᵀ second G with the stress terms). The factors the products use
+  /// (U, C, Gt, λ, second) always; with `assembly` also cross and GtE (three multiplications by K_p).
+  void prepare_rotation_terms(const Part& part, bool stress, bool assembly) const;
+  /// prepare_rotation_terms()'s cross and GtE.
+  void prepare_assembly_terms(const Part& part, bool stress) const;
+  /// prepare_rotation_terms()'s second (the stress terms' 9 × 9 Hessian in F of ⟨R(F), M⟩).
+  void prepare_stress_second(const Part& part) const;
   /// H += the rotation terms (prepare_rotation_terms() done), local order.
   void add_rotation_terms(const Part& part, bool stress, Eigen::Ref<Eigen::MatrixXd> H) const;
 
