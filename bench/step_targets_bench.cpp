@@ -309,9 +309,10 @@ BENCHMARK(BM_large_1000f_20000s_one_iteration)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
-/// The viewer's real-time example as it is (examples/interactive_beam.json: 10 affine frames, 200 elastons, the
-/// relaxed stiffness corotated by parts, a stiff ball, one Newton iteration per step), stepped from a few steps into
-/// its swing and put back there every SWING steps, with the Hessian's products (the default) or assembled.
+/// The viewer's real-time examples as they are (examples/interactive_beam.json: 10 affine frames, 200 elastons, the
+/// relaxed stiffness corotated by parts, a stiff ball, one Newton iteration per step; interactive_inclusions.json,
+/// the same beam with six stiff balls), stepped from a few steps into the swing and put back there every SWING
+/// steps, with the Hessian's products (the default) or assembled.
 void example_steps(benchmark::State& state, const char* file, bool hessian_products) {
   const int threads = static_cast<int>(state.range(0));
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -353,6 +354,15 @@ void BM_small_example_interactive_beam(benchmark::State& state) {
 void BM_small_example_interactive_beam_assembled(benchmark::State& state) {
   example_steps(state, "interactive_beam.json", false);
 }
+void BM_small_example_interactive_inclusions(benchmark::State& state) {
+  example_steps(state, "interactive_inclusions.json", true);
+}
+BENCHMARK(BM_small_example_interactive_inclusions)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_small_example_interactive_beam)
     ->ArgName("threads")
     ->Arg(1)

@@ -99,7 +99,8 @@ INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
                                            RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
                                            RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
                                            RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""},
-                                           RunCase{"steak", ""}),
+                                           RunCase{"steak", ""}, RunCase{"interactive_beam", "--steps 20"},
+                                           RunCase{"interactive_inclusions", "--steps 20"}),
                          [](const ::testing::TestParamInfo<RunCase>& test) { return test.param.example; });
 
 TEST(CliRun, FingerWritesTheDeformedSkinMeshAsVtuAndObj) {

@@ -73,8 +73,9 @@ TEST_P(ElasticProducts, EqualTheAssembledHessianTimesAVector) {
           std::vector<std::int32_t> slots(static_cast<std::size_t>(pattern.nonZeros()));
           for (std::size_t k = 0; k < slots.size(); ++k)
             slots[k] = static_cast<std::int32_t>(k);
-          energy.add_hessian_values(q, tangent, 1.0, slots,
-                                    std::span<double>(pattern.valuePtr(), static_cast<std::size_t>(pattern.nonZeros())));
+          energy.add_hessian_values(
+              q, tangent, 1.0, slots,
+              std::span<double>(pattern.valuePtr(), static_cast<std::size_t>(pattern.nonZeros())));
           return pattern;
         }();
         for (std::uint64_t v_seed = 0; v_seed < 3; ++v_seed) {
@@ -167,7 +168,8 @@ TEST(ReducedProducts, EqualTheReducedHessianTimesAVector) {
   StepObjective step(50.0);
   ASSERT_TRUE(step.total.hessian_products());
   ASSERT_TRUE(step.reduced->hessian_products());
-  const Eigen::VectorXd q = step.reduced->to_reduced(testing::random_state(6, FrameType::AFFINE, step.scene.frames, 0.1));
+  const Eigen::VectorXd q =
+      step.reduced->to_reduced(testing::random_state(6, FrameType::AFFINE, step.scene.frames, 0.1));
   const Eigen::VectorXd v = random_vector(10, step.reduced->size());
   Eigen::VectorXd out;
   step.reduced->hessian_times(q, solve::Tangent::CONFIGURED, v, out);

@@ -138,9 +138,9 @@ private:
   mutable std::vector<double> m_blocks;                  ///< assemble_hessian()'s block values
   mutable Eigen::MatrixXd m_hessian;                     ///< assemble_hessian()'s dense result
   mutable std::vector<Eigen::MatrixXd> m_turn, m_turned; ///< assemble_hessian()'s per-part workspaces, a batch
-  mutable Eigen::VectorXd m_state_q; ///< the q of every part's state (empty: none), ...
-  mutable bool m_state_force = false; ///< ... with the gradient's share
-  mutable Eigen::VectorXd m_products_q; ///< the q (and tangent) the parts' rotation terms are of
+  mutable Eigen::VectorXd m_state_q;                     ///< the q of every part's state (empty: none), ...
+  mutable bool m_state_force = false;                    ///< ... with the gradient's share
+  mutable Eigen::VectorXd m_products_q;                  ///< the q (and tangent) the parts' rotation terms are of
   mutable bool m_products_stress = false;
   mutable bool m_products_valid = false; ///< the parts' states hold the rotation terms of m_products_q
 };

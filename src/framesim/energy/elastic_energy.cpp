@@ -299,8 +299,7 @@ void ElasticEnergy::add_gradient(const Eigen::VectorXd& q, double weight, Eigen:
   add_transpose_times(ws.P, weight, g);
 }
 
-void ElasticEnergy::add_transpose_times(std::span<const Eigen::Matrix3d> M, double weight,
-                                        Eigen::VectorXd& out) const {
+void ElasticEnergy::add_transpose_times(std::span<const Eigen::Matrix3d> M, double weight, Eigen::VectorXd& out) const {
   Workspace& ws = m_workspace;
   const std::size_t chunks = m_chunk_offsets.size() - 1;
   ws.gradients.resize(chunks);

@@ -138,7 +138,7 @@ private:
     std::vector<std::vector<double>> sample_blocks;     ///< #chunks, one sample's blocks (cubature points)
     std::vector<std::vector<std::int64_t>> local_pairs; ///< #chunks, slot pair -> its index in sample_blocks
     std::vector<std::vector<kinematics::DeformationGradientBlock>> dense_blocks; ///< #chunks, reduced shear
-    bool constant_blocks = false; ///< blocks[0] holds the constant Hessian of a linear law (any q)
+    bool constant_blocks = false;    ///< blocks[0] holds the constant Hessian of a linear law (any q)
     std::vector<Matrix9d> tangents;  ///< add_hessian_times: #points V_j ∂P/∂F at q, symmetrised ...
     bool has_tangents = false;       ///< ... computed for this q ...
     bool projected_tangents = false; ///< ... and projected to PSD or not

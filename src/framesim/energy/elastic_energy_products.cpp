@@ -93,7 +93,7 @@ void ElasticEnergy::add_hessian_times(const Eigen::VectorXd& q, solve::Tangent t
         part.setZero(dof_count());
         // A sample's points share its frames, in its slot order: their DOFs are gathered once into `local_v`, the
         // points' products summed into `local_out`, which is added to the chunk's vector once per sample.
-        std::array<double, MAX_INFLUENCES * (3 + 3 * M)> local_v, local_out;
+        std::array<double, MAX_INFLUENCES*(3 + 3 * M)> local_v, local_out;
         for (std::size_t s = m_chunk_offsets[c]; s < m_chunk_offsets[c + 1]; ++s) {
           const std::size_t first = m_point_offsets[s];
           if (first == m_point_offsets[s + 1])

@@ -70,9 +70,9 @@ private:
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
   mutable bool m_bound = false;
   mutable std::uint64_t m_bound_version = 0;
-  mutable Eigen::SparseMatrix<double> m_pattern;         ///< the free rows and columns of the full pattern
-  mutable solve::Slots m_positions;                      ///< full pattern entry → m_pattern entry, or −1
-  mutable solve::Slots m_outer_slots, m_composed;        ///< add_hessian_values: the caller's slots, composed
+  mutable Eigen::SparseMatrix<double> m_pattern;  ///< the free rows and columns of the full pattern
+  mutable solve::Slots m_positions;               ///< full pattern entry → m_pattern entry, or −1
+  mutable solve::Slots m_outer_slots, m_composed; ///< add_hessian_values: the caller's slots, composed
   mutable Eigen::VectorXd m_full_q, m_full_g, m_full_dq, m_full_hv; ///< workspaces
 };
 

@@ -107,11 +107,13 @@ struct LinearSolver::Impl {
   bool refresh = false;                                 ///< lagged: factorise at the next factorize()
   int lagged_solves = 0;
   int lagged_iterations = 0;
-  Eigen::VectorXd r, z, p, Ap;     ///< CG workspaces
+  Eigen::VectorXd r, z, p, Ap; ///< CG workspaces
   /// `pending` as an Operator.
   struct PendingOperator final : Operator {
     const Impl* impl = nullptr;
-    void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const override { symmetric_times(*impl->pending, v, out); }
+    void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
+      symmetric_times(*impl->pending, v, out);
+    }
   };
   PendingOperator pending_operator;
   bool negative_curvature = false; ///< the last CG met pᵀAp <= 0
