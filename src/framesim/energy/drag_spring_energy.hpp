@@ -32,9 +32,7 @@ public:
   [[nodiscard]] bool hessian_products() const override { return true; }
   void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
                          const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
-    FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
-                   out.size(), dof_count());
-    out.noalias() += weight * (m_hessian * v);
+    add_matrix_times(m_hessian, weight, v, out);
   }
 
   /// Current position x(p; q) of the grabbed point, metres.

@@ -49,6 +49,13 @@ void EnergyTerm::add_matrix_values(const Eigen::SparseMatrix<double>& A, double 
   solve::scatter_add(solve::values_of(A), weight, slots, values);
 }
 
+void EnergyTerm::add_matrix_times(const Eigen::SparseMatrix<double>& A, double weight, const Eigen::VectorXd& v,
+                                  Eigen::VectorXd& out) const {
+  FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count() && A.rows() == dof_count(),
+                 "{} and {} entries, a {}-row matrix for {} DOFs", v.size(), out.size(), A.rows(), dof_count());
+  out.noalias() += weight * (A * v);
+}
+
 Eigen::SparseMatrix<double> hessian_from_values(const EnergyTerm& term, const Eigen::VectorXd& q) {
   Eigen::SparseMatrix<double> H = term.hessian_pattern();
   H.makeCompressed();

@@ -66,6 +66,9 @@ protected:
   /// slots.size() entries (the pattern the slots were made for).
   static void add_matrix_values(const Eigen::SparseMatrix<double>& A, double weight,
                                 std::span<const std::int32_t> slots, std::span<double> values);
+  /// For terms with a stored Hessian: out += weight · A v, after checking that v and out have dof_count() entries.
+  void add_matrix_times(const Eigen::SparseMatrix<double>& A, double weight, const Eigen::VectorXd& v,
+                        Eigen::VectorXd& out) const;
 };
 
 /// The term's hessian_pattern() filled by its add_hessian_values() (weight 1, every entry its own slot,

@@ -38,9 +38,7 @@ public:
   [[nodiscard]] bool hessian_products() const override { return true; }
   void add_hessian_times(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
                          const Eigen::VectorXd& v, Eigen::VectorXd& out) const override {
-    FRAMESIM_CHECK(v.size() == dof_count() && out.size() == dof_count(), "{} and {} entries for {} DOFs", v.size(),
-                   out.size(), dof_count());
-    out.noalias() += weight * (m_matrix * v);
+    add_matrix_times(m_matrix, weight, v, out);
   }
   void add_hessian_values(const Eigen::VectorXd& /*q*/, solve::Tangent /*tangent*/, double weight,
                           std::span<const std::int32_t> slots, std::span<double> values) const override {
