@@ -39,6 +39,23 @@ inline RandomSamples random_samples(std::uint64_t seed, int count = 12, int fram
   return out;
 }
 
+/// random_samples() with random second moments about the centre (extent ~0.05–0.1 m, arbitrary orientation, first
+/// moment zero), so that each sample's moment cubature has 6 distinct points; E's moments follow the volume's.
+inline RandomSamples samples_with_second_moments(std::uint64_t seed, int count, int frame_count, int influences) {
+  RandomSamples scene = random_samples(seed, count, frame_count, influences);
+  std::mt19937_64 rng(seed * 101 + 7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (quadrature::Sample& s : scene.samples) {
+    Eigen::Matrix3d A = Eigen::Matrix3d::NullaryExpr([&] { return 0.05 * n(rng); });
+    A.diagonal().array() += 0.05;
+    s.moments.first = Eigen::Vector3d::Zero();
+    s.moments.second = s.volume * (A * A.transpose());
+    s.youngs_modulus_moments = s.moments;
+    s.youngs_modulus_moments *= s.youngs_modulus;
+  }
+  return scene;
+}
+
 /// Rest DOFs plus N(0, scale²) noise on every DOF: a generic deformed state.
 inline Eigen::VectorXd random_state(std::uint64_t seed, kinematics::FrameType type,
                                     const std::vector<Eigen::Vector3d>& frames, double scale) {

@@ -25,22 +25,6 @@ namespace {
 using constitutive::LawKind;
 using kinematics::FrameType;
 
-/// random_samples() with second moments, so that the cubature has 6 distinct points per sample.
-testing::RandomSamples samples_with_moments(std::uint64_t seed, int count, int frame_count, int influences) {
-  testing::RandomSamples scene = testing::random_samples(seed, count, frame_count, influences);
-  std::mt19937_64 rng(seed * 101 + 7);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (quadrature::Sample& s : scene.samples) {
-    Eigen::Matrix3d A = Eigen::Matrix3d::NullaryExpr([&] { return 0.05 * n(rng); });
-    A.diagonal().array() += 0.05;
-    s.moments.first = Eigen::Vector3d::Zero();
-    s.moments.second = s.volume * (A * A.transpose());
-    s.youngs_modulus_moments = s.moments;
-    s.youngs_modulus_moments *= s.youngs_modulus;
-  }
-  return scene;
-}
-
 Eigen::VectorXd random_vector(std::uint64_t seed, Eigen::Index n) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -55,7 +39,7 @@ TEST_P(ElasticProducts, EqualTheAssembledHessianTimesAVector) {
   for (FrameType type : {FrameType::AFFINE, FrameType::QUADRATIC})
     for (std::uint64_t seed : {3u, 17u}) {
       SCOPED_TRACE(::testing::Message() << "seed " << seed << " law " << constitutive::to_string(law));
-      const testing::RandomSamples scene = samples_with_moments(seed, 14, 5, 3);
+      const testing::RandomSamples scene = testing::samples_with_second_moments(seed, 14, 5, 3);
       energy::ElasticEnergyOptions options;
       options.law = law;
       options.moment_integration = cubature;
@@ -100,7 +84,8 @@ INSTANTIATE_TEST_SUITE_P(Laws, ElasticProducts,
                                            std::tuple{LawKind::LINEAR, true, false}));
 
 TEST(ElasticProducts, AreTheSameBitsOnOneAndTwoThreads) {
-  const testing::RandomSamples scene = samples_with_moments(5, 600, 8, 4); // several chunks of the partition
+  const testing::RandomSamples scene =
+      testing::samples_with_second_moments(5, 600, 8, 4); // several chunks of the partition
   energy::ElasticEnergyOptions options;
   options.moment_integration = true;
   const energy::ElasticEnergy energy(FrameType::AFFINE, scene.frames, scene.samples, options);
@@ -119,7 +104,7 @@ TEST(ElasticProducts, AreTheSameBitsOnOneAndTwoThreads) {
 
 TEST(ElasticProducts, FollowTheStateTheyAreAskedAt) {
   // The tangents are kept per q: a product at another q must not reuse them.
-  const testing::RandomSamples scene = samples_with_moments(8, 20, 5, 3);
+  const testing::RandomSamples scene = testing::samples_with_second_moments(8, 20, 5, 3);
   const energy::ElasticEnergy energy(FrameType::AFFINE, scene.frames, scene.samples, {});
   const Eigen::VectorXd q1 = testing::random_state(1, FrameType::AFFINE, scene.frames, 0.1);
   const Eigen::VectorXd q2 = testing::random_state(2, FrameType::AFFINE, scene.frames, 0.1);
@@ -136,7 +121,7 @@ TEST(ElasticProducts, FollowTheStateTheyAreAskedAt) {
 /// An implicit Euler step's objective on random samples: inertia (a diagonal mass), the elastic energy and a
 /// constant load, with the first frame's DOFs fixed.
 struct StepObjective {
-  testing::RandomSamples scene = samples_with_moments(21, 40, 6, 3);
+  testing::RandomSamples scene = testing::samples_with_second_moments(21, 40, 6, 3);
   std::shared_ptr<energy::ElasticEnergy> elastic;
   std::shared_ptr<energy::InertiaEnergy> inertia;
   energy::TotalEnergy total{0};

@@ -28,20 +28,9 @@ namespace {
 using constitutive::LawKind;
 using kinematics::FrameType;
 
-/// random_samples() with random second moments, so that each sample's cubature has 6 distinct points.
+/// Samples whose cubature has 6 distinct points.
 testing::RandomSamples cubature_samples(std::uint64_t seed) {
-  testing::RandomSamples scene = testing::random_samples(seed, 10, 5, 3);
-  std::mt19937_64 rng(seed * 131 + 5);
-  std::normal_distribution<double> n(0.0, 1.0);
-  for (quadrature::Sample& s : scene.samples) {
-    Eigen::Matrix3d A = Eigen::Matrix3d::NullaryExpr([&] { return 0.05 * n(rng); });
-    A.diagonal().array() += 0.05;
-    s.moments.first.setZero();
-    s.moments.second = s.volume * A * A.transpose();
-    s.youngs_modulus_moments = s.moments;
-    s.youngs_modulus_moments *= s.youngs_modulus;
-  }
-  return scene;
+  return testing::samples_with_second_moments(seed, 10, 5, 3);
 }
 
 energy::ElasticEnergyOptions options(LawKind law, bool cubature) {
