@@ -186,8 +186,10 @@ private:
 };
 
 Viewer::Viewer(const ViewerOptions& options) : m_options(options) {
-  // The scene first: a bad scene is reported before any window opens.
+  // The scene first: a bad scene, or a --drag point outside the object, is reported before any window opens.
   std::unique_ptr<ViewModel> model = build_view_model(options.scene, options.overrides);
+  if (options.drag) // InputError (exit 2) when the point is not in the object
+    (void)model->sim->model().point_influences(options.drag->point, "--drag point");
   glfwSetErrorCallback([](int code, const char* text) { logger().debug("GLFW error {}: {}", code, text); });
   if (glfwInit() == GLFW_FALSE)
     throw std::runtime_error("cannot initialise GLFW: no display? (headless: run under xvfb-run -a)");
@@ -428,7 +430,6 @@ void Viewer::save(const std::filesystem::path& file) {
 int Viewer::run() {
   if (m_options.drag) {
     const Eigen::Vector3d& p = m_options.drag->point;
-    (void)m_model->sim->model().point_influences(p, "--drag point"); // InputError (exit 2) when it is not in the object
     m_worker->grab(p, p + m_options.drag->offset, m_panel.drag_stiffness);
   }
   if (!m_options.record.empty())

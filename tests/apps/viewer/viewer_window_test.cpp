@@ -1,5 +1,6 @@
 // framesim-view under Xvfb (skipped with a message when xvfb-run is not installed): the screenshot shows the
-// object, a scripted drag moves it where it was pulled, and bad scenes or options exit with the loader's error.
+// object and a scripted drag moves it where it was pulled. With no display, bad scenes or options exit with the
+// loader's error, and a good scene with a clear message.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -23,18 +24,28 @@ bool have_xvfb() {
   return std::system("command -v xvfb-run > /dev/null 2>&1") == 0;
 }
 
-/// Runs framesim-view under a 1280×720 virtual screen (or, with `display` false, without xvfb-run).
+/// Runs framesim-view under a 1280×720 virtual screen, or, with `display` false, with no display at all.
 ViewRun run_view(const std::string& arguments, bool display = true) {
-  // ctest runs tests in parallel: each process searches for a free X display from its own number, so that two
-  // xvfb-run -a starting at once do not race for the same one.
-  const std::string xvfb = fmt::format("xvfb-run -a -n {} -s '-screen 0 1280x720x24' ", 100 + getpid() % 800);
   // Under the sanitizers, LeakSanitizer reports two 56-byte blocks that Mesa allocates in a driver it unloads
   // before exit: their stacks are gone, so no suppression can name them. The viewer process runs without leak
   // checking; its window-free core is leak-checked in-process by the other tests (core/).
   const std::string no_leak_check = "ASAN_OPTIONS=\"${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0\" ";
-  const std::string command =
-      no_leak_check + (display ? xvfb : std::string()) + testing::viewer_path() + " " + arguments + " 2>&1";
-  return testing::run_command(command);
+  const std::string viewer = testing::viewer_path() + " " + arguments + " 2>&1";
+  if (!display)
+    return testing::run_command("env -u DISPLAY " + no_leak_check + viewer);
+  // ctest runs tests in parallel, and xvfb-run -a takes the first display number from its start whose lock
+  // file is absent: two runs starting at once can pick the same one, and the loser's Xvfb fails to start. Each
+  // process starts its search far from those of the processes launched just before and after it (ctest's
+  // consecutive pids), and a run whose Xvfb could not start is tried again on another number.
+  ViewRun r;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const int first = 100 + static_cast<int>((static_cast<long>(getpid()) * 37 + attempt * 401) % 3000);
+    r = testing::run_command(
+        fmt::format("{}xvfb-run -a -n {} -s '-screen 0 1280x720x24' {}", no_leak_check, first, viewer));
+    if (r.output.find("Xvfb failed to start") == std::string::npos)
+      break;
+  }
+  return r;
 }
 
 /// A beam 0.4 × 0.1 × 0.1 m clamped at x = 0, soft, 4 frames, dynamic: small enough for a test.
@@ -128,33 +139,6 @@ TEST_F(ViewerWindow, AScriptedDragMovesTheObjectWhereItIsPulled) {
   EXPECT_LT(centroid.y(), free_end.y() + 40.0) << "pulled up, not down";
 }
 
-TEST_F(ViewerWindow, BadScenesAndOptionsExitWithTheLoadersError) {
-  const auto bad = testing::write_file(dir / "bad.json", R"({"grid": {"voxel_size": 0.1}, "materialz": []})");
-  ViewRun r = run_view(bad.string() + " --frames 1 --screenshot " + (dir / "x.png").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("materialz"), std::string::npos) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
-
-  const auto broken = testing::write_file(dir / "broken.json", "{\"grid\": ");
-  r = run_view(broken.string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("broken.json"), std::string::npos) << r.output;
-
-  r = run_view((dir / "missing.json").string() + " --frames 1");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("missing.json"), std::string::npos) << r.output;
-
-  r = run_view(scene.string() + " --drag \"1,2:0,0,1\" --frames 1");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--drag \"1,2:0,0,1\": expected \"x,y,z:dx,dy,dz\""), std::string::npos) << r.output;
-
-  r = run_view(scene.string() + " --drag \"5,5,5:0,0,1\" --frames 1 --screenshot " + (dir / "y.png").string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--drag point"), std::string::npos) << r.output;
-  EXPECT_FALSE(std::filesystem::exists(dir / "y.png"));
-}
-
 TEST_F(ViewerWindow, RecordWritesEveryFrameAndRebuildSwapsTheModel) {
   const auto record = dir / "record";
   // Rebuild with 7 frames and hat functions at frame 1 of 3: the pictures after it show the new model.
@@ -172,18 +156,46 @@ TEST_F(ViewerWindow, RecordWritesEveryFrameAndRebuildSwapsTheModel) {
   EXPECT_NE(r.output.find("rebuilt: beam.json: 7 frames"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("hat"), std::string::npos) << r.output;
 
-  const ViewRun bad = run_view(scene.string() + " --frames 3 --rebuild 1:7:cubic");
+  const ViewRun bad = run_view(scene.string() + " --frames 3 --rebuild 1:7:cubic", false);
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find("--rebuild \"1:7:cubic\""), std::string::npos) << bad.output;
 }
 
+TEST(ViewerInput, BadScenesAndOptionsExitWithTheLoadersErrorBeforeAnyWindowOpens) {
+  // No display: every bad scene or option is reported (exit 2) before the viewer would need one (exit 3).
+  const auto dir = testing::fresh_temp_dir();
+  const auto scene = testing::write_file(dir / "beam.json", BEAM);
+  const auto bad = testing::write_file(dir / "bad.json", R"({"grid": {"voxel_size": 0.1}, "materialz": []})");
+  ViewRun r = run_view(bad.string() + " --frames 1 --screenshot " + (dir / "x.png").string(), false);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("bad.json"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("materialz"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+
+  const auto broken = testing::write_file(dir / "broken.json", "{\"grid\": ");
+  r = run_view(broken.string() + " --frames 1", false);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("broken.json"), std::string::npos) << r.output;
+
+  r = run_view((dir / "missing.json").string() + " --frames 1", false);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.json"), std::string::npos) << r.output;
+
+  r = run_view(scene.string() + " --drag \"1,2:0,0,1\" --frames 1", false);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--drag \"1,2:0,0,1\": expected \"x,y,z:dx,dy,dz\""), std::string::npos) << r.output;
+
+  r = run_view(scene.string() + " --drag \"5,5,5:0,0,1\" --frames 1 --screenshot " + (dir / "y.png").string(), false);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--drag point"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "y.png"));
+}
+
 TEST(ViewerNoDisplay, ExitsWithAMessageInsteadOfCrashing) {
-  // Without a display (DISPLAY unset), the window cannot open: a clear message, exit 3.
+  // Without a display, the window cannot open: a clear message, exit 3.
   const auto dir = testing::fresh_temp_dir();
   const auto scene = testing::write_file(dir / "beam.json", BEAM);
   const ViewRun r = run_view("--frames 1 " + scene.string() + " -q", false);
-  if (std::getenv("DISPLAY") != nullptr)
-    GTEST_SKIP() << "a display is set; this test needs none";
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
 }
