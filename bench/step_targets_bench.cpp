@@ -53,9 +53,14 @@ struct Model {
 /// the runs measure a moving beam, not one that implicit Euler's damping has brought to rest.
 constexpr int SWING = 100;
 
+/// The truncated influences of the "truncated" rows (/samples/influence_threshold; docs/derivations/quadrature.md
+/// "Truncated influences"): the threshold whose change of the validation suite stayed within its budget
+/// (bench/studies/influence_truncation.py, docs/performance.md).
+constexpr double TRUNCATION_THRESHOLD = 0.03;
+
 /// A beam `length` × 0.2 × 0.2 m of voxels `voxel`, `frames` frames (affine), `samples` elastons integrated with
 /// the moment cubature (`mode` "elaston"; "sample_rotation", with one rotation per elaston under the corotational
-/// law) or at their centre ("one_point"), `law`.
+/// law; "truncated", with truncated influences) or at their centre ("one_point"), `law`.
 nlohmann::json beam(int frames, int samples, const std::string& mode, const std::string& law, double length,
                     double voxel) {
   nlohmann::json doc = nlohmann::json::parse(R"({
@@ -80,6 +85,8 @@ nlohmann::json beam(int frames, int samples, const std::string& mode, const std:
                        {"rotation", mode == "sample_rotation" ? "sample" : "point"}};
   doc["frames"] = {{"count", frames - 1}}; // the clamp adds a region frame
   doc["samples"] = {{"mode", "elaston"}, {"target", samples}};
+  if (mode == "truncated")
+    doc["samples"]["influence_threshold"] = TRUNCATION_THRESHOLD;
   return doc;
 }
 
@@ -194,6 +201,34 @@ void BM_small_10f_200s_sample_rotation_converged(benchmark::State& state) {
 void BM_small_100f_2000s_sample_rotation_one_iteration(benchmark::State& state) {
   run_steps(state, 100, 2000, "sample_rotation", "corotational", 1, 1e-6);
 }
+/// The elaston rows with truncated influences.
+void BM_small_10f_200s_truncated_one_iteration(benchmark::State& state) {
+  run_steps(state, 10, 200, "truncated", "corotational", 1, 1e-6);
+}
+void BM_small_100f_2000s_truncated_one_iteration(benchmark::State& state) {
+  run_steps(state, 100, 2000, "truncated", "corotational", 1, 1e-6);
+}
+void BM_large_1000f_20000s_truncated_one_iteration(benchmark::State& state) {
+  run_steps(state, 1000, 20000, "truncated", "stable_neo_hookean", 1, 1e-6);
+}
+BENCHMARK(BM_small_10f_200s_truncated_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_small_100f_2000s_truncated_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_large_1000f_20000s_truncated_one_iteration)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
 /// The 10-frame beam with the relaxed stiffness (docs/design/016-relaxed-stiffness.md): its dense 12 parts replace
 /// the elastons' energy.
 void BM_small_10f_200s_relaxed_one_iteration(benchmark::State& state) {

@@ -109,6 +109,12 @@ TEST(MechanicsSamples, EveryKey) {
 
   const auto fitted = parse(with("samples", {{"gradients", "fitted"}})).simulation;
   EXPECT_EQ(fitted.samples.gradients, framesim::quadrature::GradientMode::FITTED);
+  EXPECT_FALSE(fitted.samples.truncation.active());
+
+  const auto truncated =
+      parse(with("samples", {{"mode", "elaston"}, {"influence_threshold", 0.02}, {"max_influences", 6}})).simulation;
+  EXPECT_EQ(truncated.samples.truncation.threshold, 0.02);
+  EXPECT_EQ(truncated.samples.truncation.max_influences, 6);
 }
 
 TEST(MechanicsSamples, Errors) {
@@ -137,6 +143,11 @@ TEST(MechanicsSamples, Errors) {
   EXPECT_HAS(scene_error(with("samples", {{"mode", "voxel"}, {"fit_order", 1}})),
              "/samples/fit_order: applies only with \"mode\": ");
   EXPECT_HAS(scene_error(with("samples", {{"gradients", "exact"}})), "/samples/gradients");
+  EXPECT_HAS(scene_error(with("samples", {{"influence_threshold", 1.0}})),
+             "/samples/influence_threshold = 1.0: influence_threshold must be in [0, 1)");
+  EXPECT_HAS(scene_error(with("samples", {{"influence_threshold", -0.1}})), "/samples/influence_threshold = -0.1");
+  EXPECT_HAS(scene_error(with("samples", {{"max_influences", -1}})),
+             "/samples/max_influences = -1: must be an integer in [0, 1024]");
   EXPECT_HAS(scene_error(with("samples", {{"mode", "elaston"}, {"targett", 5}})),
              "unknown key /samples/targett; did you mean 'target'?");
 }

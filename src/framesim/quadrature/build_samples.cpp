@@ -6,6 +6,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/quadrature/influence_truncation.hpp"
 #include "framesim/quadrature/region_bisector.hpp"
 #include "framesim/quadrature/region_partition.hpp"
 #include "framesim/quadrature/region_sample.hpp"
@@ -69,13 +70,21 @@ void split_regions(const material::MaterialImage& material, const shape_function
   }
 }
 
-// What every mode does last: the smoothed gradients (after any bisection, on the final partition) and the rigid
-// samples.
+// What every mode does last: the smoothed gradients (after any bisection, on the final partition), the rigid
+// samples, and the truncated influences (on the final gradients).
 void finish(const material::MaterialImage& material, const shape_functions::ShapeFunctions& sf,
             const SampleOptions& options, Samples& out) {
   if (options.gradients == GradientMode::SMOOTHED)
     smooth_gradients(material, sf, options.boundary_extrapolation, out);
   mark_rigid_samples(sf, out);
+  if (options.truncation.active()) {
+    const TruncationReport r = truncate_influences(options.truncation, out);
+    const double n = static_cast<double>(std::max<std::size_t>(1, out.size()));
+    logger().info("{}: truncated influences: {:.2f} -> {:.2f} per sample ({} of {} samples changed; largest "
+                  "dropped reach {:.3g})",
+                  options.where, static_cast<double>(r.influences_before) / n,
+                  static_cast<double>(r.influences_after) / n, r.samples_changed, out.size(), r.largest_dropped_reach);
+  }
 }
 
 } // namespace

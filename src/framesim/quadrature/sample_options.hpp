@@ -11,6 +11,20 @@
 
 namespace framesim::quadrature {
 
+/// Which influences of a sample are dropped (docs/derivations/quadrature.md "Truncated influences"). An
+/// influence's reach over the sample is the largest its weight polynomial can get there, estimated by
+///   m_i = |w_i| + r |∇w_i| + ½ r² ‖∇²w_i‖_F,   r = √(tr(second moment) / V)
+/// (the sample's radius of gyration about p_s: h/2 for one voxel of edge h). The frames that the smoothed
+/// gradients bring in from the sample's faces have w = 0 at p_s but a gradient, so their reach is r |∇w|.
+struct InfluenceTruncation {
+  /// Drop the influences whose reach is below this (dimensionless, 0 ≤ threshold < 1; 0 keeps all).
+  double threshold = 0.0;
+  /// Keep at most this many influences per sample, those of largest reach (0: no cap).
+  int max_influences = 0;
+
+  [[nodiscard]] bool active() const { return threshold > 0.0 || max_influences > 0; }
+};
+
 struct SampleOptions {
   SampleMode mode = SampleMode::VOXEL;
   /// ELASTON: total number of samples wanted (>= 0). Regions are bisected until there are this many, or until
@@ -36,11 +50,14 @@ struct SampleOptions {
   /// SMOOTHED: a face on the object's boundary takes the voxel's weight extrapolated with its fitted gradient,
   /// w + ∇w·(½h n) (true), or the voxel's weight itself (false).
   bool boundary_extrapolation = true;
+  /// Influences dropped from each sample after its gradients are final (influence_truncation.hpp); none by default.
+  InfluenceTruncation truncation;
   std::string where = "samples"; ///< location for error messages, e.g. "scene.json: /samples"
 };
 
 /// Throws InputError naming options.where when an option is out of range (negative target_count or
-/// lloyd_iterations, fit_order not 1 or 2, negative or non-finite linear_tolerance).
+/// lloyd_iterations, fit_order not 1 or 2, negative or non-finite linear_tolerance, a truncation threshold outside
+/// [0, 1) or a negative max_influences).
 inline void validate(const SampleOptions& options) {
   if (options.target_count < 0)
     throw InputError(fmt::format("{}: target_count = {}: must be >= 0 (0 = one sample per region)", options.where,
@@ -50,6 +67,12 @@ inline void validate(const SampleOptions& options) {
   if (options.fit_order != 1 && options.fit_order != 2)
     throw InputError(
         fmt::format("{}: fit_order = {}: must be 1 (w, ∇w) or 2 (w, ∇w, ∇²w)", options.where, options.fit_order));
+  if (!(options.truncation.threshold >= 0.0 && options.truncation.threshold < 1.0))
+    throw InputError(fmt::format("{}: influence_threshold = {}: must be in [0, 1) (0 keeps every influence)",
+                                 options.where, options.truncation.threshold));
+  if (options.truncation.max_influences < 0)
+    throw InputError(fmt::format("{}: max_influences = {}: must be >= 0 (0: no cap)", options.where,
+                                 options.truncation.max_influences));
   if (!(options.linear_tolerance >= 0.0) || !std::isfinite(options.linear_tolerance))
     throw InputError(fmt::format("{}: linear_tolerance = {}: must be a finite number >= 0", options.where,
                                  options.linear_tolerance));

@@ -128,7 +128,8 @@ void read_samples(const JsonNode* node, const std::string& where, quadrature::Sa
     quadrature::validate(samples);
     return;
   }
-  node->allow_keys({"mode", "target", "target_per_frame", "fit_order", "lloyd_iterations", "gradients"});
+  node->allow_keys({"mode", "target", "target_per_frame", "fit_order", "lloyd_iterations", "gradients",
+                    "influence_threshold", "max_influences"});
   if (const auto mode = node->find("mode"))
     samples.mode = read_named<quadrature::SampleMode>(*mode, SAMPLE_MODES);
   const std::string mode_name(quadrature::to_string(samples.mode));
@@ -155,6 +156,14 @@ void read_samples(const JsonNode* node, const std::string& where, quadrature::Sa
     const std::string name = gradients->choice({"smoothed", "fitted"});
     quadrature::parse_gradient_mode(name, samples.gradients);
   }
+  if (const auto threshold = node->find("influence_threshold")) {
+    const double t = threshold->number();
+    threshold->require(t >= 0.0 && t < 1.0,
+                       "influence_threshold must be in [0, 1) (an influence's reach over its sample; 0 keeps all)");
+    samples.truncation.threshold = t;
+  }
+  if (const auto cap = node->find("max_influences"))
+    samples.truncation.max_influences = static_cast<int>(cap->integer_in(0, 1024));
   quadrature::validate(samples);
 }
 
