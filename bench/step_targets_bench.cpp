@@ -56,7 +56,7 @@ constexpr int SWING = 100;
 /// The truncated influences of the "truncated" rows (/samples/influence_threshold; docs/derivations/quadrature.md
 /// "Truncated influences"): the threshold whose change of the validation suite stayed within its budget
 /// (bench/studies/influence_truncation.py, docs/performance.md).
-constexpr double TRUNCATION_THRESHOLD = 0.03;
+constexpr double TRUNCATION_THRESHOLD = 0.001;
 
 /// A beam `length` × 0.2 × 0.2 m of voxels `voxel`, `frames` frames (affine), `samples` elastons integrated with
 /// the moment cubature (`mode` "elaston"; "sample_rotation", with one rotation per elaston under the corotational

@@ -18,7 +18,13 @@ law and implicit Euler with the consistent mass:
    gives a lower bound (written "≥"). And the other way round, at equal cost: the most accurate coarse FEM no
    slower per step than the frames, and its L2 error over the frames'.
 
-Usage: bench/studies/dynamics_vs_fem.py [--build DIR] [--out DIR] [--frames N] [CASE ...]
+With --frame-gradient-tolerance T the frame model's Newton solves stop at |∇E| ≤ T·|∇E(q₀)| (the reference and
+coarse FEMs keep the default 1e-8): on the 525,000-DOF cases the round-off of the relaxed parts' forces floors the
+frames' gradient near 2e-4 of its start, above the default's round-off test (√1e-8), and a step would end at
+the iteration cap.
+
+Usage: bench/studies/dynamics_vs_fem.py [--build DIR] [--out DIR] [--frames N] [--frame-gradient-tolerance T]
+                                        [CASE ...]
 Writes OUT/CASE/ (the validate directories), OUT/dynamics_vs_fem.json and OUT/dynamics_vs_fem.md, and prints
 the markdown table.
 """
@@ -66,14 +72,15 @@ def tip_series(probes_csv):
 
 
 def half_period(framesim, case, sets, work):
-    """Half the first period, from the first peak of the frame model's tip under the step load: dt from 1 ms,
-    four times longer while 400 steps do not reach the peak."""
-    dt = 1e-3
+    """Half the first period, from the first peak of the frame model's tip under the step load: 500 steps of 4 ms
+    (the suite's beams peak between 0.2 and 1.6 s), four times longer while they do not reach the peak, eight
+    times shorter when it comes within 20 steps. Each try builds the model again, so the first is meant to do."""
+    dt = 4e-3
     while dt < 100:
         out = work / "period"
         cmd = [str(framesim), "-q", "run", str(ROOT / case["scene"]), "-o", str(out),
                "--set", "output.surface=false", "--set", "output.frames=false", "--set", "output.samples=false",
-               "--set", "output.meshes=[]", "--set", f"analysis.time_step={dt}", "--set", "analysis.steps=400"]
+               "--set", "output.meshes=[]", "--set", f"analysis.time_step={dt}", "--set", "analysis.steps=500"]
         for s in sets:
             cmd += ["--set", s]
         run(cmd, f"{case['name']}: the period run")
@@ -86,7 +93,7 @@ def half_period(framesim, case, sets, work):
                 return series[k - 1][0]
         else:
             dt *= 4
-    raise SystemExit(f"dynamics_vs_fem: {case['name']}: the tip does not peak within 400 steps of 100 s")
+    raise SystemExit(f"dynamics_vs_fem: {case['name']}: the tip does not peak within 500 steps of 100 s")
 
 
 def coarse_values(case):
@@ -100,7 +107,7 @@ def coarse_values(case):
     return out
 
 
-def compare(framesim, case, frames, work):
+def compare(framesim, case, frames, work, frame_tolerance=None):
     sets = model_sets(case, frames)
     start = time.monotonic()
     t_half = half_period(framesim, case, sets, work)
@@ -109,6 +116,9 @@ def compare(framesim, case, frames, work):
     cmd = [str(framesim), "-q", "validate", str(ROOT / case["scene"]), "-o", str(out)]
     for s in sets + [f"analysis.time_step={dt:.6g}", f"analysis.steps={STEPS}"]:
         cmd += ["--set", s]
+    if frame_tolerance is not None:
+        cmd += ["--set", f"solver.gradient_tolerance={frame_tolerance:g}",
+                "--fem-set", "solver.gradient_tolerance=1e-8"]
     for c in coarse_values(case):
         cmd += ["--fem-coarse", c]
     run(cmd, f"{case['name']}: validate")
@@ -124,7 +134,8 @@ def compare(framesim, case, frames, work):
     cheap = [f for f in fems if f["step_seconds"] <= frame_run["step_seconds"]]
     same_cost = min(cheap, key=lambda f: f["l2_error"]) if cheap else None
     return {
-        "case": case["name"], "t_half_period": t_half, "time_step": dt, "steps": STEPS,
+        "case": case["name"], "frame_gradient_tolerance": frame_tolerance, "t_half_period": t_half,
+        "time_step": dt, "steps": STEPS,
         "frames": {"count": frame_run["frames"], "dofs": frame_run["dofs"], "l2_error": frame_run["l2_error"],
                    "step_seconds": frame_run["step_seconds"]},
         "fem": {"dofs": v["fem"]["dofs"], "step_seconds": v["fem"]["step_seconds"]},
@@ -144,7 +155,7 @@ def pct(x):
 def table(rows):
     lines = ["| case | dt (s) | frames: DOFs, L2, step (s) | coarse FEM of equal error: DOFs, L2, step (s) | "
              "its step / the frames' | coarse FEM of equal cost: L2, step (s) | its L2 / the frames' | "
-             "reference FEM: DOFs, step (s) |",
+             "reference FEM: DOFs, step (s), its step / the frames' |",
              "| --- | ---: | --- | --- | ---: | --- | ---: | --- |"]
     for r in rows:
         f, e = r["frames"], r["equal_error"]
@@ -159,7 +170,8 @@ def table(rows):
         lines.append(f"| {r['case']} | {r['time_step']:.3g} | {f['count']} frames: {f['dofs']}, {pct(f['l2_error'])}, "
                      f"{f['step_seconds']:.3g} | {e['label']}{note}: {c['dofs']}, {pct(e['l2_error'])}, "
                      f"{e['step_seconds']:.3g} | {'≥ ' if e['lower_bound'] else ''}{e['ratio']:.3g}× | {cost} "
-                     f"{r['fem']['dofs']}, {r['fem']['step_seconds']:.3g} |")
+                     f"{r['fem']['dofs']}, {r['fem']['step_seconds']:.3g}, "
+                     f"{r['fem']['step_seconds'] / f['step_seconds']:.3g}× |")
     lines += ["", "Every coarse FEM tried (L2 error, step seconds):", ""]
     for r in rows:
         lines.append(f"- {r['case']}: " + "; ".join(f"{c['label']} {pct(c['l2_error'])}, {c['step_seconds']:.3g} s"
@@ -172,6 +184,8 @@ def main():
     p.add_argument("--build", default=str(ROOT / "build"), help="the build directory holding framesim")
     p.add_argument("--out", default=str(ROOT / "results" / "dynamics_vs_fem"), help="where results go")
     p.add_argument("--frames", type=int, default=20, help="frames.count of the frame model (default 20)")
+    p.add_argument("--frame-gradient-tolerance", type=float, default=None,
+                   help="the frame model's solver.gradient_tolerance (default: the scene's, 1e-8)")
     p.add_argument("cases", nargs="*", default=list(CASES), help="suite case names")
     a = p.parse_args()
     framesim = Path(a.build) / "framesim"
@@ -186,7 +200,7 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for name in a.cases:
-        rows.append(compare(framesim, suite[name], a.frames, out / name))
+        rows.append(compare(framesim, suite[name], a.frames, out / name, a.frame_gradient_tolerance))
         r = rows[-1]
         print(f"{name}: dt {r['time_step']:.3g} s, frames L2 {pct(r['frames']['l2_error'])}, "
               f"equal error {r['equal_error']['label']} ratio {r['equal_error']['ratio']:.3g} ({r['seconds']:.0f} s)",
