@@ -188,6 +188,34 @@ TEST_P(CorotatedRelaxed, IsInvariantUnderRigidMotionsAndLinearAtSmallDisplacemen
   }
 }
 
+TEST_P(CorotatedRelaxed, RigidMotionsCostNothingWhenThePartsHoldThemOnlyApproximately) {
+  // Parts whose K_p charges the infinitesimal rotations a little (as fine solves do to round-off, here 1e-6 of
+  // |K_p|): projected off, a rigid motion still costs nothing; kept, it costs energy and forces.
+  const auto b = testing::build(small_block(3, std::get<0>(GetParam())), "corotated.json");
+  const Corotated c = corotated(*b, type(), hex20());
+  std::vector<StiffnessPart> parts = c.relaxed.parts;
+  for (StiffnessPart& part : parts) {
+    if (!part.dofs.empty())
+      continue; // the rigid regions' own parts
+    for (int k = 0; k < 3; ++k) {
+      const double delta = 1e-7;
+      const Eigen::Matrix3d turn = Eigen::AngleAxisd(delta, Eigen::Vector3d::Unit(k)).toRotationMatrix();
+      const Eigen::VectorXd mode = (moved(c.type, c.rest, turn, Eigen::Vector3d::Zero()) - c.rest) / delta;
+      part.K += (1e-6 * part.K.norm() / mode.squaredNorm()) * (mode * mode.transpose());
+    }
+  }
+  const CorotatedPartsEnergy projected(c.type, c.rest, parts);
+  const CorotatedPartsEnergy kept(c.type, c.rest, parts, false);
+  const Eigen::VectorXd rigid = moved(c.type, c.rest, large_rotation(), Eigen::Vector3d(0.3, -0.1, 0.7));
+  const Eigen::VectorXd dq = rigid - c.rest;
+  const double charged = 0.5 * dq.dot(Eigen::MatrixXd(c.relaxed.matrix) * dq);
+  const double scale = c.energy->gradient(deformed(c.rest, 5)).norm(); // forces of a 1e-3 deformation
+  EXPECT_LT(std::abs(projected.value(rigid)), 1e-12 * charged);
+  EXPECT_LT(projected.gradient(rigid).norm(), 1e-8 * scale);
+  EXPECT_GT(kept.value(rigid), 1e-9 * charged);
+  EXPECT_GT(kept.gradient(rigid).norm(), 1e-3 * scale);
+}
+
 TEST_P(CorotatedRelaxed, GradientIsTheEnergysDerivative) {
   const auto b = testing::build(small_block(3, std::get<0>(GetParam())), "corotated.json");
   const Corotated c = corotated(*b, type(), hex20());

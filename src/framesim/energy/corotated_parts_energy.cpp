@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <oneapi/tbb/parallel_for.h>
 
 #include "framesim/constitutive/polar_decomposition.hpp"
@@ -14,7 +16,7 @@
 namespace framesim::energy {
 
 CorotatedPartsEnergy::CorotatedPartsEnergy(kinematics::FrameType type, Eigen::VectorXd rest,
-                                           std::span<const StiffnessPart> parts, bool project_translations)
+                                           std::span<const StiffnessPart> parts, bool project_rigid_modes)
     : m_rest(std::move(rest)) {
   const int dofs = kinematics::dof_count(type);
   const int monomials = kinematics::monomial_count(type);
@@ -65,26 +67,39 @@ CorotatedPartsEnergy::CorotatedPartsEnergy(kinematics::FrameType type, Eigen::Ve
       for (Eigen::Index i = 0; i < m; ++i)
         part.K(position[static_cast<std::size_t>(i)], pj) = source.K(i, j);
     }
-    // K_p ← Pᵀ K_p P, P removing the mean of the frames' translations: K_p has the translations in its null space
-    // only to the round-off of the fine solves (1e-10 of |K_p|), which a large translation of the whole object
-    // would turn into energy; Pᵀ K P is K_p where that holds and sees no translation in floating point.
-    const Eigen::Index frames = m / dofs;
-    for (int c = 0; c < 3 && project_translations; ++c) {
-      const auto translation = [&](Eigen::Index frame) { return c * part.vectors + frame * (1 + monomials); };
-      Eigen::VectorXd sum = Eigen::VectorXd::Zero(m);
-      for (Eigen::Index f = 0; f < frames; ++f)
-        sum += part.K.col(translation(f));
-      for (Eigen::Index f = 0; f < frames; ++f)
-        part.K.col(translation(f)) -= sum / static_cast<double>(frames);
-      Eigen::RowVectorXd row = Eigen::RowVectorXd::Zero(m);
-      for (Eigen::Index f = 0; f < frames; ++f)
-        row += part.K.row(translation(f));
-      for (Eigen::Index f = 0; f < frames; ++f)
-        part.K.row(translation(f)) -= row / static_cast<double>(frames);
-    }
     part.rest.resize(part.vectors, 3);
     for (Eigen::Index i = 0; i < m; ++i)
       part.rest(i % part.vectors, i / part.vectors) = m_rest(part.order[static_cast<std::size_t>(i)]);
+    // K_p ← P K_p P, P the orthogonal projector off the part's infinitesimal rigid motions at rest: the three
+    // translations (each frame's translation moves, its Q does not) and the three rotations (every 3-vector q_b
+    // turns, δq_b = e_k × q_b). K_p annihilates them in exact arithmetic (the fine elements do), but only to the
+    // round-off of the fine solves, which a rigid motion of stiff parts by metres would turn into energy and
+    // forces: a floor under the gradient that Newton cannot get below. P K_p P is K_p where that holds and sees
+    // no rigid motion in floating point.
+    if (project_rigid_modes) {
+      const Eigen::Index T = part.vectors;
+      Eigen::MatrixXd modes = Eigen::MatrixXd::Zero(m, 6);
+      for (Eigen::Index v = 0; v < T; ++v) {
+        if (v % (1 + monomials) == 0) // a frame's translation (its first 3-vector)
+          for (int c = 0; c < 3; ++c)
+            modes(c * T + v, c) = 1.0;
+        const Eigen::Vector3d rest_v = part.rest.row(v).transpose();
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d turned = Eigen::Vector3d::Unit(k).cross(rest_v);
+          for (int c = 0; c < 3; ++c)
+            modes(c * T + v, 3 + k) = turned(c);
+        }
+      }
+      // An orthonormal basis of their span (the rotations of a part at the origin may be dependent: rank-revealing).
+      const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(modes);
+      const Eigen::Index rank = qr.rank();
+      const Eigen::MatrixXd Q = (qr.householderQ() * Eigen::MatrixXd::Identity(m, 6)).leftCols(rank);
+      const Eigen::MatrixXd KQ = part.K * Q;
+      const Eigen::MatrixXd QKQ = Q.transpose() * KQ;
+      part.K -= Q * KQ.transpose() + KQ * Q.transpose();
+      part.K += Q * QKQ * Q.transpose();
+      part.K = (0.5 * (part.K + part.K.transpose())).eval();
+    }
     State& state = part.state;
     state.q.resize(part.vectors, 3);
     state.r.resize(part.vectors, 3);

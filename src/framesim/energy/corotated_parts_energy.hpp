@@ -39,11 +39,12 @@ void turn_dofs(kinematics::FrameType type, const Eigen::VectorXd& q, const Eigen
 
 class CorotatedPartsEnergy final : public EnergyTerm {
 public:
-  /// `parts` of frames of `type` whose rest DOFs are `rest`. `project_translations`: take Pᵀ K_p P, P removing the
-  /// mean of the part's frames' translations, so that a translation of the whole object costs nothing in floating
-  /// point (for K_p whose null space holds the translations only to the round-off of fine solves).
+  /// `parts` of frames of `type` whose rest DOFs are `rest`. `project_rigid_modes`: take P K_p P, P the orthogonal
+  /// projector off the part's infinitesimal rigid motions at rest (3 translations, 3 rotations), so that a rigid
+  /// motion costs nothing in floating point (for K_p whose null space holds them only to the round-off of fine
+  /// solves, as the relaxed stiffness's parts).
   CorotatedPartsEnergy(kinematics::FrameType type, Eigen::VectorXd rest, std::span<const StiffnessPart> parts,
-                       bool project_translations = true);
+                       bool project_rigid_modes = true);
 
   [[nodiscard]] Eigen::Index dof_count() const override { return m_rest.size(); }
   [[nodiscard]] double value(const Eigen::VectorXd& q) const override;
