@@ -18,10 +18,8 @@ law and implicit Euler with the consistent mass:
    gives a lower bound (written "≥"). And the other way round, at equal cost: the most accurate coarse FEM no
    slower per step than the frames, and its L2 error over the frames'.
 
-With --frame-gradient-tolerance T the frame model's Newton solves stop at |∇E| ≤ T·|∇E(q₀)| (the reference and
-coarse FEMs keep the default 1e-8): on the 525,000-DOF cases the round-off of the relaxed parts' forces floors the
-frames' gradient near 2e-4 of its start, above the default's round-off test (√1e-8), and a step would end at
-the iteration cap.
+With --frame-gradient-tolerance T the frame model's Newton solves stop at |∇E| ≤ T·|∇E(q₀)|, while the reference
+and coarse FEMs keep the default 1e-8 (the thin_layers row of docs/performance.md ran at 1e-6).
 
 Usage: bench/studies/dynamics_vs_fem.py [--build DIR] [--out DIR] [--frames N] [--frame-gradient-tolerance T]
                                         [CASE ...]
