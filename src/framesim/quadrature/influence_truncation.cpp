@@ -5,7 +5,6 @@
 #include <numeric>
 #include <vector>
 
-#include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
 #include "framesim/core/error.hpp"
@@ -83,12 +82,7 @@ double truncate_sample(const InfluenceTruncation& truncation, Sample& sample) {
 } // namespace
 
 TruncationReport truncate_influences(const InfluenceTruncation& truncation, Samples& samples) {
-  if (!(truncation.threshold >= 0.0 && truncation.threshold < 1.0))
-    throw InputError(fmt::format("influence truncation: threshold = {}: must be in [0, 1) (0 keeps every influence)",
-                                 truncation.threshold));
-  if (truncation.max_influences < 0)
-    throw InputError(
-        fmt::format("influence truncation: max_influences = {}: must be >= 0 (0: no cap)", truncation.max_influences));
+  validate(truncation, "influence truncation");
   TruncationReport report;
   for (const Sample& s : samples.samples)
     report.influences_before += s.influences.size();

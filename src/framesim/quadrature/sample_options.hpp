@@ -55,6 +55,16 @@ struct SampleOptions {
   std::string where = "samples"; ///< location for error messages, e.g. "scene.json: /samples"
 };
 
+/// Throws InputError naming `where` when the threshold is outside [0, 1) or max_influences is negative.
+inline void validate(const InfluenceTruncation& truncation, const std::string& where) {
+  if (!(truncation.threshold >= 0.0 && truncation.threshold < 1.0))
+    throw InputError(fmt::format("{}: influence_threshold = {}: must be in [0, 1) (0 keeps every influence)", where,
+                                 truncation.threshold));
+  if (truncation.max_influences < 0)
+    throw InputError(
+        fmt::format("{}: max_influences = {}: must be >= 0 (0: no cap)", where, truncation.max_influences));
+}
+
 /// Throws InputError naming options.where when an option is out of range (negative target_count or
 /// lloyd_iterations, fit_order not 1 or 2, negative or non-finite linear_tolerance, a truncation threshold outside
 /// [0, 1) or a negative max_influences).
@@ -67,12 +77,7 @@ inline void validate(const SampleOptions& options) {
   if (options.fit_order != 1 && options.fit_order != 2)
     throw InputError(
         fmt::format("{}: fit_order = {}: must be 1 (w, ∇w) or 2 (w, ∇w, ∇²w)", options.where, options.fit_order));
-  if (!(options.truncation.threshold >= 0.0 && options.truncation.threshold < 1.0))
-    throw InputError(fmt::format("{}: influence_threshold = {}: must be in [0, 1) (0 keeps every influence)",
-                                 options.where, options.truncation.threshold));
-  if (options.truncation.max_influences < 0)
-    throw InputError(fmt::format("{}: max_influences = {}: must be >= 0 (0: no cap)", options.where,
-                                 options.truncation.max_influences));
+  validate(options.truncation, options.where);
   if (!(options.linear_tolerance >= 0.0) || !std::isfinite(options.linear_tolerance))
     throw InputError(fmt::format("{}: linear_tolerance = {}: must be a finite number >= 0", options.where,
                                  options.linear_tolerance));
