@@ -1,5 +1,9 @@
 /// Dijkstra-specific accuracy: the 26-neighbour metric against straight-line distance.
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -66,6 +70,124 @@ TEST(DistanceDijkstra, AnisotropicSpacingIsHonoured) {
     const double straight = (grid.centre(c) - grid.centre(seed.voxel)).norm();
     EXPECT_NEAR(field.distance[static_cast<std::size_t>(grid.index(c))], straight, 1e-12 * straight);
   }
+}
+
+/// Textbook Dijkstra with a binary heap over the same 26-neighbour graph and edge costs ℓ·½(s_a + s_b), for
+/// comparison with the propagator's bucket queue.
+std::vector<double> reference_dijkstra(const geometry::VoxelGrid& grid, const std::vector<double>& s,
+                                       const std::vector<Seed>& seeds, double max_distance) {
+  std::vector<double> d(static_cast<std::size_t>(grid.voxel_count()), INFINITE_DISTANCE);
+  using Entry = std::pair<double, std::int64_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  for (const Seed& seed : seeds)
+    if (s[static_cast<std::size_t>(seed.voxel)] > 0.0 && seed.distance <= max_distance &&
+        seed.distance < d[static_cast<std::size_t>(seed.voxel)]) {
+      d[static_cast<std::size_t>(seed.voxel)] = seed.distance;
+      queue.push({seed.distance, seed.voxel});
+    }
+  while (!queue.empty()) {
+    const auto [dv, v] = queue.top();
+    queue.pop();
+    if (dv > d[static_cast<std::size_t>(v)])
+      continue;
+    const Eigen::Vector3i c = grid.coords(v);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const Eigen::Vector3i n = c + Eigen::Vector3i(di, dj, dk);
+          if ((di == 0 && dj == 0 && dk == 0) || !grid.contains(n))
+            continue;
+          const auto w = static_cast<std::size_t>(grid.index(n));
+          if (s[w] <= 0.0)
+            continue;
+          const double half_length = 0.5 * Eigen::Vector3d(di, dj, dk).cwiseProduct(grid.spacing).norm();
+          const double dw = dv + half_length * (s[static_cast<std::size_t>(v)] + s[w]);
+          if (dw < d[w] && dw <= max_distance) {
+            d[w] = dw;
+            queue.push({dw, static_cast<std::int64_t>(w)});
+          }
+        }
+  }
+  return d;
+}
+
+TEST(DistanceDijkstra, EqualsABinaryHeapDijkstraBitForBitOnRandomMaterial) {
+  // Moduli spread over four decades, holes, anisotropic voxels, seeds at sub-voxel distances and a cutoff: the
+  // bucket queue pops voxels of one bucket in any order, which must not change a single distance.
+  const std::uint64_t seed = 20261224;
+  std::cout << "seed " << seed << "\n";
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> decades(0.0, 4.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const geometry::VoxelGrid grid = grid_of({23, 19, 17}, {0.01, 0.013, 0.008});
+  const material::MaterialImage m = framesim::testing::material_of(
+      grid, [&](const Eigen::Vector3i&) { return unit(rng) < 0.1 ? 0.0 : 1e3 * std::pow(10.0, decades(rng)); });
+  const Slowness slow = slowness(m, Metric::COMPLIANCE);
+  Propagator propagator(grid, slow.values, Method::DIJKSTRA);
+  for (const double cutoff : {INFINITE_DISTANCE, 0.5}) {
+    std::vector<Seed> seeds;
+    for (int i = 0; i < 6; ++i)
+      seeds.push_back({static_cast<std::int64_t>(rng() % static_cast<std::uint64_t>(grid.voxel_count())),
+                       i % 2 == 0 ? 0.0 : 0.05 * unit(rng), i});
+    propagator.run(seeds, cutoff);
+    const std::vector<double> expected = reference_dijkstra(grid, slow.values, seeds, cutoff);
+    std::size_t reached = 0;
+    for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+      ASSERT_EQ(propagator.distance(v), expected[static_cast<std::size_t>(v)]) << "voxel " << v;
+      reached += std::isfinite(expected[static_cast<std::size_t>(v)]) ? 1 : 0;
+    }
+    EXPECT_GT(reached, std::size_t{100});
+    if (std::isfinite(cutoff)) {
+      EXPECT_LT(reached, static_cast<std::size_t>(0.9 * static_cast<double>(grid.voxel_count())));
+    }
+  }
+}
+
+TEST(DistanceDijkstra, ExactTiesGoToTheSmallestLabelWhateverTheSeedOrder) {
+  // Three seeds on a homogeneous block, placed symmetrically: many voxels are equidistant from two of them (the
+  // mirrored paths sum the same steps). Each takes the smaller label, as a per-seed comparison says, and the
+  // labels are the same for every order of the seeds.
+  const geometry::VoxelGrid grid = grid_of({21, 11, 9}, Eigen::Vector3d::Constant(0.01));
+  const material::MaterialImage m = homogeneous_block(grid);
+  const Slowness slow = slowness(m, Metric::EUCLIDEAN);
+  std::vector<Seed> seeds{
+      {grid.index({2, 5, 4}), 0.0, 2}, {grid.index({18, 5, 4}), 0.0, 0}, {grid.index({10, 5, 4}), 0.0, 1}};
+  Propagator first(grid, slow.values, Method::DIJKSTRA);
+  first.run(seeds);
+  Propagator single(grid, slow.values, Method::DIJKSTRA);
+  std::vector<double> from(3 * static_cast<std::size_t>(grid.voxel_count()));
+  for (const Seed& seed : seeds) {
+    single.run(std::span(&seed, 1));
+    for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
+      from[static_cast<std::size_t>(seed.label) * static_cast<std::size_t>(grid.voxel_count()) +
+           static_cast<std::size_t>(v)] = single.distance(v);
+  }
+  int tied = 0;
+  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+    double best = INFINITE_DISTANCE;
+    std::int32_t best_label = -1;
+    for (std::int32_t l = 0; l < 3; ++l) {
+      const double d = from[static_cast<std::size_t>(l) * static_cast<std::size_t>(grid.voxel_count()) +
+                            static_cast<std::size_t>(v)];
+      if (d < best) { // increasing labels: the first of equal distances is the smallest label
+        best = d;
+        best_label = l;
+      } else if (d == best) {
+        ++tied;
+      }
+    }
+    ASSERT_EQ(first.distance(v), best) << v;
+    ASSERT_EQ(first.label(v), best_label) << v;
+  }
+  EXPECT_GT(tied, 50); // the case has ties to resolve
+  std::sort(seeds.begin(), seeds.end(), [](const Seed& a, const Seed& b) { return a.label < b.label; });
+  do {
+    Propagator other(grid, slow.values, Method::DIJKSTRA);
+    other.run(seeds);
+    for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
+      ASSERT_EQ(other.label(v), first.label(v)) << v;
+  } while (std::next_permutation(seeds.begin(), seeds.end(),
+                                 [](const Seed& a, const Seed& b) { return a.label < b.label; }));
 }
 
 } // namespace

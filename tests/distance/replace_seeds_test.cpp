@@ -41,10 +41,10 @@ TEST(PropagatorReplaceSeeds, EqualsAFreshRunWithTheNewSeedSet) {
       EXPECT_EQ(incremental.distance(v), INFINITE_DISTANCE);
       continue;
     }
-    EXPECT_NEAR(incremental.distance(v), d, 1e-12 * d) << v;
+    EXPECT_EQ(incremental.distance(v), d) << v;
     differing_labels += incremental.label(v) != fresh.label(v);
   }
-  EXPECT_LE(differing_labels, 10); // only exact ties may differ
+  EXPECT_EQ(differing_labels, 0); // exact ties go to the smaller label in both
 }
 
 TEST(PropagatorReplaceSeeds, RefusesFastMarching) {

@@ -42,6 +42,7 @@ void Propagator::march_dijkstra(double max_distance) {
   const std::int64_t nxy = std::int64_t{nx} * ny;
   const double* s = m_slowness.data();
   const double* d = m_distance.data();
+  const std::int32_t* label = m_label.data();
 
   // An edge a→b of length ℓ costs ℓ·½(s_a + s_b): the exact integral of a slowness that is constant per voxel
   // along the segment joining the two centres (half of it lies in each voxel).
@@ -51,16 +52,19 @@ void Propagator::march_dijkstra(double max_distance) {
     if (sw <= 0.0)
       return;
     const double dw = dv + step.half_length * (sv + sw);
-    if (dw < d[w] && dw <= max_distance)
+    // Exact ties go to the smaller label, so the labels do not depend on the order in which one bucket's voxels
+    // pop: a voxel's label is the smallest among the neighbours that give it its distance.
+    if ((dw < d[w] || (dw == d[w] && lv < label[w])) && dw <= max_distance)
       lower(w, dw, lv);
   };
 
-  while (!m_queue.empty()) {
-    const RadixHeap::Item top = m_queue.pop();
-    const std::int64_t v = top.voxel;
-    const double dv = top.distance;
-    if (dv > d[v])
-      continue; // stale entry (lazy deletion)
+  std::uint8_t* state = m_state.data();
+  while (!m_buckets.empty()) {
+    const std::int64_t v = m_buckets.pop().voxel;
+    if ((state[v] & detail::SETTLED) != 0)
+      continue; // stale entry: the voxel was popped at a smaller or equal distance (lazy deletion)
+    state[v] |= detail::SETTLED;
+    const double dv = d[v];
     const double sv = s[v];
     const std::int32_t lv = m_label[static_cast<std::size_t>(v)];
     const int k = static_cast<int>(v / nxy);

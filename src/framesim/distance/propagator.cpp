@@ -15,6 +15,15 @@ Propagator::Propagator(const geometry::VoxelGrid& grid, std::span<const double> 
   m_distance.assign(n, INFINITE_DISTANCE);
   m_label.assign(n, -1);
   m_state.assign(n, 0);
+  // The bucket width: the smallest edge cost, a face step through the fastest voxel, less a margin for the
+  // rounding of the sums and of the bucket numbers (distances stay below 1e6 widths in practice, where the
+  // rounding is below 1e-9 of a width).
+  double slowest = INFINITE_DISTANCE;
+  for (const double s : slowness)
+    if (s > 0.0)
+      slowest = std::min(slowest, s);
+  const double width = std::isfinite(slowest) ? grid.spacing.minCoeff() * slowest * (1.0 - 1e-6) : 1.0;
+  m_buckets.set_resolution(width);
 }
 
 void Propagator::run(std::span<const Seed> seeds, double max_distance) {
@@ -36,7 +45,9 @@ void Propagator::extend(std::span<const Seed> seeds, double max_distance) {
   for (const std::int64_t v : m_frozen)
     m_state[static_cast<std::size_t>(v)] &= static_cast<std::uint8_t>(~detail::FROZEN);
   m_frozen.clear();
+  m_lowered.clear();
   m_queue.clear();
+  m_buckets.clear();
   const std::int64_t n = m_grid.voxel_count();
   for (const Seed& seed : seeds) {
     FRAMESIM_CHECK(seed.voxel >= 0 && seed.voxel < n, "seed voxel {} is not in the grid of {} voxels", seed.voxel, n);
@@ -62,7 +73,20 @@ void Propagator::lower(std::int64_t v, double d, std::int32_t l) {
   }
   m_distance[i] = d;
   m_label[i] = l;
-  m_queue.push(d, v);
+  if (m_method == Method::DIJKSTRA) {
+    m_state[i] &= static_cast<std::uint8_t>(~detail::SETTLED);
+    m_buckets.push(d, v);
+  } else {
+    m_queue.push(d, v);
+  }
+  if (m_track_lowered)
+    m_lowered.push_back(v);
+}
+
+void Propagator::requeue(std::int64_t v) {
+  const auto i = static_cast<std::size_t>(v);
+  m_state[i] &= static_cast<std::uint8_t>(~detail::SETTLED);
+  m_buckets.push(m_distance[i], v);
 }
 
 DistanceField propagate(const geometry::VoxelGrid& grid, std::span<const double> slowness, std::span<const Seed> seeds,

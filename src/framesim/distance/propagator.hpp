@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "framesim/distance/bucket_queue.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/distance/radix_heap.hpp"
 #include "framesim/geometry/voxel_grid.hpp"
@@ -36,6 +37,8 @@ public:
   /// Clears the previous result (touched voxels only), then propagates from `seeds`.
   /// Voxels farther than `max_distance` are left unreached (distance = INFINITE_DISTANCE, label = -1).
   /// Seeds on outside voxels are ignored. Where several seeds share a voxel the smallest distance wins.
+  /// Dijkstra gives a voxel at exactly equal distance from several labels the smallest of them, so its labels do
+  /// not depend on the order of the seeds or of the queue.
   void run(std::span<const Seed> seeds, double max_distance = INFINITE_DISTANCE);
 
   /// Keeps the current result and propagates further from `seeds`: a voxel changes only if the new seeds
@@ -45,7 +48,7 @@ public:
   /// Replaces some seeds of the current result (Dijkstra only): forgets every voxel whose label is in
   /// `dropped_labels`, then propagates into them from their still-valid neighbours and from `seeds`. After a
   /// run() from a seed set S this equals a fresh run() from (S minus the seeds with a dropped label) plus
-  /// `seeds`, up to ties, at the cost of the forgotten cells only (Lloyd iterations where few frames move).
+  /// `seeds`, ties included, at the cost of the forgotten cells only (Lloyd iterations where few frames move).
   /// Labels are >= 0; the max_distance of the earlier run() still applies to voxels it left unreached.
   void replace_seeds(std::span<const std::int32_t> dropped_labels, std::span<const Seed> seeds);
 
@@ -55,6 +58,18 @@ public:
   [[nodiscard]] std::int32_t label(std::int64_t v) const { return m_label[static_cast<std::size_t>(v)]; }
   /// Voxels reached since the last run(), in no particular order, each listed once.
   [[nodiscard]] const std::vector<std::int64_t>& reached() const { return m_reached; }
+
+  /// Makes every later run(), extend() and replace_seeds() list the voxels whose distance it changed (off by
+  /// default: the list costs a push per lowering). Farthest-point insertion uses it to rescan only what an
+  /// insertion changed.
+  void track_lowered(bool on) {
+    m_track_lowered = on;
+    m_lowered.clear();
+  }
+  /// With track_lowered(true): the voxels whose distance or label the last extend() or replace_seeds() changed,
+  /// in no particular order, possibly more than once. After run() it lists the voxels it reached; those it
+  /// reset and did not reach again are not listed.
+  [[nodiscard]] const std::vector<std::int64_t>& lowered() const { return m_lowered; }
   /// Full per-voxel arrays (#voxels).
   [[nodiscard]] const std::vector<double>& distances() const { return m_distance; }
   [[nodiscard]] const std::vector<std::int32_t>& labels() const { return m_label; }
@@ -65,6 +80,8 @@ public:
 private:
   /// Lowers voxel `v` to distance `d` with label `l`, records it in m_reached and queues it.
   void lower(std::int64_t v, double d, std::int32_t l);
+  /// Queues voxel `v` again at its current distance (replace_seeds: a surviving neighbour of a forgotten cell).
+  void requeue(std::int64_t v);
   void march_dijkstra(double max_distance);      // dijkstra.cpp
   void march_fast_marching(double max_distance); // fast_marching.cpp
 
@@ -75,8 +92,11 @@ private:
   std::vector<std::int32_t> m_label;
   std::vector<std::uint8_t> m_state; // per-voxel flags: REACHED (listed in m_reached), FROZEN (fast marching)
   std::vector<std::int64_t> m_reached;
-  std::vector<std::int64_t> m_frozen; // fast marching: voxels frozen by the current pass
-  RadixHeap m_queue;                  // lazy deletion: an entry is stale when its key > the voxel's distance
+  std::vector<std::int64_t> m_frozen;  // fast marching: voxels frozen by the current pass
+  std::vector<std::int64_t> m_lowered; // with m_track_lowered: voxels changed by the current pass
+  bool m_track_lowered = false;
+  RadixHeap m_queue;     // fast marching; lazy deletion: an entry is stale when its key > the voxel's distance
+  BucketQueue m_buckets; // Dijkstra; an entry is stale when its voxel is SETTLED
 };
 
 /// Distance and Voronoi label of every voxel from a seed set (a full, one-shot propagation).

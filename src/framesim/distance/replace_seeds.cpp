@@ -24,6 +24,7 @@ void Propagator::replace_seeds(std::span<const std::int32_t> dropped_labels, std
   for (const std::int32_t l : dropped_labels)
     dropped[static_cast<std::size_t>(l)] = 1;
 
+  m_lowered.clear();
   std::vector<std::int64_t> forgotten;
   for (const std::int64_t v : m_reached) {
     const auto i = static_cast<std::size_t>(v);
@@ -32,10 +33,12 @@ void Propagator::replace_seeds(std::span<const std::int32_t> dropped_labels, std
       m_distance[i] = INFINITE_DISTANCE;
       m_label[i] = -1;
       forgotten.push_back(v);
+      if (m_track_lowered)
+        m_lowered.push_back(v);
     }
   }
 
-  m_queue.clear();
+  m_buckets.clear();
   const int nx = m_grid.dims.x();
   const int ny = m_grid.dims.y();
   const int nz = m_grid.dims.z();
@@ -50,7 +53,7 @@ void Propagator::replace_seeds(std::span<const std::int32_t> dropped_labels, std
           const std::int64_t w = m_grid.index({a, b, e});
           const auto i = static_cast<std::size_t>(w);
           if (m_slowness[i] > 0.0 && m_distance[i] < INFINITE_DISTANCE)
-            m_queue.push(m_distance[i], w); // a surviving border voxel: propagate from its current value
+            requeue(w); // a surviving border voxel: propagate from its current value
         }
   }
   for (const Seed& seed : seeds) {

@@ -82,16 +82,20 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     FRAMESIM_CHECK(!f.seed_voxels.empty(), "frame '{}' has no seed voxel", f.name);
     positions.push_back(f.rest_position);
   }
-  ShapeFunctions sf =
-      allocate_shape_functions(material.grid, options.kind, options.influences, options.hessians, std::move(positions));
+  // The Voronoi and harmonic weights get their derivatives from the fit, after the weights' own workspaces are
+  // gone; the kernels write theirs with the weights.
+  const bool fitted = options.kind == ShapeFunctionKind::VORONOI || options.kind == ShapeFunctionKind::HARMONIC;
+  ShapeFunctions sf = allocate_shape_functions(material.grid, options.kind, options.influences, options.hessians,
+                                               std::move(positions), !fitted);
   for (const placement::Frame& f : frames)
     sf.frame_regions.push_back(seed_box(material.grid, f));
   sf.shepard_power = options.shepard_power;
 
   distance::Slowness slowness = distance::slowness(material, options.metric);
-  const std::vector<double> plain_slowness = slowness.values;
+  std::vector<double> plain_slowness; // the slowness before rigid regions are made fast (rigid regions only)
   std::vector<std::int32_t> rigid_owners;
   if (options.rigid_regions) {
+    plain_slowness = slowness.values;
     rigid_owners = rigid_region_owners(material.grid, frames);
     make_regions_rigid(rigid_owners, slowness.values);
   }
@@ -109,6 +113,7 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
         logger().info("shape functions: region frames reach {:.4g} m beyond their regions", transition);
     }
     Progress fit("weight derivative fit", 1);
+    allocate_derivatives(sf);
     fit_weight_derivatives(material, sf, rigid_owners);
     fit.advance();
     fit.finish();
@@ -125,6 +130,7 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
       harmonic_weights(material, frames, sf.rigid_owner, sf);
     cells = distance::propagate(material.grid, slowness.values, all_seeds(frames), options.distance_method);
     Progress fit("weight derivative fit", 1);
+    allocate_derivatives(sf);
     fit_weight_derivatives(material, sf, rigid_owners);
     fit.advance();
     fit.finish();

@@ -20,7 +20,7 @@ std::vector<Influence> ShapeFunctions::at(std::int64_t voxel) const {
 }
 
 ShapeFunctions allocate_shape_functions(const geometry::VoxelGrid& grid, ShapeFunctionKind kind, int influences,
-                                        bool hessians, std::vector<Eigen::Vector3d> frame_positions) {
+                                        bool hessians, std::vector<Eigen::Vector3d> frame_positions, bool derivatives) {
   ShapeFunctions sf;
   sf.grid = grid;
   sf.kind = kind;
@@ -30,10 +30,16 @@ ShapeFunctions allocate_shape_functions(const geometry::VoxelGrid& grid, ShapeFu
   const std::size_t n = static_cast<std::size_t>(grid.voxel_count()) * static_cast<std::size_t>(influences);
   sf.frames.assign(n, -1);
   sf.weights.assign(n, 0.0);
-  sf.gradients.assign(n, Eigen::Vector3d::Zero());
-  if (hessians)
-    sf.hessians.assign(n, Eigen::Matrix3d::Zero());
+  if (derivatives)
+    allocate_derivatives(sf);
   return sf;
+}
+
+void allocate_derivatives(ShapeFunctions& sf) {
+  const std::size_t n = sf.frames.size();
+  sf.gradients.assign(n, Eigen::Vector3d::Zero());
+  if (sf.has_hessians)
+    sf.hessians.assign(n, Eigen::Matrix3d::Zero());
 }
 
 } // namespace framesim::shape_functions

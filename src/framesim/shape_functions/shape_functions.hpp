@@ -76,8 +76,14 @@ struct ShapeFunctions {
   [[nodiscard]] std::int32_t frame_count() const { return static_cast<std::int32_t>(frame_positions.size()); }
 };
 
-/// Allocates empty per-voxel storage for `frame_count` frames and k = `influences` slots.
+/// Allocates empty per-voxel storage for `frame_count` frames and k = `influences` slots. With `derivatives`
+/// false the gradients (and Hessians) are left empty for allocate_derivatives() to add once the weights are
+/// known: the weights' own computation then does not hold them (at k = 4 they are 2/3 of the storage).
 ShapeFunctions allocate_shape_functions(const geometry::VoxelGrid& grid, ShapeFunctionKind kind, int influences,
-                                        bool hessians, std::vector<Eigen::Vector3d> frame_positions);
+                                        bool hessians, std::vector<Eigen::Vector3d> frame_positions,
+                                        bool derivatives = true);
+
+/// Allocates zeroed gradients, and Hessians when `sf.has_hessians`, for every slot of `sf`.
+void allocate_derivatives(ShapeFunctions& sf);
 
 } // namespace framesim::shape_functions
