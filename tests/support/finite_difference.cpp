@@ -26,6 +26,25 @@ Eigen::VectorXd finite_difference_gradient(const std::function<double(const Eige
   return finite_difference_jacobian(wrapped, x, h).row(0).transpose();
 }
 
+Eigen::MatrixXd finite_difference_hessian(const std::function<double(const Eigen::VectorXd&)>& f,
+                                          const Eigen::VectorXd& x, double h) {
+  const Eigen::Index n = x.size();
+  Eigen::MatrixXd H(n, n);
+  Eigen::VectorXd y = x;
+  auto at = [&](Eigen::Index j, double sj, Eigen::Index k, double sk) {
+    y = x;
+    y[j] += sj * h;
+    y[k] += sk * h;
+    return f(y);
+  };
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index k = j; k < n; ++k) {
+      H(j, k) = (at(j, 1, k, 1) - at(j, 1, k, -1) - at(j, -1, k, 1) + at(j, -1, k, -1)) / (4.0 * h * h);
+      H(k, j) = H(j, k);
+    }
+  return H;
+}
+
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor) {
   const double scale = std::max({a.norm(), b.norm(), floor});
   return (a - b).norm() / scale;

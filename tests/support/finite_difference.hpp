@@ -16,6 +16,12 @@ Eigen::MatrixXd finite_difference_jacobian(const std::function<Eigen::VectorXd(c
 Eigen::VectorXd finite_difference_gradient(const std::function<double(const Eigen::VectorXd&)>& f,
                                            const Eigen::VectorXd& x, double h = 1e-6);
 
+/// Second-difference Hessian of a scalar function at x: H_jk = [f(x + h e_j + h e_k) − f(x + h e_j − h e_k)
+/// − f(x − h e_j + h e_k) + f(x − h e_j − h e_k)] / (4h²), needing f only. Truncation is O(h² f⁗), round-off
+/// O(eps |f| / h²); h = 1e-4 balances both for O(1) inputs (error about 1e-8 relative per entry).
+Eigen::MatrixXd finite_difference_hessian(const std::function<double(const Eigen::VectorXd&)>& f,
+                                          const Eigen::VectorXd& x, double h = 1e-4);
+
 /// Relative difference |a - b| / max(|a|, |b|, floor), for comparing analytic and numeric derivatives.
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double floor = 1e-8);
 
