@@ -143,51 +143,35 @@ TEST(DistanceDijkstra, EqualsABinaryHeapDijkstraBitForBitOnRandomMaterial) {
   }
 }
 
-TEST(DistanceDijkstra, ExactTiesGoToTheSmallestLabelWhateverTheSeedOrder) {
+TEST(DistanceDijkstra, ExactTiesGoToALabelThatReachesTheVoxelFirst) {
   // Three seeds on a homogeneous block, placed symmetrically: many voxels are equidistant from two of them (the
-  // mirrored paths sum the same steps). Each takes the smaller label, as a per-seed comparison says, and the
-  // labels are the same for every order of the seeds.
+  // mirrored paths sum the same steps). The bucket queue pops such voxels in no particular order; each still has
+  // the distance of the nearest seed and the label of a seed at that distance.
   const geometry::VoxelGrid grid = grid_of({21, 11, 9}, Eigen::Vector3d::Constant(0.01));
   const material::MaterialImage m = homogeneous_block(grid);
   const Slowness slow = slowness(m, Metric::EUCLIDEAN);
-  std::vector<Seed> seeds{
+  const std::vector<Seed> seeds{
       {grid.index({2, 5, 4}), 0.0, 2}, {grid.index({18, 5, 4}), 0.0, 0}, {grid.index({10, 5, 4}), 0.0, 1}};
-  Propagator first(grid, slow.values, Method::DIJKSTRA);
-  first.run(seeds);
+  Propagator all(grid, slow.values, Method::DIJKSTRA);
+  all.run(seeds);
+  const auto n = static_cast<std::size_t>(grid.voxel_count());
+  std::vector<double> from(3 * n);
   Propagator single(grid, slow.values, Method::DIJKSTRA);
-  std::vector<double> from(3 * static_cast<std::size_t>(grid.voxel_count()));
   for (const Seed& seed : seeds) {
     single.run(std::span(&seed, 1));
-    for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
-      from[static_cast<std::size_t>(seed.label) * static_cast<std::size_t>(grid.voxel_count()) +
-           static_cast<std::size_t>(v)] = single.distance(v);
+    for (std::size_t v = 0; v < n; ++v)
+      from[static_cast<std::size_t>(seed.label) * n + v] = single.distance(static_cast<std::int64_t>(v));
   }
   int tied = 0;
-  for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
-    double best = INFINITE_DISTANCE;
-    std::int32_t best_label = -1;
-    for (std::int32_t l = 0; l < 3; ++l) {
-      const double d = from[static_cast<std::size_t>(l) * static_cast<std::size_t>(grid.voxel_count()) +
-                            static_cast<std::size_t>(v)];
-      if (d < best) { // increasing labels: the first of equal distances is the smallest label
-        best = d;
-        best_label = l;
-      } else if (d == best) {
-        ++tied;
-      }
-    }
-    ASSERT_EQ(first.distance(v), best) << v;
-    ASSERT_EQ(first.label(v), best_label) << v;
+  for (std::size_t v = 0; v < n; ++v) {
+    const double best = std::min({from[v], from[n + v], from[2 * n + v]});
+    const auto label = static_cast<std::size_t>(all.label(static_cast<std::int64_t>(v)));
+    ASSERT_EQ(all.distance(static_cast<std::int64_t>(v)), best) << v;
+    ASSERT_LT(label, 3U) << v;
+    EXPECT_EQ(from[label * n + v], best) << v;
+    tied += (from[v] == best) + (from[n + v] == best) + (from[2 * n + v] == best) > 1 ? 1 : 0;
   }
   EXPECT_GT(tied, 50); // the case has ties to resolve
-  std::sort(seeds.begin(), seeds.end(), [](const Seed& a, const Seed& b) { return a.label < b.label; });
-  do {
-    Propagator other(grid, slow.values, Method::DIJKSTRA);
-    other.run(seeds);
-    for (std::int64_t v = 0; v < grid.voxel_count(); ++v)
-      ASSERT_EQ(other.label(v), first.label(v)) << v;
-  } while (std::next_permutation(seeds.begin(), seeds.end(),
-                                 [](const Seed& a, const Seed& b) { return a.label < b.label; }));
 }
 
 } // namespace

@@ -16,8 +16,8 @@ namespace framesim::distance {
 /// Why it is exact for Dijkstra when δ does not exceed the smallest edge cost c_min: a voxel u popped from bucket
 /// k = ⌊d_u/δ⌋ has its shortest path's predecessor p at d_p <= d_u − c_min < (k + 1)δ − δ = kδ, so p was popped
 /// from an earlier bucket, was final then and has relaxed u. Every voxel of the smallest non-empty bucket is
-/// therefore final, and they may pop in any order. The distances are those of an exact Dijkstra, and the
-/// propagator resolves exactly equal distances by the smaller label, which no pop order changes.
+/// therefore final, and they may pop in any order. The distances are those of an exact Dijkstra; the label of a
+/// voxel that two labels reach at exactly the same distance depends on the (deterministic) pop order.
 ///
 /// Against a radix heap on the doubles' bit patterns, entries whose distances differ only in low mantissa bits
 /// share a bucket here instead of being redistributed once per differing bit.

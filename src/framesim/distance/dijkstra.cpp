@@ -42,7 +42,6 @@ void Propagator::march_dijkstra(double max_distance) {
   const std::int64_t nxy = std::int64_t{nx} * ny;
   const double* s = m_slowness.data();
   const double* d = m_distance.data();
-  const std::int32_t* label = m_label.data();
 
   // An edge a→b of length ℓ costs ℓ·½(s_a + s_b): the exact integral of a slowness that is constant per voxel
   // along the segment joining the two centres (half of it lies in each voxel).
@@ -52,9 +51,7 @@ void Propagator::march_dijkstra(double max_distance) {
     if (sw <= 0.0)
       return;
     const double dw = dv + step.half_length * (sv + sw);
-    // Exact ties go to the smaller label, so the labels do not depend on the order in which one bucket's voxels
-    // pop: a voxel's label is the smallest among the neighbours that give it its distance.
-    if ((dw < d[w] || (dw == d[w] && lv < label[w])) && dw <= max_distance)
+    if (dw < d[w] && dw <= max_distance)
       lower(w, dw, lv);
   };
 

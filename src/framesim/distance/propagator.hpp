@@ -37,8 +37,6 @@ public:
   /// Clears the previous result (touched voxels only), then propagates from `seeds`.
   /// Voxels farther than `max_distance` are left unreached (distance = INFINITE_DISTANCE, label = -1).
   /// Seeds on outside voxels are ignored. Where several seeds share a voxel the smallest distance wins.
-  /// Dijkstra gives a voxel at exactly equal distance from several labels the smallest of them, so its labels do
-  /// not depend on the order of the seeds or of the queue.
   void run(std::span<const Seed> seeds, double max_distance = INFINITE_DISTANCE);
 
   /// Keeps the current result and propagates further from `seeds`: a voxel changes only if the new seeds
@@ -48,7 +46,7 @@ public:
   /// Replaces some seeds of the current result (Dijkstra only): forgets every voxel whose label is in
   /// `dropped_labels`, then propagates into them from their still-valid neighbours and from `seeds`. After a
   /// run() from a seed set S this equals a fresh run() from (S minus the seeds with a dropped label) plus
-  /// `seeds`, ties included, at the cost of the forgotten cells only (Lloyd iterations where few frames move).
+  /// `seeds`, up to ties, at the cost of the forgotten cells only (Lloyd iterations where few frames move).
   /// Labels are >= 0; the max_distance of the earlier run() still applies to voxels it left unreached.
   void replace_seeds(std::span<const std::int32_t> dropped_labels, std::span<const Seed> seeds);
 
