@@ -242,7 +242,8 @@ TEST(SceneEnumNames, RoundTrip) {
     EXPECT_EQ(parsed, m);
   }
   for (auto k : {shape_functions::ShapeFunctionKind::VORONOI, shape_functions::ShapeFunctionKind::SHEPARD,
-                 shape_functions::ShapeFunctionKind::HAT, shape_functions::ShapeFunctionKind::HARMONIC}) {
+                 shape_functions::ShapeFunctionKind::HAT, shape_functions::ShapeFunctionKind::HARMONIC,
+                 shape_functions::ShapeFunctionKind::IMAGE}) {
     shape_functions::ShapeFunctionKind parsed{};
     ASSERT_TRUE(shape_functions::parse_shape_function_kind(shape_functions::to_string(k), parsed));
     EXPECT_EQ(parsed, k);

@@ -1,4 +1,7 @@
 // /frames and /shape_functions of a scene file.
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <string>
 
 #include <fmt/format.h>
@@ -115,17 +118,72 @@ void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
     node->fail("no frames: \"count\" is 0 and there are no \"user\" frames; a model needs at least one frame");
 }
 
+namespace {
+
+/// /shape_functions/weights of "type": "image": a list of files, one per frame, or one NRRD with a component per
+/// frame; relative paths resolve against `directory`.
+shape_functions::ImageWeightOptions read_image_weights(const JsonNode& node, const std::filesystem::path& directory) {
+  shape_functions::ImageWeightOptions image;
+  const JsonNode weights = node.at("weights");
+  image.where = weights.where();
+  const auto volume = [&](const JsonNode& item) {
+    const std::string name = item.string();
+    item.require(!name.empty(), "a weights file must not be empty");
+    std::filesystem::path path(name);
+    if (path.is_relative())
+      path = (directory / path).lexically_normal();
+    return shape_functions::WeightVolume{path, item.where()};
+  };
+  if (weights.json().is_string()) {
+    image.channels = true;
+    image.volumes.push_back(volume(weights));
+    std::string extension = image.volumes[0].path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    weights.require(extension == ".nrrd" || extension == ".nhdr",
+                    "one weights file for all frames must be a NRRD (.nrrd, .nhdr) with one component per frame on "
+                    "its first axis; give a list of scalar volumes, one per frame, otherwise");
+  } else {
+    if (!weights.json().is_array())
+      weights.fail_value(
+          "expected a list of weights files, one per frame, or one NRRD file with a component per frame");
+    for (const JsonNode& item : weights.elements())
+      image.volumes.push_back(volume(item));
+    weights.require(!image.volumes.empty(), "give one weights file per frame");
+  }
+  if (const auto tolerance = node.find("partition_tolerance")) {
+    image.partition_tolerance = tolerance->number();
+    tolerance->require(image.partition_tolerance > 0.0 && image.partition_tolerance < 1.0,
+                       "partition_tolerance must be in (0, 1)");
+  }
+  image.normalize = node.boolean_or("normalize", true);
+  return image;
+}
+
+} // namespace
+
 shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
-                                                           const placement::PlacementOptions& placement) {
+                                                           const placement::PlacementOptions& placement,
+                                                           const std::filesystem::path& directory) {
   shape_functions::ShapeFunctionOptions options;
   options.metric = placement.metric;
   options.distance_method = placement.distance_method;
   if (node == nullptr)
     return options;
-  node->allow_keys(
-      {"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians", "region_transition"});
+  node->allow_keys({"type", "influences", "metric", "distance", "shepard_power", "hat_radius", "hessians",
+                    "region_transition", "weights", "partition_tolerance", "normalize"});
   if (const auto type = node->find("type"))
-    shape_functions::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat", "harmonic"}), options.kind);
+    shape_functions::parse_shape_function_kind(type->choice({"voronoi", "shepard", "hat", "harmonic", "image"}),
+                                               options.kind);
+  if (options.kind == shape_functions::ShapeFunctionKind::IMAGE) {
+    if (!node->has("weights"))
+      node->fail("\"type\": \"image\" needs \"weights\": a list of weights files, one per frame");
+    options.image = read_image_weights(*node, directory);
+  } else {
+    for (const char* key : {"weights", "partition_tolerance", "normalize"})
+      if (node->has(key))
+        node->at(key).fail("goes with \"type\": \"image\" (weights read from volume images)");
+  }
   if (const auto influences = node->find("influences"))
     options.influences = static_cast<int>(influences->integer_in(1, 16));
   if (const auto metric = node->find("metric"))
@@ -147,6 +205,25 @@ shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
   }
   options.hessians = node->boolean_or("hessians", false);
   return options;
+}
+
+void check_image_weight_frames(const JsonNode& node, const Scene& scene) {
+  if (scene.shape_functions.kind != shape_functions::ShapeFunctionKind::IMAGE)
+    return;
+  if (scene.insertion.enabled || scene.strain_energy_placement)
+    node.fail(
+        fmt::format("\"type\": \"image\" needs a fixed set of frames: \"frames\" with {} re-places or adds "
+                    "frames after pilot solves, which the given weights cannot follow",
+                    scene.insertion.enabled ? "\"placement\": \"error_insertion\"" : "\"density\": \"strain_energy\""));
+  const shape_functions::ImageWeightOptions& image = scene.shape_functions.image;
+  if (image.channels)
+    return; // the component count is checked when the file is read
+  const std::size_t frames = scene.user_frames.size() + static_cast<std::size_t>(scene.placement.count);
+  if (image.volumes.size() != frames)
+    node.at("weights").fail(fmt::format(
+        "{} weights files for {} frames ({} user, counting those the boundary conditions add, and {} automatic from "
+        "frames/count): give one file per frame, the user frames first in file order, then auto_0, auto_1, ...",
+        image.volumes.size(), frames, scene.user_frames.size(), scene.placement.count));
 }
 
 } // namespace framesim::scenefile

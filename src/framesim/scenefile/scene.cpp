@@ -100,7 +100,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
               scene.insertion);
   scene.placement.where = frames ? frames->where() : file + ": /frames";
   const auto shape_functions = root.find("shape_functions");
-  scene.shape_functions = read_shape_functions(optional_section(shape_functions), scene.placement);
+  scene.shape_functions = read_shape_functions(optional_section(shape_functions), scene.placement, scene.directory);
 
   // The mechanics sections. Boundary conditions come after the frames: a region held by a frame reuses a user
   // frame on the same region or adds one.
@@ -113,6 +113,8 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   simulation.loads = read_loads(optional_section(root.find("loads")));
   simulation.boundary_conditions =
       read_boundary_conditions(optional_section(root.find("boundary_conditions")), scene.user_frames);
+  if (shape_functions)
+    check_image_weight_frames(*shape_functions, scene);
   simulation.analysis = read_analysis(optional_section(root.find("analysis")));
   simulation.solver = read_solver(optional_section(root.find("solver")));
   simulation.output = read_output(optional_section(root.find("output")), scene.shapes, scene.directory);

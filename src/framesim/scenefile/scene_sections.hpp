@@ -34,9 +34,16 @@ void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
                  std::vector<placement::FrameSource>& user_frames, bool& strain_energy_placement,
                  FrameInsertionSpec& insertion);
 
-/// /shape_functions (may be absent): defaults for metric and distance come from `placement`.
+/// /shape_functions (may be absent): defaults for metric and distance come from `placement`. "type": "image" takes
+/// "weights" (files relative to `directory`), "partition_tolerance" and "normalize".
 shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
-                                                           const placement::PlacementOptions& placement);
+                                                           const placement::PlacementOptions& placement,
+                                                           const std::filesystem::path& directory);
+
+/// For "type": "image" (`node` is /shape_functions): the frames must be fixed (no error-driven insertion, no
+/// strain-energy placement) and, for a list of weights files, as many as the files (user frames, with those the
+/// boundary conditions add, plus frames/count). No-op for the other types.
+void check_image_weight_frames(const JsonNode& node, const Scene& scene);
 
 // The mechanics sections (mechanics_sections*.cpp). Each may be absent (`node` is then nullptr) and gets the
 // defaults of simulation_spec.hpp.

@@ -9,6 +9,7 @@
 #include "framesim/core/log.hpp"
 #include "framesim/distance/metric.hpp"
 #include "framesim/shape_functions/harmonic_weights.hpp"
+#include "framesim/shape_functions/image_weights.hpp"
 #include "framesim/shape_functions/kernel_weights.hpp"
 #include "framesim/shape_functions/region_transition.hpp"
 #include "framesim/shape_functions/rigid_regions.hpp"
@@ -82,9 +83,9 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     FRAMESIM_CHECK(!f.seed_voxels.empty(), "frame '{}' has no seed voxel", f.name);
     positions.push_back(f.rest_position);
   }
-  // The Voronoi and harmonic weights get their derivatives from the fit, after the weights' own workspaces are
-  // gone; the kernels write theirs with the weights.
-  const bool fitted = options.kind == ShapeFunctionKind::VORONOI || options.kind == ShapeFunctionKind::HARMONIC;
+  // The voxel-sampled weights (Voronoi, harmonic, image) get their derivatives from the fit, after the weights' own
+  // workspaces are gone; the kernels write theirs with the weights.
+  const bool fitted = voxel_sampled(options.kind);
   ShapeFunctions sf = allocate_shape_functions(material.grid, options.kind, options.influences, options.hessians,
                                                std::move(positions), !fitted);
   for (const placement::Frame& f : frames)
@@ -128,6 +129,14 @@ ShapeFunctions build_shape_functions(const material::MaterialImage& material, st
     }
     if (!transition)
       harmonic_weights(material, frames, sf.rigid_owner, sf);
+    cells = distance::propagate(material.grid, slowness.values, all_seeds(frames), options.distance_method);
+    Progress fit("weight derivative fit", 1);
+    allocate_derivatives(sf);
+    fit_weight_derivatives(material, sf, rigid_owners);
+    fit.advance();
+    fit.finish();
+  } else if (options.kind == ShapeFunctionKind::IMAGE) {
+    image_weights(material, frames, options.image, sf.rigid_owner, sf);
     cells = distance::propagate(material.grid, slowness.values, all_seeds(frames), options.distance_method);
     Progress fit("weight derivative fit", 1);
     allocate_derivatives(sf);

@@ -25,11 +25,11 @@ struct PointShapeFunctions {
 
 /// Evaluates shape functions at arbitrary points.
 ///
-/// VORONOI and HARMONIC weights (sampled per voxel): trilinear interpolation between the 8 voxel centres around the
-/// point, using only inside centres (their interpolation coefficients renormalised), of w and of the fitted ∇w, ∇²w; so
-/// at a voxel centre the result equals the voxel's values, inside it is continuous, and points up to one voxel outside
-/// the object extrapolate smoothly from the surface voxels. Points farther out take the weights of the nearest inside
-/// voxel with zero derivatives (they follow the material nearest to them rigidly-affinely); points outside the
+/// VORONOI, HARMONIC and IMAGE weights (sampled per voxel): trilinear interpolation between the 8 voxel centres around
+/// the point, using only inside centres (their interpolation coefficients renormalised), of w and of the fitted ∇w,
+/// ∇²w; so at a voxel centre the result equals the voxel's values, inside it is continuous, and points up to one voxel
+/// outside the object extrapolate smoothly from the surface voxels. Points farther out take the weights of the nearest
+/// inside voxel with zero derivatives (they follow the material nearest to them rigidly-affinely); points outside the
 /// grid are first clamped to it. SHEPARD / HAT: the analytic kernels, valid everywhere.
 /// The result keeps the k largest weights and is renormalised (Σw = 1, Σ∇w = 0).
 class ShapeFunctionEvaluator {

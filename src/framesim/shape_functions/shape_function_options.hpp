@@ -1,6 +1,9 @@
 #pragma once
 /// Options of the shape-function stage.
+#include <filesystem>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "framesim/core/parse_name.hpp"
 #include "framesim/distance/metric.hpp"
@@ -12,12 +15,30 @@ enum class ShapeFunctionKind {
   SHEPARD,  ///< inverse Euclidean distance power, w_i ∝ 1/|x - c_i|^power
   HAT,      ///< compact (1 - (d/R)²)³ on Euclidean distance
   HARMONIC, ///< ∇·(E∇w_i) = 0 with w_i = 1 on frame i's sources, 0 on the others' (harmonic_weights.hpp)
+  IMAGE,    ///< read from volume images, one weight per frame and voxel (image_weights.hpp)
 };
 
 /// Whether the weights are sampled per voxel (fitted derivatives, trilinear evaluation) rather than analytic kernels.
 inline bool voxel_sampled(ShapeFunctionKind kind) {
-  return kind == ShapeFunctionKind::VORONOI || kind == ShapeFunctionKind::HARMONIC;
+  return kind == ShapeFunctionKind::VORONOI || kind == ShapeFunctionKind::HARMONIC || kind == ShapeFunctionKind::IMAGE;
 }
+
+/// One weights file of IMAGE shape functions.
+struct WeightVolume {
+  std::filesystem::path path; ///< .nrrd / .nhdr or .mhd / .mha
+  std::string where;          ///< where it was named, for messages ("scene.json: /shape_functions/weights/2")
+};
+
+/// IMAGE shape functions: the user's weights (image_weights.hpp).
+struct ImageWeightOptions {
+  /// One scalar volume per frame, in frame order; or, with `channels`, one NRRD whose first axis holds frame c's
+  /// weight in component c.
+  std::vector<WeightVolume> volumes;
+  bool channels = false;
+  std::string where;                 ///< where the list was given ("scene.json: /shape_functions/weights")
+  double partition_tolerance = 1e-6; ///< |Σ_i w_i − 1| allowed on an inside voxel, before the top-k truncation
+  bool normalize = true;             ///< divide the kept top-k weights by their sum
+};
 
 struct ShapeFunctionOptions {
   ShapeFunctionKind kind = ShapeFunctionKind::VORONOI;
@@ -36,6 +57,7 @@ struct ShapeFunctionOptions {
   /// sizes beyond their region (region_transition.hpp); the free frames span the material up to the region's
   /// faces. 0: the plain Voronoi weights, where a region frame competes with the point frames as one seed.
   double region_transition = 2.0;
+  ImageWeightOptions image; ///< IMAGE only
 };
 
 inline std::string_view to_string(ShapeFunctionKind kind) {
@@ -48,12 +70,15 @@ inline std::string_view to_string(ShapeFunctionKind kind) {
     return "hat";
   case ShapeFunctionKind::HARMONIC:
     return "harmonic";
+  case ShapeFunctionKind::IMAGE:
+    return "image";
   }
   return "unknown";
 }
 inline bool parse_shape_function_kind(std::string_view name, ShapeFunctionKind& out) {
   static constexpr ShapeFunctionKind ALL_SHAPE_FUNCTION_KIND[] = {
-      ShapeFunctionKind::VORONOI, ShapeFunctionKind::SHEPARD, ShapeFunctionKind::HAT, ShapeFunctionKind::HARMONIC};
+      ShapeFunctionKind::VORONOI, ShapeFunctionKind::SHEPARD, ShapeFunctionKind::HAT, ShapeFunctionKind::HARMONIC,
+      ShapeFunctionKind::IMAGE};
   return parse_name<ShapeFunctionKind>(name, ALL_SHAPE_FUNCTION_KIND, out);
 }
 
