@@ -170,9 +170,14 @@ TEST(ImageWeightsScene, WeightsOfAComputedModelGiveTheSameStaticSolution) {
   ASSERT_TRUE(sb.step().ok());
   ASSERT_EQ(sa.q().size(), sb.q().size());
   EXPECT_GT(sa.q().cwiseAbs().maxCoeff(), 0.0);
-  EXPECT_LE((sa.q() - sb.q()).cwiseAbs().maxCoeff(), 1e-12);
+  const double displacement = (sa.q() - sa.model().rest_dofs()).cwiseAbs().maxCoeff();
+  const double difference = (sa.q() - sb.q()).cwiseAbs().maxCoeff();
+  std::cout << "largest DOF change " << displacement << ", computed against image weights " << difference << "\n";
+  // 1e-12 relative to the solution's own change: the weights agree to their last bits, and the solve turns
+  // those into a few thousand ulps of DOFs whose change is O(1) here.
+  EXPECT_LE(difference, 1e-12 * displacement);
   // The block sagged: the frames moved.
-  EXPECT_GT((sa.q() - sa.model().rest_dofs()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_GT(displacement, 1e-6);
 }
 
 TEST(ImageWeightsScene, CliWeightsRunsAndReportsABadWeightWithKeyFileAndVoxel) {
