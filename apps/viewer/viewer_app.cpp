@@ -1,5 +1,6 @@
 // run_viewer(): the window, its main loop, mouse and keyboard, and the headless screenshot / record modes.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -112,17 +113,35 @@ void frame_axes(const simulation::Simulation& sim, const Eigen::VectorXd& q, flo
     return;
   const int n = kinematics::dof_count(type);
   const Eigen::Vector3f axis_colours[3] = {{0.85F, 0.15F, 0.1F}, {0.1F, 0.6F, 0.1F}, {0.15F, 0.25F, 0.85F}};
+  // Rigid frames (bones) are drawn with axes twice as long and a box of their axes around the origin.
+  const std::vector<placement::FrameMotion> motions = sim.model().frame_motions();
   for (std::size_t i = 0; i < sim.model().rest_positions().size(); ++i) {
     const Eigen::Index o = static_cast<Eigen::Index>(i) * n;
     const Eigen::Vector3f t = q.segment<3>(o).cast<float>();
+    const bool rigid = i < motions.size() && motions[i] == placement::FrameMotion::RIGID;
+    const float scale = rigid ? 2.0F * length : length;
+    std::array<Eigen::Vector3f, 3> columns;
     for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3f column;
       for (int r = 0; r < 3; ++r)
-        column[r] = static_cast<float>(q[o + 3 + r * M + k]);
+        columns[static_cast<std::size_t>(k)][r] = static_cast<float>(q[o + 3 + r * M + k]);
       lines.points.push_back(t);
-      lines.points.push_back(t + length * column);
+      lines.points.push_back(t + scale * columns[static_cast<std::size_t>(k)]);
       lines.colours.push_back(axis_colours[k]);
       lines.colours.push_back(axis_colours[k]);
+    }
+    if (!rigid)
+      continue;
+    // The square spanned by each pair of half-length axes, in grey.
+    const float half = 0.5F * scale;
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector3f u = half * columns[static_cast<std::size_t>(a)];
+      const Eigen::Vector3f v = half * columns[static_cast<std::size_t>((a + 1) % 3)];
+      const Eigen::Vector3f corners[4] = {t + u, t + u + v, t + v, t};
+      for (int e = 0; e < 4; ++e) {
+        lines.points.push_back(corners[e]);
+        lines.points.push_back(corners[(e + 1) % 4]);
+        lines.colours.insert(lines.colours.end(), 2, Eigen::Vector3f(0.8F, 0.8F, 0.8F));
+      }
     }
   }
 }

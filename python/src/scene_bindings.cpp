@@ -298,6 +298,16 @@ void bind_scene(py::module_& m) {
                                  names.push_back(f.name);
                                return names;
                              })
+      .def_property_readonly(
+          "frame_motions",
+          [](const model::Precomputation& p) {
+            std::vector<std::string> motions;
+            for (const placement::Frame& f : p.placement.frames)
+              motions.emplace_back(placement::frame_motion_name(f.motion));
+            return motions;
+          },
+          "How each frame may move: \"model\" (every DOF of the model's frame type), \"affine\" or \"rigid\" "
+          "(frames.user[].type, frames.rigid_components)")
       .def_property_readonly("lloyd_iterations",
                              [](const model::Precomputation& p) { return p.placement.lloyd_iterations; })
       .def(

@@ -283,3 +283,16 @@ def test_the_relaxed_bar_displaces_by_its_exact_fine_field():
     assert not samples.has_fine_field
     samples.solve_static()
     np.testing.assert_allclose(samples.displacements(points), samples.point_map(points).displacements(), atol=1e-15)
+
+
+def test_rigid_frames_are_listed_and_stay_rigid_through_a_solve():
+    doc = bar(frames={"count": 3, "user": [{"name": "bone", "point": [0.12, 0.02, 0.02], "type": "rigid"}]},
+              elasticity={"law": "stable_neo_hookean"})
+    sim = framesim.Simulation(framesim.parse_scene(doc, file="rigid.json"))
+    motions = sim.precomputation.frame_motions
+    assert motions[0] == "rigid" and motions.count("rigid") == 1 and set(motions) == {"rigid", "model"}
+    assert sim.solve_static().solve.converged
+    A = np.asarray(sim.q)[0, 3:12].reshape(3, 3)  # the rigid frame's linear block, row-major
+    np.testing.assert_allclose(A @ A.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(A) == pytest.approx(1.0, abs=1e-12)
+    assert np.asarray(sim.q)[0, 2] < np.asarray(sim.rest_q)[0, 2]  # it went down with the bar

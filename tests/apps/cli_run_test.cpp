@@ -98,7 +98,7 @@ INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
                          ::testing::Values(RunCase{"bar_pulled", ""}, RunCase{"cantilever", ""},
                                            RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
                                            RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
-                                           RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""},
+                                           RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""}, RunCase{"finger_rigid", ""},
                                            RunCase{"steak", ""}, RunCase{"interactive_beam", "--steps 20"},
                                            RunCase{"interactive_inclusions", "--steps 20"}),
                          [](const ::testing::TestParamInfo<RunCase>& test) { return test.param.example; });

@@ -22,11 +22,22 @@ std::vector<std::uint8_t> fixed_frame_mask(kinematics::FrameType type, std::int3
 }
 
 ReducedObjective::ReducedObjective(const solve::Objective& full, std::span<const std::uint8_t> fixed,
-                                   Eigen::VectorXd full_values)
-    : m_full(&full), m_reduced(static_cast<std::size_t>(full.size()), -1) {
+                                   Eigen::VectorXd full_values, std::shared_ptr<FrameCoordinates> coordinates)
+    : m_full(&full), m_model_size(full.size()) {
   FRAMESIM_CHECK(static_cast<Eigen::Index>(fixed.size()) == full.size(), "{} mask entries for {} DOFs", fixed.size(),
                  full.size());
-  for (Eigen::Index i = 0; i < full.size(); ++i)
+  std::vector<std::uint8_t> local_fixed;
+  if (coordinates && !coordinates->empty()) {
+    FRAMESIM_CHECK(coordinates->full_size() == full.size(), "coordinates of {} DOFs for an objective of {}",
+                   coordinates->full_size(), full.size());
+    m_coordinates = std::move(coordinates);
+    m_coordinate_objective = std::make_unique<CoordinateObjective>(full, *m_coordinates);
+    m_full = m_coordinate_objective.get();
+    local_fixed = m_coordinates->local_mask(fixed, "fixed DOFs");
+    fixed = local_fixed;
+  }
+  m_reduced.assign(static_cast<std::size_t>(m_full->size()), -1);
+  for (Eigen::Index i = 0; i < m_full->size(); ++i)
     if (!fixed[static_cast<std::size_t>(i)]) {
       m_reduced[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(m_free.size());
       m_free.push_back(i);
@@ -35,9 +46,13 @@ ReducedObjective::ReducedObjective(const solve::Objective& full, std::span<const
 }
 
 void ReducedObjective::set_full_values(const Eigen::VectorXd& full_values) {
-  FRAMESIM_CHECK(full_values.size() == m_full->size(), "{} full values for {} DOFs", full_values.size(),
-                 m_full->size());
-  m_full_values = full_values;
+  FRAMESIM_CHECK(full_values.size() == m_model_size, "{} full values for {} DOFs", full_values.size(), m_model_size);
+  if (m_coordinates) {
+    m_coordinates->rebase(full_values);
+    m_coordinates->to_local(full_values, m_full_values);
+  } else {
+    m_full_values = full_values;
+  }
 }
 
 Eigen::VectorXd ReducedObjective::to_full(const Eigen::VectorXd& q) const {
@@ -48,9 +63,12 @@ Eigen::VectorXd ReducedObjective::to_full(const Eigen::VectorXd& q) const {
 
 void ReducedObjective::to_full(const Eigen::VectorXd& q, Eigen::VectorXd& out) const {
   FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
-  out = m_full_values;
+  Eigen::VectorXd& unreduced = m_coordinates ? m_local : out;
+  unreduced = m_full_values;
   for (std::size_t r = 0; r < m_free.size(); ++r)
-    out[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+    unreduced[m_free[r]] = q[static_cast<Eigen::Index>(r)];
+  if (m_coordinates)
+    m_coordinates->to_full(m_local, out);
 }
 
 Eigen::VectorXd ReducedObjective::to_reduced(const Eigen::VectorXd& q_full) const {
@@ -60,15 +78,23 @@ Eigen::VectorXd ReducedObjective::to_reduced(const Eigen::VectorXd& q_full) cons
 }
 
 void ReducedObjective::to_reduced(const Eigen::VectorXd& q_full, Eigen::VectorXd& out) const {
-  FRAMESIM_CHECK(q_full.size() == m_full->size(), "full q has {} entries, expected {}", q_full.size(), m_full->size());
+  FRAMESIM_CHECK(q_full.size() == m_model_size, "full q has {} entries, expected {}", q_full.size(), m_model_size);
+  const Eigen::VectorXd* unreduced = &q_full;
+  if (m_coordinates) {
+    m_coordinates->to_local(q_full, m_local);
+    unreduced = &m_local;
+  }
   out.resize(size());
   for (std::size_t r = 0; r < m_free.size(); ++r)
-    out[static_cast<Eigen::Index>(r)] = q_full[m_free[r]];
+    out[static_cast<Eigen::Index>(r)] = (*unreduced)[m_free[r]];
 }
 
 const Eigen::VectorXd& ReducedObjective::full_of(const Eigen::VectorXd& q) const {
   FRAMESIM_CHECK(q.size() == size(), "reduced q has {} entries, expected {}", q.size(), size());
-  to_full(q, m_full_q);
+  // The unreduced coordinates m_full takes (z with constrained frames).
+  m_full_q = m_full_values;
+  for (std::size_t r = 0; r < m_free.size(); ++r)
+    m_full_q[m_free[r]] = q[static_cast<Eigen::Index>(r)];
   return m_full_q;
 }
 

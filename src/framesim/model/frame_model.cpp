@@ -42,6 +42,8 @@ public:
   [[nodiscard]] std::vector<std::int32_t> named_frames(const std::string& name,
                                                        const std::string& where) const override;
   [[nodiscard]] bool has_frame_axes() const override { return true; }
+  /// The placed frames' motions (user frames' "type", stiff components made rigid).
+  [[nodiscard]] std::vector<placement::FrameMotion> frame_motions() const override;
   [[nodiscard]] const shape_functions::ShapeFunctions* voxel_shape_functions() const override {
     return &m_pre->shape_functions;
   }
@@ -52,6 +54,16 @@ private:
 
   std::unique_ptr<shape_functions::ShapeFunctionEvaluator> m_evaluator;
 };
+
+std::vector<placement::FrameMotion> FrameModel::frame_motions() const {
+  std::vector<placement::FrameMotion> motions;
+  bool constrained = false;
+  for (const placement::Frame& frame : m_pre->placement.frames) {
+    motions.push_back(frame.motion);
+    constrained = constrained || frame.motion != placement::FrameMotion::MODEL;
+  }
+  return constrained ? motions : std::vector<placement::FrameMotion>{};
+}
 
 FrameModel::FrameModel(const scenefile::Scene& scene, const Precomputation& pre) : Model(scene, pre) {
   const scenefile::SimulationSpec& spec = scene.simulation;

@@ -92,6 +92,9 @@ public:
                                                                const std::string& where) const = 0;
   /// Whether the carriers have axes worth drawing (affine or quadratic frames; not mesh nodes).
   [[nodiscard]] virtual bool has_frame_axes() const = 0;
+  /// How each carrier may move within frame_type() (rigid frames, affine frames of a quadratic model), one entry per
+  /// carrier; empty when every carrier takes all the DOFs of its type (the FEMs, frame models without such frames).
+  [[nodiscard]] virtual std::vector<placement::FrameMotion> frame_motions() const { return {}; }
   /// The frames' shape functions per voxel (voxel_influences() reads them), or null when the model has none.
   [[nodiscard]] virtual const shape_functions::ShapeFunctions* voxel_shape_functions() const { return nullptr; }
   /// The hexahedral mesh of a finite-element model, or null.

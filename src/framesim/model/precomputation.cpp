@@ -2,8 +2,12 @@
 
 #include <chrono>
 
+#include <fmt/format.h>
+
+#include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/material/rasterize_shapes.hpp"
+#include "framesim/placement/stiff_components.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
 
 namespace framesim::model {
@@ -23,6 +27,48 @@ private:
 };
 } // namespace
 
+std::vector<placement::FrameSource> frame_sources(const scenefile::Scene& scene,
+                                                  const material::MaterialImage& material) {
+  std::vector<placement::FrameSource> sources = scene.user_frames;
+  if (!scene.stiff_components.enabled)
+    return sources;
+  // Which user region frame holds each voxel (the first one, in file order), or −1.
+  std::vector<std::int32_t> holder(static_cast<std::size_t>(material.grid.voxel_count()), -1);
+  for (std::size_t i = 0; i < scene.user_frames.size(); ++i)
+    if (scene.user_frames[i].kind == placement::FrameSource::Kind::REGION)
+      for (const std::int64_t v : placement::resolve_frame_source(material, scene.user_frames[i]).seed_voxels)
+        if (holder[static_cast<std::size_t>(v)] < 0)
+          holder[static_cast<std::size_t>(v)] = static_cast<std::int32_t>(i);
+  std::vector<placement::FrameSource> stiff = placement::stiff_components(material, scene.stiff_components, {});
+  int rigid = 0;
+  for (placement::FrameSource& source : stiff) {
+    // A stiff component that reaches into a user's region (a clamp, a grip) belongs to that region: the bone of a
+    // clamped finger continues into the clamp, and cut at the clamp's face it would hinge there instead.
+    std::int32_t attached = -1;
+    for (const std::int64_t v : source.voxels)
+      if (holder[static_cast<std::size_t>(v)] >= 0) {
+        attached = holder[static_cast<std::size_t>(v)];
+        break;
+      }
+    if (attached >= 0) {
+      std::vector<std::int64_t>& extra = sources[static_cast<std::size_t>(attached)].voxels;
+      for (const std::int64_t v : source.voxels)
+        if (holder[static_cast<std::size_t>(v)] < 0)
+          extra.push_back(v);
+      logger().info("rigid components: {} voxels of stiff material joined to region frame '{}'", source.voxels.size(),
+                    sources[static_cast<std::size_t>(attached)].name);
+      continue;
+    }
+    source.name = fmt::format("rigid_{}", rigid++);
+    for (const placement::FrameSource& user : scene.user_frames)
+      if (user.name == source.name)
+        throw InputError(fmt::format("{}: a user frame is named \"{}\", the name of a rigid component; rename it",
+                                     user.where, user.name));
+    sources.push_back(std::move(source));
+  }
+  return sources;
+}
+
 Precomputation precompute_stages(const scenefile::Scene& scene, bool frames) {
   Precomputation out;
   Stopwatch clock;
@@ -34,10 +80,11 @@ Precomputation precompute_stages(const scenefile::Scene& scene, bool frames) {
 
   if (!frames)
     return out;
-  out.placement = placement::place_frames(out.material, scene.user_frames, scene.placement);
+  const std::vector<placement::FrameSource> sources = frame_sources(scene, out.material);
+  out.placement = placement::place_frames(out.material, sources, scene.placement);
   out.timings.push_back({"frame placement", clock.lap()});
-  logger().info("frames: {} ({} user), {} Lloyd iterations{} ({:.3f} s)", out.placement.frames.size(),
-                scene.user_frames.size(), out.placement.lloyd_iterations, out.placement.converged ? ", converged" : "",
+  logger().info("frames: {} ({} user), {} Lloyd iterations{} ({:.3f} s)", out.placement.frames.size(), sources.size(),
+                out.placement.lloyd_iterations, out.placement.converged ? ", converged" : "",
                 out.timings.back().seconds);
 
   out.shape_functions =

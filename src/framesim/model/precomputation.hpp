@@ -26,6 +26,13 @@ struct Precomputation {
   std::vector<StageTiming> timings;                ///< in pipeline order
 };
 
+/// The frame sources of `scene` on `material`: the user frames (those the boundary conditions add included), then,
+/// with /frames/rigid_components, one rigid frame per stiff component (placement::stiff_components). A component
+/// that reaches into a user's region frame (a clamp, a grip) joins that region instead (its voxels are added to the
+/// region's, FrameSource::voxels). Throws InputError when a user frame takes a component's name.
+[[nodiscard]] std::vector<placement::FrameSource> frame_sources(const scenefile::Scene& scene,
+                                                                const material::MaterialImage& material);
+
 /// The fixed stages, with the scene's frame count and no adaptive placement (pipeline::precompute() is the entry
 /// that callers use; it adds the adaptive placements on top of this). Runs material::rasterize_shapes,
 /// placement::place_frames (user frames resolved with resolve_frame_source) and shape_functions::build_shape_functions

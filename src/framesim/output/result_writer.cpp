@@ -263,6 +263,11 @@ void ResultWriter::write_frames(const Eigen::VectorXd& q, const std::filesystem:
     a.resize(count);
   std::vector<std::int32_t> index(count);
   const std::vector<std::uint8_t> fixed = m_sim->fixed_frames();
+  // 0: every DOF of the model's type, 1: affine, 2: rigid (placement::FrameMotion).
+  std::vector<std::uint8_t> motion(count, 0);
+  const std::vector<placement::FrameMotion> motions = m_sim->model().frame_motions();
+  for (std::size_t i = 0; i < motions.size() && i < count; ++i)
+    motion[i] = static_cast<std::uint8_t>(motions[i]);
   for (std::size_t i = 0; i < count; ++i) {
     const Eigen::Index offset = static_cast<Eigen::Index>(i) * n;
     x[i] = q.segment<3>(offset);
@@ -277,7 +282,8 @@ void ResultWriter::write_frames(const Eigen::VectorXd& q, const std::filesystem:
                                            io::DataArray::vectors("axis_x", axes[0]),
                                            io::DataArray::vectors("axis_y", axes[1]),
                                            io::DataArray::vectors("axis_z", axes[2]),
-                                           io::DataArray::scalars<std::uint8_t>("fixed", fixed)};
+                                           io::DataArray::scalars<std::uint8_t>("fixed", fixed),
+                                           io::DataArray::scalars<std::uint8_t>("motion", motion)};
   io::write_vtu(x, data, file);
 }
 

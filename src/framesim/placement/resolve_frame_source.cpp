@@ -76,10 +76,10 @@ Frame resolve_region(const material::MaterialImage& material, const FrameSource&
   const Eigen::AlignedBox3d& box = source.box;
   if (box.min().hasNaN() || box.max().hasNaN())
     throw InputError(fmt::format("{}: region box has a NaN coordinate", describe(source)));
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   if (!box.isEmpty()) {
     Eigen::Vector3i lo, hi;
     voxel_range(grid, box.min(), box.max(), lo, hi);
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (int k = lo.z(); k <= hi.z(); ++k)
       for (int j = lo.y(); j <= hi.y(); ++j)
         for (int i = lo.x(); i <= hi.x(); ++i) {
@@ -90,9 +90,22 @@ Frame resolve_region(const material::MaterialImage& material, const FrameSource&
           frame.seed_voxels.push_back(v);
           sum += c;
         }
-    if (!frame.seed_voxels.empty())
-      frame.rest_position = sum / static_cast<double>(frame.seed_voxels.size());
   }
+  // Voxels added to the region (stiff material attached to it, model::frame_sources), beyond the box's.
+  if (!source.voxels.empty()) {
+    std::vector<std::int64_t> extra = source.voxels;
+    std::sort(extra.begin(), extra.end());
+    std::vector<std::int64_t> in_box = frame.seed_voxels;
+    std::sort(in_box.begin(), in_box.end());
+    for (const std::int64_t v : extra)
+      if (v >= 0 && v < grid.voxel_count() && material.inside[static_cast<std::size_t>(v)] != 0 &&
+          !std::binary_search(in_box.begin(), in_box.end(), v)) {
+        frame.seed_voxels.push_back(v);
+        sum += grid.centre(v);
+      }
+  }
+  if (!frame.seed_voxels.empty())
+    frame.rest_position = sum / static_cast<double>(frame.seed_voxels.size());
   if (frame.seed_voxels.empty())
     throw InputError(fmt::format("{}: region box [{}, {}, {}] to [{}, {}, {}] m contains no inside voxel centre; "
                                  "it must overlap the object",
@@ -101,10 +114,41 @@ Frame resolve_region(const material::MaterialImage& material, const FrameSource&
   return frame;
 }
 
+Frame resolve_voxels(const material::MaterialImage& material, const FrameSource& source) {
+  Frame frame;
+  frame.user = true;
+  frame.source = FrameSource::Kind::REGION;
+  frame.name = source.name;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const std::int64_t v : source.voxels) {
+    if (v < 0 || v >= material.grid.voxel_count() || material.inside[static_cast<std::size_t>(v)] == 0)
+      throw InputError(fmt::format("{}: voxel {} is not an inside voxel of the object", describe(source), v));
+    frame.seed_voxels.push_back(v);
+    sum += material.grid.centre(v);
+  }
+  if (frame.seed_voxels.empty())
+    throw InputError(fmt::format("{}: the frame's voxel set is empty", describe(source)));
+  frame.rest_position = sum / static_cast<double>(frame.seed_voxels.size());
+  return frame;
+}
+
 } // namespace
 
 Frame resolve_frame_source(const material::MaterialImage& material, const FrameSource& source) {
-  return source.kind == FrameSource::Kind::POINT ? resolve_point(material, source) : resolve_region(material, source);
+  Frame frame;
+  switch (source.kind) {
+  case FrameSource::Kind::POINT:
+    frame = resolve_point(material, source);
+    break;
+  case FrameSource::Kind::REGION:
+    frame = resolve_region(material, source);
+    break;
+  case FrameSource::Kind::VOXELS:
+    frame = resolve_voxels(material, source);
+    break;
+  }
+  frame.motion = source.motion;
+  return frame;
 }
 
 } // namespace framesim::placement

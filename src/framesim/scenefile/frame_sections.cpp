@@ -1,6 +1,7 @@
 // /frames and /shape_functions of a scene file.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -26,10 +27,18 @@ distance::Method read_method(const JsonNode& node) {
 }
 
 placement::FrameSource read_user_frame(const JsonNode& node, std::size_t index) {
-  node.allow_keys({"name", "point", "region"});
+  node.allow_keys({"name", "point", "region", "type"});
   placement::FrameSource source;
   source.where = node.where();
   source.name = node.string_or("name", fmt::format("user_{}", index));
+  // "quadratic" is the model's widest type: MODEL (a quadratic user frame in an affine model is refused with the
+  // model section, check_frame_types).
+  if (const auto type = node.find("type")) {
+    const std::string name = type->choice({"rigid", "affine", "quadratic"});
+    source.motion = name == "rigid"    ? placement::FrameMotion::RIGID
+                    : name == "affine" ? placement::FrameMotion::AFFINE
+                                       : placement::FrameMotion::MODEL;
+  }
   const auto point = node.find("point");
   const auto region = node.find("region");
   if (point && region)
@@ -57,16 +66,29 @@ placement::FrameSource read_user_frame(const JsonNode& node, std::size_t index) 
 
 void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
                  std::vector<placement::FrameSource>& user_frames, bool& strain_energy_placement,
-                 FrameInsertionSpec& insertion) {
+                 FrameInsertionSpec& insertion, placement::StiffComponentOptions& stiff) {
   placement = placement::PlacementOptions{};
   placement.count = 8;
   user_frames.clear();
   strain_energy_placement = false;
   insertion = FrameInsertionSpec{};
+  stiff = placement::StiffComponentOptions{};
   if (node == nullptr)
     return;
-  node->allow_keys(
-      {"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed", "density", "insertion"});
+  node->allow_keys({"count", "user", "placement", "metric", "lloyd_iterations", "distance", "seed", "density",
+                    "insertion", "rigid_components"});
+  if (const auto section = node->find("rigid_components")) {
+    section->allow_keys({"enabled", "stiffness_ratio", "min_voxels"});
+    stiff.enabled = section->boolean_or("enabled", true);
+    stiff.where = section->where();
+    if (const auto ratio = section->find("stiffness_ratio")) {
+      stiff.stiffness_ratio = ratio->number();
+      ratio->require(std::isfinite(stiff.stiffness_ratio) && stiff.stiffness_ratio > 1.0,
+                     "stiffness_ratio must be a finite number > 1 (stiff: E >= ratio x the softest E)");
+    }
+    if (const auto voxels = section->find("min_voxels"))
+      stiff.min_voxels = voxels->integer_in(1, std::int64_t{1} << 40);
+  }
   if (const auto density = node->find("density"))
     strain_energy_placement = density->choice({"uniform", "strain_energy"}) == "strain_energy";
   if (const auto count = node->find("count"))
@@ -114,7 +136,7 @@ void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
     placement.distance_method = read_method(*method);
   if (const auto seed = node->find("seed"))
     placement.seed = seed->unsigned_integer();
-  if (placement.count == 0 && user_frames.empty())
+  if (placement.count == 0 && user_frames.empty() && !stiff.enabled)
     node->fail("no frames: \"count\" is 0 and there are no \"user\" frames; a model needs at least one frame");
 }
 
@@ -210,6 +232,9 @@ shape_functions::ShapeFunctionOptions read_shape_functions(const JsonNode* node,
 void check_image_weight_frames(const JsonNode& node, const Scene& scene) {
   if (scene.shape_functions.kind != shape_functions::ShapeFunctionKind::IMAGE)
     return;
+  if (scene.stiff_components.enabled)
+    node.fail("\"type\": \"image\" needs a fixed set of frames: /frames/rigid_components adds one frame per stiff "
+              "component found in the material, which the given weights cannot follow");
   if (scene.insertion.enabled || scene.strain_energy_placement)
     node.fail(
         fmt::format("\"type\": \"image\" needs a fixed set of frames: \"frames\" with {} re-places or adds "
@@ -224,6 +249,27 @@ void check_image_weight_frames(const JsonNode& node, const Scene& scene) {
         "{} weights files for {} frames ({} user, counting those the boundary conditions add, and {} automatic from "
         "frames/count): give one file per frame, the user frames first in file order, then auto_0, auto_1, ...",
         image.volumes.size(), frames, scene.user_frames.size(), scene.placement.count));
+}
+
+} // namespace framesim::scenefile
+
+namespace framesim::scenefile {
+
+void check_frame_types(const JsonNode* frames, const Scene& scene) {
+  // The FEMs have no frames: the same scene is their reference (framesim validate), so they ignore the types.
+  const ModelSpec& model = scene.simulation.model;
+  if (frames == nullptr || model.is_mesh())
+    return;
+  const auto user = frames->find("user");
+  if (!user)
+    return;
+  for (const JsonNode& item : user->elements()) {
+    const auto type = item.find("type");
+    if (type && type->string() == "quadratic" && model.frame_type != kinematics::FrameType::QUADRATIC)
+      type->fail_value(fmt::format("a quadratic frame needs /model/frame_type \"quadratic\" (it is \"{}\"): a frame "
+                                   "may be narrower than the model's type (rigid, affine), not wider",
+                                   kinematics::frame_type_name(model.frame_type)));
+  }
 }
 
 } // namespace framesim::scenefile

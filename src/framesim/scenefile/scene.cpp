@@ -97,7 +97,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
 
   const auto frames = root.find("frames");
   read_frames(optional_section(frames), scene.placement, scene.user_frames, scene.strain_energy_placement,
-              scene.insertion);
+              scene.insertion, scene.stiff_components);
   scene.placement.where = frames ? frames->where() : file + ": /frames";
   const auto shape_functions = root.find("shape_functions");
   scene.shape_functions = read_shape_functions(optional_section(shape_functions), scene.placement, scene.directory);
@@ -106,6 +106,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   // frame on the same region or adds one.
   SimulationSpec& simulation = scene.simulation;
   simulation.model = read_model(optional_section(root.find("model")));
+  check_frame_types(optional_section(frames), scene);
   const auto samples = root.find("samples");
   read_samples(optional_section(samples), samples ? samples->where() : file + ": /samples", simulation.samples,
                simulation.samples_per_frame);

@@ -15,6 +15,7 @@
 #include "framesim/material/material_shape.hpp"
 #include "framesim/placement/frame.hpp"
 #include "framesim/placement/frame_placement.hpp"
+#include "framesim/placement/stiff_components.hpp"
 #include "framesim/scenefile/simulation_spec.hpp"
 #include "framesim/shape_functions/shape_function_options.hpp"
 
@@ -45,6 +46,8 @@ struct Scene {
 
   placement::PlacementOptions placement;           ///< automatic frames
   std::vector<placement::FrameSource> user_frames; ///< fixed user frames, in file order
+  /// /frames/rigid_components: each stiff connected component of the material becomes one rigid frame.
+  placement::StiffComponentOptions stiff_components;
   /// /frames/density = "strain_energy": the frames are placed twice, the second time with Lloyd centroids
   /// weighted by the strain energy of a static solve on the first placement (energy_placement.hpp).
   bool strain_energy_placement = false;

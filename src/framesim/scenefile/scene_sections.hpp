@@ -32,7 +32,10 @@ geometry::VoxelGrid read_grid(const JsonNode& node, std::span<const material::Ma
 /// /frames (may be absent: `node` is then nullptr): automatic-frame options and user frame sources.
 void read_frames(const JsonNode* node, placement::PlacementOptions& placement,
                  std::vector<placement::FrameSource>& user_frames, bool& strain_energy_placement,
-                 FrameInsertionSpec& insertion);
+                 FrameInsertionSpec& insertion, placement::StiffComponentOptions& stiff);
+/// The user frames' "type" against /model: "quadratic" needs a quadratic frame model (the FEMs, which have no
+/// frames, ignore the types and /frames/rigid_components). `frames` is the /frames section (null when absent).
+void check_frame_types(const JsonNode* frames, const Scene& scene);
 
 /// /shape_functions (may be absent): defaults for metric and distance come from `placement`. "type": "image" takes
 /// "weights" (files relative to `directory`), "partition_tolerance" and "normalize".

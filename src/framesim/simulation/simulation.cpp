@@ -86,7 +86,11 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   apply_time(0.0, m_q);
   if (spec.contact.enabled())
     build_contact();
-  m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, m_q);
+  if (const std::vector<placement::FrameMotion> motions = m_model->frame_motions(); !motions.empty())
+    // The linear law's rigid motions are infinitesimal (energy::FrameCoordinates).
+    m_coordinates = std::make_shared<energy::FrameCoordinates>(
+        energy::FrameCoordinates::of_model(m_type, motions, spec.elasticity.law == constitutive::LawKind::LINEAR));
+  m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, m_q, m_coordinates);
   build_coarse_space();
   m_timings.push_back({"assembly", seconds_since(assembly)});
   logger().info("{} DOFs ({} free), {} energy terms", m_rest.size(), m_reduced->size(), m_total->term_count());

@@ -278,6 +278,8 @@ private:
   std::vector<std::shared_ptr<energy::DragSpringEnergy>> m_springs;
   std::vector<std::uint8_t> m_fixed;
   Eigen::VectorXd m_rest;
+  /// The solve coordinates of rigid frames and affine frames of a quadratic model; null when there are none.
+  std::shared_ptr<energy::FrameCoordinates> m_coordinates;
   std::unique_ptr<energy::ReducedObjective> m_reduced;
   Eigen::SparseMatrix<double> m_mass;
   std::shared_ptr<energy::InertiaEnergy> m_inertia;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -148,7 +149,25 @@ World::World(const scenefile::WorldScene& world, const std::vector<const model::
     logger().info("body contact: {} bodies, {} collision points, dhat {:.3g} m, stiffness {:.3g} Pa/m", m_bodies.size(),
                   points, parameters.dhat, parameters.stiffness);
   }
-  m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, q);
+  // The bodies' constrained frames (rigid, affine in a quadratic model), stacked at their DOF offsets.
+  std::vector<energy::ConstrainedFrame> constrained;
+  std::optional<bool> infinitesimal;
+  for (std::size_t b = 0; b < m_bodies.size(); ++b)
+    if (const energy::FrameCoordinates* coordinates = m_bodies[b]->reduced_objective().coordinates()) {
+      if (infinitesimal && *infinitesimal != coordinates->infinitesimal())
+        throw InputError(fmt::format("{}: /bodies: body \"{}\" has rigid frames under {} law than an earlier body "
+                                     "with rigid frames; in one world they take the linear law in every body or in "
+                                     "none",
+                                     world.file.string(), world.body_names[b],
+                                     coordinates->infinitesimal() ? "the linear" : "a nonlinear"));
+      infinitesimal = coordinates->infinitesimal();
+      coordinates->append_shifted(m_offsets[b], constrained);
+    }
+  std::shared_ptr<energy::FrameCoordinates> coordinates;
+  if (!constrained.empty())
+    coordinates =
+        std::make_shared<energy::FrameCoordinates>(m_total_dofs, std::move(constrained), infinitesimal.value_or(false));
+  m_reduced = std::make_unique<energy::ReducedObjective>(*m_total, m_fixed, q, coordinates);
 }
 
 Eigen::VectorXd World::q() const {
