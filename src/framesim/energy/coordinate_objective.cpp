@@ -1,6 +1,7 @@
 #include "framesim/energy/coordinate_objective.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "framesim/core/error.hpp"
@@ -24,6 +25,40 @@ void add_into_pattern(const Eigen::SparseMatrix<double>& source, double weight, 
       pattern.valuePtr()[p] += weight * it.value();
     }
   }
+}
+
+/// The largest rotation a rigid frame may reach from its base within one solve (radians): just under a half turn.
+constexpr double MAX_ROTATION = 0.95 * 3.14159265358979323846;
+
+/// The largest α in (0, 1] such that every rigid frame's rotation vector stays within the chart, |θ + α' Δθ| <=
+/// MAX_ROTATION for α' <= α, from a z inside it (1 without finite rotations). exp is one-to-one on |θ| < π and its
+/// Jacobian is singular at |θ| = 2π: a longer Newton step would wrap the rotation around, where the gradient no
+/// longer tells which way to turn (a finger's first load step took θ to 33 rad and stalled there).
+double chart_step(const FrameCoordinates& coordinates, const Eigen::VectorXd& z, const Eigen::VectorXd& dz) {
+  if (!coordinates.nonlinear())
+    return 1.0;
+  double alpha = 1.0;
+  const double r2 = MAX_ROTATION * MAX_ROTATION;
+  Eigen::Index removed = 0; // full DOFs before the frame that have no coordinate
+  for (const ConstrainedFrame& frame : coordinates.frames()) {
+    const Eigen::Index local = frame.offset - removed;
+    const int full = 3 * (1 + frame.monomials);
+    const bool rigid = frame.motion == placement::FrameMotion::RIGID;
+    removed += full - (rigid ? 6 : 12);
+    if (!rigid)
+      continue;
+    const Eigen::Vector3d theta = z.segment<3>(local + 3);
+    const Eigen::Vector3d d = dz.segment<3>(local + 3);
+    // |θ + α d|² = r²: the positive root of a α² + b α + c with c = |θ|² − r² <= 0 (θ inside the chart).
+    const double a = d.squaredNorm();
+    if (!(a > 0.0))
+      continue;
+    const double b = 2.0 * theta.dot(d);
+    const double c = std::min(0.0, theta.squaredNorm() - r2);
+    const double root = (-b + std::sqrt(b * b - 4.0 * a * c)) / (2.0 * a);
+    alpha = std::min(alpha, std::max(0.0, root));
+  }
+  return alpha;
 }
 
 } // namespace
@@ -57,10 +92,13 @@ Eigen::VectorXd CoordinateObjective::gradient(const Eigen::VectorXd& z) const {
 }
 
 double CoordinateObjective::max_step(const Eigen::VectorXd& z, const Eigen::VectorXd& dz) const {
+  const double chart = chart_step(*m_coordinates, z, dz);
+  if (!(chart > 0.0))
+    return 0.0;
   m_coordinates->to_full(z, m_q);
-  m_coordinates->to_full(z + dz, m_q_end);
+  m_coordinates->to_full(z + chart * dz, m_q_end);
   m_q_end -= m_q;
-  return m_full->max_step(m_q, m_q_end);
+  return chart * m_full->max_step(m_q, m_q_end);
 }
 
 void CoordinateObjective::bind() const {

@@ -70,6 +70,11 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
     stiffest = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < samples.size(); ++s) {
     const quadrature::Sample& sample = samples[s];
+    const auto rigid = static_cast<std::size_t>(sample.rigid_frame);
+    if (sample.rigid_frame >= 0 && rigid < options.rigid_frames.size() && options.rigid_frames[rigid] != 0) {
+      m_point_offsets.push_back(points.size()); // moves rigidly: no integration point
+      continue;
+    }
     const double E_s = sample.youngs_modulus;
     const double stiffening = sample.rigid_frame >= 0 && E_s > 0.0
                                   ? std::max(E_s, options.rigid_stiffening * std::min(E_s, stiffest)) / E_s
@@ -420,6 +425,8 @@ const std::vector<double>& ElasticEnergy::hessian_blocks(const Eigen::VectorXd& 
     const Matrix9d S = shear_projection();
     ws.dense_blocks.resize(chunks);
     for_each_sample([&](std::size_t c, std::size_t s, double* total) {
+      if (m_point_offsets[s] == m_point_offsets[s + 1])
+        return; // no integration point (a sample of a rigid frame's region)
       std::vector<kinematics::DeformationGradientBlock>& B = ws.dense_blocks[c];
       B.resize(static_cast<std::size_t>(m_map.influence_count(m_point_offsets[s])));
       const std::int64_t* pair = m_pair_blocks.data() + m_pair_offsets[s];

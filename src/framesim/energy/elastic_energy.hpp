@@ -50,6 +50,11 @@ struct ElasticEnergyOptions {
   /// energy as well; rotations stay free with the rotation-invariant laws. A prescribed region frame (clamped or
   /// driven) is unaffected: its A_r is fixed, so the stiffened samples' energy is a constant.
   double rigid_stiffening = 1e6;
+  /// #frames flags, or empty: frames that move rigidly (placement::FrameMotion::RIGID). A sample lying in such a
+  /// frame's region (Sample::rigid_frame) has F = R at every state, so its energy is the law's constant ψ(I): it gets
+  /// no integration point. Its stiffened ψ(R) would add nothing but round-off (at 10⁶ stiffening about 10⁻¹² J on a
+  /// finger's bone, which floors the line search's resolution).
+  std::vector<std::uint8_t> rigid_frames = {};
 };
 
 /// E(q) = Σ_s Σ_{j in s} V_j ψ_j(F_j(q)) (Faure et al. 2011 eq. 6).

@@ -67,7 +67,8 @@ public:
 
   /// The local DOF mask of a full one: a coordinate is fixed when the full DOFs it moves are all fixed. Throws
   /// InputError naming `where` when a constrained frame is fixed in part (only some of the DOFs it moves).
-  [[nodiscard]] std::vector<std::uint8_t> local_mask(std::span<const std::uint8_t> full, const std::string& where) const;
+  [[nodiscard]] std::vector<std::uint8_t> local_mask(std::span<const std::uint8_t> full,
+                                                     const std::string& where) const;
 
   /// The Jacobian G = ∂q/∂z at z (full_size × local_size). Its structure does not depend on z (entries that
   /// vanish at some z are stored as zeros), so a pattern built from it once stays valid.

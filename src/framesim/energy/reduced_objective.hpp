@@ -78,10 +78,10 @@ private:
 
   std::shared_ptr<FrameCoordinates> m_coordinates;             ///< null without constrained frames
   std::unique_ptr<CoordinateObjective> m_coordinate_objective; ///< E(g(z)), with constrained frames
-  const solve::Objective* m_full;    ///< the objective of the unreduced coordinates: E, or E(g(z))
-  Eigen::Index m_model_size = 0;     ///< the model's full DOFs
-  Eigen::VectorXd m_full_values;     ///< unreduced coordinates (z with constrained frames)
-  mutable Eigen::VectorXd m_local;   ///< workspace of to_full / to_reduced
+  const solve::Objective* m_full;      ///< the objective of the unreduced coordinates: E, or E(g(z))
+  Eigen::Index m_model_size = 0;       ///< the model's full DOFs
+  Eigen::VectorXd m_full_values;       ///< unreduced coordinates (z with constrained frames)
+  mutable Eigen::VectorXd m_local;     ///< workspace of to_full / to_reduced
   std::vector<Eigen::Index> m_free;    ///< #free full index of each reduced DOF
   std::vector<Eigen::Index> m_reduced; ///< full.size() reduced index, −1 when fixed
   mutable bool m_bound = false;

@@ -20,7 +20,8 @@ namespace framesim::output {
 /// Writes the state of a simulation::Simulation at output steps into `directory` (docs/cli.md "run" lists the files):
 ///   surface.pvd + surface/surface_NNNNNN.vtu   the deformed boundary surface (quads on the voxel faces): point data
 ///                                               displacement; cell data von Mises stress, E, material label
-///   frames.pvd + frames/frames_NNNNNN.vtu       frame origins with their axes (columns of A), displacement, fixed, motion (0 model type, 1 affine, 2 rigid)
+///   frames.pvd + frames/frames_NNNNNN.vtu       frame origins with their axes (columns of A), displacement, fixed,
+///                                              motion (0 model type, 1 affine, 2 rigid)
 ///   samples.pvd + samples/samples_NNNNNN.vtu   integration samples: displacement, volume, E, von Mises, ψ
 ///   NAME.pvd + NAME/NAME_NNNNNN.vtu            each embedded output mesh (output.meshes): its triangles carried by
 ///                                               the frames, point data Normals and displacement

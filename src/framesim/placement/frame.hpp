@@ -35,10 +35,11 @@ struct FrameSource {
   Kind kind = Kind::POINT;
   Eigen::Vector3d point = Eigen::Vector3d::Zero(); ///< metres (POINT)
   Eigen::AlignedBox3d box;                         ///< metres (REGION; for VOXELS the voxels' bounding box)
-  std::vector<std::int64_t> voxels;                ///< inside voxels (VOXELS)
+  /// Inside voxels (VOXELS), or voxels added to the box's (REGION: stiff material joined to it).
+  std::vector<std::int64_t> voxels;
   FrameMotion motion = FrameMotion::MODEL;
-  std::string name;                                ///< user-visible name ("root", "tip"); may be empty
-  std::string where;                               ///< location for error messages, e.g. "scene.json: /frames/user/0"
+  std::string name;  ///< user-visible name ("root", "tip"); may be empty
+  std::string where; ///< location for error messages, e.g. "scene.json: /frames/user/0"
 };
 
 /// One frame of the model at rest.

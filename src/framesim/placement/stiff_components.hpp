@@ -24,7 +24,7 @@ struct StiffComponentOptions {
 /// frame source that moves rigidly (FrameMotion::RIGID), named "rigid_<k>" in the order of their smallest voxel
 /// index. Voxels with `taken[v]` non-zero (those of other region frames, such as a clamped face) are left out, so a
 /// stiff component cut by a clamp keeps its free part. `taken` is empty or has one entry per voxel.
-std::vector<FrameSource> stiff_components(const material::MaterialImage& material,
-                                          const StiffComponentOptions& options, std::span<const std::uint8_t> taken);
+std::vector<FrameSource> stiff_components(const material::MaterialImage& material, const StiffComponentOptions& options,
+                                          std::span<const std::uint8_t> taken);
 
 } // namespace framesim::placement

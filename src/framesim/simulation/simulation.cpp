@@ -43,6 +43,8 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   elastic.project_psd = spec.elasticity.project_psd == scenefile::ElasticitySpec::Projection::ALWAYS;
   elastic.moment_integration = spec.elasticity.moment_integration_for(spec.samples.mode);
   m_model->configure_elastic(elastic);
+  for (const placement::FrameMotion motion : m_model->frame_motions())
+    elastic.rigid_frames.push_back(motion == placement::FrameMotion::RIGID ? 1 : 0);
   build_mass();
   m_elastic_options = elastic;
   m_rest = m_model->rest_dofs();
