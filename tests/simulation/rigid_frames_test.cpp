@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/kinematics/rigid_transform.hpp"
 #include "framesim/simulation/simulation.hpp"
@@ -188,6 +189,51 @@ TEST(RigidFrames, AStiffComponentMovesRigidlyUnderLoad) {
     largest = std::max(largest, (x[p] - points[p].rest_position).norm());
   }
   EXPECT_GT(largest, 1e-3) << "the load did not move the stiff block";
+}
+
+// A rigid block (one rigid frame sourced on all of it: no elastic energy at all) released tilted above the ground:
+// it lands on an edge, turns and comes to rest flat, with every collision point above the ground at every step, its
+// mechanical energy never growing, and the ground carrying its weight.
+TEST(RigidFrames, ATiltedRigidBlockFallsOnTheGroundAndSettlesFlat) {
+  nlohmann::json j = nlohmann::json::parse(R"({
+    "grid": { "voxel_size": 0.02, "bounds": { "min": [0, 0, 0.05], "max": [0.1, 0.1, 0.09] } },
+    "materials": [ { "name": "m", "E": 1e6, "nu": 0.3, "rho": 1000 } ],
+    "shapes": [ { "type": "box", "min": [0, 0, 0.05], "max": [0.1, 0.1, 0.09], "material": "m" } ],
+    "frames": { "count": 0, "user": [ { "name": "body", "type": "rigid",
+                                        "region": { "min": [0, 0, 0.05], "max": [0.1, 0.1, 0.09] } } ] },
+    "model": { "frame_type": "affine" },
+    "elasticity": { "law": "stable_neo_hookean" },
+    "loads": [ { "type": "gravity", "acceleration": [0, 0, -9.81] } ],
+    "contact": { "friction": 0.0, "dhat": 1e-3,
+                 "obstacles": [ { "type": "plane", "name": "ground", "normal": [0, 0, 1] } ] },
+    "analysis": { "type": "dynamic", "steps": 200, "time_step": 0.005, "damping": { "mass": 20 } }
+  })");
+  const auto built = testing::build(j, "tilted_block.json");
+  simulation::Simulation sim(built->scene, built->pre);
+  ASSERT_NE(sim.contact(), nullptr);
+  EXPECT_EQ(sim.free_dof_count(), 6);
+  // Turn the block by 0.4 rad about y around its centre (0.05, 0.05, 0.07): its lowest corner stays above z = 0.
+  const Eigen::Matrix3d R = kinematics::rotation_exp_matrix(Eigen::Vector3d(0, 0.4, 0));
+  const Eigen::Vector3d c(0.05, 0.05, 0.07);
+  sim.set_state(moved(sim.q(), sim.model().frame_type(), R, c - R * c), Eigen::VectorXd::Zero(sim.q().size()));
+  ASSERT_GT(sim.contact()->min_distance(sim.q()), 0.0);
+  bool touched = false;
+  for (int s = 0; s < 200; ++s) {
+    const simulation::StepReport r = sim.step();
+    ASSERT_TRUE(r.ok()) << "step " << r.step << ": " << r.solve.summary();
+    ASSERT_GT(r.min_contact_distance, 0.0) << "step " << r.step;
+    touched = touched || r.min_contact_distance < 1e-3;
+  }
+  EXPECT_TRUE(touched);
+  EXPECT_LT(sim.kinetic_energy(), 1e-8);
+  // Flat: the frame's rotation is about y only and has come back to (near) the identity.
+  Eigen::Matrix3d A;
+  for (int r = 0; r < 3; ++r)
+    A.row(r) = sim.q().segment<3>(3 + 3 * r).transpose();
+  EXPECT_LT((A * A.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_LT(std::abs(std::atan2(A(0, 2), A(0, 0))), 0.02) << "still tilted";
+  const double weight = 0.1 * 0.1 * 0.04 * 1000 * 9.81;
+  EXPECT_NEAR(sim.contact_forces().total_normal.z(), weight, 1e-2 * weight);
 }
 
 TEST(RigidFrames, SceneErrorsNameTheKey) {
