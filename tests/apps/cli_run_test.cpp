@@ -98,8 +98,9 @@ INSTANTIATE_TEST_SUITE_P(Examples, CliRunExample,
                          ::testing::Values(RunCase{"bar_pulled", ""}, RunCase{"cantilever", ""},
                                            RunCase{"cantilever_inclusion", ""}, RunCase{"graded_beam", ""},
                                            RunCase{"twisted_bar", "--steps 6 --set analysis.steps=6"},
-                                           RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""}, RunCase{"finger_rigid", ""},
-                                           RunCase{"steak", ""}, RunCase{"interactive_beam", "--steps 20"},
+                                           RunCase{"sagging_block", "--steps 10"}, RunCase{"finger", ""},
+                                           RunCase{"finger_rigid", ""}, RunCase{"steak", ""},
+                                           RunCase{"interactive_beam", "--steps 20"},
                                            RunCase{"interactive_inclusions", "--steps 20"}),
                          [](const ::testing::TestParamInfo<RunCase>& test) { return test.param.example; });
 
@@ -145,6 +146,24 @@ TEST(CliRun, BarPulledMatchesTheAnalyticTipDisplacement) {
   const auto tip = read_json(out / "stats.json")["final_probe_displacements"]["tip"];
   EXPECT_NEAR(tip[0].get<double>(), expected, 1e-4 * expected);
   EXPECT_NEAR(tip[1].get<double>(), 0.0, 1e-9 * expected);
+}
+
+// A clamp box drawn past the object's sides holds the same voxels as the example's: the same frames, the same
+// solution, bit for bit.
+TEST(CliRun, AClampBoxPastTheObjectHoldsTheSameVoxels) {
+  const auto example = (testing::source_dir() / "examples" / "bar_pulled.json").string();
+  const auto plain = testing::fresh_temp_dir();
+  const auto wide = testing::fresh_temp_dir();
+  const CliRun a = run_cli("run " + example + " -o " + plain.string());
+  const CliRun b =
+      run_cli("run " + example + " -o " + wide.string() + " --set 'boundary_conditions.0.region.min=[-1,-1,-1]'" +
+              " --set 'boundary_conditions.0.region.max=[0.01,1,1]'");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const nlohmann::json sa = read_json(plain / "stats.json");
+  const nlohmann::json sb = read_json(wide / "stats.json");
+  EXPECT_EQ(sa["frames"], sb["frames"]);
+  EXPECT_EQ(sa["final_probe_displacements"], sb["final_probe_displacements"]);
 }
 
 TEST(CliRun, SetAndStepsOverrideTheScene) {

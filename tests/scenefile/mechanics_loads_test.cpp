@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include "framesim/core/error.hpp"
+#include "framesim/pipeline/precompute.hpp"
+
 #include "simulation/mechanics_test_util.hpp"
 
 namespace fs = framesim::scenefile;
@@ -181,12 +184,36 @@ TEST(MechanicsBoundaryConditions, ReusesAUserFrameOnTheSameRegion) {
   EXPECT_EQ(bcs[1].penalty, 1e6);
   EXPECT_TRUE(bcs[1].frame.empty());
 
-  // A region that differs by more than 1e-12 m gets its own frame.
-  j["boundary_conditions"] = {{{"type", "clamp"}, {"region", region({0, 0, 0}, {0.1 + 1e-9, 0.5, 0.5})}}};
+  // A box that differs but selects the same voxel centres (drawn past the object's side and end: x = 0.05 m is
+  // still the only centre in it) holds the same voxels: it reuses 'left'.
+  j["boundary_conditions"] = {{{"type", "clamp"}, {"region", region({-1, -1, 0}, {0.1 + 1e-9, 0.5, 2})}}};
+  const auto wider = parse(j);
+  ASSERT_EQ(wider.user_frames.size(), 2u);
+  EXPECT_EQ(wider.simulation.boundary_conditions[0].frame, "left");
+
+  // A region of other voxels gets its own frame.
+  j["boundary_conditions"] = {{{"type", "clamp"}, {"region", region({0.2, 0, 0}, {0.3, 0.5, 0.5})}}};
   const auto other = parse(j);
   ASSERT_EQ(other.user_frames.size(), 3u);
   EXPECT_EQ(other.user_frames[2].name, "bc_0_frame");
   EXPECT_EQ(other.simulation.boundary_conditions[0].frame, "bc_0_frame");
+}
+
+// Two region frames on shared voxels would each hold them rigidly: an error naming both and a voxel, when the frames
+// are placed.
+TEST(MechanicsBoundaryConditions, OverlappingRegionFramesAreAnError) {
+  json j = minimal_scene();
+  j["frames"]["user"] = {{{"name", "left"}, {"region", region({0, 0, 0}, {0.2, 0.5, 0.5})}}};
+  j["boundary_conditions"] = {{{"type", "clamp"}, {"name", "root"}, {"region", region({0.1, 0, 0}, {0.3, 0.5, 0.5})}}};
+  const auto scene = parse(j);
+  try {
+    (void)framesim::pipeline::precompute(scene);
+    FAIL() << "overlapping regions accepted";
+  } catch (const framesim::InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("/boundary_conditions/0"), std::string::npos) << message;
+    EXPECT_NE(message.find("'root_frame' overlaps that of frame 'left'"), std::string::npos) << message;
+  }
 }
 
 TEST(MechanicsBoundaryConditions, MotionWithTranslationRotationAndRamp) {

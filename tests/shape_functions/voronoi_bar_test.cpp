@@ -213,3 +213,35 @@ TEST(VoronoiWeight, FormulaValuesAtFrameBorderAndNeighbour) {
 
 } // namespace
 } // namespace framesim
+
+namespace framesim {
+namespace {
+
+// A frame whose cell runs farther from it than twice the distance to its border: on a bar soft for x < 8 (E 1e5) and
+// stiff beyond (1e6), with frames at columns 7 and 15, frame 7's cell is all of the soft half behind it while its
+// border with frame 15 lies within a voxel of it. Every voxel of the cell is within reach of its own frame and has
+// a weight, with the region frame on column 0 as with the plain weights.
+TEST(VoronoiWeights, ACellFarBehindItsFrameKeepsItsWeights) {
+  const material::MaterialImage m = testing::bar(
+      16, 3, 2, 0.01, [](int i) { return i < 8 ? 1e5 : 1e6; }, [](int) { return 0; });
+  for (const double transition : {0.0, 2.0}) {
+    SCOPED_TRACE(::testing::Message() << "region transition " << transition);
+    std::vector<placement::Frame> frames = {testing::column_frame(m, 0),
+                                            testing::voxel_frame(m, m.grid.index({7, 1, 0})),
+                                            testing::voxel_frame(m, m.grid.index({15, 2, 1}))};
+    shape_functions::ShapeFunctionOptions options;
+    options.region_transition = transition;
+    distance::DistanceField cells;
+    const shape_functions::ShapeFunctions sf = shape_functions::build_shape_functions(m, frames, options, &cells);
+    for (std::int64_t v = 0; v < m.grid.voxel_count(); ++v) {
+      double sum = 0.0;
+      for (int s = 0; s < sf.influences; ++s)
+        if (sf.frames[sf.slot(v, s)] >= 0)
+          sum += sf.weights[sf.slot(v, s)];
+      EXPECT_NEAR(sum, 1.0, 1e-12) << "voxel " << m.grid.coords(v).transpose();
+    }
+  }
+}
+
+} // namespace
+} // namespace framesim

@@ -52,6 +52,28 @@ FramePlacement place_frames(const material::MaterialImage& material, std::span<c
   FramePlacement out;
   for (const FrameSource& source : user_frames)
     out.frames.push_back(resolve_frame_source(material, source));
+  // A voxel moves with one region at most: two region frames on shared voxels would each claim it rigidly.
+  {
+    std::vector<std::int32_t> region_of(static_cast<std::size_t>(material.grid.voxel_count()), -1);
+    for (std::size_t i = 0; i < out.frames.size(); ++i) {
+      if (out.frames[i].source != FrameSource::Kind::REGION)
+        continue;
+      for (const std::int64_t v : out.frames[i].seed_voxels) {
+        std::int32_t& owner = region_of[static_cast<std::size_t>(v)];
+        if (owner >= 0) {
+          const FrameSource& a = user_frames[static_cast<std::size_t>(owner)];
+          const FrameSource& b = user_frames[i];
+          const Eigen::Vector3d c = material.grid.centre(v);
+          throw InputError(fmt::format(
+              "{}: the region of frame '{}' overlaps that of frame '{}' ({}) at the voxel centred at [{:g}, {:g}, "
+              "{:g}] m; a voxel moves with one region: make the regions disjoint, or give a boundary condition the "
+              "same region as the frame it should hold",
+              b.where, b.name, a.name, a.where, c.x(), c.y(), c.z()));
+        }
+        owner = static_cast<std::int32_t>(i);
+      }
+    }
+  }
 
   const std::vector<std::int64_t> inside = inside_voxel_list(material);
   const std::int64_t occupied = occupied_voxel_count(out.frames);

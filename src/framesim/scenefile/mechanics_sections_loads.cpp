@@ -1,5 +1,6 @@
 // /loads and /boundary_conditions of a scene file.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -137,14 +138,39 @@ void read_region_condition(const JsonNode& item, const std::string& type, Bounda
   }
 }
 
-/// The user frame sourced on exactly `box`, or nothing.
+/// Per axis, the first and last index of the grid's voxel centres inside `box` (inclusive, as a region's voxels
+/// are selected); first > last when none.
+std::array<std::pair<int, int>, 3> centre_ranges(const geometry::VoxelGrid& grid, const Eigen::AlignedBox3d& box) {
+  std::array<std::pair<int, int>, 3> out{};
+  for (int axis = 0; axis < 3; ++axis) {
+    int first = grid.dims[axis], last = -1;
+    for (int i = 0; i < grid.dims[axis]; ++i) {
+      const double c = grid.origin[axis] + (i + 0.5) * grid.spacing[axis];
+      if (c >= box.min()[axis] && c <= box.max()[axis]) {
+        first = std::min(first, i);
+        last = i;
+      }
+    }
+    out[static_cast<std::size_t>(axis)] = {first, last};
+  }
+  return out;
+}
+
+/// The user frame sourced on `box`: on the same box, or on one that selects the same voxel centres of the grid (a
+/// clamp box drawn past the object's sides holds the same voxels as the frame's box that stops at them), or nothing.
 const placement::FrameSource* frame_on_region(const std::vector<placement::FrameSource>& frames,
-                                              const Eigen::AlignedBox3d& box) {
-  for (const auto& frame : frames)
-    if (frame.kind == placement::FrameSource::Kind::REGION &&
-        (frame.box.min() - box.min()).cwiseAbs().maxCoeff() <= SAME_REGION_TOLERANCE &&
+                                              const Eigen::AlignedBox3d& box, const geometry::VoxelGrid& grid) {
+  const auto ranges = centre_ranges(grid, box);
+  const bool empty = std::any_of(ranges.begin(), ranges.end(), [](const auto& r) { return r.first > r.second; });
+  for (const auto& frame : frames) {
+    if (frame.kind != placement::FrameSource::Kind::REGION)
+      continue;
+    if ((frame.box.min() - box.min()).cwiseAbs().maxCoeff() <= SAME_REGION_TOLERANCE &&
         (frame.box.max() - box.max()).cwiseAbs().maxCoeff() <= SAME_REGION_TOLERANCE)
       return &frame;
+    if (!empty && centre_ranges(grid, frame.box) == ranges)
+      return &frame;
+  }
   return nullptr;
 }
 
@@ -177,7 +203,8 @@ std::vector<LoadSpec> read_loads(const JsonNode* node) {
 }
 
 std::vector<BoundaryConditionSpec> read_boundary_conditions(const JsonNode* node,
-                                                            std::vector<placement::FrameSource>& user_frames) {
+                                                            std::vector<placement::FrameSource>& user_frames,
+                                                            const geometry::VoxelGrid& grid) {
   std::vector<BoundaryConditionSpec> conditions;
   if (node == nullptr)
     return conditions;
@@ -220,7 +247,7 @@ std::vector<BoundaryConditionSpec> read_boundary_conditions(const JsonNode* node
 
     if (bc.kind == BoundaryConditionSpec::Kind::REGION && bc.method == ConstraintMethod::FRAME) {
       const JsonNode region = item.at("region");
-      if (const auto* existing = frame_on_region(user_frames, bc.box)) {
+      if (const auto* existing = frame_on_region(user_frames, bc.box, grid)) {
         bc.frame = existing->name;
       } else {
         bc.frame = bc.name + "_frame";

@@ -113,7 +113,7 @@ Scene parse_document(nlohmann::json document, const std::filesystem::path& file_
   simulation.elasticity = read_elasticity(optional_section(root.find("elasticity")));
   simulation.loads = read_loads(optional_section(root.find("loads")));
   simulation.boundary_conditions =
-      read_boundary_conditions(optional_section(root.find("boundary_conditions")), scene.user_frames);
+      read_boundary_conditions(optional_section(root.find("boundary_conditions")), scene.user_frames, scene.grid);
   if (shape_functions)
     check_image_weight_frames(*shape_functions, scene);
   simulation.analysis = read_analysis(optional_section(root.find("analysis")));

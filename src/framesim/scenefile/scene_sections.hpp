@@ -67,12 +67,13 @@ ElasticitySpec read_elasticity(const JsonNode* node);
 std::vector<LoadSpec> read_loads(const JsonNode* node);
 
 /// /boundary_conditions: an array of typed conditions (fixed_frames, clamp, motion) with unique names. A region
-/// condition held by the FRAME method reuses the user frame whose region equals its own (to 1e-12 m) or appends
-/// one named "<name>_frame" to `user_frames`. Names in fixed_frames must be user frames or "auto_<n>" (n is
-/// checked against the number of automatic frames once they are placed). A frame held by two conditions is an
-/// error.
+/// condition held by the FRAME method reuses the user frame whose region equals its own (to 1e-12 m) or selects the
+/// same voxel centres of `grid`, or appends one named "<name>_frame" to `user_frames`. Names in fixed_frames must be
+/// user frames or "auto_<n>" (n is checked against the number of automatic frames once they are placed). A frame
+/// held by two conditions is an error.
 std::vector<BoundaryConditionSpec> read_boundary_conditions(const JsonNode* node,
-                                                            std::vector<placement::FrameSource>& user_frames);
+                                                            std::vector<placement::FrameSource>& user_frames,
+                                                            const geometry::VoxelGrid& grid);
 
 /// /analysis: {"type", "steps", "time_step", "mass", "damping"}.
 AnalysisSpec read_analysis(const JsonNode* node);

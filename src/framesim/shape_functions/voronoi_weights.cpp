@@ -122,9 +122,11 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
     // estimate of the border position.
     double beta = 0.0;
     double margin = 0.0;
+    double radius = 0.0; // the largest D over the cell: d_i = D there, and every cell voxel needs its d_i
     bool border_found = false;
     for (std::size_t a = first; a < last; ++a) {
       const std::int64_t x = cell_voxels[a];
+      radius = std::max(radius, D[static_cast<std::size_t>(x)]);
       for (std::size_t o = 0; o < FACE_OFFSETS.size(); ++o) {
         std::int64_t y = 0;
         if (!neighbour(x, FACE_OFFSETS[o], y) || cell[static_cast<std::size_t>(y)] == i)
@@ -136,7 +138,11 @@ void voronoi_weights(const material::MaterialImage& material, std::span<const do
         border_found = true;
       }
     }
-    const double frame_cutoff = border_found ? 2.0 * beta + 2.0 * margin : distance::INFINITE_DISTANCE;
+    // A cell can reach farther from its frame than 2β: a frame next to a stiff neighbour's border whose cell runs
+    // far into soft material behind it (a bar's soft end beyond the frame nearest to it). Its voxels there have no
+    // other frame, so without d_i they would have no weight at all.
+    const double frame_cutoff =
+        border_found ? std::max(2.0 * beta, radius) + 2.0 * margin : distance::INFINITE_DISTANCE;
     const double border_cutoff = beta + 2.0 * margin;
 
     ws.seeds.clear();
