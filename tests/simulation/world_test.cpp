@@ -108,6 +108,35 @@ TEST(World, ACubeDroppedOnABlockNeverEntersItAndComesToRestOnIt) {
   EXPECT_LT(world.body(1).kinetic_energy(), 1e-4);
 }
 
+// The same drop with the cube one rigid frame (its 6 coordinates stacked after the base's DOFs): it never enters the
+// base, stays rigid, and comes to rest on it carrying its weight.
+TEST(World, ARigidCubeDroppedOnABlockComesToRestOnIt) {
+  const int steps = 70;
+  nlohmann::json doc = two_blocks(steps);
+  doc["bodies"][1]["frames"] = {{"count", 0},
+                                {"user",
+                                 {{{"name", "cube"},
+                                   {"type", "rigid"},
+                                   {"region", {{"min", {0.02, 0.02, 0.0505}}, {"max", {0.08, 0.08, 0.1105}}}}}}}};
+  doc["bodies"][1]["elasticity"] = {{"law", "stable_neo_hookean"}};
+  const auto b = build(doc);
+  World& world = *b->world;
+  EXPECT_EQ(world.body(1).free_dof_count(), 6);
+  for (int s = 0; s < steps; ++s) {
+    const WorldStepReport r = world.step();
+    ASSERT_TRUE(r.ok()) << "step " << r.step << ": " << r.solve.summary();
+    EXPECT_GT(r.min_body_distance, 0.0) << "step " << r.step;
+  }
+  Eigen::Matrix3d A;
+  for (int r = 0; r < 3; ++r)
+    A.row(r) = world.body(1).q().segment<3>(3 + 3 * r).transpose();
+  EXPECT_LT((A * A.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  const contact::BodyContactEnergy::Forces between = world.body_contact()->forces(world.q());
+  const double cube = 0.06 * 0.06 * 0.06 * 1000 * 9.81;
+  EXPECT_NEAR(between.totals[1].z(), cube, 0.02 * cube);
+  EXPECT_LT(world.body(1).kinetic_energy(), 1e-4);
+}
+
 TEST(World, FrictionBetweenBodiesMatchesFiniteDifferencesAndStopsTheCube) {
   const auto b = build(two_blocks(40));
   World& world = *b->world;
