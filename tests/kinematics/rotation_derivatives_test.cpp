@@ -58,8 +58,7 @@ TEST(RotationDerivatives, MatchFiniteDifferencesAtAnyAngle) {
 TEST(RotationDerivatives, SeriesAndClosedFormsMeet) {
   const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -1.0, 0.8).normalized();
   const double a = kinematics::SERIES_ANGLE;
-  const kinematics::RotationDerivatives below =
-      kinematics::rotation_exp_derivatives(std::nextafter(a, 0.0) * axis);
+  const kinematics::RotationDerivatives below = kinematics::rotation_exp_derivatives(std::nextafter(a, 0.0) * axis);
   const kinematics::RotationDerivatives above = kinematics::rotation_exp_derivatives(a * axis);
   for (int k = 0; k < 3; ++k) {
     EXPECT_LT((below.first[k] - above.first[k]).cwiseAbs().maxCoeff(), 1e-13);
