@@ -12,6 +12,7 @@
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/constitutive/stress_measures.hpp"
 #include "framesim/core/error.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/output/embedded_mesh.hpp"
 #include "framesim/output/result_writer.hpp"
@@ -27,7 +28,7 @@ namespace {
 struct PointMap {
   std::shared_ptr<SimulationHandle> owner;
   std::vector<kinematics::PointInfluences> points;
-  kinematics::LinearMap map;
+  kinematics::SkinningMap map;
   std::vector<constitutive::ConstitutiveLaw> laws;
 };
 
@@ -60,7 +61,7 @@ std::int64_t material_voxel(const material::MaterialImage& material, const Eigen
 
 /// The integration samples as material points (their volume-averaged E and ν), as the result writer's samples.
 struct SampleMap {
-  kinematics::LinearMap map;
+  kinematics::SkinningMap map;
   std::vector<constitutive::ConstitutiveLaw> laws;
 
   explicit SampleMap(const simulation::Simulation& s) {
@@ -70,8 +71,7 @@ struct SampleMap {
       laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(s.spec().elasticity.law, sample.youngs_modulus,
                                                                         sample.poisson_ratio));
     }
-    map = kinematics::LinearMap(s.model().frame_type(), s.model().rest_positions(), points,
-                                kinematics::MapOrder::DEFORMATION_GRADIENT);
+    map = s.skinning_map(points, kinematics::MapOrder::DEFORMATION_GRADIENT);
   }
 };
 
@@ -94,8 +94,7 @@ std::shared_ptr<PointMap> make_point_map(const std::shared_ptr<SimulationHandle>
     for (std::size_t i = 0; i < rest.size(); ++i)
       pm->points[i] = s.model().point_influences(rest[i], fmt::format("{}[{}]", what, i));
   }
-  pm->map = kinematics::LinearMap(s.model().frame_type(), s.model().rest_positions(), pm->points,
-                                  kinematics::MapOrder::DEFORMATION_GRADIENT);
+  pm->map = s.skinning_map(pm->points, kinematics::MapOrder::DEFORMATION_GRADIENT);
   const material::MaterialImage& material = h->pre->material;
   for (const Eigen::Vector3d& p : rest) {
     const std::int64_t v = material_voxel(material, p);
@@ -214,11 +213,13 @@ void bind_outputs(py::module_& m) {
           },
           py::arg("q") = py::none(), "(m,) von Mises stress, Pa.")
       .def(
-          "weights", [](const PointMap& p) { return weights_of(p.points, p.map.frame_count()); },
+          "weights", [](const PointMap& p) { return weights_of(p.points, p.map.linear().frame_count()); },
           "scipy.sparse.csr_array (m, frames): the shape functions at each point.")
       .def(
-          "jacobian", [](const PointMap& p) { return csr_array(p.map.point_matrix()); },
-          "scipy.sparse.csr_array (3m, dof_count): positions.ravel() = J @ q.ravel() (x is linear in q).");
+          "jacobian", [](const PointMap& p) { return csr_array(p.map.linear().point_matrix()); },
+          "scipy.sparse.csr_array (3m, dof_count): positions.ravel() = J @ q.ravel() (x is linear in q). With "
+          "/model/blending \"dual_quaternion\" it is linear blending's, which DQS agrees with to first order "
+          "at rest.");
 
   py::class_<MeshHandle, std::shared_ptr<MeshHandle>>(
       m, "EmbeddedMesh", "A triangle mesh carried by the frames (its rest vertices' influences evaluated once).")

@@ -1,7 +1,7 @@
 """Simulation: stepping, the state as NumPy arrays, the point map, stresses, live interaction."""
 import numpy as np
 import pytest
-from conftest import ROOT, bar, dynamic_bar
+from conftest import EXAMPLES, ROOT, bar, dynamic_bar
 
 import framesim
 
@@ -296,3 +296,29 @@ def test_rigid_frames_are_listed_and_stay_rigid_through_a_solve():
     np.testing.assert_allclose(A @ A.T, np.eye(3), atol=1e-12)
     assert np.linalg.det(A) == pytest.approx(1.0, abs=1e-12)
     assert np.asarray(sim.q)[0, 2] < np.asarray(sim.rest_q)[0, 2]  # it went down with the bar
+
+
+def test_dual_quaternion_blending_keeps_a_twisted_bar_whole():
+    # examples/twist_dqs.json turned by half a turn in two steps: under dual-quaternion skinning the point map, the
+    # displacements and the deformation gradients at the bar's middle are those of a rigid turn (det F = 1, the
+    # corner at its radius); linear blending pinches the middle to the axis.
+    scene = EXAMPLES / "twist_dqs.json"
+    y, z = np.meshgrid(np.linspace(0.0125, 0.1875, 5), np.linspace(0.0125, 0.1875, 5))
+    points = np.column_stack([np.full(y.size, 0.5125), y.ravel(), z.ravel()])
+    dets = {}
+    for blending in ("dual_quaternion", "linear"):
+        sim = framesim.Simulation(framesim.load_scene(
+            scene, ["analysis.steps=2", "boundary_conditions.1.ramp=2", f"model.blending={blending}"]))
+        for _ in range(2):
+            assert sim.step().ok()
+        pm = sim.point_map(points)
+        np.testing.assert_allclose(sim.displacements(points), pm.displacements(), atol=1e-14)
+        dets[blending] = np.linalg.det(pm.deformation_gradients())
+        radius = np.linalg.norm(pm.positions()[:, 1:] - 0.1, axis=1)
+        rest_radius = np.linalg.norm(points[:, 1:] - 0.1, axis=1)
+        if blending == "dual_quaternion":
+            np.testing.assert_allclose(radius, rest_radius, rtol=0.02, atol=1e-12)
+        else:
+            assert radius.max() < 0.5 * rest_radius.max()
+    np.testing.assert_allclose(dets["dual_quaternion"], 1.0, atol=0.02)
+    assert dets["linear"].max() < 0.2

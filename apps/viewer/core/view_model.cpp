@@ -20,8 +20,7 @@ std::unique_ptr<ViewModel> build_view_model(const std::filesystem::path& path,
   std::vector<kinematics::PointInfluences> points;
   for (const quadrature::Sample& s : m->sim->model().samples().samples)
     points.push_back({s.position, s.influences});
-  m->sample_map = kinematics::LinearMap(m->sim->model().frame_type(), m->sim->model().rest_positions(), points,
-                                        kinematics::MapOrder::POINT);
+  m->sample_map = m->sim->skinning_map(points, kinematics::MapOrder::POINT);
   std::set<std::pair<std::int32_t, std::int32_t>> edges;
   for (const auto& t : m->surface->triangles())
     for (int e = 0; e < 3; ++e)

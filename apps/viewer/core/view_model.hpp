@@ -12,7 +12,7 @@
 #include <spdlog/sinks/base_sink.h>
 
 #include "core/view_surface.hpp"
-#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/interactive_controller.hpp"
@@ -28,7 +28,7 @@ struct ViewModel {
   /// The viewer's live settings and grab on `sim`.
   std::unique_ptr<simulation::InteractiveController> controller;
   std::unique_ptr<ViewSurface> surface;
-  kinematics::LinearMap sample_map;        ///< POINT map of the integration samples (the samples overlay)
+  kinematics::SkinningMap sample_map;      ///< POINT map of the integration samples (the samples overlay)
   std::vector<Eigen::Vector3f> rest_edges; ///< pairs of points: the rest surface's edges (the rest-shape overlay)
 };
 

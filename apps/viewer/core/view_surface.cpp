@@ -101,9 +101,7 @@ ViewSurface::ViewSurface(const simulation::Simulation& simulation)
       m_influences.push_back(std::move(voxel));
     }
   }
-  const auto type = simulation.model().frame_type();
-  const auto frames = simulation.model().rest_positions();
-  m_vertex_map = kinematics::LinearMap(type, frames, m_influences, kinematics::MapOrder::POINT);
+  m_vertex_map = simulation.skinning_map(m_influences, kinematics::MapOrder::POINT);
 
   std::map<std::int64_t, std::int32_t> slot;
   std::vector<kinematics::PointInfluences> voxels;
@@ -122,7 +120,7 @@ ViewSurface::ViewSurface(const simulation::Simulation& simulation)
     }
     m_vertex_slot.push_back(it->second);
   }
-  m_voxel_map = kinematics::LinearMap(type, frames, voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
+  m_voxel_map = simulation.skinning_map(voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
 }
 
 std::vector<Eigen::Vector3d> ViewSurface::positions(const Eigen::VectorXd& q) const {

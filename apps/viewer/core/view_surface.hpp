@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "framesim/constitutive/constitutive_law.hpp"
-#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/kinematics/point_influences.hpp"
 #include "framesim/simulation/simulation.hpp"
 
@@ -57,10 +57,10 @@ private:
   std::vector<Eigen::Vector3d> m_rest;
   std::vector<std::array<std::int32_t, 3>> m_triangles;
   std::vector<kinematics::PointInfluences> m_influences; ///< per vertex
-  kinematics::LinearMap m_vertex_map;                    ///< POINT map of the vertices
+  kinematics::SkinningMap m_vertex_map;                  ///< POINT map of the vertices
   std::vector<std::int64_t> m_vertex_voxel;              ///< per vertex, its voxel (−1: none)
   std::vector<std::int32_t> m_vertex_slot;               ///< per vertex, index into the distinct voxels (−1: none)
-  kinematics::LinearMap m_voxel_map;                     ///< DEFORMATION_GRADIENT map at the distinct voxels' centres
+  kinematics::SkinningMap m_voxel_map;                   ///< DEFORMATION_GRADIENT map at the distinct voxels' centres
   std::vector<constitutive::ConstitutiveLaw> m_voxel_laws;
   int m_frame_count = 0;
 };

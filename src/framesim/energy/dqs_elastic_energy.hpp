@@ -31,7 +31,7 @@ namespace framesim::energy {
 /// (Sample::rigid_frame < 0: InternalError), since a region's samples have a single influence.
 class DqsElasticEnergy final : public EnergyTerm {
 public:
-  /// `rigid`: #frames flags; every sample has two or more rigid influences (kinematics::DqsMap::blends).
+  /// `rigid`: #frames flags; the samples are those whose centre kinematics::DqsMap::blends().
   DqsElasticEnergy(kinematics::FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
                    std::span<const std::uint8_t> rigid, std::span<const quadrature::Sample> samples,
                    const ElasticEnergyOptions& options);

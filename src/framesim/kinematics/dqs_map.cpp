@@ -1,5 +1,7 @@
 #include "framesim/kinematics/dqs_map.hpp"
 
+#include <optional>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -40,10 +42,14 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> rigid_tangent_projection(FrameType type
   return P;
 }
 
+bool DqsMap::blended(const shape_functions::Influence& influence, std::span<const std::uint8_t> rigid) {
+  return is_rigid(influence.frame, rigid) && influence.weight > 0.0;
+}
+
 bool DqsMap::blends(const PointInfluences& point, std::span<const std::uint8_t> rigid) {
   int count = 0;
   for (const shape_functions::Influence& influence : point.influences)
-    count += is_rigid(influence.frame, rigid) ? 1 : 0;
+    count += blended(influence, rigid) ? 1 : 0;
   return count >= 2;
 }
 
@@ -59,7 +65,6 @@ DqsMap::DqsMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest_posit
   m_rigid_parts.resize(points.size());
   m_frames.resize(points.size());
   for (std::size_t p = 0; p < points.size(); ++p) {
-    FRAMESIM_CHECK(blends(points[p], m_rigid), "point {} has fewer than two rigid influences", p);
     m_rigid_parts[p].rest_position = points[p].rest_position;
     deformable[p].rest_position = points[p].rest_position;
     for (const shape_functions::Influence& influence : points[p].influences) {
@@ -67,7 +72,7 @@ DqsMap::DqsMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest_posit
         continue;
       FRAMESIM_CHECK(influence.frame < frame_count(), "point {} names frame {} of {}", p, influence.frame,
                      frame_count());
-      (is_rigid(influence.frame, m_rigid) ? m_rigid_parts[p] : deformable[p]).influences.push_back(influence);
+      (blended(influence, m_rigid) ? m_rigid_parts[p] : deformable[p]).influences.push_back(influence);
     }
     for (const shape_functions::Influence& influence : m_rigid_parts[p].influences)
       m_frames[p].push_back(influence.frame);
@@ -103,11 +108,17 @@ std::vector<RigidTransform> DqsMap::rigid_states(const Eigen::VectorXd& q) const
 
 void DqsMap::evaluate(std::size_t point, std::span<const RigidTransform> states, const Eigen::VectorXd& q,
                       bool jacobians, Evaluation& out) const {
-  const DualQuaternionSkinning dqs(states, m_rest_centres, m_rigid_parts[point]);
-  out.x = dqs.point();
-  out.F = dqs.deformation_gradient();
   const int N = kinematics::dof_count(m_type);
-  const int rigid = dqs.slot_count();
+  const int rigid = static_cast<int>(m_rigid_parts[point].influences.size());
+  std::optional<DualQuaternionSkinning> dqs;
+  if (rigid > 0) {
+    dqs.emplace(states, m_rest_centres, m_rigid_parts[point]);
+    out.x = dqs->point();
+    out.F = dqs->deformation_gradient();
+  } else {
+    out.x.setZero();
+    out.F.setZero();
+  }
   const int deformable = m_deformable.influence_count(point);
   if (jacobians) {
     out.point_blocks.resize(static_cast<std::size_t>(rigid + deformable));
@@ -116,10 +127,10 @@ void DqsMap::evaluate(std::size_t point, std::span<const RigidTransform> states,
   for (int s = 0; s < rigid; ++s) {
     if (!jacobians)
       break;
-    const RigidTransform& state = states[static_cast<std::size_t>(dqs.frame(s))];
+    const RigidTransform& state = states[static_cast<std::size_t>(dqs->frame(s))];
     const Eigen::Matrix<double, 6, Eigen::Dynamic> P = rigid_tangent_projection(m_type, state.rotation_matrix());
-    out.point_blocks[static_cast<std::size_t>(s)] = dqs.point_jacobian(s) * P;
-    out.gradient_blocks[static_cast<std::size_t>(s)] = dqs.deformation_gradient_jacobian(s) * P;
+    out.point_blocks[static_cast<std::size_t>(s)] = dqs->point_jacobian(s) * P;
+    out.gradient_blocks[static_cast<std::size_t>(s)] = dqs->deformation_gradient_jacobian(s) * P;
   }
   for (int s = 0; s < deformable; ++s) {
     const Eigen::Index offset = static_cast<Eigen::Index>(m_deformable.frame(point, s)) * N;

@@ -33,13 +33,20 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> rigid_tangent_projection(FrameType type
 class DqsMap {
 public:
   DqsMap() = default;
-  /// `rigid`: #frames flags (frames that move rigidly). `points`: rest positions and influences, each with at least
-  /// two rigid influences (InternalError otherwise, and for a frame outside [0, #frames)). `type` AFFINE or QUADRATIC.
+  /// `rigid`: #frames flags (frames that move rigidly). `points`: rest positions and influences, meant to be those
+  /// that blends() (a point with one blended() influence moves as under linear blending, one with none by its other
+  /// frames only: the cubature points of a blended sample may be such). InternalError for a frame outside
+  /// [0, #frames). `type` AFFINE or QUADRATIC.
   DqsMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions, std::span<const std::uint8_t> rigid,
          std::span<const PointInfluences> points);
 
-  /// Whether `point` has two or more rigid influences (frames flagged in `rigid`): where DQS and linear blending
-  /// differ.
+  /// Whether `influence` enters the point's dual-quaternion blend: a rigid frame (flagged in `rigid`) of positive
+  /// weight. A rigid frame whose weight is zero or negative at the point (fitted and extrapolated weights dip below
+  /// zero at the edge of a frame's support, as do a cubature point's Taylor-shifted ones) is added linearly, as the
+  /// deformable frames are: the blend's sign rule keeps |b_r| ≥ w_pivot > 0 only for non-negative weights. Its term
+  /// and its share of the blend both vanish at w = 0, so the map stays continuous there.
+  [[nodiscard]] static bool blended(const shape_functions::Influence& influence, std::span<const std::uint8_t> rigid);
+  /// Whether `point` has two or more blended() influences: where DQS and linear blending differ.
   [[nodiscard]] static bool blends(const PointInfluences& point, std::span<const std::uint8_t> rigid);
 
   [[nodiscard]] FrameType frame_type() const { return m_type; }
@@ -47,7 +54,8 @@ public:
   [[nodiscard]] std::int32_t frame_count() const { return static_cast<std::int32_t>(m_rest_centres.size()); }
   /// #frames · dof_count(type).
   [[nodiscard]] Eigen::Index dof_count() const;
-  /// The point's frames: its rigid influences first, then its other ones, each in input order (frame −1 dropped).
+  /// The point's frames: its blended() influences first, then its other ones, each in input order (frame −1
+  /// dropped).
   [[nodiscard]] const std::vector<std::int32_t>& frames(std::size_t point) const { return m_frames[point]; }
   [[nodiscard]] const Eigen::Vector3d& rest_position(std::size_t point) const {
     return m_rigid_parts[point].rest_position;

@@ -39,8 +39,7 @@ EmbeddedMesh::EmbeddedMesh(const simulation::Simulation& simulation, geometry::T
                                    "vertex of the mesh)",
                                    *failures[v]));
   m_outside = outside.load();
-  m_map = kinematics::LinearMap(simulation.model().frame_type(), simulation.model().rest_positions(), points,
-                                kinematics::MapOrder::POINT);
+  m_map = simulation.skinning_map(points, kinematics::MapOrder::POINT);
 }
 
 std::vector<Eigen::Vector3d> EmbeddedMesh::positions(const Eigen::VectorXd& q) const {

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include "framesim/geometry/triangle_mesh.hpp"
-#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/simulation/simulation.hpp"
 
 namespace framesim::output {
@@ -37,7 +37,7 @@ private:
   const simulation::Simulation* m_sim; ///< must outlive the mesh
   std::string m_name;
   geometry::TriangleMesh m_rest;
-  kinematics::LinearMap m_map;
+  kinematics::SkinningMap m_map;
   std::int64_t m_outside = 0;
 };
 

@@ -28,7 +28,7 @@ void make_directory(const std::filesystem::path& dir) {
     throw InputError(fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
 }
 
-std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x, const kinematics::LinearMap& map) {
+std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x, const kinematics::SkinningMap& map) {
   std::vector<Eigen::Vector3d> u(x.size());
   for (std::size_t p = 0; p < x.size(); ++p)
     u[p] = x[p] - map.rest_position(p);
@@ -37,7 +37,7 @@ std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x
 
 /// The displacements of `map`'s points at state q: the simulation's (its fine field with the relaxed stiffness),
 /// else the frames' field through the map.
-std::vector<Eigen::Vector3d> point_displacements(const simulation::Simulation& sim, const kinematics::LinearMap& map,
+std::vector<Eigen::Vector3d> point_displacements(const simulation::Simulation& sim, const kinematics::SkinningMap& map,
                                                  const Eigen::VectorXd& q) {
   if (!sim.has_fine_field())
     return displacements(map.points(q), map);
@@ -51,7 +51,7 @@ std::vector<Eigen::Vector3d> point_displacements(const simulation::Simulation& s
 }
 
 /// Rest positions plus displacements.
-std::vector<Eigen::Vector3d> deformed(const kinematics::LinearMap& map, const std::vector<Eigen::Vector3d>& u) {
+std::vector<Eigen::Vector3d> deformed(const kinematics::SkinningMap& map, const std::vector<Eigen::Vector3d>& u) {
   std::vector<Eigen::Vector3d> x(u.size());
   for (std::size_t p = 0; p < u.size(); ++p)
     x[p] = map.rest_position(p) + u[p];
@@ -70,8 +70,6 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
   make_directory(m_dir);
   const model::Precomputation& pre = simulation.precomputation();
   const scenefile::SimulationSpec& spec = simulation.spec();
-  const auto type = simulation.model().frame_type();
-  const auto frames = simulation.model().rest_positions();
   const auto law_of_voxel = [&](std::int64_t v) {
     const auto i = static_cast<std::size_t>(v);
     return constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, pre.material.youngs_modulus[i],
@@ -83,7 +81,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
     vertices.reserve(m_surface.vertices.size());
     for (const Eigen::Vector3d& v : m_surface.vertices)
       vertices.push_back(simulation.model().point_influences(v, "surface vertex"));
-    m_vertex_map = kinematics::LinearMap(type, frames, vertices, kinematics::MapOrder::POINT);
+    m_vertex_map = simulation.skinning_map(vertices, kinematics::MapOrder::POINT);
     std::map<std::int64_t, std::int32_t> slot;
     std::vector<kinematics::PointInfluences> voxels;
     for (std::int64_t v : m_surface.quad_voxel) {
@@ -94,7 +92,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
       }
       m_quad_slot.push_back(it->second);
     }
-    m_face_voxel_map = kinematics::LinearMap(type, frames, voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
+    m_face_voxel_map = simulation.skinning_map(voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
     make_directory(m_dir / "surface");
     m_surface_pvd = std::make_unique<io::PvdWriter>(m_dir / "surface.pvd");
   }
@@ -109,7 +107,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
       m_sample_laws.push_back(
           constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, s.youngs_modulus, s.poisson_ratio));
     }
-    m_sample_map = kinematics::LinearMap(type, frames, points, kinematics::MapOrder::DEFORMATION_GRADIENT);
+    m_sample_map = simulation.skinning_map(points, kinematics::MapOrder::DEFORMATION_GRADIENT);
     make_directory(m_dir / "samples");
     m_samples_pvd = std::make_unique<io::PvdWriter>(m_dir / "samples.pvd");
   }
@@ -135,7 +133,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
     probes.push_back(simulation.model().point_influences(
         probe.point, fmt::format("{}: probe '{}'", simulation.scene().file.string(), probe.name)));
   }
-  m_probe_map = kinematics::LinearMap(type, frames, probes, kinematics::MapOrder::POINT);
+  m_probe_map = simulation.skinning_map(probes, kinematics::MapOrder::POINT);
   const std::filesystem::path csv = m_dir / "probes.csv";
   m_probes.open(csv);
   if (!m_probes)
@@ -291,7 +289,7 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
   const std::vector<Eigen::Vector3d> x = m_sample_map.points(q);
   const std::vector<Eigen::Vector3d> u = displacements(x, m_sample_map);
   const std::vector<double> stress = von_mises(m_sample_map.deformation_gradients(q), m_sample_laws);
-  const std::vector<double> energies = m_sim->sample_elastic().sample_energies(q);
+  const std::vector<double> energies = m_sim->sample_energies(q);
   const auto& samples = m_sim->model().samples().samples;
   std::vector<double> volume(samples.size()), E(samples.size()), psi(samples.size());
   for (std::size_t s = 0; s < samples.size(); ++s) {

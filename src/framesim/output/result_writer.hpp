@@ -11,6 +11,7 @@
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/geometry/boundary_surface.hpp"
 #include "framesim/io/pvd_writer.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/output/embedded_mesh.hpp"
 #include "framesim/simulation/simulation.hpp"
@@ -65,13 +66,13 @@ private:
   const simulation::Simulation* m_sim;
   std::filesystem::path m_dir;
   geometry::BoundarySurface m_surface;
-  kinematics::LinearMap m_vertex_map;                       ///< surface vertices (POINT)
-  kinematics::LinearMap m_face_voxel_map;                   ///< distinct voxels under the surface (F)
+  kinematics::SkinningMap m_vertex_map;                     ///< surface vertices (POINT)
+  kinematics::SkinningMap m_face_voxel_map;                 ///< distinct voxels under the surface (F)
   std::vector<std::int32_t> m_quad_slot;                    ///< #quads index into m_face_voxel_map points
   std::vector<constitutive::ConstitutiveLaw> m_face_laws;   ///< per face voxel
-  kinematics::LinearMap m_sample_map;                       ///< sample centroids (F)
+  kinematics::SkinningMap m_sample_map;                     ///< sample centroids (F)
   std::vector<constitutive::ConstitutiveLaw> m_sample_laws; ///< per sample
-  kinematics::LinearMap m_probe_map;                        ///< probes (POINT)
+  kinematics::SkinningMap m_probe_map;                      ///< probes (POINT)
   std::unique_ptr<io::PvdWriter> m_surface_pvd;
   std::unique_ptr<io::PvdWriter> m_frames_pvd;
   std::unique_ptr<io::PvdWriter> m_samples_pvd;

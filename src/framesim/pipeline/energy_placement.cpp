@@ -12,7 +12,7 @@ std::vector<double> voxel_energy_density(const simulation::Simulation& simulatio
   FRAMESIM_CHECK(simulation.model().voxel_shape_functions() != nullptr,
                  "voxel_energy_density of a model without voxel shape functions");
   const quadrature::Samples& samples = simulation.model().samples();
-  const std::vector<double> energy = simulation.sample_elastic().sample_energies(simulation.q());
+  const std::vector<double> energy = simulation.sample_energies(simulation.q());
   std::vector<double> out(samples.voxel_sample.size(), 0.0);
   for (std::size_t v = 0; v < out.size(); ++v) {
     const std::int32_t s = samples.voxel_sample[v];

@@ -5,7 +5,7 @@
 
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 
 namespace framesim::pipeline {
 
@@ -70,8 +70,7 @@ std::vector<double> residual_indicator(const simulation::Simulation& simulation)
   points.reserve(samples.samples.size());
   for (const quadrature::Sample& s : samples.samples)
     points.push_back({s.position, s.influences});
-  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
-                                  kinematics::MapOrder::DEFORMATION_GRADIENT);
+  const kinematics::SkinningMap map = simulation.skinning_map(points, kinematics::MapOrder::DEFORMATION_GRADIENT);
   const std::vector<Eigen::Matrix3d> F = map.deformation_gradients(simulation.q());
   std::vector<Eigen::Matrix3d> P(F.size());
   const constitutive::LawKind law = simulation.spec().elasticity.law;

@@ -67,7 +67,7 @@ ModelSpec read_model(const JsonNode* node) {
   if (node == nullptr)
     return model;
   node->allow_keys(
-      {"kind", "frame_type", "subdivision", "gauss_points", "coarsening", "coarse_offset", "condensation"});
+      {"kind", "frame_type", "blending", "subdivision", "gauss_points", "coarsening", "coarse_offset", "condensation"});
   if (const auto kind = node->find("kind")) {
     const std::string name = kind->choice({"frames", "fem", "composite_fem"});
     model.kind = name == "fem"             ? ModelSpec::Kind::FEM
@@ -76,6 +76,10 @@ ModelSpec read_model(const JsonNode* node) {
   }
   if (const auto type = node->find("frame_type"))
     model.frame_type = kinematics::frame_type_from_name(type->choice({"affine", "quadratic"}), type->where());
+  if (const auto blending = node->find("blending"))
+    model.blending = blending->choice({"linear", "dual_quaternion"}) == "dual_quaternion"
+                         ? ModelSpec::Blending::DUAL_QUATERNION
+                         : ModelSpec::Blending::LINEAR;
   if (model.kind == ModelSpec::Kind::FRAMES)
     reject_keys(*node, {"subdivision", "gauss_points"}, "applies only with \"kind\": \"fem\" or \"composite_fem\"");
   if (model.kind != ModelSpec::Kind::COMPOSITE_FEM)

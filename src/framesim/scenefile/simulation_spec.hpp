@@ -47,6 +47,12 @@ struct ModelSpec {
   /// Quadratic by default: affine frames lock in bending (docs/design/004-locking-study.md: a 20-frame cantilever
   /// is 33% too stiff with affine frames and 4.5% with quadratic ones). Ignored by the FEM.
   kinematics::FrameType frame_type = kinematics::FrameType::QUADRATIC;
+  /// How the rigid frames that share a point blend there: LINEAR blends their frame matrices like any frames';
+  /// DUAL_QUATERNION blends them by dual-quaternion skinning and adds the other frames linearly
+  /// (kinematics/dqs_map.hpp), which keeps a twisted region's volume. The same wherever a point has at most one
+  /// rigid frame. Ignored by the FEMs.
+  enum class Blending { LINEAR, DUAL_QUATERNION };
+  Blending blending = Blending::LINEAR;
   int subdivision = 1; ///< FEM: elements per voxel edge (each voxel split s×s×s), 1..4
   /// FEM: Gauss points per element axis (3 = full integration of the 20-node hexahedron), 2..4; composite FEM:
   /// per fine voxel axis, 1..4 (default 2; with the linear law the stiffness is integrated exactly whatever it is).

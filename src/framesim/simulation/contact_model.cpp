@@ -165,6 +165,10 @@ contact::ContactSurface mesh_contact_surface(const Simulation& simulation, const
 }
 
 contact::ContactSurface contact_surface(const Simulation& simulation, const scenefile::ContactSpec& spec) {
+  if (!simulation.dual_quaternion_frames().empty())
+    throw InputError(fmt::format("{}: contact cannot be combined with /model/blending \"dual_quaternion\": the "
+                                 "collision points move by linear blending",
+                                 spec.where));
   if (spec.points.source == scenefile::CollisionPointsSpec::Source::BOUNDARY)
     return boundary_contact_surface(simulation, spec.points.subdivision);
   const std::vector<scenefile::OutputMeshSpec>& meshes = simulation.spec().output.meshes;

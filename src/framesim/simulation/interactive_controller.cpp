@@ -52,7 +52,8 @@ void InteractiveController::grab(const Eigen::Vector3d& point, const Eigen::Vect
   require_stiffness(stiffness);
   const model::Model& model = m_sim->model();
   auto spring = std::make_shared<energy::DragSpringEnergy>(model.frame_type(), model.rest_positions(),
-                                                           model.point_influences(point, "grabbed point"), stiffness);
+                                                           model.point_influences(point, "grabbed point"), stiffness,
+                                                           m_sim->dual_quaternion_frames());
   spring->set_target(target);
   m_grab = spring;
   if (m_grab_term == NO_TERM)

@@ -12,6 +12,7 @@
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/corotated_fine_load.hpp"
 #include "framesim/energy/corotated_parts_energy.hpp"
+#include "framesim/energy/dqs_point_load.hpp"
 #include "framesim/energy/gravity_energy.hpp"
 #include "framesim/energy/mass_matrix.hpp"
 #include "framesim/energy/quadratic_energy.hpp"
@@ -45,6 +46,7 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
   m_model->configure_elastic(elastic);
   for (const placement::FrameMotion motion : m_model->frame_motions())
     elastic.rigid_frames.push_back(motion == placement::FrameMotion::RIGID ? 1 : 0);
+  configure_blending(elastic);
   build_mass();
   m_elastic_options = elastic;
   m_rest = m_model->rest_dofs();
@@ -69,6 +71,8 @@ Simulation::Simulation(const scenefile::Scene& scene, const model::Precomputatio
               ? centred(std::make_shared<energy::ElementQuadraticEnergy>(std::move(*K->elements), std::move(K->matrix)))
               : centred(std::make_shared<energy::QuadraticEnergy>(std::move(K->matrix)));
       m_constant_stiffness = true;
+    } else if (!m_dqs_rigid.empty()) {
+      build_blended_elastic(elastic);
     } else {
       const auto& samples = m_model->samples().samples;
       m_sample_elastic = std::make_shared<energy::ElasticEnergy>(m_type, m_frame_positions, samples, elastic);
@@ -156,6 +160,8 @@ bool Simulation::relaxation_wanted(const energy::ElasticEnergyOptions& elastic) 
   const scenefile::ElasticitySpec::Relaxation& spec = m_scene->simulation.elasticity.relaxation;
   if (spec.mode == Mode::ON)
     return true; // build_relaxed_elastic() reports what does not allow it
+  if (!m_dqs_rigid.empty())
+    return false; // a quadratic form of linearly blended frames
   const bool corotated = elastic.law == constitutive::LawKind::COROTATIONAL;
   if (spec.mode == Mode::OFF || (elastic.law != constitutive::LawKind::LINEAR && !corotated) ||
       m_model->voxel_shape_functions() == nullptr)
@@ -263,6 +269,21 @@ std::shared_ptr<const energy::EnergyTerm> Simulation::load_term(const std::vecto
     return std::make_shared<energy::CorotatedFineLoad>(m_type, m_rest, m_corotated, *m_relaxed_field,
                                                        m_relaxed_field->spread(positions, forces));
   }
+  if (!m_dqs_rigid.empty()) {
+    std::vector<kinematics::PointInfluences> linear;
+    std::vector<Eigen::Vector3d> linear_forces;
+    std::vector<kinematics::PointInfluences> blended;
+    std::vector<Eigen::Vector3d> blended_forces;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const bool dqs = kinematics::DqsMap::blends(points[p], m_dqs_rigid);
+      (dqs ? blended : linear).push_back(points[p]);
+      (dqs ? blended_forces : linear_forces).push_back(forces[p]);
+    }
+    if (!blended.empty())
+      return std::make_shared<energy::DqsPointLoad>(load_force(linear, linear_forces),
+                                                    kinematics::DqsMap(m_type, m_frame_positions, m_dqs_rigid, blended),
+                                                    std::move(blended_forces));
+  }
   return std::make_shared<energy::LinearEnergy>(load_force(points, forces));
 }
 
@@ -283,7 +304,8 @@ const energy::ElasticEnergy& Simulation::sample_elastic() const {
 std::size_t Simulation::integration_point_count() const {
   if (m_constant_stiffness && !m_sample_elastic)
     return m_model->sample_count();
-  return static_cast<std::size_t>(sample_elastic().map().point_count());
+  const std::size_t blended = m_dqs_elastic ? m_dqs_elastic->map().point_count() : 0;
+  return static_cast<std::size_t>(sample_elastic().map().point_count()) + blended;
 }
 
 std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd& q,
@@ -303,7 +325,7 @@ std::vector<Eigen::Vector3d> Simulation::displacements_at(const Eigen::VectorXd&
   influences.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     influences.push_back(m_model->point_influences(points[i], where(i)));
-  const kinematics::LinearMap map(m_type, m_frame_positions, influences, kinematics::MapOrder::POINT);
+  const kinematics::SkinningMap map = skinning_map(influences, kinematics::MapOrder::POINT);
   const std::vector<Eigen::Vector3d> x = map.points(q);
   const std::vector<Eigen::Vector3d> x0 = map.points(m_rest);
   std::vector<Eigen::Vector3d> u(x.size());
@@ -319,7 +341,7 @@ void Simulation::build_loads() {
     switch (load.kind) {
     case scenefile::LoadSpec::Kind::GRAVITY: {
       const energy::MassPoints& mass_points = m_model->mass_points();
-      if (m_relaxed_field) {
+      if (m_relaxed_field || !m_dqs_rigid.empty()) {
         std::vector<Eigen::Vector3d> forces(mass_points.size());
         for (std::size_t p = 0; p < forces.size(); ++p)
           forces[p] = mass_points.masses[p] * load.vector;
@@ -338,7 +360,7 @@ void Simulation::build_loads() {
         selected[p] = load.box.contains(m_pre->material.grid.centre(mass_points.voxels[p])) ? 1 : 0;
       const std::vector<double>& amounts =
           load.distribution == scenefile::LoadSpec::Distribution::MASS ? mass_points.masses : mass_points.volumes;
-      if (m_relaxed_field) {
+      if (m_relaxed_field || !m_dqs_rigid.empty()) {
         double total = 0.0;
         for (std::size_t p = 0; p < selected.size(); ++p)
           total += selected[p] != 0 ? amounts[p] : 0.0;
@@ -385,7 +407,7 @@ void Simulation::build_loads() {
     case scenefile::LoadSpec::Kind::SPRING: {
       // A spring's force depends on q: it acts through the frames' field.
       auto spring = std::make_shared<energy::DragSpringEnergy>(
-          m_type, m_frame_positions, m_model->point_influences(load.point, load.where), load.stiffness);
+          m_type, m_frame_positions, m_model->point_influences(load.point, load.where), load.stiffness, m_dqs_rigid);
       spring->set_target(load.target);
       m_springs.push_back(spring);
       term = spring;
@@ -435,6 +457,8 @@ void Simulation::build_boundary_conditions() {
       }
       if (points.empty())
         throw InputError(fmt::format("{}: the region holds no voxel centre of the object", bc.where));
+      for (const kinematics::PointInfluences& point : points)
+        require_linearly_blended(point, bc.where);
       const double k = bc.penalty > 0.0 ? bc.penalty : PENALTY_RATIO * max_ratio;
       kinematics::LinearMap map(m_type, m_frame_positions, points, kinematics::MapOrder::POINT);
       prescribed.penalty = std::make_shared<energy::PointTargetsEnergy>(std::move(map), masses, k);
@@ -511,8 +535,8 @@ double Simulation::max_penalty_violation() const {
 }
 
 std::size_t Simulation::add_drag_spring(const Eigen::Vector3d& point, const Eigen::Vector3d& target, double stiffness) {
-  auto spring = std::make_shared<energy::DragSpringEnergy>(m_type, m_frame_positions,
-                                                           m_model->point_influences(point, "drag spring"), stiffness);
+  auto spring = std::make_shared<energy::DragSpringEnergy>(
+      m_type, m_frame_positions, m_model->point_influences(point, "drag spring"), stiffness, m_dqs_rigid);
   spring->set_target(target);
   m_springs.push_back(spring);
   m_total->add(spring);

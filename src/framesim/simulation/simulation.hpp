@@ -14,6 +14,7 @@
 #include "framesim/contact/obstacle_contact_energy.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/corotated_parts_energy.hpp"
+#include "framesim/energy/dqs_elastic_energy.hpp"
 #include "framesim/energy/drag_spring_energy.hpp"
 #include "framesim/energy/elastic_energy.hpp"
 #include "framesim/energy/inertia_energy.hpp"
@@ -23,6 +24,7 @@
 #include "framesim/energy/reduced_objective.hpp"
 #include "framesim/energy/relaxed_stiffness.hpp"
 #include "framesim/energy/total_energy.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/kinematics/linear_map.hpp"
 #include "framesim/model/model.hpp"
 #include "framesim/model/precomputation.hpp"
@@ -123,7 +125,18 @@ public:
   /// The integration samples' elastic energy (its map, per-sample energies), whichever term the total holds. With
   /// the relaxed or a constant stiffness it is built on the first call (only the outputs and the statistics read it
   /// then).
+  /// Under dual-quaternion blending it holds the samples that DQS and linear blending move alike only
+  /// (dual_quaternion_frames()); sample_energies() covers every sample.
   [[nodiscard]] const energy::ElasticEnergy& sample_elastic() const;
+  /// The elastic energy of every model sample at `q`, joules, whichever blending moves it.
+  [[nodiscard]] std::vector<double> sample_energies(const Eigen::VectorXd& q) const;
+  /// Per frame, 1 for the frames that dual-quaternion skinning blends under /model/blending "dual_quaternion" on a
+  /// frame model: the rigid frames and those a boundary condition holds whole (clamped, fixed, or driven by a
+  /// FRAME-method motion), which also move rigidly; empty under linear blending or with fewer than two of them.
+  [[nodiscard]] const std::vector<std::uint8_t>& dual_quaternion_frames() const { return m_dqs_rigid; }
+  /// The map of material points `points` under the model's blending, what every output draws and writes.
+  [[nodiscard]] kinematics::SkinningMap skinning_map(std::span<const kinematics::PointInfluences> points,
+                                                     kinematics::MapOrder order) const;
   /// The points the elastic energy is integrated over: sample_elastic()'s once it exists or when the total holds
   /// it; with a model's constant stiffness its samples (one point each), counted without building them.
   [[nodiscard]] std::size_t integration_point_count() const;
@@ -195,6 +208,10 @@ private:
     std::shared_ptr<energy::PointTargetsEnergy> penalty; ///< PENALTY method
     std::size_t bc = 0;                                  ///< index into spec().boundary_conditions
   };
+  /// m_dqs_rigid for /model/blending (empty under linear blending); InputError for what DQS cannot be combined with.
+  void configure_blending(const energy::ElasticEnergyOptions& elastic);
+  /// m_sample_elastic and m_dqs_elastic on the model samples each blending moves, and their sum as the elastic term.
+  void build_blended_elastic(const energy::ElasticEnergyOptions& elastic);
   /// Whether the elastic term is the relaxed stiffness (/elasticity/relaxation; "auto": the linear or corotational
   /// law, frames, and a fine problem within energy::MAX_AUTO_RELAXATION_VOXELS and MAX_AUTO_RELAXATION_DOFS, and for
   /// the corotational law within energy::MAX_AUTO_COROTATED_BYTES).
@@ -216,10 +233,14 @@ private:
   [[nodiscard]] Eigen::VectorXd load_force(const std::vector<kinematics::PointInfluences>& points,
                                            std::span<const Eigen::Vector3d> forces) const;
   /// The term of a dead load of point forces `forces` at rest positions `points`: the linear work of
-  /// load_force(), or under the corotated relaxed stiffness the work on its turned fine field
-  /// (energy::CorotatedFineLoad).
+  /// load_force(), under the corotated relaxed stiffness the work on its turned fine field
+  /// (energy::CorotatedFineLoad), under dual-quaternion blending with its points that DQS moves through their DQS
+  /// positions (energy::DqsPointLoad).
   [[nodiscard]] std::shared_ptr<const energy::EnergyTerm>
   load_term(const std::vector<kinematics::PointInfluences>& points, std::span<const Eigen::Vector3d> forces) const;
+  /// InputError naming `where` when dual-quaternion skinning moves `point` (penalty targets are linear
+  /// blending's).
+  void require_linearly_blended(const kinematics::PointInfluences& point, const std::string& where) const;
   void build_loads();
   void build_boundary_conditions();
   /// The map of the mass points and, for a dynamic analysis, the mass matrix.
@@ -255,7 +276,13 @@ private:
   energy::ElasticEnergyOptions m_elastic_options;
   mutable std::shared_ptr<energy::ElasticEnergy> m_sample_elastic; ///< built on demand with the relaxed stiffness
   std::shared_ptr<const energy::EnergyTerm> m_elastic; ///< m_sample_elastic, the relaxed or the constant stiffness
-  bool m_constant_stiffness = false;                   ///< m_elastic is the model's constant stiffness
+  /// Dual-quaternion blending: the rigid frames' flags, the model samples DQS moves (m_dqs_elastic's, in order)
+  /// and the others (m_sample_elastic's, in order), and the sum of both terms that m_elastic wraps.
+  std::vector<std::uint8_t> m_dqs_rigid;
+  std::vector<std::size_t> m_dqs_samples, m_linear_samples;
+  std::shared_ptr<energy::DqsElasticEnergy> m_dqs_elastic;
+  std::shared_ptr<energy::TotalEnergy> m_blended_elastic;
+  bool m_constant_stiffness = false;                               ///< m_elastic is the model's constant stiffness
   std::shared_ptr<const energy::RelaxedField> m_relaxed_field;     ///< with the relaxed stiffness: its fine field
   std::shared_ptr<const energy::CorotatedPartsEnergy> m_corotated; ///< the relaxed stiffness, corotated
   struct FineLoad {

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/kinematics/linear_map.hpp"
+#include "framesim/kinematics/dqs_map.hpp"
 
 namespace framesim::validation {
 
@@ -59,8 +59,7 @@ VoxelDisplacements voxel_displacements(const simulation::Simulation& simulation)
     });
     return out;
   }
-  const kinematics::LinearMap map(simulation.model().frame_type(), simulation.model().rest_positions(), points,
-                                  kinematics::MapOrder::POINT);
+  const kinematics::SkinningMap map = simulation.skinning_map(points, kinematics::MapOrder::POINT);
   const std::vector<Eigen::Vector3d> x = map.points(simulation.q());
   out.u.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
