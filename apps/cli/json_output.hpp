@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <Eigen/Core>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/error.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 namespace framesim::cli {
 
@@ -23,11 +25,18 @@ inline nlohmann::json vector_json(const Eigen::Vector3d& v) {
 }
 
 /// Writes `j` indented to `path`; InputError naming it when it cannot be written.
+/// `text` into `path`, under a temporary name and renamed (io::AtomicFile).
+inline void write_text(const std::filesystem::path& path, const std::string& text) {
+  io::AtomicFile file(path);
+  file.stream() << text;
+  file.commit();
+}
+
+/// Written under a temporary name and renamed (io::AtomicFile): a killed run never leaves half a JSON file.
 inline void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", path.string()));
+  io::AtomicFile file(path);
+  file.stream() << j.dump(2) << '\n';
+  file.commit();
 }
 
 } // namespace framesim::cli

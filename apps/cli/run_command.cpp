@@ -1,5 +1,6 @@
 #include "run_command.hpp"
 
+#include "interrupt.hpp"
 #include "json_output.hpp"
 #include "run_world.hpp"
 
@@ -128,9 +129,16 @@ int run_simulation(const RunArguments& arguments) {
   double solve_seconds = 0.0;
   int exit_code = 0;
   double min_contact_distance = std::numeric_limits<double>::infinity();
+  int written_step = simulation.step_index();
+  bool stopped = false; // by SIGINT or SIGTERM, between two steps
+  const InterruptGuard interrupts;
   {
     Progress progress("simulation steps", static_cast<std::size_t>(steps));
     for (int s = 0; s < steps; ++s) {
+      if (InterruptGuard::interrupted()) {
+        stopped = true;
+        break;
+      }
       const simulation::StepReport report = simulation.step();
       newton_iterations += report.solve.iterations;
       solve_seconds += report.seconds;
@@ -148,6 +156,7 @@ int run_simulation(const RunArguments& arguments) {
       if (report.step % spec.output.every == 0 || s + 1 == steps) {
         output_start = std::chrono::steady_clock::now();
         writer.write();
+        written_step = report.step;
         step_output = seconds_since(output_start);
         output_seconds += step_output;
       }
@@ -161,12 +170,22 @@ int run_simulation(const RunArguments& arguments) {
       stats["steps"].push_back(step);
       progress.advance();
     }
-    if (exit_code == 0)
+    if (exit_code == 0 && !stopped)
       progress.finish();
+  }
+  if (stopped) {
+    const int signal = InterruptGuard::interrupt_signal();
+    if (written_step != simulation.step_index()) // the series ends at the last completed step
+      writer.write();
+    stats["interrupted"] = {
+        {"signal", signal_name(signal)}, {"last_completed_step", simulation.step_index()}, {"time", simulation.time()}};
+    logger().warn("{}: {} received: the run stops after step {} of {}; the series, probes and stats.json end there",
+                  scene.file.string(), signal_name(signal), simulation.step_index(), steps);
+    exit_code = interrupted_exit_code(signal);
   }
   if (spec.output.surface)
     writer.write_picture(arguments.output / "deformed.png");
-  stats["result"] = exit_code == 0 ? "ok" : "solver failed";
+  stats["result"] = exit_code == 0 ? "ok" : stopped ? "interrupted" : "solver failed";
   stats["totals"] = {
       {"steps", simulation.step_index()},     {"newton_iterations", newton_iterations},
       {"solve_seconds", solve_seconds},       {"output_seconds", output_seconds},

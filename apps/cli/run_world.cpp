@@ -20,6 +20,7 @@
 #include "framesim/scenefile/scene_overrides.hpp"
 #include "framesim/scenefile/world_scene.hpp"
 #include "framesim/simulation/world.hpp"
+#include "interrupt.hpp"
 #include "json_output.hpp"
 #include "run_command.hpp"
 
@@ -116,9 +117,16 @@ int run_world(const RunArguments& arguments) {
   double min_obstacle_distance = std::numeric_limits<double>::infinity();
   int exit_code = 0;
   const int every = world_scene.bodies.front().simulation.output.every;
+  int written_step = world.step_index();
+  bool stopped = false; // by SIGINT or SIGTERM, between two steps
+  const InterruptGuard interrupts;
   {
     Progress progress("simulation steps", static_cast<std::size_t>(steps));
     for (int s = 0; s < steps; ++s) {
+      if (InterruptGuard::interrupted()) {
+        stopped = true;
+        break;
+      }
       const simulation::WorldStepReport report = world.step();
       newton_iterations += report.solve.iterations;
       solve_seconds += report.seconds;
@@ -149,14 +157,25 @@ int run_world(const RunArguments& arguments) {
       min_body_distance = std::min(min_body_distance, report.min_body_distance);
       step["bodies"] = body_contact_json(world);
       stats["steps"].push_back(step);
-      if (report.step % every == 0 || s + 1 == steps)
+      if (report.step % every == 0 || s + 1 == steps) {
         write_all();
+        written_step = report.step;
+      }
       progress.advance();
     }
-    if (exit_code == 0)
+    if (exit_code == 0 && !stopped)
       progress.finish();
   }
-  stats["result"] = exit_code == 0 ? "ok" : "solver failed";
+  if (stopped) {
+    const int signal = InterruptGuard::interrupt_signal();
+    if (written_step != world.step_index()) // the series end at the last completed step
+      write_all();
+    stats["interrupted"] = {{"signal", signal_name(signal)}, {"last_completed_step", world.step_index()}};
+    logger().warn("{}: {} received: the run stops after step {} of {}; the series and stats.json end there",
+                  world_scene.file.string(), signal_name(signal), world.step_index(), steps);
+    exit_code = interrupted_exit_code(signal);
+  }
+  stats["result"] = exit_code == 0 ? "ok" : stopped ? "interrupted" : "solver failed";
   stats["totals"] = {{"steps", world.step_index()},
                      {"newton_iterations", newton_iterations},
                      {"solve_seconds", solve_seconds},

@@ -22,6 +22,7 @@
 #include "framesim/scenefile/scene.hpp"
 #include "framesim/simulation/simulation.hpp"
 #include "framesim/validation/model_comparison.hpp"
+#include "json_output.hpp"
 #include "run_command.hpp"
 #include "validation_report.hpp"
 
@@ -160,10 +161,11 @@ void store_cached(const ModelRun& run, const std::filesystem::path& file) {
                             {"solve_seconds", run.solve_seconds},
                             {"steps", run.steps},
                             {"newton_iterations", run.newton_iterations}};
-  std::ofstream out(file);
-  out << j.dump() << '\n';
-  if (!out)
-    logger().warn("cannot write the FEM cache {}", file.string());
+  try { // renamed into place once complete: a killed run never leaves a truncated cache for the next one to read
+    write_text(file, j.dump() + '\n');
+  } catch (const InputError& e) {
+    logger().warn("cannot write the FEM cache {}: {}", file.string(), e.what());
+  }
 }
 
 ModelRun build_and_run(const ValidateArguments& arguments, const std::vector<std::string>& overrides, bool fem,

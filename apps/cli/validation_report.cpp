@@ -24,13 +24,6 @@ namespace framesim::cli {
 
 namespace {
 
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", path.string()));
-}
-
 /// The probe whose error the tables call "tip": the one named "tip", else the first; -1 without probes.
 int tip_probe(const validation::ModelComparison& c) {
   for (std::size_t i = 0; i < c.probes.size(); ++i)
@@ -482,10 +475,7 @@ void ValidationReport::write(const std::filesystem::path& directory, double wall
   if (ec)
     throw InputError(fmt::format("cannot create the output directory '{}': {}", directory.string(), ec.message()));
   const CentreLine line = centre_line();
-  std::ofstream out(directory / "validation.json");
-  out << json(wall_seconds, line).dump(2) << '\n';
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", (directory / "validation.json").string()));
+  write_json(directory / "validation.json", json(wall_seconds, line));
   write_tables(directory);
   write_centre_line(directory, line);
   write_error_fields(directory);

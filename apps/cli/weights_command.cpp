@@ -20,6 +20,7 @@
 #include "framesim/material/material_nrrd.hpp"
 #include "framesim/model/precomputation.hpp"
 #include "framesim/pipeline/precompute.hpp"
+#include "json_output.hpp"
 #include "weights_statistics.hpp"
 
 namespace framesim::cli {
@@ -42,13 +43,6 @@ std::vector<double> finite_or(const std::vector<double>& values, double replacem
     if (!std::isfinite(v))
       v = replacement;
   return out;
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out)
-    throw InputError(fmt::format("cannot write '{}'", path.string()));
 }
 
 } // namespace

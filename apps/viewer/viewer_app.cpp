@@ -32,6 +32,7 @@
 #include "core/view_surface.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/subprocess.hpp"
 #include "framesim/geometry/mesh_topology.hpp"
 #include "framesim/io/colormap.hpp"
 #include "framesim/io/png_writer.hpp"
@@ -153,7 +154,7 @@ std::string describe(const ViewModel& m) {
 }
 
 bool ffmpeg_available() {
-  return std::system("command -v ffmpeg > /dev/null 2>&1") == 0;
+  return core::find_program("ffmpeg").has_value();
 }
 
 /// The grab in progress: where on the surface it was taken.
@@ -532,11 +533,21 @@ int Viewer::run() {
                     ? ""
                     : (last.keeping_up ? ", real time" : fmt::format(", slower than real time ({:.2f}x)", last.speed)));
   if (!m_options.record.empty() && frame > 0 && ffmpeg_available()) {
-    const std::string command =
-        fmt::format("ffmpeg -y -loglevel error -framerate 30 -i '{}/frame_%06d.png' -pix_fmt yuv420p "
-                    "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '{}/movie.mp4'",
-                    m_options.record.string(), m_options.record.string());
-    if (std::system(command.c_str()) != 0)
+    // An argument vector, no shell: the record folder's name is passed as it is, whatever characters it holds.
+    const std::vector<std::string> command = {"ffmpeg",
+                                              "-y",
+                                              "-loglevel",
+                                              "error",
+                                              "-framerate",
+                                              "30",
+                                              "-i",
+                                              (m_options.record / "frame_%06d.png").string(),
+                                              "-pix_fmt",
+                                              "yuv420p",
+                                              "-vf",
+                                              "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                              (m_options.record / "movie.mp4").string()};
+    if (core::run_program(command) != 0)
       logger().warn("ffmpeg could not write {}/movie.mp4", m_options.record.string());
   }
   if (!last.error.empty()) {

@@ -1,5 +1,7 @@
 #include "framesim/io/mesh_reader.hpp"
 
+#include "framesim/io/atomic_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -122,18 +124,6 @@ void append_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& pa
     append_node(scene, *node.mChildren[c], transform, out);
 }
 
-void open_for_writing(std::ofstream& out, const std::filesystem::path& path) {
-  out.open(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    fail(path, fmt::format("cannot open for writing: {}", std::generic_category().message(errno)));
-}
-
-void check_written(std::ofstream& out, const std::filesystem::path& path) {
-  out.flush();
-  if (!out)
-    fail(path, "write failed (disk full or I/O error)");
-}
-
 void check_indices(const geometry::TriangleMesh& mesh) {
   const auto n = static_cast<std::int64_t>(mesh.vertices.size());
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -202,8 +192,7 @@ void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& 
   FRAMESIM_CHECK(normals.empty() || normals.size() == mesh.vertices.size(), "write_obj: {} normals for {} vertices",
                  normals.size(), mesh.vertices.size());
   check_indices(mesh);
-  std::ofstream out;
-  open_for_writing(out, path);
+  AtomicFile out(path);
   std::string text =
       fmt::format("# framesim triangle mesh: {} vertices, {} triangles\n", mesh.vertices.size(), mesh.triangles.size());
   for (const Eigen::Vector3d& v : mesh.vertices)
@@ -216,16 +205,15 @@ void write_obj(const geometry::TriangleMesh& mesh, const std::filesystem::path& 
     else
       text += fmt::format("f {0}//{0} {1}//{1} {2}//{2}\n", t[0] + 1, t[1] + 1, t[2] + 1);
   }
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  check_written(out, path);
+  out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.commit();
 }
 
 void write_stl(const geometry::TriangleMesh& mesh, const std::filesystem::path& path) {
   check_indices(mesh);
   FRAMESIM_CHECK(mesh.triangles.size() <= UINT32_MAX, "write_stl: {} triangles do not fit a binary STL",
                  mesh.triangles.size());
-  std::ofstream out;
-  open_for_writing(out, path);
+  AtomicFile out(path);
   std::vector<char> bytes(84 + 50 * mesh.triangles.size(), '\0');
   const char header[] = "framesim binary STL";
   std::memcpy(bytes.data(), header, sizeof(header) - 1);
@@ -249,8 +237,8 @@ void write_stl(const geometry::TriangleMesh& mesh, const std::filesystem::path& 
     std::memcpy(cursor, values.data(), sizeof(values));
     cursor += 50; // 48 bytes of floats and a zero attribute byte count
   }
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  check_written(out, path);
+  out.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.commit();
 }
 
 } // namespace framesim::io

@@ -1,4 +1,5 @@
 #include "framesim/io/metaimage.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 #include <algorithm>
 #include <array>
@@ -300,16 +301,13 @@ void write_image(const geometry::VoxelGrid& grid, std::span<const T> values, con
   header += fmt::format("ElementDataFile = {}\n", local ? std::string("LOCAL") : raw.filename().string());
 
   const auto write = [&](const std::filesystem::path& file, bool with_header, bool with_data) {
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    if (!out)
-      fail(file, "cannot open for writing");
+    AtomicFile out(file);
     if (with_header)
-      out.write(header.data(), static_cast<std::streamsize>(header.size()));
+      out.stream().write(header.data(), static_cast<std::streamsize>(header.size()));
     if (with_data)
-      out.write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size_bytes()));
-    out.close();
-    if (!out)
-      fail(file, "cannot write");
+      out.stream().write(reinterpret_cast<const char*>(values.data()),
+                         static_cast<std::streamsize>(values.size_bytes()));
+    out.commit();
   };
   if (local) {
     write(path, true, true);

@@ -1,11 +1,13 @@
 #include "framesim/io/png_writer.hpp"
 
 #include <cstring>
+#include <vector>
 
 #include <fmt/format.h>
 #include <png.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 namespace framesim::io {
 
@@ -23,11 +25,22 @@ void write_png(const RasterImage& image, const std::filesystem::path& path) {
   png.height = static_cast<png_uint_32>(image.height);
   png.format = image.channels == 4 ? PNG_FORMAT_RGBA : PNG_FORMAT_RGB;
   const auto stride = static_cast<png_int_32>(image.width * image.channels);
-  if (png_image_write_to_file(&png, path.c_str(), 0, image.pixels.data(), stride, nullptr) == 0) {
+  // Encoded in memory (the first call sizes it), then written under a temporary name and renamed (AtomicFile).
+  png_alloc_size_t size = 0;
+  std::vector<unsigned char> bytes;
+  bool ok = png_image_write_to_memory(&png, nullptr, &size, 0, image.pixels.data(), stride, nullptr) != 0;
+  if (ok) {
+    bytes.resize(size);
+    ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.pixels.data(), stride, nullptr) != 0;
+  }
+  if (!ok) {
     const std::string message = png.message;
     png_image_free(&png);
     throw InputError(fmt::format("cannot write PNG '{}': {}", path.string(), message));
   }
+  AtomicFile file(path);
+  file.stream().write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(size));
+  file.commit();
 }
 
 } // namespace framesim::io

@@ -1,4 +1,5 @@
 #include "framesim/io/pvd_writer.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 #include <fstream>
 
@@ -27,13 +28,9 @@ void PvdWriter::add(double time, const std::filesystem::path& dataset, int part)
     text += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part,
                         detail::xml_escape(e.file.generic_string()));
   text += "  </Collection>\n</VTKFile>\n";
-  std::ofstream out(m_path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw InputError(fmt::format("cannot open '{}' for writing", m_path.string()));
-  out << text;
-  out.flush();
-  if (!out)
-    throw InputError(fmt::format("error while writing '{}' (disk full?)", m_path.string()));
+  AtomicFile out(m_path);
+  out.stream() << text;
+  out.commit();
 }
 
 } // namespace framesim::io

@@ -1,4 +1,5 @@
 #include "framesim/io/vtk_appended_data.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 #include <bit>
 #include <cmath>
@@ -150,15 +151,11 @@ std::string vtk_file_open(std::string_view type, VtkCompression compression) {
 }
 
 void write_vtk_file(const std::filesystem::path& path, const std::string& text, const VtkAppendedData& data) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw InputError(fmt::format("cannot open '{}' for writing", path.string()));
-  out << text;
-  data.write_block(out);
-  out << "</VTKFile>\n";
-  out.flush();
-  if (!out)
-    throw InputError(fmt::format("error while writing '{}' (disk full?)", path.string()));
+  AtomicFile file(path);
+  file.stream() << text;
+  data.write_block(file.stream());
+  file.stream() << "</VTKFile>\n";
+  file.commit();
 }
 
 } // namespace framesim::io::detail

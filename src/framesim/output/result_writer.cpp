@@ -306,10 +306,12 @@ void ResultWriter::write_samples(const Eigen::VectorXd& q, const std::filesystem
 
 void ResultWriter::write_probes(const Eigen::VectorXd& q) {
   const std::vector<Eigen::Vector3d> u = point_displacements(*m_sim, m_probe_map, q);
-  m_probes << m_sim->step_index() << ',' << fmt::format("{:.17g}", m_sim->time());
+  // One whole row per write(2): a kill between two steps, or during one, never leaves half a row.
+  std::string row = fmt::format("{},{:.17g}", m_sim->step_index(), m_sim->time());
   for (const Eigen::Vector3d& d : u)
-    m_probes << fmt::format(",{:.17g},{:.17g},{:.17g}", d.x(), d.y(), d.z());
-  m_probes << '\n';
+    row += fmt::format(",{:.17g},{:.17g},{:.17g}", d.x(), d.y(), d.z());
+  row += '\n';
+  m_probes.write(row.data(), static_cast<std::streamsize>(row.size()));
   m_probes.flush();
   if (!m_probes)
     throw InputError(fmt::format("cannot write '{}'", (m_dir / "probes.csv").string()));
