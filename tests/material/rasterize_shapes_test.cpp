@@ -137,7 +137,7 @@ TEST(MaterialRasterize, FieldOutOfRangeAtAVoxelNamesShapeAndValue) {
   soft.youngs_modulus = fm::ScalarField::ramp(0, 0.0, 1.0, 1e4, -1e4);
   const std::string what_e = message_of(grid, {soft});
   EXPECT_NE(what_e.find("/shapes/0/E"), std::string::npos) << what_e;
-  EXPECT_NE(what_e.find("> 0 Pa"), std::string::npos) << what_e;
+  EXPECT_NE(what_e.find("> 0 and at most 1e20 Pa"), std::string::npos) << what_e;
 }
 
 TEST(MaterialRasterize, OverriddenInvalidValuesDoNotMatter) {

@@ -242,17 +242,18 @@ TEST(VolumeMaterialFields, DefaultsFillMissingImages) {
   EXPECT_EQ(m.density[11], 1000.0);
   expect_input_error("fields: the Poisson ratio must be in [0, 0.5), got 0.5",
                      [&] { return material_from_fields(E, nullptr, nullptr, 0.5, 1000.0, "fields"); });
-  expect_input_error("fields: the density must be finite and > 0, got 0",
+  expect_input_error("fields: the density must be > 0 and at most 1e+10 kg/m^3, got 0",
                      [&] { return material_from_fields(E, nullptr, nullptr, 0.3, 0.0, "fields"); });
 }
 
 TEST(VolumeMaterialFields, BadValuesNameTheVoxel) {
   auto E = small_image(std::vector<double>(12, 1e5));
   E.values[5] = -1.0;
-  expect_input_error("fields: voxel (2, 1, 0): Young's modulus must be 0 (outside) or finite and > 0, got -1 Pa",
-                     [&] { return material_from_fields(E, nullptr, nullptr, 0.3, 1000.0, "fields"); });
+  expect_input_error(
+      "fields: voxel (2, 1, 0): Young's modulus must be 0 (outside) or > 0 and at most 1e+20 Pa, got -1 Pa",
+      [&] { return material_from_fields(E, nullptr, nullptr, 0.3, 1000.0, "fields"); });
   E.values[5] = std::numeric_limits<double>::quiet_NaN();
-  expect_input_error("voxel (2, 1, 0): Young's modulus must be 0 (outside) or finite and > 0, got nan",
+  expect_input_error("voxel (2, 1, 0): Young's modulus must be 0 (outside) or > 0 and at most 1e+20 Pa, got nan",
                      [&] { return material_from_fields(E, nullptr, nullptr, 0.3, 1000.0, "fields"); });
   E.values[5] = 1e5;
   auto nu = small_image(std::vector<double>(12, 0.3));
@@ -261,7 +262,7 @@ TEST(VolumeMaterialFields, BadValuesNameTheVoxel) {
                      [&] { return material_from_fields(E, &nu, nullptr, 0.3, 1000.0, "fields"); });
   auto rho = small_image(std::vector<double>(12, 1000.0));
   rho.values[11] = 0.0;
-  expect_input_error("fields: voxel (2, 1, 1): density must be finite and > 0 inside, got 0 kg/m^3",
+  expect_input_error("fields: voxel (2, 1, 1): density must be > 0 and at most 1e+10 kg/m^3 inside, got 0 kg/m^3",
                      [&] { return material_from_fields(E, nullptr, &rho, 0.3, 1000.0, "fields"); });
   expect_input_error("fields: no voxel is inside", [&] {
     return material_from_fields(small_image(std::vector<double>(12, 0.0)), nullptr, nullptr, 0.3, 1000.0, "fields");

@@ -352,6 +352,10 @@ TEST(MechanicsBoundaryConditions, Errors) {
              "/boundary_conditions/0/rotation: missing required key 'angle'");
   motion["rotation"] = {{"axis", {0, 0, 1}}, {"angle", 10}, {"centre", {0, 0, 0}}};
   EXPECT_HAS(scene_error(with("boundary_conditions", {motion})), "unknown key /boundary_conditions/0/rotation/centre");
+  // An angle whose conversion overflows (found by the scene fuzzer as an internal error on a non-finite rotation).
+  motion["rotation"] = {{"axis", {0, 0, 1}}, {"angle", 1e308}};
+  EXPECT_HAS(scene_error(with("boundary_conditions", {motion})),
+             "/boundary_conditions/0/rotation/angle = 1e+308: an angle in degrees must be within ±1e6");
   motion["rotation"] = {{"axis", {0, 0, 1}}, {"angle", 10}};
   motion["ramp"] = -0.1;
   EXPECT_HAS(scene_error(with("boundary_conditions", {motion})),

@@ -74,7 +74,14 @@ TEST(SceneErrors, WrongTypeNamesPointerExpectedTypeAndValue) {
 TEST(SceneErrors, OutOfRangeValues) {
   auto j = minimal_scene();
   j["materials"][1]["E"] = -5;
-  EXPECT_HAS(scene_error(j), "scene.json: /materials/1/E = -5: Young's modulus must be > 0 Pa");
+  EXPECT_HAS(scene_error(j), "scene.json: /materials/1/E = -5: Young's modulus must be > 0 and at most 1e20 Pa");
+  // Beyond 1e20 Pa (a typo: its products overflow in the stiffness), found by the scene fuzzer as an internal error.
+  j = minimal_scene();
+  j["materials"][0]["E"] = 1e308;
+  EXPECT_HAS(scene_error(j), "/materials/0/E = 1e+308: Young's modulus must be > 0 and at most 1e20 Pa");
+  j = minimal_scene();
+  j["materials"][0]["rho"] = 1e300;
+  EXPECT_HAS(scene_error(j), "/materials/0/rho = 1e+300: density must be > 0 and at most 1e10 kg/m^3");
 
   j = minimal_scene();
   j["materials"][0]["nu"] = 0.5;
@@ -106,7 +113,7 @@ TEST(SceneErrors, OutOfRangeValues) {
 
   j = minimal_scene();
   j["shapes"][0]["E"] = 0;
-  EXPECT_HAS(scene_error(j), "/shapes/0/E = 0: Young's modulus must be > 0 Pa");
+  EXPECT_HAS(scene_error(j), "/shapes/0/E = 0: Young's modulus must be > 0 and at most 1e20 Pa");
 
   j = minimal_scene();
   j["shape_functions"] = {{"shepard_power", 0}};

@@ -11,6 +11,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/io/nrrd.hpp"
+#include "framesim/material/material.hpp"
 
 namespace framesim::material {
 namespace {
@@ -80,12 +81,14 @@ MaterialImage read_material_nrrd(const std::filesystem::path& path) {
           d[4] <= std::numeric_limits<std::int32_t>::max()))
       fail(path, fmt::format("{}: label must be an int32, got {}", where(), d[4]));
     if (d[3] == 1.0) {
-      if (!(std::isfinite(d[0]) && d[0] > 0.0))
-        fail(path, fmt::format("{}: Young's modulus must be finite and > 0 inside, got {} Pa", where(), d[0]));
+      if (!valid_youngs_modulus(d[0]))
+        fail(path, fmt::format("{}: Young's modulus must be > 0 and at most {:g} Pa inside, got {} Pa", where(),
+                               MAX_YOUNGS_MODULUS, d[0]));
       if (!(d[1] >= 0.0 && d[1] < 0.5))
         fail(path, fmt::format("{}: Poisson ratio must be in [0, 0.5) inside, got {}", where(), d[1]));
-      if (!(std::isfinite(d[2]) && d[2] > 0.0))
-        fail(path, fmt::format("{}: density must be finite and > 0 inside, got {} kg/m^3", where(), d[2]));
+      if (!valid_density(d[2]))
+        fail(path, fmt::format("{}: density must be > 0 and at most {:g} kg/m^3 inside, got {} kg/m^3", where(),
+                               MAX_DENSITY, d[2]));
     }
     m.youngs_modulus[v] = d[0];
     m.poisson_ratio[v] = d[1];

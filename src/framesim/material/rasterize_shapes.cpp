@@ -90,9 +90,9 @@ std::int64_t paint_owned(MaterialImage& image, const std::vector<std::int32_t>& 
     const double e = shape.youngs_modulus ? shape.youngs_modulus->at(c) : material.youngs_modulus;
     const double nu = shape.poisson_ratio ? shape.poisson_ratio->at(c) : material.poisson_ratio;
     const double rho = shape.density ? shape.density->at(c) : material.density;
-    check_value(e, e > 0.0, shape, "E", "Young's modulus must be > 0 Pa", ijk, c);
+    check_value(e, valid_youngs_modulus(e), shape, "E", "Young's modulus must be > 0 and at most 1e20 Pa", ijk, c);
     check_value(nu, nu >= 0.0 && nu < 0.5, shape, "nu", "Poisson's ratio must be in [0, 0.5)", ijk, c);
-    check_value(rho, rho > 0.0, shape, "rho", "density must be > 0 kg/m^3", ijk, c);
+    check_value(rho, valid_density(rho), shape, "rho", "density must be > 0 and at most 1e10 kg/m^3", ijk, c);
     image.youngs_modulus[v] = e;
     image.poisson_ratio[v] = nu;
     image.density[v] = rho;

@@ -35,12 +35,13 @@ void check_material(const Material& m, std::size_t index, std::string_view where
   const auto bad = [&](const std::string& what) {
     throw InputError(fmt::format("{}: material {} (\"{}\"): {}", where, index, m.name, what));
   };
-  if (!(std::isfinite(m.youngs_modulus) && m.youngs_modulus > 0.0))
-    bad(fmt::format("Young's modulus must be finite and > 0, got {} Pa", m.youngs_modulus));
+  if (!valid_youngs_modulus(m.youngs_modulus))
+    bad(fmt::format("Young's modulus must be > 0 and at most {:g} Pa, got {} Pa", MAX_YOUNGS_MODULUS,
+                    m.youngs_modulus));
   if (!(m.poisson_ratio >= 0.0 && m.poisson_ratio < 0.5))
     bad(fmt::format("Poisson ratio must be in [0, 0.5), got {}", m.poisson_ratio));
-  if (!(std::isfinite(m.density) && m.density > 0.0))
-    bad(fmt::format("density must be finite and > 0, got {} kg/m^3", m.density));
+  if (!valid_density(m.density))
+    bad(fmt::format("density must be > 0 and at most {:g} kg/m^3, got {} kg/m^3", MAX_DENSITY, m.density));
 }
 
 bool same_grid(const geometry::VoxelGrid& a, const geometry::VoxelGrid& b) {
@@ -140,8 +141,9 @@ MaterialImage material_from_fields(const io::ScalarImage& youngs_modulus, const 
   check_grid(density, "density");
   if (poisson_ratio == nullptr && !(default_poisson_ratio >= 0.0 && default_poisson_ratio < 0.5))
     throw InputError(fmt::format("{}: the Poisson ratio must be in [0, 0.5), got {}", where, default_poisson_ratio));
-  if (density == nullptr && !(std::isfinite(default_density) && default_density > 0.0))
-    throw InputError(fmt::format("{}: the density must be finite and > 0, got {} kg/m^3", where, default_density));
+  if (density == nullptr && !valid_density(default_density))
+    throw InputError(fmt::format("{}: the density must be > 0 and at most {:g} kg/m^3, got {} kg/m^3", where,
+                                 MAX_DENSITY, default_density));
 
   MaterialImage m = MaterialImage::empty(youngs_modulus.grid);
   m.label_names = {"volume"};
@@ -149,17 +151,17 @@ MaterialImage material_from_fields(const io::ScalarImage& youngs_modulus, const 
     const double E = youngs_modulus.values[v];
     if (E == 0.0)
       continue;
-    if (!(std::isfinite(E) && E > 0.0))
-      throw InputError(fmt::format("{}: {}: Young's modulus must be 0 (outside) or finite and > 0, got {} Pa", where,
-                                   voxel_name(youngs_modulus.grid, v), E));
+    if (!valid_youngs_modulus(E))
+      throw InputError(fmt::format("{}: {}: Young's modulus must be 0 (outside) or > 0 and at most {:g} Pa, got {} Pa",
+                                   where, voxel_name(youngs_modulus.grid, v), MAX_YOUNGS_MODULUS, E));
     const double nu = poisson_ratio != nullptr ? poisson_ratio->values[v] : default_poisson_ratio;
     if (!(nu >= 0.0 && nu < 0.5))
       throw InputError(fmt::format("{}: {}: Poisson ratio must be in [0, 0.5) inside, got {}", where,
                                    voxel_name(youngs_modulus.grid, v), nu));
     const double rho = density != nullptr ? density->values[v] : default_density;
-    if (!(std::isfinite(rho) && rho > 0.0))
-      throw InputError(fmt::format("{}: {}: density must be finite and > 0 inside, got {} kg/m^3", where,
-                                   voxel_name(youngs_modulus.grid, v), rho));
+    if (!valid_density(rho))
+      throw InputError(fmt::format("{}: {}: density must be > 0 and at most {:g} kg/m^3 inside, got {} kg/m^3", where,
+                                   voxel_name(youngs_modulus.grid, v), MAX_DENSITY, rho));
     m.inside[v] = 1;
     m.label[v] = 0;
     m.youngs_modulus[v] = E;

@@ -35,7 +35,7 @@ Eigen::Matrix3d read_axis_angle(const JsonNode& node, Eigen::Vector3d* axis = nu
   else
     node.allow_keys({"axis", "angle"});
   const Eigen::Vector3d a = unit_vector(node.at("axis"), "rotation axis");
-  const double radians = node.at("angle").number() * std::numbers::pi / 180.0;
+  const double radians = node.at("angle").angle_degrees();
   if (axis != nullptr)
     *axis = a;
   if (angle != nullptr)

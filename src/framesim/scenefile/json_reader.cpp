@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -177,6 +178,12 @@ double JsonNode::number() const {
   const double v = m_value->get<double>();
   require(std::isfinite(v), "expected a finite number");
   return v;
+}
+
+double JsonNode::angle_degrees() const {
+  const double degrees = number();
+  require(std::abs(degrees) <= MAX_ANGLE_DEGREES, "an angle in degrees must be within ±1e6 (2,777 turns)");
+  return degrees * std::numbers::pi / 180.0;
 }
 
 std::int64_t JsonNode::integer() const {

@@ -69,6 +69,10 @@ public:
   [[nodiscard]] std::string string() const;
   /// A string among `allowed`; otherwise lists them and suggests the closest.
   [[nodiscard]] std::string choice(std::initializer_list<std::string_view> allowed) const;
+  /// An angle given in degrees, |angle| <= MAX_ANGLE_DEGREES, returned in radians. Larger values are typos: beyond
+  /// about 10³⁰⁶ degrees the conversion overflows to ±inf, and a rotation of it has no finite matrix.
+  [[nodiscard]] double angle_degrees() const;
+  static constexpr double MAX_ANGLE_DEGREES = 1e6; ///< 2,777 turns
   /// An array of three numbers.
   [[nodiscard]] Eigen::Vector3d vector3() const;
   /// A number v (meaning [v, v, v]) or an array of three numbers.

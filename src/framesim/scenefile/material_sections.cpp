@@ -18,10 +18,12 @@ struct Property {
   const char* rule;
   bool (*valid)(double);
 };
-constexpr Property YOUNGS_MODULUS{"E", "Young's modulus must be > 0 Pa", [](double v) { return v > 0.0; }};
+constexpr Property YOUNGS_MODULUS{"E", "Young's modulus must be > 0 and at most 1e20 Pa",
+                                  [](double v) { return material::valid_youngs_modulus(v); }};
 constexpr Property POISSON_RATIO{"nu", "Poisson's ratio must be in [0, 0.5)",
                                  [](double v) { return v >= 0.0 && v < 0.5; }};
-constexpr Property DENSITY{"rho", "density must be > 0 kg/m^3", [](double v) { return v > 0.0; }};
+constexpr Property DENSITY{"rho", "density must be > 0 and at most 1e10 kg/m^3",
+                           [](double v) { return material::valid_density(v); }};
 
 double read_property(const JsonNode& node, const Property& property) {
   const double v = node.number();

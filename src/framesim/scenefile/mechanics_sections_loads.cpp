@@ -111,7 +111,7 @@ void read_rotation(const JsonNode& node, BoundaryConditionSpec& bc) {
   axis.require(length > 0.0 && std::isfinite(length), "rotation axis must be a non-zero vector");
   bc.axis = a / length;
   bc.origin = node.has("origin") ? node.at("origin").vector3() : bc.box.center();
-  bc.angle = node.at("angle").number() * std::numbers::pi / 180.0;
+  bc.angle = node.at("angle").angle_degrees();
 }
 
 /// A clamp or motion entry (everything but the frame it is held by).

@@ -20,8 +20,9 @@ Eigen::Affine3d read_mesh_placement(const JsonNode& node) {
   }
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   if (const auto r = node.find("rotation")) {
-    const Eigen::Vector3d degrees = r->vector3();
-    const Eigen::Vector3d radians = degrees * (std::numbers::pi / 180.0);
+    (void)r->vector3(); // three numbers
+    const std::vector<JsonNode> angles = r->elements();
+    const Eigen::Vector3d radians(angles[0].angle_degrees(), angles[1].angle_degrees(), angles[2].angle_degrees());
     // About x, then y, then z (fixed axes): R = Rz Ry Rx.
     rotation = (Eigen::AngleAxisd(radians.z(), Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(radians.y(), Eigen::Vector3d::UnitY()) *
