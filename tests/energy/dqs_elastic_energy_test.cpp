@@ -21,14 +21,6 @@ namespace {
 using kinematics::FrameType;
 using kinematics::RigidTransform;
 
-shape_functions::Influence influence(std::int32_t frame, double weight, double gradient_x) {
-  shape_functions::Influence out;
-  out.frame = frame;
-  out.weight = weight;
-  out.gradient = {gradient_x, 0.0, 0.0};
-  return out;
-}
-
 /// A bar [0, 1] × [−0.1, 0.1]² of 10 × 2 × 2 samples: rigid frames 0 and 1 at its ends, a deformable frame 2 at its
 /// middle, Bernstein weights (dqs_map_test.cpp).
 struct Bar {
@@ -48,8 +40,9 @@ Bar make_bar() {
         sample.volume = 0.1 * 0.1 * 0.1;
         sample.youngs_modulus = i < 5 ? 1e5 : 3e5;
         sample.poisson_ratio = 0.3;
-        sample.influences = {influence(0, (1 - s) * (1 - s), -2 * (1 - s)), influence(1, s * s, 2 * s),
-                             influence(2, 2 * s * (1 - s), 2 - 4 * s)};
+        sample.influences = {testing::axial_influence(0, (1 - s) * (1 - s), -2 * (1 - s)),
+                             testing::axial_influence(1, s * s, 2 * s),
+                             testing::axial_influence(2, 2 * s * (1 - s), 2 - 4 * s)};
         bar.samples.push_back(sample);
       }
   return bar;

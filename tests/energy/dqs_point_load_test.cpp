@@ -15,14 +15,6 @@ namespace {
 
 using kinematics::FrameType;
 
-shape_functions::Influence influence(std::int32_t frame, double weight, double gradient_x) {
-  shape_functions::Influence out;
-  out.frame = frame;
-  out.weight = weight;
-  out.gradient = {gradient_x, 0.0, 0.0};
-  return out;
-}
-
 TEST(DqsPointLoad, ThePotentialIsTheWorkOnTheBlendedPointsAndItsGradientIsExact) {
   const FrameType type = FrameType::QUADRATIC;
   const std::vector<Eigen::Vector3d> centres{{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
@@ -33,8 +25,8 @@ TEST(DqsPointLoad, ThePotentialIsTheWorkOnTheBlendedPointsAndItsGradientIsExact)
     const double s = 0.1 + 0.2 * i;
     kinematics::PointInfluences p;
     p.rest_position = {s, 0.05, -0.03};
-    p.influences = {influence(0, (1 - s) * (1 - s), -2 * (1 - s)), influence(1, s * s, 2 * s),
-                    influence(2, 2 * s * (1 - s), 2 - 4 * s)};
+    p.influences = {testing::axial_influence(0, (1 - s) * (1 - s), -2 * (1 - s)),
+                    testing::axial_influence(1, s * s, 2 * s), testing::axial_influence(2, 2 * s * (1 - s), 2 - 4 * s)};
     points.push_back(p);
     forces.emplace_back(0.3 * i, -1.0, 0.5);
   }

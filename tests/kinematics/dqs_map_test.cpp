@@ -36,14 +36,6 @@ struct Bar {
   std::vector<kinematics::PointInfluences> points;
 };
 
-shape_functions::Influence influence(std::int32_t frame, double weight, double gradient_x) {
-  shape_functions::Influence out;
-  out.frame = frame;
-  out.weight = weight;
-  out.gradient = {gradient_x, 0.0, 0.0};
-  return out;
-}
-
 Bar make_bar(bool deformable, int n) {
   Bar bar;
   bar.centres = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
@@ -59,10 +51,11 @@ Bar make_bar(bool deformable, int n) {
         kinematics::PointInfluences p;
         p.rest_position = {s, -0.1 + 0.1 * j, -0.1 + 0.1 * k};
         if (deformable)
-          p.influences = {influence(0, (1 - s) * (1 - s), -2 * (1 - s)), influence(1, s * s, 2 * s),
-                          influence(2, 2 * s * (1 - s), 2 - 4 * s)};
+          p.influences = {testing::axial_influence(0, (1 - s) * (1 - s), -2 * (1 - s)),
+                          testing::axial_influence(1, s * s, 2 * s),
+                          testing::axial_influence(2, 2 * s * (1 - s), 2 - 4 * s)};
         else
-          p.influences = {influence(0, 1 - s, -1.0), influence(1, s, 1.0)};
+          p.influences = {testing::axial_influence(0, 1 - s, -1.0), testing::axial_influence(1, s, 1.0)};
         bar.points.push_back(p);
       }
   return bar;
@@ -250,7 +243,7 @@ TEST(SkinningMap, PointsUnderOneRigidFrameKeepTheLinearMap) {
   // Points past the deformable frame's support see only frame 1 (rigid) and frame 2.
   kinematics::PointInfluences lone;
   lone.rest_position = {0.9, 0.0, 0.0};
-  lone.influences = {influence(1, 0.7, 1.0), influence(2, 0.3, -1.0)};
+  lone.influences = {testing::axial_influence(1, 0.7, 1.0), testing::axial_influence(2, 0.3, -1.0)};
   bar.points.push_back(lone);
   const kinematics::SkinningMap map(FrameType::AFFINE, bar.centres, bar.points,
                                     kinematics::MapOrder::DEFORMATION_GRADIENT, bar.rigid);

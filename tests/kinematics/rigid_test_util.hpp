@@ -37,6 +37,16 @@ inline const char* rotation_case_name(RotationCase c) {
   return "?";
 }
 
+/// An influence of `frame` whose weight varies along x only: w = `weight`, ∇w = (`gradient_x`, 0, 0) (the bars of
+/// the blending tests).
+inline shape_functions::Influence axial_influence(std::int32_t frame, double weight, double gradient_x) {
+  shape_functions::Influence out;
+  out.frame = frame;
+  out.weight = weight;
+  out.gradient = {gradient_x, 0.0, 0.0};
+  return out;
+}
+
 /// Number of random increments of the ACCUMULATED case.
 inline constexpr int ACCUMULATED_STEPS = 10000;
 

@@ -7,7 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "framesim/core/error.hpp"
-#include "framesim/quadrature/cubature.hpp"
+#include "framesim/energy/integration_points.hpp"
 
 namespace framesim::energy {
 
@@ -43,16 +43,7 @@ DqsElasticEnergy::DqsElasticEnergy(kinematics::FrameType type, std::span<const E
       m_laws.push_back(constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, E, nu));
       m_volumes.push_back(V);
     };
-    const bool cubature =
-        options.sample_cubature.empty() ? options.moment_integration : options.sample_cubature[s] != 0;
-    if (cubature && sample.volume > 0.0) {
-      (void)constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, sample.youngs_modulus,
-                                                               sample.poisson_ratio);
-      for (const quadrature::CubaturePoint& c : quadrature::moment_cubature(sample))
-        add(c.position, c.influences, c.youngs_modulus, c.poisson_ratio, c.volume);
-    } else {
-      add(sample.position, sample.influences, sample.youngs_modulus, sample.poisson_ratio, sample.volume);
-    }
+    for_each_integration_point(sample, s, options, add);
     m_point_offsets.push_back(points.size());
   }
   m_map = kinematics::DqsMap(type, frame_rest_positions, rigid, points);

@@ -14,6 +14,7 @@
 #include "framesim/constitutive/corotational.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/energy/hessian_blocks.hpp"
+#include "framesim/energy/integration_points.hpp"
 #include "framesim/kinematics/monomial_basis.hpp"
 #include "framesim/quadrature/cubature.hpp"
 
@@ -86,17 +87,7 @@ ElasticEnergy::ElasticEnergy(kinematics::FrameType type, std::span<const Eigen::
       m_volumes.push_back(V);
       m_point_sample.push_back(static_cast<std::int32_t>(s));
     };
-    const bool cubature =
-        options.sample_cubature.empty() ? options.moment_integration : options.sample_cubature[s] != 0;
-    if (cubature && sample.volume > 0.0) {
-      // Same law checks as the one-point rule: the sample's own E, ν are validated first.
-      (void)constitutive::ConstitutiveLaw::from_youngs_modulus(options.law, sample.youngs_modulus,
-                                                               sample.poisson_ratio);
-      for (const quadrature::CubaturePoint& c : quadrature::moment_cubature(sample))
-        add(c.position, c.influences, c.youngs_modulus, c.poisson_ratio, c.volume);
-    } else {
-      add(sample.position, sample.influences, sample.youngs_modulus, sample.poisson_ratio, sample.volume);
-    }
+    for_each_integration_point(sample, s, options, add);
     m_point_offsets.push_back(points.size());
   }
   m_map = kinematics::LinearMap(type, frame_rest_positions, points, kinematics::MapOrder::DEFORMATION_GRADIENT);

@@ -149,30 +149,32 @@ void DqsMap::evaluate(std::size_t point, std::span<const RigidTransform> states,
   }
 }
 
+namespace {
+
+/// get(evaluation) at every point of `map` at q, in parallel over points.
+template <class T, class Get>
+std::vector<T> at_every_point(const DqsMap& map, const Eigen::VectorXd& q, Get get) {
+  const std::vector<RigidTransform> states = map.rigid_states(q);
+  std::vector<T> out(map.point_count());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), GRAIN),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      DqsMap::Evaluation e;
+                      for (std::size_t p = r.begin(); p != r.end(); ++p) {
+                        map.evaluate(p, states, q, false, e);
+                        out[p] = get(e);
+                      }
+                    });
+  return out;
+}
+
+} // namespace
+
 std::vector<Eigen::Vector3d> DqsMap::points(const Eigen::VectorXd& q) const {
-  const std::vector<RigidTransform> states = rigid_states(q);
-  std::vector<Eigen::Vector3d> x(point_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), GRAIN), [&](const tbb::blocked_range<std::size_t>& r) {
-    Evaluation e;
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
-      evaluate(p, states, q, false, e);
-      x[p] = e.x;
-    }
-  });
-  return x;
+  return at_every_point<Eigen::Vector3d>(*this, q, [](const Evaluation& e) { return e.x; });
 }
 
 std::vector<Eigen::Matrix3d> DqsMap::deformation_gradients(const Eigen::VectorXd& q) const {
-  const std::vector<RigidTransform> states = rigid_states(q);
-  std::vector<Eigen::Matrix3d> F(point_count());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, F.size(), GRAIN), [&](const tbb::blocked_range<std::size_t>& r) {
-    Evaluation e;
-    for (std::size_t p = r.begin(); p != r.end(); ++p) {
-      evaluate(p, states, q, false, e);
-      F[p] = e.F;
-    }
-  });
-  return F;
+  return at_every_point<Eigen::Matrix3d>(*this, q, [](const Evaluation& e) { return e.F; });
 }
 
 SkinningMap::SkinningMap(FrameType type, std::span<const Eigen::Vector3d> frame_rest_positions,
