@@ -111,10 +111,12 @@ int check_consistent(const std::filesystem::path& out) {
   std::string header;
   std::getline(probes, header);
   const auto columns = std::count(header.begin(), header.end(), ',');
-  for (std::string row; std::getline(probes, row);)
+  for (std::string row; std::getline(probes, row);) {
     EXPECT_EQ(std::count(row.begin(), row.end(), ','), columns) << "a partial probe row: " << row;
-  if (std::filesystem::exists(out / "stats.json"))
+  }
+  if (std::filesystem::exists(out / "stats.json")) {
     EXPECT_NO_THROW((void)read_json(out / "stats.json"));
+  }
   return datasets;
 }
 
