@@ -47,6 +47,15 @@ nlohmann::json twist(const std::string& blending, int count, double degrees, int
   return j;
 }
 
+/// Sets frame `frame`'s linear block in q (frame matrices of `type`) to `A`.
+void set_linear_block(kinematics::FrameType type, int frame, const Eigen::Matrix3d& A, Eigen::VectorXd& q) {
+  const int N = kinematics::dof_count(type);
+  const int M = kinematics::monomial_count(type);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      q[frame * N + 3 + M * r + c] = A(r, c);
+}
+
 /// The mean det F over the voxels whose centre lies within 0.15 m of the bar's middle, through the model's blending.
 double mid_section_volume(const simulation::Simulation& sim, const geometry::VoxelGrid& grid,
                           const std::vector<std::uint8_t>& inside) {
@@ -117,9 +126,7 @@ TEST(DqsBlending, TheEnergyOfAFreeModelIsInvariantUnderARigidMotion) {
   const Eigen::Vector3d c1 = sim.model().rest_positions()[1];
   const Eigen::Vector3d axis_point(0.0, 0.1, 0.1);
   q.segment<3>(N) = twist_R * (c1 - axis_point) + axis_point;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      q[N + 3 + M * r + c] = twist_R(r, c);
+  set_linear_block(type, 1, twist_R, q);
   const double e = sim.elastic().value(q);
   EXPECT_GT(e, 1.0);
   // Every frame moved by x ↦ R x + b.
@@ -147,7 +154,7 @@ TEST(DqsBlending, TheEnergyOfAFreeModelIsInvariantUnderARigidMotion) {
 
 TEST(DqsBlending, GravityDoesItsWorkOnTheBlendedPositions) {
   // Without conditions, under gravity, at a twisted state: the load's potential is −Σ_p m_p g·x_p(q) with the mass
-  // points' blended positions, and its gradient matches finite differences along the solve coordinates.
+  // points' blended positions, and its gradient matches finite differences along a turn of a rigid frame.
   nlohmann::json j = twist("dual_quaternion", 2, 0.0, 1, true);
   j["boundary_conditions"] = nlohmann::json::array();
   j["loads"] = nlohmann::json::parse(R"([ { "type": "gravity", "acceleration": [0.5, -2.0, -9.81] } ])");
@@ -155,13 +162,10 @@ TEST(DqsBlending, GravityDoesItsWorkOnTheBlendedPositions) {
   const simulation::Simulation sim(built->scene, built->pre);
   const kinematics::FrameType type = sim.model().frame_type();
   const int N = kinematics::dof_count(type);
-  const int M = kinematics::monomial_count(type);
   Eigen::VectorXd q = sim.q();
   const Eigen::Matrix3d R = kinematics::rotation_exp_matrix(Eigen::Vector3d(2.6, 0.3, 0.0));
   q.segment<3>(N) += Eigen::Vector3d(0.1, -0.2, 0.05);
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      q[N + 3 + M * r + c] = R(r, c);
+  set_linear_block(type, 1, R, q);
   const energy::MassPoints& mass = sim.model().mass_points();
   const kinematics::SkinningMap map = sim.skinning_map(mass.points, kinematics::MapOrder::POINT);
   ASSERT_FALSE(map.blended_points().empty());
@@ -177,6 +181,14 @@ TEST(DqsBlending, GravityDoesItsWorkOnTheBlendedPositions) {
   for (std::size_t p = 0; p < x.size(); ++p)
     linear -= mass.masses[p] * Eigen::Vector3d(0.5, -2.0, -9.81).dot(x_linear[p]);
   EXPECT_GT(std::abs(linear - expected), 1e-6 * std::abs(expected));
+  // The gradient along a turn of the second frame ([v]× R on its linear block, a direction a solve takes).
+  Eigen::VectorXd dq = Eigen::VectorXd::Zero(q.size());
+  set_linear_block(type, 1, kinematics::skew(Eigen::Vector3d(0.4, -1.0, 0.3)) * R, dq);
+  const auto load_at = [&](const Eigen::VectorXd& z) { return sim.total_energy().value(z) - sim.elastic().value(z); };
+  const double h = 1e-6;
+  const double fd = (load_at(q + h * dq) - load_at(q - h * dq)) / (2 * h);
+  const Eigen::VectorXd g = sim.total_energy().gradient(q) - sim.elastic().gradient(q);
+  EXPECT_NEAR(g.dot(dq), fd, 1e-6 * std::max(1.0, std::abs(fd)));
 }
 
 TEST(DqsBlending, ASpringPullsTheBlendedPosition) {
@@ -190,12 +202,9 @@ TEST(DqsBlending, ASpringPullsTheBlendedPosition) {
   const simulation::Simulation sim(built->scene, built->pre);
   const kinematics::FrameType type = sim.model().frame_type();
   const int N = kinematics::dof_count(type);
-  const int M = kinematics::monomial_count(type);
   Eigen::VectorXd q = sim.q();
   const Eigen::Matrix3d R = kinematics::rotation_exp_matrix(Eigen::Vector3d(2.0, 0.2, -0.1));
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      q[N + 3 + M * r + c] = R(r, c);
+  set_linear_block(type, 1, R, q);
   const energy::TotalEnergy& total = sim.total_energy();
   const energy::EnergyTerm& spring = total.term(total.term_count() - 1);
   const kinematics::PointInfluences point = sim.model().point_influences({0.5, 0.1, 0.05}, "spring");
@@ -211,10 +220,7 @@ TEST(DqsBlending, ASpringPullsTheBlendedPosition) {
       for (int f = 0; f < 2; ++f)
         dq[f * N + k] = 1.0;
     } else {
-      const Eigen::Matrix3d dA = kinematics::skew(Eigen::Vector3d(0.3, 1.0, -0.5)) * R;
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-          dq[N + 3 + M * r + c] = dA(r, c);
+      set_linear_block(type, 1, kinematics::skew(Eigen::Vector3d(0.3, 1.0, -0.5)) * R, dq);
     }
     const double h = 1e-6;
     const double fd = (spring.value(q + h * dq) - spring.value(q - h * dq)) / (2 * h);
