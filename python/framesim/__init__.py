@@ -53,8 +53,20 @@ __all__ = [
     "ResultWriter", "Scene", "Simulation", "SolveReport", "SolverError", "StepReport", "VoxelGrid", "World",
     "WorldScene", "WorldStepReport", "compare_models", "frame_dof_count", "load_scene", "load_world", "parse_scene",
     "parse_world", "precompute", "run", "scene_from_arrays", "set_log_level", "set_threads", "validate", "weights",
-    "write_weights",
+    "write_weights", "study",
 ]
+
+
+
+def __getattr__(name):
+    """framesim.study (parameter studies on Dask), imported on first use so that `import framesim` needs no Dask
+    and `python3 -m framesim.study` runs it as a script."""
+    if name == "study":
+        import importlib
+
+        return importlib.import_module(".study", __name__)
+    raise AttributeError(f"module 'framesim' has no attribute {name!r}")
+
 
 # Quiet by default in scripts and notebooks; set_log_level("info") shows the stages' progress.
 set_log_level("warn")
