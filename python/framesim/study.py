@@ -252,8 +252,13 @@ class Study:
         row = dict(row, name=task["name"], command=task["command"], config=task["config"],
                    finished=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))
         self.folder.mkdir(parents=True, exist_ok=True)
-        with open(self.table_file, "a", encoding="utf-8") as f:
-            f.write(json.dumps(row, allow_nan=True) + "\n")
+        line = (json.dumps(row, allow_nan=True) + "\n").encode("utf-8")
+        with open(self.table_file, "ab+") as f:
+            if f.seek(0, os.SEEK_END) > 0:  # a line cut short by a kill stays a line of its own
+                f.seek(-1, os.SEEK_END)
+                if f.read(1) != b"\n":
+                    line = b"\n" + line
+            f.write(line)
             f.flush()
             os.fsync(f.fileno())
         return row
