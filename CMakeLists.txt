@@ -18,6 +18,7 @@ option(FRAMESIM_BUILD_BENCH "Build the Google Benchmark executables" ON)
 option(FRAMESIM_BUILD_APPS "Build the command-line tool" ON)
 option(FRAMESIM_BUILD_VIEWER "Build the interactive viewer framesim-view (GLFW, OpenGL 3.3, Dear ImGui)" ON)
 option(FRAMESIM_BUILD_PYTHON "Build the Python module framesim (pybind11, against Debian's /usr/bin/python3)" ON)
+option(FRAMESIM_FUZZERS "Build the libFuzzer harnesses of the input readers (clang only; scripts/fuzz)" OFF)
 
 set(FRAMESIM_SIMD "auto" CACHE STRING
     "Compile for x86-64-v3 (AVX2, FMA): auto (when the compiler and the machine building it support it), on, off")
@@ -81,4 +82,8 @@ endif()
 
 if(FRAMESIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(FRAMESIM_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

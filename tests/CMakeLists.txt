@@ -7,9 +7,12 @@ file(GLOB_RECURSE FRAMESIM_ALL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_S
 set(FRAMESIM_TEST_SOURCES "")
 set(FRAMESIM_SLOW_TEST_SOURCES "")
 set(FRAMESIM_SUPPORT_SOURCES "")
+set(FRAMESIM_TSAN_SOURCES "")
 foreach(f ${FRAMESIM_ALL_TEST_SOURCES})
   if(f MATCHES "/apps/viewer/" AND NOT TARGET framesim_viewer_core)
     continue() # the viewer is not built (FRAMESIM_BUILD_VIEWER=OFF)
+  elseif(f MATCHES "/tsan/")
+    list(APPEND FRAMESIM_TSAN_SOURCES ${f})
   elseif(f MATCHES "/support/")
     list(APPEND FRAMESIM_SUPPORT_SOURCES ${f})
   elseif(f MATCHES "_slow_test\\.cpp$")
@@ -42,6 +45,9 @@ function(framesim_add_test_executable name label)
 endfunction()
 
 framesim_add_test_executable(framesim_tests unit ${FRAMESIM_TEST_SOURCES})
+# The reader fuzzers' harness bodies (fuzz/harnesses.hpp), which tests/fuzz/ replays over their corpus.
+target_sources(framesim_tests PRIVATE "${PROJECT_SOURCE_DIR}/fuzz/harnesses.cpp")
+target_include_directories(framesim_tests PRIVATE "${PROJECT_SOURCE_DIR}/fuzz")
 if(FRAMESIM_SLOW_TEST_SOURCES)
   framesim_add_test_executable(framesim_slow_tests slow ${FRAMESIM_SLOW_TEST_SOURCES})
 endif()
@@ -50,3 +56,19 @@ endif()
 # documents outside the repository, comments that speak of the code.
 add_test(NAME Layout.Check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-layout ${PROJECT_SOURCE_DIR})
 set_tests_properties(Layout.Check PROPERTIES LABELS unit)
+
+# ThreadSanitizer on what threads share outside TBB's loops (teem's error state behind io/nrrd.cpp's lock, the
+# logger): its own executable, compiled from those sources with -fsanitize=thread (TSan cannot share a process with
+# ASan, or check code compiled without it), run by the default tests. Not in the ASan build.
+if(FRAMESIM_TSAN_SOURCES AND NOT FRAMESIM_SANITIZE)
+  set(FRAMESIM_TSAN_LIBRARY_SOURCES src/framesim/core/log.cpp src/framesim/core/error.cpp src/framesim/io/nrrd.cpp)
+  list(TRANSFORM FRAMESIM_TSAN_LIBRARY_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
+  add_executable(framesim_tsan_tests ${FRAMESIM_TSAN_SOURCES} ${FRAMESIM_TSAN_LIBRARY_SOURCES})
+  target_include_directories(framesim_tsan_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")
+  target_compile_options(framesim_tsan_tests PRIVATE -fsanitize=thread -O1 -g)
+  target_link_options(framesim_tsan_tests PRIVATE -fsanitize=thread)
+  target_link_libraries(framesim_tsan_tests PRIVATE framesim_options GTest::gtest GTest::gtest_main Eigen3::Eigen
+                        spdlog::spdlog fmt::fmt Teem::Teem)
+  gtest_discover_tests(framesim_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;tsan"
+                       ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
+endif()

@@ -159,10 +159,72 @@ void write_scalar(const geometry::VoxelGrid& grid, std::span<const T> values, in
 
 // ---------------------------------------------------------------------------------------------- reading
 
+/// Largest ratio of data bytes to stored bytes accepted for a compressed encoding: deflate (gzip) cannot exceed
+/// 1032:1; bzip2 and teem's zero run-length encoding can, so they get a generous bound of their own.
+constexpr std::uint64_t MAX_GZIP_RATIO = 1032;
+constexpr std::uint64_t MAX_OTHER_COMPRESSION_RATIO = 100000;
+
+/// Reads only the header of `path` (teem's skipData) and checks that the data it announces can be stored in the
+/// bytes there are, before teem allocates memory for it: teem allocates the whole array first, so a short file
+/// announcing huge sizes would otherwise exhaust memory (or overflow the byte count) before teem finds it short.
+void check_announced_data(const std::filesystem::path& path) {
+  std::unique_ptr<Nrrd, NrrdNuke> header(nrrdNew());
+  std::unique_ptr<NrrdIoState, IoStateNix> nio(nrrdIoStateNew());
+  FRAMESIM_CHECK(header != nullptr && nio != nullptr, "nrrdNew or nrrdIoStateNew failed");
+  nio->skipData = 1;
+  if (nrrdLoad(header.get(), path.c_str(), nio.get()) != 0)
+    fail(path, "cannot read: " + biff_message());
+  if (header->type == nrrdTypeBlock || header->type <= nrrdTypeUnknown || header->type > nrrdTypeDouble)
+    fail(path, "holds block data, not numbers");
+  std::uint64_t elements = 1;
+  std::string sizes;
+  for (unsigned a = 0; a < header->dim; ++a) {
+    const std::uint64_t n = header->axis[a].size;
+    sizes += fmt::format("{}{}", a == 0 ? "" : " ", n);
+    if (n == 0 || elements > std::numeric_limits<std::uint64_t>::max() / n / sizeof(double))
+      fail(path, fmt::format("unsupported sizes {}", sizes));
+    elements *= n;
+  }
+  const std::uint64_t bytes = elements * nrrdTypeSize[header->type];
+
+  // What the data can occupy: the whole file (header included, an upper bound) and its detached data files.
+  // Files named by a pattern ("data file: slice%03d.raw 1 100 1") are not counted: then there is no bound.
+  std::error_code ec;
+  std::uint64_t stored = std::filesystem::file_size(path, ec);
+  if (nio->dataFNFormat != nullptr)
+    return;
+  const std::filesystem::path directory = nio->path != nullptr ? std::filesystem::path(nio->path) : path.parent_path();
+  for (unsigned i = 0; nio->dataFNArr != nullptr && i < nio->dataFNArr->len; ++i) {
+    if (nio->dataFN[i] == nullptr)
+      continue;
+    std::filesystem::path file(nio->dataFN[i]);
+    if (file.is_relative())
+      file = directory / file;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    stored += ec ? 0 : size;
+  }
+
+  const NrrdEncoding* encoding = nio->encoding;
+  std::uint64_t most = stored; // raw: one stored byte per data byte
+  if (encoding == nrrdEncodingAscii)
+    most = stored * nrrdTypeSize[header->type]; // at least one character per value
+  else if (encoding == nrrdEncodingHex)
+    most = stored / 2;
+  else if (encoding == nrrdEncodingGzip)
+    most = stored * MAX_GZIP_RATIO;
+  else if (encoding != nullptr && encoding->isCompression != 0)
+    most = stored * MAX_OTHER_COMPRESSION_RATIO;
+  if (bytes > most)
+    fail(path, fmt::format("sizes {} of {} need {} bytes of data, more than {} {} bytes can hold", sizes,
+                           airEnumStr(nrrdType, header->type), bytes, stored,
+                           encoding != nullptr ? encoding->name : "stored"));
+}
+
 std::unique_ptr<Nrrd, NrrdNuke> load(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     fail(path, std::filesystem::exists(path, ec) ? "not a regular file" : "file does not exist");
+  check_announced_data(path);
   std::unique_ptr<Nrrd, NrrdNuke> nrrd(nrrdNew());
   FRAMESIM_CHECK(nrrd != nullptr, "nrrdNew failed");
   if (nrrdLoad(nrrd.get(), path.c_str(), nullptr) != 0)

@@ -1,0 +1,9 @@
+// libFuzzer entry point of the metaimage reader harness (fuzz/harnesses.hpp).
+#include <cstddef>
+#include <cstdint>
+
+#include "harnesses.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return framesim::fuzz::run_or_abort(&framesim::fuzz::metaimage, data, size);
+}
