@@ -45,6 +45,7 @@ STATUSES = ("ok", "solver failed", "bad input", "internal error", "interrupted",
 DONE = ("ok", "solver failed", "bad input")  # a rerun would give the same outcome: resume skips them
 TIMING_COLUMNS = ("seconds", "precompute_seconds", "build_seconds", "step_seconds", "solve_seconds",
                   "fem_step_seconds")
+PLACEMENT_COLUMNS = ("output", "worker", "cpu")  # where a configuration ran, not what it gave
 SPEC_KEYS = ("scene", "command", "set", "axes", "combine", "configurations", "options", "folder", "threads",
              "isolation", "framesim", "description")
 TABLE = "table.jsonl"
@@ -135,7 +136,8 @@ class Study:
     command: "run", "validate" or "weights"; options: the command's options for every configuration (run: steps;
         validate: fem_set, sweep, series, fem_cache, fem_subdivision, fem_gauss_points, fem_coarse; weights:
         slice_axis, slice_index, frame); set: `KEY=VALUE` overrides for every configuration, applied first.
-    folder: the study's folder (table.jsonl, runs/). threads: framesim's threads per task (TBB and BLAS).
+    folder: the study's folder (table.jsonl, runs/). threads: framesim's threads per task (TBB and BLAS; 0: all
+        cores, framesim's default).
     isolation: "inline" (the command in the worker's process, through the compiled module) or "subprocess"
         (the framesim executable `framesim`, default $FRAMESIM_CLI or `framesim` on PATH).
     """
@@ -147,8 +149,8 @@ class Study:
             raise StudyError(f"{where}: command must be one of {', '.join(COMMANDS)}, got {command!r}")
         if isolation not in ("inline", "subprocess"):
             raise StudyError(f"{where}: isolation must be \"inline\" or \"subprocess\", got {isolation!r}")
-        if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
-            raise StudyError(f"{where}: threads must be an integer >= 1, got {threads!r}")
+        if not isinstance(threads, int) or isinstance(threads, bool) or threads < 0:
+            raise StudyError(f"{where}: threads must be an integer >= 0 (0: all cores), got {threads!r}")
         if isinstance(set, str) or not all(isinstance(s, str) and "=" in s for s in set):
             raise StudyError(f"{where}: set must be a list of \"KEY=VALUE\" texts, got {set!r}")
         self.scene, self.command, self.combine = scene, command, combine
@@ -325,7 +327,7 @@ class Study:
     def _run_dask(self, pending, rows, client, workers, allowed_failures, bar):
         from distributed import as_completed
 
-        client, owned = _connect(client, workers, self.threads, allowed_failures)
+        client, owned = connect(client, workers, self.threads, allowed_failures)
         futures = {}
         try:
             for t in pending:
@@ -345,21 +347,20 @@ class Study:
         finally:
             client.cancel(list(futures))
             if owned:
-                cluster = getattr(client, "cluster", None)
-                client.close()
-                if cluster is not None:
-                    cluster.close()
+                disconnect(client)
 
 
-def _connect(client, workers, threads, allowed_failures):
-    """(Client, whether it was made here) for run()'s `client`."""
+def connect(client=None, workers=None, threads=1, allowed_failures=3):
+    """(distributed.Client, whether it was made here) for run()'s `client`: None or "local" makes a LocalCluster
+    (`workers` processes, default cores / threads, of one task at a time, with the scheduler's allowed-failures
+    set), an address connects to that scheduler, a Client is returned as it is. disconnect() closes what was made."""
     import dask
     from distributed import Client, LocalCluster
 
     if client is None or client == "local":
         import logging
 
-        n = workers or max(1, (os.cpu_count() or 1) // threads)
+        n = workers or max(1, (os.cpu_count() or 1) // max(threads, 1))
         with dask.config.set({"distributed.scheduler.allowed-failures": allowed_failures}):
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                    silence_logs=logging.ERROR, env=thread_environment(threads))
@@ -367,6 +368,14 @@ def _connect(client, workers, threads, allowed_failures):
     if isinstance(client, (str, os.PathLike)):
         return Client(os.fspath(client)), True
     return client, False
+
+
+def disconnect(client):
+    """Closes a client made by connect() and its LocalCluster, if it made one."""
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
 
 
 class _NoBar:
@@ -417,7 +426,7 @@ def load_spec(path, folder=None, threads=None, isolation=None, framesim=None):
                  configurations=configurations, command=spec.get("command", "run"), options=spec.get("options"),
                  set=spec.get("set", ()), combine=spec.get("combine", "product"),
                  folder=folder or spec.get("folder", path.with_suffix("").name),
-                 threads=threads or spec.get("threads", 1), isolation=isolation or spec.get("isolation", "inline"),
+                 threads=spec.get("threads", 1) if threads is None else threads, isolation=isolation or spec.get("isolation", "inline"),
                  framesim=framesim or spec.get("framesim"), where=str(path))
 
 

@@ -42,8 +42,21 @@ VALIDATE_NUMBERS = ("frames", "samples", "dofs", "l2_error", "max_error", "tip_e
 
 
 def thread_environment(threads):
-    """The environment variables that limit BLAS and OpenMP to `threads` threads."""
-    return {name: str(threads) for name in THREAD_VARIABLES}
+    """The environment variables that limit BLAS and OpenMP to `threads` threads (none for 0: all cores)."""
+    return {name: str(threads) for name in THREAD_VARIABLES} if threads > 0 else {}
+
+
+def _cpu():
+    """This machine's processor model and core count, e.g. "AMD EPYC 7B13 (2 cores)"."""
+    model = ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model or 'unknown processor'} ({os.cpu_count()} cores)"
 
 
 def _read_json(path):
@@ -104,6 +117,9 @@ def _error_line(stderr):
 def _run_subprocess(task):
     """(exit code, message) of the framesim executable on the task."""
     env = dict(os.environ, **thread_environment(task["threads"]))
+    if task["threads"] == 0:  # all cores, as framesim without -j: no limit inherited from the worker either
+        for name in THREAD_VARIABLES:
+            env.pop(name, None)
     preexec = _die_with_parent if sys.platform.startswith("linux") else None
     try:
         p = subprocess.run([task["framesim"]] + command_line(task), capture_output=True, text=True, env=env,
@@ -199,7 +215,7 @@ SUMMARIES = {"run": _summary_run, "validate": _summary_validate, "weights": _sum
 
 def run_task(task):
     """Runs one configuration and returns its row (a dict): key, status, error, exit code, the command's numbers,
-    seconds (the task's wall time), output folder and worker (host:pid). The output folder is emptied first, so
+    seconds (the task's wall time), output folder, worker (host:pid) and cpu (its processor and cores). The output folder is emptied first, so
     a retried task starts clean."""
     start = time.monotonic()
     out = Path(task["output"])
@@ -217,5 +233,5 @@ def run_task(task):
            "exit_code": code}
     row.update(numbers)
     row.update({"seconds": time.monotonic() - start, "output": str(out),
-                "worker": f"{socket.gethostname()}:{os.getpid()}"})
+                "worker": f"{socket.gethostname()}:{os.getpid()}", "cpu": _cpu()})
     return row

@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 
-import framesim
 from conftest import bar, cli, dynamic_bar
 
 study = pytest.importorskip("framesim.study")
@@ -21,7 +20,7 @@ distributed = pytest.importorskip("distributed")
 pandas = pytest.importorskip("pandas")
 
 # Columns that depend on the machine and the moment, not on the configuration.
-ENVIRONMENT_COLUMNS = list(study.TIMING_COLUMNS) + ["output", "worker"]
+ENVIRONMENT_COLUMNS = list(study.TIMING_COLUMNS) + list(study.PLACEMENT_COLUMNS)
 LAWS = ["linear", "corotational", "stable_neo_hookean", "st_venant_kirchhoff"]
 
 
