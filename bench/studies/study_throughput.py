@@ -52,6 +52,7 @@ def main():
     parser.add_argument("--out", help="keep the studies' folders and the figures as JSON here")
     args = parser.parse_args()
     out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="study_throughput_"))
+    load = os.getloadavg()[0]
     serial, serial_wall, _ = measure(out / "serial", "serial", 1)
     parallel, parallel_wall, startup = measure(out / "cluster", None, args.workers)
     for a, b in zip(serial, parallel):
@@ -65,7 +66,7 @@ def main():
         "serial_seconds": serial_wall, "cluster_seconds": parallel_wall, "cluster_start_seconds": startup,
         "cluster_task_seconds": busy, "ratio": serial_wall / parallel_wall,
         "ratio_without_start": serial_wall / (parallel_wall - startup),
-        "efficiency": busy / (args.workers * (parallel_wall - startup)),
+        "efficiency": busy / (args.workers * (parallel_wall - startup)), "load_before": load,
     }
     (out / "throughput.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"| run | wall [s] | configurations / s | ratio |\n| --- | ---: | ---: | ---: |\n"
@@ -76,7 +77,7 @@ def main():
           f"{n / (parallel_wall - startup):.3f} | {result['ratio_without_start']:.2f} |\n\n"
           f"{n} configurations, mean task {task:.2f} s serially and {busy / n:.2f} s on the cluster (workers busy "
           f"{100 * result['efficiency']:.0f}% of the time); {result['cpu']}; load average before "
-          f"{os.getloadavg()[0]:.2f}. Folders: {out}")
+          f"{load:.2f}, after {os.getloadavg()[0]:.2f}. Folders: {out}")
 
 
 if __name__ == "__main__":

@@ -120,7 +120,7 @@ def configuration_key(resolved, command, options):
     command and its result-changing options."""
     keyed = {k: v for k, v in options.items() if k not in UNKEYED_OPTIONS}
     text = json.dumps({"command": command, "resolved": resolved, "options": keyed}, sort_keys=True,
-                      separators=(",", ":"), ensure_ascii=False)
+                      separators=(",", ":"), ensure_ascii=False, default=os.fspath)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
 
 
