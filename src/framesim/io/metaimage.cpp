@@ -122,6 +122,9 @@ Geometry geometry_from(const Header& h, double unit, const std::filesystem::path
   for (std::size_t a = 0; a < 3; ++a)
     if (dims[a] <= 0 || dims[a] > std::numeric_limits<int>::max())
       bad_value(path, dims_entry, "sizes must be positive integers");
+  // The image's byte count (at most 8 bytes a voxel) must be a number before it is compared with the data.
+  if (dims[0] > std::numeric_limits<std::int64_t>::max() / 8 / dims[1] / dims[2])
+    bad_value(path, dims_entry, "the image has too many voxels");
   const Entry* spacing_entry = find_entry(h, Role::ELEMENT_SPACING);
   if (spacing_entry == nullptr)
     spacing_entry = find_entry(h, Role::ELEMENT_SIZE);
@@ -177,10 +180,17 @@ Geometry geometry_from(const Header& h, double unit, const std::filesystem::path
 
 // ---------------------------------------------------------------------------------------------- data
 
+/// Deflate's largest ratio of output to input: a 258-byte match costs at least 2 bits.
+constexpr std::size_t MAX_DEFLATE_RATIO = 1032;
+
 std::string inflate_all(std::string_view in, std::size_t expected, const std::filesystem::path& path,
                         const std::string& where) {
   if (in.size() >= UINT_MAX || expected >= UINT_MAX - 1)
     fail(path, fmt::format("{}: compressed images over 4 GiB are not supported", where));
+  // Checked before the image's memory is allocated: a short stream cannot hold a large image.
+  if (expected > MAX_DEFLATE_RATIO * (in.size() + 1))
+    fail(path, fmt::format("{}: compressed data is truncated: {} bytes cannot inflate to the {} bytes of the image",
+                           where, in.size(), expected));
   std::string out(expected + 1, '\0'); // one spare byte detects a stream longer than the image
   z_stream zs{};
   if (inflateInit(&zs) != Z_OK)

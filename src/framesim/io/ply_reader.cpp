@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -298,14 +299,16 @@ geometry::TriangleMesh read_ply(const std::filesystem::path& path) {
           if (face && static_cast<int>(k) == indices) {
             if (!(index >= 0.0) || index != std::floor(index))
               fail(path, fmt::format("face {}: bad vertex index {}", item, index));
+            // Checked here, while it is a double: beyond the int64 range the conversion would be undefined.
+            if (index >= static_cast<double>(std::numeric_limits<std::int32_t>::max()))
+              fail(path, fmt::format("face {}: vertex index {} is out of range", item, index));
             polygon.push_back(static_cast<std::int64_t>(index));
           }
         }
         if (face && static_cast<int>(k) == indices && polygon.size() >= 3)
           for (std::size_t i = 1; i + 1 < polygon.size(); ++i)
-            mesh.triangles.push_back({static_cast<std::int32_t>(std::min<std::int64_t>(polygon[0], INT32_MAX)),
-                                      static_cast<std::int32_t>(std::min<std::int64_t>(polygon[i], INT32_MAX)),
-                                      static_cast<std::int32_t>(std::min<std::int64_t>(polygon[i + 1], INT32_MAX))});
+            mesh.triangles.push_back({static_cast<std::int32_t>(polygon[0]), static_cast<std::int32_t>(polygon[i]),
+                                      static_cast<std::int32_t>(polygon[i + 1])});
       }
       if (vertex) {
         if (!p.allFinite())
