@@ -29,6 +29,7 @@ def draw(table, figure):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     laws = list(dict.fromkeys(table["elasticity.law"]))
     fig, axes = plt.subplots(1, len(laws), figsize=(3.2 * len(laws), 3.4), sharey=True, constrained_layout=True)
@@ -37,10 +38,15 @@ def draw(table, figure):
         for sf, group in rows.groupby("shape_functions", sort=False):
             group = group.sort_values("frames")
             ax.loglog(group["frames"], group["l2_error"], marker="o", label=LABELS.get(sf, sf))
+        ax.set_xticks(sorted(set(rows["frames"])))
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.set_title(law.replace("_", " "))
         ax.set_xlabel("frames")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("L2 error against the FEM")
+    axes[0].yaxis.set_major_formatter(matplotlib.ticker.PercentFormatter(1.0, decimals=0))
+    axes[0].yaxis.set_minor_formatter(matplotlib.ticker.PercentFormatter(1.0, decimals=0))
     axes[-1].legend(fontsize=7)
     fig.suptitle(f"Inclusion beam: {len(table)} configurations of framesim.study "
                  f"({int((table['status'] == 'ok').sum())} ok)", fontsize=10)

@@ -43,8 +43,9 @@ def test_a_local_cluster_of_two_workers_gives_the_serial_tables_numbers(tmp_path
     scene = write(tmp_path / "bar.json", bar())
     axes = {"frames.count": [3, 4, 6], "elasticity.law": LAWS}
     serial = study.Study(scene, axes=axes, folder=tmp_path / "serial").run("serial", progress=False)
-    with local_cluster() as cluster, distributed.Client(cluster) as client:
-        parallel = study.Study(scene, axes=axes, folder=tmp_path / "dask").run(client, progress=False)
+    with local_cluster() as cluster:  # by its address, as a remote scheduler (tcp://host:8786) is given
+        parallel = study.Study(scene, axes=axes, folder=tmp_path / "dask").run(cluster.scheduler_address,
+                                                                             progress=False)
     assert len(serial) == 12 and (serial["status"] == "ok").all()
     assert list(serial["frames.count"]) == [3] * 4 + [4] * 4 + [6] * 4  # the product, first axis slowest
     assert serial["tip_uz"].lt(0).all() and serial["dofs"].nunique() == 3
