@@ -61,12 +61,17 @@ def main():
     n = len(serial)
     task = sum(r["seconds"] for r in serial) / n
     busy = sum(r["seconds"] for r in parallel)
+    cpu_serial = sum(r["cpu_seconds"] for r in serial) / n
+    cpu_cluster = sum(r["cpu_seconds"] for r in parallel) / n
     result = {
         "configurations": n, "workers": args.workers, "cpu": serial[0].get("cpu"), "mean_task_seconds": task,
         "serial_seconds": serial_wall, "cluster_seconds": parallel_wall, "cluster_start_seconds": startup,
         "cluster_task_seconds": busy, "ratio": serial_wall / parallel_wall,
         "ratio_without_start": serial_wall / (parallel_wall - startup),
         "efficiency": busy / (args.workers * (parallel_wall - startup)), "load_before": load,
+        "mean_task_cpu_seconds_serial": cpu_serial, "mean_task_cpu_seconds_cluster": cpu_cluster,
+        "cpu_share_serial": cpu_serial * n / serial_wall,
+        "cpu_share_cluster": cpu_cluster * n / (parallel_wall - startup),
     }
     (out / "throughput.json").write_text(json.dumps(result, indent=2) + "\n")
     print(f"| run | wall [s] | configurations / s | ratio |\n| --- | ---: | ---: | ---: |\n"
@@ -76,7 +81,10 @@ def main():
           f"| the same without the cluster's start ({startup:.1f} s) | {parallel_wall - startup:.1f} | "
           f"{n / (parallel_wall - startup):.3f} | {result['ratio_without_start']:.2f} |\n\n"
           f"{n} configurations, mean task {task:.2f} s serially and {busy / n:.2f} s on the cluster (workers busy "
-          f"{100 * result['efficiency']:.0f}% of the time); {result['cpu']}; load average before "
+          f"{100 * result['efficiency']:.0f}% of the time); CPU time per task {cpu_serial:.2f} s serially and "
+          f"{cpu_cluster:.2f} s on the cluster; cores' worth of CPU the study got: "
+          f"{result['cpu_share_serial']:.2f} serially, {result['cpu_share_cluster']:.2f} on the cluster; "
+          f"{result['cpu']}; load average before "
           f"{load:.2f}, after {os.getloadavg()[0]:.2f}. Folders: {out}")
 
 

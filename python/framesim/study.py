@@ -43,7 +43,7 @@ RESERVED = ("name", "scene", "set", "command", "output")
 UNKEYED_OPTIONS = ("fem_cache",)
 STATUSES = ("ok", "solver failed", "bad input", "internal error", "interrupted", "worker lost")
 DONE = ("ok", "solver failed", "bad input")  # a rerun would give the same outcome: resume skips them
-TIMING_COLUMNS = ("seconds", "precompute_seconds", "build_seconds", "step_seconds", "solve_seconds",
+TIMING_COLUMNS = ("seconds", "cpu_seconds", "precompute_seconds", "build_seconds", "step_seconds", "solve_seconds",
                   "fem_step_seconds")
 PLACEMENT_COLUMNS = ("output", "worker", "cpu")  # where a configuration ran, not what it gave
 SPEC_KEYS = ("scene", "command", "set", "axes", "combine", "configurations", "options", "folder", "threads",

@@ -20,6 +20,7 @@ worker, and the child dies with the worker (PR_SET_PDEATHSIG) instead of writing
 import ctypes
 import json
 import os
+import resource
 import shutil
 import signal
 import socket
@@ -44,6 +45,12 @@ VALIDATE_NUMBERS = ("frames", "samples", "dofs", "l2_error", "max_error", "tip_e
 def thread_environment(threads):
     """The environment variables that limit BLAS and OpenMP to `threads` threads (none for 0: all cores)."""
     return {name: str(threads) for name in THREAD_VARIABLES} if threads > 0 else {}
+
+
+def _cpu_seconds():
+    """CPU seconds (user + system) of this process and of its finished children so far."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def _cpu():
@@ -215,9 +222,9 @@ SUMMARIES = {"run": _summary_run, "validate": _summary_validate, "weights": _sum
 
 def run_task(task):
     """Runs one configuration and returns its row (a dict): key, status, error, exit code, the command's numbers,
-    seconds (the task's wall time), output folder, worker (host:pid) and cpu (its processor and cores). The output folder is emptied first, so
+    seconds (the task's wall time), cpu_seconds (the CPU time it got, its subprocess's included), output folder, worker (host:pid) and cpu (its processor and cores). The output folder is emptied first, so
     a retried task starts clean."""
-    start = time.monotonic()
+    start, cpu = time.monotonic(), _cpu_seconds()
     out = Path(task["output"])
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir(parents=True, exist_ok=True)
@@ -232,6 +239,6 @@ def run_task(task):
            "error": "" if status == "ok" else (failure or message or f"exit status {code}"),
            "exit_code": code}
     row.update(numbers)
-    row.update({"seconds": time.monotonic() - start, "output": str(out),
+    row.update({"seconds": time.monotonic() - start, "cpu_seconds": _cpu_seconds() - cpu, "output": str(out),
                 "worker": f"{socket.gethostname()}:{os.getpid()}", "cpu": _cpu()})
     return row
