@@ -61,7 +61,8 @@ set_tests_properties(Layout.Check PROPERTIES LABELS unit)
 # logger): its own executable, compiled from those sources with -fsanitize=thread (TSan cannot share a process with
 # ASan, or check code compiled without it), run by the default tests. Not in the ASan build.
 if(FRAMESIM_TSAN_SOURCES AND NOT FRAMESIM_SANITIZE)
-  set(FRAMESIM_TSAN_LIBRARY_SOURCES src/framesim/core/log.cpp src/framesim/core/error.cpp src/framesim/io/nrrd.cpp)
+  set(FRAMESIM_TSAN_LIBRARY_SOURCES src/framesim/core/log.cpp src/framesim/core/error.cpp src/framesim/io/nrrd.cpp
+                                    src/framesim/io/atomic_file.cpp src/framesim/io/output_stream.cpp)
   list(TRANSFORM FRAMESIM_TSAN_LIBRARY_SOURCES PREPEND "${PROJECT_SOURCE_DIR}/")
   add_executable(framesim_tsan_tests ${FRAMESIM_TSAN_SOURCES} ${FRAMESIM_TSAN_LIBRARY_SOURCES})
   target_include_directories(framesim_tsan_tests PRIVATE "${PROJECT_SOURCE_DIR}/src")

@@ -8,6 +8,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/solve/blas_threads.hpp"
 #include "run_command.hpp"
 #include "validate_command.hpp"
@@ -23,6 +24,10 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "only print warnings and errors");
   app.add_flag("-v,--verbose", verbose, "print debug messages");
   app.add_option("-j,--threads", threads, "worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  std::string max_memory;
+  app.add_option("--max-memory", max_memory,
+                 "refuse work whose estimated memory (resident plus the next large allocation) exceeds this, e.g. "
+                 "8G or 512M; without it, the machine's available memory is the limit");
 
   int exit_code = 1;
   framesim::cli::WeightsArguments weights;
@@ -34,6 +39,8 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<tbb::global_control> thread_limit;
   app.parse_complete_callback([&] {
+    if (!max_memory.empty())
+      framesim::set_memory_limit(framesim::parse_memory_size(max_memory, "--max-memory"));
     framesim::logger().set_level(quiet ? spdlog::level::warn : (verbose ? spdlog::level::debug : spdlog::level::info));
     if (threads > 0) {
       thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

@@ -3,19 +3,24 @@
 #include "interrupt.hpp"
 #include "json_output.hpp"
 #include "run_world.hpp"
+#include "step_log.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <limits>
+#include <optional>
+#include <span>
 
 #include <CLI/CLI.hpp>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/model/precomputation.hpp"
+#include "framesim/output/checkpoint.hpp"
 #include "framesim/output/result_writer.hpp"
 #include "framesim/pipeline/energy_placement.hpp"
 #include "framesim/pipeline/precompute.hpp"
@@ -66,26 +71,91 @@ nlohmann::json contact_json(const simulation::Simulation& simulation) {
 void add_run_command(CLI::App& app, RunArguments& arguments, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "run", "Simulate a scene (static load steps or implicit Euler) and write ParaView series, probes and stats");
-  cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md)")->required();
-  cmd->add_option("-o,--output", arguments.output, "output directory (created if needed)")->required();
+  cmd->add_option("scene", arguments.scene, "scene file (JSON, see docs/scene-format.md; with --resume: optional)");
+  cmd->add_option("-o,--output", arguments.output, "output directory (created if needed; with --resume: optional)");
   cmd->add_option("--steps", arguments.steps, "number of steps (overrides analysis.steps)")->check(CLI::PositiveNumber);
   cmd->add_option("--set", arguments.overrides,
                   "override a scene value before parsing, e.g. --set analysis.time_step=0.005 --set frames.count=20");
-  cmd->callback([&] { exit_code = run_simulation(arguments); });
+  cmd->add_option("--checkpoint-every", arguments.checkpoint_every,
+                  fmt::format("write DIR/checkpoint.bin at step 0 and every N steps (0: never; default {})",
+                              DEFAULT_CHECKPOINT_EVERY))
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--resume", arguments.resume,
+                  "continue the run in DIR from its last checkpoint, bit-identically to a run never stopped");
+  cmd->callback([&] {
+    if (arguments.scene.empty() && !arguments.resume)
+      throw CLI::RequiredError("scene (or --resume DIR)");
+    if (arguments.output.empty() && !arguments.resume)
+      throw CLI::RequiredError("--output");
+    exit_code = run_simulation(arguments);
+  });
 }
 
-int run_simulation(const RunArguments& arguments) {
-  if (is_world_file(arguments.scene))
+namespace {
+
+/// The arguments of a resumed run: the checkpoint's scene, overrides, step count and interval where the command
+/// line gives none; what it gives must match the checkpoint (the step count may change).
+RunArguments resumed_arguments(const RunArguments& given, const output::Checkpoint& c) {
+  const std::filesystem::path dir = *given.resume;
+  RunArguments a = given;
+  if (a.scene.empty())
+    a.scene = c.scene;
+  if (a.output.empty())
+    a.output = dir;
+  std::error_code ec;
+  if (!std::filesystem::equivalent(a.output, dir, ec))
+    throw InputError(fmt::format("--resume {} with --output {}: a run continues in its own directory", dir.string(),
+                                 a.output.string()));
+  if (a.overrides.empty())
+    a.overrides = c.overrides;
+  if (!a.steps)
+    a.steps = c.steps;
+  if (a.checkpoint_every && *a.checkpoint_every != c.every)
+    throw InputError(fmt::format("--resume {}: its checkpoints are every {} steps, not {} (the steps after a "
+                                 "checkpoint depend on where the checkpoints are)",
+                                 dir.string(), c.every, *a.checkpoint_every));
+  a.checkpoint_every = c.every;
+  if (output::scene_fingerprint(a.scene, a.overrides) != c.scene_hash)
+    throw InputError(fmt::format("--resume {}: the scene '{}' with overrides [{}] is not the one the run read "
+                                 "('{}' with [{}]); a changed scene cannot continue its run",
+                                 dir.string(), a.scene.string(), fmt::join(a.overrides, ", "), c.scene.string(),
+                                 fmt::join(c.overrides, ", ")));
+  return a;
+}
+
+} // namespace
+
+int run_simulation(const RunArguments& given) {
+  std::optional<output::Checkpoint> resumed;
+  if (given.resume) {
+    if (!given.scene.empty() && is_world_file(given.scene))
+      throw InputError(
+          fmt::format("{}: --resume continues scene runs; world runs keep no checkpoint", given.scene.string()));
+    resumed = output::read_checkpoint(output::checkpoint_path(*given.resume));
+  }
+  const RunArguments arguments = resumed ? resumed_arguments(given, *resumed) : given;
+  if (is_world_file(arguments.scene)) {
+    if (arguments.checkpoint_every)
+      logger().warn("{}: --checkpoint-every is for scene runs; a world run writes no checkpoint",
+                    arguments.scene.string());
     return run_world(arguments);
+  }
   const auto start = std::chrono::steady_clock::now();
   std::vector<std::string> overrides = arguments.overrides;
   if (arguments.steps)
     overrides.push_back(fmt::format("analysis.steps={}", *arguments.steps));
+  const int checkpoint_every = arguments.checkpoint_every.value_or(DEFAULT_CHECKPOINT_EVERY);
+  const std::uint64_t scene_hash = output::scene_fingerprint(arguments.scene, arguments.overrides);
   const scenefile::Scene scene = scenefile::load_scene(arguments.scene, overrides);
   const bool fem = scene.simulation.model.is_mesh();
   const model::Precomputation pre = pipeline::precompute(scene);
   simulation::Simulation simulation(scene, pre);
-  output::ResultWriter writer(simulation, arguments.output);
+  const std::filesystem::path checkpoint_file = output::checkpoint_path(arguments.output);
+  if (resumed)
+    simulation.restore_run_state(resumed->state, checkpoint_file.string());
+  output::ResultWriter writer(simulation, arguments.output,
+                              resumed ? std::span<const output::ResultWriter::Written>(resumed->written)
+                                      : std::span<const output::ResultWriter::Written>());
   const scenefile::SimulationSpec& spec = scene.simulation;
 
   nlohmann::json stats;
@@ -119,22 +189,64 @@ int run_simulation(const RunArguments& arguments) {
   for (const auto& t : simulation.timings())
     timings[t.stage] = t.seconds;
   stats["precompute_seconds"] = timings;
-  stats["steps"] = nlohmann::json::array();
+  stats["checkpoint_every"] = checkpoint_every;
 
-  auto output_start = std::chrono::steady_clock::now();
-  writer.write(); // the rest state, step 0
-  double output_seconds = seconds_since(output_start);
-  const int steps = spec.analysis.steps;
+  // The counters a checkpoint carries over to the run that continues it.
   int newton_iterations = 0;
   double solve_seconds = 0.0;
-  int exit_code = 0;
+  double output_seconds = 0.0;
   double min_contact_distance = std::numeric_limits<double>::infinity();
-  int written_step = simulation.step_index();
+  nlohmann::json resumptions = nlohmann::json::array();
+  std::optional<StepLog> step_log;
+  if (resumed) {
+    const nlohmann::json& so_far = resumed->stats;
+    newton_iterations = so_far.value("newton_iterations", 0);
+    solve_seconds = so_far.value("solve_seconds", 0.0);
+    output_seconds = so_far.value("output_seconds", 0.0);
+    if (so_far.contains("min_contact_distance") && so_far["min_contact_distance"].is_number())
+      min_contact_distance = so_far["min_contact_distance"].get<double>();
+    resumptions = so_far.value("resumed", nlohmann::json::array());
+    resumptions.push_back({{"from_step", simulation.step_index()}, {"time", simulation.time()}});
+    stats["resumed"] = resumptions;
+    step_log.emplace(arguments.output / "steps.jsonl", simulation.step_index(), stats["steps"]);
+    logger().info("{}: continuing from the checkpoint of step {} (t = {:g} s)", arguments.output.string(),
+                  simulation.step_index(), simulation.time());
+  } else {
+    stats["steps"] = nlohmann::json::array();
+    step_log.emplace(arguments.output / "steps.jsonl");
+    const auto output_start = std::chrono::steady_clock::now();
+    writer.write(); // the rest state, step 0
+    output_seconds = seconds_since(output_start);
+  }
+  const auto write_checkpoint = [&] {
+    // The cut: from here on the run depends on the state only, as the resumed run will.
+    simulation.reset_solver_state();
+    output::Checkpoint c;
+    c.scene = arguments.scene;
+    c.overrides = arguments.overrides;
+    c.scene_hash = scene_hash;
+    c.steps = spec.analysis.steps;
+    c.every = checkpoint_every;
+    c.state = simulation.run_state();
+    c.written = writer.written();
+    c.stats = {{"newton_iterations", newton_iterations},
+               {"solve_seconds", solve_seconds},
+               {"output_seconds", output_seconds},
+               {"min_contact_distance", number(min_contact_distance)},
+               {"resumed", resumptions}};
+    output::write_checkpoint(checkpoint_file, c);
+  };
+  if (checkpoint_every > 0 && !resumed)
+    write_checkpoint();
+  const int steps = spec.analysis.steps;
+  int exit_code = 0;
+  int written_step = writer.written().empty() ? -1 : writer.written().back().step;
   bool stopped = false; // by SIGINT or SIGTERM, between two steps
   const InterruptGuard interrupts;
   {
-    Progress progress("simulation steps", static_cast<std::size_t>(steps));
-    for (int s = 0; s < steps; ++s) {
+    const int first = simulation.step_index();
+    Progress progress("simulation steps", static_cast<std::size_t>(std::max(steps - first, 0)));
+    for (int s = first; s < steps; ++s) {
       if (InterruptGuard::interrupted()) {
         stopped = true;
         break;
@@ -145,6 +257,7 @@ int run_simulation(const RunArguments& arguments) {
       double step_output = 0.0;
       if (!report.ok()) {
         stats["steps"].push_back(step_json(report, 0.0));
+        step_log->append(stats["steps"].back());
         stats["failure"] = fmt::format("step {} (t = {:g} s): {}{}", report.step, report.time, report.solve.summary(),
                                        report.solve.converged() ? " but the state is not finite" : "");
         logger().error("{}: {}; the run stops here (the series ends at step {})", scene.file.string(),
@@ -154,7 +267,7 @@ int run_simulation(const RunArguments& arguments) {
       }
       logger().debug("step {}: {}", report.step, report.solve.summary());
       if (report.step % spec.output.every == 0 || s + 1 == steps) {
-        output_start = std::chrono::steady_clock::now();
+        const auto output_start = std::chrono::steady_clock::now();
         writer.write();
         written_step = report.step;
         step_output = seconds_since(output_start);
@@ -168,6 +281,9 @@ int run_simulation(const RunArguments& arguments) {
         min_contact_distance = std::min(min_contact_distance, report.min_contact_distance);
       }
       stats["steps"].push_back(step);
+      step_log->append(step);
+      if (checkpoint_every > 0 && report.step % checkpoint_every == 0)
+        write_checkpoint();
       progress.advance();
     }
     if (exit_code == 0 && !stopped)

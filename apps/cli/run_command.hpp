@@ -1,5 +1,6 @@
 #pragma once
-/// `framesim run scene.json -o DIR [--steps N] [--set key=value ...]`: a static or dynamic simulation of a scene.
+/// `framesim run scene.json -o DIR [--steps N] [--set key=value ...] [--checkpoint-every N]`: a static or dynamic
+/// simulation of a scene; `framesim run --resume DIR` continues one from its last checkpoint.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -16,7 +17,15 @@ struct RunArguments {
   std::filesystem::path output;
   std::optional<int> steps;           ///< overrides /analysis/steps
   std::vector<std::string> overrides; ///< "key.path=value", applied to the scene document before parsing
+  /// A checkpoint (output/checkpoint.hpp) every this many steps and at step 0; 0: none. Default
+  /// DEFAULT_CHECKPOINT_EVERY; a resumed run keeps its checkpoint's.
+  std::optional<int> checkpoint_every;
+  /// Continue the run in this directory from its last checkpoint: the scene, overrides and step count default to
+  /// the checkpoint's; given, they must match (the step count may change).
+  std::optional<std::filesystem::path> resume;
 };
+
+inline constexpr int DEFAULT_CHECKPOINT_EVERY = 100;
 
 /// Exit status of a run whose solver failed (not converged or not finite): distinct from bad input (2).
 inline constexpr int EXIT_SOLVER_FAILED = 4;

@@ -2,6 +2,8 @@
 // value, and compares them with the reference FEM.
 #include "validate_command.hpp"
 
+#include "interrupt.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -105,6 +107,11 @@ bool run_to_end(ModelRun& run) {
   const int steps = run.scene->simulation.analysis.steps;
   Progress progress(run.label + " steps", static_cast<std::size_t>(steps));
   for (int s = 0; s < steps; ++s) {
+    if (InterruptGuard::interrupted()) {
+      run.failure = fmt::format("interrupted by {} after step {} of {}",
+                                signal_name(InterruptGuard::interrupt_signal()), s, steps);
+      return false;
+    }
     const simulation::StepReport report = run.simulation->step();
     run.newton_iterations += report.solve.iterations;
     run.solve_seconds += report.seconds;
@@ -309,18 +316,36 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
   fem_overrides.insert(fem_overrides.end(), arguments.fem_overrides.begin(), arguments.fem_overrides.end());
   for (const CoarseFem& c : coarse) // unknown keys and bad values before the solves
     naming_coarse(c, [&] { return scenefile::load_scene(arguments.scene, coarse_overrides(fem_overrides, c)); });
+  // SIGINT and SIGTERM stop the validation at the next step of the current run; what was completed is written.
+  const InterruptGuard interrupts;
+  const auto stop_if_interrupted = [&](ValidationReport& report, const std::string& during) {
+    const int signal = InterruptGuard::interrupt_signal();
+    if (signal == 0)
+      return false;
+    report.set_interrupted(signal, during);
+    report.write(arguments.output, seconds_since(start));
+    logger().warn("validate {}: {} received during {}: stopped; validation.json holds the runs completed before it",
+                  arguments.scene.string(), signal_name(signal), during);
+    return true;
+  };
   logger().info("validate {}: the reference FEM", arguments.scene.string());
   ModelRun fem = build_and_run(arguments, fem_overrides, true, "FEM");
   if (!fem.ok) {
     ValidationReport report(arguments, std::move(fem));
+    if (stop_if_interrupted(report, "FEM"))
+      return interrupted_exit_code(InterruptGuard::interrupt_signal());
     report.write(arguments.output, seconds_since(start));
     return EXIT_SOLVER_FAILED;
   }
 
   ValidationReport report(arguments, std::move(fem));
   bool all_ok = true;
+  std::string last_label = "FEM";
   for (const CoarseFem& c : coarse) {
+    if (stop_if_interrupted(report, "coarse FEM " + c.label))
+      return interrupted_exit_code(InterruptGuard::interrupt_signal());
     logger().info("validate {}: coarse FEM {}", arguments.scene.string(), c.label);
+    last_label = "coarse FEM " + c.label;
     ModelRun run = naming_coarse(
         c, [&] { return build_and_run(arguments, coarse_overrides(fem_overrides, c), true, "coarse FEM " + c.label); });
     all_ok = all_ok && run.ok;
@@ -340,14 +365,21 @@ int validate(const ValidateArguments& arguments, const std::vector<std::string>&
       }
       if (label.empty())
         label = "frames";
+      if (stop_if_interrupted(report, label))
+        return interrupted_exit_code(InterruptGuard::interrupt_signal());
       logger().info("validate {}: frame model {}", arguments.scene.string(), label);
+      last_label = label;
       ModelRun run = build_and_run(arguments, overrides, false, label);
       run.series = series_value;
       run.sweep = sweep_value;
       all_ok = all_ok && run.ok;
-      report.add(std::move(run));
+      const bool stopped = InterruptGuard::interrupted() && !run.ok;
+      if (!stopped) // a run cut short by a signal is not a result
+        report.add(std::move(run));
     }
   }
+  if (stop_if_interrupted(report, last_label))
+    return interrupted_exit_code(InterruptGuard::interrupt_signal());
   report.write(arguments.output, seconds_since(start));
   return all_ok ? 0 : EXIT_SOLVER_FAILED;
 }

@@ -2,6 +2,8 @@
 // `framesim validate`; its line plots are drawn from these files by python/framesim/plot.py.
 #include "validation_report.hpp"
 
+#include "interrupt.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -195,12 +197,22 @@ void ValidationReport::add_fem_resolution(ModelRun run, std::string label, std::
   m_fem_rows.push_back(std::move(row));
 }
 
+void ValidationReport::set_interrupted(int signal, std::string during) {
+  m_interrupt_signal = signal;
+  m_interrupted_during = std::move(during);
+}
+
 nlohmann::json ValidationReport::json(double wall_seconds, const CentreLine& line) const {
   nlohmann::json j;
   j["scene"] = m_arguments->scene.string();
   j["overrides"] = m_arguments->overrides;
   j["sweep"] = m_arguments->sweep ? nlohmann::json(*m_arguments->sweep) : nlohmann::json(nullptr);
   j["series"] = m_arguments->series ? nlohmann::json(*m_arguments->series) : nlohmann::json(nullptr);
+  j["result"] = m_interrupt_signal != 0 ? "interrupted" : "complete";
+  if (m_interrupt_signal != 0)
+    j["interrupted"] = {{"signal", signal_name(m_interrupt_signal)},
+                        {"during", m_interrupted_during},
+                        {"completed_runs", m_rows.size() + m_fem_rows.size()}};
   const simulation::Simulation& fem = *m_fem.simulation;
   const scenefile::ModelSpec& model = m_fem.scene->simulation.model;
   j["fem"] = {{"ok", m_fem.ok},

@@ -55,6 +55,10 @@ public:
   /// failed) only validation.json and the tables.
   void write(const std::filesystem::path& directory, double wall_seconds) const;
 
+  /// The validation was stopped by `signal` (SIGINT, SIGTERM) during `during` (a run's label): validation.json
+  /// says so ("result": "interrupted"), and holds the runs completed before it.
+  void set_interrupted(int signal, std::string during);
+
 private:
   struct Row {
     std::string label, series, sweep;
@@ -107,6 +111,8 @@ private:
   ModelRun m_fem;
   std::vector<Row> m_rows;
   std::vector<FemRow> m_fem_rows;
+  int m_interrupt_signal = 0; ///< 0: not interrupted
+  std::string m_interrupted_during;
 };
 
 } // namespace framesim::cli

@@ -13,19 +13,20 @@
 #include <thread>
 #include <vector>
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "apps/cli_process.hpp"
 #include "apps/cli_runner.hpp"
 #include "support/paths.hpp"
-
-extern char** environ;
 
 namespace framesim {
 namespace {
 
+using testing::probe_rows;
 using testing::read_json;
+using testing::read_text;
+using testing::wait_for_rows;
+using testing::wait_status;
 
 /// A small dynamic scene (a bar of 32 voxels with 2 frames, clamped, under gravity) run for many steps, every step
 /// written, started in the background.
@@ -41,46 +42,7 @@ pid_t start_run(const std::filesystem::path& out) {
     "analysis": { "type": "dynamic", "steps": 100000, "time_step": 0.01 },
     "output": { "every": 1, "surface": true, "probes": [ { "name": "tip", "point": [0.39, 0.05, 0.05] } ] }
   })");
-  const std::string cli = testing::cli_path();
-  std::vector<std::string> args = {cli, "-q", "run", scene.string(), "-o", out.string()};
-  std::vector<char*> argv;
-  for (std::string& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  EXPECT_EQ(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  return pid;
-}
-
-/// The data rows of probes.csv (0 while it does not exist).
-int probe_rows(const std::filesystem::path& out) {
-  std::ifstream in(out / "probes.csv");
-  int lines = 0;
-  for (std::string line; std::getline(in, line);)
-    ++lines;
-  return std::max(lines - 1, 0);
-}
-
-/// Waits until the run has written `rows` probe rows (at most 60 s).
-void wait_for_rows(const std::filesystem::path& out, int rows) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (probe_rows(out) < rows && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_GE(probe_rows(out), rows) << "the run did not get going";
-}
-
-/// The exit status, or 128 + the signal that killed it.
-int wait_status(pid_t pid) {
-  int status = 0;
-  EXPECT_EQ(waitpid(pid, &status, 0), pid);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testing::spawn_cli({"-q", "run", scene.string(), "-o", out.string()});
 }
 
 /// What is on disk agrees with itself: every .pvd and .vtu is complete XML (ends with its closing tag), every file a
@@ -156,6 +118,37 @@ TEST(CliInterrupt, SigkillAtAnyMomentLeavesOnlyCompleteFiles) {
     ASSERT_EQ(kill(pid, SIGKILL), 0);
     EXPECT_EQ(wait_status(pid), 128 + SIGKILL);
     EXPECT_GE(check_consistent(out), 1);
+  }
+}
+
+TEST(CliInterrupt, SigtermStopsAValidationWithTheRunsItCompleted) {
+  const std::filesystem::path dir = testing::fresh_temp_dir();
+  const std::filesystem::path scene = testing::write_file(dir / "bar.json", R"({
+    "grid": { "voxel_size": 0.05, "bounds": { "min": [0, 0, 0], "max": [0.4, 0.1, 0.1] } },
+    "materials": [ { "name": "gel", "E": 1e5, "nu": 0.3, "rho": 1000 } ],
+    "shapes": [ { "type": "box", "min": [0, 0, 0], "max": [0.4, 0.1, 0.1], "material": "gel" } ],
+    "frames": { "count": 2 },
+    "boundary_conditions": [ { "type": "clamp", "region": { "min": [0, 0, 0], "max": [0.05, 0.1, 0.1] } } ],
+    "loads": [ { "type": "gravity", "acceleration": [0, 0, -9.81] } ],
+    "analysis": { "type": "static", "steps": 4 }
+  })");
+  // 300 frame-model runs: far longer than the half second before the signal.
+  std::string values = "2";
+  for (int i = 1; i < 300; ++i)
+    values += i % 2 == 0 ? ",2" : ",3";
+  const std::filesystem::path out = dir / "validation";
+  const pid_t pid =
+      testing::spawn_cli({"-q", "validate", scene.string(), "-o", out.string(), "--sweep", "frames.count=" + values});
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  ASSERT_EQ(wait_status(pid), 128 + SIGTERM);
+  const nlohmann::json v = read_json(out / "validation.json");
+  EXPECT_EQ(v["result"], "interrupted");
+  EXPECT_EQ(v["interrupted"]["signal"], "SIGTERM");
+  EXPECT_LT(v["runs"].size(), 300U);
+  EXPECT_EQ(v["interrupted"]["completed_runs"], v["runs"].size());
+  for (const auto& run : v["runs"]) {
+    EXPECT_TRUE(run["ok"].get<bool>()) << run.dump(); // a run cut short is never reported as a result
   }
 }
 

@@ -20,24 +20,22 @@ std::filesystem::path AtomicFile::temporary_path(const std::filesystem::path& pa
 }
 
 AtomicFile::AtomicFile(std::filesystem::path path) : m_path(std::move(path)), m_temporary(temporary_path(m_path)) {
-  m_out.open(m_temporary, std::ios::binary | std::ios::trunc);
-  if (!m_out)
-    throw InputError(fmt::format("cannot open '{}' for writing: {}", m_path.string(), std::strerror(errno)));
+  std::error_code ignored;
+  std::filesystem::remove(m_temporary, ignored); // a stale one (a killed process of the same PID), or a planted link
+  m_out.open(m_temporary, OutputStream::Mode::CREATE_NEW);
 }
 
 AtomicFile::~AtomicFile() {
   if (m_committed)
     return;
-  m_out.close();
+  (void)m_out.close();
   std::error_code ignored;
   std::filesystem::remove(m_temporary, ignored);
 }
 
 void AtomicFile::commit() {
   FRAMESIM_CHECK(!m_committed, "'{}' committed twice", m_path.string());
-  m_out.flush();
-  m_out.close();
-  if (!m_out)
+  if (!m_out.close())
     throw InputError(fmt::format("error while writing '{}' (disk full?)", m_path.string()));
   std::error_code ec;
   std::filesystem::rename(m_temporary, m_path, ec);

@@ -1,7 +1,8 @@
 #pragma once
 /// Result files that a crash or a kill never leaves half written.
 #include <filesystem>
-#include <fstream>
+
+#include "framesim/io/output_stream.hpp"
 
 namespace framesim::io {
 
@@ -12,13 +13,15 @@ namespace framesim::io {
 /// and commit can leave `NAME.partial-PID`, which no reader of results looks at.
 class AtomicFile {
 public:
-  /// Opens the temporary file for binary writing; throws InputError naming `path` when it cannot.
+  /// Creates the temporary file for binary writing (a new file: a link or file already at that name is removed,
+  /// never followed); throws InputError naming `path` when it cannot. commit()'s rename replaces a symbolic link
+  /// at `path` itself, so a result never goes through a link.
   explicit AtomicFile(std::filesystem::path path);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile();
 
-  [[nodiscard]] std::ofstream& stream() { return m_out; }
+  [[nodiscard]] std::ostream& stream() { return m_out; }
   [[nodiscard]] const std::filesystem::path& path() const { return m_path; }
   /// Flushes, closes and renames onto path(); throws InputError naming it on a write error (disk full).
   void commit();
@@ -29,7 +32,7 @@ public:
 private:
   std::filesystem::path m_path;
   std::filesystem::path m_temporary;
-  std::ofstream m_out;
+  OutputStream m_out;
   bool m_committed = false;
 };
 

@@ -5,8 +5,10 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include <teem/nrrd.h>
 
 #include "framesim/core/error.hpp"
+#include "framesim/io/atomic_file.hpp"
 
 namespace framesim::io {
 namespace {
@@ -35,6 +38,14 @@ struct NrrdNix {
 struct IoStateNix {
   void operator()(NrrdIoState* n) const { nrrdIoStateNix(n); }
 };
+
+/// teem keeps its error messages (biff) in one global state and is not reentrant: every use of teem (from the
+/// first call to the last Nrrd freed) holds this lock, so that several threads may read and write NRRD files at
+/// once (tests/tsan/thread_safety_tsan_test.cpp; without it, concurrent failing reads crash inside biffGetDone).
+std::mutex& teem_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
 
 /// teem's accumulated error message for the nrrd library (and clears it), without trailing newlines.
 std::string biff_message() {
@@ -134,8 +145,20 @@ void save(const Nrrd& nrrd, const std::filesystem::path& path) {
   std::unique_ptr<NrrdIoState, IoStateNix> nio(nrrdIoStateNew());
   FRAMESIM_CHECK(nio != nullptr, "nrrdIoStateNew failed");
   nrrdIoStateEncodingSet(nio.get(), nrrdEncodingRaw);
-  if (nrrdSave(path.c_str(), &nrrd, nio.get()) != 0)
+  // Under a temporary name, renamed into place (AtomicFile's protocol): a killed run never leaves half a volume,
+  // and a link at the final name is replaced, not written through.
+  const std::filesystem::path temporary = AtomicFile::temporary_path(path);
+  std::error_code ec;
+  std::filesystem::remove(temporary, ec);
+  if (nrrdSave(temporary.c_str(), &nrrd, nio.get()) != 0) {
+    std::filesystem::remove(temporary, ec);
     fail(path, "cannot write: " + biff_message());
+  }
+  std::filesystem::rename(temporary, path, ec);
+  if (ec) {
+    std::filesystem::remove(temporary, ec);
+    fail(path, "cannot write: " + ec.message());
+  }
 }
 
 void check_grid(const geometry::VoxelGrid& grid, std::size_t count) {
@@ -150,6 +173,7 @@ void write_scalar(const geometry::VoxelGrid& grid, std::span<const T> values, in
                   const std::filesystem::path& path) {
   check_grid(grid, values.size());
   std::vector<T> copy(values.begin(), values.end()); // teem wants a mutable pointer
+  const std::lock_guard teem(teem_mutex());
   const std::vector<std::size_t> sizes = {static_cast<std::size_t>(grid.dims.x()),
                                           static_cast<std::size_t>(grid.dims.y()),
                                           static_cast<std::size_t>(grid.dims.z())};
@@ -215,8 +239,8 @@ void check_announced_data(const std::filesystem::path& path) {
   else if (encoding != nullptr && encoding->isCompression != 0)
     most = stored * MAX_OTHER_COMPRESSION_RATIO;
   if (bytes > most)
-    fail(path, fmt::format("sizes {} of {} need {} bytes of data, more than {} {} bytes can hold", sizes,
-                           airEnumStr(nrrdType, header->type), bytes, stored,
+    fail(path, fmt::format("cannot read: sizes {} of {} need {} bytes of data, more than {} bytes of {} data can hold",
+                           sizes, airEnumStr(nrrdType, header->type), bytes, stored,
                            encoding != nullptr ? encoding->name : "stored"));
 }
 
@@ -389,6 +413,7 @@ void write_component_nrrd(const ComponentImage& image, const std::string& compon
                  image.values.size(), image.components);
   check_grid(image.grid, image.values.size() / image.components);
   std::vector<double> data = image.values; // teem wants a mutable pointer
+  const std::lock_guard teem(teem_mutex());
   const std::vector<std::size_t> sizes = {image.components, static_cast<std::size_t>(image.grid.dims.x()),
                                           static_cast<std::size_t>(image.grid.dims.y()),
                                           static_cast<std::size_t>(image.grid.dims.z())};
@@ -399,6 +424,7 @@ void write_component_nrrd(const ComponentImage& image, const std::string& compon
 }
 
 ComponentImage read_component_nrrd(const std::filesystem::path& path, unsigned components, const std::string& what) {
+  const std::lock_guard teem(teem_mutex());
   const auto nrrd = load(path);
   if (nrrd->dim != 4 || nrrd->axis[0].size != components)
     fail(path, fmt::format("{} has 4 axes, the first of size {}; this file has {} axes{}", what, components, nrrd->dim,
@@ -428,6 +454,7 @@ void write_scalar_nrrd(const geometry::VoxelGrid& grid, std::span<const std::uin
 }
 
 ScalarImage read_scalar_nrrd(const std::filesystem::path& path) {
+  const std::lock_guard teem(teem_mutex());
   const auto nrrd = load(path);
   unsigned first = 0;
   if (nrrd->dim == 4 && nrrd->axis[0].size == 1)

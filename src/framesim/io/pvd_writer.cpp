@@ -13,6 +13,11 @@ namespace framesim::io {
 PvdWriter::PvdWriter(std::filesystem::path path) : m_path(std::move(path)) {}
 
 void PvdWriter::add(double time, const std::filesystem::path& dataset, int part) {
+  append(time, dataset, part);
+  write();
+}
+
+void PvdWriter::append(double time, const std::filesystem::path& dataset, int part) {
   std::filesystem::path file = dataset;
   const std::filesystem::path base = m_path.parent_path().empty() ? "." : m_path.parent_path();
   std::error_code ec;
@@ -20,7 +25,9 @@ void PvdWriter::add(double time, const std::filesystem::path& dataset, int part)
   if (!ec && !relative.empty() && *relative.begin() != "..")
     file = relative;
   m_entries.push_back({time, part, file});
+}
 
+void PvdWriter::write() const {
   std::string text = fmt::format("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
                                  "byte_order=\"{}\">\n  <Collection>\n",
                                  detail::vtk_byte_order());

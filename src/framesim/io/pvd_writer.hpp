@@ -19,6 +19,11 @@ public:
   /// `part` (several parts at one time are shown together, e.g. the voxels and the frames) and rewrites the file.
   /// @throws InputError naming the .pvd when it cannot be written.
   void add(double time, const std::filesystem::path& dataset, int part = 0);
+  /// Appends like add() without rewriting the file (a continued run lists the steps already on disk; the next
+  /// add() or write() writes them all).
+  void append(double time, const std::filesystem::path& dataset, int part = 0);
+  /// (Re)writes the collection file. @throws InputError naming the .pvd when it cannot be written.
+  void write() const;
 
   /// The collection file.
   [[nodiscard]] const std::filesystem::path& path() const { return m_path; }

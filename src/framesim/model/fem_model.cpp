@@ -10,6 +10,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/fem/fem_discretization.hpp"
 #include "framesim/fem/gauss_rule.hpp"
@@ -64,6 +65,21 @@ private:
   fem::HexMesh m_mesh;
 };
 
+namespace {
+
+/// Bytes per Gauss point held for a nonlinear law: its 20 node influences (112 B each) and its rows of the maps of
+/// x and F; as mass points, the influences again (docs/design/014-reference-fem-memory.md's heaptrack figures).
+constexpr double GAUSS_SAMPLE_BYTES = 20 * 112 + 1100;
+/// Bytes per element of the hexahedral mesh and its construction: node indices, origin and voxel (112 B), about 4
+/// nodes of 24 B, the lattice-to-node hash map of the build (~40 B per node), and vector growth.
+constexpr double HEX_MESH_BYTES = 480;
+constexpr double GAUSS_MASS_BYTES = 20 * 112;
+constexpr std::string_view FEM_ADVICE =
+    "use a larger /grid/voxel_size, fewer /model/gauss_points, or the linear law (whose FEM keeps no per-point "
+    "data), or raise --max-memory";
+
+} // namespace
+
 FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : Model(scene, pre) {
   const scenefile::SimulationSpec& spec = scene.simulation;
   const auto start = std::chrono::steady_clock::now();
@@ -72,14 +88,27 @@ FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : M
     throw InputError(fmt::format("{}: /analysis/mass: the FEM needs \"consistent\" mass (row sums of the 20-node "
                                  "hexahedron's mass matrix are negative at its corners, so it has no lumped form)",
                                  scene.file.string()));
+  const double elements = static_cast<double>(pre.material.inside_count()) * spec.model.subdivision *
+                          spec.model.subdivision * spec.model.subdivision;
+  require_memory(fmt::format("the FEM mesh of {:.3g} 20-node hexahedra", elements), elements * HEX_MESH_BYTES,
+                 FEM_ADVICE);
   m_mesh = fem::build_hex_mesh(pre.material, spec.model.subdivision);
   m_type = kinematics::FrameType::NODE;
   m_rest_positions = m_mesh.nodes;
   const int n = spec.model.gauss_points;
   fem::hex_gauss_rule(n); // rejects a bad /model/gauss_points now, not at the first use of the samples
+  const double points = static_cast<double>(m_mesh.elements.size()) * n * n * n;
   defer_samples(m_mesh.elements.size() * static_cast<std::size_t>(n * n * n), quadrature::SampleMode::VOXEL,
-                [this, n] { return fem::gauss_samples(m_mesh, m_pre->material, n); });
-  defer_mass_points([this, n] { return fem::fem_mass_points(m_mesh, m_pre->material, n); });
+                [this, n, points] {
+                  require_memory(fmt::format("the FEM's {:.3g} Gauss points as samples", points),
+                                 points * GAUSS_SAMPLE_BYTES, FEM_ADVICE);
+                  return fem::gauss_samples(m_mesh, m_pre->material, n);
+                });
+  defer_mass_points([this, n, points] {
+    require_memory(fmt::format("the FEM's {:.3g} Gauss points as mass points", points), points * GAUSS_MASS_BYTES,
+                   FEM_ADVICE);
+    return fem::fem_mass_points(m_mesh, m_pre->material, n);
+  });
   m_timings.push_back({"mesh", seconds_since(start)});
   logger().info("FEM: {} 20-node hexahedra ({} per voxel), {} nodes, {} Gauss points", m_mesh.elements.size(),
                 spec.model.subdivision * spec.model.subdivision * spec.model.subdivision, m_mesh.nodes.size(),

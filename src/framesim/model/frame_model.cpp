@@ -11,6 +11,7 @@
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/geometry/boundary_surface.hpp"
 #include "framesim/quadrature/build_samples.hpp"
@@ -19,6 +20,10 @@
 
 namespace framesim::model {
 namespace {
+
+/// Bytes of one influence of a sample or mass point (kinematics::Influence: frame, weight, gradient, Hessian) with
+/// its share of the maps of x and F.
+constexpr double INFLUENCE_BYTES = 112 + 56;
 
 /// Frames of scene.simulation.model.frame_type at the precomputation's frame positions. Influences anywhere come
 /// from the shape-function evaluator (points up to one voxel outside the object take the nearest inside
@@ -73,6 +78,14 @@ FrameModel::FrameModel(const scenefile::Scene& scene, const Precomputation& pre)
   m_type = spec.model.frame_type;
   m_evaluator = std::make_unique<shape_functions::ShapeFunctionEvaluator>(pre.shape_functions, pre.material);
   m_rest_positions = pre.shape_functions.frame_positions;
+  // The mass points (one per inside voxel) and, at most as many, the samples: each with its k influences.
+  const double inside = static_cast<double>(pre.material.inside_count());
+  const double k = pre.shape_functions.influences;
+  require_memory(fmt::format("the samples and mass points of {:.3g} voxels with {} influences each", inside,
+                             pre.shape_functions.influences),
+                 2.0 * inside * k * INFLUENCE_BYTES,
+                 "use a larger /grid/voxel_size, fewer /shape_functions/influences or elaston samples, or raise "
+                 "--max-memory");
   quadrature::SampleOptions sample_options = spec.samples;
   if (spec.samples_per_frame > 0.0)
     sample_options.target_count =

@@ -1,11 +1,14 @@
 #include "framesim/model/precomputation.hpp"
 
 #include <chrono>
+#include <cstdint>
+#include <string_view>
 
 #include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/material/rasterize_shapes.hpp"
 #include "framesim/placement/stiff_components.hpp"
 #include "framesim/shape_functions/build_shape_functions.hpp"
@@ -69,9 +72,27 @@ std::vector<placement::FrameSource> frame_sources(const scenefile::Scene& scene,
   return sources;
 }
 
+namespace {
+
+/// Bytes per grid voxel of the material image (E, ν, ρ, inside, label) and its rasterisation.
+constexpr double MATERIAL_BYTES_PER_VOXEL = 3 * sizeof(double) + 1 + sizeof(std::int32_t);
+/// Bytes per grid voxel and influence slot of the shape functions: frame index, weight and gradient (36 B), the
+/// Hessian (72 B) when fitted, and the distance fields they are computed from (measured: docs/design/022).
+constexpr double SHAPE_BYTES_PER_SLOT = 36.0 + 24.0;
+constexpr double SHAPE_HESSIAN_BYTES_PER_SLOT = 72.0;
+
+constexpr std::string_view GRID_ADVICE =
+    "use a larger /grid/voxel_size or smaller /grid/bounds (memory grows with the voxel count), or raise --max-memory";
+
+} // namespace
+
 Precomputation precompute_stages(const scenefile::Scene& scene, bool frames) {
   Precomputation out;
   Stopwatch clock;
+  const double voxels = scene.grid.dims.cast<double>().prod();
+  require_memory(
+      fmt::format("the {} x {} x {} material image", scene.grid.dims.x(), scene.grid.dims.y(), scene.grid.dims.z()),
+      voxels * MATERIAL_BYTES_PER_VOXEL, GRID_ADVICE);
   out.material = scene.volume ? material::paint_shapes(*scene.volume, scene.materials, scene.shapes)
                               : material::rasterize_shapes(scene.grid, scene.materials, scene.shapes);
   out.timings.push_back({"material", clock.lap()});
@@ -87,6 +108,11 @@ Precomputation precompute_stages(const scenefile::Scene& scene, bool frames) {
                 out.placement.lloyd_iterations, out.placement.converged ? ", converged" : "",
                 out.timings.back().seconds);
 
+  const double slot_bytes =
+      SHAPE_BYTES_PER_SLOT + (scene.shape_functions.hessians ? SHAPE_HESSIAN_BYTES_PER_SLOT : 0.0);
+  require_memory(fmt::format("the shape functions of {} frames, {} influences per voxel on {:.3g} voxels",
+                             out.placement.frames.size(), scene.shape_functions.influences, voxels),
+                 voxels * scene.shape_functions.influences * slot_bytes, GRID_ADVICE);
   out.shape_functions =
       shape_functions::build_shape_functions(out.material, out.placement.frames, scene.shape_functions, &out.voronoi);
   out.timings.push_back({"shape functions", clock.lap()});

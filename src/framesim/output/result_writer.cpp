@@ -12,6 +12,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/geometry/mesh_topology.hpp"
+#include "framesim/io/atomic_file.hpp"
 #include "framesim/io/mesh_reader.hpp"
 #include "framesim/io/png_writer.hpp"
 #include "framesim/io/surface_picture.hpp"
@@ -26,6 +27,20 @@ void make_directory(const std::filesystem::path& dir) {
   std::filesystem::create_directories(dir, ec);
   if (ec)
     throw InputError(fmt::format("cannot create output directory '{}': {}", dir.string(), ec.message()));
+}
+
+/// A folder of the results inside the output folder `root`: created if needed, and never a link out of `root`.
+void make_subdirectory(const std::filesystem::path& root, const std::filesystem::path& dir) {
+  io::require_inside(root, dir);
+  make_directory(dir);
+}
+
+/// probes.csv's first line: step, time, then x, y, z of each probe.
+std::string probes_header(const scenefile::SimulationSpec& spec) {
+  std::string header = "step,time";
+  for (const scenefile::ProbeSpec& probe : spec.output.probes)
+    header += fmt::format(",{0}_ux,{0}_uy,{0}_uz", probe.name);
+  return header + '\n';
 }
 
 std::vector<Eigen::Vector3d> displacements(const std::vector<Eigen::Vector3d>& x, const kinematics::SkinningMap& map) {
@@ -65,7 +80,8 @@ std::vector<double> von_mises(const std::vector<Eigen::Matrix3d>& F,
 
 } // namespace
 
-ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesystem::path directory)
+ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesystem::path directory,
+                           std::span<const Written> continued)
     : m_sim(&simulation), m_dir(std::move(directory)) {
   make_directory(m_dir);
   const model::Precomputation& pre = simulation.precomputation();
@@ -93,11 +109,11 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
       m_quad_slot.push_back(it->second);
     }
     m_face_voxel_map = simulation.skinning_map(voxels, kinematics::MapOrder::DEFORMATION_GRADIENT);
-    make_directory(m_dir / "surface");
+    make_subdirectory(m_dir, m_dir / "surface");
     m_surface_pvd = std::make_unique<io::PvdWriter>(m_dir / "surface.pvd");
   }
   if (spec.output.frames && simulation.model().has_frame_axes()) { // mesh nodes have no axes
-    make_directory(m_dir / "frames");
+    make_subdirectory(m_dir, m_dir / "frames");
     m_frames_pvd = std::make_unique<io::PvdWriter>(m_dir / "frames.pvd");
   }
   if (spec.output.samples) {
@@ -108,7 +124,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
           constitutive::ConstitutiveLaw::from_youngs_modulus(spec.elasticity.law, s.youngs_modulus, s.poisson_ratio));
     }
     m_sample_map = simulation.skinning_map(points, kinematics::MapOrder::DEFORMATION_GRADIENT);
-    make_directory(m_dir / "samples");
+    make_subdirectory(m_dir, m_dir / "samples");
     m_samples_pvd = std::make_unique<io::PvdWriter>(m_dir / "samples.pvd");
   }
   for (const scenefile::OutputMeshSpec& mesh : spec.output.meshes) {
@@ -117,14 +133,14 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
       logger().info("{}: {} of {} vertices lie outside the voxelised material (influences of the nearest inside "
                     "voxel, extrapolated)",
                     mesh.where, m_meshes.back().outside_vertices(), mesh.mesh->vertex_count());
-    make_directory(m_dir / mesh.name);
+    make_subdirectory(m_dir, m_dir / mesh.name);
     if (mesh.obj)
-      make_directory(m_dir / (mesh.name + "_obj"));
+      make_subdirectory(m_dir, m_dir / (mesh.name + "_obj"));
     m_mesh_pvds.push_back(std::make_unique<io::PvdWriter>(m_dir / (mesh.name + ".pvd")));
   }
   if (simulation.contact() != nullptr) {
-    make_directory(m_dir / "contact");
-    make_directory(m_dir / "obstacles");
+    make_subdirectory(m_dir, m_dir / "contact");
+    make_subdirectory(m_dir, m_dir / "obstacles");
     m_contact_pvd = std::make_unique<io::PvdWriter>(m_dir / "contact.pvd");
     m_obstacles_pvd = std::make_unique<io::PvdWriter>(m_dir / "obstacles.pvd");
   }
@@ -134,15 +150,90 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
         probe.point, fmt::format("{}: probe '{}'", simulation.scene().file.string(), probe.name)));
   }
   m_probe_map = simulation.skinning_map(probes, kinematics::MapOrder::POINT);
+  if (!continued.empty()) {
+    continue_probes(continued);
+    for (const auto& [pvd, folder] : series())
+      for (const Written& w : continued) {
+        const auto file = m_dir / folder / fmt::format("{}_{:06d}.vtu", folder, w.step);
+        if (!std::filesystem::is_regular_file(file))
+          throw InputError(fmt::format("'{}': the run to continue wrote step {} of series '{}', but '{}' is missing",
+                                       m_dir.string(), w.step, folder, file.string()));
+        pvd->append(w.time, file);
+      }
+    for (const auto& [pvd, folder] : series())
+      pvd->write();
+    remove_later_steps(continued.back().step);
+    m_written.assign(continued.begin(), continued.end());
+    return;
+  }
   const std::filesystem::path csv = m_dir / "probes.csv";
-  m_probes.open(csv);
-  if (!m_probes)
-    throw InputError(fmt::format("cannot write '{}'", csv.string()));
-  m_probes << "step,time";
-  for (const scenefile::ProbeSpec& probe : spec.output.probes)
-    m_probes << ',' << probe.name << "_ux," << probe.name << "_uy," << probe.name << "_uz";
-  m_probes << '\n';
+  m_probes.open(csv, io::OutputStream::Mode::TRUNCATE);
+  m_probes << probes_header(spec);
   m_probes.flush();
+}
+
+std::vector<std::pair<io::PvdWriter*, std::string>> ResultWriter::series() const {
+  std::vector<std::pair<io::PvdWriter*, std::string>> all;
+  if (m_surface_pvd)
+    all.emplace_back(m_surface_pvd.get(), "surface");
+  if (m_frames_pvd)
+    all.emplace_back(m_frames_pvd.get(), "frames");
+  if (m_samples_pvd)
+    all.emplace_back(m_samples_pvd.get(), "samples");
+  for (std::size_t i = 0; i < m_meshes.size(); ++i)
+    all.emplace_back(m_mesh_pvds[i].get(), m_meshes[i].name());
+  if (m_contact_pvd) {
+    all.emplace_back(m_contact_pvd.get(), "contact");
+    all.emplace_back(m_obstacles_pvd.get(), "obstacles");
+  }
+  return all;
+}
+
+void ResultWriter::remove_later_steps(int last_step) const {
+  // FOLDER/FOLDER_NNNNNN.vtu (and NAME_obj/NAME_NNNNNN.obj) of steps after `last_step`: written past the state the
+  // run continues from, by the run that was stopped; the continued run writes its own.
+  std::vector<std::pair<std::filesystem::path, std::string>> folders;
+  for (const auto& [pvd, folder] : series())
+    folders.emplace_back(m_dir / folder, folder + "_");
+  for (const EmbeddedMesh& mesh : m_meshes)
+    folders.emplace_back(m_dir / (mesh.name() + "_obj"), mesh.name() + "_");
+  for (const auto& [folder, prefix] : folders) {
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+      const std::string name = entry.path().stem().string();
+      if (!entry.is_regular_file() || !name.starts_with(prefix) || name.size() != prefix.size() + 6)
+        continue;
+      const std::string digits = name.substr(prefix.size());
+      if (std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+          std::stoi(digits) > last_step)
+        std::filesystem::remove(entry.path(), ec);
+    }
+  }
+}
+
+void ResultWriter::continue_probes(std::span<const Written> continued) {
+  // Keep the header and one row per continued write, in order; anything after them was written past the state
+  // the run continues from.
+  const std::filesystem::path csv = m_dir / "probes.csv";
+  std::ifstream in(csv);
+  std::string header;
+  if (!in || !std::getline(in, header) || header + '\n' != probes_header(m_sim->spec()))
+    throw InputError(fmt::format("'{}': cannot continue it: it is missing or its columns are not this scene's probes",
+                                 csv.string()));
+  std::string kept = header + '\n';
+  std::string row;
+  for (const Written& w : continued) {
+    if (!std::getline(in, row) || row.substr(0, row.find(',')) != std::to_string(w.step))
+      throw InputError(fmt::format("'{}': no row for step {}, which the run to continue wrote", csv.string(), w.step));
+    kept += row + '\n';
+  }
+  in.close();
+  {
+    io::AtomicFile out(csv);
+    out.stream() << kept;
+    out.commit();
+  }
+  m_probes.open(csv, io::OutputStream::Mode::APPEND);
 }
 
 std::vector<Eigen::Vector3d> ResultWriter::probe_displacements() const {
@@ -173,6 +264,7 @@ void ResultWriter::write() {
   if (m_contact_pvd)
     write_contact(q, stem);
   write_probes(q);
+  m_written.push_back({m_sim->step_index(), m_sim->time()});
 }
 
 void ResultWriter::write_contact(const Eigen::VectorXd& q, const std::string& stem) {

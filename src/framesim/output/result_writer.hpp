@@ -4,12 +4,16 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "framesim/constitutive/constitutive_law.hpp"
 #include "framesim/geometry/boundary_surface.hpp"
+#include "framesim/io/output_stream.hpp"
 #include "framesim/io/pvd_writer.hpp"
 #include "framesim/kinematics/dqs_map.hpp"
 #include "framesim/kinematics/linear_map.hpp"
@@ -36,10 +40,22 @@ namespace framesim::output {
 /// The series files are rewritten at every output, so they open in ParaView while a run is going on.
 class ResultWriter {
 public:
+  /// A write(): the step index and time it wrote.
+  struct Written {
+    int step = 0;
+    double time = 0.0;
+  };
+
   /// Precomputes the surface and the maps of its vertices, its voxels, the samples and the probes. Creates
   /// `directory`. `simulation` must outlive this object. Throws InputError when the directory cannot be created
   /// or a probe lies outside the object.
-  ResultWriter(const simulation::Simulation& simulation, std::filesystem::path directory);
+  ///
+  /// `continued`: the writes of an earlier run into `directory` that this one continues (`framesim run --resume`).
+  /// Their files must be on disk; the series list them and go on after them, and probes.csv keeps their rows
+  /// (rows of later steps, written after the state the run continues from, are dropped: the run writes them
+  /// again). Empty: a new run, every series and probes.csv start empty.
+  ResultWriter(const simulation::Simulation& simulation, std::filesystem::path directory,
+               std::span<const Written> continued = {});
 
   /// Writes every enabled output for the simulation's current state (step index and time). Throws InputError
   /// when a file cannot be written, and InternalError (never writing it) when the state is not finite.
@@ -54,8 +70,14 @@ public:
   [[nodiscard]] std::vector<Eigen::Vector3d> probe_displacements() const;
   /// Largest von Mises stress of the surface at the last write, pascals.
   [[nodiscard]] double last_max_von_mises() const { return m_last_max_von_mises; }
+  /// Every write() so far, with the continued ones first.
+  [[nodiscard]] const std::vector<Written>& written() const { return m_written; }
 
 private:
+  /// Each .pvd series with the folder of its step files (FOLDER/FOLDER_NNNNNN.vtu).
+  [[nodiscard]] std::vector<std::pair<io::PvdWriter*, std::string>> series() const;
+  void continue_probes(std::span<const Written> continued);
+  void remove_later_steps(int last_step) const;
   void write_surface(const Eigen::VectorXd& q, const std::filesystem::path& file);
   void write_frames(const Eigen::VectorXd& q, const std::filesystem::path& file);
   void write_samples(const Eigen::VectorXd& q, const std::filesystem::path& file);
@@ -80,8 +102,9 @@ private:
   std::vector<std::unique_ptr<io::PvdWriter>> m_mesh_pvds; ///< one series per mesh
   std::unique_ptr<io::PvdWriter> m_contact_pvd;            ///< collision points with their forces (contact scenes)
   std::unique_ptr<io::PvdWriter> m_obstacles_pvd;          ///< the obstacles' surfaces
-  std::ofstream m_probes;
+  io::OutputStream m_probes;
   double m_last_max_von_mises = 0.0;
+  std::vector<Written> m_written;
 };
 
 } // namespace framesim::output

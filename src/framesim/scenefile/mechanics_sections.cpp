@@ -331,10 +331,18 @@ OutputSpec read_output(const JsonNode* node, std::span<const material::MaterialS
         mesh.mesh = read_placed_mesh(item, directory);
         mesh.name = item.string_or("name", std::filesystem::path(item.at("file").string()).stem().string());
       }
-      const bool valid_name = !mesh.name.empty() && mesh.name.find_first_of("/\\") == std::string::npos;
+      // The name is a folder of the results (NAME/, NAME.pvd): one plain name, not one of the built-in series.
+      const bool valid_name = !mesh.name.empty() && mesh.name.find_first_of("/\\") == std::string::npos &&
+                              mesh.name != "." && mesh.name != "..";
       if (!valid_name)
         (item.has("name") ? item.at("name") : item)
-            .fail_value(fmt::format("mesh name \"{}\" must be non-empty, without slashes", mesh.name));
+            .fail_value(
+                fmt::format("mesh name \"{}\" must be non-empty, without slashes, not \".\" or \"..\"", mesh.name));
+      for (const char* series : {"surface", "frames", "samples", "contact", "obstacles"})
+        if (mesh.name == series)
+          (item.has("name") ? item.at("name") : item)
+              .fail_value(
+                  fmt::format("mesh name \"{}\" is the name of a built-in result series; choose another", mesh.name));
       for (const auto& other : output.meshes)
         if (other.name == mesh.name)
           item.fail_value(fmt::format("duplicate output mesh name \"{}\" (also {})", mesh.name, other.where));

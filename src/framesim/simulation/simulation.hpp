@@ -107,6 +107,22 @@ public:
   /// Replaces the state (e.g. a restart); sizes are checked.
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
+  /// Everything a step reads of the run so far: with it, and reset_solver_state() at the same point, a new
+  /// Simulation of the same scene continues bit-identically (`framesim run --resume`, output/checkpoint.hpp).
+  struct RunState {
+    Eigen::VectorXd q, q_previous, v; ///< q_previous: the state before the last accepted step (may be empty)
+    double time = 0.0, time_base = 0.0;
+    int step = 0, step_base = 0;
+  };
+  [[nodiscard]] RunState run_state() const;
+  /// Replaces the state with a run_state() of a simulation of the same scene; sizes are checked (InputError
+  /// naming `where` when they disagree with this model's DOFs).
+  void restore_run_state(const RunState& state, const std::string& where);
+  /// Forgets what the solvers carry from one step to the next (the lagged factorisation that preconditions the
+  /// following steps, Newton's streak of projected Hessians), so the next step computes as the first step of a
+  /// fresh Simulation at this state would. Costs one factorisation in the next step where one was carried.
+  void reset_solver_state();
+
   /// The discretisation: DOF layout, samples, mass points, influences of material points.
   [[nodiscard]] const model::Model& model() const { return *m_model; }
   [[nodiscard]] Eigen::Index dof_count() const { return m_total->size(); }

@@ -1,5 +1,5 @@
 // Simulation: the step parameters (time step, damping, load and stiffness scales, iteration cap), added terms and
-// the reset to the start state.
+// the reset to the start state, and the run state a checkpoint stores and restores.
 #include <cmath>
 
 #include <fmt/format.h>
@@ -91,6 +91,34 @@ void Simulation::reset() {
   m_step = m_step_base = 0;
   apply_time(0.0, m_q);
   m_reduced->set_full_values(m_q);
+}
+
+Simulation::RunState Simulation::run_state() const {
+  return {m_q, m_q_previous, m_v, m_time, m_time_base, m_step, m_step_base};
+}
+
+void Simulation::restore_run_state(const RunState& state, const std::string& where) {
+  const auto n = m_q.size();
+  if (state.q.size() != n || state.v.size() != n || (state.q_previous.size() != 0 && state.q_previous.size() != n))
+    throw InputError(fmt::format("{}: the stored state has {} DOFs where this model has {}", where, state.q.size(), n));
+  if (!state.q.allFinite() || !state.v.allFinite() || !state.q_previous.allFinite() || !std::isfinite(state.time) ||
+      !std::isfinite(state.time_base) || state.step < 0 || state.step_base < 0 || state.step_base > state.step)
+    throw InputError(fmt::format("{}: the stored state is not a state of a run (non-finite values or step {} before "
+                                 "its base {})",
+                                 where, state.step, state.step_base));
+  m_q = state.q;
+  m_q_previous = state.q_previous;
+  m_v = state.v;
+  m_time = state.time;
+  m_time_base = state.time_base;
+  m_step = state.step;
+  m_step_base = state.step_base;
+  reset_solver_state();
+}
+
+void Simulation::reset_solver_state() {
+  m_solver.discard_factorization();
+  m_newton.projected_ahead = 0;
 }
 
 } // namespace framesim::simulation

@@ -9,9 +9,11 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
+#include <fmt/format.h>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
 namespace framesim::solve {
@@ -86,11 +88,31 @@ MatrixPrint print_of(const Eigen::SparseMatrix<double>& A) {
 
 } // namespace
 
+namespace {
+
+/// CHOLMOD's supernodal LLᵀ, telling the size of the factor its symbolic analysis planned.
+class SupernodalLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> {
+public:
+  /// Bytes the numeric factorisation will hold after the last analyzePattern(): the supernodes' values and row
+  /// indices and the largest update matrix (CHOLMOD's own plan, L->xsize, L->ssize and L->maxcsize).
+  [[nodiscard]] double planned_factor_bytes() {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (L == nullptr)
+      return 0.0;
+    if (L->is_super == 0)
+      return static_cast<double>(cholmod().lnz) * (sizeof(double) + sizeof(int));
+    return static_cast<double>(L->xsize) * sizeof(double) + static_cast<double>(L->ssize) * sizeof(int) +
+           static_cast<double>(L->maxcsize) * sizeof(double);
+  }
+};
+
+} // namespace
+
 struct LinearSolver::Impl {
   LinearSolverKind requested;
   LinearSolverKind used = LinearSolverKind::AUTO;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> cholmod;
+  SupernodalLLT cholmod;
   Eigen::LDLT<Eigen::MatrixXd> dense;
   Eigen::MatrixXd dense_matrix; ///< DENSE_LDLT: A as a dense matrix (kept, so no allocation per factorisation)
   TwoLevelPreconditioner two_level;
@@ -191,8 +213,13 @@ bool LinearSolver::Impl::factor_now(const Eigen::SparseMatrix<double>& A, const 
     if (!analysed || !print.same_pattern(analysed_print)) { // A's pattern, compressed (never equal otherwise)
       if (used == LinearSolverKind::SIMPLICIAL_LDLT)
         ldlt.analyzePattern(A);
-      else
+      else {
         cholmod.analyzePattern(A);
+        require_memory(fmt::format("the sparse Cholesky factor of {} unknowns", A.rows()),
+                       cholmod.planned_factor_bytes(),
+                       "use a coarser grid (/grid/voxel_size) or fewer frames, for the FEM /solver/linear_solver "
+                       "\"two_level_cg\" (no factor of the whole system), or raise --max-memory");
+      }
       analysed_print = print;
       analysed = true;
       ++symbolic;
@@ -334,6 +361,13 @@ void LinearSolver::set_lagged_factorization(bool on) {
   m_impl->lagged = on;
   if (!on)
     m_impl->pending = nullptr;
+}
+void LinearSolver::discard_factorization() {
+  m_impl->factorized = false;
+  m_impl->pending = nullptr;
+  m_impl->refresh = false;
+  m_impl->negative_curvature = false;
+  m_impl->last_iterative = false;
 }
 bool LinearSolver::last_solve_iterative() const {
   return m_impl->last_iterative;

@@ -54,6 +54,9 @@ public:
   /// definite), solve() returns false at once. For Newton on slowly changing Hessians (implicit steps): one
   /// factorisation serves many iterations and steps.
   void set_lagged_factorization(bool on);
+  /// Drops the last factorisation (not the symbolic analysis): the next factorize() factorises its matrix afresh,
+  /// as a new solver would, so what follows no longer depends on earlier matrices.
+  void discard_factorization();
   static constexpr Eigen::Index LAGGED_MIN_UNKNOWNS = 1000;
   static constexpr double LAGGED_TOLERANCE = 1e-10;
   static constexpr int LAGGED_MAX_ITERATIONS = 40;
