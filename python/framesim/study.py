@@ -452,8 +452,12 @@ def main(argv=None):
         print(f"framesim.study: error: {e}", file=sys.stderr)
         return 2
     start = time.monotonic()
-    table = study.run(args.scheduler, resume=not args.no_resume, progress=not args.no_progress,
-                      workers=args.workers, frame=False)
+    try:
+        table = study.run(args.scheduler, resume=not args.no_resume, progress=not args.no_progress,
+                          workers=args.workers, frame=False)
+    except (OSError, TimeoutError) as e:
+        print(f"framesim.study: error: cannot reach the Dask scheduler {args.scheduler!r}: {e}", file=sys.stderr)
+        return 2
     seconds = time.monotonic() - start
     _write_csv(study.folder / "table.csv", table)
     counts = {s: sum(1 for r in table if r.get("status") == s) for s in STATUSES}
