@@ -1,13 +1,15 @@
 // Replays the reader fuzzers' seeds and every input that once failed (fuzz/corpus/<target>/,
 // fuzz/regressions/<target>/) through the same harness bodies as the libFuzzer entry points (fuzz/harnesses.hpp):
 // each must read or be rejected with an InputError naming the file. The fuzzers themselves need clang
-// (scripts/fuzz); this replay runs in the normal build.
+// (scripts/fuzz); this replay runs in the normal build, and the sanitizer build (scripts/test --sanitize) also
+// catches the undefined behaviour some of the former findings caused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -65,6 +67,8 @@ class FuzzRegressions : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FuzzRegressions, SeedsReadOrFailWithALocatedInputError) {
   const Replay r = replay(GetParam(), FUZZ_DIR / "corpus" / GetParam());
+  std::cout << "[fuzz] " << GetParam() << ": " << r.accepted << " seeds read, " << r.rejected
+            << " rejected with an InputError" << std::endl;
   // The seeds are valid files of the format: a harness that rejects them all no longer reaches the reader's body.
   EXPECT_GT(r.accepted, 0) << "no seed of fuzz/corpus/" << GetParam() << " reads (" << r.rejected << " rejected)";
 }
