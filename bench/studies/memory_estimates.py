@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """Memory estimates against measured peak memory (docs/design/022-checkpoints-and-resources.md).
 
-    bench/studies/memory_estimates.py [--build DIR] [--quick]
+    bench/studies/memory_estimates.py [--build DIR] [--quick] [--case fem|frames ...]
 
 Runs `framesim -v run` under `/usr/bin/time -v` at four sizes of two cases and prints a markdown table:
   fem      the memory scene of the reference FEM (bench/scenes/fem_cantilever_inclusions.json) under the stable
            Neo-Hookean law (its Gauss-point data and the sparse Cholesky factor), h = 0.1 … 0.04 m;
-  frames   the same beam as a frame model, 20 quadratic frames, voxel samples, h = 0.04 … 0.016 m.
+  frames   the same beam as a frame model, 20 quadratic frames, voxel samples, h = 0.1 … 0.04 m (with the relaxed stiffness, whose fine model is the FEM's mesh).
 Each row gives every estimate the run checked ("memory: WHAT needs about ... (N bytes); resident now ... (R
 bytes)" in the -v log), the predicted peak max(R + N) and the peak resident set size time(1) measured.
 Standard library only; Debian's /usr/bin/time (package time).
@@ -25,7 +25,7 @@ CHECK = re.compile(r"memory: (.*) needs about .* \((\d+) bytes\); resident now .
 CASES = {
     "fem": (["elasticity.law=stable_neo_hookean"], [0.1, 0.08, 0.05, 0.04]),
     "frames": (["model.kind=frames", "frames.count=20", "model.frame_type=quadratic", "samples.mode=voxel",
-                "elasticity.law=corotational"], [0.04, 0.025, 0.02, 0.016]),
+                "elasticity.law=corotational"], [0.1, 0.08, 0.05, 0.04]),
 }
 
 
@@ -47,11 +47,14 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--build", type=Path, default=ROOT / "build")
     parser.add_argument("--quick", action="store_true", help="the two smallest sizes of each case")
+    parser.add_argument("--case", action="append", choices=sorted(CASES), help="only this case (repeatable)")
     args = parser.parse_args()
     print("| case | h (m) | grid | largest estimate | predicted peak | measured peak | predicted / measured |")
     print("| --- | ---: | --- | --- | ---: | ---: | ---: |")
     with tempfile.TemporaryDirectory() as tmp:
         for name, (overrides, sizes) in CASES.items():
+            if args.case and name not in args.case:
+                continue
             for h in sizes[:2] if args.quick else sizes:
                 checks, peak, grid = run(args.build, overrides, h, Path(tmp) / f"{name}_{h}")
                 what, bytes_, resident = max(checks, key=lambda c: c[1])

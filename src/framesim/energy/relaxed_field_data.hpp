@@ -12,6 +12,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/energy/fine_model.hpp"
 #include "framesim/energy/relaxed_stiffness.hpp"
+#include "framesim/solve/supernodal_llt.hpp"
 
 namespace framesim::energy {
 
@@ -19,12 +20,12 @@ struct RelaxedField::Data {
   std::function<bool(const Eigen::Vector3d&, std::vector<NodeWeight>&)> locate; ///< FineModel::locate
   Eigen::Index fine = 0;                                                        ///< 3 · #nodes
   Eigen::Index coarse = 0;                                                      ///< the frames' DOFs
-  std::vector<Eigen::Index> free_of; ///< fine DOF -> free DOF (the fluctuation's unknowns), -1 when held
-  Eigen::Index free = 0;             ///< free DOFs
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt; ///< K_FF
-  Eigen::SparseMatrix<double> Phi;                              ///< Φ, 3N × dofs
-  Eigen::SparseMatrix<double> H;                                ///< (K Φ)_F, free × dofs
-  Eigen::SparseMatrix<double> DPhiF;                            ///< (D Φ)_F, free × dofs
+  std::vector<Eigen::Index> free_of;   ///< fine DOF -> free DOF (the fluctuation's unknowns), -1 when held
+  Eigen::Index free = 0;               ///< free DOFs
+  solve::SupernodalLLT llt;            ///< K_FF
+  Eigen::SparseMatrix<double> Phi;     ///< Φ, 3N × dofs
+  Eigen::SparseMatrix<double> H;       ///< (K Φ)_F, free × dofs
+  Eigen::SparseMatrix<double> DPhiF;   ///< (D Φ)_F, free × dofs
   Eigen::MatrixXd B;                   ///< dofs × kept: C' = Bᵀ (DΦ)_Fᵀ, the independent constraints
   Eigen::LLT<Eigen::MatrixXd> S;       ///< of S' = C' K_FF⁻¹ C'ᵀ
   Eigen::MatrixXd W;                   ///< C' K_FF⁻¹ H, kept × dofs

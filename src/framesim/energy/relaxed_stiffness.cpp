@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/CholmodSupport>
@@ -16,6 +17,7 @@
 #include "framesim/constitutive/lame_parameters.hpp"
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
+#include "framesim/core/memory.hpp"
 #include "framesim/core/stopwatch.hpp"
 #include "framesim/energy/relaxed_field_data.hpp"
 #include "framesim/kinematics/linear_map.hpp"
@@ -26,6 +28,10 @@ namespace {
 
 /// Right-hand sides per block of the fine solves (bounds the dense workspace to 3N · this doubles).
 constexpr Eigen::Index SOLVE_BLOCK = 64;
+
+constexpr std::string_view RELAXED_ADVICE =
+    "use a larger /grid/voxel_size, /elasticity/fine_element \"hex8\" (about a quarter of the fine DOFs) or "
+    "/elasticity/relaxation false, or raise --max-memory";
 /// Eigenvalues of the frames' Gram matrix Φᵀ D Φ below this fraction of the largest are directions of a frame basis
 /// dependent at the voxel resolution (round-off of S would dominate their constraints below about 1e-8).
 constexpr double DEPENDENT_TOLERANCE = 1e-7;
@@ -214,7 +220,10 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
         solve::set_blas_threads(threads);
     }
   } restore{blas};
-  data->llt.compute(Kff);
+  data->llt.analyzePattern(Kff);
+  require_memory(fmt::format("the relaxed stiffness's factor of the fine model ({} free DOFs)", free),
+                 data->llt.planned_factor_bytes(), RELAXED_ADVICE);
+  data->llt.factorize(Kff);
   FRAMESIM_CHECK(data->llt.info() == Eigen::Success,
                  "relaxed stiffness: the fine stiffness of the free nodes ({} DOFs) does not factorise", free);
   phase("factorised");
@@ -278,6 +287,11 @@ RelaxedStiffness relaxed_stiffness(kinematics::FrameType type, std::span<const E
   // With parts, the solves are kept: the fluctuation of every frame DOF on the free DOFs is then
   // X_F = K_FF⁻¹ (−H + C'ᵀ S'⁻¹ W) = −Y + Z S'⁻¹ W with Y = K_FF⁻¹ H and Z = K_FF⁻¹ C'ᵀ, without solving again.
   const bool keep = !model.parts.empty();
+  // Dense fields of the fine DOFs: the solves' blocks, and with parts the fields of every frame DOF and constraint.
+  require_memory(fmt::format("the relaxed stiffness's fine fields ({} free DOFs x {} frame DOFs)", free, coarse),
+                 8.0 * static_cast<double>(free) *
+                     (3.0 * SOLVE_BLOCK + (keep ? static_cast<double>(coarse + kept) : 0.0)),
+                 RELAXED_ADVICE);
   Eigen::MatrixXd Yall, Zall;
   if (keep) {
     Yall.resize(free, coarse);

@@ -91,7 +91,8 @@ FemModel::FemModel(const scenefile::Scene& scene, const Precomputation& pre) : M
   const double elements = static_cast<double>(pre.material.inside_count()) * spec.model.subdivision *
                           spec.model.subdivision * spec.model.subdivision;
   require_memory(fmt::format("the FEM mesh of {:.3g} 20-node hexahedra", elements), elements * HEX_MESH_BYTES,
-                 FEM_ADVICE);
+                 "use a larger /grid/voxel_size or /model/subdivision 1, or the composite FEM (/model/kind "
+                 "\"composite_fem\", bricks of several voxels), or raise --max-memory");
   m_mesh = fem::build_hex_mesh(pre.material, spec.model.subdivision);
   m_type = kinematics::FrameType::NODE;
   m_rest_positions = m_mesh.nodes;

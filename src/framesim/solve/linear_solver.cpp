@@ -14,6 +14,7 @@
 #include "framesim/core/error.hpp"
 #include "framesim/core/log.hpp"
 #include "framesim/core/memory.hpp"
+#include "framesim/solve/supernodal_llt.hpp"
 #include "framesim/solve/symmetric_product.hpp"
 
 namespace framesim::solve {
@@ -85,26 +86,6 @@ MatrixPrint print_of(const Eigen::SparseMatrix<double>& A) {
   p.values = values.h;
   return p;
 }
-
-} // namespace
-
-namespace {
-
-/// CHOLMOD's supernodal LLᵀ, telling the size of the factor its symbolic analysis planned.
-class SupernodalLLT : public Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> {
-public:
-  /// Bytes the numeric factorisation will hold after the last analyzePattern(): the supernodes' values and row
-  /// indices and the largest update matrix (CHOLMOD's own plan, L->xsize, L->ssize and L->maxcsize).
-  [[nodiscard]] double planned_factor_bytes() {
-    const cholmod_factor* L = m_cholmodFactor;
-    if (L == nullptr)
-      return 0.0;
-    if (L->is_super == 0)
-      return static_cast<double>(cholmod().lnz) * (sizeof(double) + sizeof(int));
-    return static_cast<double>(L->xsize) * sizeof(double) + static_cast<double>(L->ssize) * sizeof(int) +
-           static_cast<double>(L->maxcsize) * sizeof(double);
-  }
-};
 
 } // namespace
 
