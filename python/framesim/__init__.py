@@ -269,15 +269,29 @@ def _read_json(path):
         return _json.load(f)
 
 
-def run(scene, output, steps=None, overrides=()):
+def run(scene, output, steps=None, overrides=(), checkpoint_every=None):
     """`framesim run SCENE -o OUTPUT`: simulates a scene file (or a world file of several bodies) and writes the
     ParaView series, probes.csv and stats.json into `output`. Returns stats.json as a dict; raises SolverError
-    (with that dict) when a step failed, InputError for bad input."""
+    (with that dict) when a step failed, InputError for bad input. A checkpoint is written every
+    `checkpoint_every` steps (default 100, 0: none), which resume() continues from."""
     output = _Path(output)
-    code = _framesim._run(_os.fspath(scene), _os.fspath(output), steps, list(overrides))
+    code = _framesim._run(_os.fspath(scene), _os.fspath(output), steps, list(overrides), checkpoint_every, False)
+    return _run_result(f"framesim run {scene}", output, code)
+
+
+def resume(output, steps=None):
+    """`framesim run --resume OUTPUT`: continues the run in `output` from its last checkpoint (with `steps`, to
+    that many steps in all), bit-identically to a run never stopped. Returns stats.json as a dict; raises
+    InputError when there is no checkpoint or the scene changed since."""
+    output = _Path(output)
+    code = _framesim._run("", _os.fspath(output), steps, [], None, True)
+    return _run_result(f"framesim run --resume {output}", output, code)
+
+
+def _run_result(command, output, code):
     stats = _read_json(output / "stats.json") if (output / "stats.json").exists() else {}
     if code != 0:
-        raise SolverError(f"framesim run {scene}: a step failed (exit code {code}); see {output / 'stats.json'}", stats)
+        raise SolverError(f"{command}: a step failed (exit code {code}); see {output / 'stats.json'}", stats)
     return stats
 
 

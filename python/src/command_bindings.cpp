@@ -18,16 +18,20 @@ void bind_commands(py::module_& m) {
   m.def(
       "_run",
       [](const std::filesystem::path& scene, const std::filesystem::path& output, std::optional<int> steps,
-         const std::vector<std::string>& overrides) {
+         const std::vector<std::string>& overrides, std::optional<int> checkpoint_every, bool resume) {
         cli::RunArguments a;
         a.scene = scene;
         a.output = output;
         a.steps = steps;
         a.overrides = overrides;
+        a.checkpoint_every = checkpoint_every;
+        if (resume)
+          a.resume = output;
         py::gil_scoped_release release;
-        return cli::is_world_file(scene) ? cli::run_world(a) : cli::run_simulation(a);
+        return !resume && cli::is_world_file(scene) ? cli::run_world(a) : cli::run_simulation(a);
       },
-      py::arg("scene"), py::arg("output"), py::arg("steps"), py::arg("overrides"));
+      py::arg("scene"), py::arg("output"), py::arg("steps"), py::arg("overrides"), py::arg("checkpoint_every"),
+      py::arg("resume"));
   m.def(
       "_validate",
       [](const std::filesystem::path& scene, const std::filesystem::path& output,

@@ -141,6 +141,19 @@ def test_run_from_python_matches_the_cli(tmp_path):
     assert len(once["steps"]) == 1
 
 
+def test_resume_continues_a_run_to_the_same_files(tmp_path):
+    scene = tmp_path / "bar.json"
+    scene.write_text(json.dumps(bar(analysis={"type": "dynamic", "steps": 12, "time_step": 0.01})))
+    whole = framesim.run(scene, tmp_path / "whole", steps=20, checkpoint_every=5)
+    framesim.run(scene, tmp_path / "part", steps=12, checkpoint_every=5)
+    resumed = framesim.resume(tmp_path / "part", steps=20)
+    assert resumed["resumed"] == [{"from_step": 10, "time": pytest.approx(0.1)}]
+    assert (tmp_path / "part" / "probes.csv").read_text() == (tmp_path / "whole" / "probes.csv").read_text()
+    assert resumed["final_probe_displacements"] == whole["final_probe_displacements"]
+    with pytest.raises(framesim.InputError, match="checkpoint.bin"):
+        framesim.resume(tmp_path / "nowhere")
+
+
 def test_run_reports_a_failed_solve_as_solver_error(tmp_path):
     scene = tmp_path / "hard.json"
     scene.write_text(json.dumps(bar(solver={"max_iterations": 1, "gradient_tolerance": 1e-14},
