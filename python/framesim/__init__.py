@@ -52,7 +52,7 @@ __all__ = [
     "EmbeddedMesh", "InputError", "InternalError", "LiveSettings", "MaterialImage", "PointMap", "Precomputation",
     "ResultWriter", "Scene", "Simulation", "SolveReport", "SolverError", "StepReport", "VoxelGrid", "World",
     "WorldScene", "WorldStepReport", "compare_models", "frame_dof_count", "load_scene", "load_world", "parse_scene",
-    "parse_world", "precompute", "run", "scene_from_arrays", "set_log_level", "set_threads", "validate", "weights",
+    "parse_world", "precompute", "resume", "run", "scene_from_arrays", "set_log_level", "set_threads", "validate", "weights",
     "write_weights", "study",
 ]
 
