@@ -30,8 +30,8 @@ void bind_commands(py::module_& m) {
         py::gil_scoped_release release;
         return !resume && cli::is_world_file(scene) ? cli::run_world(a) : cli::run_simulation(a);
       },
-      py::arg("scene"), py::arg("output"), py::arg("steps"), py::arg("overrides"), py::arg("checkpoint_every"),
-      py::arg("resume"));
+      py::arg("scene"), py::arg("output"), py::arg("steps"), py::arg("overrides"),
+      py::arg("checkpoint_every") = py::none(), py::arg("resume") = false);
   m.def(
       "_validate",
       [](const std::filesystem::path& scene, const std::filesystem::path& output,
