@@ -23,8 +23,8 @@ namespace framesim {
 namespace {
 
 using testing::probe_rows;
+using testing::read_file;
 using testing::read_json;
-using testing::read_text;
 using testing::wait_for_rows;
 using testing::wait_status;
 
@@ -55,11 +55,11 @@ int check_consistent(const std::filesystem::path& out) {
     if (p.filename().string().find(".partial-") != std::string::npos)
       continue; // a temporary file a SIGKILL left between open and rename: never a result file
     if (p.extension() == ".pvd" || p.extension() == ".vtu") {
-      const std::string text = read_text(p);
+      const std::string text = read_file(p);
       EXPECT_TRUE(text.ends_with("</VTKFile>\n")) << p << " is truncated";
     }
     if (p.extension() == ".pvd") {
-      const std::string text = read_text(p);
+      const std::string text = read_file(p);
       for (std::size_t at = text.find("file=\""); at != std::string::npos; at = text.find("file=\"", at + 1)) {
         const std::size_t end = text.find('"', at + 6);
         const std::filesystem::path file = out / text.substr(at + 6, end - at - 6);

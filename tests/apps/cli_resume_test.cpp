@@ -21,8 +21,8 @@
 namespace framesim {
 namespace {
 
+using testing::read_file;
 using testing::read_json;
-using testing::read_text;
 
 /// A clamped bar of 2 affine frames swaying under gravity: fast steps, a series file every `every` steps.
 std::filesystem::path frame_scene(const std::filesystem::path& dir, int steps, int every) {
@@ -78,7 +78,7 @@ void expect_same_run(const std::filesystem::path& whole, const std::filesystem::
   ASSERT_FALSE(files.empty());
   EXPECT_EQ(result_files(resumed), files);
   for (const auto& f : files)
-    EXPECT_TRUE(read_text(whole / f) == read_text(resumed / f)) << f << " differs";
+    EXPECT_TRUE(read_file(whole / f) == read_file(resumed / f)) << f << " differs";
   const nlohmann::json a = read_json(whole / "stats.json");
   const nlohmann::json b = read_json(resumed / "stats.json");
   EXPECT_EQ(b["result"], "ok");
@@ -191,7 +191,7 @@ TEST(CliResume, RefusesAChangedSceneAnotherIntervalAndDamagedCheckpoints) {
   EXPECT_NE(edited.output.find("a changed scene cannot continue"), std::string::npos) << edited.output;
 
   const std::filesystem::path checkpoint = out / "checkpoint.bin";
-  const std::string bytes = read_text(checkpoint);
+  const std::string bytes = read_file(checkpoint);
   ASSERT_GT(bytes.size(), 200U);
   std::string flipped = bytes;
   flipped[bytes.size() / 2] = static_cast<char>(flipped[bytes.size() / 2] ^ 0x10);

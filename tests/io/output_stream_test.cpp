@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <sys/stat.h>
@@ -17,13 +16,6 @@
 
 namespace framesim {
 namespace {
-
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(OutputStream, WritesTruncatesAndAppends) {
   const auto dir = testing::fresh_temp_dir();
@@ -37,12 +29,12 @@ TEST(OutputStream, WritesTruncatesAndAppends) {
     io::OutputStream out(file, io::OutputStream::Mode::APPEND);
     out << "two\n";
   }
-  EXPECT_EQ(read_text(file), "one\ntwo\n");
+  EXPECT_EQ(testing::read_file(file), "one\ntwo\n");
   {
     io::OutputStream out(file, io::OutputStream::Mode::TRUNCATE);
     out << "three\n";
   }
-  EXPECT_EQ(read_text(file), "three\n");
+  EXPECT_EQ(testing::read_file(file), "three\n");
   EXPECT_THROW(io::OutputStream(file, io::OutputStream::Mode::CREATE_NEW), InputError); // exists
   EXPECT_THROW(io::OutputStream(dir / "missing" / "b.txt", io::OutputStream::Mode::TRUNCATE), InputError);
 }
@@ -71,7 +63,7 @@ TEST(OutputStream, ALinkAtItsNameIsRefusedNotFollowed) {
       EXPECT_NE(std::string(e.what()).find("probes.csv"), std::string::npos) << e.what();
     }
   }
-  EXPECT_EQ(read_text(target), "precious\n");
+  EXPECT_EQ(testing::read_file(target), "precious\n");
 }
 
 TEST(AtomicFile, ReplacesALinkAtItsNameAndIgnoresOneAtItsTemporaryName) {
@@ -87,8 +79,8 @@ TEST(AtomicFile, ReplacesALinkAtItsNameAndIgnoresOneAtItsTemporaryName) {
     out.commit();
   }
   EXPECT_FALSE(std::filesystem::is_symlink(std::filesystem::symlink_status(file)));
-  EXPECT_EQ(read_text(file), "{}\n");
-  EXPECT_EQ(read_text(target), "precious\n");
+  EXPECT_EQ(testing::read_file(file), "{}\n");
+  EXPECT_EQ(testing::read_file(target), "precious\n");
   EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(io::AtomicFile::temporary_path(file))));
 }
 

@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <string>
 
 #include "framesim/core/error.hpp"
@@ -16,13 +15,6 @@
 
 namespace framesim {
 namespace {
-
-std::string read_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 output::Checkpoint sample_checkpoint() {
   output::Checkpoint c;
@@ -79,7 +71,7 @@ TEST(Checkpoint, ADamagedFileIsRefusedWithItsName) {
   const auto dir = testing::fresh_temp_dir();
   const auto good = dir / "checkpoint.bin";
   output::write_checkpoint(good, sample_checkpoint());
-  const std::string bytes = read_bytes(good);
+  const std::string bytes = testing::read_file(good);
   const auto bad = dir / "damaged.bin";
   const auto expect_refused = [&](const std::string& content, const std::string& what) {
     testing::write_file(bad, content);

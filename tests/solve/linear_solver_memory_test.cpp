@@ -4,41 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <string>
-#include <vector>
-
-#include <Eigen/SparseCore>
 
 #include "framesim/core/error.hpp"
 #include "framesim/core/memory.hpp"
 #include "framesim/solve/linear_solver.hpp"
+#include "support/laplacian.hpp"
 
 namespace framesim {
 namespace {
 
-/// The 7-point Laplacian of an n³ grid plus the identity: SPD, and its factor fills like a 3D mesh's (n^4 entries).
+/// The 7-point Laplacian of an n³ grid plus the identity: SPD, its factor filling like a 3D mesh's.
 Eigen::SparseMatrix<double> laplacian(int n) {
-  std::vector<Eigen::Triplet<double>> t;
-  const auto id = [n](int i, int j, int k) { return i + n * (j + n * k); };
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) {
-        t.emplace_back(id(i, j, k), id(i, j, k), 7.0);
-        if (i + 1 < n) {
-          t.emplace_back(id(i, j, k), id(i + 1, j, k), -1.0);
-          t.emplace_back(id(i + 1, j, k), id(i, j, k), -1.0);
-        }
-        if (j + 1 < n) {
-          t.emplace_back(id(i, j, k), id(i, j + 1, k), -1.0);
-          t.emplace_back(id(i, j + 1, k), id(i, j, k), -1.0);
-        }
-        if (k + 1 < n) {
-          t.emplace_back(id(i, j, k), id(i, j, k + 1), -1.0);
-          t.emplace_back(id(i, j, k + 1), id(i, j, k), -1.0);
-        }
-      }
-  Eigen::SparseMatrix<double> A(n * n * n, n * n * n);
-  A.setFromTriplets(t.begin(), t.end());
-  return A;
+  return testing::laplacian(n, 1.0);
 }
 
 struct LimitGuard {

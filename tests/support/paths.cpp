@@ -1,6 +1,7 @@
 #include "support/paths.hpp"
 
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,11 @@ std::filesystem::path write_file(const std::filesystem::path& path, const std::s
   std::ofstream out(path, std::ios::binary);
   out << text;
   return path;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 } // namespace framesim::testing

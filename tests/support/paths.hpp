@@ -19,4 +19,7 @@ std::filesystem::path fresh_temp_dir();
 /// Writes `text` to `path` (creating parent directories) and returns the path.
 std::filesystem::path write_file(const std::filesystem::path& path, const std::string& text);
 
+/// The bytes of `path` (empty when it cannot be read).
+std::string read_file(const std::filesystem::path& path);
+
 } // namespace framesim::testing
