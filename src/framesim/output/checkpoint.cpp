@@ -33,7 +33,8 @@ void put_u64(std::string& out, std::uint64_t value) {
 
 void put_vector(std::string& out, const Eigen::VectorXd& v) {
   put_u64(out, static_cast<std::uint64_t>(v.size()));
-  out.append(reinterpret_cast<const char*>(v.data()), static_cast<std::size_t>(v.size()) * sizeof(double));
+  if (v.size() > 0)
+    out.append(reinterpret_cast<const char*>(v.data()), static_cast<std::size_t>(v.size()) * sizeof(double));
 }
 
 /// Reads the fields of a checkpoint's bytes in order; every read past the end is a truncated file.
@@ -57,7 +58,9 @@ public:
     if (n > (m_bytes.size() - m_at) / sizeof(double))
       throw InputError(fmt::format("'{}': the checkpoint is truncated", m_file.string()));
     Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-    std::memcpy(v.data(), take(n * sizeof(double)).data(), n * sizeof(double));
+    const std::string_view bytes = take(n * sizeof(double));
+    if (n > 0) // an empty vector has no data pointer: memcpy must not see it
+      std::memcpy(v.data(), bytes.data(), bytes.size());
     return v;
   }
   [[nodiscard]] std::size_t at() const { return m_at; }
