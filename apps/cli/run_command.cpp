@@ -222,7 +222,7 @@ int run_simulation(const RunArguments& given) {
     // The cut: from here on the run depends on the state only, as the resumed run will.
     simulation.reset_solver_state();
     output::Checkpoint c;
-    c.scene = arguments.scene;
+    c.scene = std::filesystem::absolute(arguments.scene); // resumable from another working directory
     c.overrides = arguments.overrides;
     c.scene_hash = scene_hash;
     c.steps = spec.analysis.steps;
