@@ -153,9 +153,10 @@ int run_simulation(const RunArguments& given) {
   const std::filesystem::path checkpoint_file = output::checkpoint_path(arguments.output);
   if (resumed)
     simulation.restore_run_state(resumed->state, checkpoint_file.string());
-  output::ResultWriter writer(simulation, arguments.output,
-                              resumed ? std::span<const output::ResultWriter::Written>(resumed->written)
-                                      : std::span<const output::ResultWriter::Written>());
+  const std::vector<output::ResultWriter::Written> continued =
+      resumed ? output::ResultWriter::written_up_to(arguments.output, resumed->state.step)
+              : std::vector<output::ResultWriter::Written>();
+  output::ResultWriter writer(simulation, arguments.output, continued);
   const scenefile::SimulationSpec& spec = scene.simulation;
 
   nlohmann::json stats;
@@ -228,7 +229,6 @@ int run_simulation(const RunArguments& given) {
     c.steps = spec.analysis.steps;
     c.every = checkpoint_every;
     c.state = simulation.run_state();
-    c.written = writer.written();
     c.stats = {{"newton_iterations", newton_iterations},
                {"solve_seconds", solve_seconds},
                {"output_seconds", output_seconds},

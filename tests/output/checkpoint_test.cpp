@@ -31,8 +31,6 @@ output::Checkpoint sample_checkpoint() {
   c.state.time_base = 0.1;
   c.state.step = 150;
   c.state.step_base = 20;
-  for (int s = 0; s <= 150; s += 50)
-    c.written.push_back({s, s * 0.002 / 3.0});
   c.stats = {{"newton_iterations", 321}, {"solve_seconds", 1.25}};
   return c;
 }
@@ -59,11 +57,6 @@ TEST(Checkpoint, RoundTripsTheStateBitForBit) {
   EXPECT_EQ(r.state.time_base, c.state.time_base);
   EXPECT_EQ(r.state.step, 150);
   EXPECT_EQ(r.state.step_base, 20);
-  ASSERT_EQ(r.written.size(), c.written.size());
-  for (std::size_t i = 0; i < c.written.size(); ++i) {
-    EXPECT_EQ(r.written[i].step, c.written[i].step);
-    EXPECT_EQ(std::memcmp(&r.written[i].time, &c.written[i].time, sizeof(double)), 0);
-  }
   EXPECT_EQ(r.stats, c.stats);
 }
 
@@ -90,7 +83,7 @@ TEST(Checkpoint, ADamagedFileIsRefusedWithItsName) {
   for (std::size_t length = 0; length < bytes.size(); length += 5)
     expect_refused(bytes.substr(0, length), "a checkpoint cut at " + std::to_string(length));
   expect_refused(bytes + "x", "trailing bytes");
-  expect_refused("framesim checkpoint 2\n" + bytes.substr(22), "another version");
+  expect_refused("framesim checkpoint 9\n" + bytes.substr(22), "another version");
   EXPECT_THROW((void)output::read_checkpoint(dir / "none.bin"), InputError);
 }
 

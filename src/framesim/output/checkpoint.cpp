@@ -14,7 +14,7 @@ namespace framesim::output {
 
 namespace {
 
-constexpr std::string_view MAGIC = "framesim checkpoint 1\n";
+constexpr std::string_view MAGIC = "framesim checkpoint 2\n";
 
 /// FNV-1a, 64 bits, continued from `hash`.
 std::uint64_t fnv1a(std::string_view bytes, std::uint64_t hash = 14695981039346656037ULL) {
@@ -99,10 +99,6 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   meta["every"] = c.every;
   meta["step"] = c.state.step;
   meta["step_base"] = c.state.step_base;
-  nlohmann::json written = nlohmann::json::array();
-  for (const ResultWriter::Written& w : c.written)
-    written.push_back(w.step);
-  meta["written_steps"] = written;
   meta["stats"] = c.stats;
   const std::string json = meta.dump();
 
@@ -110,11 +106,8 @@ void write_checkpoint(const std::filesystem::path& file, const Checkpoint& c) {
   put_u64(bytes, json.size());
   bytes += json;
   // Times as raw doubles: JSON would round-trip them too, but the state must be exact by construction.
-  Eigen::VectorXd times(static_cast<Eigen::Index>(c.written.size()) + 2);
-  times[0] = c.state.time;
-  times[1] = c.state.time_base;
-  for (std::size_t i = 0; i < c.written.size(); ++i)
-    times[static_cast<Eigen::Index>(i) + 2] = c.written[i].time;
+  Eigen::VectorXd times(2);
+  times << c.state.time, c.state.time_base;
   put_vector(bytes, times);
   put_vector(bytes, c.state.q);
   put_vector(bytes, c.state.q_previous);
@@ -156,8 +149,6 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     c.every = meta.at("every").get<int>();
     c.state.step = meta.at("step").get<int>();
     c.state.step_base = meta.at("step_base").get<int>();
-    for (const int step : meta.at("written_steps").get<std::vector<int>>())
-      c.written.push_back({step, 0.0});
     c.stats = meta.at("stats");
   } catch (const InputError&) {
     throw;
@@ -165,12 +156,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& file) {
     throw InputError(fmt::format("'{}': the checkpoint's metadata is unreadable: {}", file.string(), e.what()));
   }
   const Eigen::VectorXd times = r.vector();
-  if (times.size() != static_cast<Eigen::Index>(c.written.size()) + 2)
-    throw InputError(fmt::format("'{}': the checkpoint's times do not match its writes", file.string()));
+  if (times.size() != 2)
+    throw InputError(fmt::format("'{}': the checkpoint's times are malformed", file.string()));
   c.state.time = times[0];
   c.state.time_base = times[1];
-  for (std::size_t i = 0; i < c.written.size(); ++i)
-    c.written[i].time = times[static_cast<Eigen::Index>(i) + 2];
   c.state.q = r.vector();
   c.state.q_previous = r.vector();
   c.state.v = r.vector();

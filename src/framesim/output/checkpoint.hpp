@@ -13,9 +13,10 @@
 
 namespace framesim::output {
 
-/// One checkpoint: the run state at a step, the writes of the result series up to it, and the run's statistics up
-/// to it. At the step of a checkpoint the run calls Simulation::reset_solver_state(), so the steps after it depend
-/// on this state only, and a Simulation restored from it computes them exactly as the run did.
+/// One checkpoint: the run state at a step and the run's counters up to it (the series writes up to it are the
+/// rows of probes.csv, ResultWriter::written_up_to). At the step of a checkpoint the run calls
+/// Simulation::reset_solver_state(), so the steps after it depend on this state only, and a Simulation restored from it
+/// computes them exactly as the run did.
 struct Checkpoint {
   std::filesystem::path scene;        ///< the scene file the run read
   std::vector<std::string> overrides; ///< the --set overrides, without the step count
@@ -23,8 +24,7 @@ struct Checkpoint {
   int steps = 0;                      ///< the run's step count
   int every = 0;                      ///< checkpoints every this many steps
   simulation::Simulation::RunState state;
-  std::vector<ResultWriter::Written> written; ///< the result writes up to and including the state's step
-  nlohmann::json stats;                       ///< stats.json as far as this step ("steps" and counters)
+  nlohmann::json stats; ///< stats.json as far as this step (counters; the step reports are in steps.jsonl)
 };
 
 /// `DIR/checkpoint.bin`: the file a run directory keeps its last checkpoint in.

@@ -211,6 +211,31 @@ void ResultWriter::remove_later_steps(int last_step) const {
   }
 }
 
+std::vector<ResultWriter::Written> ResultWriter::written_up_to(const std::filesystem::path& directory, int step) {
+  const std::filesystem::path csv = directory / "probes.csv";
+  std::ifstream in(csv);
+  std::string row;
+  if (!in || !std::getline(in, row))
+    throw InputError(fmt::format("'{}': missing, so the run cannot be continued", csv.string()));
+  std::vector<Written> written;
+  while (std::getline(in, row)) {
+    const std::size_t comma = row.find(',');
+    Written w;
+    try {
+      w.step = std::stoi(row.substr(0, comma));
+      w.time = std::stod(row.substr(comma + 1, row.find(',', comma + 1) - comma - 1));
+    } catch (const std::exception&) {
+      throw InputError(fmt::format("'{}': the row '{}' is not step,time,...", csv.string(), row));
+    }
+    if (w.step > step)
+      break;
+    written.push_back(w);
+  }
+  if (written.empty() || written.back().step != step)
+    throw InputError(fmt::format("'{}': no row for step {}, the step of the checkpoint", csv.string(), step));
+  return written;
+}
+
 void ResultWriter::continue_probes(std::span<const Written> continued) {
   // Keep the header and one row per continued write, in order; anything after them was written past the state
   // the run continues from.
