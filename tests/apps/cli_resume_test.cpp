@@ -226,5 +226,22 @@ TEST(CliResume, AFinishedRunExtendedByMoreStepsEqualsTheLongerRun) {
   expect_same_run(dir / "long", out);
 }
 
+TEST(CliResume, ACheckpointBetweenTwoSeriesWritesContinuesTheSeries) {
+  // Series every 3 steps, checkpoints every 10: the checkpoint of step 20 lies after the write of step 18.
+  const std::filesystem::path dir = testing::fresh_temp_dir();
+  const std::filesystem::path scene = frame_scene(dir, 30, 3);
+  ASSERT_EQ(testing::run_cli("-q run " + scene.string() + " -o " + (dir / "whole").string() + " --checkpoint-every 10")
+                .exit_code,
+            0);
+  const std::filesystem::path out = dir / "stopped";
+  ASSERT_EQ(testing::run_cli("-q run " + scene.string() + " -o " + out.string() + " --checkpoint-every 10 --steps 25")
+                .exit_code,
+            0);
+  const testing::CliRun resumed = testing::run_cli("-q run --resume " + out.string() + " --steps 30");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  expect_same_run(dir / "whole", out);
+  EXPECT_EQ(read_json(out / "stats.json")["resumed"][0]["from_step"], 20);
+}
+
 } // namespace
 } // namespace framesim

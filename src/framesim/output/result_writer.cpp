@@ -231,8 +231,8 @@ std::vector<ResultWriter::Written> ResultWriter::written_up_to(const std::filesy
       break;
     written.push_back(w);
   }
-  if (written.empty() || written.back().step != step)
-    throw InputError(fmt::format("'{}': no row for step {}, the step of the checkpoint", csv.string(), step));
+  if (written.empty()) // step 0 is always written
+    throw InputError(fmt::format("'{}': no rows up to step {}, the step of the checkpoint", csv.string(), step));
   return written;
 }
 

@@ -70,9 +70,9 @@ public:
   [[nodiscard]] std::vector<Eigen::Vector3d> probe_displacements() const;
   /// Largest von Mises stress of the surface at the last write, pascals.
   [[nodiscard]] double last_max_von_mises() const { return m_last_max_von_mises; }
-  /// The writes of the run in `directory` up to and including `step`, read back from its probes.csv (one row per
-  /// write, times printed to round-trip): what a run continued from that step's checkpoint passes as `continued`.
-  /// Throws InputError naming the file when it is missing or has no row of `step`.
+  /// The writes of the run in `directory` up to and including `step` (a checkpoint's step, written or not), read
+  /// back from its probes.csv (one row per write, times printed to round-trip): what a run continued from that
+  /// step's checkpoint passes as `continued`. Throws InputError naming the file when it is missing or empty.
   [[nodiscard]] static std::vector<Written> written_up_to(const std::filesystem::path& directory, int step);
   /// Every write() so far, with the continued ones first.
   [[nodiscard]] const std::vector<Written>& written() const { return m_written; }
