@@ -240,7 +240,7 @@ int run_simulation(const RunArguments& given) {
     write_checkpoint();
   const int steps = spec.analysis.steps;
   int exit_code = 0;
-  int written_step = writer.written().empty() ? -1 : writer.written().back().step;
+  int written_step = writer.last_written_step();
   bool stopped = false; // by SIGINT or SIGTERM, between two steps
   const InterruptGuard interrupts;
   {

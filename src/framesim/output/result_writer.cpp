@@ -163,7 +163,7 @@ ResultWriter::ResultWriter(const simulation::Simulation& simulation, std::filesy
     for (const auto& [pvd, folder] : series())
       pvd->write();
     remove_later_steps(continued.back().step);
-    m_written.assign(continued.begin(), continued.end());
+    m_last_written_step = continued.back().step;
     return;
   }
   const std::filesystem::path csv = m_dir / "probes.csv";
@@ -289,7 +289,7 @@ void ResultWriter::write() {
   if (m_contact_pvd)
     write_contact(q, stem);
   write_probes(q);
-  m_written.push_back({m_sim->step_index(), m_sim->time()});
+  m_last_written_step = m_sim->step_index();
 }
 
 void ResultWriter::write_contact(const Eigen::VectorXd& q, const std::string& stem) {

@@ -74,8 +74,8 @@ public:
   /// back from its probes.csv (one row per write, times printed to round-trip): what a run continued from that
   /// step's checkpoint passes as `continued`. Throws InputError naming the file when it is missing or empty.
   [[nodiscard]] static std::vector<Written> written_up_to(const std::filesystem::path& directory, int step);
-  /// Every write() so far, with the continued ones first.
-  [[nodiscard]] const std::vector<Written>& written() const { return m_written; }
+  /// The step of the last write(), or of the last continued write; −1 before any.
+  [[nodiscard]] int last_written_step() const { return m_last_written_step; }
 
 private:
   /// Each .pvd series with the folder of its step files (FOLDER/FOLDER_NNNNNN.vtu).
@@ -108,7 +108,7 @@ private:
   std::unique_ptr<io::PvdWriter> m_obstacles_pvd;          ///< the obstacles' surfaces
   io::OutputStream m_probes;
   double m_last_max_von_mises = 0.0;
-  std::vector<Written> m_written;
+  int m_last_written_step = -1;
 };
 
 } // namespace framesim::output
